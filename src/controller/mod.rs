@@ -1,0 +1,134 @@
+//! Controllers: what the arm is told to do. A controller sees only measurements, the reference
+//! and its own copy of the *nominal* model (CONTROL.md section 2); it never imports a plant.
+//!
+//! All of the paper's controllers share the sliding-mode law of eq. 13 ([`sliding_law`]):
+//! `u = M_n ( -(f_n + zeta_hat) + q_d'' - beta e' - k sat(S/delta) )`, `S = e' + beta e` (eq. 5),
+//! `e = q - q_d`. They differ only in where `zeta_hat` comes from. Users plug their own
+//! controller in by implementing [`Controller`].
+
+mod smc;
+
+pub use smc::Smc;
+
+use crate::error::{Error, Result};
+use crate::model::ArmParams;
+use crate::reference::RefPoint;
+use nalgebra::Vector2;
+
+/// What the controller is given each step: measured (possibly noisy) joint state at time `t`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Time (s).
+    pub t: f64,
+    /// Measured joint positions (rad).
+    pub q: Vector2<f64>,
+    /// Measured joint velocities (rad/s).
+    pub qd: Vector2<f64>,
+}
+
+/// A controller's command and the internal signals worth logging.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Commanded joint torque before saturation (N m).
+    pub tau: Vector2<f64>,
+    /// Tracking error `e = q - q_d` (rad).
+    pub e: Vector2<f64>,
+    /// Its derivative `e' = q' - q_d'` (rad/s).
+    pub de: Vector2<f64>,
+    /// Sliding variable `S = e' + beta e` (rad/s).
+    pub s: Vector2<f64>,
+    /// The equivalent-control part of `tau` (N m).
+    pub tau_nominal: Vector2<f64>,
+    /// The switching part of `tau`, `-M_n k sat(S/delta)` (N m).
+    pub tau_switching: Vector2<f64>,
+    /// The estimate of the unknown dynamics used (rad/s^2); zero for SMC.
+    pub zeta_hat: Vector2<f64>,
+}
+
+/// A feedback controller for the two-link arm.
+pub trait Controller {
+    /// Name for tables and logs.
+    fn name(&self) -> &str;
+    /// The command for this step.
+    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput;
+    /// Told after each step: the torque that was actually applied (after saturation, without the
+    /// unknown disturbance) and the next measurement. Learning controllers adapt here.
+    fn observe(&mut self, _prev: &Measurement, _applied: &Vector2<f64>, _next: &Measurement) {}
+    /// Back to the state it had before the run.
+    fn reset(&mut self) {}
+}
+
+/// Gains of the sliding surface and switching term (CONTROL.md section 4).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlidingGains {
+    /// Surface slope per joint, `S = e' + beta e` (1/s). READING: the paper gives none; 5.
+    pub beta: [f64; 2],
+    /// Boundary-layer thickness of sat(S/delta) (rad/s). READING: the paper gives none; 0.05.
+    pub delta: f64,
+    /// Switching gain per joint (rad/s^2), k1 = k2 = 1.5 in the paper.
+    pub k: [f64; 2],
+}
+
+impl Default for SlidingGains {
+    fn default() -> Self {
+        SlidingGains {
+            beta: [5.0, 5.0],
+            delta: 0.05,
+            k: [1.5, 1.5],
+        }
+    }
+}
+
+impl SlidingGains {
+    /// Checks signs: beta > 0 (a Hurwitz surface, eq. 6), delta > 0, k >= 0, all finite.
+    pub fn validate(&self) -> Result<()> {
+        for (i, b) in self.beta.iter().enumerate() {
+            if !(b.is_finite() && *b > 0.0) {
+                return Err(Error::param(format!("gains.beta[{i}]"), b, "must be > 0 (eq. 6 needs a Hurwitz surface)"));
+            }
+        }
+        if !(self.delta.is_finite() && self.delta > 0.0) {
+            return Err(Error::param("gains.delta", self.delta, "boundary layer must be > 0"));
+        }
+        for (i, k) in self.k.iter().enumerate() {
+            if !(k.is_finite() && *k >= 0.0) {
+                return Err(Error::param(format!("gains.k[{i}]"), k, "switching gain must be >= 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The boundary-layer saturation of eq. 11, per component: `S/delta` inside, `sgn(S)` outside.
+pub fn sat(s: f64, delta: f64) -> f64 {
+    (s / delta).clamp(-1.0, 1.0)
+}
+
+/// Eq. 13 with a given estimate `zeta_hat` of the unknown dynamics (acceleration units).
+pub fn sliding_law(
+    nominal: &ArmParams,
+    gains: &SlidingGains,
+    m: &Measurement,
+    r: &RefPoint,
+    zeta_hat: &Vector2<f64>,
+) -> ControlOutput {
+    let beta = Vector2::from(gains.beta);
+    let e = m.q - r.q;
+    let de = m.qd - r.qd;
+    let s = de + beta.component_mul(&e);
+    let mn = nominal.mass_matrix(&m.q);
+    let fn_ = nominal.f(&m.q, &m.qd);
+    let switching = Vector2::new(gains.k[0] * sat(s[0], gains.delta), gains.k[1] * sat(s[1], gains.delta));
+    let tau_nominal = mn * (-(fn_ + zeta_hat) + r.qdd - beta.component_mul(&de));
+    let tau_switching = mn * (-switching);
+    ControlOutput {
+        tau: tau_nominal + tau_switching,
+        e,
+        de,
+        s,
+        tau_nominal,
+        tau_switching,
+        zeta_hat: *zeta_hat,
+    }
+}

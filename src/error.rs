@@ -1,0 +1,77 @@
+//! The library's one error type: every failure a user can cause (a bad URDF, impossible
+//! parameters, an unwritable output, a diverging run) is a named variant whose message says
+//! which file, element, field or value is wrong and why. Nothing here panics.
+
+use std::path::PathBuf;
+
+/// Result alias for the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in armlab, by kind.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {action} failed: {source}")]
+    Io {
+        path: PathBuf,
+        action: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The URDF is not well-formed XML or not a `<robot>`.
+    #[error("{file}: not a valid URDF: {reason}")]
+    UrdfParse { file: String, reason: String },
+
+    /// The URDF parses but describes something armlab does not simulate.
+    #[error("{file}: {element}: {reason}")]
+    UrdfInvalid {
+        file: String,
+        element: String,
+        reason: String,
+    },
+
+    /// A scenario field or command-line value is out of its domain.
+    #[error("invalid parameter `{field}` = {value}: {reason}")]
+    InvalidParameter {
+        field: String,
+        value: String,
+        reason: String,
+    },
+
+    /// A scenario file could not be parsed.
+    #[error("{file}: not a valid scenario: {reason}")]
+    ScenarioParse { file: String, reason: String },
+
+    /// The closed loop left the physically meaningful region (non-finite or absurd state).
+    #[error("simulation diverged at t = {t:.4} s (step {step}): {what}")]
+    Diverged { t: f64, step: usize, what: String },
+
+    /// The MCAP writer failed.
+    #[error("{path}: MCAP log: {reason}")]
+    Log { path: PathBuf, reason: String },
+
+    /// The physics engine could not be built from a valid description.
+    #[error("{file}: physics engine: {reason}")]
+    Engine { file: String, reason: String },
+}
+
+impl Error {
+    /// Shorthand for an [`Error::InvalidParameter`].
+    pub fn param(field: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for an [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, action: &'static str, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            action,
+            source,
+        }
+    }
+}

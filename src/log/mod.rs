@@ -1,0 +1,9 @@
+//! Logging: MCAP files for Foxglove (LOGGING.md). [`McapFile`] is the generic writer (one clock,
+//! channels by topic, checked `finish`); [`RunLogger`] is the observer that writes a run.
+
+mod mcap_file;
+mod run_log;
+pub mod schema;
+
+pub use mcap_file::{ChannelId, McapFile, DEFAULT_T0_NS};
+pub use run_log::{RunInfo, RunLogger};

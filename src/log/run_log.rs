@@ -1,0 +1,162 @@
+//! The run log: an [`Observer`] that writes one run to MCAP for Foxglove (LOGGING.md).
+//!
+//! Channels: `/joint_states` (`foxglove.JointStates`: true q, q', applied torque per URDF joint),
+//! `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd, tau_nominal,
+//! tau_switching, zeta_hat, zeta_measured, disturbance, saturated; and the controller's name),
+//! `/metrics` (JSON: running ISE every 10 ms of sim time, then the final measures). A
+//! `run_config` metadata record holds the resolved scenario, URDF hash, crate version and the
+//! clock's epoch; the URDF itself is attached. Adding a channel is one `add_*_channel` call in
+//! `new` and one write in `on_step`.
+
+use super::mcap_file::{ChannelId, McapFile};
+use super::schema;
+use crate::error::Result;
+use crate::metrics::Metrics;
+use crate::sim::{Observer, StepRecord};
+use foxglove::messages::{JointState, JointStates};
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// How often the running ISE is published (steps).
+const METRICS_EVERY: usize = 10;
+
+/// Provenance written into the log's metadata.
+#[derive(Debug, Clone)]
+pub struct RunInfo {
+    pub controller: String,
+    pub joint_names: [String; 2],
+    pub urdf_path: String,
+    pub urdf_text: String,
+    pub urdf_hash: String,
+    /// The resolved scenario, as JSON.
+    pub scenario_json: String,
+    pub t0_ns: u64,
+}
+
+/// Writes a run to an MCAP file as it happens.
+pub struct RunLogger {
+    file: McapFile,
+    info: RunInfo,
+    joint_states: ChannelId,
+    controller_state: ChannelId,
+    metrics: ChannelId,
+    ise: [f64; 2],
+    dt: f64,
+    last_t: f64,
+}
+
+impl RunLogger {
+    /// Opens `path` and writes the run's header records.
+    pub fn create(path: &Path, info: RunInfo, dt: f64, force: bool) -> Result<Self> {
+        let mut file = McapFile::create(path, info.t0_ns, force)?;
+        let joint_states = file.add_proto_channel::<JointStates>("/joint_states")?;
+        let controller_state =
+            file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;
+        let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics())?;
+
+        let mut meta = BTreeMap::new();
+        meta.insert("controller".into(), info.controller.clone());
+        meta.insert("urdf".into(), info.urdf_path.clone());
+        meta.insert("urdf_sha256".into(), info.urdf_hash.clone());
+        meta.insert("armlab_version".into(), env!("CARGO_PKG_VERSION").into());
+        meta.insert("t0_ns".into(), info.t0_ns.to_string());
+        meta.insert("scenario".into(), info.scenario_json.clone());
+        file.write_metadata("run_config", meta)?;
+        let urdf_name = Path::new(&info.urdf_path)
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "robot.urdf".into());
+        file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
+
+        Ok(RunLogger {
+            file,
+            info,
+            joint_states,
+            controller_state,
+            metrics,
+            ise: [0.0; 2],
+            dt,
+            last_t: 0.0,
+        })
+    }
+
+    /// Writes the final measures and closes the file.
+    pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>) -> Result<()> {
+        let stamp = self.file.timestamp(self.last_t);
+        let msg = json!({
+            "timestamp": schema::stamp_json(&stamp),
+            "final": true,
+            "ise": self.ise,
+            "status": if failure.is_some() { "failed" } else { "ok" },
+            "failure": failure.unwrap_or(""),
+            "summary": metrics,
+        });
+        self.file.write_json(self.metrics, self.last_t, &msg)?;
+        self.file.finish()
+    }
+}
+
+impl Observer for RunLogger {
+    fn on_step(&mut self, r: &StepRecord) -> Result<()> {
+        let t = r.t;
+        self.last_t = t;
+        let stamp = self.file.timestamp(t);
+        let joints = (0..2)
+            .map(|i| JointState {
+                name: self.info.joint_names[i].clone(),
+                position: Some(r.truth.q[i]),
+                velocity: Some(r.truth.qd[i]),
+                acceleration: None,
+                effort: Some(r.tau[i]),
+            })
+            .collect();
+        let js = JointStates {
+            timestamp: Some(stamp),
+            joints,
+        };
+        self.file.write_proto(self.joint_states, t, &js)?;
+
+        let e = r.error();
+        let joint = |i: usize| {
+            json!({
+                "q": r.truth.q[i],
+                "qd": r.truth.qd[i],
+                "q_measured": r.measured.q[i],
+                "q_ref": r.reference.q[i],
+                "qd_ref": r.reference.qd[i],
+                "e": e[i],
+                "de": r.out.de[i],
+                "s": r.out.s[i],
+                "tau": r.tau[i],
+                "tau_cmd": r.out.tau[i],
+                "tau_nominal": r.out.tau_nominal[i],
+                "tau_switching": r.out.tau_switching[i],
+                "zeta_hat": r.out.zeta_hat[i],
+                "zeta_measured": r.zeta_measured[i],
+                "disturbance": r.disturbance[i],
+                "saturated": r.saturated[i],
+            })
+        };
+        let msg = json!({
+            "timestamp": schema::stamp_json(&stamp),
+            "controller": self.info.controller,
+            "joint1": joint(0),
+            "joint2": joint(1),
+        });
+        self.file.write_json(self.controller_state, t, &msg)?;
+
+        for i in 0..2 {
+            self.ise[i] += e[i] * e[i] * self.dt;
+        }
+        if r.step % METRICS_EVERY == 0 {
+            let msg = json!({
+                "timestamp": schema::stamp_json(&stamp),
+                "final": false,
+                "ise": self.ise,
+            });
+            self.file.write_json(self.metrics, t, &msg)?;
+        }
+        Ok(())
+    }
+}

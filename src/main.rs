@@ -1,0 +1,219 @@
+//! The `armlab` command line: subcommands -> library calls, nothing else.
+
+use anyhow::{bail, Context};
+use armlab::plant::PlantKind;
+use armlab::run::{self, LogOptions, RunReport};
+use armlab::scenario::{ControllerKind, Scenario};
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of a two-link arm on a rapier3d plant loaded from URDF")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one controller on one arm and report the paper's measures.
+    Run(RunArgs),
+}
+
+/// Scenario overrides: every flag replaces the scenario file's (or the default's) value.
+#[derive(Args, Debug, Default)]
+struct ScenarioArgs {
+    /// TOML scenario file (fields as in `Scenario`; absent fields keep the paper's defaults).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// URDF of the true arm.
+    #[arg(long)]
+    urdf: Option<PathBuf>,
+    /// Controller.
+    #[arg(long, value_enum)]
+    controller: Option<ControllerKind>,
+    /// Plant: the rapier engine, or the analytic RK4 twin of the same URDF.
+    #[arg(long, value_enum)]
+    plant: Option<PlantKind>,
+    /// Run length (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Control and plant step (s).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Seed of the disturbance and noise streams.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Disturbance amplitude a (N m): tau_d uniform in [-a, a] per joint per step (the paper's
+    /// "random noise of unity").
+    #[arg(long)]
+    noise: Option<f64>,
+    /// Gaussian measurement noise on q (rad, standard deviation).
+    #[arg(long)]
+    meas_noise_q: Option<f64>,
+    /// Gaussian measurement noise on q' (rad/s, standard deviation).
+    #[arg(long)]
+    meas_noise_qd: Option<f64>,
+    /// Sliding-surface slopes beta1,beta2 (1/s).
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    beta: Option<Vec<f64>>,
+    /// Boundary layer delta (rad/s).
+    #[arg(long)]
+    delta: Option<f64>,
+    /// Switching gains k1,k2.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    k: Option<Vec<f64>>,
+    /// Initial joint positions q1,q2 (rad).
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    q0: Option<Vec<f64>>,
+}
+
+#[derive(Args, Debug, Default)]
+struct RunArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// MCAP log to write.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Metrics JSON to write.
+    #[arg(long)]
+    metrics: Option<PathBuf>,
+    /// Write no MCAP log.
+    #[arg(long)]
+    no_log: bool,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+fn pair(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
+    match v {
+        [a] => Ok([*a, *a]),
+        [a, b] => Ok([*a, *b]),
+        _ => bail!("--{name} takes one value or two comma-separated values (joint 1, joint 2), got {}", v.len()),
+    }
+}
+
+impl ScenarioArgs {
+    fn resolve(&self) -> anyhow::Result<Scenario> {
+        let mut s = match &self.scenario {
+            Some(p) => Scenario::from_toml_file(p)?,
+            None => Scenario::default(),
+        };
+        if let Some(v) = &self.urdf {
+            s.urdf = v.clone();
+        }
+        if let Some(v) = self.controller {
+            s.controller = v;
+        }
+        if let Some(v) = self.plant {
+            s.plant = v;
+        }
+        if let Some(v) = self.duration {
+            s.duration = v;
+        }
+        if let Some(v) = self.dt {
+            s.dt = v;
+        }
+        if let Some(v) = self.seed {
+            s.seed = v;
+        }
+        if let Some(v) = self.noise {
+            s.disturbance = v;
+        }
+        if let Some(v) = self.meas_noise_q {
+            s.measurement_noise.q_std = v;
+        }
+        if let Some(v) = self.meas_noise_qd {
+            s.measurement_noise.qd_std = v;
+        }
+        if let Some(v) = &self.beta {
+            s.gains.beta = pair("beta", v)?;
+        }
+        if let Some(v) = self.delta {
+            s.gains.delta = v;
+        }
+        if let Some(v) = &self.k {
+            s.gains.k = pair("k", v)?;
+        }
+        if let Some(v) = &self.q0 {
+            s.initial.q = pair("q0", v)?;
+        }
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+fn check_writable(path: &Path, force: bool) -> anyhow::Result<()> {
+    if path.exists() && !force {
+        bail!("{}: output file exists (pass --force to overwrite)", path.display());
+    }
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !dir.is_dir() {
+            bail!("{}: output directory {} does not exist", path.display(), dir.display());
+        }
+    }
+    Ok(())
+}
+
+fn print_report(r: &RunReport) {
+    println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", r.controller, r.urdf, r.plant, r.seed, r.duration_s, r.dt_s, r.steps);
+    println!("  {:<26} {:>12} {:>12}", "measure", "joint 1", "joint 2");
+    let m = &r.metrics;
+    let row = |name: &str, v: [f64; 2]| println!("  {:<26} {:>12.6} {:>12.6}", name, v[0], v[1]);
+    row("ISE (rad^2 s)", m.ise);
+    row("settling time (s)", m.settle_s);
+    row("RMS e, second half (rad)", m.rms_late);
+    row(&format!("max |e|, last {} s (rad)", m.tail_s), m.max_abs_e_tail);
+    row("chattering TV (N m/s)", m.tv_per_s);
+    row("max |tau| (N m)", m.max_abs_tau);
+    row("saturated fraction", m.saturated_fraction);
+    println!("  status: {}{}   wall: {:.3} s", r.status, r.failure.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(), r.wall_s);
+}
+
+fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
+    let s = a.scenario.resolve()?;
+    let name = s.controller.as_str();
+    // With no paths given, the run writes its own files under runs/ and may replace them.
+    let (out, metrics, force) = if default_paths {
+        std::fs::create_dir_all("runs").context("creating runs/")?;
+        (Some(PathBuf::from(format!("runs/{name}.mcap"))), Some(PathBuf::from(format!("runs/{name}.json"))), true)
+    } else {
+        (a.out.clone(), a.metrics.clone(), a.force)
+    };
+    let mcap = if a.no_log { None } else { out };
+    for p in mcap.iter().chain(metrics.iter()) {
+        check_writable(p, force)?;
+    }
+    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force })?;
+    print_report(&output.report);
+    if let Some(p) = &mcap {
+        println!("  log: {}", p.display());
+    }
+    if let Some(p) = &metrics {
+        let json = serde_json::to_string_pretty(&output.report)?;
+        std::fs::write(p, json + "\n").with_context(|| format!("{}: writing metrics", p.display()))?;
+        println!("  metrics: {}", p.display());
+    }
+    Ok(output.report.failure.is_none())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Some(Command::Run(a)) => cmd_run(a, false),
+        None => cmd_run(&RunArgs::default(), true),
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => {
+            eprintln!("armlab: the run failed (see status above); its log and metrics were kept");
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("armlab: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! The true plant: the arm the controller drives, which it knows nothing about.
+//!
+//! Two implementations of one small trait: [`RapierPlant`], the physics engine loaded from a URDF
+//! (the honest plant of every run), and [`AnalyticPlant`], RK4 integration of the same arm's
+//! rigid-body model (eq. 1 with the URDF's own parameters and friction), for parity tests and fast
+//! controller tests. Neither imports a controller. Both apply what they are given as joint torques
+//! held constant over one step (zero-order hold); saturation and disturbance are the loop's job.
+
+mod analytic;
+mod rapier;
+
+pub use analytic::AnalyticPlant;
+pub use rapier::RapierPlant;
+
+use crate::error::{Error, Result};
+use crate::urdf::ArmDescription;
+use nalgebra::Vector2;
+
+/// Joint positions (rad) and velocities (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointState {
+    pub q: Vector2<f64>,
+    pub qd: Vector2<f64>,
+}
+
+/// A simulated two-joint arm.
+pub trait Plant {
+    /// Integration step (s).
+    fn dt(&self) -> f64;
+    /// The current true joint state.
+    fn state(&self) -> JointState;
+    /// Places the arm at a state (the initial condition of a run).
+    fn set_state(&mut self, s: &JointState);
+    /// Advances one step of `dt` with joint torques `tau` (N m) held constant.
+    fn step(&mut self, tau: &Vector2<f64>);
+    /// Short name for logs ("rapier", "analytic").
+    fn name(&self) -> &'static str;
+}
+
+/// Which plant a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantKind {
+    /// rapier3d multibody from the URDF (the default, the honest plant).
+    #[default]
+    Rapier,
+    /// RK4 of the URDF arm's analytic model (same friction), for parity checks.
+    Analytic,
+}
+
+impl PlantKind {
+    /// Builds the plant for an arm at step `dt` (s).
+    pub fn build(self, arm: &ArmDescription, dt: f64) -> Result<Box<dyn Plant>> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::param("dt", dt, "must be a positive number of seconds"));
+        }
+        Ok(match self {
+            PlantKind::Rapier => Box::new(RapierPlant::new(arm, dt)?),
+            PlantKind::Analytic => Box::new(AnalyticPlant::new(arm, dt)),
+        })
+    }
+
+    /// The name used in logs and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlantKind::Rapier => "rapier",
+            PlantKind::Analytic => "analytic",
+        }
+    }
+}

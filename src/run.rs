@@ -1,0 +1,142 @@
+//! One run from a [`Scenario`]: load the URDF, build the plant and the controller, run the loop
+//! with the logger watching, compute the measures, finalize the log. A run that fails part way
+//! (divergence, a log write error) still returns its report, with the failure stated and the log
+//! finalized with every step up to it.
+
+use crate::controller::{Controller, Smc};
+use crate::error::{Error, Result};
+use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
+use crate::metrics::{self, Metrics};
+use crate::plant::JointState;
+use crate::scenario::{ControllerKind, Scenario};
+use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
+use crate::urdf::ArmDescription;
+use nalgebra::Vector2;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Where a run writes its log.
+#[derive(Debug, Clone, Default)]
+pub struct LogOptions {
+    /// MCAP output path; `None` for no log.
+    pub mcap: Option<PathBuf>,
+    /// Overwrite an existing file.
+    pub force: bool,
+}
+
+/// The outcome of one run, as written to the metrics JSON.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunReport {
+    pub controller: String,
+    pub urdf: String,
+    pub urdf_sha256: String,
+    pub plant: String,
+    pub seed: u64,
+    pub duration_s: f64,
+    pub dt_s: f64,
+    /// Steps actually run (fewer than planned if the run failed).
+    pub steps: usize,
+    /// "ok" or "failed".
+    pub status: String,
+    /// Why the run stopped early, if it did.
+    pub failure: Option<String>,
+    #[serde(flatten)]
+    pub metrics: Metrics,
+    /// Wall-clock time of the loop (s); the only non-deterministic field.
+    pub wall_s: f64,
+}
+
+/// A run's report and its tape.
+#[derive(Debug)]
+pub struct RunOutput {
+    pub report: RunReport,
+    pub tape: Tape,
+}
+
+/// Builds the controller a scenario names.
+pub fn build_controller(s: &Scenario) -> Result<Box<dyn Controller>> {
+    s.gains.validate()?;
+    Ok(match s.controller {
+        ControllerKind::Smc => Box::new(Smc::new(s.nominal, s.gains)),
+    })
+}
+
+/// Runs a scenario with its default controller.
+pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
+    let mut c = build_controller(s)?;
+    run_with(s, c.as_mut(), log)
+}
+
+/// Runs a scenario with any controller (the scenario's `controller` field is then only a label
+/// when it differs).
+pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
+    s.validate()?;
+    let arm = ArmDescription::from_file(&s.urdf)?;
+    run_arm(s, &arm, controller, log)
+}
+
+/// Runs a scenario on an already loaded arm.
+pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
+    s.validate()?;
+    let mut plant = s.plant.build(arm, s.dt)?;
+    let cfg = LoopConfig {
+        steps: s.steps(),
+        seed: s.seed,
+        disturbance: s.disturbance,
+        noise: s.measurement_noise,
+        initial: JointState {
+            q: Vector2::from(s.initial.q),
+            qd: Vector2::from(s.initial.qd),
+        },
+        reference: s.reference,
+        effort: Vector2::from(arm.effort()),
+        max_velocity: s.max_velocity,
+        nominal: s.nominal,
+    };
+    let mut logger = match &log.mcap {
+        Some(path) => {
+            let info = RunInfo {
+                controller: controller.name().to_string(),
+                joint_names: arm.joint_names().map(String::from),
+                urdf_path: arm.source.clone(),
+                urdf_text: arm.text.clone(),
+                urdf_hash: arm.hash(),
+                scenario_json: serde_json::to_string(s).unwrap_or_default(),
+                t0_ns: DEFAULT_T0_NS,
+            };
+            Some(RunLogger::create(path, info, s.dt, log.force)?)
+        }
+        None => None,
+    };
+
+    let start = Instant::now();
+    let outcome = match logger.as_mut() {
+        Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer),
+        None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+
+    let metrics = metrics::compute(&outcome.tape, s.settle_band, metrics::DEFAULT_TAIL_S);
+    let failure = outcome.failure.as_ref().map(Error::to_string);
+    if let Some(l) = logger {
+        l.finish(Some(&metrics), failure.as_deref())?;
+    }
+    let report = RunReport {
+        controller: controller.name().to_string(),
+        urdf: arm.source.clone(),
+        urdf_sha256: arm.hash(),
+        plant: s.plant.as_str().to_string(),
+        seed: s.seed,
+        duration_s: s.duration,
+        dt_s: s.dt,
+        steps: outcome.tape.records.len(),
+        status: if failure.is_some() { "failed" } else { "ok" }.to_string(),
+        failure,
+        metrics,
+        wall_s,
+    };
+    Ok(RunOutput {
+        report,
+        tape: outcome.tape,
+    })
+}

@@ -1,0 +1,194 @@
+//! A [`Scenario`] fully describes one run: which arm (URDF) on which plant, which controller
+//! with which gains, the step, the duration, the seed, the disturbance, the measurement noise,
+//! the initial state, the reference and the nominal model the controller believes in.
+//! Defaults are the paper's scenario (section 4, with CONTROL.md's readings); a TOML file can
+//! override any field (`--scenario`), and the command line overrides the file.
+
+use crate::controller::SlidingGains;
+use crate::error::{Error, Result};
+use crate::model::ArmParams;
+use crate::plant::PlantKind;
+use crate::reference::Reference;
+use std::path::{Path, PathBuf};
+
+/// The controllers armlab ships.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// Sliding mode control with the nominal model (eq. 10/13, zeta_hat = 0).
+    #[default]
+    Smc,
+}
+
+impl ControllerKind {
+    /// The name used in tables, file names and logs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ControllerKind::Smc => "smc",
+        }
+    }
+}
+
+/// Gaussian measurement noise on what the controller reads (standard deviations; 0 = off).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeasurementNoise {
+    /// On joint positions (rad).
+    pub q_std: f64,
+    /// On joint velocities (rad/s).
+    pub qd_std: f64,
+}
+
+/// Initial joint state.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialState {
+    /// Positions (rad); the paper starts at 0.
+    pub q: [f64; 2],
+    /// Velocities (rad/s); the paper starts at 0.
+    pub qd: [f64; 2],
+}
+
+/// Everything that determines a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// The true arm.
+    pub urdf: PathBuf,
+    /// Which engine simulates it.
+    pub plant: PlantKind,
+    /// Which controller drives it.
+    pub controller: ControllerKind,
+    /// Sliding-surface and switching gains.
+    pub gains: SlidingGains,
+    /// Control and plant step (s); zero-order hold on the torque.
+    pub dt: f64,
+    /// Run length (s); must be a whole number of steps.
+    pub duration: f64,
+    /// Seed of every random stream of the run.
+    pub seed: u64,
+    /// Disturbance amplitude `a` (N m): `tau_d` uniform in `[-a, a]` per joint per step (the
+    /// paper's "random noise with a value of unity": 1.0).
+    pub disturbance: f64,
+    /// Measurement noise (default off).
+    pub measurement_noise: MeasurementNoise,
+    /// Initial state.
+    pub initial: InitialState,
+    /// The desired trajectory.
+    pub reference: Reference,
+    /// The model the controller believes in (the paper's arm by default).
+    pub nominal: ArmParams,
+    /// Settling band for the settling-time measure (rad).
+    pub settle_band: f64,
+    /// A run whose joint speed exceeds this (rad/s) is declared diverged.
+    pub max_velocity: f64,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            urdf: PathBuf::from("urdf/two_link.urdf"),
+            plant: PlantKind::Rapier,
+            controller: ControllerKind::Smc,
+            gains: SlidingGains::default(),
+            dt: 0.001,
+            duration: 20.0,
+            seed: 1,
+            disturbance: 1.0,
+            measurement_noise: MeasurementNoise::default(),
+            initial: InitialState::default(),
+            reference: Reference::default(),
+            nominal: ArmParams::paper(),
+            settle_band: 0.02,
+            max_velocity: 100.0,
+        }
+    }
+}
+
+impl Scenario {
+    /// Reads a scenario from TOML; absent fields keep their defaults.
+    pub fn from_toml_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading scenario", e))?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Parses scenario TOML; `source` names it in errors.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Self> {
+        let s: Scenario = toml::from_str(text).map_err(|e| Error::ScenarioParse {
+            file: source.to_string(),
+            reason: e.to_string().trim().to_string(),
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The number of control steps.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round() as usize
+    }
+
+    /// Checks every field's domain; the error names the field and the value.
+    pub fn validate(&self) -> Result<()> {
+        let pos = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::param(field, v, "must be a positive finite number"))
+            }
+        };
+        let nonneg = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(Error::param(field, v, "must be >= 0 and finite"))
+            }
+        };
+        pos("dt", self.dt)?;
+        pos("duration", self.duration)?;
+        let n = self.duration / self.dt;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
+            return Err(Error::param(
+                "dt",
+                self.dt,
+                format!("must divide the duration {} s into a whole number of steps (got {n})", self.duration),
+            ));
+        }
+        if n > 1e9 {
+            return Err(Error::param("duration", self.duration, format!("{n:.0} steps is more than armlab will record")));
+        }
+        nonneg("disturbance", self.disturbance)?;
+        nonneg("measurement_noise.q_std", self.measurement_noise.q_std)?;
+        nonneg("measurement_noise.qd_std", self.measurement_noise.qd_std)?;
+        pos("settle_band", self.settle_band)?;
+        pos("max_velocity", self.max_velocity)?;
+        for (i, v) in self.initial.q.iter().chain(&self.initial.qd).enumerate() {
+            if !v.is_finite() {
+                return Err(Error::param(format!("initial[{i}]"), v, "must be finite"));
+            }
+        }
+        let r = &self.reference;
+        for (f, v) in [("reference.offset1", r.offset1), ("reference.amplitude", r.amplitude), ("reference.omega", r.omega)] {
+            if !v.is_finite() {
+                return Err(Error::param(f, v, "must be finite"));
+            }
+        }
+        let p = &self.nominal;
+        for (f, v) in [
+            ("nominal.m1", p.m1),
+            ("nominal.m2", p.m2),
+            ("nominal.l1", p.l1),
+            ("nominal.l2", p.l2),
+            ("nominal.i1", p.i1),
+            ("nominal.i2", p.i2),
+        ] {
+            pos(f, v)?;
+        }
+        nonneg("nominal.g", p.g)?;
+        for (f, v) in [("nominal.lc1", p.lc1), ("nominal.lc2", p.lc2)] {
+            if !v.is_finite() {
+                return Err(Error::param(f, v, "must be finite"));
+            }
+        }
+        self.gains.validate()
+    }
+}
