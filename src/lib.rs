@@ -19,6 +19,7 @@
 //! positive q lifts the arm. q1 is measured from the horizontal, q2 relative to link 1.
 //! `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
 
+pub mod bench;
 pub mod controller;
 pub mod error;
 pub mod log;

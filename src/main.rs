@@ -5,7 +5,7 @@ use armlab::plant::PlantKind;
 use armlab::run::{self, LogOptions, RunReport};
 use armlab::scenario::{ControllerKind, Scenario};
 use clap::{Args, Parser, Subcommand};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -19,6 +19,17 @@ struct Cli {
 enum Command {
     /// Run one controller on one arm and report the paper's measures.
     Run(RunArgs),
+    /// Measure the cost per step of the plant and the closed loop on this machine.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Repeats per figure (the median is reported).
+    #[arg(long, default_value_t = 11)]
+    repeats: usize,
 }
 
 /// Scenario overrides: every flag replaces the scenario file's (or the default's) value.
@@ -56,16 +67,16 @@ struct ScenarioArgs {
     #[arg(long)]
     meas_noise_qd: Option<f64>,
     /// Sliding-surface slopes beta1,beta2 (1/s).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     beta: Option<Vec<f64>>,
     /// Boundary layer delta (rad/s).
     #[arg(long)]
     delta: Option<f64>,
     /// Switching gains k1,k2.
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     k: Option<Vec<f64>>,
     /// Initial joint positions q1,q2 (rad).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     q0: Option<Vec<f64>>,
 }
 
@@ -145,18 +156,6 @@ impl ScenarioArgs {
     }
 }
 
-fn check_writable(path: &Path, force: bool) -> anyhow::Result<()> {
-    if path.exists() && !force {
-        bail!("{}: output file exists (pass --force to overwrite)", path.display());
-    }
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !dir.is_dir() {
-            bail!("{}: output directory {} does not exist", path.display(), dir.display());
-        }
-    }
-    Ok(())
-}
-
 fn print_report(r: &RunReport) {
     println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", r.controller, r.urdf, r.plant, r.seed, r.duration_s, r.dt_s, r.steps);
     println!("  {:<26} {:>12} {:>12}", "measure", "joint 1", "joint 2");
@@ -184,7 +183,7 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
     };
     let mcap = if a.no_log { None } else { out };
     for p in mcap.iter().chain(metrics.iter()) {
-        check_writable(p, force)?;
+        armlab::log::check_output_path(p, force)?;
     }
     let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force })?;
     print_report(&output.report);
@@ -199,10 +198,25 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
     Ok(output.report.failure.is_none())
 }
 
+fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
+    let s = a.scenario.resolve()?;
+    println!("armlab bench: {} s paper run on {} at dt = {} s ({} steps), {} repeats, release build", s.duration, s.urdf.display(), s.dt, s.steps(), a.repeats);
+    let figs = armlab::bench::headline(&s, a.repeats, &std::env::temp_dir())?;
+    println!("  {:<34} {:>12} {:>10} {:>10}", "figure", "median us", "min", "max");
+    for f in &figs {
+        println!("  {:<34} {:>12.2} {:>10.2} {:>10.2}", f.name, f.median_us, f.min_us, f.max_us);
+    }
+    let plant = figs[0].median_us;
+    println!("  closed loop / plant: {:.2} (no log), {:.2} (MCAP log)", figs[1].median_us / plant, figs[2].median_us / plant);
+    println!("  real-time factor with log at dt = {} s: {:.0}x", s.dt, s.dt * 1e6 / figs[2].median_us);
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a, false),
+        Some(Command::Bench(a)) => cmd_bench(a),
         None => cmd_run(&RunArgs::default(), true),
     };
     match result {

@@ -78,7 +78,7 @@ pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions)
 /// Runs a scenario on an already loaded arm.
 pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
     s.validate()?;
-    let mut plant = s.plant.build(arm, s.dt)?;
+    let mut plant = s.plant.build(arm, s.dt, s.solver_iterations)?;
     let cfg = LoopConfig {
         steps: s.steps(),
         seed: s.seed,

@@ -82,6 +82,8 @@ pub struct Scenario {
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
     pub max_velocity: f64,
+    /// rapier solver iterations (= integration substeps) per step.
+    pub solver_iterations: usize,
 }
 
 impl Default for Scenario {
@@ -101,6 +103,7 @@ impl Default for Scenario {
             nominal: ArmParams::paper(),
             settle_band: 0.02,
             max_velocity: 100.0,
+            solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
         }
     }
 }
@@ -161,6 +164,9 @@ impl Scenario {
         nonneg("measurement_noise.qd_std", self.measurement_noise.qd_std)?;
         pos("settle_band", self.settle_band)?;
         pos("max_velocity", self.max_velocity)?;
+        if self.solver_iterations == 0 || self.solver_iterations > 1000 {
+            return Err(Error::param("solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
+        }
         for (i, v) in self.initial.q.iter().chain(&self.initial.qd).enumerate() {
             if !v.is_finite() {
                 return Err(Error::param(format!("initial[{i}]"), v, "must be finite"));

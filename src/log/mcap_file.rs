@@ -19,6 +19,22 @@ use std::path::{Path, PathBuf};
 /// deterministic; recorded in each file's metadata.
 pub const DEFAULT_T0_NS: u64 = 1_672_531_200_000_000_000;
 
+/// Checks that `path` can be written as a new output file: its directory exists, and it does
+/// not exist yet unless `force`. The error names the path and what is wrong.
+pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
+    let refuse = |kind, msg: String| Err(Error::io(path, "creating output", std::io::Error::new(kind, msg)));
+    if path.exists() && !force {
+        return refuse(std::io::ErrorKind::AlreadyExists, "file exists (pass --force to overwrite)".into());
+    }
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => refuse(
+            std::io::ErrorKind::NotFound,
+            format!("output directory {} does not exist", dir.display()),
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Handle to a registered channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ChannelId(u16);
@@ -35,22 +51,7 @@ pub struct McapFile {
 impl McapFile {
     /// Creates (truncates) `path`. Refuses to overwrite an existing file unless `force`.
     pub fn create(path: &Path, t0_ns: u64, force: bool) -> Result<Self> {
-        if path.exists() && !force {
-            return Err(Error::io(
-                path,
-                "creating log",
-                std::io::Error::new(std::io::ErrorKind::AlreadyExists, "file exists (pass --force to overwrite)"),
-            ));
-        }
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if !dir.is_dir() {
-                return Err(Error::io(
-                    path,
-                    "creating log",
-                    std::io::Error::new(std::io::ErrorKind::NotFound, format!("directory {} does not exist", dir.display())),
-                ));
-            }
-        }
+        check_output_path(path, force)?;
         let file = File::create(path).map_err(|e| Error::io(path, "creating log", e))?;
         let writer = mcap::WriteOptions::new()
             .library(concat!("armlab ", env!("CARGO_PKG_VERSION")))

@@ -5,5 +5,5 @@ mod mcap_file;
 mod run_log;
 pub mod schema;
 
-pub use mcap_file::{ChannelId, McapFile, DEFAULT_T0_NS};
+pub use mcap_file::{check_output_path, ChannelId, McapFile, DEFAULT_T0_NS};
 pub use run_log::{RunInfo, RunLogger};

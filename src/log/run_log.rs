@@ -21,6 +21,55 @@ use std::path::Path;
 /// How often the running ISE is published (steps).
 const METRICS_EVERY: usize = 10;
 
+/// `{sec, nsec}` timestamp (LOGGING.md: never a u64 in JSON).
+#[derive(serde::Serialize)]
+struct Stamp {
+    sec: u32,
+    nsec: u32,
+}
+
+impl From<&foxglove::messages::Timestamp> for Stamp {
+    fn from(t: &foxglove::messages::Timestamp) -> Self {
+        Stamp { sec: t.sec(), nsec: t.nsec() }
+    }
+}
+
+/// One joint's signals on `/controller/state` (fields: `schema::CONTROLLER_JOINT_FIELDS`).
+#[derive(serde::Serialize)]
+struct JointSignals {
+    q: f64,
+    qd: f64,
+    q_measured: f64,
+    q_ref: f64,
+    qd_ref: f64,
+    e: f64,
+    de: f64,
+    s: f64,
+    tau: f64,
+    tau_cmd: f64,
+    tau_nominal: f64,
+    tau_switching: f64,
+    zeta_hat: f64,
+    zeta_measured: f64,
+    disturbance: f64,
+    saturated: bool,
+}
+
+#[derive(serde::Serialize)]
+struct ControllerState<'a> {
+    timestamp: Stamp,
+    controller: &'a str,
+    joint1: JointSignals,
+    joint2: JointSignals,
+}
+
+#[derive(serde::Serialize)]
+struct RunningMetrics {
+    timestamp: Stamp,
+    r#final: bool,
+    ise: [f64; 2],
+}
+
 /// Provenance written into the log's metadata.
 #[derive(Debug, Clone)]
 pub struct RunInfo {
@@ -118,43 +167,41 @@ impl Observer for RunLogger {
         self.file.write_proto(self.joint_states, t, &js)?;
 
         let e = r.error();
-        let joint = |i: usize| {
-            json!({
-                "q": r.truth.q[i],
-                "qd": r.truth.qd[i],
-                "q_measured": r.measured.q[i],
-                "q_ref": r.reference.q[i],
-                "qd_ref": r.reference.qd[i],
-                "e": e[i],
-                "de": r.out.de[i],
-                "s": r.out.s[i],
-                "tau": r.tau[i],
-                "tau_cmd": r.out.tau[i],
-                "tau_nominal": r.out.tau_nominal[i],
-                "tau_switching": r.out.tau_switching[i],
-                "zeta_hat": r.out.zeta_hat[i],
-                "zeta_measured": r.zeta_measured[i],
-                "disturbance": r.disturbance[i],
-                "saturated": r.saturated[i],
-            })
+        let joint = |i: usize| JointSignals {
+            q: r.truth.q[i],
+            qd: r.truth.qd[i],
+            q_measured: r.measured.q[i],
+            q_ref: r.reference.q[i],
+            qd_ref: r.reference.qd[i],
+            e: e[i],
+            de: r.out.de[i],
+            s: r.out.s[i],
+            tau: r.tau[i],
+            tau_cmd: r.out.tau[i],
+            tau_nominal: r.out.tau_nominal[i],
+            tau_switching: r.out.tau_switching[i],
+            zeta_hat: r.out.zeta_hat[i],
+            zeta_measured: r.zeta_measured[i],
+            disturbance: r.disturbance[i],
+            saturated: r.saturated[i],
         };
-        let msg = json!({
-            "timestamp": schema::stamp_json(&stamp),
-            "controller": self.info.controller,
-            "joint1": joint(0),
-            "joint2": joint(1),
-        });
+        let msg = ControllerState {
+            timestamp: Stamp::from(&stamp),
+            controller: &self.info.controller,
+            joint1: joint(0),
+            joint2: joint(1),
+        };
         self.file.write_json(self.controller_state, t, &msg)?;
 
         for i in 0..2 {
             self.ise[i] += e[i] * e[i] * self.dt;
         }
-        if r.step % METRICS_EVERY == 0 {
-            let msg = json!({
-                "timestamp": schema::stamp_json(&stamp),
-                "final": false,
-                "ise": self.ise,
-            });
+        if r.step.is_multiple_of(METRICS_EVERY) {
+            let msg = RunningMetrics {
+                timestamp: Stamp::from(&stamp),
+                r#final: false,
+                ise: self.ise,
+            };
             self.file.write_json(self.metrics, t, &msg)?;
         }
         Ok(())

@@ -10,7 +10,7 @@ mod analytic;
 mod rapier;
 
 pub use analytic::AnalyticPlant;
-pub use rapier::RapierPlant;
+pub use rapier::{RapierPlant, DEFAULT_SOLVER_ITERATIONS};
 
 use crate::error::{Error, Result};
 use crate::urdf::ArmDescription;
@@ -49,13 +49,16 @@ pub enum PlantKind {
 }
 
 impl PlantKind {
-    /// Builds the plant for an arm at step `dt` (s).
-    pub fn build(self, arm: &ArmDescription, dt: f64) -> Result<Box<dyn Plant>> {
+    /// Builds the plant for an arm at step `dt` (s); `solver_iterations` applies to rapier.
+    pub fn build(self, arm: &ArmDescription, dt: f64, solver_iterations: usize) -> Result<Box<dyn Plant>> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(Error::param("dt", dt, "must be a positive number of seconds"));
         }
+        if solver_iterations == 0 {
+            return Err(Error::param("solver_iterations", solver_iterations, "must be at least 1"));
+        }
         Ok(match self {
-            PlantKind::Rapier => Box::new(RapierPlant::new(arm, dt)?),
+            PlantKind::Rapier => Box::new(RapierPlant::new(arm, dt)?.with_solver_iterations(solver_iterations)),
             PlantKind::Analytic => Box::new(AnalyticPlant::new(arm, dt)),
         })
     }

@@ -18,6 +18,12 @@ use nalgebra::{Matrix2, Vector2};
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
+/// Solver iterations per step. rapier integrates once per solver iteration (substeps), so the
+/// open-loop error against RK4 falls as 1/iterations: measured on the ideal arm over 2 s at
+/// dt = 1 ms, 2.0e-2 rad at 1, 5.1e-3 at 4 (rapier's default), 2.6e-3 at 8. Six keeps the parity
+/// bound of 5e-3 rad with margin at ~75% of the cost of eight.
+pub const DEFAULT_SOLVER_ITERATIONS: usize = 6;
+
 /// One actuated joint as the engine sees it.
 #[derive(Debug, Clone, Copy)]
 struct EngineJoint {
@@ -38,6 +44,8 @@ pub struct RapierPlant {
     /// Handle of a joint of the multibody (to find it in the joint set).
     handle: MultibodyJointHandle,
     dt: f64,
+    /// Engine steps per control step (the torque is held over all of them).
+    substeps: usize,
 }
 
 impl RapierPlant {
@@ -64,6 +72,7 @@ impl RapierPlant {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -(crate::model::GRAVITY as Real));
         world.integration_parameters.dt = dt as Real;
+        world.integration_parameters.num_solver_iterations = DEFAULT_SOLVER_ITERATIONS;
         let handles = urdf_robot.insert_using_multibody_joints(
             &mut world.bodies,
             &mut world.colliders,
@@ -85,12 +94,22 @@ impl RapierPlant {
         }
         let handle = found[0].2;
 
+        // Mass properties live in the bodies' `additional_mass_properties` until the first step
+        // merges them; merge them now so that the engine's M is right before any step.
+        let body_handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
+        for h in body_handles {
+            if let Some(rb) = world.bodies.get_mut(h) {
+                rb.recompute_mass_properties_from_colliders(&world.colliders);
+            }
+        }
+
         // Collapse the fixed root to 0 DoFs without advancing the dynamics, then index DoFs.
         let (mb, _) = world
             .multibody_joints
             .get_mut(handle)
             .ok_or_else(|| engine_err("multibody missing after insertion".into()))?;
         mb.forward_kinematics(&world.bodies, true);
+        mb.update_rigid_bodies(&mut world.bodies, true);
         if mb.ndofs() != 2 {
             return Err(engine_err(format!("expected 2 degrees of freedom, the engine built {}", mb.ndofs())));
         }
@@ -126,7 +145,21 @@ impl RapierPlant {
             joints,
             handle,
             dt,
+            substeps: 1,
         })
+    }
+
+    /// Runs the engine at `dt / n` inside each control step of `dt` (`n` >= 1).
+    pub fn with_substeps(mut self, n: usize) -> Self {
+        self.substeps = n.max(1);
+        self.world.integration_parameters.dt = (self.dt / self.substeps as f64) as Real;
+        self
+    }
+
+    /// Sets the engine's solver iterations per step (rapier's default is 4).
+    pub fn with_solver_iterations(mut self, n: usize) -> Self {
+        self.world.integration_parameters.num_solver_iterations = n.max(1);
+        self
     }
 
     fn multibody(&self) -> &Multibody {
@@ -203,7 +236,7 @@ impl Plant for RapierPlant {
         let now = self.state();
         let joints = self.joints;
         let mb = self.multibody_mut();
-        let mut disp = [0.0 as Real; 2];
+        let mut disp: [Real; 2] = [0.0; 2];
         for (i, j) in joints.iter().enumerate() {
             disp[j.dof] = (s.q[i] - now.q[i]) as Real;
         }
@@ -239,7 +272,9 @@ impl Plant for RapierPlant {
                 rb.add_torque(-t, true);
             }
         }
-        self.world.step();
+        for _ in 0..self.substeps {
+            self.world.step();
+        }
     }
 
     fn name(&self) -> &'static str {

@@ -1,0 +1,61 @@
+//! Runs are deterministic given a seed: the same seed gives bit-identical tapes and metrics;
+//! a different seed gives a different disturbance (and measurement noise) sequence; measurement
+//! noise draws from its own stream, so switching it on leaves the disturbance unchanged.
+
+mod common;
+use armlab::run::{run, LogOptions, RunOutput};
+use armlab::scenario::{MeasurementNoise, Scenario};
+
+fn go(s: &Scenario) -> RunOutput {
+    run(s, &LogOptions::default()).unwrap()
+}
+
+fn short(seed: u64) -> Scenario {
+    Scenario {
+        duration: 3.0,
+        seed,
+        measurement_noise: MeasurementNoise { q_std: 1e-3, qd_std: 1e-2 },
+        ..Scenario::default()
+    }
+}
+
+#[test]
+fn same_seed_same_bits() {
+    let (a, b) = (go(&short(42)), go(&short(42)));
+    assert_eq!(a.tape, b.tape, "tapes differ for the same seed");
+    let (mut ra, mut rb) = (a.report.clone(), b.report.clone());
+    ra.wall_s = 0.0;
+    rb.wall_s = 0.0;
+    assert_eq!(ra, rb);
+    for j in 0..2 {
+        assert_eq!(a.report.metrics.ise[j].to_bits(), b.report.metrics.ise[j].to_bits());
+    }
+}
+
+#[test]
+fn different_seed_different_noise() {
+    let (a, b) = (go(&short(1)), go(&short(2)));
+    let differ = a.tape.records.iter().zip(&b.tape.records).filter(|(x, y)| x.disturbance != y.disturbance).count();
+    assert!(differ > a.tape.records.len() * 99 / 100, "disturbances barely differ between seeds");
+    let noise_differs = a.tape.records.iter().zip(&b.tape.records).any(|(x, y)| x.measured.q != y.measured.q);
+    assert!(noise_differs);
+    assert_ne!(a.report.metrics.ise, b.report.metrics.ise);
+    // The disturbance is uniform in [-1, 1] N m with mean ~0 and the right spread.
+    let d: Vec<f64> = a.tape.records.iter().flat_map(|r| [r.disturbance[0], r.disturbance[1]]).collect();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64;
+    assert!(d.iter().all(|x| x.abs() <= 1.0));
+    assert!(mean.abs() < 0.03, "mean {mean}");
+    assert!((var - 1.0 / 3.0).abs() < 0.02, "variance {var}, uniform[-1,1] has 1/3");
+}
+
+#[test]
+fn measurement_noise_does_not_change_the_disturbance() {
+    let noisy = go(&short(5));
+    let clean = go(&Scenario { measurement_noise: MeasurementNoise::default(), ..short(5) });
+    for (x, y) in noisy.tape.records.iter().zip(&clean.tape.records) {
+        assert_eq!(x.disturbance, y.disturbance);
+    }
+    assert!(clean.tape.records.iter().all(|r| r.measured.q == r.truth.q && r.measured.qd == r.truth.qd));
+    assert!(noisy.tape.records.iter().skip(1).any(|r| r.measured.q != r.truth.q));
+}

@@ -1,0 +1,109 @@
+//! The URDF's `<dynamics damping friction>` reach the engine (rapier3d-urdf ignores them), and
+//! rapier's default 0.1 damping per angular DoF does not leak in: by the engine's own vectors,
+//! and by behaviour (damped motion matches the damped analytic model; stiction holds a torque
+//! below the dry-friction level).
+
+mod common;
+use armlab::plant::{AnalyticPlant, JointState, Plant, RapierPlant};
+use armlab::urdf::ArmDescription;
+use common::{arm, paper_text};
+use nalgebra::Vector2;
+
+#[test]
+fn engine_vectors_hold_the_urdf_values() {
+    let cases = [
+        ("two_link.urdf", [0.5, 0.5], [0.3, 0.3]),
+        ("two_link_ideal.urdf", [0.0, 0.0], [0.0, 0.0]),
+        ("two_link_high_friction.urdf", [2.0, 2.0], [1.5, 1.5]),
+    ];
+    for (file, damping, friction) in cases {
+        let plant = RapierPlant::new(&arm(file), 1e-3).unwrap();
+        let d = plant.engine_damping();
+        let f = plant.engine_friction();
+        for j in 0..2 {
+            assert!((d[j] - damping[j]).abs() < 1e-6, "{file}: engine damping {d:?}, URDF says {damping:?}");
+            assert!((f[j] - friction[j]).abs() < 1e-6, "{file}: engine friction {f:?}, URDF says {friction:?}");
+        }
+    }
+}
+
+fn hanging() -> JointState {
+    JointState {
+        q: Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0),
+        qd: Vector2::new(2.0, -3.0),
+    }
+}
+
+#[test]
+fn viscous_damping_acts_as_in_the_model() {
+    // Damping only (no dry friction): the engine must follow the damped analytic model, and
+    // visibly differ from the undamped one.
+    let text = paper_text().replace(r#"damping="0.5" friction="0.3""#, r#"damping="2.0" friction="0""#);
+    let damped = ArmDescription::from_urdf_str(&text, "damped.urdf").unwrap();
+    let undamped = arm("two_link_ideal.urdf");
+    let dt = 1e-3;
+    let mut engine = RapierPlant::new(&damped, dt).unwrap();
+    let mut model = AnalyticPlant::new(&damped, dt);
+    let mut free = AnalyticPlant::new(&undamped, dt);
+    for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
+        p.set_state(&hanging());
+    }
+    let (mut vs_model, mut vs_free): (f64, f64) = (0.0, 0.0);
+    for _ in 0..1000 {
+        for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
+            p.step(&Vector2::zeros());
+        }
+        vs_model = vs_model.max((engine.state().q - model.state().q).abs().max());
+        vs_free = vs_free.max((engine.state().q - free.state().q).abs().max());
+    }
+    println!("damped engine vs damped model {vs_model:.2e} rad, vs undamped model {vs_free:.2e} rad");
+    assert!(vs_model < 5e-3, "engine does not follow the damped model ({vs_model:.2e} rad)");
+    assert!(vs_free > 10.0 * vs_model, "damping made no visible difference");
+}
+
+#[test]
+fn no_default_damping_leaks_in() {
+    // The frictionless arm swinging freely conserves energy in the engine as in the model; a
+    // leaked 0.1 damping would show as a clear loss.
+    let arm = arm("two_link_ideal.urdf");
+    let p = arm.params();
+    let energy = |s: &JointState| {
+        0.5 * (s.qd.transpose() * p.mass_matrix(&s.q) * s.qd)[0]
+            + p.g * (p.m1 * p.lc1 * s.q[0].sin() + p.m2 * (p.l1 * s.q[0].sin() + p.lc2 * (s.q[0] + s.q[1]).sin()))
+    };
+    let mut engine = RapierPlant::new(&arm, 1e-3).unwrap();
+    let start = JointState { q: Vector2::new(-1.2, 0.3), qd: Vector2::new(1.0, 0.0) };
+    engine.set_state(&start);
+    let e0 = energy(&engine.state());
+    for _ in 0..1000 {
+        engine.step(&Vector2::zeros());
+    }
+    let loss = e0 - energy(&engine.state());
+    // Damping 0.1 on both joints would dissipate about 0.1 * integral(qd^2) ~ 0.1 J or more here.
+    println!("energy change of the frictionless arm over 1 s: {loss:.3e} J (from {e0:.3} J)");
+    assert!(loss.abs() < 0.02, "frictionless arm lost {loss:.3e} J in 1 s");
+}
+
+#[test]
+fn dry_friction_holds_a_torque_below_its_level() {
+    // Hanging at rest (no gravity torque), a 1.0 N m torque on joint 2: held by 1.5 N m of dry
+    // friction, free to move without it.
+    let still = JointState {
+        q: Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0),
+        qd: Vector2::zeros(),
+    };
+    let tau = Vector2::new(0.0, 1.0);
+    let mut held = RapierPlant::new(&arm("two_link_high_friction.urdf"), 1e-3).unwrap();
+    let mut free = RapierPlant::new(&arm("two_link_ideal.urdf"), 1e-3).unwrap();
+    held.set_state(&still);
+    free.set_state(&still);
+    for _ in 0..500 {
+        held.step(&tau);
+        free.step(&tau);
+    }
+    let moved_held = (held.state().q - still.q).abs().max();
+    let moved_free = (free.state().q - still.q).abs().max();
+    println!("0.5 s of 1 N m: moved {moved_held:.2e} rad with 1.5 N m dry friction, {moved_free:.2e} rad without");
+    assert!(moved_held < 1e-3, "dry friction did not hold: moved {moved_held:.2e} rad");
+    assert!(moved_free > 0.05, "the torque should move the frictionless arm");
+}

@@ -1,0 +1,126 @@
+//! A run's MCAP reads back with CRC validation on (chunks, data section, summary), every
+//! message decodes with its schema, log times are monotonic and equal to the timestamps inside
+//! the messages, and the logged values are the tape's. Logging observes only.
+
+mod common;
+use armlab::run::{run, LogOptions};
+use armlab::scenario::Scenario;
+use foxglove::Decode;
+use std::collections::BTreeMap;
+
+fn read_all(path: &std::path::Path) -> Vec<mcap::Message<'static>> {
+    let opts = mcap::sans_io::LinearReaderOptions::default()
+        .with_validate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true);
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    mcap::io::MessageReader::new_with_options(file, opts)
+        .map(|m| m.expect("message reads with CRC checks"))
+        .collect()
+}
+
+fn stamp_ns(v: &serde_json::Value) -> u64 {
+    v["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + v["timestamp"]["nsec"].as_u64().unwrap()
+}
+
+#[test]
+fn log_reads_back_and_decodes() {
+    let dir = std::env::temp_dir().join(format!("armlab-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.mcap");
+    let s = Scenario { duration: 2.0, ..Scenario::default() };
+    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true }).unwrap();
+    let steps = out.tape.records.len();
+    assert_eq!(steps, 2000);
+
+    let msgs = read_all(&path);
+    let mut by_topic: BTreeMap<String, Vec<&mcap::Message>> = BTreeMap::new();
+    for m in &msgs {
+        by_topic.entry(m.channel.topic.clone()).or_default().push(m);
+    }
+    assert_eq!(by_topic.keys().cloned().collect::<Vec<_>>(), ["/controller/state", "/joint_states", "/metrics"]);
+    for (topic, list) in &by_topic {
+        let schema = list[0].channel.schema.as_ref().expect("every channel has a schema");
+        let expected = match topic.as_str() {
+            "/joint_states" => ("foxglove.JointStates", "protobuf"),
+            "/controller/state" => ("armlab.ControllerState", "jsonschema"),
+            _ => ("armlab.Metrics", "jsonschema"),
+        };
+        assert_eq!((schema.name.as_str(), schema.encoding.as_str()), expected, "{topic}");
+        assert!(list.windows(2).all(|w| w[0].log_time <= w[1].log_time), "{topic}: log times not monotonic");
+        assert!(list.iter().all(|m| m.log_time == m.publish_time));
+    }
+    assert_eq!(by_topic["/joint_states"].len(), steps);
+    assert_eq!(by_topic["/controller/state"].len(), steps);
+
+    let t0 = armlab::log::DEFAULT_T0_NS;
+    for (k, m) in by_topic["/joint_states"].iter().enumerate() {
+        let js = foxglove::messages::JointStates::decode(&m.data[..]).expect("JointStates decodes");
+        let ts = js.timestamp.expect("timestamp set");
+        assert_eq!(ts.total_nanos(), m.log_time, "one clock");
+        assert_eq!(m.log_time, t0 + (k as f64 * 1e-3 * 1e9).round() as u64);
+        let rec = &out.tape.records[k];
+        assert_eq!(js.joints.len(), 2);
+        assert_eq!(js.joints[0].name, "joint1");
+        assert_eq!(js.joints[1].position, Some(rec.truth.q[1]));
+        assert_eq!(js.joints[0].effort, Some(rec.tau[0]));
+    }
+    for (k, m) in by_topic["/controller/state"].iter().enumerate() {
+        let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON decodes");
+        assert_eq!(stamp_ns(&v), m.log_time);
+        assert_eq!(v["controller"], "smc");
+        let rec = &out.tape.records[k];
+        assert_eq!(v["joint1"]["e"].as_f64().unwrap(), rec.error()[0]);
+        assert_eq!(v["joint2"]["s"].as_f64().unwrap(), rec.out.s[1]);
+        for j in ["joint1", "joint2"] {
+            for f in armlab::log::schema::CONTROLLER_JOINT_FIELDS {
+                assert!(v[j][f].is_f64(), "{j}.{f} missing or not a number");
+            }
+        }
+    }
+    let last: serde_json::Value = serde_json::from_slice(&by_topic["/metrics"].last().unwrap().data).unwrap();
+    assert_eq!(last["final"], true);
+    assert_eq!(last["status"], "ok");
+    let ise = out.report.metrics.ise;
+    assert!((last["ise"][0].as_f64().unwrap() - ise[0]).abs() < 1e-12 * ise[0].max(1.0));
+    assert_eq!(last["summary"]["ise"][1].as_f64().unwrap(), ise[1]);
+
+    // Metadata and attachment: the summary indexes them.
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("file has a summary (finish() ran)");
+    assert_eq!(summary.attachment_indexes.len(), 1);
+    assert_eq!(summary.metadata_indexes.len(), 1);
+    let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+    assert_eq!(meta.name, "run_config");
+    assert_eq!(meta.metadata["urdf_sha256"], out.report.urdf_sha256);
+    let scenario: Scenario = serde_json::from_str(&meta.metadata["scenario"]).unwrap();
+    assert_eq!(scenario, s, "the metadata holds the resolved scenario");
+    let att = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
+    assert!(std::str::from_utf8(&att.data).unwrap().contains("<robot"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn logging_observes_only() {
+    let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = Scenario { duration: 2.0, seed: 9, ..Scenario::default() };
+    let with = run(&s, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true }).unwrap();
+    let without = run(&s, &LogOptions::default()).unwrap();
+    assert_eq!(with.tape, without.tape);
+    assert_eq!(with.report.metrics, without.report.metrics);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn existing_log_is_not_overwritten_without_force() {
+    let dir = std::env::temp_dir().join(format!("armlab-force-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("x.mcap");
+    std::fs::write(&path, b"keep me").unwrap();
+    let s = Scenario { duration: 0.1, ..Scenario::default() };
+    let e = run(&s, &LogOptions { mcap: Some(path.clone()), force: false }).unwrap_err();
+    assert!(e.to_string().contains("x.mcap") && e.to_string().contains("--force"), "{e}");
+    assert_eq!(std::fs::read(&path).unwrap(), b"keep me");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,135 @@
+//! Identities of the nominal model (CONTROL.md section 1): M symmetric positive definite,
+//! M' - 2 Vm skew-symmetric, inverse dynamics undoes forward dynamics, and the general planar
+//! model reproduces the paper's printed entries (with the M11 reading).
+
+mod common;
+use armlab::model::ArmParams;
+use common::TestRng;
+use nalgebra::{Matrix2, Vector2};
+
+fn arms() -> Vec<ArmParams> {
+    let mut payload = ArmParams::paper();
+    payload.m2 = 1.5;
+    payload.lc2 = 2.0 / 3.0;
+    payload.i2 = 1.0 / 6.0; // about the COM, as in two_link_payload.urdf
+    vec![ArmParams::paper(), ArmParams::uniform_rods(1.0, 2.0, 1.0, 1.3), payload]
+}
+
+#[test]
+fn mass_matrix_is_symmetric_positive_definite() {
+    let mut rng = TestRng(7);
+    for p in arms() {
+        for _ in 0..1000 {
+            let q = Vector2::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+            let m = p.mass_matrix(&q);
+            assert_eq!(m[(0, 1)], m[(1, 0)]);
+            let eig = m.symmetric_eigenvalues();
+            assert!(eig.min() > 1e-3, "M not PD at {q:?}: {eig:?}");
+        }
+    }
+}
+
+#[test]
+fn mdot_minus_two_coriolis_is_skew() {
+    let mut rng = TestRng(11);
+    for p in arms() {
+        for _ in 0..500 {
+            let q = Vector2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+            let qd = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+            let h = 1e-6;
+            let mdot = (p.mass_matrix(&(q + qd * h)) - p.mass_matrix(&(q - qd * h))) / (2.0 * h);
+            let n: Matrix2<f64> = mdot - 2.0 * p.coriolis(&q, &qd);
+            let sym = n + n.transpose();
+            assert!(sym.abs().max() < 1e-6, "M' - 2C not skew at q={q:?} qd={qd:?}: {n:?}");
+            // And x^T (M' - 2C) x = 0 for any x.
+            let x = Vector2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            assert!((x.transpose() * n * x)[0].abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn inverse_dynamics_undoes_forward_dynamics() {
+    let mut rng = TestRng(13);
+    for p in arms() {
+        for _ in 0..500 {
+            let q = Vector2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+            let qd = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+            let tau = Vector2::new(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
+            let qdd = p.forward_dynamics(&q, &qd, &tau).expect("M invertible");
+            let back = p.inverse_dynamics(&q, &qd, &qdd);
+            assert!((back - tau).norm() < 1e-9 * (1.0 + tau.norm()), "{back:?} vs {tau:?}");
+            // f + g u is the same acceleration (eq. 2 with zeta = 0).
+            let eq2 = p.f(&q, &qd) + p.g_matrix(&q) * tau;
+            assert!((eq2 - qdd).norm() < 1e-9 * (1.0 + qdd.norm()));
+        }
+    }
+}
+
+#[test]
+fn paper_entries_match_general_model() {
+    // The paper's printed entries (section 2), with m1 l^2/3 for the first M11 term.
+    let (m1, m2, l, g) = (1.0, 1.0, 1.0, 9.81);
+    let p = ArmParams::paper();
+    let mut rng = TestRng(17);
+    for _ in 0..200 {
+        let q = Vector2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+        let qd = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let (c2, s2) = (q[1].cos(), q[1].sin());
+        let m = Matrix2::new(
+            m1 * l * l / 3.0 + 4.0 * m2 * l * l / 3.0 + m2 * l * l * c2,
+            m2 * l * l / 3.0 + m2 * l * l / 2.0 * c2,
+            m2 * l * l / 3.0 + m2 * l * l / 2.0 * c2,
+            m2 * l * l / 3.0,
+        );
+        let vm = Matrix2::new(
+            -(m2 * l * l / 2.0) * qd[1] * s2,
+            -(m2 * l * l / 2.0) * (qd[0] + qd[1]) * s2,
+            (m2 * l * l / 2.0) * qd[0] * s2,
+            0.0,
+        );
+        let gv = Vector2::new(
+            m2 * g * l * q[0].cos() + m1 * g * l / 2.0 * q[0].cos() + m2 * g * l / 2.0 * (q[0] + q[1]).cos(),
+            m2 * g * l / 2.0 * (q[0] + q[1]).cos(),
+        );
+        assert!((p.mass_matrix(&q) - m).abs().max() < 1e-12);
+        assert!((p.coriolis(&q, &qd) - vm).abs().max() < 1e-12);
+        assert!((p.gravity(&q) - gv).abs().max() < 1e-12);
+    }
+}
+
+#[test]
+fn gravity_is_the_potential_gradient() {
+    // G = dV/dq with V = sum m_i g z_ci: an independent check of the gravity signs.
+    let p = ArmParams::uniform_rods(1.3, 0.7, 1.1, 0.9);
+    let v = |q: Vector2<f64>| {
+        let z1 = p.lc1 * q[0].sin();
+        let z2 = p.l1 * q[0].sin() + p.lc2 * (q[0] + q[1]).sin();
+        p.g * (p.m1 * z1 + p.m2 * z2)
+    };
+    let mut rng = TestRng(19);
+    for _ in 0..200 {
+        let q = Vector2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+        let h = 1e-6;
+        let grad = Vector2::new(
+            (v(q + Vector2::new(h, 0.0)) - v(q - Vector2::new(h, 0.0))) / (2.0 * h),
+            (v(q + Vector2::new(0.0, h)) - v(q - Vector2::new(0.0, h))) / (2.0 * h),
+        );
+        assert!((grad - p.gravity(&q)).norm() < 1e-6);
+    }
+}
+
+#[test]
+fn measured_gap_recovers_a_known_extra_acceleration() {
+    // If the true plant is the model plus a constant extra acceleration z, the measured gap
+    // over one exact step is z.
+    let p = ArmParams::paper();
+    let q = Vector2::new(0.3, -0.4);
+    let qd = Vector2::new(0.2, 0.1);
+    let tau = Vector2::new(5.0, 1.0);
+    let z = Vector2::new(0.7, -1.1);
+    let dt = 1e-3;
+    let qdd = p.f(&q, &qd) + p.g_matrix(&q) * tau + z;
+    let gap = p.measured_gap(&q, &qd, &tau, &(qd + qdd * dt), dt);
+    assert!((gap - z).norm() < 1e-9);
+}

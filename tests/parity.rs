@@ -1,0 +1,122 @@
+//! Parity of the rapier plant with the analytic model (PLANT.md "Checks the plant must pass"),
+//! on the frictionless, noiseless uniform arm (`two_link_ideal.urdf`): the engine's joint-space
+//! inertia against M(q); a 2 s open-loop torque profile against RK4; closed-loop SMC on both.
+
+mod common;
+use armlab::controller::{SlidingGains, Smc};
+use armlab::model::ArmParams;
+use armlab::plant::{AnalyticPlant, JointState, Plant, RapierPlant};
+use armlab::run::{run_arm, LogOptions};
+use armlab::scenario::Scenario;
+use armlab::plant::PlantKind;
+use common::{arm, TestRng};
+use nalgebra::Vector2;
+
+#[test]
+fn engine_mass_matrix_matches_model() {
+    let arm = arm("two_link_ideal.urdf");
+    let model = arm.params();
+    assert_eq!(model, ArmParams { l2: 1.0, ..ArmParams::paper() }, "URDF parameters are the paper's");
+    let mut plant = RapierPlant::new(&arm, 1e-3).unwrap();
+    let mut rng = TestRng(3);
+    let mut worst: f64 = 0.0;
+    for _ in 0..200 {
+        let q = Vector2::new(rng.range(-3.1, 3.1), rng.range(-3.1, 3.1));
+        plant.set_state(&JointState { q, qd: Vector2::zeros() });
+        let read = plant.state().q;
+        assert!((read - q).norm() < 1e-5, "set_state/state round trip: {read:?} vs {q:?}");
+        let m_engine = plant.mass_matrix().expect("engine mass matrix");
+        let m_model = model.mass_matrix(&q);
+        let rel = (m_engine - m_model).abs().max() / m_model.abs().max();
+        worst = worst.max(rel);
+    }
+    println!("mass matrix: worst relative difference over 200 configurations {worst:.2e}");
+    assert!(worst < 1e-4, "engine M differs from the model by {worst:.2e} (relative)");
+}
+
+/// Smooth torque profiles that keep the arm swinging through large angles (and free fall).
+type Profile = fn(f64) -> Vector2<f64>;
+
+fn profiles() -> [(&'static str, Profile); 2] {
+    [
+        ("sinusoidal torques", |t| Vector2::new(5.0 * (2.0 * t).sin(), 1.5 * (3.0 * t).cos())),
+        ("free fall from horizontal", |_| Vector2::zeros()),
+    ]
+}
+
+#[test]
+fn open_loop_profile_matches_analytic_for_two_seconds() {
+    for (name, profile) in profiles() {
+        open_loop_case(name, profile);
+    }
+}
+
+fn open_loop_case(name: &str, profile: Profile) {
+    let arm = arm("two_link_ideal.urdf");
+    let dt = 1e-3;
+    let mut engine = RapierPlant::new(&arm, dt).unwrap();
+    let mut rk4 = AnalyticPlant::new(&arm, dt);
+    let start = JointState::default();
+    engine.set_state(&start);
+    rk4.set_state(&start);
+    let mut worst: f64 = 0.0;
+    let mut travel: f64 = 0.0;
+    for k in 0..2000 {
+        let tau = profile(k as f64 * dt);
+        engine.step(&tau);
+        rk4.step(&tau);
+        let (a, b) = (engine.state(), rk4.state());
+        worst = worst.max((a.q - b.q).abs().max());
+        travel = travel.max(b.q.abs().max());
+    }
+    println!("open loop 2 s at dt = 1 ms, {name}: max angle difference {worst:.2e} rad (arm moved up to {travel:.2} rad)");
+    assert!(travel > 0.5, "the profile must actually move the arm");
+    assert!(worst <= 5e-3, "engine and RK4 differ by {worst:.2e} rad");
+}
+
+#[test]
+fn gravity_direction_and_sign_convention() {
+    // Released horizontal (q = 0), the arm falls: q1 decreases (positive q is up).
+    let arm = arm("two_link_ideal.urdf");
+    let mut engine = RapierPlant::new(&arm, 1e-3).unwrap();
+    engine.set_state(&JointState::default());
+    for _ in 0..100 {
+        engine.step(&Vector2::zeros());
+    }
+    let s = engine.state();
+    assert!(s.q[0] < -0.01 && s.qd[0] < 0.0, "arm must fall under gravity: {s:?}");
+    // Holding it with the model's gravity torque keeps it still.
+    let mut engine = RapierPlant::new(&arm, 1e-3).unwrap();
+    let q = Vector2::new(0.4, -0.7);
+    engine.set_state(&JointState { q, qd: Vector2::zeros() });
+    let g = arm.params().gravity(&q);
+    for _ in 0..500 {
+        engine.step(&g);
+    }
+    let drift = (engine.state().q - q).abs().max();
+    assert!(drift < 2e-3, "gravity compensation drifted {drift:.2e} rad in 0.5 s");
+}
+
+#[test]
+fn closed_loop_smc_agrees_on_both_plants() {
+    let arm = arm("two_link_ideal.urdf");
+    let mut s = Scenario { disturbance: 0.0, ..Scenario::default() };
+    let mut results = Vec::new();
+    for kind in [PlantKind::Rapier, PlantKind::Analytic] {
+        s.plant = kind;
+        let mut c = Smc::new(ArmParams::paper(), SlidingGains::default());
+        results.push(run_arm(&s, &arm, &mut c, &LogOptions::default()).unwrap());
+    }
+    let (a, b) = (&results[0].tape.records, &results[1].tape.records);
+    let worst = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x.truth.q - y.truth.q).abs().max())
+        .fold(0.0, f64::max);
+    let (ma, mb) = (&results[0].report.metrics, &results[1].report.metrics);
+    println!("closed loop SMC 20 s: max angle difference {worst:.2e} rad; ISE rapier {:?} analytic {:?}", ma.ise, mb.ise);
+    assert!(worst < 2e-3, "closed-loop trajectories differ by {worst:.2e} rad");
+    for j in 0..2 {
+        assert!((ma.ise[j] - mb.ise[j]).abs() <= 0.05 * mb.ise[j].max(1e-4), "ISE differs on joint {}", j + 1);
+    }
+}
