@@ -10,13 +10,13 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 /// Everything that can go wrong in armlab, by kind.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read or written.
-    #[error("{path}: {action} failed: {source}")]
+    /// A file could not be read or written. (The I/O error is part of the message, not a
+    /// chained source, so that it is printed once.)
+    #[error("{path}: {action} failed: {error}")]
     Io {
         path: PathBuf,
         action: &'static str,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 
     /// The URDF is not well-formed XML or not a `<robot>`.
@@ -51,6 +51,10 @@ pub enum Error {
     #[error("{path}: MCAP log: {reason}")]
     Log { path: PathBuf, reason: String },
 
+    /// A weights file is missing, corrupt, of the wrong shape, or holds non-finite numbers.
+    #[error("{file}: weights file: {reason}")]
+    Weights { file: String, reason: String },
+
     /// The physics engine could not be built from a valid description.
     #[error("{file}: physics engine: {reason}")]
     Engine { file: String, reason: String },
@@ -71,7 +75,7 @@ impl Error {
         Error::Io {
             path: path.into(),
             action,
-            source,
+            error: source,
         }
     }
 }

@@ -20,6 +20,7 @@
 //! `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
 
 pub mod bench;
+pub mod compare;
 pub mod controller;
 pub mod error;
 pub mod log;
@@ -31,6 +32,7 @@ pub mod rng;
 pub mod run;
 pub mod scenario;
 pub mod sim;
+pub mod train;
 pub mod urdf;
 
 pub use error::{Error, Result};

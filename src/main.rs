@@ -19,8 +19,48 @@ struct Cli {
 enum Command {
     /// Run one controller on one arm and report the paper's measures.
     Run(RunArgs),
+    /// Train the network offline (backpropagation under NNSMC) and write a weights file.
+    Train(TrainArgs),
+    /// Run SMC, NNSMC, ANNSMC and ANNSMC-literal on the same seeds: the paper's Table 1.
+    Compare(CompareArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct TrainArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Training episodes.
+    #[arg(long)]
+    episodes: Option<usize>,
+    /// SGD learning rate.
+    #[arg(long)]
+    learning_rate: Option<f64>,
+    /// Weights file to write.
+    #[arg(long, default_value = "weights.json")]
+    out: PathBuf,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args, Debug, Default)]
+struct CompareArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Number of evaluation seeds (1..=N).
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Output directory for report.md, report.json, weights.json and the logs.
+    #[arg(long, default_value = "runs")]
+    out: PathBuf,
+    /// Write no MCAP logs.
+    #[arg(long)]
+    no_logs: bool,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
@@ -75,6 +115,9 @@ struct ScenarioArgs {
     /// Switching gains k1,k2.
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     k: Option<Vec<f64>>,
+    /// Weights file for the neural controllers (trained first when absent).
+    #[arg(long)]
+    weights: Option<PathBuf>,
     /// Initial joint positions q1,q2 (rad).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     q0: Option<Vec<f64>>,
@@ -148,6 +191,9 @@ impl ScenarioArgs {
         if let Some(v) = &self.k {
             s.gains.k = pair("k", v)?;
         }
+        if let Some(v) = &self.weights {
+            s.weights = Some(v.clone());
+        }
         if let Some(v) = &self.q0 {
             s.initial.q = pair("q0", v)?;
         }
@@ -185,6 +231,16 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
     for p in mcap.iter().chain(metrics.iter()) {
         armlab::log::check_output_path(p, force)?;
     }
+    let mut s = s;
+    if s.controller.needs_weights() && s.weights.is_none() {
+        let path = metrics.as_ref().map_or_else(|| PathBuf::from("weights.json"), |m| m.with_extension("weights.json"));
+        armlab::log::check_output_path(&path, force)?;
+        eprintln!("{} needs network weights and none were given (--weights): training first", s.controller.as_str());
+        let w = train_with_bar(&s)?;
+        w.save(&path, force)?;
+        eprintln!("  weights: {}", path.display());
+        s.weights = Some(path);
+    }
     let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force })?;
     print_report(&output.report);
     if let Some(p) = &mcap {
@@ -212,12 +268,91 @@ fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+fn bar(len: usize, what: &str) -> indicatif::ProgressBar {
+    let b = indicatif::ProgressBar::new(len as u64);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>9} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    b.set_prefix(what.to_string());
+    b
+}
+
+fn train_with_bar(s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
+    let b = bar(s.training.episodes, "training");
+    let w = armlab::train::train(s, &s.training, &mut |_, loss| {
+        b.set_message(format!("loss {loss:.3}"));
+        b.inc(1);
+    })?;
+    b.finish_and_clear();
+    Ok(w)
+}
+
+fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
+    let mut s = a.scenario.resolve()?;
+    if let Some(v) = a.episodes {
+        s.training.episodes = v;
+    }
+    if let Some(v) = a.learning_rate {
+        s.training.learning_rate = v;
+    }
+    s.validate()?;
+    armlab::log::check_output_path(&a.out, a.force)?;
+    let w = train_with_bar(&s)?;
+    w.save(&a.out, a.force)?;
+    println!("armlab train: {} episodes on {} (seeds {:?}), learning rate {}", s.training.episodes, s.urdf.display(), w.provenance.episode_seeds, s.training.learning_rate);
+    for (i, l) in w.provenance.loss_per_episode.iter().enumerate() {
+        println!("  episode {:>3}: mean |zeta_hat - zeta|^2 = {l:.4}", i + 1);
+    }
+    println!("  weights: {}", a.out.display());
+    Ok(true)
+}
+
+fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
+    let s = a.scenario.resolve()?;
+    let opts = armlab::compare::CompareOptions {
+        seeds: (1..=a.seeds).collect(),
+        out_dir: a.out.clone(),
+        logs: !a.no_logs,
+        force: a.force,
+    };
+    if !a.out.is_dir() {
+        std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
+    }
+    let report_md = a.out.join("report.md");
+    let report_json = a.out.join("report.json");
+    for p in [&report_md, &report_json] {
+        armlab::log::check_output_path(p, a.force)?;
+    }
+    let training = bar(s.training.episodes, "training");
+    let runs = bar(4 * a.seeds as usize, "runs");
+    let progress = |phase: &str, done: usize, _total: usize| {
+        let b = if phase == "training" { &training } else { &runs };
+        b.set_position(done as u64);
+    };
+    let r = armlab::compare::compare(&s, &opts, &progress)?;
+    training.finish_and_clear();
+    runs.finish_and_clear();
+    let command: Vec<String> = std::env::args().collect();
+    let command = if command.len() <= 1 { "cargo run --release".to_string() } else { format!("armlab {}", command[1..].join(" ")) };
+    let md = armlab::compare::markdown(&r, &command);
+    std::fs::write(&report_md, &md).with_context(|| format!("{}: writing report", report_md.display()))?;
+    std::fs::write(&report_json, serde_json::to_string_pretty(&r)? + "\n").with_context(|| format!("{}: writing report", report_json.display()))?;
+    println!("{md}");
+    println!("report: {} and {}; logs: {}", report_md.display(), report_json.display(), if opts.logs { a.out.join("<controller>-seed<k>.mcap").display().to_string() } else { "none".into() });
+    Ok(r.runs.iter().all(|x| x.failure.is_none()))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a, false),
         Some(Command::Bench(a)) => cmd_bench(a),
-        None => cmd_run(&RunArgs::default(), true),
+        Some(Command::Train(a)) => cmd_train(a),
+        Some(Command::Compare(a)) => cmd_compare(a),
+        // The main job: the paper's comparison with embedded defaults, into runs/.
+        None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -3,7 +3,8 @@
 //! (divergence, a log write error) still returns its report, with the failure stated and the log
 //! finalized with every step up to it.
 
-use crate::controller::{Controller, Smc};
+use crate::controller::{Annsmc, Controller, Network, NnSmc, Smc};
+use crate::train::WeightsFile;
 use crate::error::{Error, Result};
 use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
 use crate::metrics::{self, Metrics};
@@ -53,17 +54,29 @@ pub struct RunOutput {
     pub tape: Tape,
 }
 
-/// Builds the controller a scenario names.
-pub fn build_controller(s: &Scenario) -> Result<Box<dyn Controller>> {
+/// Builds the controller a scenario names; the neural ones need `weights`.
+pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<dyn Controller>> {
     s.gains.validate()?;
+    let need = || {
+        weights.copied().ok_or_else(|| {
+            Error::param("weights", "none", format!("controller {} needs network weights (train them first)", s.controller.as_str()))
+        })
+    };
     Ok(match s.controller {
         ControllerKind::Smc => Box::new(Smc::new(s.nominal, s.gains)),
+        ControllerKind::Nnsmc => Box::new(NnSmc::frozen(s.nominal, s.gains, need()?)),
+        ControllerKind::Annsmc => Box::new(Annsmc::new(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
+        ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
     })
 }
 
-/// Runs a scenario with its default controller.
+/// Runs a scenario with its controller; neural controllers load `s.weights`.
 pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
-    let mut c = build_controller(s)?;
+    let net = match (&s.weights, s.controller.needs_weights()) {
+        (Some(path), true) => Some(WeightsFile::load(path)?.1),
+        _ => None,
+    };
+    let mut c = build_controller(s, net.as_ref())?;
     run_with(s, c.as_mut(), log)
 }
 
@@ -103,6 +116,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
                 urdf_hash: arm.hash(),
                 scenario_json: serde_json::to_string(s).unwrap_or_default(),
                 t0_ns: DEFAULT_T0_NS,
+                has_nn: controller.nn_state().is_some(),
             };
             Some(RunLogger::create(path, info, s.dt, log.force)?)
         }

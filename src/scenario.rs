@@ -4,7 +4,8 @@
 //! Defaults are the paper's scenario (section 4, with CONTROL.md's readings); a TOML file can
 //! override any field (`--scenario`), and the command line overrides the file.
 
-use crate::controller::SlidingGains;
+use crate::controller::{AdaptiveConfig, SlidingGains};
+use crate::train::TrainingConfig;
 use crate::error::{Error, Result};
 use crate::model::ArmParams;
 use crate::plant::PlantKind;
@@ -18,6 +19,12 @@ pub enum ControllerKind {
     /// Sliding mode control with the nominal model (eq. 10/13, zeta_hat = 0).
     #[default]
     Smc,
+    /// SMC plus the offline-trained network, frozen (Theorem 1).
+    Nnsmc,
+    /// NNSMC adapted online by the Lyapunov laws with projection (default reading, Theorem 2).
+    Annsmc,
+    /// ANNSMC with the paper's printed equations: e' drives adaptation, MB = 1.35, MB2 = 2.
+    AnnsmcLiteral,
 }
 
 impl ControllerKind {
@@ -25,7 +32,18 @@ impl ControllerKind {
     pub fn as_str(self) -> &'static str {
         match self {
             ControllerKind::Smc => "smc",
+            ControllerKind::Nnsmc => "nnsmc",
+            ControllerKind::Annsmc => "annsmc",
+            ControllerKind::AnnsmcLiteral => "annsmc-literal",
         }
+    }
+
+    /// All four, in the order of the comparison table.
+    pub const ALL: [ControllerKind; 4] = [ControllerKind::Smc, ControllerKind::Nnsmc, ControllerKind::Annsmc, ControllerKind::AnnsmcLiteral];
+
+    /// Whether it needs network weights.
+    pub fn needs_weights(self) -> bool {
+        self != ControllerKind::Smc
     }
 }
 
@@ -84,6 +102,12 @@ pub struct Scenario {
     pub max_velocity: f64,
     /// rapier solver iterations (= integration substeps) per step.
     pub solver_iterations: usize,
+    /// Weights file for the neural controllers (trained first when absent).
+    pub weights: Option<PathBuf>,
+    /// The offline stage's settings.
+    pub training: TrainingConfig,
+    /// The online stage's constants.
+    pub adaptive: AdaptiveConfig,
 }
 
 impl Default for Scenario {
@@ -104,6 +128,9 @@ impl Default for Scenario {
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
+            weights: None,
+            training: TrainingConfig::default(),
+            adaptive: AdaptiveConfig::default(),
         }
     }
 }
@@ -195,6 +222,8 @@ impl Scenario {
                 return Err(Error::param(f, v, "must be finite"));
             }
         }
+        self.training.validate()?;
+        self.adaptive.validate()?;
         self.gains.validate()
     }
 }

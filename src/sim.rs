@@ -59,15 +59,15 @@ pub struct Tape {
 
 /// Sees every step of a run; must not influence it (it gets shared references only).
 pub trait Observer {
-    /// Called once per step, after the step was taken.
-    fn on_step(&mut self, rec: &StepRecord) -> Result<()>;
+    /// Called once per step, after the step was taken; `controller` is shown read-only.
+    fn on_step(&mut self, rec: &StepRecord, controller: &dyn Controller) -> Result<()>;
 }
 
 /// An observer that does nothing.
 pub struct NoObserver;
 
 impl Observer for NoObserver {
-    fn on_step(&mut self, _rec: &StepRecord) -> Result<()> {
+    fn on_step(&mut self, _rec: &StepRecord, _controller: &dyn Controller) -> Result<()> {
         Ok(())
     }
 }
@@ -161,7 +161,7 @@ pub fn simulate(
         rec.zeta_measured = cfg.nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
         controller.observe(&measured, &tau, &next_measured);
         tape.records.push(rec);
-        if let Err(e) = observer.on_step(&rec) {
+        if let Err(e) = observer.on_step(&rec, controller) {
             return RunOutcome { tape, failure: Some(e) };
         }
         if let Some(what) = check_state(&next, cfg.max_velocity) {

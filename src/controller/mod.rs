@@ -6,8 +6,14 @@
 //! `e = q - q_d`. They differ only in where `zeta_hat` comes from. Users plug their own
 //! controller in by implementing [`Controller`].
 
+pub mod adaptive;
+pub mod nn;
+mod nnsmc;
 mod smc;
 
+pub use adaptive::{AdaptiveConfig, Annsmc};
+pub use nn::Network;
+pub use nnsmc::NnSmc;
 pub use smc::Smc;
 
 use crate::error::{Error, Result};
@@ -56,6 +62,49 @@ pub trait Controller {
     fn observe(&mut self, _prev: &Measurement, _applied: &Vector2<f64>, _next: &Measurement) {}
     /// Back to the state it had before the run.
     fn reset(&mut self) {}
+    /// The network's state, for controllers that have one (logged on `/nn/state`).
+    fn nn_state(&self) -> Option<NnState> {
+        None
+    }
+}
+
+/// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot
+/// arrays of arrays), Frobenius norms, and the projection's bounds and activity.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct NnState {
+    /// `Wj` row-major (inputs x hidden = 5 x 5).
+    pub wj: Vec<f64>,
+    /// `Wk` row-major (hidden x outputs = 5 x 2).
+    pub wk: Vec<f64>,
+    pub wj_norm: f64,
+    pub wk_norm: f64,
+    /// Projection bounds (MB2 on |Wj|, MB on |Wk|); absent for frozen networks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wj_bound: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wk_bound: Option<f64>,
+    /// Whether the projection modified this step's update.
+    pub wj_projecting: bool,
+    pub wk_projecting: bool,
+}
+
+impl NnState {
+    /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
+    pub fn of(net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
+        let row_major = |m: &[f64], rows: usize, cols: usize| -> Vec<f64> {
+            (0..rows).flat_map(|r| (0..cols).map(move |c| m[c * rows + r])).collect()
+        };
+        NnState {
+            wj: row_major(net.wj.as_slice(), nn::INPUTS, nn::HIDDEN),
+            wk: row_major(net.wk.as_slice(), nn::HIDDEN, 2),
+            wj_norm: net.wj.norm(),
+            wk_norm: net.wk.norm(),
+            wj_bound: adaptive.map(|a| a.0 .1),
+            wk_bound: adaptive.map(|a| a.0 .0),
+            wj_projecting: adaptive.is_some_and(|a| a.1 .1),
+            wk_projecting: adaptive.is_some_and(|a| a.1 .0),
+        }
+    }
 }
 
 /// Gains of the sliding surface and switching term (CONTROL.md section 4).

@@ -3,7 +3,9 @@
 //! Channels: `/joint_states` (`foxglove.JointStates`: true q, q', applied torque per URDF joint),
 //! `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd, tau_nominal,
 //! tau_switching, zeta_hat, zeta_measured, disturbance, saturated; and the controller's name),
-//! `/metrics` (JSON: running ISE every 10 ms of sim time, then the final measures). A
+//! `/metrics` (JSON: running ISE every 10 ms of sim time, then the final measures), and for
+//! neural controllers `/nn/state` (JSON, every 10 ms: flat weights, norms, bounds, whether the
+//! projection acted since the previous message). A
 //! `run_config` metadata record holds the resolved scenario, URDF hash, crate version and the
 //! clock's epoch; the URDF itself is attached. Adding a channel is one `add_*_channel` call in
 //! `new` and one write in `on_step`.
@@ -12,14 +14,18 @@ use super::mcap_file::{ChannelId, McapFile};
 use super::schema;
 use crate::error::Result;
 use crate::metrics::Metrics;
+use crate::controller::Controller;
 use crate::sim::{Observer, StepRecord};
 use foxglove::messages::{JointState, JointStates};
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// How often the running ISE is published (steps).
+/// How often the running ISE and the network state are published (steps): 100 Hz at 1 ms.
 const METRICS_EVERY: usize = 10;
+/// Same for `/nn/state`; its projection flags say whether the projection acted on any step
+/// since the previous message.
+const NN_EVERY: usize = 10;
 
 /// `{sec, nsec}` timestamp (LOGGING.md: never a u64 in JSON).
 #[derive(serde::Serialize)]
@@ -64,6 +70,14 @@ struct ControllerState<'a> {
 }
 
 #[derive(serde::Serialize)]
+struct NnMessage<'a> {
+    timestamp: Stamp,
+    controller: &'a str,
+    #[serde(flatten)]
+    state: crate::controller::NnState,
+}
+
+#[derive(serde::Serialize)]
 struct RunningMetrics {
     timestamp: Stamp,
     r#final: bool,
@@ -81,6 +95,8 @@ pub struct RunInfo {
     /// The resolved scenario, as JSON.
     pub scenario_json: String,
     pub t0_ns: u64,
+    /// Whether the controller has a network (then `/nn/state` is written).
+    pub has_nn: bool,
 }
 
 /// Writes a run to an MCAP file as it happens.
@@ -90,6 +106,9 @@ pub struct RunLogger {
     joint_states: ChannelId,
     controller_state: ChannelId,
     metrics: ChannelId,
+    nn: Option<ChannelId>,
+    /// Projection activity since the last `/nn/state` message (Wk, Wj).
+    projected: (bool, bool),
     ise: [f64; 2],
     dt: f64,
     last_t: f64,
@@ -103,6 +122,11 @@ impl RunLogger {
         let controller_state =
             file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;
         let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics())?;
+        let nn = if info.has_nn {
+            Some(file.add_json_channel("/nn/state", "armlab.NnState", &schema::nn_state())?)
+        } else {
+            None
+        };
 
         let mut meta = BTreeMap::new();
         meta.insert("controller".into(), info.controller.clone());
@@ -124,6 +148,8 @@ impl RunLogger {
             joint_states,
             controller_state,
             metrics,
+            nn,
+            projected: (false, false),
             ise: [0.0; 2],
             dt,
             last_t: 0.0,
@@ -147,7 +173,7 @@ impl RunLogger {
 }
 
 impl Observer for RunLogger {
-    fn on_step(&mut self, r: &StepRecord) -> Result<()> {
+    fn on_step(&mut self, r: &StepRecord, controller: &dyn Controller) -> Result<()> {
         let t = r.t;
         self.last_t = t;
         let stamp = self.file.timestamp(t);
@@ -192,6 +218,22 @@ impl Observer for RunLogger {
             joint2: joint(1),
         };
         self.file.write_json(self.controller_state, t, &msg)?;
+
+        if let (Some(ch), Some(mut state)) = (self.nn, controller.nn_state()) {
+            self.projected.0 |= state.wk_projecting;
+            self.projected.1 |= state.wj_projecting;
+            if r.step.is_multiple_of(NN_EVERY) {
+                state.wk_projecting = self.projected.0;
+                state.wj_projecting = self.projected.1;
+                self.projected = (false, false);
+                let msg = NnMessage {
+                    timestamp: Stamp::from(&stamp),
+                    controller: &self.info.controller,
+                    state,
+                };
+                self.file.write_json(ch, t, &msg)?;
+            }
+        }
 
         for i in 0..2 {
             self.ise[i] += e[i] * e[i] * self.dt;

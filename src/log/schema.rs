@@ -65,3 +65,26 @@ pub fn metrics() -> Value {
         "required": ["timestamp", "final", "ise"]
     })
 }
+
+/// Schema of `/nn/state`.
+pub fn nn_state() -> Value {
+    let arr = json!({ "type": "array", "items": { "type": "number" } });
+    json!({
+        "title": "armlab.NnState",
+        "description": "Network weights (row-major Wj 5x5, Wk 5x2), Frobenius norms, projection bounds and activity",
+        "type": "object",
+        "properties": {
+            "timestamp": time_schema(),
+            "controller": { "type": "string" },
+            "wj": arr.clone(),
+            "wk": arr,
+            "wj_norm": { "type": "number" },
+            "wk_norm": { "type": "number" },
+            "wj_bound": { "type": ["number", "null"] },
+            "wk_bound": { "type": ["number", "null"] },
+            "wj_projecting": { "type": "boolean" },
+            "wk_projecting": { "type": "boolean" }
+        },
+        "required": ["timestamp", "wj", "wk", "wj_norm", "wk_norm"]
+    })
+}

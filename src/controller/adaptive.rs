@@ -1,0 +1,229 @@
+//! ANNSMC (Theorem 2): the sliding law of eq. 13 with `zeta_hat = NN(x)`, the offline weights
+//! injected and then adapted online by the Lyapunov laws of eq. 17 with the projection of
+//! eq. 19, one Euler step per control step.
+//!
+//! Error signal `r = -B^T P s_err`, `h = sigma(Wj^T x_bar)`:
+//! - `dWk/dt = eta1 h r^T` (5x2),
+//! - `dWj/dt = eta2 x_bar (h (1 - h) * (Wk r))^T` (5x5). **READING:** the paper's dWj (eq. 17) is
+//!   not dimensionally consistent; this is the standard two-layer tuning law it abbreviates.
+//!
+//! Projection, for each of `(Wk, MB)` and `(Wj, MB2)` with Frobenius norms: keep `dW` if
+//! `|W| < bound` or `<W, dW> <= 0`, else use `dW - (<W, dW>/|W|^2) W`; a weight that crosses the
+//! bound from inside is scaled back onto it.
+//!
+//! Two readings ship (CONTROL.md section 7):
+//! - default (`annsmc`), **READING:** `s_err = S` and bounds `MB = max(1.35, 1.5 |Wk0|)`,
+//!   `MB2 = max(2, 1.5 |Wj0|)` from the injected weights: with `e'` alone the position error is
+//!   unobserved by the adaptation and drifts, and backprop weights of a real plant are far larger
+//!   than 1.35, so the printed bounds would freeze the network;
+//! - literal (`annsmc-literal`): `s_err = e'` and `MB = 1.35`, `MB2 = 2` exactly as printed.
+
+use super::nn::{input, Network};
+use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, SlidingGains};
+use crate::error::{Error, Result};
+use crate::model::ArmParams;
+use crate::reference::RefPoint;
+use nalgebra::{Matrix2, SMatrix};
+
+/// What the adaptation law is driven by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorSignal {
+    /// The sliding variable `S = e' + beta e` (default reading).
+    Sliding,
+    /// The velocity error `e'` (as printed in eq. 17).
+    VelocityError,
+}
+
+/// How the projection bounds are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundRule {
+    /// `max(printed, scale * |W0|)` of the injected weights (default reading).
+    FromInjected { scale: f64 },
+    /// The printed constants `MB`, `MB2` as they are.
+    Printed,
+}
+
+/// The constants of the online stage (section 4 of the paper, CONTROL.md section 7).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AdaptiveConfig {
+    /// Output-layer adaptation rate eta1 (paper: 6).
+    pub eta1: f64,
+    /// Hidden-layer adaptation rate eta2 (paper: 1.5).
+    pub eta2: f64,
+    /// `P = p I` (paper: -50, from J = 100 I and A = I through J = -(A^T P + P A), eq. 18).
+    pub p: f64,
+    /// `B = b I` (paper: 1).
+    pub b: f64,
+    /// Printed bound on |Wk| (paper: 1.35).
+    pub mb: f64,
+    /// Printed bound on |Wj| (paper: 2).
+    pub mb2: f64,
+}
+
+impl Default for AdaptiveConfig {
+    fn default() -> Self {
+        AdaptiveConfig {
+            eta1: 6.0,
+            eta2: 1.5,
+            p: -50.0,
+            b: 1.0,
+            mb: 1.35,
+            mb2: 2.0,
+        }
+    }
+}
+
+impl AdaptiveConfig {
+    /// Checks the domains: rates >= 0, bounds > 0, everything finite.
+    pub fn validate(&self) -> Result<()> {
+        for (f, v) in [("adaptive.eta1", self.eta1), ("adaptive.eta2", self.eta2)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::param(f, v, "adaptation rate must be >= 0"));
+            }
+        }
+        for (f, v) in [("adaptive.mb", self.mb), ("adaptive.mb2", self.mb2)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::param(f, v, "projection bound must be > 0"));
+            }
+        }
+        for (f, v) in [("adaptive.p", self.p), ("adaptive.b", self.b)] {
+            if !v.is_finite() {
+                return Err(Error::param(f, v, "must be finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One projected Euler step of eq. 19 on `w` with rate `dw` and `bound`; returns whether the
+/// projection changed the update.
+pub fn projected_step<const R: usize, const C: usize>(
+    w: &mut SMatrix<f64, R, C>,
+    dw: &SMatrix<f64, R, C>,
+    bound: f64,
+    dt: f64,
+) -> bool {
+    let norm = w.norm();
+    let inner = w.dot(dw);
+    let inside = norm < bound;
+    let projected = !(inside || inner <= 0.0);
+    let step = if projected { dw - *w * (inner / (norm * norm)) } else { *dw };
+    *w += step * dt;
+    if inside && w.norm() > bound {
+        *w *= bound / w.norm();
+    }
+    projected
+}
+
+/// ANNSMC: NNSMC plus online Lyapunov adaptation with projection.
+#[derive(Debug, Clone)]
+pub struct Annsmc {
+    name: &'static str,
+    nominal: ArmParams,
+    gains: SlidingGains,
+    cfg: AdaptiveConfig,
+    signal: ErrorSignal,
+    injected: Network,
+    net: Network,
+    /// Bounds on |Wk| and |Wj| in force.
+    bounds: (f64, f64),
+    dt: f64,
+    /// The error signal of the last control step, used by `observe`.
+    last_err: nalgebra::Vector2<f64>,
+    projecting: (bool, bool),
+}
+
+impl Annsmc {
+    /// The default reading (`annsmc`): `s_err = S`, bounds from the injected weights.
+    pub fn new(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+        Self::build("annsmc", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::FromInjected { scale: 1.5 }, injected, dt)
+    }
+
+    /// The printed equations (`annsmc-literal`): `s_err = e'`, `MB = 1.35`, `MB2 = 2`.
+    pub fn literal(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+        Self::build("annsmc-literal", nominal, gains, cfg, ErrorSignal::VelocityError, BoundRule::Printed, injected, dt)
+    }
+
+    /// Any combination of error signal and bound rule.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build(
+        name: &'static str,
+        nominal: ArmParams,
+        gains: SlidingGains,
+        cfg: AdaptiveConfig,
+        signal: ErrorSignal,
+        rule: BoundRule,
+        injected: Network,
+        dt: f64,
+    ) -> Self {
+        let bounds = match rule {
+            BoundRule::FromInjected { scale } => (cfg.mb.max(scale * injected.wk.norm()), cfg.mb2.max(scale * injected.wj.norm())),
+            BoundRule::Printed => (cfg.mb, cfg.mb2),
+        };
+        Annsmc {
+            name,
+            nominal,
+            gains,
+            cfg,
+            signal,
+            injected,
+            net: injected,
+            bounds,
+            dt,
+            last_err: nalgebra::Vector2::zeros(),
+            projecting: (false, false),
+        }
+    }
+
+    /// The current weights.
+    pub fn network(&self) -> &Network {
+        &self.net
+    }
+
+    /// The bounds on |Wk| and |Wj| in force.
+    pub fn bounds(&self) -> (f64, f64) {
+        self.bounds
+    }
+}
+
+impl Controller for Annsmc {
+    fn name(&self) -> &str {
+        self.name
+    }
+
+    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+        let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
+        let out = sliding_law(&self.nominal, &self.gains, m, r, &zeta_hat);
+        self.last_err = match self.signal {
+            ErrorSignal::Sliding => out.s,
+            ErrorSignal::VelocityError => out.de,
+        };
+        out
+    }
+
+    fn observe(&mut self, prev: &Measurement, _applied: &nalgebra::Vector2<f64>, _next: &Measurement) {
+        let x = input(&prev.q, &prev.qd);
+        let h = self.net.hidden(&x);
+        let bt_p = Matrix2::identity() * (self.cfg.b * self.cfg.p);
+        let r = -(bt_p * self.last_err);
+        let dwk = h * r.transpose() * self.cfg.eta1;
+        let dh = (self.net.wk * r).component_mul(&h.map(|v| v * (1.0 - v)));
+        let dwj = x * dh.transpose() * self.cfg.eta2;
+        let pk = projected_step(&mut self.net.wk, &dwk, self.bounds.0, self.dt);
+        let pj = projected_step(&mut self.net.wj, &dwj, self.bounds.1, self.dt);
+        self.projecting = (pk, pj);
+    }
+
+    fn reset(&mut self) {
+        self.net = self.injected;
+        self.last_err = nalgebra::Vector2::zeros();
+        self.projecting = (false, false);
+    }
+
+    fn nn_state(&self) -> Option<NnState> {
+        Some(NnState::of(&self.net, Some((self.bounds, self.projecting))))
+    }
+}

@@ -1,0 +1,97 @@
+//! NNSMC (Theorem 1, eq. 13): the sliding law with `zeta_hat = NN(x)`. With frozen weights this
+//! is the paper's non-adaptive controller; with a learning rate it is the offline stage's
+//! trainer (section 6): after every step one SGD step on `|NN(x_k) - zeta_k|^2`, where `zeta_k`
+//! is the measured gap of the step (`ArmParams::measured_gap`), never the engine's internals.
+
+use super::nn::{input, Network};
+use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, SlidingGains};
+use crate::model::ArmParams;
+use crate::reference::RefPoint;
+use nalgebra::Vector2;
+
+/// Sliding mode control with a neural estimate of the unknown dynamics.
+#[derive(Debug, Clone)]
+pub struct NnSmc {
+    nominal: ArmParams,
+    gains: SlidingGains,
+    /// The weights as injected (restored by `reset`).
+    initial: Network,
+    /// The weights in use.
+    net: Network,
+    /// SGD learning rate; `None` = frozen (NNSMC proper).
+    learning_rate: Option<f64>,
+    dt: f64,
+    /// Sum of per-step losses and their count since the last `take_loss`.
+    loss_sum: f64,
+    loss_n: usize,
+}
+
+impl NnSmc {
+    /// NNSMC with frozen weights.
+    pub fn frozen(nominal: ArmParams, gains: SlidingGains, net: Network) -> Self {
+        Self::new(nominal, gains, net, None, 0.0)
+    }
+
+    /// The training controller: NNSMC whose weights follow SGD at `lr`, for a loop of step `dt`.
+    pub fn learning(nominal: ArmParams, gains: SlidingGains, net: Network, lr: f64, dt: f64) -> Self {
+        Self::new(nominal, gains, net, Some(lr), dt)
+    }
+
+    fn new(nominal: ArmParams, gains: SlidingGains, net: Network, learning_rate: Option<f64>, dt: f64) -> Self {
+        NnSmc {
+            nominal,
+            gains,
+            initial: net,
+            net,
+            learning_rate,
+            dt,
+            loss_sum: 0.0,
+            loss_n: 0,
+        }
+    }
+
+    /// The current weights.
+    pub fn network(&self) -> &Network {
+        &self.net
+    }
+
+    /// Mean training loss since the last call (rad^2/s^4), and resets it.
+    pub fn take_loss(&mut self) -> f64 {
+        let m = if self.loss_n > 0 { self.loss_sum / self.loss_n as f64 } else { 0.0 };
+        self.loss_sum = 0.0;
+        self.loss_n = 0;
+        m
+    }
+
+    /// Keeps the learned weights as the new starting point (between training episodes).
+    pub fn commit(&mut self) {
+        self.initial = self.net;
+    }
+}
+
+impl Controller for NnSmc {
+    fn name(&self) -> &str {
+        "nnsmc"
+    }
+
+    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+        let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
+        sliding_law(&self.nominal, &self.gains, m, r, &zeta_hat)
+    }
+
+    fn observe(&mut self, prev: &Measurement, applied: &Vector2<f64>, next: &Measurement) {
+        if let Some(lr) = self.learning_rate {
+            let zeta = self.nominal.measured_gap(&prev.q, &prev.qd, applied, &next.qd, self.dt);
+            self.loss_sum += self.net.sgd_step(&input(&prev.q, &prev.qd), &zeta, lr);
+            self.loss_n += 1;
+        }
+    }
+
+    fn reset(&mut self) {
+        self.net = self.initial;
+    }
+
+    fn nn_state(&self) -> Option<NnState> {
+        Some(NnState::of(&self.net, None))
+    }
+}
