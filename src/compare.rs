@@ -104,6 +104,9 @@ pub struct CompareReport {
     /// `1 - ISE_annsmc / ISE_nnsmc` of the mean ISEs, per joint.
     pub annsmc_vs_nnsmc_ise_reduction: [f64; 2],
     pub claims: Vec<Claim>,
+    /// E.g. weights trained on another arm.
+    #[serde(default)]
+    pub warnings: Vec<String>,
     pub runs: Vec<RunReport>,
     pub training_wall_s: f64,
     pub wall_s: f64,
@@ -164,6 +167,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         }
     };
     let training_wall_s = t_train.elapsed().as_secs_f64();
+    let warnings: Vec<String> = weights.file.mismatch_warning(&arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
     let net = weights.file.network(&weights.path)?;
 
     let jobs: Vec<(ControllerKind, u64)> =
@@ -222,6 +226,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         annsmc_vs_nnsmc_settling_improvement: improvement,
         annsmc_vs_nnsmc_ise_reduction: ise_reduction,
         claims,
+        warnings,
         runs,
         training_wall_s,
         wall_s: start.elapsed().as_secs_f64(),
@@ -279,6 +284,9 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         r.weights.file.provenance.training.episodes,
         r.weights.file.provenance.loss_per_episode.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
         r.wall_s, r.training_wall_s);
+    for w in &r.warnings {
+        md += &format!("**Warning:** {w}\n\n");
+    }
     md += "## ISE (eq. 20), rad² s: mean ± standard deviation over seeds, next to the paper's Table 1\n\n";
     md += "| controller | ISE e1 | ISE e2 | paper e1 | paper e2 |\n|---|---|---|---|---|\n";
     for c in &r.summary {

@@ -242,6 +242,9 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
         s.weights = Some(path);
     }
     let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force })?;
+    for w in &output.report.warnings {
+        eprintln!("armlab: warning: {w}");
+    }
     print_report(&output.report);
     if let Some(p) = &mcap {
         println!("  log: {}", p.display());

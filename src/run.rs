@@ -43,6 +43,9 @@ pub struct RunReport {
     pub failure: Option<String>,
     #[serde(flatten)]
     pub metrics: Metrics,
+    /// Things the user should know about this run (e.g. weights trained on another arm).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// Wall-clock time of the loop (s); the only non-deterministic field.
     pub wall_s: f64,
 }
@@ -70,14 +73,22 @@ pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<d
     })
 }
 
-/// Runs a scenario with its controller; neural controllers load `s.weights`.
+/// Runs a scenario with its controller; neural controllers load `s.weights` (a warning in the
+/// report says so when they were trained on another arm).
 pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
-    let net = match (&s.weights, s.controller.needs_weights()) {
-        (Some(path), true) => Some(WeightsFile::load(path)?.1),
-        _ => None,
+    s.validate()?;
+    let arm = ArmDescription::from_file(&s.urdf)?;
+    let (net, warning) = match (&s.weights, s.controller.needs_weights()) {
+        (Some(path), true) => {
+            let (file, net) = WeightsFile::load(path)?;
+            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())))
+        }
+        _ => (None, None),
     };
     let mut c = build_controller(s, net.as_ref())?;
-    run_with(s, c.as_mut(), log)
+    let mut out = run_arm(s, &arm, c.as_mut(), log)?;
+    out.report.warnings.extend(warning);
+    Ok(out)
 }
 
 /// Runs a scenario with any controller (the scenario's `controller` field is then only a label
@@ -147,6 +158,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         status: if failure.is_some() { "failed" } else { "ok" }.to_string(),
         failure,
         metrics,
+        warnings: Vec::new(),
         wall_s,
     };
     Ok(RunOutput {

@@ -159,11 +159,12 @@ pub fn simulate(
         let next = plant.state();
         let next_measured = measure(&next, t + dt);
         rec.zeta_measured = cfg.nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
-        controller.observe(&measured, &tau, &next_measured);
         tape.records.push(rec);
+        // The observer sees the controller as it was for this step's command, before it adapts.
         if let Err(e) = observer.on_step(&rec, controller) {
             return RunOutcome { tape, failure: Some(e) };
         }
+        controller.observe(&measured, &tau, &next_measured);
         if let Some(what) = check_state(&next, cfg.max_velocity) {
             return RunOutcome {
                 tape,

@@ -124,3 +124,38 @@ fn existing_log_is_not_overwritten_without_force() {
     assert_eq!(std::fs::read(&path).unwrap(), b"keep me");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn neural_controller_logs_nn_state() {
+    let dir = std::env::temp_dir().join(format!("armlab-nn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ann.mcap");
+    let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
+    let net = armlab::controller::Network::random(4, 0.5, 0.1);
+    let mut c = armlab::run::build_controller(&s, Some(&net)).unwrap();
+    let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true }).unwrap();
+    let msgs = read_all(&path);
+    let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
+    assert_eq!(nn.len(), 100, "100 Hz over 1 s");
+    assert_eq!(nn[0].channel.schema.as_ref().unwrap().name, "armlab.NnState");
+    for m in &nn {
+        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        assert_eq!(stamp_ns(&v), m.log_time);
+        assert_eq!(v["wj"].as_array().unwrap().len(), 25);
+        assert_eq!(v["wk"].as_array().unwrap().len(), 10);
+        let wk: Vec<f64> = v["wk"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let norm = wk.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((norm - v["wk_norm"].as_f64().unwrap()).abs() < 1e-9);
+        assert!(v["wk_norm"].as_f64().unwrap() <= v["wk_bound"].as_f64().unwrap() + 1e-9);
+        assert!(v["wk_projecting"].is_boolean());
+    }
+    // The first message is the injected network, before any adaptation.
+    let first: serde_json::Value = serde_json::from_slice(&nn[0].data).unwrap();
+    assert_eq!(first["wk"][1].as_f64().unwrap(), net.wk[(0, 1)], "row-major Wk");
+    // zeta_hat on /controller/state is the network's output.
+    let cs: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/controller/state").collect();
+    let v: serde_json::Value = serde_json::from_slice(&cs[0].data).unwrap();
+    assert_eq!(v["joint1"]["zeta_hat"].as_f64().unwrap(), out.tape.records[0].out.zeta_hat[0]);
+    assert!(out.tape.records[0].out.zeta_hat[0] != 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -108,12 +108,15 @@ pub fn projected_step<const R: usize, const C: usize>(
 ) -> bool {
     let norm = w.norm();
     let inner = w.dot(dw);
-    let inside = norm < bound;
-    let projected = !(inside || inner <= 0.0);
+    let projected = !(norm < bound || inner <= 0.0);
     let step = if projected { dw - *w * (inner / (norm * norm)) } else { *dw };
     *w += step * dt;
-    if inside && w.norm() > bound {
-        *w *= bound / w.norm();
+    // Once inside (the bound included), never outside: the Euler step along the tangent would
+    // otherwise creep outward by a second-order term every step.
+    let was_within = norm <= bound * (1.0 + 1e-12);
+    let now = w.norm();
+    if was_within && now > bound {
+        *w *= bound / now;
     }
     projected
 }

@@ -1,0 +1,24 @@
+//! The paper's comparison from the library: train the network on the paper's arm, run SMC,
+//! NNSMC, ANNSMC and ANNSMC-literal on three evaluation seeds, print Table 1's shape.
+//!
+//! `cargo run --release --example paper_comparison [URDF]` (writes into `runs/example/`).
+
+use armlab::compare::{compare, markdown, CompareOptions};
+use armlab::scenario::Scenario;
+
+fn main() -> anyhow::Result<()> {
+    let mut s = Scenario::default();
+    if let Some(urdf) = std::env::args().nth(1) {
+        s.urdf = urdf.into();
+    }
+    let opts = CompareOptions {
+        seeds: vec![1, 2, 3],
+        out_dir: "runs/example".into(),
+        logs: false,
+        force: true,
+    };
+    let report = compare(&s, &opts, &|phase, done, total| eprint!("\r{phase} {done}/{total}   "))?;
+    eprintln!();
+    println!("{}", markdown(&report, "cargo run --release --example paper_comparison"));
+    Ok(())
+}

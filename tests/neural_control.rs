@@ -1,0 +1,202 @@
+//! The paper's neural controllers on the rapier plant: training reduces the loss; the
+//! projection of eq. 19 keeps the weights bounded and never steps outward at the bound; on
+//! `two_link.urdf` over three evaluation seeds the ISE ordering holds (ANNSMC below NNSMC and
+//! SMC on both joints, NNSMC below SMC on joint 2); ANNSMC meets tracking-error bounds on every
+//! URDF in `urdf/` (documented exceptions asserted with their own bounds); ANNSMC-literal runs
+//! to completion on every variant.
+
+mod common;
+use armlab::compare::{compare, CompareOptions};
+use armlab::controller::adaptive::projected_step;
+use armlab::controller::nn::input;
+use armlab::controller::Network;
+use armlab::run::{build_controller, run_arm, LogOptions};
+use armlab::scenario::{ControllerKind, Scenario};
+use armlab::train::train;
+use armlab::urdf::ArmDescription;
+use common::{urdf_path, TestRng};
+use nalgebra::SMatrix;
+
+/// Mean |NN(x_k) - zeta_k|^2 of `net` over the measured gaps of a run of `driver` (NNSMC).
+fn fit_loss(net: &Network, driver: &Network, s: &Scenario) -> f64 {
+    let arm = ArmDescription::from_file(&s.urdf).unwrap();
+    let sc = Scenario { controller: ControllerKind::Nnsmc, ..s.clone() };
+    let mut c = build_controller(&sc, Some(driver)).unwrap();
+    let out = run_arm(&sc, &arm, c.as_mut(), &LogOptions::default()).unwrap();
+    let recs = &out.tape.records;
+    recs.iter().map(|r| (net.forward(&input(&r.measured.q, &r.measured.qd)).0 - r.zeta_measured).norm_squared()).sum::<f64>()
+        / recs.len() as f64
+}
+
+#[test]
+fn training_reduces_the_loss_on_the_default_arm() {
+    let s = Scenario::default();
+    let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
+    let l = &w.provenance.loss_per_episode;
+    println!("loss per episode {l:?}");
+    assert_eq!(l.len(), 5);
+    assert!(l[4] < l[0], "last episode's loss {} not below the first's {}", l[4], l[0]);
+    // Held out, on the trajectories NNSMC flies with the trained weights (evaluation seed 7):
+    // with the disturbance on, and without it (then only the model gap remains), the trained
+    // network predicts the measured gap far better than its initialisation.
+    let init = Network::random(s.training.init_seed, s.training.init_std_wj, s.training.init_std_wk);
+    let trained = w.network("trained").unwrap();
+    for (d, factor) in [(1.0, 1.3), (0.0, 5.0)] {
+        let held_out = Scenario { seed: 7, disturbance: d, ..s.clone() };
+        let (before, after) = (fit_loss(&init, &trained, &held_out), fit_loss(&trained, &trained, &held_out));
+        println!("held-out fit, disturbance {d}: initial weights {before:.3}, trained {after:.3}");
+        assert!(after * factor < before, "disturbance {d}: trained {after} vs initial {before}");
+    }
+    assert_eq!(w.provenance.episode_seeds, (1_000_000..1_000_005).collect::<Vec<u64>>(), "training seeds are disjoint from evaluation seeds");
+}
+
+#[test]
+fn projection_keeps_norms_bounded_and_never_steps_outward() {
+    let mut rng = TestRng(31);
+    for case in 0..2000 {
+        let bound = rng.range(0.5, 5.0);
+        let mut w = SMatrix::<f64, 5, 2>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        w *= rng.range(0.1, 0.99) * bound / w.norm();
+        for _ in 0..50 {
+            let dw = SMatrix::<f64, 5, 2>::from_fn(|_, _| rng.range(-50.0, 50.0));
+            let before = w;
+            let at_bound = before.norm() >= bound - 1e-12;
+            projected_step(&mut w, &dw, bound, 1e-2);
+            assert!(w.norm() <= bound * (1.0 + 1e-9), "case {case}: |W| = {} exceeds bound {bound}", w.norm());
+            if at_bound {
+                // The projected update is tangent or inward: it never increases <W, W>.
+                let step = w - before;
+                assert!(before.dot(&step) <= 1e-9 * bound * bound, "case {case}: outward step at the bound");
+            }
+        }
+    }
+}
+
+#[test]
+fn projection_from_outside_only_lets_the_norm_shrink() {
+    // Literal bounds below the injected norm: the update may rotate or shrink W, never grow it
+    // (to first order; the Euler step adds a second-order term).
+    let mut rng = TestRng(37);
+    let mut w = SMatrix::<f64, 5, 5>::from_fn(|_, _| rng.range(-3.0, 3.0));
+    let bound = 2.0;
+    assert!(w.norm() > bound);
+    for _ in 0..1000 {
+        let before = w.norm();
+        let dw = SMatrix::<f64, 5, 5>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        projected_step(&mut w, &dw, bound, 1e-3);
+        assert!(w.norm() <= before + 1e-6, "norm grew from {before} to {}", w.norm());
+    }
+}
+
+#[test]
+fn ise_ordering_on_the_default_arm_over_three_seeds() {
+    let dir = std::env::temp_dir().join(format!("armlab-order-{}", std::process::id()));
+    let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: dir.clone(), logs: false, force: true };
+    let r = compare(&Scenario::default(), &opts, &|_, _, _| {}).unwrap();
+    let ise = |c: ControllerKind| r.get(c).unwrap().ise.mean;
+    let (smc, nn, ann) = (ise(ControllerKind::Smc), ise(ControllerKind::Nnsmc), ise(ControllerKind::Annsmc));
+    println!("ISE smc {smc:?} nnsmc {nn:?} annsmc {ann:?}");
+    for run in &r.runs {
+        assert!(run.failure.is_none(), "{} seed {} failed", run.controller, run.seed);
+    }
+    for seed in [1, 2, 3] {
+        let get = |c: &str| r.runs.iter().find(|x| x.controller == c && x.seed == seed).unwrap().metrics.ise;
+        let (s, n, a) = (get("smc"), get("nnsmc"), get("annsmc"));
+        for j in 0..2 {
+            assert!(a[j] < n[j], "seed {seed} joint {}: ISE annsmc {} >= nnsmc {}", j + 1, a[j], n[j]);
+            assert!(a[j] < s[j], "seed {seed} joint {}: ISE annsmc {} >= smc {}", j + 1, a[j], s[j]);
+        }
+        assert!(n[1] < s[1], "seed {seed} joint 2: ISE nnsmc {} >= smc {}", n[1], s[1]);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Per-variant ANNSMC bounds: (rms_late, max |e| over the last 5 s) per joint, and the scenario
+/// adjustment, if any. The paper's bounds are 0.01 and 0.03 rad.
+struct Expect {
+    file: &'static str,
+    rms: [f64; 2],
+    tail: [f64; 2],
+    /// Why this variant has its own bound or setting.
+    note: &'static str,
+    eta2: Option<f64>,
+}
+
+const PAPER_RMS: [f64; 2] = [0.01, 0.01];
+const PAPER_TAIL: [f64; 2] = [0.03, 0.03];
+
+fn expectations() -> Vec<Expect> {
+    vec![
+        Expect { file: "two_link.urdf", rms: PAPER_RMS, tail: PAPER_TAIL, note: "", eta2: None },
+        Expect { file: "two_link_ideal.urdf", rms: PAPER_RMS, tail: PAPER_TAIL, note: "", eta2: None },
+        Expect { file: "two_link_heavy2.urdf", rms: PAPER_RMS, tail: PAPER_TAIL, note: "", eta2: None },
+        Expect { file: "two_link_high_friction.urdf", rms: PAPER_RMS, tail: PAPER_TAIL, note: "", eta2: None },
+        Expect {
+            file: "two_link_long2.urdf",
+            rms: PAPER_RMS,
+            tail: [0.03, 0.045],
+            note: "the 1.3 m second link: joint-2 tail error 0.024-0.036 rad over seeds 1-4 with the paper's constants",
+            eta2: None,
+        },
+        Expect {
+            file: "two_link_payload.urdf",
+            rms: PAPER_RMS,
+            tail: PAPER_TAIL,
+            note: "the tip payload: with the paper's eta2 = 1.5 the hidden layer saturates in the first transient and \
+                   tracking is lost (RMS ~1-2 rad); eta2 = 0.1 meets the paper's bounds",
+            eta2: Some(0.1),
+        },
+    ]
+}
+
+#[test]
+fn annsmc_meets_tracking_bounds_on_every_urdf_and_literal_completes() {
+    let listed: Vec<&str> = expectations().iter().map(|e| e.file).collect();
+    for entry in std::fs::read_dir(urdf_path("")).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        if name.ends_with(".urdf") {
+            assert!(listed.contains(&name.as_str()), "{name} has no ANNSMC expectation in this test");
+        }
+    }
+    let results: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = expectations()
+            .into_iter()
+            .map(|ex| scope.spawn(move || check_variant(&ex)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for line in results {
+        println!("{line}");
+    }
+}
+
+fn check_variant(ex: &Expect) -> String {
+    let s = Scenario { urdf: urdf_path(ex.file), ..Scenario::default() };
+    let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
+    let net = w.network("trained").unwrap();
+    let arm = ArmDescription::from_file(&s.urdf).unwrap();
+    let mut sc = Scenario { controller: ControllerKind::Annsmc, seed: 1, ..s.clone() };
+    if let Some(eta2) = ex.eta2 {
+        sc.adaptive.eta2 = eta2;
+    }
+    let mut c = build_controller(&sc, Some(&net)).unwrap();
+    let out = run_arm(&sc, &arm, c.as_mut(), &LogOptions::default()).unwrap();
+    assert!(out.report.failure.is_none(), "{}: annsmc failed: {:?}", ex.file, out.report.failure);
+    let m = &out.report.metrics;
+    for j in 0..2 {
+        assert!(m.rms_late[j] <= ex.rms[j], "{} joint {}: RMS late {} > {} {}", ex.file, j + 1, m.rms_late[j], ex.rms[j], ex.note);
+        assert!(m.max_abs_e_tail[j] <= ex.tail[j], "{} joint {}: max |e| last 5 s {} > {} {}", ex.file, j + 1, m.max_abs_e_tail[j], ex.tail[j], ex.note);
+    }
+    // The paper's literal equations: reported, not bounded; they must run to completion.
+    let lit = Scenario { controller: ControllerKind::AnnsmcLiteral, ..sc.clone() };
+    let mut c = build_controller(&lit, Some(&net)).unwrap();
+    let lout = run_arm(&lit, &arm, c.as_mut(), &LogOptions::default()).unwrap();
+    assert!(lout.report.failure.is_none(), "{}: annsmc-literal failed: {:?}", ex.file, lout.report.failure);
+    assert_eq!(lout.report.steps, 20_000);
+    format!(
+        "{}: annsmc RMS late {:.2e}/{:.2e}, tail {:.2e}/{:.2e}; literal ISE {:.3}/{:.3}{}",
+        ex.file, m.rms_late[0], m.rms_late[1], m.max_abs_e_tail[0], m.max_abs_e_tail[1],
+        lout.report.metrics.ise[0], lout.report.metrics.ise[1],
+        if ex.note.is_empty() { String::new() } else { format!(" [{}]", ex.note) }
+    )
+}
