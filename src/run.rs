@@ -128,6 +128,9 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
                 scenario_json: serde_json::to_string(s).unwrap_or_default(),
                 t0_ns: DEFAULT_T0_NS,
                 has_nn: controller.nn_state().is_some(),
+                kinematics: crate::kinematics::Kinematics::new(arm),
+                reference: s.reference,
+                duration: s.duration,
             };
             Some(RunLogger::create(path, info, s.dt, log.force)?)
         }

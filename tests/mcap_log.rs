@@ -38,12 +38,19 @@ fn log_reads_back_and_decodes() {
     for m in &msgs {
         by_topic.entry(m.channel.topic.clone()).or_default().push(m);
     }
-    assert_eq!(by_topic.keys().cloned().collect::<Vec<_>>(), ["/controller/state", "/joint_states", "/metrics"]);
+    assert_eq!(
+        by_topic.keys().cloned().collect::<Vec<_>>(),
+        ["/controller/state", "/joint_states", "/log", "/metrics", "/reference", "/robot_description", "/tf"]
+    );
     for (topic, list) in &by_topic {
         let schema = list[0].channel.schema.as_ref().expect("every channel has a schema");
         let expected = match topic.as_str() {
             "/joint_states" => ("foxglove.JointStates", "protobuf"),
             "/controller/state" => ("armlab.ControllerState", "jsonschema"),
+            "/tf" => ("foxglove.FrameTransforms", "protobuf"),
+            "/reference" => ("foxglove.SceneUpdate", "protobuf"),
+            "/log" => ("foxglove.Log", "protobuf"),
+            "/robot_description" => ("std_msgs/msg/String", "ros2msg"),
             _ => ("armlab.Metrics", "jsonschema"),
         };
         assert_eq!((schema.name.as_str(), schema.encoding.as_str()), expected, "{topic}");
@@ -88,7 +95,7 @@ fn log_reads_back_and_decodes() {
     // Metadata and attachment: the summary indexes them.
     let bytes = std::fs::read(&path).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().expect("file has a summary (finish() ran)");
-    assert_eq!(summary.attachment_indexes.len(), 1);
+    assert_eq!(summary.attachment_indexes.len(), 2, "the URDF and the layout");
     assert_eq!(summary.metadata_indexes.len(), 1);
     let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
     assert_eq!(meta.name, "run_config");

@@ -3,7 +3,8 @@
 
 mod mcap_file;
 mod run_log;
+pub mod scene;
 pub mod schema;
 
 pub use mcap_file::{check_output_path, ChannelId, McapFile, DEFAULT_T0_NS};
-pub use run_log::{RunInfo, RunLogger};
+pub use run_log::{RunInfo, RunLogger, LAYOUT_JSON};

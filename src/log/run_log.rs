@@ -1,17 +1,27 @@
-//! The run log: an [`Observer`] that writes one run to MCAP for Foxglove (LOGGING.md).
+//! The run log: an [`Observer`] that writes one run to MCAP for Foxglove (LOGGING.md), with
+//! one clock (`t0 + t`) for log time, publish time and every timestamp inside a message.
 //!
-//! Channels: `/joint_states` (`foxglove.JointStates`: true q, q', applied torque per URDF joint),
-//! `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd, tau_nominal,
-//! tau_switching, zeta_hat, zeta_measured, disturbance, saturated; and the controller's name),
-//! `/metrics` (JSON: running ISE every 10 ms of sim time, then the final measures), and for
-//! neural controllers `/nn/state` (JSON, every 10 ms: flat weights, norms, bounds, whether the
-//! projection acted since the previous message). A
-//! `run_config` metadata record holds the resolved scenario, URDF hash, crate version and the
-//! clock's epoch; the URDF itself is attached. Adding a channel is one `add_*_channel` call in
-//! `new` and one write in `on_step`.
+//! Channels: `/robot_description` (the URDF text at t0, `std_msgs/msg/String` in CDR, for the
+//! 3D panel's URDF layer), `/tf` (`foxglove.FrameTransforms`: static `world -> base` at t0, then
+//! one transform per joint from the URDF origins and axes at the true q, every step),
+//! `/joint_states` (`foxglove.JointStates`: true q, q', applied torque), `/controller/state`
+//! (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd, tau_nominal, tau_switching, zeta_hat,
+//! zeta_measured, disturbance, saturated), `/nn/state` for neural controllers (JSON at 100 Hz:
+//! flat weights, norms, bounds, whether the projection acted since the previous message),
+//! `/metrics` (JSON: running ISE at 100 Hz, then the final measures), `/reference`
+//! (`foxglove.SceneUpdate`: the desired tip path at t0, then at 50 Hz the desired tip and the
+//! actual tip's last 4 s), and `/log` (`foxglove.Log` events: run start and end, torque
+//! saturation begins/ends, projection engaged, divergence). A `run_config` metadata record holds
+//! the resolved scenario, URDF hash, crate version and the clock's epoch; the URDF and the
+//! Foxglove layout are attached. Adding a channel is one `add_*_channel` call in `create` and
+//! one write in `on_step`.
 
 use super::mcap_file::{ChannelId, McapFile};
+use super::scene;
 use super::schema;
+use crate::kinematics::Kinematics;
+use crate::reference::Reference;
+use foxglove::messages::{FrameTransforms, Log, SceneUpdate};
 use crate::error::Result;
 use crate::metrics::Metrics;
 use crate::controller::Controller;
@@ -26,6 +36,13 @@ const METRICS_EVERY: usize = 10;
 /// Same for `/nn/state`; its projection flags say whether the projection acted on any step
 /// since the previous message.
 const NN_EVERY: usize = 10;
+/// How often the tip marker and trail are published (steps): 50 Hz at 1 ms.
+const TIP_EVERY: usize = 20;
+/// Points kept in the tip trail (4 s at 50 Hz).
+const TRAIL_POINTS: usize = 200;
+
+/// The shipped Foxglove layout, attached to every log.
+pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
 
 /// `{sec, nsec}` timestamp (LOGGING.md: never a u64 in JSON).
 #[derive(serde::Serialize)]
@@ -97,6 +114,11 @@ pub struct RunInfo {
     pub t0_ns: u64,
     /// Whether the controller has a network (then `/nn/state` is written).
     pub has_nn: bool,
+    /// The arm's kinematic chain (for `/tf` and `/reference`).
+    pub kinematics: Kinematics,
+    /// The reference, and the run's length, for the desired tip path.
+    pub reference: Reference,
+    pub duration: f64,
 }
 
 /// Writes a run to an MCAP file as it happens.
@@ -107,8 +129,15 @@ pub struct RunLogger {
     controller_state: ChannelId,
     metrics: ChannelId,
     nn: Option<ChannelId>,
+    tf: ChannelId,
+    reference: ChannelId,
+    events: ChannelId,
     /// Projection activity since the last `/nn/state` message (Wk, Wj).
     projected: (bool, bool),
+    /// Event state: saturation per joint, projection per matrix (Wk, Wj) as of the last step.
+    saturated: [bool; 2],
+    projecting: [bool; 2],
+    trail: std::collections::VecDeque<nalgebra::Vector3<f64>>,
     ise: [f64; 2],
     dt: f64,
     last_t: f64,
@@ -122,6 +151,16 @@ impl RunLogger {
         let controller_state =
             file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;
         let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics())?;
+        let tf = file.add_proto_channel::<FrameTransforms>("/tf")?;
+        let reference = file.add_proto_channel::<SceneUpdate>("/reference")?;
+        let events = file.add_proto_channel::<Log>("/log")?;
+        let description = file.add_raw_channel(
+            "/robot_description",
+            "std_msgs/msg/String",
+            "ros2msg",
+            scene::STRING_MSG_DEF.as_bytes(),
+            "cdr",
+        )?;
         let nn = if info.has_nn {
             Some(file.add_json_channel("/nn/state", "armlab.NnState", &schema::nn_state())?)
         } else {
@@ -141,23 +180,56 @@ impl RunLogger {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "robot.urdf".into());
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
+        file.attach("armlab-layout.json", "application/json", 0.0, LAYOUT_JSON.as_bytes())?;
 
-        Ok(RunLogger {
+        let t0 = file.timestamp(0.0);
+        file.write_bytes(description, 0.0, &scene::cdr_string(&info.urdf_text))?;
+        file.write_proto(tf, 0.0, &scene::world_transform(t0, &info.kinematics))?;
+        file.write_proto(reference, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
+
+        let mut logger = RunLogger {
             file,
             info,
             joint_states,
             controller_state,
             metrics,
             nn,
+            tf,
+            reference,
+            events,
             projected: (false, false),
+            saturated: [false; 2],
+            projecting: [false; 2],
+            trail: std::collections::VecDeque::with_capacity(TRAIL_POINTS),
             ise: [0.0; 2],
             dt,
             last_t: 0.0,
-        })
+        };
+        let msg = format!("{} on {} started", logger.info.controller, logger.info.urdf_path);
+        logger.event(0.0, foxglove::messages::log::Level::Info, &msg)?;
+        Ok(logger)
+    }
+
+    /// Writes a `/log` event at sim time `t`.
+    fn event(&mut self, t: f64, level: foxglove::messages::log::Level, message: &str) -> Result<()> {
+        let msg = Log {
+            timestamp: Some(self.file.timestamp(t)),
+            level: level as i32,
+            message: message.to_string(),
+            name: "armlab".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.file.write_proto(self.events, t, &msg)
     }
 
     /// Writes the final measures and closes the file.
     pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>) -> Result<()> {
+        use foxglove::messages::log::Level;
+        match failure {
+            Some(f) => self.event(self.last_t, Level::Error, &format!("run stopped: {f}"))?,
+            None => self.event(self.last_t, Level::Info, "run finished")?,
+        }
         let stamp = self.file.timestamp(self.last_t);
         let msg = json!({
             "timestamp": schema::stamp_json(&stamp),
@@ -191,6 +263,28 @@ impl Observer for RunLogger {
             joints,
         };
         self.file.write_proto(self.joint_states, t, &js)?;
+        self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, &r.truth.q))?;
+
+        if r.step.is_multiple_of(TIP_EVERY) {
+            if self.trail.len() == TRAIL_POINTS {
+                self.trail.pop_front();
+            }
+            self.trail.push_back(self.info.kinematics.tip(&r.truth.q));
+            let trail: Vec<_> = self.trail.iter().copied().collect();
+            let update = scene::tip_update(stamp, &self.info.kinematics, &r.reference.q, &trail);
+            self.file.write_proto(self.reference, t, &update)?;
+        }
+        for j in 0..2 {
+            if r.saturated[j] != self.saturated[j] {
+                self.saturated[j] = r.saturated[j];
+                let msg = if r.saturated[j] {
+                    format!("joint {} torque saturation begins: command {:.2} N m clipped to {:.2} N m", j + 1, r.out.tau[j], r.tau[j])
+                } else {
+                    format!("joint {} torque saturation ends: command {:.2} N m within the limit", j + 1, r.out.tau[j])
+                };
+                self.event(t, foxglove::messages::log::Level::Warning, &msg)?;
+            }
+        }
 
         let e = r.error();
         let joint = |i: usize| JointSignals {
@@ -220,6 +314,13 @@ impl Observer for RunLogger {
         self.file.write_json(self.controller_state, t, &msg)?;
 
         if let (Some(ch), Some(mut state)) = (self.nn, controller.nn_state()) {
+            for (k, (now, name)) in [(state.wk_projecting, "Wk (bound MB)"), (state.wj_projecting, "Wj (bound MB2)")].into_iter().enumerate() {
+                if now && !self.projecting[k] {
+                    let msg = format!("projection engaged on {name}: |Wk| = {:.3}, |Wj| = {:.3}", state.wk_norm, state.wj_norm);
+                    self.event(t, foxglove::messages::log::Level::Info, &msg)?;
+                }
+                self.projecting[k] = now;
+            }
             self.projected.0 |= state.wk_projecting;
             self.projected.1 |= state.wj_projecting;
             if r.step.is_multiple_of(NN_EVERY) {

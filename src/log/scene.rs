@@ -1,0 +1,132 @@
+//! Foxglove messages that show the arm in 3D (LOGGING.md): `/robot_description` as a ROS 2
+//! `std_msgs/msg/String` in CDR (what the 3D panel's URDF layer reads), `/tf` frame transforms
+//! (a static `world -> base` plus one per joint, frame ids = URDF link names), and `/reference`
+//! scene entities: the desired tip path, the desired tip now, and the actual tip's trail.
+
+use crate::kinematics::Kinematics;
+use crate::reference::Reference;
+use foxglove::messages::{
+    Color, FrameTransform, FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneUpdate,
+    SpherePrimitive, Timestamp, Vector3,
+};
+use nalgebra::{Isometry3, Vector2};
+
+/// The world frame the base hangs from.
+pub const WORLD_FRAME: &str = "world";
+/// ROS 2 message definition of `std_msgs/msg/String`.
+pub const STRING_MSG_DEF: &str = "string data\n";
+
+/// CDR (little-endian, XCDR1) encoding of a `std_msgs/msg/String`.
+pub fn cdr_string(s: &str) -> Vec<u8> {
+    let mut out = Vec::with_capacity(s.len() + 9);
+    out.extend_from_slice(&[0x00, 0x01, 0x00, 0x00]);
+    out.extend_from_slice(&((s.len() + 1) as u32).to_le_bytes());
+    out.extend_from_slice(s.as_bytes());
+    out.push(0);
+    out
+}
+
+/// Decodes [`cdr_string`]'s output (for read-back and plotting).
+pub fn decode_cdr_string(b: &[u8]) -> Option<String> {
+    let len = u32::from_le_bytes(b.get(4..8)?.try_into().ok()?) as usize;
+    let bytes = b.get(8..8 + len.checked_sub(1)?)?;
+    String::from_utf8(bytes.to_vec()).ok()
+}
+
+fn transform(t: Timestamp, parent: &str, child: &str, iso: &Isometry3<f64>) -> FrameTransform {
+    let q = iso.rotation;
+    FrameTransform {
+        timestamp: Some(t),
+        parent_frame_id: parent.to_string(),
+        child_frame_id: child.to_string(),
+        translation: Some(Vector3 { x: iso.translation.x, y: iso.translation.y, z: iso.translation.z }),
+        // prost's default quaternion is all zeros (invisible): always set w.
+        rotation: Some(Quaternion { x: q.i, y: q.j, z: q.k, w: q.w }),
+    }
+}
+
+/// The static `world -> base` transform (identity).
+pub fn world_transform(t: Timestamp, kin: &Kinematics) -> FrameTransforms {
+    FrameTransforms {
+        transforms: vec![transform(t, WORLD_FRAME, &kin.frames[0], &Isometry3::identity())],
+    }
+}
+
+/// One transform per joint at `q`: parent link -> child link.
+pub fn joint_transforms(t: Timestamp, kin: &Kinematics, q: &Vector2<f64>) -> FrameTransforms {
+    FrameTransforms {
+        transforms: (0..2)
+            .map(|i| transform(t, &kin.frames[i], &kin.frames[i + 1], &kin.joint_transform(i, q[i])))
+            .collect(),
+    }
+}
+
+fn point(v: &nalgebra::Vector3<f64>) -> Point3 {
+    Point3 { x: v.x, y: v.y, z: v.z }
+}
+
+fn identity_pose() -> Pose {
+    Pose {
+        position: Some(foxglove::messages::Vector3 { x: 0.0, y: 0.0, z: 0.0 }),
+        orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+    }
+}
+
+fn line(points: Vec<Point3>, color: Color, thickness: f64) -> LinePrimitive {
+    LinePrimitive {
+        r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
+        pose: Some(identity_pose()),
+        thickness,
+        scale_invariant: true,
+        points,
+        color: Some(color),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+fn entity(t: Timestamp, frame: &str, id: &str) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(t),
+        frame_id: frame.to_string(),
+        id: id.to_string(),
+        lifetime: None,
+        frame_locked: true,
+        ..Default::default()
+    }
+}
+
+/// The desired tip path over `duration` s (at most one period of the reference), in the base
+/// frame, as a red line.
+pub fn reference_path(t: Timestamp, kin: &Kinematics, reference: &Reference, duration: f64) -> SceneUpdate {
+    let period = std::f64::consts::TAU / reference.omega.abs().max(1e-9);
+    let span = duration.min(period);
+    let n = 400;
+    let points = (0..=n).map(|k| point(&kin.tip(&reference.at(span * k as f64 / n as f64).q))).collect();
+    let mut e = entity(t, &kin.frames[0], "reference_path");
+    e.lines.push(line(points, Color { r: 0.9, g: 0.2, b: 0.2, a: 0.9 }, 2.0));
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: vec![e],
+    }
+}
+
+/// The desired tip now (a red sphere) and the actual tip's recent trail (a green line).
+pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &Vector2<f64>, trail: &[nalgebra::Vector3<f64>]) -> SceneUpdate {
+    let mut target = entity(t, &kin.frames[0], "reference_tip");
+    let p = kin.tip(q_ref);
+    target.spheres.push(SpherePrimitive {
+        pose: Some(Pose {
+            position: Some(foxglove::messages::Vector3 { x: p.x, y: p.y, z: p.z }),
+            orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+        }),
+        size: Some(foxglove::messages::Vector3 { x: 0.06, y: 0.06, z: 0.06 }),
+        color: Some(Color { r: 0.9, g: 0.2, b: 0.2, a: 0.8 }),
+    });
+    let mut tr = entity(t, &kin.frames[0], "tip_trail");
+    tr.lines.push(line(trail.iter().map(point).collect(), Color { r: 0.2, g: 0.8, b: 0.3, a: 1.0 }, 3.0));
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: vec![target, tr],
+    }
+}
