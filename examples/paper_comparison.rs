@@ -16,6 +16,7 @@ fn main() -> anyhow::Result<()> {
         out_dir: "runs/example".into(),
         logs: false,
         force: true,
+        figures: true,
     };
     let report = compare(&s, &opts, &|phase, done, total| eprint!("\r{phase} {done}/{total}   "))?;
     eprintln!();

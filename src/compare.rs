@@ -32,6 +32,8 @@ pub struct CompareOptions {
     pub logs: bool,
     /// Overwrite existing outputs.
     pub force: bool,
+    /// Draw the paper's figures (seed 1 of every controller) into `out_dir/figures`.
+    pub figures: bool,
 }
 
 /// Mean and sample standard deviation per joint.
@@ -108,6 +110,9 @@ pub struct CompareReport {
     #[serde(default)]
     pub warnings: Vec<String>,
     pub runs: Vec<RunReport>,
+    /// Figure files written (PNG and SVG).
+    #[serde(default)]
+    pub figures: Vec<String>,
     pub training_wall_s: f64,
     pub wall_s: f64,
 }
@@ -178,7 +183,8 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         }
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let runs: Vec<Result<RunReport>> = jobs
+    let first_seed = opts.seeds[0];
+    let runs: Vec<Result<(RunReport, Option<crate::plot::Trace>)>> = jobs
         .par_iter()
         .map(|&(c, seed)| {
             let sc = Scenario { controller: c, seed, ..s.clone() };
@@ -190,10 +196,21 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
             let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress("runs", n, jobs.len());
-            Ok(out.report)
+            let trace = (seed == first_seed).then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape));
+            Ok((out.report, trace))
         })
         .collect();
-    let runs: Vec<RunReport> = runs.into_iter().collect::<Result<_>>()?;
+    let runs: Vec<(RunReport, Option<crate::plot::Trace>)> = runs.into_iter().collect::<Result<_>>()?;
+    let (runs, traces): (Vec<RunReport>, Vec<Option<crate::plot::Trace>>) = runs.into_iter().unzip();
+    let traces: Vec<crate::plot::Trace> = traces.into_iter().flatten().collect();
+    let figures = if opts.figures {
+        progress("figures", 0, 1);
+        let files = crate::plot::write_figures(&traces, &opts.out_dir.join("figures"))?;
+        progress("figures", 1, 1);
+        files.iter().map(|p| p.display().to_string()).collect()
+    } else {
+        Vec::new()
+    };
 
     let summary: Vec<ControllerSummary> = ControllerKind::ALL
         .iter()
@@ -228,6 +245,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         claims,
         warnings,
         runs,
+        figures,
         training_wall_s,
         wall_s: start.elapsed().as_secs_f64(),
     })
@@ -308,6 +326,15 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         pct(r.annsmc_vs_nnsmc_settling_improvement[0]), pct(r.annsmc_vs_nnsmc_settling_improvement[1]));
     md += &format!("ISE reduction of ANNSMC over NNSMC: joint 1 {:.2}%, joint 2 {:.2}%.\n\n",
         100.0 * r.annsmc_vs_nnsmc_ise_reduction[0], 100.0 * r.annsmc_vs_nnsmc_ise_reduction[1]);
+    let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
+    if !pngs.is_empty() {
+        md += &format!("## Figures (seed {})\n\n", r.seeds[0]);
+        for f in pngs {
+            let name = Path::new(f).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            md += &format!("![{name}](figures/{name})\n");
+        }
+        md += "\n";
+    }
     md += "## The paper's claims on this run\n\n";
     for c in &r.claims {
         md += &format!("- [{}] {}\n", if c.holds { "x" } else { " " }, c.claim);

@@ -27,6 +27,7 @@ pub mod kinematics;
 pub mod log;
 pub mod metrics;
 pub mod model;
+pub mod plot;
 pub mod plant;
 pub mod reference;
 pub mod rng;

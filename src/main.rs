@@ -23,8 +23,20 @@ enum Command {
     Train(TrainArgs),
     /// Run SMC, NNSMC, ANNSMC and ANNSMC-literal on the same seeds: the paper's Table 1.
     Compare(CompareArgs),
+    /// Draw the paper's figures from one or more run logs (MCAP), read back from the files.
+    Plot(PlotArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct PlotArgs {
+    /// Run logs written by armlab (several are overlaid, one colour per controller).
+    #[arg(required = true)]
+    logs: Vec<PathBuf>,
+    /// Output directory for the PNG and SVG figures.
+    #[arg(long, default_value = "plots")]
+    out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -58,6 +70,9 @@ struct CompareArgs {
     /// Write no MCAP logs.
     #[arg(long)]
     no_logs: bool,
+    /// Draw no figures.
+    #[arg(long)]
+    no_figures: bool,
     /// Overwrite existing outputs.
     #[arg(long)]
     force: bool,
@@ -319,6 +334,7 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
         out_dir: a.out.clone(),
         logs: !a.no_logs,
         force: a.force,
+        figures: !a.no_figures,
     };
     if !a.out.is_dir() {
         std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
@@ -330,9 +346,10 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     }
     let training = bar(s.training.episodes, "training");
     let runs = bar(4 * a.seeds as usize, "runs");
-    let progress = |phase: &str, done: usize, _total: usize| {
-        let b = if phase == "training" { &training } else { &runs };
-        b.set_position(done as u64);
+    let progress = |phase: &str, done: usize, _total: usize| match phase {
+        "training" => training.set_position(done as u64),
+        "runs" => runs.set_position(done as u64),
+        _ => runs.set_message(if done == 0 { "drawing figures" } else { "" }),
     };
     let r = armlab::compare::compare(&s, &opts, &progress)?;
     training.finish_and_clear();
@@ -347,6 +364,24 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     Ok(r.runs.iter().all(|x| x.failure.is_none()))
 }
 
+fn cmd_plot(a: &PlotArgs) -> anyhow::Result<bool> {
+    let b = bar(a.logs.len() + 1, "plot");
+    let mut traces = Vec::new();
+    for p in &a.logs {
+        b.set_message(p.display().to_string());
+        traces.push(armlab::plot::Trace::from_mcap(p)?);
+        b.inc(1);
+    }
+    b.set_message("drawing");
+    let files = armlab::plot::write_figures(&traces, &a.out)?;
+    b.finish_and_clear();
+    println!("armlab plot: {} run(s) ({}) -> {} files", traces.len(), traces.iter().map(|t| t.controller.as_str()).collect::<Vec<_>>().join(", "), files.len());
+    for f in files {
+        println!("  {}", f.display());
+    }
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
@@ -354,6 +389,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(a)) => cmd_bench(a),
         Some(Command::Train(a)) => cmd_train(a),
         Some(Command::Compare(a)) => cmd_compare(a),
+        Some(Command::Plot(a)) => cmd_plot(a),
         // The main job: the paper's comparison with embedded defaults, into runs/.
         None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
