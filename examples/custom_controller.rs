@@ -35,7 +35,7 @@ fn main() -> anyhow::Result<()> {
     let s = Scenario::default();
     std::fs::create_dir_all("runs")?;
     let mut ct = ComputedTorque { nominal: s.nominal, kp: 100.0, kd: 20.0 };
-    let mine = run_with(&s, &mut ct, &LogOptions { mcap: Some("runs/computed-torque.mcap".into()), force: true })?;
+    let mine = run_with(&s, &mut ct, &LogOptions { mcap: Some("runs/computed-torque.mcap".into()), force: true, ..Default::default() })?;
     let smc = run(&s, &LogOptions::default())?;
     for r in [&mine.report, &smc.report] {
         println!("{:>16}: ISE {:.4} / {:.4}, RMS e late {:.2e} / {:.2e} rad", r.controller, r.metrics.ise[0], r.metrics.ise[1], r.metrics.rms_late[0], r.metrics.rms_late[1]);

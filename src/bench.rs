@@ -59,7 +59,7 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<Vec<Figu
 
         let mut c = Smc::new(s.nominal, s.gains);
         let start = Instant::now();
-        run_arm(s, &arm, &mut c, &LogOptions { mcap: Some(log_path.clone()), force: true })?;
+        run_arm(s, &arm, &mut c, &LogOptions { mcap: Some(log_path.clone()), force: true, ..Default::default() })?;
         logged_us.push(start.elapsed().as_secs_f64() * 1e6 / steps as f64);
     }
     std::fs::remove_file(&log_path).ok();

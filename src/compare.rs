@@ -192,6 +192,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
             let log = LogOptions {
                 mcap: opts.logs.then(|| log_path(&opts.out_dir, c, seed)),
                 force: opts.force,
+                live: None,
             };
             let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;

@@ -154,6 +154,39 @@ struct RunArgs {
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
+    /// Serve the run live to the Foxglove app over WebSocket on 127.0.0.1.
+    #[arg(long)]
+    live: bool,
+    /// Port of the live server.
+    #[arg(long, default_value_t = 8765)]
+    port: u16,
+    /// Pace of the live run relative to real time (0 = as fast as possible).
+    #[arg(long, default_value_t = 1.0)]
+    rate: f64,
+    /// With --live: exit when the run ends instead of serving until Ctrl-C.
+    #[arg(long)]
+    live_exit: bool,
+}
+
+#[cfg(feature = "live")]
+fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<armlab::log::live::LiveServer>>> {
+    if !a.live {
+        return Ok(None);
+    }
+    let server = armlab::log::live::LiveServer::start(a.port, a.rate)?;
+    let (ws, app) = server.urls();
+    eprintln!("live view: {ws} (rate {}x real time)", a.rate);
+    eprintln!("  open in Foxglove: Open connection -> Foxglove WebSocket -> {ws}, or {app}");
+    eprintln!("  then Layouts -> Import from file -> foxglove/armlab-layout.json");
+    Ok(Some(std::sync::Arc::new(server)))
+}
+
+#[cfg(not(feature = "live"))]
+fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<dyn armlab::log::LiveTarget>>> {
+    if a.live {
+        bail!("--live: this armlab was built without the `live` feature (cargo build --features live)");
+    }
+    Ok(None)
 }
 
 fn pair(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
@@ -256,7 +289,9 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
         eprintln!("  weights: {}", path.display());
         s.weights = Some(path);
     }
-    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force })?;
+    let live = start_live(a)?;
+    let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
+    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force, live: live_target })?;
     for w in &output.report.warnings {
         eprintln!("armlab: warning: {w}");
     }
@@ -268,6 +303,12 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
         let json = serde_json::to_string_pretty(&output.report)?;
         std::fs::write(p, json + "\n").with_context(|| format!("{}: writing metrics", p.display()))?;
         println!("  metrics: {}", p.display());
+    }
+    if live.is_some() && !a.live_exit {
+        eprintln!("run finished; the live view stays up until Ctrl-C");
+        loop {
+            std::thread::sleep(std::time::Duration::from_secs(3600));
+        }
     }
     Ok(output.report.failure.is_none())
 }

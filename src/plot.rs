@@ -189,8 +189,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, t
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
     // The reference goes on top, dashed, so that it shows where a controller tracks it.
-    if fig.with_reference {
-        if let Some(first) = traces.first() {
+    if let Some(first) = traces.first().filter(|_| fig.with_reference) {
+        {
             let pts: Vec<(f64, f64)> = first.t.iter().copied().zip(first.q_ref[joint].iter().copied()).collect();
             chart
                 .draw_series(DashedLineSeries::new(pts, 8, 6, RGBColor(220, 30, 30).stroke_width(2)))

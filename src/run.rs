@@ -17,12 +17,20 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Where a run writes its log.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct LogOptions {
     /// MCAP output path; `None` for no log.
     pub mcap: Option<PathBuf>,
     /// Overwrite an existing file.
     pub force: bool,
+    /// Also serve the run live (the same channels), e.g. `log::live::LiveServer`.
+    pub live: Option<std::sync::Arc<dyn crate::log::LiveTarget>>,
+}
+
+impl std::fmt::Debug for LogOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LogOptions").field("mcap", &self.mcap).field("force", &self.force).field("live", &self.live.is_some()).finish()
+    }
 }
 
 /// The outcome of one run, as written to the metrics JSON.
@@ -117,8 +125,8 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         max_velocity: s.max_velocity,
         nominal: s.nominal,
     };
-    let mut logger = match &log.mcap {
-        Some(path) => {
+    let mut logger = if log.mcap.is_some() || log.live.is_some() {
+        {
             let info = RunInfo {
                 controller: controller.name().to_string(),
                 joint_names: arm.joint_names().map(String::from),
@@ -132,9 +140,19 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
                 reference: s.reference,
                 duration: s.duration,
             };
-            Some(RunLogger::create(path, info, s.dt, log.force)?)
+            let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
+            if let Some(path) = &log.mcap {
+                sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
+            }
+            if let Some(live) = &log.live {
+                sinks.push(live.sink(controller.name())?);
+            }
+            let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
+            let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
+            Some(RunLogger::create(writer, info, s.dt)?)
         }
-        None => None,
+    } else {
+        None
     };
 
     let start = Instant::now();

@@ -50,7 +50,7 @@ fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOu
     let s = Scenario { urdf: urdf_path(urdf), duration: 2.0, controller: ControllerKind::Annsmc, ..Scenario::default() };
     let net = Network::random(2, 0.5, 0.5);
     let mut c = build_controller(&s, Some(&net)).unwrap();
-    let out = run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true }).unwrap();
+    let out = run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, out, s)
 }
 

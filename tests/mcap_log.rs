@@ -29,7 +29,7 @@ fn log_reads_back_and_decodes() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("run.mcap");
     let s = Scenario { duration: 2.0, ..Scenario::default() };
-    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true }).unwrap();
+    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let steps = out.tape.records.len();
     assert_eq!(steps, 2000);
 
@@ -112,7 +112,7 @@ fn logging_observes_only() {
     let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let s = Scenario { duration: 2.0, seed: 9, ..Scenario::default() };
-    let with = run(&s, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true }).unwrap();
+    let with = run(&s, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
     let without = run(&s, &LogOptions::default()).unwrap();
     assert_eq!(with.tape, without.tape);
     assert_eq!(with.report.metrics, without.report.metrics);
@@ -126,7 +126,7 @@ fn existing_log_is_not_overwritten_without_force() {
     let path = dir.join("x.mcap");
     std::fs::write(&path, b"keep me").unwrap();
     let s = Scenario { duration: 0.1, ..Scenario::default() };
-    let e = run(&s, &LogOptions { mcap: Some(path.clone()), force: false }).unwrap_err();
+    let e = run(&s, &LogOptions { mcap: Some(path.clone()), force: false, ..Default::default() }).unwrap_err();
     assert!(e.to_string().contains("x.mcap") && e.to_string().contains("--force"), "{e}");
     assert_eq!(std::fs::read(&path).unwrap(), b"keep me");
     std::fs::remove_dir_all(&dir).ok();
@@ -140,7 +140,7 @@ fn neural_controller_logs_nn_state() {
     let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
     let net = armlab::controller::Network::random(4, 0.5, 0.1);
     let mut c = armlab::run::build_controller(&s, Some(&net)).unwrap();
-    let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true }).unwrap();
+    let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&path);
     let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
     assert_eq!(nn.len(), 100, "100 Hz over 1 s");

@@ -1,12 +1,13 @@
-//! A thin MCAP file writer for Foxglove (LOGGING.md): channels are registered once, by topic,
-//! either as a foxglove protobuf message type or as JSON with a JSON schema, and messages are
-//! written at one clock, `t0_ns + round(t * 1e9)`, used for log time, publish time and every
-//! timestamp inside a message.
+//! The log writer for Foxglove (LOGGING.md): channels are registered once, by topic, either as
+//! a foxglove protobuf message type or as JSON with a JSON schema, and messages are written at
+//! one clock, `t0_ns + round(t * 1e9)`, used for log time, publish time and every timestamp
+//! inside a message. Records fan out to [`Sink`]s: an MCAP file ([`McapSink`]) and/or the live
+//! WebSocket server (`log::live`).
 //!
 //! The `mcap` defaults are kept (zstd chunks, indexes, summary, CRCs). `finish()` must be called
 //! and its error handled: `mcap`'s `Drop` discards it, and a file without its summary opens as
-//! "unindexed". [`McapFile::finish`] is idempotent and `Drop` calls it as a last resort, so a
-//! log is finalized with what it has even when a run stops on an error.
+//! "unindexed". [`LogWriter::finish`] is idempotent and [`McapSink`]'s `Drop` finishes as a last
+//! resort, so a log is finalized with what it has even when a run stops on an error.
 
 use crate::error::{Error, Result};
 use foxglove::Encode;
@@ -35,54 +36,159 @@ pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
     }
 }
 
-/// Handle to a registered channel.
+/// Handle to a registered channel (the same for every sink of a writer).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ChannelId(u16);
+pub struct ChannelId(usize);
 
-/// An open MCAP file.
-pub struct McapFile {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
-    path: PathBuf,
-    t0_ns: u64,
-    sequence: BTreeMap<u16, u32>,
-    buf: Vec<u8>,
+/// Where log records go: an MCAP file, a live Foxglove WebSocket server, or both.
+pub trait Sink {
+    /// Registers a channel and its schema; returns the sink's own channel id.
+    fn add_channel(&mut self, topic: &str, schema_name: &str, schema_encoding: &str, schema_data: &[u8], message_encoding: &str) -> Result<u16>;
+    /// Writes one message; `log_time` is the one clock (ns).
+    fn write(&mut self, channel: u16, sequence: u32, log_time: u64, data: &[u8]) -> Result<()>;
+    /// A metadata record (files only).
+    fn metadata(&mut self, _name: &str, _entries: &BTreeMap<String, String>) -> Result<()> {
+        Ok(())
+    }
+    /// An attachment (files only).
+    fn attach(&mut self, _name: &str, _media_type: &str, _log_time: u64, _data: &[u8]) -> Result<()> {
+        Ok(())
+    }
+    /// Finalizes; called once.
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
 }
 
-impl McapFile {
-    /// Creates (truncates) `path`. Refuses to overwrite an existing file unless `force`.
-    pub fn create(path: &Path, t0_ns: u64, force: bool) -> Result<Self> {
+/// An MCAP file as a [`Sink`].
+pub struct McapSink {
+    writer: Option<mcap::Writer<BufWriter<File>>>,
+    path: PathBuf,
+}
+
+impl McapSink {
+    /// Creates (truncates) `path`; refuses to overwrite an existing file unless `force`.
+    pub fn create(path: &Path, force: bool) -> Result<Self> {
         check_output_path(path, force)?;
         let file = File::create(path).map_err(|e| Error::io(path, "creating log", e))?;
         let writer = mcap::WriteOptions::new()
             .library(concat!("armlab ", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
-            .map_err(|e| Self::err(path, e))?;
-        Ok(McapFile {
+            .map_err(|e| log_err(path, e))?;
+        Ok(McapSink {
             writer: Some(writer),
             path: path.to_path_buf(),
-            t0_ns,
-            sequence: BTreeMap::new(),
-            buf: Vec::with_capacity(1024),
         })
-    }
-
-    fn err(path: &Path, e: impl std::fmt::Display) -> Error {
-        Error::Log {
-            path: path.to_path_buf(),
-            reason: e.to_string(),
-        }
     }
 
     fn writer(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>> {
         match self.writer.as_mut() {
             Some(w) => Ok(w),
-            None => Err(Self::err(&self.path, "write after finish")),
+            None => Err(log_err(&self.path, "write after finish")),
+        }
+    }
+}
+
+fn log_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Log {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+impl Sink for McapSink {
+    fn add_channel(&mut self, topic: &str, schema_name: &str, schema_encoding: &str, schema_data: &[u8], message_encoding: &str) -> Result<u16> {
+        let path = self.path.clone();
+        let w = self.writer()?;
+        let sid = w.add_schema(schema_name, schema_encoding, schema_data).map_err(|e| log_err(&path, e))?;
+        w.add_channel(sid, topic, message_encoding, &BTreeMap::new()).map_err(|e| log_err(&path, e))
+    }
+
+    fn write(&mut self, channel: u16, sequence: u32, log_time: u64, data: &[u8]) -> Result<()> {
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence,
+            log_time,
+            publish_time: log_time,
+        };
+        let path = self.path.clone();
+        self.writer()?.write_to_known_channel(&header, data).map_err(|e| log_err(&path, e))
+    }
+
+    fn metadata(&mut self, name: &str, entries: &BTreeMap<String, String>) -> Result<()> {
+        let path = self.path.clone();
+        self.writer()?
+            .write_metadata(&mcap::records::Metadata {
+                name: name.to_string(),
+                metadata: entries.clone(),
+            })
+            .map_err(|e| log_err(&path, e))
+    }
+
+    fn attach(&mut self, name: &str, media_type: &str, log_time: u64, data: &[u8]) -> Result<()> {
+        let path = self.path.clone();
+        self.writer()?
+            .attach(&mcap::Attachment {
+                log_time,
+                create_time: log_time,
+                name: name.to_string(),
+                media_type: media_type.to_string(),
+                data: std::borrow::Cow::Borrowed(data),
+            })
+            .map_err(|e| log_err(&path, e))
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        if let Some(mut w) = self.writer.take() {
+            w.finish().map_err(|e| log_err(&self.path, e))?;
+            let mut inner = w.into_inner();
+            std::io::Write::flush(&mut inner).map_err(|e| Error::io(&self.path, "flushing log", e))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for McapSink {
+    fn drop(&mut self) {
+        // Last resort when a caller returned early: the file still gets its summary.
+        let _ = self.finish();
+    }
+}
+
+/// Writes log records at one clock to every sink: channels by topic (foxglove protobuf types,
+/// JSON with a JSON schema, or raw), metadata, attachments.
+pub struct LogWriter {
+    sinks: Vec<Box<dyn Sink>>,
+    /// Per logical channel: each sink's id, and the sequence counter.
+    channels: Vec<(Vec<u16>, u32)>,
+    t0_ns: u64,
+    buf: Vec<u8>,
+    finished: bool,
+    /// What errors name.
+    label: PathBuf,
+}
+
+impl LogWriter {
+    /// A writer over `sinks`; `label` names the log in errors (the file, or the live server).
+    pub fn new(sinks: Vec<Box<dyn Sink>>, t0_ns: u64, label: PathBuf) -> Self {
+        LogWriter {
+            sinks,
+            channels: Vec::new(),
+            t0_ns,
+            buf: Vec::with_capacity(1024),
+            finished: false,
+            label,
         }
     }
 
-    /// The file being written.
-    pub fn path(&self) -> &Path {
-        &self.path
+    /// An MCAP file at `path` (refused if it exists, unless `force`).
+    pub fn create(path: &Path, t0_ns: u64, force: bool) -> Result<Self> {
+        Ok(Self::new(vec![Box::new(McapSink::create(path, force)?)], t0_ns, path.to_path_buf()))
+    }
+
+    /// What this log is called in errors.
+    pub fn label(&self) -> &Path {
+        &self.label
     }
 
     /// The log clock: nanoseconds for sim time `t` (s).
@@ -96,19 +202,21 @@ impl McapFile {
         foxglove::messages::Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
     }
 
+    /// Registers a channel with an explicit schema (e.g. ros2msg + cdr).
+    pub fn add_raw_channel(&mut self, topic: &str, schema_name: &str, schema_encoding: &str, schema_data: &[u8], message_encoding: &str) -> Result<ChannelId> {
+        let ids = self
+            .sinks
+            .iter_mut()
+            .map(|s| s.add_channel(topic, schema_name, schema_encoding, schema_data, message_encoding))
+            .collect::<Result<Vec<u16>>>()?;
+        self.channels.push((ids, 0));
+        Ok(ChannelId(self.channels.len() - 1))
+    }
+
     /// Registers a channel carrying foxglove message type `T` (protobuf).
     pub fn add_proto_channel<T: Encode>(&mut self, topic: &str) -> Result<ChannelId> {
-        let path = self.path.clone();
-        let schema = T::get_schema().ok_or_else(|| Self::err(&path, format!("no schema for {topic}")))?;
-        let encoding = T::get_message_encoding();
-        let w = self.writer()?;
-        let sid = w
-            .add_schema(&schema.name, &schema.encoding, &schema.data)
-            .map_err(|e| Self::err(&path, e))?;
-        let cid = w
-            .add_channel(sid, topic, &encoding, &BTreeMap::new())
-            .map_err(|e| Self::err(&path, e))?;
-        Ok(ChannelId(cid))
+        let schema = T::get_schema().ok_or_else(|| log_err(&self.label, format!("no schema for {topic}")))?;
+        self.add_raw_channel(topic, &schema.name, &schema.encoding, &schema.data, &T::get_message_encoding())
     }
 
     /// Registers a JSON channel with a JSON schema named `schema_name`.
@@ -116,41 +224,15 @@ impl McapFile {
         self.add_raw_channel(topic, schema_name, "jsonschema", schema.to_string().as_bytes(), "json")
     }
 
-    /// Registers a channel with an explicit schema (e.g. ros2msg + cdr).
-    pub fn add_raw_channel(
-        &mut self,
-        topic: &str,
-        schema_name: &str,
-        schema_encoding: &str,
-        schema_data: &[u8],
-        message_encoding: &str,
-    ) -> Result<ChannelId> {
-        let path = self.path.clone();
-        let w = self.writer()?;
-        let sid = w
-            .add_schema(schema_name, schema_encoding, schema_data)
-            .map_err(|e| Self::err(&path, e))?;
-        let cid = w
-            .add_channel(sid, topic, message_encoding, &BTreeMap::new())
-            .map_err(|e| Self::err(&path, e))?;
-        Ok(ChannelId(cid))
-    }
-
     /// Writes raw bytes on a channel at sim time `t`.
     pub fn write_bytes(&mut self, ch: ChannelId, t: f64, data: &[u8]) -> Result<()> {
         let ns = self.stamp(t);
-        let seq = self.sequence.entry(ch.0).or_insert(0);
+        let (ids, seq) = self.channels.get_mut(ch.0).ok_or_else(|| log_err(&self.label, "unknown channel"))?;
         *seq = seq.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id: ch.0,
-            sequence: *seq,
-            log_time: ns,
-            publish_time: ns,
-        };
-        let path = self.path.clone();
-        self.writer()?
-            .write_to_known_channel(&header, data)
-            .map_err(|e| Self::err(&path, e))
+        for (sink, id) in self.sinks.iter_mut().zip(ids.iter()) {
+            sink.write(*id, *seq, ns, data)?;
+        }
+        Ok(())
     }
 
     /// Encodes and writes a protobuf message.
@@ -159,7 +241,7 @@ impl McapFile {
         buf.clear();
         let r = msg
             .encode(&mut buf)
-            .map_err(|e| Self::err(&self.path, e))
+            .map_err(|e| log_err(&self.label, e))
             .and_then(|_| self.write_bytes(ch, t, &buf));
         self.buf = buf;
         r
@@ -170,7 +252,7 @@ impl McapFile {
         let mut buf = std::mem::take(&mut self.buf);
         buf.clear();
         let r = serde_json::to_writer(&mut buf, msg)
-            .map_err(|e| Self::err(&self.path, e))
+            .map_err(|e| log_err(&self.label, e))
             .and_then(|_| self.write_bytes(ch, t, &buf));
         self.buf = buf;
         r
@@ -178,44 +260,27 @@ impl McapFile {
 
     /// Writes a metadata record.
     pub fn write_metadata(&mut self, name: &str, entries: BTreeMap<String, String>) -> Result<()> {
-        let path = self.path.clone();
-        self.writer()?
-            .write_metadata(&mcap::records::Metadata {
-                name: name.to_string(),
-                metadata: entries,
-            })
-            .map_err(|e| Self::err(&path, e))
+        self.sinks.iter_mut().try_for_each(|s| s.metadata(name, &entries))
     }
 
     /// Attaches a file (e.g. the URDF) at sim time `t`.
     pub fn attach(&mut self, name: &str, media_type: &str, t: f64, data: &[u8]) -> Result<()> {
         let ns = self.stamp(t);
-        let path = self.path.clone();
-        self.writer()?
-            .attach(&mcap::Attachment {
-                log_time: ns,
-                create_time: ns,
-                name: name.to_string(),
-                media_type: media_type.to_string(),
-                data: std::borrow::Cow::Borrowed(data),
-            })
-            .map_err(|e| Self::err(&path, e))
+        self.sinks.iter_mut().try_for_each(|s| s.attach(name, media_type, ns, data))
     }
 
-    /// Writes the summary and closes the file. Safe to call twice.
+    /// Finalizes every sink (an MCAP gets its summary). Safe to call twice.
     pub fn finish(&mut self) -> Result<()> {
-        if let Some(mut w) = self.writer.take() {
-            w.finish().map_err(|e| Self::err(&self.path, e))?;
-            let mut inner = w.into_inner();
-            std::io::Write::flush(&mut inner).map_err(|e| Error::io(&self.path, "flushing log", e))?;
+        if self.finished {
+            return Ok(());
         }
-        Ok(())
-    }
-}
-
-impl Drop for McapFile {
-    fn drop(&mut self) {
-        // Last resort when a caller returned early; errors were reported by `finish` callers.
-        let _ = self.finish();
+        self.finished = true;
+        let mut first_err = None;
+        for s in &mut self.sinks {
+            if let Err(e) = s.finish() {
+                first_err.get_or_insert(e);
+            }
+        }
+        first_err.map_or(Ok(()), Err)
     }
 }

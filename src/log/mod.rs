@@ -1,10 +1,19 @@
-//! Logging: MCAP files for Foxglove (LOGGING.md). [`McapFile`] is the generic writer (one clock,
-//! channels by topic, checked `finish`); [`RunLogger`] is the observer that writes a run.
+//! Logging for Foxglove (LOGGING.md). [`LogWriter`] is the generic writer (one clock, channels
+//! by topic, checked `finish`) over sinks: an MCAP file, and the live WebSocket server (feature
+//! `live`); [`RunLogger`] is the observer that writes a run.
 
+#[cfg(feature = "live")]
+pub mod live;
 mod mcap_file;
 mod run_log;
 pub mod scene;
 pub mod schema;
 
-pub use mcap_file::{check_output_path, ChannelId, McapFile, DEFAULT_T0_NS};
+pub use mcap_file::{check_output_path, ChannelId, LogWriter, McapSink, Sink, DEFAULT_T0_NS};
 pub use run_log::{RunInfo, RunLogger, LAYOUT_JSON};
+
+/// Something that can take a run's records live (the WebSocket server of feature `live`).
+pub trait LiveTarget: Send + Sync {
+    /// A sink for the next run, named `run_name`; starting it clears the previous run.
+    fn sink(&self, run_name: &str) -> crate::Result<Box<dyn Sink>>;
+}

@@ -16,7 +16,7 @@
 //! Foxglove layout are attached. Adding a channel is one `add_*_channel` call in `create` and
 //! one write in `on_step`.
 
-use super::mcap_file::{ChannelId, McapFile};
+use super::mcap_file::{ChannelId, LogWriter};
 use super::scene;
 use super::schema;
 use crate::kinematics::Kinematics;
@@ -123,7 +123,7 @@ pub struct RunInfo {
 
 /// Writes a run to an MCAP file as it happens.
 pub struct RunLogger {
-    file: McapFile,
+    file: LogWriter,
     info: RunInfo,
     joint_states: ChannelId,
     controller_state: ChannelId,
@@ -144,9 +144,8 @@ pub struct RunLogger {
 }
 
 impl RunLogger {
-    /// Opens `path` and writes the run's header records.
-    pub fn create(path: &Path, info: RunInfo, dt: f64, force: bool) -> Result<Self> {
-        let mut file = McapFile::create(path, info.t0_ns, force)?;
+    /// Starts a run's log on `file` (an MCAP, a live server, or both) with its header records.
+    pub fn create(mut file: LogWriter, info: RunInfo, dt: f64) -> Result<Self> {
         let joint_states = file.add_proto_channel::<JointStates>("/joint_states")?;
         let controller_state =
             file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;

@@ -1,0 +1,103 @@
+//! The live view: a server on loopback, a WebSocket test client (foxglove.sdk.v1 subprotocol)
+//! that receives the advertised channels and at least one `/tf` message while a run is served;
+//! a second run on the same server starts a new session; the server shuts down within a bounded
+//! time. Loopback only, bounded in time.
+#![cfg(feature = "live")]
+
+mod common;
+use armlab::log::live::LiveServer;
+use armlab::log::LiveTarget;
+use armlab::run::{run, LogOptions};
+use armlab::scenario::Scenario;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tungstenite::client::IntoClientRequest;
+use tungstenite::Message;
+
+#[derive(Default, Debug)]
+struct Seen {
+    advertised: Vec<String>,
+    tf_messages: usize,
+    sessions: Vec<String>,
+}
+
+fn client(port: u16, deadline: Instant) -> Seen {
+    let mut req = format!("ws://127.0.0.1:{port}").into_client_request().unwrap();
+    req.headers_mut().insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+    let (mut ws, _) = tungstenite::connect(req).expect("connect to the live server");
+    if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
+        s.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
+    }
+    let mut seen = Seen::default();
+    while Instant::now() < deadline {
+        match ws.read() {
+            Ok(Message::Text(t)) => {
+                let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+                match v["op"].as_str() {
+                    Some("serverInfo") => seen.sessions.push(v["sessionId"].as_str().unwrap_or("").to_string()),
+                    Some("advertise") => {
+                        for ch in v["channels"].as_array().unwrap() {
+                            let topic = ch["topic"].as_str().unwrap().to_string();
+                            if topic == "/tf" {
+                                let sub = serde_json::json!({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": ch["id"]}]});
+                                ws.send(Message::Text(sub.to_string().into())).unwrap();
+                            }
+                            seen.advertised.push(topic);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Ok(Message::Binary(b)) => {
+                // opcode 1 = message data: u32 subscription id, u64 timestamp, payload.
+                if b.first() == Some(&1) && u32::from_le_bytes(b[1..5].try_into().unwrap()) == 1 {
+                    seen.tf_messages += 1;
+                }
+            }
+            Ok(_) => {}
+            Err(tungstenite::Error::Io(e)) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
+            Err(_) => break,
+        }
+        if seen.tf_messages >= 5 && seen.sessions.len() >= 3 {
+            break;
+        }
+    }
+    let _ = ws.close(None);
+    seen
+}
+
+#[test]
+fn live_server_serves_channels_and_tf_then_stops() {
+    let server = Arc::new(LiveServer::start(0, 4.0).unwrap());
+    let port = server.port();
+    assert!(port > 0);
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let c = std::thread::spawn(move || client(port, deadline));
+    while server.clients() == 0 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert_eq!(server.clients(), 1, "client did not connect");
+    let s = Scenario { duration: 1.0, ..Scenario::default() };
+    let live = Some(server.clone() as Arc<dyn LiveTarget>);
+    let t = Instant::now();
+    let first = run(&s, &LogOptions { live: live.clone(), ..Default::default() }).unwrap();
+    let paced = t.elapsed();
+    // Paced at 4x real time: a 1 s run takes about 0.25 s of wall time.
+    assert!(paced >= Duration::from_millis(200), "not paced: {paced:?}");
+    // A second run on the same server: a new session.
+    let second = run(&s, &LogOptions { live, ..Default::default() }).unwrap();
+    assert_eq!(first.report.metrics, second.report.metrics);
+    let seen = c.join().unwrap();
+    println!("client saw {} channels, {} /tf messages, sessions {:?}", seen.advertised.len(), seen.tf_messages, seen.sessions);
+    for topic in ["/tf", "/joint_states", "/controller/state", "/robot_description", "/metrics", "/reference", "/log"] {
+        assert!(seen.advertised.iter().any(|t| t == topic), "{topic} not advertised: {:?}", seen.advertised);
+    }
+    assert!(seen.tf_messages >= 1, "no /tf message received");
+    assert!(seen.sessions.len() >= 2 && seen.sessions.windows(2).any(|w| w[0] != w[1]), "no new session: {:?}", seen.sessions);
+    let server = Arc::try_unwrap(server).ok().expect("no other owner");
+    let t = Instant::now();
+    server.stop(Duration::from_secs(5));
+    assert!(t.elapsed() < Duration::from_secs(6));
+    // The port is free again.
+    assert!(std::net::TcpListener::bind(("127.0.0.1", port)).is_ok(), "port {port} still bound after stop");
+}
