@@ -139,6 +139,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
                 kinematics: crate::kinematics::Kinematics::new(arm),
                 reference: s.reference,
                 duration: s.duration,
+                log_every: s.log_every,
             };
             let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
             if let Some(path) = &log.mcap {

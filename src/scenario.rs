@@ -102,6 +102,9 @@ pub struct Scenario {
     pub max_velocity: f64,
     /// rapier solver iterations (= integration substeps) per step.
     pub solver_iterations: usize,
+    /// Steps between logged samples in the MCAP (10 = 100 Hz at dt = 1 ms; 1 = every step).
+    /// Measures are always computed on every step.
+    pub log_every: usize,
     /// Weights file for the neural controllers (trained first when absent).
     pub weights: Option<PathBuf>,
     /// The offline stage's settings.
@@ -128,6 +131,7 @@ impl Default for Scenario {
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
+            log_every: 10,
             weights: None,
             training: TrainingConfig::default(),
             adaptive: AdaptiveConfig::default(),
@@ -191,6 +195,9 @@ impl Scenario {
         nonneg("measurement_noise.qd_std", self.measurement_noise.qd_std)?;
         pos("settle_band", self.settle_band)?;
         pos("max_velocity", self.max_velocity)?;
+        if self.log_every == 0 {
+            return Err(Error::param("log_every", self.log_every, "must be at least 1 (1 = log every step)"));
+        }
         if self.solver_iterations == 0 || self.solver_iterations > 1000 {
             return Err(Error::param("solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
         }

@@ -28,7 +28,7 @@ fn log_reads_back_and_decodes() {
     let dir = std::env::temp_dir().join(format!("armlab-mcap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("run.mcap");
-    let s = Scenario { duration: 2.0, ..Scenario::default() };
+    let s = Scenario { duration: 2.0, log_every: 1, ..Scenario::default() };
     let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let steps = out.tape.records.len();
     assert_eq!(steps, 2000);
@@ -164,5 +164,22 @@ fn neural_controller_logs_nn_state() {
     let v: serde_json::Value = serde_json::from_slice(&cs[0].data).unwrap();
     assert_eq!(v["joint1"]["zeta_hat"].as_f64().unwrap(), out.tape.records[0].out.zeta_hat[0]);
     assert!(out.tape.records[0].out.zeta_hat[0] != 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn log_every_decimates_samples_not_measures() {
+    let dir = std::env::temp_dir().join(format!("armlab-every-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = Scenario { duration: 1.0, log_every: 25, ..Scenario::default() };
+    let out = run(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
+    let msgs = read_all(&dir.join("d.mcap"));
+    let js: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/joint_states").collect();
+    assert_eq!(js.len(), 40, "1000 steps / 25");
+    assert!(js.iter().enumerate().all(|(k, m)| m.log_time == armlab::log::DEFAULT_T0_NS + k as u64 * 25_000_000));
+    // The final ISE on /metrics is over every step, as in the report.
+    let last: serde_json::Value = serde_json::from_slice(&msgs.iter().filter(|m| m.channel.topic == "/metrics").last().unwrap().data).unwrap();
+    assert_eq!(last["summary"]["ise"][0].as_f64().unwrap(), out.report.metrics.ise[0]);
+    assert_eq!(out.tape.records.len(), 1000);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -12,7 +12,7 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
     let dir = std::env::temp_dir().join(format!("armlab-plot-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("smc.mcap");
-    let s = Scenario { duration: 4.0, ..Scenario::default() };
+    let s = Scenario { duration: 4.0, log_every: 1, ..Scenario::default() };
     let out = run(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
     let from_log = Trace::from_mcap(&log).unwrap();
     let from_tape = Trace::from_tape("smc", &out.tape);

@@ -73,9 +73,9 @@ pub trait Controller {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct NnState {
     /// `Wj` row-major (inputs x hidden = 5 x 5).
-    pub wj: Vec<f64>,
+    pub wj: [f64; nn::INPUTS * nn::HIDDEN],
     /// `Wk` row-major (hidden x outputs = 5 x 2).
-    pub wk: Vec<f64>,
+    pub wk: [f64; nn::HIDDEN * 2],
     pub wj_norm: f64,
     pub wk_norm: f64,
     /// Projection bounds (MB2 on |Wj|, MB on |Wk|); absent for frozen networks.
@@ -91,12 +91,21 @@ pub struct NnState {
 impl NnState {
     /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
     pub fn of(net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
-        let row_major = |m: &[f64], rows: usize, cols: usize| -> Vec<f64> {
-            (0..rows).flat_map(|r| (0..cols).map(move |c| m[c * rows + r])).collect()
-        };
+        let mut wj = [0.0; nn::INPUTS * nn::HIDDEN];
+        let mut wk = [0.0; nn::HIDDEN * 2];
+        for r in 0..nn::INPUTS {
+            for c in 0..nn::HIDDEN {
+                wj[r * nn::HIDDEN + c] = net.wj[(r, c)];
+            }
+        }
+        for r in 0..nn::HIDDEN {
+            for c in 0..2 {
+                wk[r * 2 + c] = net.wk[(r, c)];
+            }
+        }
         NnState {
-            wj: row_major(net.wj.as_slice(), nn::INPUTS, nn::HIDDEN),
-            wk: row_major(net.wk.as_slice(), nn::HIDDEN, 2),
+            wj,
+            wk,
             wj_norm: net.wj.norm(),
             wk_norm: net.wk.norm(),
             wj_bound: adaptive.map(|a| a.0 .1),

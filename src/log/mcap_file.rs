@@ -73,6 +73,11 @@ impl McapSink {
         let file = File::create(path).map_err(|e| Error::io(path, "creating log", e))?;
         let writer = mcap::WriteOptions::new()
             .library(concat!("armlab ", env!("CARGO_PKG_VERSION")))
+            // zstd level 1: ~30% faster than the default 3 at ~5% more bytes for these logs.
+            .compression_level(1)
+            // Single-threaded compression: runs are parallel already (sweeps), and the bytes
+            // must not depend on the machine's core count.
+            .compression_threads(0)
             .create(BufWriter::new(file))
             .map_err(|e| log_err(path, e))?;
         Ok(McapSink {

@@ -31,12 +31,13 @@ use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// How often the running ISE and the network state are published (steps): 100 Hz at 1 ms.
+/// At least how many steps apart the running ISE is published (100 Hz at 1 ms); every channel
+/// is also at least `log_every` steps apart.
 const METRICS_EVERY: usize = 10;
 /// Same for `/nn/state`; its projection flags say whether the projection acted on any step
 /// since the previous message.
 const NN_EVERY: usize = 10;
-/// How often the tip marker and trail are published (steps): 50 Hz at 1 ms.
+/// Same for the tip marker and trail (50 Hz at 1 ms).
 const TIP_EVERY: usize = 20;
 /// Points kept in the tip trail (4 s at 50 Hz).
 const TRAIL_POINTS: usize = 200;
@@ -119,6 +120,8 @@ pub struct RunInfo {
     /// The reference, and the run's length, for the desired tip path.
     pub reference: Reference,
     pub duration: f64,
+    /// Steps between logged samples (1 = every step).
+    pub log_every: usize,
 }
 
 /// Writes a run to an MCAP file as it happens.
@@ -245,8 +248,44 @@ impl RunLogger {
 
 impl Observer for RunLogger {
     fn on_step(&mut self, r: &StepRecord, controller: &dyn Controller) -> Result<()> {
+        use foxglove::messages::log::Level;
         let t = r.t;
         self.last_t = t;
+        let e = r.error();
+        for i in 0..2 {
+            self.ise[i] += e[i] * e[i] * self.dt;
+        }
+
+        // Events are checked every step; samples are written every `log_every` steps.
+        for j in 0..2 {
+            if r.saturated[j] != self.saturated[j] {
+                self.saturated[j] = r.saturated[j];
+                let msg = if r.saturated[j] {
+                    format!("joint {} torque saturation begins: command {:.2} N m clipped to {:.2} N m", j + 1, r.out.tau[j], r.tau[j])
+                } else {
+                    format!("joint {} torque saturation ends: command {:.2} N m within the limit", j + 1, r.out.tau[j])
+                };
+                self.event(t, Level::Warning, &msg)?;
+            }
+        }
+        let nn = if self.nn.is_some() { controller.nn_state() } else { None };
+        if let Some(state) = &nn {
+            for (k, (now, name)) in [(state.wk_projecting, "Wk (bound MB)"), (state.wj_projecting, "Wj (bound MB2)")].into_iter().enumerate() {
+                if now && !self.projecting[k] {
+                    let msg = format!("projection engaged on {name}: |Wk| = {:.3}, |Wj| = {:.3}", state.wk_norm, state.wj_norm);
+                    self.event(t, Level::Info, &msg)?;
+                }
+                self.projecting[k] = now;
+            }
+            self.projected.0 |= state.wk_projecting;
+            self.projected.1 |= state.wj_projecting;
+        }
+
+        let log_every = self.info.log_every;
+        if !r.step.is_multiple_of(log_every) {
+            return Ok(());
+        }
+        let every = |n: usize| r.step.is_multiple_of(n.max(log_every));
         let stamp = self.file.timestamp(t);
         let joints = (0..2)
             .map(|i| JointState {
@@ -264,7 +303,7 @@ impl Observer for RunLogger {
         self.file.write_proto(self.joint_states, t, &js)?;
         self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, &r.truth.q))?;
 
-        if r.step.is_multiple_of(TIP_EVERY) {
+        if every(TIP_EVERY) {
             if self.trail.len() == TRAIL_POINTS {
                 self.trail.pop_front();
             }
@@ -273,19 +312,7 @@ impl Observer for RunLogger {
             let update = scene::tip_update(stamp, &self.info.kinematics, &r.reference.q, &trail);
             self.file.write_proto(self.reference, t, &update)?;
         }
-        for j in 0..2 {
-            if r.saturated[j] != self.saturated[j] {
-                self.saturated[j] = r.saturated[j];
-                let msg = if r.saturated[j] {
-                    format!("joint {} torque saturation begins: command {:.2} N m clipped to {:.2} N m", j + 1, r.out.tau[j], r.tau[j])
-                } else {
-                    format!("joint {} torque saturation ends: command {:.2} N m within the limit", j + 1, r.out.tau[j])
-                };
-                self.event(t, foxglove::messages::log::Level::Warning, &msg)?;
-            }
-        }
 
-        let e = r.error();
         let joint = |i: usize| JointSignals {
             q: r.truth.q[i],
             qd: r.truth.qd[i],
@@ -312,17 +339,8 @@ impl Observer for RunLogger {
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        if let (Some(ch), Some(mut state)) = (self.nn, controller.nn_state()) {
-            for (k, (now, name)) in [(state.wk_projecting, "Wk (bound MB)"), (state.wj_projecting, "Wj (bound MB2)")].into_iter().enumerate() {
-                if now && !self.projecting[k] {
-                    let msg = format!("projection engaged on {name}: |Wk| = {:.3}, |Wj| = {:.3}", state.wk_norm, state.wj_norm);
-                    self.event(t, foxglove::messages::log::Level::Info, &msg)?;
-                }
-                self.projecting[k] = now;
-            }
-            self.projected.0 |= state.wk_projecting;
-            self.projected.1 |= state.wj_projecting;
-            if r.step.is_multiple_of(NN_EVERY) {
+        if let (Some(ch), Some(mut state)) = (self.nn, nn) {
+            if every(NN_EVERY) {
                 state.wk_projecting = self.projected.0;
                 state.wj_projecting = self.projected.1;
                 self.projected = (false, false);
@@ -335,10 +353,7 @@ impl Observer for RunLogger {
             }
         }
 
-        for i in 0..2 {
-            self.ise[i] += e[i] * e[i] * self.dt;
-        }
-        if r.step.is_multiple_of(METRICS_EVERY) {
+        if every(METRICS_EVERY) {
             let msg = RunningMetrics {
                 timestamp: Stamp::from(&stamp),
                 r#final: false,
