@@ -23,10 +23,57 @@ enum Command {
     Train(TrainArgs),
     /// Run SMC, NNSMC, ANNSMC and ANNSMC-literal on the same seeds: the paper's Table 1.
     Compare(CompareArgs),
+    /// Monte Carlo over plants x controllers x seeds on all cores, shardable across machines.
+    Sweep(SweepArgs),
+    /// Combine shard CSVs (files or directories) into the unsharded result and its summary.
+    Merge(MergeArgs),
     /// Draw the paper's figures from one or more run logs (MCAP), read back from the files.
     Plot(PlotArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct SweepArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// URDFs of the plants (default: the paper's arm).
+    #[arg(long = "urdfs", num_args = 1.., value_name = "URDF")]
+    urdfs: Vec<PathBuf>,
+    /// Controllers (default: all four).
+    #[arg(long = "controllers", num_args = 1.., value_enum, value_name = "CONTROLLER")]
+    controllers: Vec<ControllerKind>,
+    /// Number of evaluation seeds (1..=N).
+    #[arg(long, default_value_t = 10)]
+    seeds: u64,
+    /// Output directory (runs CSV, summary, weights cache).
+    #[arg(long, default_value = "runs/sweep")]
+    out: PathBuf,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+    /// Run only shard K of N of the work (K in 1..=N).
+    #[arg(long)]
+    shard: Option<String>,
+    /// Write one MCAP per run.
+    #[arg(long)]
+    logs: bool,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args, Debug)]
+struct MergeArgs {
+    /// Shard CSVs or directories holding runs*.csv.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Output directory for the merged runs.csv and summary.
+    #[arg(long, default_value = "runs/merged")]
+    out: PathBuf,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
@@ -405,6 +452,67 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     Ok(r.runs.iter().all(|x| x.failure.is_none()))
 }
 
+fn write_summary(dir: &std::path::Path, rows: &[armlab::sweep::Row], title: &str, force: bool) -> anyhow::Result<()> {
+    let cells = armlab::sweep::summarise(rows);
+    for name in ["summary.json", "summary.md"] {
+        armlab::log::check_output_path(&dir.join(name), force)?;
+    }
+    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&cells)? + "\n")?;
+    let md = armlab::sweep::summary_markdown(&cells, title);
+    std::fs::write(dir.join("summary.md"), &md)?;
+    println!("{md}");
+    Ok(())
+}
+
+fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
+    let base = a.scenario.resolve()?;
+    let shard = match &a.shard {
+        Some(t) => armlab::sweep::Shard::parse(t)?,
+        None => armlab::sweep::Shard::ALL,
+    };
+    let spec = armlab::sweep::SweepSpec {
+        urdfs: if a.urdfs.is_empty() { vec![base.urdf.clone()] } else { a.urdfs.clone() },
+        controllers: if a.controllers.is_empty() { ControllerKind::ALL.to_vec() } else { a.controllers.clone() },
+        seeds: (1..=a.seeds).collect(),
+        shard,
+        jobs: a.jobs,
+        out_dir: a.out.clone(),
+        logs: a.logs,
+        force: a.force,
+        base,
+    };
+    let csv = a.out.join(armlab::sweep::csv_name(shard));
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
+    armlab::log::check_output_path(&csv, a.force)?;
+    let total = spec.items().iter().filter(|i| shard.owns(i.index)).count();
+    let b = bar(total, "sweep");
+    let start = std::time::Instant::now();
+    let rows = armlab::sweep::run_sweep(&spec, &|done, _| b.set_position(done as u64))?;
+    b.finish_and_clear();
+    armlab::sweep::write_csv(&csv, &rows, a.force)?;
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    println!("armlab sweep: {} plants x {} controllers x {} seeds, shard {}/{}: {} runs ({failed} failed) in {:.2} s with {} workers",
+        spec.urdfs.len(), spec.controllers.len(), spec.seeds.len(), shard.k, shard.n, rows.len(), start.elapsed().as_secs_f64(),
+        if a.jobs == 0 { rayon::current_num_threads() } else { a.jobs });
+    println!("  rows: {}", csv.display());
+    if shard == armlab::sweep::Shard::ALL {
+        write_summary(&a.out, &rows, "armlab sweep summary", a.force)?;
+    } else {
+        println!("  (a shard: combine all shards with `armlab merge` for the summary)");
+    }
+    Ok(failed == 0)
+}
+
+fn cmd_merge(a: &MergeArgs) -> anyhow::Result<bool> {
+    let rows = armlab::sweep::merge(&a.inputs)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
+    let csv = a.out.join("runs.csv");
+    armlab::sweep::write_csv(&csv, &rows, a.force)?;
+    println!("armlab merge: {} runs from {} input(s) -> {}", rows.len(), a.inputs.len(), csv.display());
+    write_summary(&a.out, &rows, "armlab sweep summary (merged)", a.force)?;
+    Ok(true)
+}
+
 fn cmd_plot(a: &PlotArgs) -> anyhow::Result<bool> {
     let b = bar(a.logs.len() + 1, "plot");
     let mut traces = Vec::new();
@@ -431,6 +539,8 @@ fn main() -> ExitCode {
         Some(Command::Train(a)) => cmd_train(a),
         Some(Command::Compare(a)) => cmd_compare(a),
         Some(Command::Plot(a)) => cmd_plot(a),
+        Some(Command::Sweep(a)) => cmd_sweep(a),
+        Some(Command::Merge(a)) => cmd_merge(a),
         // The main job: the paper's comparison with embedded defaults, into runs/.
         None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
