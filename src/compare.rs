@@ -109,6 +109,11 @@ pub struct CompareReport {
     /// E.g. weights trained on another arm.
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// True when some runs did not complete (interrupted, diverged): the summary covers the
+    /// completed ones only.
+    #[serde(default)]
+    pub partial: bool,
+    #[serde(serialize_with = "runs_json")]
     pub runs: Vec<RunReport>,
     /// Figure files written (PNG and SVG).
     #[serde(default)]
@@ -172,6 +177,9 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         }
     };
     let training_wall_s = t_train.elapsed().as_secs_f64();
+    if weights.file.provenance.partial {
+        return Err(Error::Interrupted { t: 0.0, step: 0 });
+    }
     let warnings: Vec<String> = weights.file.mismatch_warning(&arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
     let net = weights.file.network(&weights.path)?;
 
@@ -198,7 +206,11 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress("runs", n, jobs.len());
             let trace = (seed == first_seed).then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape));
-            Ok((out.report, trace))
+            let mut report = out.report;
+            if c.needs_weights() {
+                report.weights_sha256 = Some(weights.sha256.clone());
+            }
+            Ok((report, trace))
         })
         .collect();
     let runs: Vec<(RunReport, Option<crate::plot::Trace>)> = runs.into_iter().collect::<Result<_>>()?;
@@ -245,11 +257,21 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         annsmc_vs_nnsmc_ise_reduction: ise_reduction,
         claims,
         warnings,
+        partial: runs.iter().any(|r| !r.ok()),
         runs,
         figures,
         training_wall_s,
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+fn runs_json<S: serde::Serializer>(runs: &[RunReport], s: S) -> std::result::Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(runs.len()))?;
+    for r in runs {
+        seq.serialize_element(&r.to_json())?;
+    }
+    seq.end()
 }
 
 /// The MCAP path of one run of the comparison.
@@ -305,6 +327,10 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         r.wall_s, r.training_wall_s);
     for w in &r.warnings {
         md += &format!("**Warning:** {w}\n\n");
+    }
+    if r.partial {
+        let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
+        md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
     }
     md += "## ISE (eq. 20), rad² s: mean ± standard deviation over seeds, next to the paper's Table 1\n\n";
     md += "| controller | ISE e1 | ISE e2 | paper e1 | paper e2 |\n|---|---|---|---|---|\n";

@@ -47,6 +47,10 @@ pub enum Error {
     #[error("simulation diverged at t = {t:.4} s (step {step}): {what}")]
     Diverged { t: f64, step: usize, what: String },
 
+    /// The run was interrupted (SIGINT/SIGTERM) at this step; what ran is kept.
+    #[error("interrupted at t = {t:.4} s (step {step})")]
+    Interrupted { t: f64, step: usize },
+
     /// The MCAP writer failed.
     #[error("{path}: MCAP log: {reason}")]
     Log { path: PathBuf, reason: String },

@@ -23,6 +23,7 @@ pub mod bench;
 pub mod compare;
 pub mod controller;
 pub mod error;
+pub mod interrupt;
 pub mod kinematics;
 pub mod log;
 pub mod metrics;

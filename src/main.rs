@@ -29,8 +29,20 @@ enum Command {
     Merge(MergeArgs),
     /// Draw the paper's figures from one or more run logs (MCAP), read back from the files.
     Plot(PlotArgs),
+    /// Rerun the configuration recorded in a report (compare's report.json or run's metrics
+    /// JSON) and check that the results are identical.
+    Rerun(RerunArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct RerunArgs {
+    /// report.json of `armlab compare`, or the metrics JSON of `armlab run`.
+    report: PathBuf,
+    /// Output directory for the rerun's files.
+    #[arg(long, default_value = "runs/rerun")]
+    out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -347,7 +359,7 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
         println!("  log: {}", p.display());
     }
     if let Some(p) = &metrics {
-        let json = serde_json::to_string_pretty(&output.report)?;
+        let json = serde_json::to_string_pretty(&output.report.to_json())?;
         std::fs::write(p, json + "\n").with_context(|| format!("{}: writing metrics", p.display()))?;
         println!("  metrics: {}", p.display());
     }
@@ -357,7 +369,7 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
             std::thread::sleep(std::time::Duration::from_secs(3600));
         }
     }
-    Ok(output.report.failure.is_none())
+    Ok(output.report.ok())
 }
 
 fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
@@ -407,12 +419,15 @@ fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
     armlab::log::check_output_path(&a.out, a.force)?;
     let w = train_with_bar(&s)?;
     w.save(&a.out, a.force)?;
+    if w.provenance.partial {
+        println!("armlab train: INTERRUPTED after {} of {} episodes; the weights file is marked partial", w.provenance.loss_per_episode.len(), s.training.episodes);
+    }
     println!("armlab train: {} episodes on {} (seeds {:?}), learning rate {}", s.training.episodes, s.urdf.display(), w.provenance.episode_seeds, s.training.learning_rate);
     for (i, l) in w.provenance.loss_per_episode.iter().enumerate() {
         println!("  episode {:>3}: mean |zeta_hat - zeta|^2 = {l:.4}", i + 1);
     }
     println!("  weights: {}", a.out.display());
-    Ok(true)
+    Ok(!w.provenance.partial)
 }
 
 fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
@@ -449,7 +464,7 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     std::fs::write(&report_json, serde_json::to_string_pretty(&r)? + "\n").with_context(|| format!("{}: writing report", report_json.display()))?;
     println!("{md}");
     println!("report: {} and {}; logs: {}", report_md.display(), report_json.display(), if opts.logs { a.out.join("<controller>-seed<k>.mcap").display().to_string() } else { "none".into() });
-    Ok(r.runs.iter().all(|x| x.failure.is_none()))
+    Ok(!r.partial)
 }
 
 fn write_summary(dir: &std::path::Path, rows: &[armlab::sweep::Row], title: &str, force: bool) -> anyhow::Result<()> {
@@ -513,6 +528,46 @@ fn cmd_merge(a: &MergeArgs) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+fn same_numbers(a: &armlab::run::RunReport, b: &armlab::run::RunReport) -> bool {
+    a.status == b.status && a.steps == b.steps && a.metrics == b.metrics
+}
+
+fn cmd_rerun(a: &RerunArgs) -> anyhow::Result<bool> {
+    let text = std::fs::read_to_string(&a.report).with_context(|| format!("{}: reading report", a.report.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", a.report.display()))?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
+    if v.get("claims").is_some() {
+        let old: armlab::compare::CompareReport = serde_json::from_value(v).with_context(|| format!("{}: not a compare report", a.report.display()))?;
+        if old.armlab_version != env!("CARGO_PKG_VERSION") {
+            eprintln!("armlab: warning: the report was made by armlab {}, this is {}", old.armlab_version, env!("CARGO_PKG_VERSION"));
+        }
+        // The report carries its weights file whole: rerun with exactly those weights.
+        let weights = a.out.join("weights.json");
+        old.weights.file.save(&weights, true)?;
+        let s = armlab::scenario::Scenario { weights: Some(weights), ..old.scenario.clone() };
+        let opts = armlab::compare::CompareOptions { seeds: old.seeds.clone(), out_dir: a.out.clone(), logs: false, force: true, figures: false };
+        let b = bar(4 * old.seeds.len(), "rerun");
+        let new = armlab::compare::compare(&s, &opts, &|phase, done, _| if phase == "runs" { b.set_position(done as u64) })?;
+        b.finish_and_clear();
+        let same = old.runs.iter().zip(&new.runs).filter(|(x, y)| same_numbers(x, y)).count();
+        println!("armlab rerun: {} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {same} of {} identical to the report",
+            old.runs.len(), old.scenario.urdf.display(), &old.urdf_sha256[..12], &old.weights.sha256[..12], old.seeds, old.runs.len());
+        Ok(same == old.runs.len() && old.runs.len() == new.runs.len())
+    } else {
+        let old: armlab::run::RunReport = serde_json::from_value(v).with_context(|| format!("{}: not a run report", a.report.display()))?;
+        let new = run::run(&old.scenario, &LogOptions::default())?;
+        if let (Some(want), Some(got)) = (&old.weights_sha256, &new.report.weights_sha256)
+            && want != got
+        {
+            bail!("{}: the weights file {} has changed since the report (sha256 {} now, {} then)", a.report.display(),
+                old.scenario.weights.as_ref().map(|p| p.display().to_string()).unwrap_or_default(), &got[..12], &want[..12]);
+        }
+        let same = same_numbers(&old, &new.report);
+        println!("armlab rerun: {} seed {} on {}: {}", old.controller, old.seed, old.urdf, if same { "identical to the report" } else { "DIFFERS from the report" });
+        Ok(same)
+    }
+}
+
 fn cmd_plot(a: &PlotArgs) -> anyhow::Result<bool> {
     let b = bar(a.logs.len() + 1, "plot");
     let mut traces = Vec::new();
@@ -533,6 +588,7 @@ fn cmd_plot(a: &PlotArgs) -> anyhow::Result<bool> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    armlab::interrupt::install_handler();
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a, false),
         Some(Command::Bench(a)) => cmd_bench(a),
@@ -541,18 +597,24 @@ fn main() -> ExitCode {
         Some(Command::Plot(a)) => cmd_plot(a),
         Some(Command::Sweep(a)) => cmd_sweep(a),
         Some(Command::Merge(a)) => cmd_merge(a),
+        Some(Command::Rerun(a)) => cmd_rerun(a),
         // The main job: the paper's comparison with embedded defaults, into runs/.
         None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
+    let interrupted = armlab::interrupt::requested();
     match result {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => {
-            eprintln!("armlab: the run failed (see status above); its log and metrics were kept");
+        Ok(true) if !interrupted => ExitCode::SUCCESS,
+        Ok(_) if interrupted => {
+            eprintln!("armlab: interrupted; the logs were finalized and the results written are marked partial");
+            ExitCode::from(130)
+        }
+        Ok(_) => {
+            eprintln!("armlab: a run did not complete (see its status above); its log and results were kept");
             ExitCode::FAILURE
         }
         Err(e) => {
             eprintln!("armlab: error: {e:#}");
-            ExitCode::from(2)
+            ExitCode::from(if interrupted { 130 } else { 2 })
         }
     }
 }

@@ -12,6 +12,7 @@ use crate::sim::Tape;
 
 /// Measures of one run, per joint.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Metrics {
     /// Integral of squared error (rad^2 s).
     pub ise: [f64; 2],

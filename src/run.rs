@@ -45,17 +45,47 @@ pub struct RunReport {
     pub dt_s: f64,
     /// Steps actually run (fewer than planned if the run failed).
     pub steps: usize,
-    /// "ok" or "failed".
+    /// "ok", or why it stopped early: "diverged", "interrupted", "failed" (e.g. the log).
     pub status: String,
     /// Why the run stopped early, if it did.
     pub failure: Option<String>,
-    #[serde(flatten)]
+    /// The measures. For a run that stopped early they cover the steps it ran and are not
+    /// written to its JSON (see [`RunReport::to_json`]).
+    #[serde(flatten, default)]
     pub metrics: Metrics,
+    /// SHA-256 of the weights file the controller started from (set by [`run`] and `compare`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights_sha256: Option<String>,
+    /// The resolved scenario: everything needed to rerun it (`armlab rerun`).
+    pub scenario: Scenario,
     /// Things the user should know about this run (e.g. weights trained on another arm).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
     /// Wall-clock time of the loop (s); the only non-deterministic field.
     pub wall_s: f64,
+}
+
+/// The metric keys of a report's JSON, dropped when a run stopped early.
+const METRIC_KEYS: [&str; 9] = ["ise", "settle_s", "settled", "tv_per_s", "max_abs_tau", "rms_late", "max_abs_e_tail", "tail_s", "saturated_fraction"];
+
+impl RunReport {
+    /// Whether the run completed.
+    pub fn ok(&self) -> bool {
+        self.failure.is_none()
+    }
+
+    /// The report as JSON. A run that stopped early records its failure instead of numbers:
+    /// the metric keys are left out, `partial` is true.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
+        if let (false, Some(map)) = (self.ok(), v.as_object_mut()) {
+            for k in METRIC_KEYS {
+                map.remove(k);
+            }
+            map.insert("partial".into(), true.into());
+        }
+        v
+    }
 }
 
 /// A run's report and its tape.
@@ -86,16 +116,17 @@ pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<d
 pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
     s.validate()?;
     let arm = ArmDescription::from_file(&s.urdf)?;
-    let (net, warning) = match (&s.weights, s.controller.needs_weights()) {
+    let (net, warning, hash) = match (&s.weights, s.controller.needs_weights()) {
         (Some(path), true) => {
             let (file, net) = WeightsFile::load(path)?;
-            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())))
+            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()))
         }
-        _ => (None, None),
+        _ => (None, None, None),
     };
     let mut c = build_controller(s, net.as_ref())?;
     let mut out = run_arm(s, &arm, c.as_mut(), log)?;
     out.report.warnings.extend(warning);
+    out.report.weights_sha256 = hash;
     Ok(out)
 }
 
@@ -105,6 +136,24 @@ pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions)
     s.validate()?;
     let arm = ArmDescription::from_file(&s.urdf)?;
     run_arm(s, &arm, controller, log)
+}
+
+/// The provenance and layout facts a run's log needs.
+pub fn run_info(s: &Scenario, arm: &ArmDescription, controller: &dyn Controller) -> RunInfo {
+    RunInfo {
+        controller: controller.name().to_string(),
+        joint_names: arm.joint_names().map(String::from),
+        urdf_path: arm.source.clone(),
+        urdf_text: arm.text.clone(),
+        urdf_hash: arm.hash(),
+        scenario_json: serde_json::to_string(s).unwrap_or_default(),
+        t0_ns: DEFAULT_T0_NS,
+        has_nn: controller.nn_state().is_some(),
+        kinematics: crate::kinematics::Kinematics::new(arm),
+        reference: s.reference,
+        duration: s.duration,
+        log_every: s.log_every,
+    }
 }
 
 /// Runs a scenario on an already loaded arm.
@@ -127,20 +176,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
     };
     let mut logger = if log.mcap.is_some() || log.live.is_some() {
         {
-            let info = RunInfo {
-                controller: controller.name().to_string(),
-                joint_names: arm.joint_names().map(String::from),
-                urdf_path: arm.source.clone(),
-                urdf_text: arm.text.clone(),
-                urdf_hash: arm.hash(),
-                scenario_json: serde_json::to_string(s).unwrap_or_default(),
-                t0_ns: DEFAULT_T0_NS,
-                has_nn: controller.nn_state().is_some(),
-                kinematics: crate::kinematics::Kinematics::new(arm),
-                reference: s.reference,
-                duration: s.duration,
-                log_every: s.log_every,
-            };
+            let info = run_info(s, arm, controller);
             let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
             if let Some(path) = &log.mcap {
                 sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
@@ -165,6 +201,12 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
 
     let metrics = metrics::compute(&outcome.tape, s.settle_band, metrics::DEFAULT_TAIL_S);
     let failure = outcome.failure.as_ref().map(Error::to_string);
+    let status = match &outcome.failure {
+        None => "ok",
+        Some(Error::Diverged { .. }) => "diverged",
+        Some(Error::Interrupted { .. }) => "interrupted",
+        Some(_) => "failed",
+    };
     if let Some(l) = logger {
         l.finish(Some(&metrics), failure.as_deref())?;
     }
@@ -177,9 +219,11 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         duration_s: s.duration,
         dt_s: s.dt,
         steps: outcome.tape.records.len(),
-        status: if failure.is_some() { "failed" } else { "ok" }.to_string(),
+        status: status.to_string(),
         failure,
         metrics,
+        weights_sha256: None,
+        scenario: s.clone(),
         warnings: Vec::new(),
         wall_s,
     };

@@ -128,6 +128,12 @@ pub fn simulate(
     let mut measured = measure(&truth, 0.0);
     for step in 0..cfg.steps {
         let t = step as f64 * dt;
+        if crate::interrupt::requested() {
+            return RunOutcome {
+                tape,
+                failure: Some(Error::Interrupted { t, step }),
+            };
+        }
         let reference = cfg.reference.at(t);
         let out = controller.control(&measured, &reference);
         let tau = out.tau.zip_map(&cfg.effort, |u, lim| u.clamp(-lim, lim));

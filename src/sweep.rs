@@ -336,10 +336,8 @@ pub fn merge(inputs: &[PathBuf]) -> Result<Vec<Row>> {
     let mut by_index: BTreeMap<usize, Row> = BTreeMap::new();
     for f in &files {
         for r in read_csv(f)? {
-            if let Some(prev) = by_index.get(&r.index) {
-                if *prev != r {
-                    return Err(Error::param("merge", f.display(), format!("run {} differs from the same run in another file", r.index)));
-                }
+            if by_index.get(&r.index).is_some_and(|prev| *prev != r) {
+                return Err(Error::param("merge", f.display(), format!("run {} differs from the same run in another file", r.index)));
             }
             by_index.insert(r.index, r);
         }
@@ -350,6 +348,10 @@ pub fn merge(inputs: &[PathBuf]) -> Result<Vec<Row>> {
 /// The summary as Markdown.
 pub fn summary_markdown(cells: &[Cell], title: &str) -> String {
     let mut md = format!("# {title}\n\nMean ± standard deviation [95% interval of the mean], joint 1 / joint 2; failed runs are counted, not averaged.\n\n");
+    let failed: usize = cells.iter().map(|c| c.failed).sum();
+    if failed > 0 {
+        md += &format!("**PARTIAL:** {failed} run(s) did not complete (see the status column of the CSV).\n\n");
+    }
     md += "| plant | controller | runs | failed | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|\n";
     let fmt = |s: &MetricSummary, j: usize| {
         format!("{} ± {} [{}, {}]", crate::compare::sig(s.mean[j]), crate::compare::sig(s.std[j]), crate::compare::sig(s.ci95[j][0]), crate::compare::sig(s.ci95[j][1]))

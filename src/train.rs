@@ -82,6 +82,9 @@ pub struct Provenance {
     pub dt: f64,
     pub duration: f64,
     pub disturbance: f64,
+    /// True when training was interrupted: fewer episodes than configured were completed.
+    #[serde(default)]
+    pub partial: bool,
 }
 
 /// A weights file: the network and its provenance.
@@ -199,6 +202,13 @@ pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize,
         let seed = cfg.seed_base + episode as u64;
         let ep = Scenario { seed, ..s.clone() };
         let out = run_arm(&ep, &arm, &mut ctl, &LogOptions::default())?;
+        if out.report.status == "interrupted" {
+            if episode == 0 {
+                return Err(Error::Interrupted { t: out.report.steps as f64 * s.dt, step: out.report.steps });
+            }
+            // Keep the episodes that completed; the file says it is partial.
+            break;
+        }
         if let Some(f) = &out.report.failure {
             return Err(Error::Diverged {
                 t: out.tape.records.last().map_or(0.0, |r| r.t),
@@ -215,7 +225,9 @@ pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize,
         losses.push(loss);
         progress(episode, loss);
     }
+    let partial = losses.len() < cfg.episodes;
     let provenance = Provenance {
+        partial,
         urdf: arm.source.clone(),
         urdf_sha256: arm.hash(),
         plant: s.plant.as_str().into(),

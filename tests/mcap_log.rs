@@ -178,7 +178,7 @@ fn log_every_decimates_samples_not_measures() {
     assert_eq!(js.len(), 40, "1000 steps / 25");
     assert!(js.iter().enumerate().all(|(k, m)| m.log_time == armlab::log::DEFAULT_T0_NS + k as u64 * 25_000_000));
     // The final ISE on /metrics is over every step, as in the report.
-    let last: serde_json::Value = serde_json::from_slice(&msgs.iter().filter(|m| m.channel.topic == "/metrics").last().unwrap().data).unwrap();
+    let last: serde_json::Value = serde_json::from_slice(&msgs.iter().rfind(|m| m.channel.topic == "/metrics").unwrap().data).unwrap();
     assert_eq!(last["summary"]["ise"][0].as_f64().unwrap(), out.report.metrics.ise[0]);
     assert_eq!(out.tape.records.len(), 1000);
     std::fs::remove_dir_all(&dir).ok();

@@ -74,6 +74,7 @@ fn sample_file() -> WeightsFile {
         dt: 0.001,
         duration: 20.0,
         disturbance: 1.0,
+        partial: false,
     };
     WeightsFile::new(&Network::random(3, 0.5, 0.1), p)
 }

@@ -339,8 +339,8 @@ impl Observer for RunLogger {
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        if let (Some(ch), Some(mut state)) = (self.nn, nn) {
-            if every(NN_EVERY) {
+        if let (Some(ch), Some(mut state), true) = (self.nn, nn, every(NN_EVERY)) {
+            {
                 state.wk_projecting = self.projected.0;
                 state.wj_projecting = self.projected.1;
                 self.projected = (false, false);

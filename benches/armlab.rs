@@ -1,0 +1,146 @@
+//! Benchmarks (`cargo bench`): the plant step alone; each controller's step; the network's
+//! forward pass and backpropagation; logging per step; the closed-loop step with and without
+//! logging; a 20 s paper run end to end; a sweep's throughput with 1 and 2 workers.
+//! `armlab bench` prints the headline figures and the targets' ratios from one run.
+
+use armlab::controller::nn::{input, Network};
+use armlab::controller::Measurement;
+use armlab::log::{LogWriter, RunLogger, DEFAULT_T0_NS};
+use armlab::plant::{JointState, PlantKind};
+use armlab::reference::Reference;
+use armlab::run::{build_controller, run_arm, run_info, LogOptions};
+use armlab::scenario::{ControllerKind, Scenario};
+use armlab::sim::{Observer, StepRecord};
+use armlab::sweep::{run_sweep, Shard, SweepSpec};
+use armlab::urdf::ArmDescription;
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use nalgebra::Vector2;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn arm() -> ArmDescription {
+    ArmDescription::from_file("urdf/two_link.urdf").unwrap()
+}
+
+fn net() -> Network {
+    Network::random(1, 0.5, 0.5)
+}
+
+fn plant_step(c: &mut Criterion) {
+    let arm = arm();
+    let mut p = PlantKind::Rapier.build(&arm, 1e-3, armlab::plant::DEFAULT_SOLVER_ITERATIONS).unwrap();
+    p.set_state(&JointState::default());
+    let mut k = 0.0f64;
+    c.bench_function("plant step (rapier)", |b| {
+        b.iter(|| {
+            k += 1e-3;
+            p.step(black_box(&Vector2::new(20.0 * k.cos(), 3.0 * (2.0 * k).sin())));
+        })
+    });
+    let mut a = PlantKind::Analytic.build(&arm, 1e-3, 1).unwrap();
+    a.set_state(&JointState::default());
+    c.bench_function("plant step (analytic RK4)", |b| b.iter(|| a.step(black_box(&Vector2::new(20.0, 3.0)))));
+}
+
+fn controller_step(c: &mut Criterion) {
+    let r = Reference::default().at(1.0);
+    let m = Measurement { t: 1.0, q: r.q + Vector2::new(0.01, -0.02), qd: r.qd };
+    let next = Measurement { t: 1.001, ..m };
+    for kind in ControllerKind::ALL {
+        let s = Scenario { controller: kind, ..Scenario::default() };
+        let mut ctl = build_controller(&s, Some(&net())).unwrap();
+        c.bench_function(&format!("controller step ({})", kind.as_str()), |b| {
+            b.iter(|| {
+                let out = ctl.control(black_box(&m), black_box(&r));
+                ctl.observe(&m, &out.tau, &next);
+                out.tau
+            })
+        });
+    }
+}
+
+fn network(c: &mut Criterion) {
+    let mut n = net();
+    let x = input(&Vector2::new(0.3, 0.2), &Vector2::new(-0.1, 0.4));
+    let t = Vector2::new(1.0, -2.0);
+    c.bench_function("nn forward", |b| b.iter(|| n.forward(black_box(&x))));
+    c.bench_function("nn backprop + sgd step", |b| b.iter(|| n.sgd_step(black_box(&x), &t, 1e-6)));
+}
+
+fn logging(c: &mut Criterion) {
+    let arm = arm();
+    let dir = std::env::temp_dir().join("armlab-bench");
+    std::fs::create_dir_all(&dir).unwrap();
+    for log_every in [1usize, 10] {
+        let s = Scenario { controller: ControllerKind::Annsmc, log_every, ..Scenario::default() };
+        let ctl = build_controller(&s, Some(&net())).unwrap();
+        let info = run_info(&s, &arm, ctl.as_ref());
+        let writer = LogWriter::create(&dir.join(format!("log{log_every}.mcap")), DEFAULT_T0_NS, true).unwrap();
+        let mut logger = RunLogger::create(writer, info, s.dt).unwrap();
+        let mut rec = StepRecord { t: 0.0, ..Default::default() };
+        c.bench_function(&format!("logging per step (annsmc, log_every {log_every})"), |b| {
+            b.iter(|| {
+                rec.step += 1;
+                rec.t = rec.step as f64 * 1e-3;
+                logger.on_step(black_box(&rec), ctl.as_ref()).unwrap();
+            })
+        });
+        logger.finish(None, None).unwrap();
+    }
+}
+
+fn closed_loop(c: &mut Criterion) {
+    let arm = arm();
+    let dir = std::env::temp_dir().join("armlab-bench");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut g = c.benchmark_group("closed loop");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    let s = Scenario { controller: ControllerKind::Annsmc, duration: 2.0, ..Scenario::default() };
+    g.throughput(Throughput::Elements(s.steps() as u64));
+    for (name, log) in [("annsmc 2 s, no log", None), ("annsmc 2 s, MCAP log", Some(dir.join("loop.mcap")))] {
+        g.bench_function(name, |b| {
+            b.iter_batched(
+                || build_controller(&s, Some(&net())).unwrap(),
+                |mut ctl| run_arm(&s, &arm, ctl.as_mut(), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps,
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    let paper = Scenario { controller: ControllerKind::Annsmc, ..Scenario::default() };
+    g.throughput(Throughput::Elements(paper.steps() as u64));
+    g.bench_function("paper run 20 s end to end (annsmc, MCAP log)", |b| {
+        b.iter_batched(
+            || build_controller(&paper, Some(&net())).unwrap(),
+            |mut ctl| run_arm(&paper, &arm, ctl.as_mut(), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps,
+            BatchSize::LargeInput,
+        )
+    });
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join("armlab-bench-sweep");
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    for jobs in [1usize, 2] {
+        let spec = SweepSpec {
+            base: Scenario { duration: 2.0, ..Scenario::default() },
+            urdfs: vec!["urdf/two_link.urdf".into()],
+            controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
+            seeds: (1..=4).collect(),
+            shard: Shard::ALL,
+            jobs,
+            out_dir: dir.clone(),
+            logs: false,
+            force: true,
+        };
+        // Warm the weights cache so the benchmark measures runs, not training.
+        run_sweep(&spec, &|_, _| {}).unwrap();
+        g.throughput(Throughput::Elements(8));
+        g.bench_function(format!("8 runs of 2 s, {jobs} worker(s)"), |b| b.iter(|| run_sweep(&spec, &|_, _| {}).unwrap().len()));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, plant_step, controller_step, network, logging, closed_loop, sweep);
+criterion_main!(benches);

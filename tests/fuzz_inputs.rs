@@ -1,0 +1,145 @@
+//! Property tests over the two text loaders a user feeds (the URDF and the scenario): over a
+//! few thousand mutated inputs each, the loaders return a value or a named error and never
+//! panic; an accepted URDF builds an engine that steps. (`fuzz/` has a cargo-fuzz target for
+//! longer campaigns.)
+
+mod common;
+use armlab::plant::{JointState, Plant, RapierPlant};
+use armlab::scenario::Scenario;
+use armlab::urdf::ArmDescription;
+use armlab::Error;
+use nalgebra::Vector2;
+use proptest::prelude::*;
+
+fn shipped() -> Vec<String> {
+    ["two_link.urdf", "two_link_payload.urdf", "two_link_long2.urdf"]
+        .iter()
+        .map(|f| std::fs::read_to_string(common::urdf_path(f)).unwrap())
+        .collect()
+}
+
+#[derive(Debug, Clone)]
+enum Mutation {
+    Number(usize, &'static str),
+    DeleteLine(usize),
+    DuplicateLine(usize),
+    Truncate(usize),
+    Byte(usize, u8),
+}
+
+const NUMBERS: [&str; 12] = ["NaN", "inf", "-inf", "-1", "0", "1e308", "-1e-300", "abc", "", "1 2", "0.5 0.5", "1e-12"];
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        (any::<usize>(), prop::sample::select(NUMBERS.to_vec())).prop_map(|(i, v)| Mutation::Number(i, v)),
+        any::<usize>().prop_map(Mutation::DeleteLine),
+        any::<usize>().prop_map(Mutation::DuplicateLine),
+        any::<usize>().prop_map(Mutation::Truncate),
+        (any::<usize>(), 32u8..127).prop_map(|(i, b)| Mutation::Byte(i, b)),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    if text.is_empty() {
+        return String::new();
+    }
+    match m {
+        Mutation::Number(i, v) => {
+            // Replace the i-th quoted attribute value that starts with a digit or '-'.
+            let spans: Vec<(usize, usize)> = text
+                .match_indices('"')
+                .collect::<Vec<_>>()
+                .chunks(2)
+                .filter(|c| c.len() == 2)
+                .map(|c| (c[0].0 + 1, c[1].0))
+                .filter(|(a, b)| b > a && text[*a..*b].starts_with(|ch: char| ch.is_ascii_digit() || ch == '-'))
+                .collect();
+            if spans.is_empty() {
+                return text.to_string();
+            }
+            let (a, b) = spans[i % spans.len()];
+            format!("{}{v}{}", &text[..a], &text[b..])
+        }
+        Mutation::DeleteLine(i) | Mutation::DuplicateLine(i) => {
+            let mut lines: Vec<&str> = text.lines().collect();
+            if lines.is_empty() {
+                return text.to_string();
+            }
+            let k = i % lines.len();
+            if matches!(m, Mutation::DeleteLine(_)) {
+                lines.remove(k);
+            } else {
+                lines.insert(k, lines[k]);
+            }
+            lines.join("\n")
+        }
+        Mutation::Truncate(i) => {
+            let k = i % text.len();
+            text.char_indices().map(|(p, _)| p).take_while(|p| *p <= k).last().map_or(String::new(), |p| text[..p].to_string())
+        }
+        Mutation::Byte(i, b) => {
+            let mut bytes = text.as_bytes().to_vec();
+            let k = i % bytes.len();
+            bytes[k] = *b;
+            String::from_utf8(bytes).unwrap_or_else(|_| text.to_string())
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
+
+    #[test]
+    fn urdf_loader_never_panics(which in 0usize..3, muts in prop::collection::vec(mutation(), 1..4)) {
+        let mut text = shipped()[which].clone();
+        for m in &muts {
+            text = apply(&text, m);
+        }
+        match ArmDescription::from_urdf_str(&text, "fuzz.urdf") {
+            Ok(arm) => {
+                // Accepted: finite, positive, planar; the engine builds and steps.
+                let mut p = RapierPlant::new(&arm, 1e-3).expect("a validated arm builds");
+                p.set_state(&JointState::default());
+                for _ in 0..5 {
+                    p.step(&Vector2::new(1.0, -1.0));
+                }
+            }
+            Err(e) => {
+                prop_assert!(matches!(e, Error::UrdfParse { .. } | Error::UrdfInvalid { .. }), "unexpected kind {e:?}");
+                prop_assert!(e.to_string().starts_with("fuzz.urdf"), "error does not name the file: {e}");
+            }
+        }
+    }
+}
+
+const KEYS: [&str; 16] = [
+    "dt", "duration", "seed", "disturbance", "settle_band", "max_velocity", "solver_iterations", "log_every", "controller", "plant",
+    "gains.beta", "gains.delta", "gains.k", "initial.q", "training.episodes", "bogus",
+];
+const VALUES: [&str; 14] = ["-1.0", "0.0", "0.001", "1e9", "20.0", "\"smc\"", "\"pid\"", "[1.0]", "[1.0, 2.0]", "true", "nan", "inf", "3", "-7"];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
+
+    #[test]
+    fn scenario_loader_never_panics(pairs in prop::collection::vec((prop::sample::select(KEYS.to_vec()), prop::sample::select(VALUES.to_vec())), 0..5)) {
+        let mut top = String::new();
+        let mut tables: std::collections::BTreeMap<&str, String> = Default::default();
+        for (k, v) in &pairs {
+            match k.split_once('.') {
+                Some((t, f)) => tables.entry(t).or_default().push_str(&format!("{f} = {v}\n")),
+                None => top.push_str(&format!("{k} = {v}\n")),
+            }
+        }
+        for (t, body) in &tables {
+            top.push_str(&format!("[{t}]\n{body}"));
+        }
+        match Scenario::from_toml_str(&top, "fuzz.toml") {
+            Ok(s) => {
+                prop_assert!(s.validate().is_ok());
+                prop_assert!(s.steps() >= 1);
+            }
+            Err(e) => prop_assert!(matches!(e, Error::ScenarioParse { .. } | Error::InvalidParameter { .. }), "unexpected kind {e:?}"),
+        }
+    }
+}

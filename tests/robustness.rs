@@ -1,0 +1,135 @@
+//! Nothing breaks silently: a diverging run stops with an error that says when and where, its
+//! log is finalized with every step up to it and a `/log` event, and its JSON records the
+//! failure instead of numbers; runs reproduce byte for byte (MCAP included), independent of the
+//! thread count; `armlab rerun` reproduces a report from the report alone.
+
+mod common;
+use armlab::controller::{ControlOutput, Controller, Measurement};
+use armlab::reference::RefPoint;
+use armlab::run::{run, run_with, LogOptions};
+use armlab::scenario::{ControllerKind, Scenario};
+use armlab::sweep::{run_sweep, Shard, SweepSpec};
+use common::urdf_path;
+use foxglove::Decode;
+use std::process::Command;
+
+fn read_all(path: &std::path::Path) -> Vec<mcap::Message<'static>> {
+    let opts = mcap::sans_io::LinearReaderOptions::default()
+        .with_validate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true);
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    mcap::io::MessageReader::new_with_options(file, opts).map(|m| m.expect("CRC-checked read")).collect()
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("armlab-rob-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn divergence_stops_with_when_and_where_and_keeps_the_log() {
+    let dir = tmp("div");
+    let path = dir.join("div.mcap");
+    // A speed bound the first transient exceeds: the run must stop there.
+    let s = Scenario { max_velocity: 0.5, log_every: 1, ..Scenario::default() };
+    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let r = &out.report;
+    assert_eq!(r.status, "diverged");
+    let f = r.failure.as_deref().unwrap();
+    assert!(f.contains("diverged at t = ") && f.contains("joint") && f.contains("max_velocity = 0.5"), "{f}");
+    assert!(r.steps > 10 && r.steps < 20_000, "stopped at {}", r.steps);
+    let json = r.to_json();
+    assert!(json.get("ise").is_none() && json["partial"] == true && json["status"] == "diverged", "{json}");
+    // The log holds every step up to the failure, finalized, with the event.
+    let msgs = read_all(&path);
+    let js = msgs.iter().filter(|m| m.channel.topic == "/joint_states").count();
+    assert_eq!(js, r.steps);
+    let events: Vec<String> = msgs
+        .iter()
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| foxglove::messages::Log::decode(&m.data[..]).unwrap().message)
+        .collect();
+    assert!(events.last().unwrap().contains("run stopped: simulation diverged"), "{events:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+struct NanController;
+impl Controller for NanController {
+    fn name(&self) -> &str {
+        "nan"
+    }
+    fn control(&mut self, m: &Measurement, _r: &RefPoint) -> ControlOutput {
+        let mut out = ControlOutput::default();
+        out.tau[0] = if m.t > 0.5 { f64::NAN } else { 1.0 };
+        out
+    }
+}
+
+#[test]
+fn non_finite_command_is_a_named_divergence() {
+    let s = Scenario { duration: 2.0, ..Scenario::default() };
+    let out = run_with(&s, &mut NanController, &LogOptions::default()).unwrap();
+    assert_eq!(out.report.status, "diverged");
+    let f = out.report.failure.unwrap();
+    assert!(f.contains("non-finite torque") && f.contains("t = 0.501"), "{f}");
+    assert_eq!(out.report.steps, 501);
+}
+
+#[test]
+fn same_inputs_give_byte_identical_logs_whatever_the_threads() {
+    let dir = tmp("bytes");
+    let s = Scenario { duration: 2.0, seed: 3, ..Scenario::default() };
+    for k in ["a", "b"] {
+        run(&s, &LogOptions { mcap: Some(dir.join(format!("{k}.mcap"))), force: true, ..Default::default() }).unwrap();
+    }
+    let a = std::fs::read(dir.join("a.mcap")).unwrap();
+    assert_eq!(a, std::fs::read(dir.join("b.mcap")).unwrap(), "same run, different bytes");
+    // A sweep with logs on 1 and 2 workers writes identical files.
+    for jobs in [1, 2] {
+        let spec = SweepSpec {
+            base: Scenario { duration: 1.0, ..Scenario::default() },
+            urdfs: vec![urdf_path("two_link.urdf")],
+            controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
+            seeds: vec![1, 2],
+            shard: Shard::ALL,
+            jobs,
+            out_dir: dir.join(format!("jobs{jobs}")),
+            logs: true,
+            force: true,
+        };
+        run_sweep(&spec, &|_, _| {}).unwrap();
+    }
+    for name in ["two_link-smc-seed1.mcap", "two_link-annsmc-seed2.mcap"] {
+        let x = std::fs::read(dir.join("jobs1").join(name)).unwrap();
+        let y = std::fs::read(dir.join("jobs2").join(name)).unwrap();
+        assert!(x == y, "{name} differs between 1 and 2 workers");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn rerun_reproduces_a_run_report() {
+    let dir = tmp("rerun");
+    let exe = env!("CARGO_BIN_EXE_armlab");
+    let m = dir.join("m.json");
+    let o = Command::new(exe)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["run", "--duration", "2", "--seed", "5", "--no-log", "--metrics", m.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    for key in ["armlab_version", "urdf_sha256", "seed", "scenario"] {
+        assert!(!v[key].is_null() || key == "armlab_version", "report lacks {key}");
+    }
+    let o = Command::new(exe)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["rerun", m.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && out.contains("identical to the report"), "{out} {}", String::from_utf8_lossy(&o.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}
