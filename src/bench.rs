@@ -1,71 +1,159 @@
-//! Headline cost figures for a user's machine (`armlab bench`): the median cost per step of the
-//! plant alone, and of the closed loop without and with the MCAP log, over repeated 20 s paper
-//! runs. Medians over repeats, because shared machines are noisy; ratios from the same run.
+//! Headline cost figures for a user's machine (`armlab bench`), with the targets of the
+//! project: medians over repeats (shared machines are noisy), ratios from the same run.
+//!
+//! - the plant step alone, and the closed-loop step (ANNSMC) without and with the MCAP log:
+//!   target closed-loop-with-log / plant <= 1.15;
+//! - a 20 s paper run end to end (ANNSMC, MCAP log): target <= 0.2 s (100x real time);
+//! - a sweep's throughput with 1 and 2 workers: target ratio >= 1.7;
+//! - the paper comparison as `cargo run --release` runs it (training, 12 runs, logs,
+//!   figures): target <= 5 s, peak memory <= 200 MB.
+//!
+//! `cargo bench` (criterion, `benches/armlab.rs`) has the finer-grained benchmarks.
 
-use crate::controller::Smc;
+use crate::compare::{compare, CompareOptions};
+use crate::controller::Network;
 use crate::error::Result;
 use crate::plant::{JointState, PlantKind};
-use crate::run::{run_arm, LogOptions};
-use crate::scenario::Scenario;
+use crate::run::{build_controller, run_arm, LogOptions};
+use crate::scenario::{ControllerKind, Scenario};
+use crate::sweep::{run_sweep, Shard, SweepSpec};
 use crate::urdf::ArmDescription;
 use nalgebra::Vector2;
 use std::path::Path;
 use std::time::Instant;
 
-/// One measured figure: median and spread (min, max) of the per-step cost over repeats.
+/// One measured figure: median and spread (min, max) over repeats, in `unit`.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Figure {
     pub name: String,
-    pub median_us: f64,
-    pub min_us: f64,
-    pub max_us: f64,
+    pub unit: &'static str,
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
     pub repeats: usize,
 }
 
-fn figure(name: &str, mut samples_us: Vec<f64>) -> Figure {
-    samples_us.sort_by(f64::total_cmp);
+fn figure(name: &str, unit: &'static str, mut samples: Vec<f64>) -> Figure {
+    samples.sort_by(f64::total_cmp);
     Figure {
         name: name.to_string(),
-        median_us: samples_us[samples_us.len() / 2],
-        min_us: samples_us[0],
-        max_us: samples_us[samples_us.len() - 1],
-        repeats: samples_us.len(),
+        unit,
+        median: samples[samples.len() / 2],
+        min: samples[0],
+        max: samples[samples.len() - 1],
+        repeats: samples.len(),
     }
 }
 
-/// Measures the headline figures on scenario `s` (its URDF), `repeats` times each. Logs go to
-/// `scratch` (a directory), one file overwritten per repeat.
-pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<Vec<Figure>> {
+/// A target and whether this run met it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Target {
+    pub what: String,
+    pub value: f64,
+    pub limit: String,
+    pub met: bool,
+}
+
+/// What `armlab bench` reports.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BenchReport {
+    pub figures: Vec<Figure>,
+    pub targets: Vec<Target>,
+}
+
+fn time<T>(f: impl FnOnce() -> Result<T>) -> Result<(f64, T)> {
+    let t = Instant::now();
+    let v = f()?;
+    Ok((t.elapsed().as_secs_f64(), v))
+}
+
+/// Peak resident memory of this process so far (MB), from /proc (Linux); `None` elsewhere.
+pub fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Measures everything on scenario `s` (its URDF), `repeats` times each; files go to `scratch`.
+pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchReport> {
     let arm = ArmDescription::from_file(&s.urdf)?;
     let steps = s.steps();
-    let mut plant_us = Vec::new();
-    let mut loop_us = Vec::new();
-    let mut logged_us = Vec::new();
+    let net = Network::random(1, 0.5, 0.5);
+    let ann = Scenario { controller: ControllerKind::Annsmc, ..s.clone() };
     let log_path = scratch.join("armlab-bench.mcap");
+    let (mut plant_us, mut loop_us, mut logged_us, mut paper_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..repeats.max(1) {
         let mut plant = PlantKind::Rapier.build(&arm, s.dt, s.solver_iterations)?;
         plant.set_state(&JointState::default());
-        let start = Instant::now();
-        for k in 0..steps {
-            let t = k as f64 * s.dt;
-            plant.step(&Vector2::new(20.0 * (t).cos(), 3.0 * (2.0 * t).sin()));
-        }
-        plant_us.push(start.elapsed().as_secs_f64() * 1e6 / steps as f64);
+        let (t, _) = time(|| {
+            for k in 0..steps {
+                let t = k as f64 * s.dt;
+                plant.step(&Vector2::new(20.0 * t.cos(), 3.0 * (2.0 * t).sin()));
+            }
+            Ok(())
+        })?;
+        plant_us.push(t * 1e6 / steps as f64);
 
-        let mut c = Smc::new(s.nominal, s.gains);
-        let start = Instant::now();
-        run_arm(s, &arm, &mut c, &LogOptions::default())?;
-        loop_us.push(start.elapsed().as_secs_f64() * 1e6 / steps as f64);
+        let mut c = build_controller(&ann, Some(&net))?;
+        let (t, _) = time(|| run_arm(&ann, &arm, c.as_mut(), &LogOptions::default()))?;
+        loop_us.push(t * 1e6 / steps as f64);
 
-        let mut c = Smc::new(s.nominal, s.gains);
-        let start = Instant::now();
-        run_arm(s, &arm, &mut c, &LogOptions { mcap: Some(log_path.clone()), force: true, ..Default::default() })?;
-        logged_us.push(start.elapsed().as_secs_f64() * 1e6 / steps as f64);
+        let mut c = build_controller(&ann, Some(&net))?;
+        let log = LogOptions { mcap: Some(log_path.clone()), force: true, ..Default::default() };
+        let (t, _) = time(|| run_arm(&ann, &arm, c.as_mut(), &log))?;
+        logged_us.push(t * 1e6 / steps as f64);
+        paper_s.push(t);
     }
     std::fs::remove_file(&log_path).ok();
-    Ok(vec![
-        figure("plant step (rapier, alone)", plant_us),
-        figure("closed loop step, smc, no log", loop_us),
-        figure("closed loop step, smc, MCAP log", logged_us),
-    ])
+
+    // Sweep throughput: 8 runs of 5 s (SMC and ANNSMC), weights cached beforehand.
+    let mut throughput = Vec::new();
+    for jobs in [1usize, 2] {
+        let spec = SweepSpec {
+            base: Scenario { duration: 5.0, ..s.clone() },
+            urdfs: vec![s.urdf.clone()],
+            controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
+            seeds: (1..=4).collect(),
+            shard: Shard::ALL,
+            jobs,
+            out_dir: scratch.join("armlab-bench-sweep"),
+            logs: false,
+            force: true,
+        };
+        run_sweep(&spec, &|_, _| {})?;
+        let mut rates = Vec::new();
+        for _ in 0..repeats.clamp(1, 5) {
+            let (t, rows) = time(|| run_sweep(&spec, &|_, _| {}))?;
+            rates.push(rows.len() as f64 / t);
+        }
+        throughput.push(figure(&format!("sweep throughput, {jobs} worker(s)"), "runs/s", rates));
+    }
+    std::fs::remove_dir_all(scratch.join("armlab-bench-sweep")).ok();
+
+    // The main job, as `cargo run --release` runs it.
+    let out_dir = scratch.join("armlab-bench-compare");
+    let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: out_dir.clone(), logs: true, force: true, figures: true };
+    let paper = Scenario { weights: None, ..s.clone() };
+    let (compare_s, _) = time(|| compare(&paper, &opts, &|_, _, _| {}))?;
+    std::fs::remove_dir_all(&out_dir).ok();
+    let rss = peak_rss_mb().unwrap_or(f64::NAN);
+
+    let plant = figure("plant step (rapier, alone)", "us", plant_us);
+    let bare = figure("closed-loop step, annsmc, no log", "us", loop_us);
+    let logged = figure("closed-loop step, annsmc, MCAP log", "us", logged_us);
+    let run20 = figure(&format!("{} s paper run end to end (annsmc, MCAP log)", s.duration), "s", paper_s);
+    let ratio = logged.median / plant.median;
+    let speedup = throughput[1].median / throughput[0].median;
+    let targets = vec![
+        Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },
+        Target { what: format!("{} s paper run wall time (s)", s.duration), value: run20.median, limit: "<= 0.2".into(), met: run20.median <= 0.2 },
+        Target { what: "sweep throughput, 2 workers / 1 worker".into(), value: speedup, limit: ">= 1.7".into(), met: speedup >= 1.7 },
+        Target { what: "paper comparison wall time (s)".into(), value: compare_s, limit: "<= 5".into(), met: compare_s <= 5.0 },
+        Target { what: "peak memory of this process (MB)".into(), value: rss, limit: "<= 200".into(), met: rss <= 200.0 },
+    ];
+    let mut figures = vec![plant, bare, logged, run20];
+    figures.extend(throughput);
+    figures.push(figure("paper comparison (train, 12 runs, logs, figures)", "s", vec![compare_s]));
+    Ok(BenchReport { figures, targets })
 }

@@ -374,15 +374,19 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
 
 fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
-    println!("armlab bench: {} s paper run on {} at dt = {} s ({} steps), {} repeats, release build", s.duration, s.urdf.display(), s.dt, s.steps(), a.repeats);
-    let figs = armlab::bench::headline(&s, a.repeats, &std::env::temp_dir())?;
-    println!("  {:<34} {:>12} {:>10} {:>10}", "figure", "median us", "min", "max");
-    for f in &figs {
-        println!("  {:<34} {:>12.2} {:>10.2} {:>10.2}", f.name, f.median_us, f.min_us, f.max_us);
+    println!("armlab bench: {} s runs on {} at dt = {} s ({} steps), {} repeats, {} cores", s.duration, s.urdf.display(), s.dt, s.steps(), a.repeats, rayon::current_num_threads());
+    let b = bar(1, "bench");
+    b.set_message("measuring (about a minute)");
+    let r = armlab::bench::headline(&s, a.repeats, &std::env::temp_dir())?;
+    b.finish_and_clear();
+    println!("  {:<52} {:>10} {:>10} {:>10}", "figure", "median", "min", "max");
+    for f in &r.figures {
+        println!("  {:<52} {:>10.3} {:>10.3} {:>10.3}  {}", f.name, f.median, f.min, f.max, f.unit);
     }
-    let plant = figs[0].median_us;
-    println!("  closed loop / plant: {:.2} (no log), {:.2} (MCAP log)", figs[1].median_us / plant, figs[2].median_us / plant);
-    println!("  real-time factor with log at dt = {} s: {:.0}x", s.dt, s.dt * 1e6 / figs[2].median_us);
+    println!("  targets:");
+    for t in &r.targets {
+        println!("  {:<52} {:>10.3}  {:<8} {}", t.what, t.value, t.limit, if t.met { "met" } else { "NOT MET" });
+    }
     Ok(true)
 }
 

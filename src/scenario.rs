@@ -102,7 +102,7 @@ pub struct Scenario {
     pub max_velocity: f64,
     /// rapier solver iterations (= integration substeps) per step.
     pub solver_iterations: usize,
-    /// Steps between logged samples in the MCAP (10 = 100 Hz at dt = 1 ms; 1 = every step).
+    /// Steps between logged samples in the MCAP (20 = 50 Hz at dt = 1 ms; 1 = every step).
     /// Measures are always computed on every step.
     pub log_every: usize,
     /// Weights file for the neural controllers (trained first when absent).
@@ -131,7 +131,7 @@ impl Default for Scenario {
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
-            log_every: 10,
+            log_every: 20,
             weights: None,
             training: TrainingConfig::default(),
             adaptive: AdaptiveConfig::default(),

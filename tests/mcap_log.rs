@@ -143,7 +143,7 @@ fn neural_controller_logs_nn_state() {
     let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&path);
     let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
-    assert_eq!(nn.len(), 100, "100 Hz over 1 s");
+    assert_eq!(nn.len(), 50, "one per logged sample (log_every = 20): 50 Hz over 1 s");
     assert_eq!(nn[0].channel.schema.as_ref().unwrap().name, "armlab.NnState");
     for m in &nn {
         let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();

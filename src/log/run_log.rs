@@ -1,17 +1,18 @@
 //! The run log: an [`Observer`] that writes one run to MCAP for Foxglove (LOGGING.md), with
 //! one clock (`t0 + t`) for log time, publish time and every timestamp inside a message.
 //!
-//! Channels: `/robot_description` (the URDF text at t0, `std_msgs/msg/String` in CDR, for the
-//! 3D panel's URDF layer), `/tf` (`foxglove.FrameTransforms`: static `world -> base` at t0, then
-//! one transform per joint from the URDF origins and axes at the true q, every step),
-//! `/joint_states` (`foxglove.JointStates`: true q, q', applied torque), `/controller/state`
-//! (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd, tau_nominal, tau_switching, zeta_hat,
-//! zeta_measured, disturbance, saturated), `/nn/state` for neural controllers (JSON at 100 Hz:
-//! flat weights, norms, bounds, whether the projection acted since the previous message),
-//! `/metrics` (JSON: running ISE at 100 Hz, then the final measures), `/reference`
-//! (`foxglove.SceneUpdate`: the desired tip path at t0, then at 50 Hz the desired tip and the
-//! actual tip's last 4 s), and `/log` (`foxglove.Log` events: run start and end, torque
-//! saturation begins/ends, projection engaged, divergence). A `run_config` metadata record holds
+//! Samples are written every `log_every` steps (scenario field; 20 = 50 Hz at dt = 1 ms by
+//! default, 1 = every step); events are detected on every step. Channels: `/robot_description`
+//! (the URDF text at t0, `std_msgs/msg/String` in CDR, for the 3D panel's URDF layer), `/tf`
+//! (`foxglove.FrameTransforms`: static `world -> base` at t0, then one transform per joint from
+//! the URDF origins and axes at the true q), `/joint_states` (`foxglove.JointStates`: true q, q',
+//! applied torque), `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd,
+//! tau_nominal, tau_switching, zeta_hat, zeta_measured, disturbance, saturated), `/nn/state` for
+//! neural controllers (JSON: flat weights, norms, bounds, whether the projection acted since the
+//! previous message), `/metrics` (JSON: running ISE, then the final measures), `/reference`
+//! (`foxglove.SceneUpdate`: the desired tip path at t0, then the desired tip and the actual
+//! tip's last 4 s), and `/log` (`foxglove.Log` events: run start and end, torque saturation
+//! begins/ends, projection engaged, divergence, interruption). A `run_config` metadata record holds
 //! the resolved scenario, URDF hash, crate version and the clock's epoch; the URDF and the
 //! Foxglove layout are attached. Adding a channel is one `add_*_channel` call in `create` and
 //! one write in `on_step`.

@@ -156,6 +156,11 @@ impl RapierPlant {
         self
     }
 
+    /// Mutable access to the engine's integration parameters (for tuning experiments).
+    pub fn integration_parameters_mut(&mut self) -> &mut IntegrationParameters {
+        &mut self.world.integration_parameters
+    }
+
     /// Sets the engine's solver iterations per step (rapier's default is 4).
     pub fn with_solver_iterations(mut self, n: usize) -> Self {
         self.world.integration_parameters.num_solver_iterations = n.max(1);
