@@ -192,6 +192,9 @@ struct ScenarioArgs {
     /// Weights file for the neural controllers (trained first when absent).
     #[arg(long)]
     weights: Option<PathBuf>,
+    /// Steps between logged samples in the MCAP (1 = every step; the measures always use all).
+    #[arg(long)]
+    log_every: Option<usize>,
     /// Initial joint positions q1,q2 (rad).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     q0: Option<Vec<f64>>,
@@ -300,6 +303,9 @@ impl ScenarioArgs {
         }
         if let Some(v) = &self.weights {
             s.weights = Some(v.clone());
+        }
+        if let Some(v) = self.log_every {
+            s.log_every = v;
         }
         if let Some(v) = &self.q0 {
             s.initial.q = pair("q0", v)?;
@@ -413,6 +419,12 @@ fn train_with_bar(s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
 
 fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
+    // --seed S picks the training seeds: initial weights from S, episodes (1 + S) * 10^6 + e,
+    // always disjoint from evaluation seeds (below 10^6).
+    if let Some(seed) = a.scenario.seed {
+        s.training.init_seed = seed;
+        s.training.seed_base = 1_000_000u64.saturating_mul(seed.saturating_add(1));
+    }
     if let Some(v) = a.episodes {
         s.training.episodes = v;
     }
@@ -436,6 +448,9 @@ fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
 
 fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
+    if a.seeds == 0 {
+        return Err(armlab::Error::param("seeds", 0, "need at least one evaluation seed").into());
+    }
     let opts = armlab::compare::CompareOptions {
         seeds: (1..=a.seeds).collect(),
         out_dir: a.out.clone(),

@@ -63,6 +63,12 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
         (&["run", "--controller", "pid", "--no-log"], "pid"),
         (&["run", "--out", "/nonexistent-dir/x.mcap"], "/nonexistent-dir"),
         (&["run", "--scenario", "nowhere.toml"], "nowhere.toml"),
+        (&["run", "--out", "Cargo.toml/x.mcap"], "Cargo.toml is not a directory"),
+        (&["run", "--metrics", "/nonexistent-dir/m.json", "--no-log"], "output directory /nonexistent-dir does not exist"),
+        (&["sweep", "--shard", "3/2", "--seeds", "1"], "`shard` = 3/2"),
+        (&["compare", "--seeds", "0", "--no-logs", "--out", "/tmp/armlab-cli-seeds0"], "`seeds` = 0"),
+        (&["run", "--log-every", "0", "--no-log"], "`log_every` = 0"),
+        (&["run", "--controller", "annsmc", "--weights", "nowhere.json", "--no-log"], "nowhere.json"),
     ];
     for (args, needle) in cases {
         let out = armlab(args);

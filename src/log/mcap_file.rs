@@ -28,9 +28,17 @@ pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
         return refuse(std::io::ErrorKind::AlreadyExists, "file exists (pass --force to overwrite)".into());
     }
     match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) if dir.exists() && !dir.is_dir() => refuse(
+            std::io::ErrorKind::NotADirectory,
+            format!("{} is not a directory", dir.display()),
+        ),
         Some(dir) if !dir.is_dir() => refuse(
             std::io::ErrorKind::NotFound,
             format!("output directory {} does not exist", dir.display()),
+        ),
+        Some(dir) if std::fs::metadata(dir).is_ok_and(|m| m.permissions().readonly()) => refuse(
+            std::io::ErrorKind::PermissionDenied,
+            format!("output directory {} is not writable", dir.display()),
         ),
         _ => Ok(()),
     }

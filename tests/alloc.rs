@@ -1,0 +1,66 @@
+//! The per-step path of armlab's own code does not allocate: with the analytic plant, every
+//! controller, and no log, a run of 2000 steps makes exactly as many allocations as a run of
+//! 1000 (the tape is preallocated once). rapier's own step allocates internally (its
+//! multibody LU factorisation), which is outside this test.
+
+use armlab::controller::Network;
+use armlab::plant::{JointState, PlantKind};
+use armlab::run::build_controller;
+use armlab::scenario::{ControllerKind, Scenario};
+use armlab::sim::{simulate, LoopConfig, NoObserver};
+use armlab::urdf::ArmDescription;
+use nalgebra::Vector2;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations(kind: ControllerKind, steps: usize) -> usize {
+    let arm = ArmDescription::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")).unwrap();
+    let s = Scenario { controller: kind, ..Scenario::default() };
+    let mut plant = PlantKind::Analytic.build(&arm, s.dt, 1).unwrap();
+    let mut c = build_controller(&s, Some(&Network::random(1, 0.5, 0.5))).unwrap();
+    let cfg = LoopConfig {
+        steps,
+        seed: 1,
+        disturbance: 1.0,
+        noise: s.measurement_noise,
+        initial: JointState::default(),
+        reference: s.reference,
+        effort: Vector2::new(100.0, 100.0),
+        max_velocity: 100.0,
+        nominal: s.nominal,
+    };
+    let before = ALLOCS.load(Ordering::Relaxed);
+    let out = simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver);
+    let n = ALLOCS.load(Ordering::Relaxed) - before;
+    assert!(out.failure.is_none());
+    n
+}
+
+#[test]
+fn per_step_path_does_not_allocate() {
+    for kind in ControllerKind::ALL {
+        let (a, b) = (allocations(kind, 1000), allocations(kind, 2000));
+        assert_eq!(a, b, "{}: {a} allocations for 1000 steps, {b} for 2000", kind.as_str());
+        assert!(a <= 2, "{}: {a} allocations in the loop's set-up", kind.as_str());
+    }
+}
