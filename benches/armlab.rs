@@ -71,7 +71,7 @@ fn logging(c: &mut Criterion) {
     let arm = arm();
     let dir = std::env::temp_dir().join("armlab-bench");
     std::fs::create_dir_all(&dir).unwrap();
-    for log_every in [1usize, 10] {
+    for log_every in [1usize, 20] {
         let s = Scenario { controller: ControllerKind::Annsmc, log_every, ..Scenario::default() };
         let ctl = build_controller(&s, Some(&net())).unwrap();
         let info = run_info(&s, &arm, ctl.as_ref());

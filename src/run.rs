@@ -36,6 +36,9 @@ impl std::fmt::Debug for LogOptions {
 /// The outcome of one run, as written to the metrics JSON.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunReport {
+    /// The armlab that produced it.
+    #[serde(default)]
+    pub armlab_version: String,
     pub controller: String,
     pub urdf: String,
     pub urdf_sha256: String,
@@ -211,6 +214,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         l.finish(Some(&metrics), failure.as_deref())?;
     }
     let report = RunReport {
+        armlab_version: env!("CARGO_PKG_VERSION").to_string(),
         controller: controller.name().to_string(),
         urdf: arm.source.clone(),
         urdf_sha256: arm.hash(),

@@ -122,7 +122,7 @@ fn rerun_reproduces_a_run_report() {
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
     for key in ["armlab_version", "urdf_sha256", "seed", "scenario"] {
-        assert!(!v[key].is_null() || key == "armlab_version", "report lacks {key}");
+        assert!(!v[key].is_null(), "report lacks {key}");
     }
     let o = Command::new(exe)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
