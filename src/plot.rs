@@ -74,18 +74,10 @@ impl Trace {
             path: path.to_path_buf(),
             reason,
         };
-        let file = std::fs::File::open(path).map_err(|e| Error::io(path, "opening log", e))?;
-        let opts = mcap::sans_io::LinearReaderOptions::default()
-            .with_validate_chunk_crcs(true)
-            .with_validate_data_section_crc(true)
-            .with_validate_summary_section_crc(true);
-        let mut rows = Vec::new();
-        for m in mcap::io::MessageReader::new_with_options(std::io::BufReader::new(file), opts) {
-            let m = m.map_err(|e| bad(e.to_string()))?;
-            if m.channel.topic == "/controller/state" {
-                rows.push(m);
-            }
-        }
+        let rows: Vec<_> = crate::log::read::read_validated(path)?
+            .into_iter()
+            .filter(|m| m.channel.topic == "/controller/state")
+            .collect();
         if rows.is_empty() {
             return Err(bad("no /controller/state messages: not an armlab run log".into()));
         }

@@ -49,12 +49,7 @@ fn interrupt(mut child: Child, ready: impl Fn() -> bool) -> (i32, String) {
 }
 
 fn crc_read(path: &Path) -> Vec<mcap::Message<'static>> {
-    let opts = mcap::sans_io::LinearReaderOptions::default()
-        .with_validate_chunk_crcs(true)
-        .with_validate_data_section_crc(true)
-        .with_validate_summary_section_crc(true);
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    let msgs: Vec<_> = mcap::io::MessageReader::new_with_options(file, opts).map(|m| m.expect("CRC-checked read")).collect();
+    let msgs = armlab::log::read::read_validated(path).expect("CRC-checked read");
     let bytes = std::fs::read(path).unwrap();
     assert!(mcap::Summary::read(&bytes).unwrap().is_some(), "{}: no summary (not finalized)", path.display());
     msgs

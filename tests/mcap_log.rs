@@ -9,14 +9,7 @@ use foxglove::Decode;
 use std::collections::BTreeMap;
 
 fn read_all(path: &std::path::Path) -> Vec<mcap::Message<'static>> {
-    let opts = mcap::sans_io::LinearReaderOptions::default()
-        .with_validate_chunk_crcs(true)
-        .with_validate_data_section_crc(true)
-        .with_validate_summary_section_crc(true);
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    mcap::io::MessageReader::new_with_options(file, opts)
-        .map(|m| m.expect("message reads with CRC checks"))
-        .collect()
+    armlab::log::read::read_validated(path).expect("CRC-checked read")
 }
 
 fn stamp_ns(v: &serde_json::Value) -> u64 {

@@ -14,12 +14,7 @@ use foxglove::Decode;
 use std::process::Command;
 
 fn read_all(path: &std::path::Path) -> Vec<mcap::Message<'static>> {
-    let opts = mcap::sans_io::LinearReaderOptions::default()
-        .with_validate_chunk_crcs(true)
-        .with_validate_data_section_crc(true)
-        .with_validate_summary_section_crc(true);
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    mcap::io::MessageReader::new_with_options(file, opts).map(|m| m.expect("CRC-checked read")).collect()
+    armlab::log::read::read_validated(path).expect("CRC-checked read")
 }
 
 fn tmp(name: &str) -> std::path::PathBuf {

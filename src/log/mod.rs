@@ -5,6 +5,7 @@
 #[cfg(feature = "live")]
 pub mod live;
 mod mcap_file;
+pub mod read;
 mod run_log;
 pub mod scene;
 pub mod schema;
