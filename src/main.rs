@@ -204,7 +204,7 @@ struct ScenarioArgs {
 struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// MCAP log to write.
+    /// MCAP log to write (default: runs/<controller>-seed<k>.mcap, replaced by the next such run).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Metrics JSON to write.
@@ -330,18 +330,25 @@ fn print_report(r: &RunReport) {
     println!("  status: {}{}   wall: {:.3} s", r.status, r.failure.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(), r.wall_s);
 }
 
-fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
+fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
-    let name = s.controller.as_str();
-    // With no paths given, the run writes its own files under runs/ and may replace them.
-    let (out, metrics, force) = if default_paths {
-        std::fs::create_dir_all("runs").context("creating runs/")?;
-        (Some(PathBuf::from(format!("runs/{name}.mcap"))), Some(PathBuf::from(format!("runs/{name}.json"))), true)
-    } else {
-        (a.out.clone(), a.metrics.clone(), a.force)
+    // Every run logs: without --out, to armlab's own runs/<controller>-seed<k>.mcap, which a
+    // later run of the same controller and seed replaces. An explicit --out is never
+    // overwritten without --force.
+    let (mcap, mcap_force) = match (&a.out, a.no_log) {
+        (_, true) => (None, false),
+        (Some(p), false) => (Some(p.clone()), a.force),
+        (None, false) => {
+            std::fs::create_dir_all("runs").context("creating runs/")?;
+            (Some(PathBuf::from(format!("runs/{}-seed{}.mcap", s.controller.as_str(), s.seed))), true)
+        }
     };
-    let mcap = if a.no_log { None } else { out };
-    for p in mcap.iter().chain(metrics.iter()) {
+    let metrics = a.metrics.clone();
+    let force = a.force;
+    if let Some(p) = &mcap {
+        armlab::log::check_output_path(p, mcap_force)?;
+    }
+    for p in metrics.iter() {
         armlab::log::check_output_path(p, force)?;
     }
     let mut s = s;
@@ -356,7 +363,7 @@ fn cmd_run(a: &RunArgs, default_paths: bool) -> anyhow::Result<bool> {
     }
     let live = start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
-    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force, live: live_target })?;
+    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force: mcap_force, live: live_target })?;
     for w in &output.report.warnings {
         eprintln!("armlab: warning: {w}");
     }
@@ -609,7 +616,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     armlab::interrupt::install_handler();
     let result = match &cli.command {
-        Some(Command::Run(a)) => cmd_run(a, false),
+        Some(Command::Run(a)) => cmd_run(a),
         Some(Command::Bench(a)) => cmd_bench(a),
         Some(Command::Train(a)) => cmd_train(a),
         Some(Command::Compare(a)) => cmd_compare(a),
