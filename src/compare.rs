@@ -201,6 +201,8 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
                 mcap: opts.logs.then(|| log_path(&opts.out_dir, c, seed)),
                 force: opts.force,
                 live: None,
+                // Only the figures' seed needs its steps kept.
+                record_tape: seed == first_seed && opts.figures,
             };
             let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;

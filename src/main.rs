@@ -363,7 +363,7 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     }
     let live = start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
-    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force: mcap_force, live: live_target })?;
+    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force: mcap_force, live: live_target, record_tape: false })?;
     for w in &output.report.warnings {
         eprintln!("armlab: warning: {w}");
     }

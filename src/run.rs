@@ -7,7 +7,7 @@ use crate::controller::{Annsmc, Controller, Network, NnSmc, Smc};
 use crate::train::WeightsFile;
 use crate::error::{Error, Result};
 use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
-use crate::metrics::{self, Metrics};
+use crate::metrics::Metrics;
 use crate::plant::JointState;
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
@@ -16,8 +16,8 @@ use nalgebra::Vector2;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Where a run writes its log.
-#[derive(Clone, Default)]
+/// Where a run writes its log, and whether it keeps its tape.
+#[derive(Clone)]
 pub struct LogOptions {
     /// MCAP output path; `None` for no log.
     pub mcap: Option<PathBuf>,
@@ -25,6 +25,20 @@ pub struct LogOptions {
     pub force: bool,
     /// Also serve the run live (the same channels), e.g. `log::live::LiveServer`.
     pub live: Option<std::sync::Arc<dyn crate::log::LiveTarget>>,
+    /// Keep every step in `RunOutput::tape` (default true; sweeps turn it off: the measures
+    /// are computed step by step either way).
+    pub record_tape: bool,
+}
+
+impl Default for LogOptions {
+    fn default() -> Self {
+        LogOptions {
+            mcap: None,
+            force: false,
+            live: None,
+            record_tape: true,
+        }
+    }
 }
 
 impl std::fmt::Debug for LogOptions {
@@ -176,6 +190,8 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         effort: Vector2::from(arm.effort()),
         max_velocity: s.max_velocity,
         nominal: s.nominal,
+        settle_band: s.settle_band,
+        record_tape: log.record_tape,
     };
     let mut logger = if log.mcap.is_some() || log.live.is_some() {
         {
@@ -202,7 +218,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
     };
     let wall_s = start.elapsed().as_secs_f64();
 
-    let metrics = metrics::compute(&outcome.tape, s.settle_band, metrics::DEFAULT_TAIL_S);
+    let metrics = outcome.metrics.clone();
     let failure = outcome.failure.as_ref().map(Error::to_string);
     let status = match &outcome.failure {
         None => "ok",
@@ -222,7 +238,7 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         seed: s.seed,
         duration_s: s.duration,
         dt_s: s.dt,
-        steps: outcome.tape.records.len(),
+        steps: outcome.steps,
         status: status.to_string(),
         failure,
         metrics,

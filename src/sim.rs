@@ -10,6 +10,7 @@
 
 use crate::controller::{ControlOutput, Controller, Measurement};
 use crate::error::{Error, Result};
+use crate::metrics::Accumulator;
 use crate::model::ArmParams;
 use crate::plant::{JointState, Plant};
 use crate::reference::{RefPoint, Reference};
@@ -88,12 +89,20 @@ pub struct LoopConfig {
     pub max_velocity: f64,
     /// The controller's nominal model, for the measured gap `zeta_measured`.
     pub nominal: ArmParams,
+    /// Settling band of the measures (rad).
+    pub settle_band: f64,
+    /// Keep every step in the tape (false: the measures are still computed, step by step).
+    pub record_tape: bool,
 }
 
-/// The outcome of a run: the tape (always) and why it stopped early (if it did).
+/// The outcome of a run: the measures, the tape (empty unless recorded) and why it stopped
+/// early (if it did).
 #[derive(Debug)]
 pub struct RunOutcome {
     pub tape: Tape,
+    pub metrics: crate::metrics::Metrics,
+    /// Steps run.
+    pub steps: usize,
     pub failure: Option<Error>,
 }
 
@@ -122,17 +131,15 @@ pub fn simulate(
     plant.set_state(&cfg.initial);
     let mut tape = Tape {
         dt,
-        records: Vec::with_capacity(cfg.steps),
+        records: Vec::with_capacity(if cfg.record_tape { cfg.steps } else { 0 }),
     };
+    let mut acc = Accumulator::new(dt, cfg.steps, cfg.settle_band, crate::metrics::DEFAULT_TAIL_S);
     let mut truth = plant.state();
     let mut measured = measure(&truth, 0.0);
     for step in 0..cfg.steps {
         let t = step as f64 * dt;
         if crate::interrupt::requested() {
-            return RunOutcome {
-                tape,
-                failure: Some(Error::Interrupted { t, step }),
-            };
+            return done(tape, &acc, Some(Error::Interrupted { t, step }));
         }
         let reference = cfg.reference.at(t);
         let out = controller.control(&measured, &reference);
@@ -156,31 +163,38 @@ pub fn simulate(
             zeta_measured: Vector2::zeros(),
         };
         if let Some(what) = check_finite(&rec) {
-            return RunOutcome {
-                tape,
-                failure: Some(Error::Diverged { t, step, what }),
-            };
+            return done(tape, &acc, Some(Error::Diverged { t, step, what }));
         }
         plant.step(&(tau + disturbance));
         let next = plant.state();
         let next_measured = measure(&next, t + dt);
         rec.zeta_measured = cfg.nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
-        tape.records.push(rec);
+        acc.push(&rec);
+        if cfg.record_tape {
+            tape.records.push(rec);
+        }
         // The observer sees the controller as it was for this step's command, before it adapts.
         if let Err(e) = observer.on_step(&rec, controller) {
-            return RunOutcome { tape, failure: Some(e) };
+            return done(tape, &acc, Some(e));
         }
         controller.observe(&measured, &tau, &next_measured);
         if let Some(what) = check_state(&next, cfg.max_velocity) {
-            return RunOutcome {
-                tape,
-                failure: Some(Error::Diverged { t: t + dt, step: step + 1, what }),
-            };
+            return done(tape, &acc, Some(Error::Diverged { t: t + dt, step: step + 1, what }));
         }
         truth = next;
         measured = next_measured;
     }
-    RunOutcome { tape, failure: None }
+    done(tape, &acc, None)
+}
+
+fn done(tape: Tape, acc: &Accumulator, failure: Option<Error>) -> RunOutcome {
+    let metrics = acc.finish();
+    RunOutcome {
+        steps: acc.steps(),
+        tape,
+        metrics,
+        failure,
+    }
 }
 
 fn check_finite(rec: &StepRecord) -> Option<String> {

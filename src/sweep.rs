@@ -431,6 +431,7 @@ pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
                     mcap: spec.logs.then(|| spec.out_dir.join(format!("{name}-{}-seed{}.mcap", item.controller.as_str(), item.seed))),
                     force: spec.force,
                     live: None,
+                    record_tape: false,
                 };
                 let out = run_arm(&s, &arms[&item.urdf], c.as_mut(), &log)?;
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());

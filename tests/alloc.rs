@@ -48,6 +48,8 @@ fn allocations(kind: ControllerKind, steps: usize) -> usize {
         effort: Vector2::new(100.0, 100.0),
         max_velocity: 100.0,
         nominal: s.nominal,
+        settle_band: s.settle_band,
+        record_tape: true,
     };
     let before = ALLOCS.load(Ordering::Relaxed);
     let out = simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver);

@@ -59,3 +59,22 @@ fn measurement_noise_does_not_change_the_disturbance() {
     assert!(clean.tape.records.iter().all(|r| r.measured.q == r.truth.q && r.measured.qd == r.truth.qd));
     assert!(noisy.tape.records.iter().skip(1).any(|r| r.measured.q != r.truth.q));
 }
+
+#[test]
+fn streamed_measures_equal_the_tapes() {
+    // Sweeps keep no tape: their measures, computed step by step, are the tape's to the bit,
+    // also for the neural controllers.
+    for controller in [armlab::scenario::ControllerKind::Smc, armlab::scenario::ControllerKind::Annsmc] {
+        let s = Scenario { controller, ..short(11) };
+        let net = armlab::controller::Network::random(3, 0.5, 0.5);
+        let mut a = armlab::run::build_controller(&s, Some(&net)).unwrap();
+        let mut b = armlab::run::build_controller(&s, Some(&net)).unwrap();
+        let kept = armlab::run::run_with(&s, a.as_mut(), &LogOptions::default()).unwrap();
+        let streamed = armlab::run::run_with(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        assert!(streamed.tape.records.is_empty());
+        assert_eq!(streamed.report.steps, kept.tape.records.len());
+        assert_eq!(streamed.report.metrics, kept.report.metrics);
+        let batch = armlab::metrics::compute(&kept.tape, s.settle_band, armlab::metrics::DEFAULT_TAIL_S);
+        assert_eq!(batch, kept.report.metrics);
+    }
+}
