@@ -581,7 +581,7 @@ fn cmd_rerun(a: &RerunArgs) -> anyhow::Result<bool> {
         Ok(same == old.runs.len() && old.runs.len() == new.runs.len())
     } else {
         let old: armlab::run::RunReport = serde_json::from_value(v).with_context(|| format!("{}: not a run report", a.report.display()))?;
-        let new = run::run(&old.scenario, &LogOptions::default())?;
+        let new = run::run(&old.scenario, &LogOptions { record_tape: false, ..Default::default() })?;
         if let (Some(want), Some(got)) = (&old.weights_sha256, &new.report.weights_sha256)
             && want != got
         {

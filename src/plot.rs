@@ -182,14 +182,12 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, t
     }
     // The reference goes on top, dashed, so that it shows where a controller tracks it.
     if let Some(first) = traces.first().filter(|_| fig.with_reference) {
-        {
-            let pts: Vec<(f64, f64)> = first.t.iter().copied().zip(first.q_ref[joint].iter().copied()).collect();
-            chart
-                .draw_series(DashedLineSeries::new(pts, 8, 6, RGBColor(220, 30, 30).stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label("reference")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(220, 30, 30).stroke_width(2)));
-        }
+        let pts: Vec<(f64, f64)> = first.t.iter().copied().zip(first.q_ref[joint].iter().copied()).collect();
+        chart
+            .draw_series(DashedLineSeries::new(pts, 8, 6, RGBColor(220, 30, 30).stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label("reference")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(220, 30, 30).stroke_width(2)));
     }
     chart
         .configure_series_labels()

@@ -150,7 +150,6 @@ pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
 /// Runs a scenario with any controller (the scenario's `controller` field is then only a label
 /// when it differs).
 pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-    s.validate()?;
     let arm = ArmDescription::from_file(&s.urdf)?;
     run_arm(s, &arm, controller, log)
 }
@@ -194,19 +193,17 @@ pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controll
         record_tape: log.record_tape,
     };
     let mut logger = if log.mcap.is_some() || log.live.is_some() {
-        {
-            let info = run_info(s, arm, controller);
-            let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
-            if let Some(path) = &log.mcap {
-                sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
-            }
-            if let Some(live) = &log.live {
-                sinks.push(live.sink(controller.name())?);
-            }
-            let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
-            let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
-            Some(RunLogger::create(writer, info, s.dt)?)
+        let info = run_info(s, arm, controller);
+        let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
+        if let Some(path) = &log.mcap {
+            sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
         }
+        if let Some(live) = &log.live {
+            sinks.push(live.sink(controller.name())?);
+        }
+        let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
+        let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
+        Some(RunLogger::create(writer, info, s.dt)?)
     } else {
         None
     };

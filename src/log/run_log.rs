@@ -341,17 +341,15 @@ impl Observer for RunLogger {
         self.file.write_json(self.controller_state, t, &msg)?;
 
         if let (Some(ch), Some(mut state), true) = (self.nn, nn, every(NN_EVERY)) {
-            {
-                state.wk_projecting = self.projected.0;
-                state.wj_projecting = self.projected.1;
-                self.projected = (false, false);
-                let msg = NnMessage {
-                    timestamp: Stamp::from(&stamp),
-                    controller: &self.info.controller,
-                    state,
-                };
-                self.file.write_json(ch, t, &msg)?;
-            }
+            state.wk_projecting = self.projected.0;
+            state.wj_projecting = self.projected.1;
+            self.projected = (false, false);
+            let msg = NnMessage {
+                timestamp: Stamp::from(&stamp),
+                controller: &self.info.controller,
+                state,
+            };
+            self.file.write_json(ch, t, &msg)?;
         }
 
         if every(METRICS_EVERY) {
