@@ -27,6 +27,12 @@ pub fn requested() -> bool {
     REQUESTED.load(Ordering::Relaxed)
 }
 
+/// Forgets a request that has been handled (e.g. the Ctrl-C that ends a finished run's live
+/// view), so that the process exits as it would have without it.
+pub fn clear() {
+    REQUESTED.store(false, Ordering::SeqCst);
+}
+
 /// Requests an interruption (what the signal handler does; also for tests).
 pub fn request() {
     REQUESTED.store(true, Ordering::SeqCst);

@@ -204,7 +204,8 @@ struct ScenarioArgs {
 struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// MCAP log to write (default: runs/<controller>-seed<k>.mcap, replaced by the next such run).
+    /// MCAP log to write (default: runs/<controller>-seed<k>.mcap; an existing file, e.g. the
+    /// comparison's log of that controller and seed, is kept unless --force).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Metrics JSON to write.
@@ -225,26 +226,52 @@ struct RunArgs {
     /// Pace of the live run relative to real time (0 = as fast as possible).
     #[arg(long, default_value_t = 1.0)]
     rate: f64,
+    /// With --live: the streaming topics' display rate (messages per second of wall time); the
+    /// run and its measures still use every step. Above 30 a Foxglove-compatible viewer may
+    /// warn of high-frequency topics as it joins.
+    #[arg(long, default_value_t = armlab::log::live::DEFAULT_HZ)]
+    live_hz: f64,
     /// With --live: exit when the run ends instead of serving until Ctrl-C.
     #[arg(long)]
     live_exit: bool,
 }
 
 #[cfg(feature = "live")]
-fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<armlab::log::live::LiveServer>>> {
+type Live = armlab::log::live::LiveServer;
+
+/// Without the `live` feature there is no server: a type with no values stands in for it.
+#[cfg(not(feature = "live"))]
+enum Live {}
+
+#[cfg(not(feature = "live"))]
+impl Live {
+    fn stop(self, _timeout: std::time::Duration) {
+        match self {}
+    }
+}
+
+#[cfg(not(feature = "live"))]
+impl armlab::log::LiveTarget for Live {
+    fn sink(&self, _run_name: &str) -> armlab::Result<Box<dyn armlab::log::Sink>> {
+        match *self {}
+    }
+}
+
+#[cfg(feature = "live")]
+fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<Live>>> {
     if !a.live {
         return Ok(None);
     }
-    let server = armlab::log::live::LiveServer::start(a.port, a.rate)?;
+    let server = armlab::log::live::LiveServer::start_with_hz(a.port, a.rate, a.live_hz)?;
     let (ws, app) = server.urls();
-    eprintln!("live view: {ws} (rate {}x real time)", a.rate);
+    eprintln!("live view: {ws} (rate {}x real time, streaming at {} Hz)", a.rate, a.live_hz);
     eprintln!("  open in Foxglove: Open connection -> Foxglove WebSocket -> {ws}, or {app}");
     eprintln!("  then Layouts -> Import from file -> foxglove/armlab-layout.json");
     Ok(Some(std::sync::Arc::new(server)))
 }
 
 #[cfg(not(feature = "live"))]
-fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<dyn armlab::log::LiveTarget>>> {
+fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<Live>>> {
     if a.live {
         bail!("--live: this armlab was built without the `live` feature (cargo build --features live)");
     }
@@ -332,15 +359,19 @@ fn print_report(r: &RunReport) {
 
 fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
-    // Every run logs: without --out, to armlab's own runs/<controller>-seed<k>.mcap, which a
-    // later run of the same controller and seed replaces. An explicit --out is never
-    // overwritten without --force.
+    // Every run logs: without --out, to runs/<controller>-seed<k>.mcap. No existing file is
+    // overwritten without --force, the default path included: it is also where the comparison
+    // (`cargo run --release`) puts its logs.
     let (mcap, mcap_force) = match (&a.out, a.no_log) {
         (_, true) => (None, false),
         (Some(p), false) => (Some(p.clone()), a.force),
         (None, false) => {
             std::fs::create_dir_all("runs").context("creating runs/")?;
-            (Some(PathBuf::from(format!("runs/{}-seed{}.mcap", s.controller.as_str(), s.seed))), true)
+            let p = PathBuf::from(format!("runs/{}-seed{}.mcap", s.controller.as_str(), s.seed));
+            if p.exists() && !a.force {
+                bail!("{}: the default log path exists (perhaps the comparison's log): pass --out FILE for another, or --force to overwrite", p.display());
+            }
+            (Some(p), a.force)
         }
     };
     let metrics = a.metrics.clone();
@@ -376,11 +407,20 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         std::fs::write(p, json + "\n").with_context(|| format!("{}: writing metrics", p.display()))?;
         println!("  metrics: {}", p.display());
     }
-    if live.is_some() && !a.live_exit {
+    if let Some(server) = live
+        && !a.live_exit
+        && !armlab::interrupt::requested()
+    {
         eprintln!("run finished; the live view stays up until Ctrl-C");
-        loop {
-            std::thread::sleep(std::time::Duration::from_secs(3600));
+        while !armlab::interrupt::requested() {
+            std::thread::sleep(std::time::Duration::from_millis(100));
         }
+        // Ending the finished run's view is the normal way out, not an interruption.
+        armlab::interrupt::clear();
+        if let Ok(server) = std::sync::Arc::try_unwrap(server) {
+            server.stop(std::time::Duration::from_secs(2));
+        }
+        eprintln!("live view stopped");
     }
     Ok(output.report.ok())
 }

@@ -68,6 +68,8 @@ fn check(urdf: &str) {
     let schemas: BTreeMap<&str, (&str, &str)> = [
         ("/robot_description", ("std_msgs/msg/String", "cdr")),
         ("/tf", ("foxglove.FrameTransforms", "protobuf")),
+        ("/tf_static", ("foxglove.FrameTransforms", "protobuf")),
+        ("/reference_path", ("foxglove.SceneUpdate", "protobuf")),
         ("/joint_states", ("foxglove.JointStates", "protobuf")),
         ("/controller/state", ("armlab.ControllerState", "json")),
         ("/nn/state", ("armlab.NnState", "json")),
@@ -111,6 +113,7 @@ fn check(urdf: &str) {
                             assert!(((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt() - 1.0).abs() < 1e-9, "unit quaternion");
                             child_frames.insert(t.child_frame_id.clone());
                             if t.parent_frame_id == "world" {
+                                assert_eq!(topic.as_str(), "/tf_static", "the static transform belongs on /tf_static");
                                 world = Some(iso(t));
                             }
                         }

@@ -89,7 +89,7 @@ fn live_server_serves_channels_and_tf_then_stops() {
     assert_eq!(first.report.metrics, second.report.metrics);
     let seen = c.join().unwrap();
     println!("client saw {} channels, {} /tf messages, sessions {:?}", seen.advertised.len(), seen.tf_messages, seen.sessions);
-    for topic in ["/tf", "/joint_states", "/controller/state", "/robot_description", "/metrics", "/reference", "/log"] {
+    for topic in ["/tf", "/tf_static", "/joint_states", "/controller/state", "/robot_description", "/metrics", "/reference", "/reference_path", "/log"] {
         assert!(seen.advertised.iter().any(|t| t == topic), "{topic} not advertised: {:?}", seen.advertised);
     }
     assert!(seen.tf_messages >= 1, "no /tf message received");

@@ -33,15 +33,15 @@ fn log_reads_back_and_decodes() {
     }
     assert_eq!(
         by_topic.keys().cloned().collect::<Vec<_>>(),
-        ["/controller/state", "/joint_states", "/log", "/metrics", "/reference", "/robot_description", "/tf"]
+        ["/controller/state", "/joint_states", "/log", "/metrics", "/reference", "/reference_path", "/robot_description", "/tf", "/tf_static"]
     );
     for (topic, list) in &by_topic {
         let schema = list[0].channel.schema.as_ref().expect("every channel has a schema");
         let expected = match topic.as_str() {
             "/joint_states" => ("foxglove.JointStates", "protobuf"),
             "/controller/state" => ("armlab.ControllerState", "jsonschema"),
-            "/tf" => ("foxglove.FrameTransforms", "protobuf"),
-            "/reference" => ("foxglove.SceneUpdate", "protobuf"),
+            "/tf" | "/tf_static" => ("foxglove.FrameTransforms", "protobuf"),
+            "/reference" | "/reference_path" => ("foxglove.SceneUpdate", "protobuf"),
             "/log" => ("foxglove.Log", "protobuf"),
             "/robot_description" => ("std_msgs/msg/String", "ros2msg"),
             _ => ("armlab.Metrics", "jsonschema"),

@@ -8,6 +8,11 @@
 //! and its error handled: `mcap`'s `Drop` discards it, and a file without its summary opens as
 //! "unindexed". [`LogWriter::finish`] is idempotent and [`McapSink`]'s `Drop` finishes as a last
 //! resort, so a log is finalized with what it has even when a run stops on an error.
+//!
+//! Metadata and attachments are held back and written just before the summary. Written between
+//! the channels and the first message, they would close a chunk of schemas and channels only,
+//! indexed at time 0, and a viewer that takes the timeline's start from the chunk index
+//! (Lichtblick, Foxglove) would start it in 1970 (LOGGING.md, "What a real viewer needs").
 
 use crate::error::{Error, Result};
 use foxglove::Encode;
@@ -68,10 +73,17 @@ pub trait Sink {
     }
 }
 
+/// A record written at `finish`, after the last message (see the module note).
+enum Deferred {
+    Metadata(mcap::records::Metadata),
+    Attachment { log_time: u64, name: String, media_type: String, data: Vec<u8> },
+}
+
 /// An MCAP file as a [`Sink`].
 pub struct McapSink {
     writer: Option<mcap::Writer<BufWriter<File>>>,
     path: PathBuf,
+    deferred: Vec<Deferred>,
 }
 
 impl McapSink {
@@ -91,6 +103,7 @@ impl McapSink {
         Ok(McapSink {
             writer: Some(writer),
             path: path.to_path_buf(),
+            deferred: Vec::new(),
         })
     }
 
@@ -129,34 +142,46 @@ impl Sink for McapSink {
     }
 
     fn metadata(&mut self, name: &str, entries: &BTreeMap<String, String>) -> Result<()> {
-        let path = self.path.clone();
-        self.writer()?
-            .write_metadata(&mcap::records::Metadata {
-                name: name.to_string(),
-                metadata: entries.clone(),
-            })
-            .map_err(|e| log_err(&path, e))
+        self.writer()?;
+        self.deferred.push(Deferred::Metadata(mcap::records::Metadata {
+            name: name.to_string(),
+            metadata: entries.clone(),
+        }));
+        Ok(())
     }
 
     fn attach(&mut self, name: &str, media_type: &str, log_time: u64, data: &[u8]) -> Result<()> {
-        let path = self.path.clone();
-        self.writer()?
-            .attach(&mcap::Attachment {
-                log_time,
-                create_time: log_time,
-                name: name.to_string(),
-                media_type: media_type.to_string(),
-                data: std::borrow::Cow::Borrowed(data),
-            })
-            .map_err(|e| log_err(&path, e))
+        self.writer()?;
+        self.deferred.push(Deferred::Attachment {
+            log_time,
+            name: name.to_string(),
+            media_type: media_type.to_string(),
+            data: data.to_vec(),
+        });
+        Ok(())
     }
 
     fn finish(&mut self) -> Result<()> {
-        if let Some(mut w) = self.writer.take() {
-            w.finish().map_err(|e| log_err(&self.path, e))?;
-            let mut inner = w.into_inner();
-            std::io::Write::flush(&mut inner).map_err(|e| Error::io(&self.path, "flushing log", e))?;
+        let Some(mut w) = self.writer.take() else {
+            return Ok(());
+        };
+        let path = &self.path;
+        for d in self.deferred.drain(..) {
+            match d {
+                Deferred::Metadata(m) => w.write_metadata(&m),
+                Deferred::Attachment { log_time, name, media_type, data } => w.attach(&mcap::Attachment {
+                    log_time,
+                    create_time: log_time,
+                    name,
+                    media_type,
+                    data: std::borrow::Cow::Owned(data),
+                }),
+            }
+            .map_err(|e| log_err(path, e))?;
         }
+        w.finish().map_err(|e| log_err(path, e))?;
+        let mut inner = w.into_inner();
+        std::io::Write::flush(&mut inner).map_err(|e| Error::io(path, "flushing log", e))?;
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! by topic, checked `finish`) over sinks: an MCAP file, and the live WebSocket server (feature
 //! `live`); [`RunLogger`] is the observer that writes a run.
 
+pub mod events;
 #[cfg(feature = "live")]
 pub mod live;
 mod mcap_file;
@@ -12,6 +13,12 @@ pub mod schema;
 
 pub use mcap_file::{check_output_path, ChannelId, LogWriter, McapSink, Sink, DEFAULT_T0_NS};
 pub use run_log::{RunInfo, RunLogger, LAYOUT_JSON};
+
+/// Topics whose one message, at t0, holds for the whole run: the URDF, the static transforms
+/// and the static scene. They are kept apart from the streaming topics (a viewer replays only
+/// the last message of each topic after a seek), and the live server replays them to every
+/// client that subscribes after they were sent.
+pub const LATCHED_TOPICS: &[&str] = &["/robot_description", "/tf_static", "/reference_path"];
 
 /// Something that can take a run's records live (the WebSocket server of feature `live`).
 pub trait LiveTarget: Send + Sync {

@@ -3,21 +3,27 @@
 //!
 //! Samples are written every `log_every` steps (scenario field; 20 = 50 Hz at dt = 1 ms by
 //! default, 1 = every step); events are detected on every step. Channels: `/robot_description`
-//! (the URDF text at t0, `std_msgs/msg/String` in CDR, for the 3D panel's URDF layer), `/tf`
-//! (`foxglove.FrameTransforms`: static `world -> base` at t0, then one transform per joint from
-//! the URDF origins and axes at the true q), `/joint_states` (`foxglove.JointStates`: true q, q',
+//! (the URDF text at t0, `std_msgs/msg/String` in CDR, for the 3D panel's URDF layer),
+//! `/tf_static` (`foxglove.FrameTransforms`: the static `world -> base` at t0), `/tf` (one
+//! transform per joint from the URDF origins and axes at the true q), `/joint_states` (`foxglove.JointStates`: true q, q',
 //! applied torque), `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd,
 //! tau_nominal, tau_switching, zeta_hat, zeta_measured, disturbance, saturated), `/nn/state` for
 //! neural controllers (JSON: flat weights, norms, bounds, whether the projection acted since the
-//! previous message), `/metrics` (JSON: running ISE, then the final measures), `/reference`
-//! (`foxglove.SceneUpdate`: the desired tip path at t0, then the desired tip and the actual
-//! tip's last 4 s), and `/log` (`foxglove.Log` events: run start and end, torque saturation
-//! begins/ends, projection engaged, divergence, interruption). A `run_config` metadata record holds
-//! the resolved scenario, URDF hash, crate version and the clock's epoch; the URDF and the
-//! Foxglove layout are attached. Adding a channel is one `add_*_channel` call in `create` and
-//! one write in `on_step`.
+//! previous message), `/metrics` (JSON: running ISE, then the final measures),
+//! `/reference_path` (`foxglove.SceneUpdate`: the desired tip path, once at t0), `/reference`
+//! (the desired tip and the actual tip's last 4 s), and `/log` (`foxglove.Log` events: run start
+//! and end, torque saturation and projection as episodes that begin and end (`events`),
+//! divergence, interruption). A `run_config` metadata record holds the resolved scenario, URDF
+//! hash, crate version and the clock's epoch; the URDF and the Foxglove layout are attached,
+//! at t0. Adding a channel is one `add_*_channel` call in `create` and one write in `on_step`.
+//!
+//! What is sent once (the URDF, the static transform, the static scene) has a topic of its own
+//! ([`super::LATCHED_TOPICS`]): after a seek a viewer replays only the last message of each
+//! topic before the seek time, and the live server replays these to a client that subscribes
+//! late.
 
 use super::mcap_file::{ChannelId, LogWriter};
+use super::events::{Change, Episodes, DEFAULT_HOLD_S};
 use super::scene;
 use super::schema;
 use crate::kinematics::Kinematics;
@@ -138,9 +144,9 @@ pub struct RunLogger {
     events: ChannelId,
     /// Projection activity since the last `/nn/state` message (Wk, Wj).
     projected: (bool, bool),
-    /// Event state: saturation per joint, projection per matrix (Wk, Wj) as of the last step.
-    saturated: [bool; 2],
-    projecting: [bool; 2],
+    /// Episodes of torque saturation per joint, and of projection per matrix (Wk, Wj).
+    saturation: [Episodes; 2],
+    projection: [Episodes; 2],
     trail: std::collections::VecDeque<nalgebra::Vector3<f64>>,
     ise: [f64; 2],
     dt: f64,
@@ -154,7 +160,9 @@ impl RunLogger {
         let controller_state =
             file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;
         let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics())?;
+        let tf_static = file.add_proto_channel::<FrameTransforms>("/tf_static")?;
         let tf = file.add_proto_channel::<FrameTransforms>("/tf")?;
+        let reference_path = file.add_proto_channel::<SceneUpdate>("/reference_path")?;
         let reference = file.add_proto_channel::<SceneUpdate>("/reference")?;
         let events = file.add_proto_channel::<Log>("/log")?;
         let description = file.add_raw_channel(
@@ -182,13 +190,15 @@ impl RunLogger {
             .file_name()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "robot.urdf".into());
+        // Attachments at t0 (sim time 0); the file sink writes them and the metadata after the
+        // last message.
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
         file.attach("armlab-layout.json", "application/json", 0.0, LAYOUT_JSON.as_bytes())?;
 
         let t0 = file.timestamp(0.0);
         file.write_bytes(description, 0.0, &scene::cdr_string(&info.urdf_text))?;
-        file.write_proto(tf, 0.0, &scene::world_transform(t0, &info.kinematics))?;
-        file.write_proto(reference, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
+        file.write_proto(tf_static, 0.0, &scene::world_transform(t0, &info.kinematics))?;
+        file.write_proto(reference_path, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
 
         let mut logger = RunLogger {
             file,
@@ -201,8 +211,8 @@ impl RunLogger {
             reference,
             events,
             projected: (false, false),
-            saturated: [false; 2],
-            projecting: [false; 2],
+            saturation: [Episodes::new(DEFAULT_HOLD_S); 2],
+            projection: [Episodes::new(DEFAULT_HOLD_S); 2],
             trail: std::collections::VecDeque::with_capacity(TRAIL_POINTS),
             ise: [0.0; 2],
             dt,
@@ -229,21 +239,68 @@ impl RunLogger {
     /// Writes the final measures and closes the file.
     pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>) -> Result<()> {
         use foxglove::messages::log::Level;
+        for j in 0..2 {
+            if let Some(c) = self.saturation[j].close() {
+                let msg = saturation_message(j, c, None, true);
+                self.event(self.last_t, Level::Warning, &msg)?;
+            }
+        }
+        for k in 0..2 {
+            if let Some(c) = self.projection[k].close() {
+                let msg = projection_message(k, c, None, true);
+                self.event(self.last_t, Level::Info, &msg)?;
+            }
+        }
         match failure {
             Some(f) => self.event(self.last_t, Level::Error, &format!("run stopped: {f}"))?,
             None => self.event(self.last_t, Level::Info, "run finished")?,
         }
         let stamp = self.file.timestamp(self.last_t);
-        let msg = json!({
+        let mut msg = json!({
             "timestamp": schema::stamp_json(&stamp),
             "final": true,
             "ise": self.ise,
             "status": if failure.is_some() { "failed" } else { "ok" },
             "failure": failure.unwrap_or(""),
-            "summary": metrics,
         });
+        // Absent rather than null: a viewer rejects a schema with a union type.
+        if let Some(m) = metrics {
+            msg["summary"] = serde_json::to_value(m).map_err(|e| crate::Error::Log { path: self.file.label().to_path_buf(), reason: e.to_string() })?;
+        }
         self.file.write_json(self.metrics, self.last_t, &msg)?;
         self.file.finish()
+    }
+}
+
+/// The `/log` text of a saturation episode's change; `command` is (commanded, applied) torque.
+fn saturation_message(j: usize, c: Change, command: Option<(f64, f64)>, at_end: bool) -> String {
+    match (c, command) {
+        (Change::Began, Some((cmd, applied))) => {
+            format!("joint {} torque saturation begins: command {cmd:.2} N m clipped to {applied:.2} N m", j + 1)
+        }
+        (Change::Began, None) => format!("joint {} torque saturation begins", j + 1),
+        (Change::Ended { since, until, duty }, _) => format!(
+            "joint {} torque saturation {}: {:.3} s from t = {since:.3} s to {until:.3} s, saturated on {:.0}% of those steps",
+            j + 1,
+            if at_end { "still on at the end of the run" } else { "ends" },
+            until - since,
+            100.0 * duty
+        ),
+    }
+}
+
+/// The `/log` text of a projection episode's change; `norms` is (|Wk|, |Wj|).
+fn projection_message(k: usize, c: Change, norms: Option<(f64, f64)>, at_end: bool) -> String {
+    let name = ["Wk (bound MB)", "Wj (bound MB2)"][k];
+    match (c, norms) {
+        (Change::Began, Some((wk, wj))) => format!("projection engaged on {name}: |Wk| = {wk:.3}, |Wj| = {wj:.3}"),
+        (Change::Began, None) => format!("projection engaged on {name}"),
+        (Change::Ended { since, until, duty }, _) => format!(
+            "projection on {name} {}: {:.3} s from t = {since:.3} s to {until:.3} s, acting on {:.0}% of those steps",
+            if at_end { "still engaged at the end of the run" } else { "released" },
+            until - since,
+            100.0 * duty
+        ),
     }
 }
 
@@ -257,26 +314,21 @@ impl Observer for RunLogger {
             self.ise[i] += e[i] * e[i] * self.dt;
         }
 
-        // Events are checked every step; samples are written every `log_every` steps.
+        // Events are checked every step, as episodes; samples are written every `log_every` steps.
         for j in 0..2 {
-            if r.saturated[j] != self.saturated[j] {
-                self.saturated[j] = r.saturated[j];
-                let msg = if r.saturated[j] {
-                    format!("joint {} torque saturation begins: command {:.2} N m clipped to {:.2} N m", j + 1, r.out.tau[j], r.tau[j])
-                } else {
-                    format!("joint {} torque saturation ends: command {:.2} N m within the limit", j + 1, r.out.tau[j])
-                };
-                self.event(t, Level::Warning, &msg)?;
+            if let Some(c) = self.saturation[j].update(t, r.saturated[j]) {
+                let msg = saturation_message(j, c, Some((r.out.tau[j], r.tau[j])), false);
+                let level = if c == Change::Began { Level::Warning } else { Level::Info };
+                self.event(t, level, &msg)?;
             }
         }
         let nn = if self.nn.is_some() { controller.nn_state() } else { None };
         if let Some(state) = &nn {
-            for (k, (now, name)) in [(state.wk_projecting, "Wk (bound MB)"), (state.wj_projecting, "Wj (bound MB2)")].into_iter().enumerate() {
-                if now && !self.projecting[k] {
-                    let msg = format!("projection engaged on {name}: |Wk| = {:.3}, |Wj| = {:.3}", state.wk_norm, state.wj_norm);
+            for (k, now) in [state.wk_projecting, state.wj_projecting].into_iter().enumerate() {
+                if let Some(c) = self.projection[k].update(t, now) {
+                    let msg = projection_message(k, c, Some((state.wk_norm, state.wj_norm)), false);
                     self.event(t, Level::Info, &msg)?;
                 }
-                self.projecting[k] = now;
             }
             self.projected.0 |= state.wk_projecting;
             self.projected.1 |= state.wj_projecting;

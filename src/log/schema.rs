@@ -1,5 +1,9 @@
 //! JSON schemas of armlab's JSON channels, and the `{sec, nsec}` timestamp form (never a u64:
 //! JavaScript loses precision beyond 2^53).
+//!
+//! One `type` per field, never a union such as `["number", "null"]`: Foxglove-compatible
+//! viewers reject the whole topic for it ("Unsupported type"). A field that may be absent is
+//! omitted from the message instead (LOGGING.md).
 
 use serde_json::{json, Value};
 
@@ -60,7 +64,7 @@ pub fn metrics() -> Value {
             "ise": pair,
             "status": { "type": "string" },
             "failure": { "type": "string" },
-            "summary": { "type": ["object", "null"] }
+            "summary": { "type": "object", "description": "the run's measures; absent when the run failed" }
         },
         "required": ["timestamp", "final", "ise"]
     })
@@ -80,8 +84,8 @@ pub fn nn_state() -> Value {
             "wk": arr,
             "wj_norm": { "type": "number" },
             "wk_norm": { "type": "number" },
-            "wj_bound": { "type": ["number", "null"] },
-            "wk_bound": { "type": ["number", "null"] },
+            "wj_bound": { "type": "number", "description": "MB2; absent for a frozen network" },
+            "wk_bound": { "type": "number", "description": "MB; absent for a frozen network" },
             "wj_projecting": { "type": "boolean" },
             "wk_projecting": { "type": "boolean" }
         },

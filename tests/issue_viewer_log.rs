@@ -1,0 +1,373 @@
+//! Regression: the logs opened broken in a real Foxglove-compatible viewer (Lichtblick 1.28.1).
+//!
+//! What broke: metadata and attachments written between the channels and the first message
+//! closed an MCAP chunk with no messages, indexed at time 0, so the viewer's timeline started in
+//! 1970 (no preloading, empty plots and 3D); `["object","null"]` / `["number","null"]` schema
+//! types made the viewer drop `/metrics` and `/nn/state`; the static `world -> base_link`
+//! transform and the desired tip path were one-off messages on streaming topics, lost after a
+//! seek; panel titles used keys neither viewer reads; `armlab run` overwrote the comparison's
+//! logs at its default path; a live client that subscribed late never got the URDF or the static
+//! transform; `/log` was flooded with projection toggles; the live topics streamed at every
+//! logged sample; one Ctrl-C did not end a finished live run.
+
+mod common;
+use armlab::controller::Network;
+use armlab::log::events::DEFAULT_HOLD_S;
+use armlab::run::{build_controller, run, run_with, LogOptions};
+use armlab::scenario::{ControllerKind, Scenario};
+use common::urdf_path;
+use foxglove::messages::{FrameTransforms, Log, SceneUpdate};
+use foxglove::Decode;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armlab-viewer-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A logged run of `controller` (a network with random weights for the neural ones).
+fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Scenario) {
+    let path = tmp(name).join("run.mcap");
+    let s = Scenario { duration, controller, ..Scenario::default() };
+    let net = Network::random(3, 0.5, 1.0);
+    let mut c = build_controller(&s, Some(&net)).unwrap();
+    run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    (path, s)
+}
+
+fn summary(path: &Path) -> mcap::Summary {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::Summary::read(&bytes).unwrap().expect("summary")
+}
+
+fn messages(path: &Path) -> Vec<mcap::Message<'static>> {
+    armlab::log::read::read_validated(path).expect("CRC-checked read")
+}
+
+#[test]
+fn chunks_statistics_and_attachments_lie_within_the_run() {
+    let (path, s) = logged(ControllerKind::Annsmc, 1.0, "chunks");
+    let t0 = armlab::log::DEFAULT_T0_NS;
+    let end = t0 + (s.duration * 1e9) as u64;
+    let sum = summary(&path);
+    assert!(!sum.chunk_indexes.is_empty());
+    for c in &sum.chunk_indexes {
+        assert!(
+            (t0..=end).contains(&c.message_start_time) && (t0..=end).contains(&c.message_end_time),
+            "chunk at offset {} indexed {}..{} ns, outside the run {t0}..{end}",
+            c.chunk_start_offset,
+            c.message_start_time,
+            c.message_end_time
+        );
+    }
+    let stats = sum.stats.expect("statistics");
+    assert_eq!(stats.message_start_time, t0, "the summary's statistics start at t0");
+    assert_eq!(stats.message_end_time, t0 + ((s.duration - s.dt) * 1e9).round() as u64);
+    assert_eq!(sum.attachment_indexes.len(), 2, "the URDF and the layout");
+    for a in &sum.attachment_indexes {
+        assert_eq!((a.log_time, a.create_time), (t0, t0), "attachment {} at log time {}", a.name, a.log_time);
+    }
+    assert_eq!(sum.metadata_indexes.len(), 1, "run_config");
+}
+
+/// Every `type` in a JSON schema, nested ones included, with where it is.
+fn types(v: &serde_json::Value, at: &str, out: &mut Vec<(String, serde_json::Value)>) {
+    match v {
+        serde_json::Value::Object(o) => {
+            for (k, x) in o {
+                if k == "type" {
+                    out.push((at.to_string(), x.clone()));
+                }
+                types(x, &format!("{at}.{k}"), out);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| types(x, &format!("{at}[{i}]"), out)),
+        _ => {}
+    }
+}
+
+#[test]
+fn no_json_schema_has_a_union_type() {
+    for (kind, name) in [(ControllerKind::Annsmc, "schema-annsmc"), (ControllerKind::Nnsmc, "schema-nnsmc"), (ControllerKind::Smc, "schema-smc")] {
+        let (path, _) = logged(kind, 0.2, name);
+        let sum = summary(&path);
+        let mut json_channels = 0;
+        for ch in sum.channels.values() {
+            let schema = ch.schema.as_ref().expect("schema");
+            if schema.encoding != "jsonschema" {
+                continue;
+            }
+            json_channels += 1;
+            let v: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+            let mut found = Vec::new();
+            types(&v, &ch.topic, &mut found);
+            assert!(found.len() >= 5, "{}: {found:?}", ch.topic);
+            for (at, t) in found {
+                assert!(t.is_string(), "{at}: type {t} is not a single type");
+            }
+        }
+        // /controller/state and /metrics always; /nn/state for the neural controllers.
+        assert_eq!(json_channels, if kind == ControllerKind::Smc { 2 } else { 3 }, "{kind:?}");
+    }
+}
+
+#[test]
+fn static_transforms_and_scene_have_their_own_topics() {
+    let (path, _) = logged(ControllerKind::Smc, 0.5, "static");
+    let msgs = messages(&path);
+    let on = |topic: &str| msgs.iter().filter(|m| m.channel.topic == topic).collect::<Vec<_>>();
+    let statics = on("/tf_static");
+    assert!(!statics.is_empty(), "no /tf_static message");
+    let mut world = 0;
+    for m in &statics {
+        for t in FrameTransforms::decode(&m.data[..]).unwrap().transforms {
+            assert_eq!((t.parent_frame_id.as_str(), t.child_frame_id.as_str()), ("world", "base_link"));
+            world += 1;
+        }
+    }
+    assert_eq!(world, 1);
+    // The streaming /tf carries the joints only.
+    for m in on("/tf") {
+        for t in FrameTransforms::decode(&m.data[..]).unwrap().transforms {
+            assert_ne!(t.parent_frame_id, "world", "a static transform on /tf");
+        }
+    }
+    let path_msgs = on("/reference_path");
+    assert_eq!(path_msgs.len(), 1, "the static scene is sent once");
+    let su = SceneUpdate::decode(&path_msgs[0].data[..]).unwrap();
+    assert_eq!(su.entities.len(), 1);
+    assert_eq!(su.entities[0].id, "reference_path");
+    assert!(su.entities[0].lines[0].points.len() > 100);
+    // ... and the streaming /reference never carries it.
+    let streaming = on("/reference");
+    assert!(streaming.len() > 10);
+    for m in streaming {
+        let su = SceneUpdate::decode(&m.data[..]).unwrap();
+        assert!(su.entities.iter().all(|e| e.id != "reference_path"));
+    }
+}
+
+#[test]
+fn every_layout_panel_has_a_title_both_viewers_read() {
+    let v: serde_json::Value = serde_json::from_str(armlab::log::LAYOUT_JSON).unwrap();
+    let panels = v["configById"].as_object().unwrap();
+    assert!(panels.len() >= 10, "{}", panels.len());
+    for (id, cfg) in panels {
+        let fox = cfg["foxglovePanelTitle"].as_str().unwrap_or_else(|| panic!("{id}: no foxglovePanelTitle"));
+        let lb = cfg["lichtblickPanelTitle"].as_str().unwrap_or_else(|| panic!("{id}: no lichtblickPanelTitle"));
+        assert!(!fox.trim().is_empty() && fox == lb, "{id}: {fox:?} vs {lb:?}");
+    }
+    // The 3D panel shows the static scene topic.
+    assert_eq!(v["configById"]["3D!arm"]["topics"]["/reference_path"]["visible"], true);
+}
+
+fn armlab(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(dir).args(args).stdin(Stdio::null()).output().unwrap()
+}
+
+#[test]
+fn run_does_not_overwrite_the_default_log_without_force() {
+    let dir = tmp("default-path");
+    std::fs::create_dir_all(dir.join("runs")).unwrap();
+    let urdf = urdf_path("two_link.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let existing = dir.join("runs/smc-seed1.mcap");
+    std::fs::write(&existing, b"the comparison's log").unwrap();
+    let out = armlab(&dir, &["run", "--urdf", urdf, "--controller", "smc", "--duration", "0.2", "--seed", "1"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("runs/smc-seed1.mcap") && err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read(&existing).unwrap(), b"the comparison's log", "the existing file was touched");
+    // With --force it is replaced by a real log.
+    let out = armlab(&dir, &["run", "--urdf", urdf, "--controller", "smc", "--duration", "0.2", "--seed", "1", "--force"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!messages(&existing).is_empty());
+    // A path that does not exist yet is written without --force.
+    let out = armlab(&dir, &["run", "--urdf", urdf, "--controller", "smc", "--duration", "0.2", "--seed", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("runs/smc-seed2.mcap").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn projection_active_most_of_the_time_gives_a_bounded_number_of_events() {
+    // The literal reading's printed bounds (MB = 1.35) against weights of norm ~7-10: the
+    // projection acts on most steps, and used to log an event at every toggle.
+    let duration = 10.0;
+    let (path, _) = logged(ControllerKind::AnnsmcLiteral, duration, "events");
+    let msgs = messages(&path);
+    let nn: Vec<serde_json::Value> =
+        msgs.iter().filter(|m| m.channel.topic == "/nn/state").map(|m| serde_json::from_slice(&m.data).unwrap()).collect();
+    let active = nn.iter().filter(|v| v["wk_projecting"] == true || v["wj_projecting"] == true).count();
+    assert!(active * 2 > nn.len(), "precondition: projection active in {active} of {} /nn/state messages", nn.len());
+    let events: Vec<String> = msgs.iter().filter(|m| m.channel.topic == "/log").map(|m| Log::decode(&m.data[..]).unwrap().message).collect();
+    let projection = events.iter().filter(|e| e.contains("projection")).count();
+    // Each condition (Wk, Wj, two saturations) opens at most duration / hold + 1 episodes, two
+    // events each, plus start and end; what this run gives is far below that.
+    let ceiling = 2 + 4 * 2 * ((duration / DEFAULT_HOLD_S) as usize + 1);
+    println!("{} events ({projection} on projection), ceiling {ceiling}: {events:#?}", events.len());
+    assert!(events.len() <= ceiling, "{} events", events.len());
+    assert!(projection <= 8, "{projection} projection events in {duration} s: {events:#?}");
+    assert!(projection >= 1, "the projection episodes are reported");
+    // An episode reports its start and its end (or that it is still on at the end).
+    let began = events.iter().filter(|e| e.contains("projection engaged")).count();
+    let ended = events.iter().filter(|e| e.contains("projection on") && (e.contains("released") || e.contains("still engaged"))).count();
+    assert_eq!(began, ended, "{events:#?}");
+}
+
+#[cfg(feature = "live")]
+mod live {
+    use super::*;
+    use armlab::log::live::LiveServer;
+    use armlab::log::LiveTarget;
+    use std::collections::BTreeMap;
+    use std::sync::Arc;
+    use tungstenite::client::IntoClientRequest;
+    use tungstenite::Message;
+
+    /// What a client that subscribes to every channel receives: messages per topic, and the
+    /// payloads of the latched topics.
+    #[derive(Default, Debug)]
+    struct Received {
+        count: BTreeMap<String, usize>,
+        payloads: BTreeMap<String, Vec<u8>>,
+    }
+
+    fn subscribe_all(port: u16, until: Instant) -> Received {
+        let mut req = format!("ws://127.0.0.1:{port}").into_client_request().unwrap();
+        req.headers_mut().insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+        let (mut ws, _) = tungstenite::connect(req).expect("connect to the live server");
+        if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
+            s.set_read_timeout(Some(Duration::from_millis(100))).unwrap();
+        }
+        let mut topics: BTreeMap<u32, String> = BTreeMap::new();
+        let mut got = Received::default();
+        while Instant::now() < until {
+            match ws.read() {
+                Ok(Message::Text(t)) => {
+                    let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+                    if v["op"] == "advertise" {
+                        let mut subs = Vec::new();
+                        for ch in v["channels"].as_array().unwrap() {
+                            let id = ch["id"].as_u64().unwrap() as u32;
+                            topics.insert(id, ch["topic"].as_str().unwrap().to_string());
+                            subs.push(serde_json::json!({"id": id, "channelId": id}));
+                        }
+                        let sub = serde_json::json!({"op": "subscribe", "subscriptions": subs});
+                        ws.send(Message::Text(sub.to_string().into())).unwrap();
+                    }
+                }
+                Ok(Message::Binary(b)) if b.first() == Some(&1) => {
+                    // Message data: u32 subscription id (= channel id here), u64 log time, payload.
+                    let id = u32::from_le_bytes(b[1..5].try_into().unwrap());
+                    if let Some(topic) = topics.get(&id) {
+                        *got.count.entry(topic.clone()).or_default() += 1;
+                        got.payloads.insert(topic.clone(), b[13..].to_vec());
+                    }
+                }
+                Ok(_) => {}
+                Err(tungstenite::Error::Io(e)) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
+                Err(_) => break,
+            }
+        }
+        let _ = ws.close(None);
+        got
+    }
+
+    #[test]
+    fn a_client_that_subscribes_late_gets_the_urdf_and_static_transforms() {
+        // Paced at real time, every step logged (1 kHz), streamed at 20 Hz.
+        let hz = 20.0;
+        let server = Arc::new(LiveServer::start_with_hz(0, 1.0, hz).unwrap());
+        let port = server.port();
+        let s = Scenario { duration: 2.5, log_every: 1, ..Scenario::default() };
+        let target = server.clone() as Arc<dyn LiveTarget>;
+        let started = Instant::now();
+        let runner = std::thread::spawn(move || run(&s, &LogOptions { live: Some(target), ..Default::default() }).unwrap());
+        // Join 0.8 s into the run: the one-off messages went out at t = 0.
+        std::thread::sleep(Duration::from_millis(800));
+        let joined = started.elapsed();
+        let got = subscribe_all(port, Instant::now() + Duration::from_millis(2500));
+        runner.join().unwrap();
+        println!("joined after {joined:?}: {:?}", got.count);
+        let urdf = armlab::log::scene::decode_cdr_string(&got.payloads["/robot_description"]).expect("CDR string");
+        assert!(urdf.contains("<robot") && urdf.contains("joint2"), "{urdf}");
+        let tf = FrameTransforms::decode(&got.payloads["/tf_static"][..]).unwrap();
+        assert_eq!((tf.transforms[0].parent_frame_id.as_str(), tf.transforms[0].child_frame_id.as_str()), ("world", "base_link"));
+        assert!(got.count.contains_key("/reference_path"), "static scene not replayed: {:?}", got.count);
+        // Streaming topics at the display rate, not at the 1 kHz of the samples: the client saw
+        // at most the 1.7 s left of the run at 20 Hz (plus the last held-back message).
+        let tf_count = got.count.get("/tf").copied().unwrap_or(0);
+        assert!(tf_count >= 5, "{tf_count} /tf messages");
+        assert!(tf_count as f64 <= (2.5 * hz) + 2.0, "{tf_count} /tf messages: not throttled to {hz} Hz");
+        // Events are never throttled away: the run's end is there.
+        assert!(got.count.get("/log").copied().unwrap_or(0) >= 1, "{:?}", got.count);
+        let server = Arc::try_unwrap(server).ok().expect("no other owner");
+        server.stop(Duration::from_secs(5));
+    }
+
+    #[test]
+    fn one_sigint_ends_a_live_server_waiting_after_its_run() {
+        let dir = tmp("live-sigint");
+        let urdf = urdf_path("two_link.urdf");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_armlab"))
+            .current_dir(&dir)
+            .args(["run", "--urdf", urdf.to_str().unwrap(), "--controller", "smc", "--duration", "0.3", "--live", "--port", "0", "--rate", "0", "--no-log"])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read stderr until the server says it waits.
+        let mut stderr = child.stderr.take().unwrap();
+        let (tx, rx) = std::sync::mpsc::channel::<String>();
+        std::thread::spawn(move || {
+            let mut all = String::new();
+            let mut buf = [0u8; 256];
+            while let Ok(n) = std::io::Read::read(&mut stderr, &mut buf) {
+                if n == 0 {
+                    break;
+                }
+                all.push_str(&String::from_utf8_lossy(&buf[..n]));
+                let _ = tx.send(all.clone());
+            }
+        });
+        let start = Instant::now();
+        let mut text = String::new();
+        while !text.contains("stays up until Ctrl-C") {
+            match rx.recv_timeout(Duration::from_secs(30)) {
+                Ok(t) => text = t,
+                Err(_) => {
+                    child.kill().ok();
+                    panic!("the live run did not reach its wait: {text}");
+                }
+            }
+        }
+        // Still up a moment later: it waits.
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(child.try_wait().unwrap().is_none(), "exited before Ctrl-C");
+        let st = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+        assert!(st.success());
+        let sent = Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if sent.elapsed() > Duration::from_secs(10) {
+                child.kill().ok();
+                panic!("still up 10 s after one SIGINT");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        while let Ok(t) = rx.recv_timeout(Duration::from_millis(500)) {
+            text = t;
+        }
+        println!("ended {:?} after the SIGINT ({:?} in all): {text}", sent.elapsed(), start.elapsed());
+        assert_eq!(status.code(), Some(0), "{text}");
+        assert!(text.contains("live view stopped"), "{text}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
