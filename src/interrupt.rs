@@ -6,6 +6,9 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static REQUESTED: AtomicBool = AtomicBool::new(false);
+/// Whether the process only waits for Ctrl-C to end (a finished run's live view): then the
+/// signal is the normal way out, and nothing is partial.
+static WAITING: AtomicBool = AtomicBool::new(false);
 
 /// Installs the SIGINT/SIGTERM handler (once; later calls are no-ops).
 pub fn install_handler() {
@@ -17,7 +20,11 @@ pub fn install_handler() {
                 // A second signal: the user insists; leave now.
                 std::process::exit(130);
             }
-            eprintln!("\narmlab: interrupted: finishing the open logs and writing partial results (again to quit at once)");
+            if WAITING.load(Ordering::SeqCst) {
+                eprintln!("\narmlab: stopping the live view");
+            } else {
+                eprintln!("\narmlab: interrupted: finishing the open logs and writing partial results (again to quit at once)");
+            }
         });
     });
 }
@@ -25,6 +32,11 @@ pub fn install_handler() {
 /// Whether an interruption was requested.
 pub fn requested() -> bool {
     REQUESTED.load(Ordering::Relaxed)
+}
+
+/// Marks the process as only waiting for Ctrl-C to end (see [`clear`]).
+pub fn set_waiting(on: bool) {
+    WAITING.store(on, Ordering::SeqCst);
 }
 
 /// Forgets a request that has been handled (e.g. the Ctrl-C that ends a finished run's live

@@ -226,10 +226,10 @@ struct RunArgs {
     /// Pace of the live run relative to real time (0 = as fast as possible).
     #[arg(long, default_value_t = 1.0)]
     rate: f64,
-    /// With --live: the streaming topics' display rate (messages per second of wall time); the
-    /// run and its measures still use every step. Above 30 a Foxglove-compatible viewer may
-    /// warn of high-frequency topics as it joins.
-    #[arg(long, default_value_t = armlab::log::live::DEFAULT_HZ)]
+    /// With --live: the streaming topics' display rate, at most this many messages per second
+    /// of wall time, on the grid of the logged samples; the run and its measures still use every
+    /// step. Above 30 a Foxglove-compatible viewer may warn of high-frequency topics as it joins.
+    #[arg(long, default_value_t = armlab::log::LIVE_DEFAULT_HZ)]
     live_hz: f64,
     /// With --live: exit when the run ends instead of serving until Ctrl-C.
     #[arg(long)]
@@ -412,15 +412,20 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         && !armlab::interrupt::requested()
     {
         eprintln!("run finished; the live view stays up until Ctrl-C");
+        // Ending the finished run's view is the normal way out, not an interruption: the
+        // handler says so, and the flag it sets is cleared once seen.
+        armlab::interrupt::set_waiting(true);
         while !armlab::interrupt::requested() {
             std::thread::sleep(std::time::Duration::from_millis(100));
         }
-        // Ending the finished run's view is the normal way out, not an interruption.
         armlab::interrupt::clear();
-        if let Ok(server) = std::sync::Arc::try_unwrap(server) {
-            server.stop(std::time::Duration::from_secs(2));
+        match std::sync::Arc::try_unwrap(server) {
+            Ok(server) => {
+                server.stop(std::time::Duration::from_secs(2));
+                eprintln!("live view stopped");
+            }
+            Err(_) => eprintln!("live view: the server is still in use elsewhere; leaving it to the exit"),
         }
-        eprintln!("live view stopped");
     }
     Ok(output.report.ok())
 }

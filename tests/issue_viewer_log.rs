@@ -194,8 +194,9 @@ fn run_does_not_overwrite_the_default_log_without_force() {
 
 #[test]
 fn projection_active_most_of_the_time_gives_a_bounded_number_of_events() {
-    // The literal reading's printed bounds (MB = 1.35) against weights of norm ~7-10: the
-    // projection acts on most steps, and used to log an event at every toggle.
+    // The literal reading's printed bounds (MB = 1.35, MB2 = 2) against random weights of norm
+    // ~3: the projection acts on most steps, and used to log an event at every toggle (841
+    // projection events in this 10 s run).
     let duration = 10.0;
     let (path, _) = logged(ControllerKind::AnnsmcLiteral, duration, "events");
     let msgs = messages(&path);
@@ -210,12 +211,45 @@ fn projection_active_most_of_the_time_gives_a_bounded_number_of_events() {
     let ceiling = 2 + 4 * 2 * ((duration / DEFAULT_HOLD_S) as usize + 1);
     println!("{} events ({projection} on projection), ceiling {ceiling}: {events:#?}", events.len());
     assert!(events.len() <= ceiling, "{} events", events.len());
-    assert!(projection <= 8, "{projection} projection events in {duration} s: {events:#?}");
-    assert!(projection >= 1, "the projection episodes are reported");
+    // Two matrices, two events per episode, at most duration / hold + 1 episodes each.
+    let projection_ceiling = 2 * 2 * ((duration / DEFAULT_HOLD_S) as usize + 1);
+    assert!(projection <= projection_ceiling, "{projection} projection events in {duration} s: {events:#?}");
+    assert!(projection >= 2, "the projection episodes are reported");
     // An episode reports its start and its end (or that it is still on at the end).
     let began = events.iter().filter(|e| e.contains("projection engaged")).count();
     let ended = events.iter().filter(|e| e.contains("projection on") && (e.contains("released") || e.contains("still engaged"))).count();
     assert_eq!(began, ended, "{events:#?}");
+}
+
+#[test]
+fn torque_saturation_is_reported_as_episodes() {
+    // The paper's arm with a 6 N m effort limit: gravity alone needs ~22 N m at the shoulder,
+    // so joint 1 saturates for most of the run (measured: 63% of the steps, in two episodes).
+    let text = common::paper_text().replace("effort=\"100\"", "effort=\"6\"");
+    let arm = armlab::urdf::ArmDescription::from_urdf_str(&text, "low_effort.urdf").unwrap();
+    let path = tmp("saturation").join("run.mcap");
+    let duration = 5.0;
+    let s = Scenario { duration, controller: ControllerKind::Smc, ..Scenario::default() };
+    let mut c = build_controller(&s, None).unwrap();
+    let out = armlab::run::run_arm(&s, &arm, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    assert!(out.report.metrics.saturated_fraction[0] > 0.5, "precondition: {:?}", out.report.metrics.saturated_fraction);
+    let events: Vec<(i32, String)> = messages(&path)
+        .iter()
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| Log::decode(&m.data[..]).unwrap())
+        .map(|l| (l.level, l.message))
+        .collect();
+    let sat: Vec<&(i32, String)> = events.iter().filter(|(_, m)| m.contains("torque saturation")).collect();
+    let begins: Vec<_> = sat.iter().filter(|(_, m)| m.contains("begins")).collect();
+    let ends: Vec<_> = sat.iter().filter(|(_, m)| m.contains(" ends:") || m.contains("still on at the end")).collect();
+    println!("{events:#?}");
+    assert!(!begins.is_empty() && begins.len() == ends.len(), "{sat:#?}");
+    assert_eq!(begins.len() + ends.len(), sat.len());
+    use foxglove::messages::log::Level;
+    assert!(begins.iter().all(|(l, m)| *l == Level::Warning as i32 && (m.contains("clipped to 6.00 N m") || m.contains("clipped to -6.00 N m"))), "{begins:#?}");
+    assert!(ends.iter().all(|(l, _)| *l == Level::Info as i32), "{ends:#?}");
+    // Two joints, at most duration / hold + 1 episodes each.
+    assert!(sat.len() <= 2 * 2 * ((duration / DEFAULT_HOLD_S) as usize + 1), "{sat:#?}");
 }
 
 #[cfg(feature = "live")]

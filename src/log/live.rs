@@ -12,9 +12,12 @@
 //!   scene) are kept and sent again to each client when it subscribes: a WebSocket client gets
 //!   only what is sent after it subscribes, and an app that joins a run under way would
 //!   otherwise never see the arm.
-//! - Streaming topics go out at a display rate (`hz` messages per second of wall time, 30 by
-//!   default, [`DEFAULT_HZ`]): each channel's newest message wins, and the last one held back is sent when the
-//!   run ends. `/log` events and the latched topics are never held back. The run itself, its
+//! - Streaming topics go out at a display rate: at most `hz` messages per second of wall time
+//!   ([`DEFAULT_HZ`] = 25 by default), on the grid of the logged samples, so the rate is the
+//!   largest the samples allow without exceeding `hz` (25 Hz for 50 Hz samples and `hz` from 25
+//!   to 49). Each channel's newest message wins, and the last one held back is sent when the
+//!   run ends. `/nn/state`'s projection flags then cover only the steps since the previous
+//!   logged sample, not since the previous message sent. `/log` events and the latched topics are never held back. The run itself, its
 //!   measures and its file are not affected.
 
 use super::mcap_file::Sink;
@@ -29,12 +32,7 @@ use std::time::{Duration, Instant};
 /// The loopback address the server binds to.
 pub const HOST: &str = "127.0.0.1";
 
-/// The default display rate of the streaming topics (messages per second of wall time). 30, not
-/// the log's 50: Lichtblick estimates a live topic's rate as the messages received over the time
-/// since its first clock message, so its first two messages one period apart read as 2 x hz,
-/// and above 30 Hz that trips its "High frequency topics detected" (> 60 Hz) warning (measured:
-/// 50 Hz warns, 30 Hz does not).
-pub const DEFAULT_HZ: f64 = 30.0;
+pub use super::LIVE_DEFAULT_HZ as DEFAULT_HZ;
 
 /// The current run's latched messages by channel: the channel, the message, its log time.
 type Latched = Arc<Mutex<HashMap<ChannelId, (Arc<RawChannel>, Vec<u8>, u64)>>>;

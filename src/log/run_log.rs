@@ -239,16 +239,18 @@ impl RunLogger {
     /// Writes the final measures and closes the file.
     pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>) -> Result<()> {
         use foxglove::messages::log::Level;
+        // Episodes still open: on at the last step, or ended less than the hold before it.
+        let last = self.last_t;
         for j in 0..2 {
             if let Some(c) = self.saturation[j].close() {
-                let msg = saturation_message(j, c, None, true);
-                self.event(self.last_t, Level::Warning, &msg)?;
+                let msg = saturation_message(j, c, None, on_at(c, last, self.dt));
+                self.event(last, Level::Info, &msg)?;
             }
         }
         for k in 0..2 {
             if let Some(c) = self.projection[k].close() {
-                let msg = projection_message(k, c, None, true);
-                self.event(self.last_t, Level::Info, &msg)?;
+                let msg = projection_message(k, c, None, on_at(c, last, self.dt));
+                self.event(last, Level::Info, &msg)?;
             }
         }
         match failure {
@@ -270,6 +272,11 @@ impl RunLogger {
         self.file.write_json(self.metrics, self.last_t, &msg)?;
         self.file.finish()
     }
+}
+
+/// Whether an episode closed at the end of the run was still on at its last step `last`.
+fn on_at(c: Change, last: f64, dt: f64) -> bool {
+    matches!(c, Change::Ended { until, .. } if until >= last - 0.5 * dt)
 }
 
 /// The `/log` text of a saturation episode's change; `command` is (commanded, applied) torque.
@@ -413,5 +420,23 @@ impl Observer for RunLogger {
             self.file.write_json(self.metrics, t, &msg)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_episode_closed_at_the_end_says_still_on_only_if_it_was_on_at_the_last_step() {
+        let (dt, last) = (1e-3, 19.999);
+        let on = Change::Ended { since: 19.0, until: 19.999, duty: 0.5 };
+        let off = Change::Ended { since: 19.0, until: 19.7, duty: 0.5 };
+        assert!(on_at(on, last, dt) && !on_at(off, last, dt));
+        assert!(saturation_message(0, on, None, on_at(on, last, dt)).contains("still on at the end of the run"));
+        let m = saturation_message(1, off, None, on_at(off, last, dt));
+        assert!(m.starts_with("joint 2 torque saturation ends: 0.700 s from t = 19.000 s to 19.700 s"), "{m}");
+        assert!(projection_message(0, off, None, false).contains("Wk (bound MB) released: 0.700 s"));
+        assert!(projection_message(1, on, None, true).contains("Wj (bound MB2) still engaged"));
     }
 }

@@ -64,7 +64,7 @@ pub fn metrics() -> Value {
             "ise": pair,
             "status": { "type": "string" },
             "failure": { "type": "string" },
-            "summary": { "type": "object", "description": "the run's measures; absent when the run failed" }
+            "summary": { "type": "object", "description": "the run's measures (the partial run's, when it failed); omitted, never null, when there are none" }
         },
         "required": ["timestamp", "final", "ise"]
     })
