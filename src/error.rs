@@ -59,6 +59,10 @@ pub enum Error {
     #[error("{file}: weights file: {reason}")]
     Weights { file: String, reason: String },
 
+    /// A URDF could not be read into a controlled chain (any serial arm, `crate::chain`).
+    #[error(transparent)]
+    Chain(#[from] crate::chain::ChainError),
+
     /// The physics engine could not be built from a valid description.
     #[error("{file}: physics engine: {reason}")]
     Engine { file: String, reason: String },

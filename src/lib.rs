@@ -20,9 +20,12 @@
 //! `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
 
 pub mod bench;
+pub mod chain;
 pub mod compare;
 pub mod controller;
+pub mod dynamics;
 pub mod error;
+pub mod inspect;
 pub mod interrupt;
 pub mod kinematics;
 pub mod log;

@@ -34,6 +34,8 @@ enum Command {
     Rerun(RerunArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+    /// Print the controlled chain of any URDF and its M(q), bias and G(q) at a state.
+    Inspect(armlab::inspect::InspectArgs),
 }
 
 #[derive(Args, Debug)]
@@ -624,6 +626,7 @@ fn main() -> ExitCode {
         Some(Command::Sweep(a)) => cmd_sweep(a),
         Some(Command::Merge(a)) => cmd_merge(a),
         Some(Command::Rerun(a)) => cmd_rerun(a),
+        Some(Command::Inspect(a)) => armlab::inspect::run(a).map(|out| print!("{out}")).map(|()| true).map_err(Into::into),
         // The main job: the paper's comparison with embedded defaults, into runs/.
         None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };

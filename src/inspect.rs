@@ -1,0 +1,265 @@
+//! `armlab inspect` (issue 11, item 7): how a user checks that armlab read their robot as they
+//! meant. It prints the controlled chain (joints in order with type, axis, limits, effort,
+//! velocity, damping and friction; the body masses; the welded links; the locked joints; the
+//! notices) and, at a given state, the nominal model's `M(q)`, bias `Vm(q, q') q' + G(q)` and
+//! `G(q)` (eq. 1), as text or JSON (keys `joints`, `dof`, `tip`, `mass_matrix`, `bias`,
+//! `gravity`, `welded`, and more).
+//!
+//! `--nominal` picks the model whose numbers are shown: `urdf` (default) is the true URDF's
+//! rigid-body part without friction; a path is a nominal URDF, whose chain must match the true
+//! one (names, count, types); `paper` is the paper's closed form (src/model.rs), valid only for
+//! the paper's two-link family.
+
+use crate::chain::{Chain, ChainJointKind};
+use crate::dynamics::{bias, crba, gravity, Data, Model};
+use crate::error::{Error, Result};
+use crate::model::ArmParams;
+use crate::urdf::ArmDescription;
+use nalgebra::{DMatrix, DVector, Vector2};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `armlab inspect`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct InspectArgs {
+    /// The URDF to read.
+    #[arg(long)]
+    pub urdf: PathBuf,
+    /// Tip link of the controlled chain (default: the leaf reached through the most movable
+    /// joints).
+    #[arg(long)]
+    pub tip: Option<String>,
+    /// The model whose M, bias and G are shown: `urdf` (the URDF's rigid-body part, no
+    /// friction), `paper` (the paper's closed form, two-link family only) or a nominal URDF path.
+    #[arg(long, default_value = "urdf")]
+    pub nominal: String,
+    /// Joint positions, comma-separated, one per joint (rad or m; default all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Joint velocities, comma-separated (rad/s or m/s; default all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// Weld a movable joint off the chain at a value (rad or m); repeatable.
+    #[arg(long = "lock", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub lock: Vec<String>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `inspect` found: the chain, the state and the nominal model's terms there.
+#[derive(Debug, Clone)]
+pub struct Inspection {
+    pub chain: Chain,
+    /// What the numbers come from: "urdf", "paper" or the nominal URDF's path.
+    pub nominal: String,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub mass_matrix: DMatrix<f64>,
+    pub bias: DVector<f64>,
+    pub gravity: DVector<f64>,
+    /// Notices about the state (positions outside limits).
+    pub state_notices: Vec<String>,
+}
+
+/// Parses `NAME=VALUE` locks.
+pub fn parse_locks(items: &[String]) -> Result<Vec<(String, f64)>> {
+    items
+        .iter()
+        .map(|s| {
+            let (name, value) = s.rsplit_once('=').ok_or_else(|| Error::param("lock", s, "expected NAME=VALUE"))?;
+            let v: f64 = value.trim().parse().map_err(|_| Error::param("lock", s, "the value is not a number"))?;
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+/// Parses a comma-separated vector of `n` numbers for the joints `names`.
+fn parse_state(field: &str, text: Option<&str>, names: &[&str]) -> Result<Vec<f64>> {
+    let n = names.len();
+    let Some(text) = text else { return Ok(vec![0.0; n]) };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| Error::param(field, text, "expected comma-separated finite numbers"))?;
+    if values.len() != n {
+        return Err(Error::param(field, text, format!("expected {n} value(s), one per joint ({}), got {}", names.join(", "), values.len())));
+    }
+    Ok(values)
+}
+
+/// Reads the arm and computes the inspection.
+pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
+    let locks = parse_locks(&args.lock)?;
+    let chain = Chain::from_file(&args.urdf, args.tip.as_deref(), &locks)?;
+    let names = chain.joint_names();
+    let q = parse_state("q", args.q.as_deref(), &names)?;
+    let qd = parse_state("qd", args.qd.as_deref(), &names)?;
+    let mut state_notices = Vec::new();
+    for (j, &v) in chain.joints.iter().zip(&q) {
+        if let Some((lo, hi)) = j.kind.limits()
+            && !(lo..=hi).contains(&v)
+        {
+            state_notices.push(format!("q of joint '{}' = {v} is outside its limits [{lo}, {hi}]", j.name));
+        }
+    }
+    let (mass_matrix, bias_v, gravity_v) = match args.nominal.as_str() {
+        "urdf" => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
+        "paper" => {
+            ArmDescription::from_file(&args.urdf).map_err(|e| {
+                Error::param("nominal", "paper", format!("the paper's closed form holds only for the paper's two-link family, and {e}"))
+            })?;
+            let p = ArmParams::paper();
+            let (q2, qd2) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
+            let m = p.mass_matrix(&q2);
+            (
+                DMatrix::from_fn(2, 2, |i, j| m[(i, j)]),
+                DVector::from_column_slice(p.bias(&q2, &qd2).as_slice()),
+                DVector::from_column_slice(p.gravity(&q2).as_slice()),
+            )
+        }
+        path => {
+            let nominal = Chain::from_file(path, args.tip.as_deref(), &locks)?;
+            chain.check_nominal(&nominal)?;
+            terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
+        }
+    };
+    Ok(Inspection { chain, nominal: args.nominal.clone(), q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
+}
+
+fn terms(model: &Model, q: &[f64], qd: &[f64]) -> (DMatrix<f64>, DVector<f64>, DVector<f64>) {
+    let mut data = Data::new(model);
+    let m = crba(model, &mut data, q).clone();
+    let b = bias(model, &mut data, q, qd).clone();
+    let g = gravity(model, &mut data, q).clone();
+    (m, b, g)
+}
+
+/// Runs `armlab inspect`: the text or JSON to print.
+pub fn run(args: &InspectArgs) -> Result<String> {
+    let ins = inspect(args)?;
+    Ok(if args.json { to_json(&ins) } else { to_text(&ins) })
+}
+
+fn units(kind: ChainJointKind) -> (&'static str, &'static str, &'static str, &'static str) {
+    // position, effort, velocity, damping
+    if kind.is_prismatic() { ("m", "N", "m/s", "N s/m") } else { ("rad", "N m", "rad/s", "N m s/rad") }
+}
+
+fn fmt_vec(v: &[f64]) -> String {
+    format!("[{}]", v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(", "))
+}
+
+/// The human-readable report.
+pub fn to_text(ins: &Inspection) -> String {
+    let c = &ins.chain;
+    let mut s = String::new();
+    let _ = writeln!(s, "armlab inspect: {} (robot '{}'): root '{}', tip '{}', {} actuated joint(s)", c.source, c.robot_name, c.root, c.tip, c.dof());
+    for n in &c.notices {
+        let _ = writeln!(s, "notice: {n}");
+    }
+    let _ = writeln!(s, "joints, root to tip:");
+    for (i, j) in c.joints.iter().enumerate() {
+        let (pu, eu, vu, du) = units(j.kind);
+        let limits = match j.kind.limits() {
+            Some((lo, hi)) => format!("[{lo}, {hi}] {pu}"),
+            None => "unlimited".into(),
+        };
+        let a = j.axis;
+        let _ = writeln!(
+            s,
+            "  {:>2} {:<24} {:<10} axis [{:.4} {:.4} {:.4}]  limits {limits}  effort {} {eu}  velocity {} {vu}  damping {} {du}  friction {} {eu}",
+            i + 1,
+            j.name,
+            j.kind.as_str(),
+            a.x,
+            a.y,
+            a.z,
+            j.effort,
+            j.velocity,
+            j.damping,
+            j.friction
+        );
+        let com = j.body.com;
+        let _ = writeln!(s, "     moves body '{}': mass {:.6} kg, centre of mass [{:.6} {:.6} {:.6}] m", j.body.link, j.body.mass, com.x, com.y, com.z);
+    }
+    let _ = writeln!(s, "base '{}': mass {:.6} kg (fixed)", c.base.link, c.base.mass);
+    if c.welded.is_empty() {
+        let _ = writeln!(s, "welded links: none");
+    } else {
+        let into = |b: Option<usize>| b.map_or(format!("base '{}'", c.root), |k| format!("'{}'", c.joints[k].body.link));
+        let list: Vec<String> = c.welded.iter().map(|w| format!("{} -> {}", w.link, into(w.body))).collect();
+        let _ = writeln!(s, "welded links ({}): {}", list.len(), list.join(", "));
+    }
+    for (name, v) in &c.locked {
+        let _ = writeln!(s, "locked joint '{name}' at {v}");
+    }
+    let _ = writeln!(s, "state: q = {}, qd = {}", fmt_vec(&ins.q), fmt_vec(&ins.qd));
+    for n in &ins.state_notices {
+        let _ = writeln!(s, "notice: {n}");
+    }
+    let what = match ins.nominal.as_str() {
+        "urdf" => "the URDF's rigid-body part, without friction".to_string(),
+        "paper" => "the paper's closed form (src/model.rs)".to_string(),
+        p => format!("the nominal URDF {p}, without friction"),
+    };
+    let _ = writeln!(s, "nominal model: {what}");
+    let _ = writeln!(s, "M(q) =");
+    for r in 0..ins.mass_matrix.nrows() {
+        let row: Vec<f64> = ins.mass_matrix.row(r).iter().copied().collect();
+        let _ = writeln!(s, "  {}", fmt_vec(&row));
+    }
+    let _ = writeln!(s, "bias Vm(q, qd) qd + G(q) = {}", fmt_vec(ins.bias.as_slice()));
+    let _ = writeln!(s, "G(q) = {}", fmt_vec(ins.gravity.as_slice()));
+    s
+}
+
+/// The JSON report.
+pub fn to_json(ins: &Inspection) -> String {
+    use serde_json::json;
+    let c = &ins.chain;
+    let chain: Vec<_> = c
+        .joints
+        .iter()
+        .map(|j| {
+            let (lo, hi) = j.kind.limits().map_or((None, None), |(a, b)| (Some(a), Some(b)));
+            json!({
+                "name": j.name,
+                "type": j.kind.as_str(),
+                "axis": [j.axis.x, j.axis.y, j.axis.z],
+                "lower": lo,
+                "upper": hi,
+                "effort": j.effort,
+                "velocity": j.velocity,
+                "damping": j.damping,
+                "friction": j.friction,
+                "link": j.body.link,
+                "mass": j.body.mass,
+                "com": [j.body.com.x, j.body.com.y, j.body.com.z],
+            })
+        })
+        .collect();
+    let rows: Vec<Vec<f64>> = (0..ins.mass_matrix.nrows()).map(|r| ins.mass_matrix.row(r).iter().copied().collect()).collect();
+    let v = json!({
+        "urdf": c.source,
+        "robot": c.robot_name,
+        "root": c.root,
+        "tip": c.tip,
+        "dof": c.dof(),
+        "joints": c.joint_names(),
+        "chain": chain,
+        "welded": c.welded_names(),
+        "locked": c.locked.iter().map(|(n, v)| json!({"joint": n, "value": v})).collect::<Vec<_>>(),
+        "notices": c.notices.iter().chain(&ins.state_notices).collect::<Vec<_>>(),
+        "nominal": ins.nominal,
+        "q": ins.q,
+        "qd": ins.qd,
+        "mass_matrix": rows,
+        "bias": ins.bias.as_slice(),
+        "gravity": ins.gravity.as_slice(),
+    });
+    let mut out = serde_json::to_string_pretty(&v).unwrap_or_default();
+    out.push('\n');
+    out
+}
