@@ -1,0 +1,185 @@
+<?xml version="1.0"?>
+<!-- Franka Emika Panda. Source: franka_ros, franka_description/robots/common/inertial.yaml (masses, centres of mass and
+     inertia tensors: the identified parameters of Gaz, Cognetti, Oliva, Robuffo Giordano and De Luca, "Dynamic
+     Identification of the Franka Emika Panda Robot With Retrieval of Feasible Parameters Using Penalty-Based
+     Optimization", IEEE RA-L 2019), robots/panda/joint_limits.yaml (limits, velocities, efforts 87/87/87/87/12/12/12 N m)
+     and robots/common/franka_arm.xacro (joint origins, axes, damping 0.003 N m s/rad, friction 0). -->
+<!-- Arm only: panda_link8 is the flange (a fixed frame without inertia). Visuals: primitive cylinders made here. -->
+<!-- Payload variant: a 1.0 kg sphere (r = 0.05 m) 0.05 m beyond panda_link8 on a fixed joint; its nominal model is panda.urdf. -->
+<robot name="panda_payload">
+  <link name="panda_link0">
+    <inertial>
+      <origin xyz="-0.041018 -0.00014 0.049974" rpy="0 0 0"/>
+      <mass value="0.629769"/>
+      <inertia ixx="0.00315" ixy="8.2904e-07" ixz="0.00015" iyy="0.00388" iyz="8.2299e-06" izz="0.004285"/>
+    </inertial>
+    <visual>
+      <origin xyz="-0.03 0 0.07" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.14"/></geometry>
+      <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
+    </visual>
+  </link>
+  <link name="panda_link1">
+    <inertial>
+      <origin xyz="0.003875 0.002081 -0.04762" rpy="0 0 0"/>
+      <mass value="4.970684"/>
+      <inertia ixx="0.70337" ixy="-0.000139" ixz="0.006772" iyy="0.70661" iyz="0.019169" izz="0.009117"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.12" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.2"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint1" type="revolute">
+    <origin xyz="0 0 0.333" rpy="0 0 0"/>
+    <parent link="panda_link0"/>
+    <child link="panda_link1"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="87" lower="-2.8973" upper="2.8973" velocity="2.175"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link2">
+    <inertial>
+      <origin xyz="-0.003141 -0.02872 0.003495" rpy="0 0 0"/>
+      <mass value="0.646926"/>
+      <inertia ixx="0.007962" ixy="-0.003925" ixz="0.010254" iyy="0.02811" iyz="0.000704" izz="0.025995"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.12"/></geometry>
+      <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint2" type="revolute">
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
+    <parent link="panda_link1"/>
+    <child link="panda_link2"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="87" lower="-1.7628" upper="1.7628" velocity="2.175"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link3">
+    <inertial>
+      <origin xyz="2.7518e-02 3.9252e-02 -6.6502e-02" rpy="0 0 0"/>
+      <mass value="3.228604"/>
+      <inertia ixx="0.037242" ixy="-0.004761" ixz="-0.011396" iyy="0.036155" iyz="-0.012805" izz="0.01083"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.18"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint3" type="revolute">
+    <origin xyz="0 -0.316 0" rpy="1.5707963267948966 0 0"/>
+    <parent link="panda_link2"/>
+    <child link="panda_link3"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="87" lower="-2.8973" upper="2.8973" velocity="2.175"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link4">
+    <inertial>
+      <origin xyz="-5.317e-02 1.04419e-01 2.7454e-02" rpy="0 0 0"/>
+      <mass value="3.587895"/>
+      <inertia ixx="0.025853" ixy="0.007796" ixz="-0.001332" iyy="0.019552" iyz="0.008641" izz="0.028323"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.12"/></geometry>
+      <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint4" type="revolute">
+    <origin xyz="0.0825 0 0" rpy="1.5707963267948966 0 0"/>
+    <parent link="panda_link3"/>
+    <child link="panda_link4"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="87" lower="-3.0718" upper="-0.0698" velocity="2.175"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link5">
+    <inertial>
+      <origin xyz="-1.1953e-02 4.1065e-02 -3.8437e-02" rpy="0 0 0"/>
+      <mass value="1.225946"/>
+      <inertia ixx="0.035549" ixy="-0.002117" ixz="-0.004037" iyy="0.029474" iyz="0.000229" izz="0.008627"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0.04 -0.13" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.05" length="0.22"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint5" type="revolute">
+    <origin xyz="-0.0825 0.384 0" rpy="-1.5707963267948966 0 0"/>
+    <parent link="panda_link4"/>
+    <child link="panda_link5"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="12" lower="-2.8973" upper="2.8973" velocity="2.61"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link6">
+    <inertial>
+      <origin xyz="6.0149e-02 -1.4117e-02 -1.0517e-02" rpy="0 0 0"/>
+      <mass value="1.666555"/>
+      <inertia ixx="0.001964" ixy="0.000109" ixz="-0.001158" iyy="0.004354" iyz="0.000341" izz="0.005433"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.1"/></geometry>
+      <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint6" type="revolute">
+    <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+    <parent link="panda_link5"/>
+    <child link="panda_link6"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="12" lower="-0.0175" upper="3.7525" velocity="2.61"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link7">
+    <inertial>
+      <origin xyz="1.0517e-02 -4.252e-03 6.1597e-02" rpy="0 0 0"/>
+      <mass value="0.735522"/>
+      <inertia ixx="0.012516" ixy="-0.000428" ixz="-0.001196" iyy="0.010027" iyz="-0.000741" izz="0.004815"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.1"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_joint7" type="revolute">
+    <origin xyz="0.088 0 0" rpy="1.5707963267948966 0 0"/>
+    <parent link="panda_link6"/>
+    <child link="panda_link7"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="12" lower="-2.8973" upper="2.8973" velocity="2.61"/>
+    <dynamics damping="0.003" friction="0.0"/>
+  </joint>
+  <link name="panda_link8"/>
+  <joint name="panda_joint8" type="fixed">
+    <origin xyz="0 0 0.107" rpy="0 0 0"/>
+    <parent link="panda_link7"/>
+    <child link="panda_link8"/>
+  </joint>
+  <link name="payload">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1.0"/>
+      <inertia ixx="0.0010000000000000002" ixy="0" ixz="0" iyy="0.0010000000000000002" iyz="0" izz="0.0010000000000000002"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="payload"><color rgba="0.8 0.2 0.2 1"/></material>
+    </visual>
+  </link>
+  <joint name="panda_link8-payload" type="fixed">
+    <origin xyz="0 0 0.05" rpy="0 0 0"/>
+    <parent link="panda_link8"/>
+    <child link="payload"/>
+  </joint>
+</robot>

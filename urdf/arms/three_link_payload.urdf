@@ -1,0 +1,91 @@
+<?xml version="1.0"?>
+<!-- A 3-DoF planar arm in the paper's conventions (z up, links along +x, axes 0 -1 0 so that positive q lifts): uniform rods
+     l = 0.5, 0.4, 0.3 m, m = 2.0, 1.5, 1.0 kg (I = m l^2/12 about the COM), damping 0.2 N m s/rad, dry friction 0.1 N m.
+     Made here for armlab; not a commercial robot. -->
+<!-- Payload variant: a 0.5 kg sphere (r = 0.04 m) on a fixed joint 0.3 m along link3; its nominal model is three_link.urdf. -->
+<robot name="three_link_payload">
+  <link name="base_link">
+    <visual>
+      <origin xyz="0 0 0.6" rpy="0 0 0"/>
+      <geometry><box size="0.15 0.15 1.2"/></geometry>
+      <material name="base"><color rgba="0.4 0.4 0.45 1"/></material>
+    </visual>
+  </link>
+  <link name="link1">
+    <inertial>
+      <origin xyz="0.25 0 0" rpy="0 0 0"/>
+      <mass value="2.0"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.041666666666666664" iyz="0" izz="0.041666666666666664"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.25 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.5 0.04 0.04"/></geometry>
+      <material name="link1"><color rgba="0.2 0.45 0.8 1"/></material>
+    </visual>
+  </link>
+  <joint name="joint1" type="revolute">
+    <origin xyz="0 0.12 1.2" rpy="0 0 0"/>
+    <parent link="base_link"/>
+    <child link="link1"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.1" upper="3.1" effort="60" velocity="10"/>
+    <dynamics damping="0.2" friction="0.1"/>
+  </joint>
+  <link name="link2">
+    <inertial>
+      <origin xyz="0.2 0 0" rpy="0 0 0"/>
+      <mass value="1.5"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.020000000000000004" iyz="0" izz="0.020000000000000004"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.2 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.4 0.04 0.04"/></geometry>
+      <material name="link2"><color rgba="0.2 0.7 0.4 1"/></material>
+    </visual>
+  </link>
+  <joint name="joint2" type="revolute">
+    <origin xyz="0.5 0.05 0" rpy="0 0 0"/>
+    <parent link="link1"/>
+    <child link="link2"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.1" upper="3.1" effort="40" velocity="10"/>
+    <dynamics damping="0.2" friction="0.1"/>
+  </joint>
+  <link name="link3">
+    <inertial>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="1.0"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0075" iyz="0" izz="0.0075"/>
+    </inertial>
+    <visual>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.3 0.04 0.04"/></geometry>
+      <material name="link3"><color rgba="0.85 0.5 0.2 1"/></material>
+    </visual>
+  </link>
+  <joint name="joint3" type="revolute">
+    <origin xyz="0.4 0.05 0" rpy="0 0 0"/>
+    <parent link="link2"/>
+    <child link="link3"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.1" upper="3.1" effort="20" velocity="10"/>
+    <dynamics damping="0.2" friction="0.1"/>
+  </joint>
+  <link name="payload">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0.5"/>
+      <inertia ixx="0.00032" ixy="0" ixz="0" iyy="0.00032" iyz="0" izz="0.00032"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="payload"><color rgba="0.8 0.2 0.2 1"/></material>
+    </visual>
+  </link>
+  <joint name="payload_joint" type="fixed">
+    <origin xyz="0.3 0 0" rpy="0 0 0"/>
+    <parent link="link3"/>
+    <child link="payload"/>
+  </joint>
+</robot>
