@@ -1,0 +1,58 @@
+//! The per-call path of `armlab::dynamics` allocates nothing at any DoF count: after `Data` and
+//! the plant are built, RNEA, CRBA, the bias, gravity, forward dynamics, the energies and the
+//! chain plant's RK4 step make zero allocations (counted by a global allocator), on the 2-, 3-,
+//! 6- and 7-DoF arms.
+
+use armlab::chain::Chain;
+use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, potential_energy, rnea, ChainPlant, Data, Model};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn the_algorithms_and_the_plant_step_do_not_allocate() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/");
+    for (file, dof) in [("two_link.urdf", 2), ("arms/three_link.urdf", 3), ("arms/ur5.urdf", 6), ("arms/panda.urdf", 7)] {
+        let chain = Chain::from_file(format!("{dir}{file}"), None, &[]).unwrap();
+        assert_eq!(chain.dof(), dof);
+        let model = Model::from_chain(&chain);
+        let mut data = Data::new(&model);
+        let mut plant = ChainPlant::new(model.clone(), 1e-3);
+        let q: Vec<f64> = (0..dof).map(|i| -0.5 + 0.2 * i as f64).collect();
+        let qd: Vec<f64> = (0..dof).map(|i| 0.3 - 0.1 * i as f64).collect();
+        let tau: Vec<f64> = (0..dof).map(|i| 1.0 + i as f64).collect();
+        plant.set_state(&q, &qd);
+        let before = ALLOCS.load(Ordering::Relaxed);
+        for _ in 0..1000 {
+            black_box(rnea(&model, &mut data, &q, &qd, &tau)[0]);
+            black_box(crba(&model, &mut data, &q)[(0, 0)]);
+            black_box(bias(&model, &mut data, &q, &qd)[0]);
+            black_box(gravity(&model, &mut data, &q)[0]);
+            black_box(forward_dynamics(&model, &mut data, &q, &qd, &tau).map(|a| a[0]).unwrap_or(f64::NAN));
+            black_box(kinetic_energy(&model, &mut data, &q, &qd) + potential_energy(&model, &mut data, &q));
+            black_box(plant.step(&tau).is_ok());
+        }
+        let n = ALLOCS.load(Ordering::Relaxed) - before;
+        assert_eq!(n, 0, "{file}: {n} allocations in 1000 calls of each algorithm and plant step");
+    }
+}
