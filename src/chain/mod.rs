@@ -21,14 +21,20 @@
 //! Touches no physics engine and no controller.
 
 mod error;
+mod notices;
 mod pose;
+mod tree;
+mod weld;
 
 pub use error::ChainError;
 pub use pose::{axis_angle, rpy_matrix, Pose};
 
 use nalgebra::{Matrix3, Vector3};
 use rapier3d_urdf::urdf_rs;
-use std::collections::{HashMap, HashSet};
+use notices::{ignored_notices, mesh_notice};
+use std::collections::{HashMap, HashSet, VecDeque};
+use tree::Tree;
+use weld::{add_inertial, Composite};
 use std::path::Path;
 
 /// Result of the chain module.
@@ -201,55 +207,17 @@ impl Chain {
     }
 }
 
-/// Accumulates rigid bodies in one frame: mass, first moment `sum m c` and inertia about the
-/// frame origin.
-#[derive(Debug, Clone, Copy)]
-struct Composite {
-    mass: f64,
-    first_moment: Vector3<f64>,
-    inertia_origin: Matrix3<f64>,
-}
-
-impl Composite {
-    fn empty() -> Self {
-        Composite { mass: 0.0, first_moment: Vector3::zeros(), inertia_origin: Matrix3::zeros() }
-    }
-
-    /// Adds a body of mass `m` whose centre of mass is at `c` and whose inertia about it is
-    /// `ic`, both already expressed in this frame.
-    fn add(&mut self, m: f64, c: Vector3<f64>, ic: Matrix3<f64>) {
-        self.mass += m;
-        self.first_moment += c * m;
-        self.inertia_origin += ic + parallel_axis(m, &c);
-    }
-
-    fn body(&self, link: &str) -> Body {
-        let (com, inertia) = if self.mass > TOL {
-            let com = self.first_moment / self.mass;
-            (com, self.inertia_origin - parallel_axis(self.mass, &com))
-        } else {
-            (Vector3::zeros(), self.inertia_origin)
-        };
-        Body { link: link.to_string(), mass: self.mass, com, inertia: (inertia + inertia.transpose()) * 0.5 }
-    }
-}
-
-/// `m (|d|^2 I - d d^T)`: the inertia a point mass `m` at `d` adds about the origin.
-fn parallel_axis(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
-    (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
-}
-
-struct Ctx<'a> {
-    file: &'a str,
+pub(super) struct Ctx<'a> {
+    pub file: &'a str,
 }
 
 impl Ctx<'_> {
-    fn invalid(&self, element: impl Into<String>, reason: impl Into<String>) -> ChainError {
+    pub fn invalid(&self, element: impl Into<String>, reason: impl Into<String>) -> ChainError {
         ChainError::Invalid { file: self.file.to_string(), element: element.into(), reason: reason.into() }
     }
 }
 
-fn is_movable(t: &urdf_rs::JointType) -> bool {
+pub(super) fn is_movable(t: &urdf_rs::JointType) -> bool {
     matches!(t, urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic)
 }
 
@@ -273,108 +241,10 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     }
     let robot = urdf_rs::read_from_string(text).map_err(|e| ChainError::Parse { file: file.into(), reason: e.to_string() })?;
     check_values(&robot, &cx)?;
-
-    // Names and references.
-    let mut link_index = HashMap::new();
-    for (i, l) in robot.links.iter().enumerate() {
-        if l.name.is_empty() {
-            return Err(cx.invalid("link", "empty name"));
-        }
-        if link_index.insert(l.name.as_str(), i).is_some() {
-            return Err(cx.invalid(format!("link '{}'", l.name), "duplicate link name"));
-        }
-    }
-    let mut joint_names = HashSet::new();
-    for j in &robot.joints {
-        if !joint_names.insert(j.name.as_str()) {
-            return Err(cx.invalid(format!("joint '{}'", j.name), "duplicate joint name"));
-        }
-        for l in [&j.parent.link, &j.child.link] {
-            if !link_index.contains_key(l.as_str()) {
-                return Err(cx.invalid(format!("joint '{}'", j.name), format!("refers to unknown link '{l}'")));
-            }
-        }
-        if j.parent.link == j.child.link {
-            return Err(ChainError::Loop { file: file.into(), links: vec![j.parent.link.clone(), j.child.link.clone()] });
-        }
-    }
-    if robot.links.is_empty() {
-        return Err(cx.invalid("robot", "no links"));
-    }
-
-    // Tree structure: one parent joint per link, no cycle, one root.
-    let n_links = robot.links.len();
-    let mut parent_joint: Vec<Option<usize>> = vec![None; n_links];
-    for (ji, j) in robot.joints.iter().enumerate() {
-        let c = link_index[j.child.link.as_str()];
-        if let Some(other) = parent_joint[c] {
-            let mut joints = vec![robot.joints[other].name.clone(), j.name.clone()];
-            joints.extend(robot.joints.iter().skip(ji + 1).filter(|k| k.child.link == j.child.link).map(|k| k.name.clone()));
-            return Err(ChainError::MultipleParents { file: file.into(), link: j.child.link.clone(), joints });
-        }
-        parent_joint[c] = Some(ji);
-    }
-    let parent_link = |l: usize| parent_joint[l].map(|j| link_index[robot.joints[j].parent.link.as_str()]);
-    for start in 0..n_links {
-        let mut seen = vec![start];
-        let mut at = start;
-        while let Some(p) = parent_link(at) {
-            if let Some(pos) = seen.iter().position(|&s| s == p) {
-                let mut links: Vec<String> = seen[pos..].iter().rev().map(|&i| robot.links[i].name.clone()).collect();
-                links.push(robot.links[p].name.clone());
-                return Err(ChainError::Loop { file: file.into(), links });
-            }
-            seen.push(p);
-            at = p;
-        }
-    }
-    let roots: Vec<usize> = (0..n_links).filter(|&l| parent_joint[l].is_none()).collect();
-    if roots.len() != 1 {
-        return Err(ChainError::Roots { file: file.into(), roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect() });
-    }
-    let root = roots[0];
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n_links];
-    for (ji, j) in robot.joints.iter().enumerate() {
-        children[link_index[j.parent.link.as_str()]].push(ji);
-    }
-
-    // The path from the root to a link, as joint indices root-first.
-    let path_to = |l: usize| {
-        let mut path = Vec::new();
-        let mut at = l;
-        while let Some(j) = parent_joint[at] {
-            path.push(j);
-            at = link_index[robot.joints[j].parent.link.as_str()];
-        }
-        path.reverse();
-        path
-    };
-    let movable_on = |path: &[usize]| path.iter().filter(|&&j| is_movable(&robot.joints[j].joint_type)).count();
-
-    // The tip.
-    let leaves: Vec<usize> = (0..n_links).filter(|&l| children[l].is_empty()).collect();
-    let tip = match tip {
-        Some(name) => *link_index.get(name).ok_or_else(|| ChainError::UnknownTip {
-            file: file.into(),
-            tip: name.into(),
-            leaves: leaves.iter().map(|&l| robot.links[l].name.clone()).collect(),
-        })?,
-        None => {
-            let counts: Vec<usize> = leaves.iter().map(|&l| movable_on(&path_to(l))).collect();
-            let best = counts.iter().copied().max().unwrap_or(0);
-            let candidates: Vec<usize> = leaves.iter().zip(&counts).filter(|(_, c)| **c == best).map(|(l, _)| *l).collect();
-            if candidates.len() > 1 {
-                return Err(ChainError::AmbiguousTip {
-                    file: file.into(),
-                    joints: best,
-                    candidates: candidates.iter().map(|&l| robot.links[l].name.clone()).collect(),
-                });
-            }
-            candidates.first().copied().unwrap_or(root)
-        }
-    };
+    let tree = Tree::new(&robot, &cx)?;
+    let tip = tree.tip(tip, &cx)?;
     let tip_name = robot.links[tip].name.clone();
-    let path = path_to(tip);
+    let path = tree.path_to(tip);
     let on_chain: HashSet<usize> = path.iter().copied().filter(|&j| is_movable(&robot.joints[j].joint_type)).collect();
     if on_chain.is_empty() {
         return Err(ChainError::NoActuatedJoints { file: file.into(), tip: tip_name });
@@ -388,9 +258,78 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
             ));
         }
     }
+    let lock_value = check_locks(&robot, locks, &on_chain, &tip_name, &cx)?;
 
-    // Locks.
-    let mut lock_value: HashMap<&str, f64> = HashMap::new();
+    // Walk the tree from the root, parents before children: each link either starts a new body
+    // (the child of a chain joint) or is welded, with its joint at its weld value, to the body
+    // (or base) its parent belongs to.
+    let mut notices = Vec::new();
+    let n_links = robot.links.len();
+    let mut owner: Vec<(Option<usize>, Pose)> = vec![(None, Pose::IDENTITY); n_links];
+    let mut bodies: Vec<Composite> = Vec::new();
+    let mut base = Composite::empty();
+    let mut joints: Vec<ChainJoint> = Vec::new();
+    let mut welded = Vec::new();
+    let mut locked = Vec::new();
+    add_inertial(&robot.links[tree.root], &Pose::IDENTITY, &mut base, &cx)?;
+    let mut queue = VecDeque::from([tree.root]);
+    while let Some(l) = queue.pop_front() {
+        let (body, pose) = owner[l];
+        for &ji in &tree.children[l] {
+            let j = &robot.joints[ji];
+            let c = tree.child(ji);
+            let origin = pose.compose(&Pose::from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0));
+            if on_chain.contains(&ji) {
+                // On a path the chain joints are met root to tip, so body k is joint k's.
+                let k = joints.len();
+                joints.push(chain_joint(j, origin, &cx)?);
+                bodies.push(Composite::empty());
+                add_inertial(&robot.links[c], &Pose::IDENTITY, &mut bodies[k], &cx)?;
+                owner[c] = (Some(k), Pose::IDENTITY);
+            } else {
+                let motion = if is_movable(&j.joint_type) {
+                    let value = weld_value(j, lock_value.get(j.name.as_str()).copied(), &mut notices);
+                    locked.push((j.name.clone(), value));
+                    joint_motion(j, value, &cx)?
+                } else {
+                    if j.joint_type != urdf_rs::JointType::Fixed {
+                        notices.push(format!("{} joint '{}' is off the chain: welded at its origin", type_name(&j.joint_type), j.name));
+                    }
+                    Pose::IDENTITY
+                };
+                let at = origin.compose(&motion);
+                add_inertial(&robot.links[c], &at, body.map_or(&mut base, |k| &mut bodies[k]), &cx)?;
+                welded.push(WeldedLink { link: j.child.link.clone(), body, pose: at });
+                owner[c] = (body, at);
+            }
+            queue.push_back(c);
+        }
+    }
+    for (k, j) in joints.iter_mut().enumerate() {
+        j.body = bodies[k].body(&j.body.link);
+        if j.body.mass <= TOL {
+            return Err(ChainError::MovingLinkWithoutInertia { file: file.into(), link: j.body.link.clone(), joint: j.name.clone(), mass: j.body.mass });
+        }
+    }
+    notices.extend(ignored_notices(text, &robot));
+    notices.extend(mesh_notice(&robot, mesh_dir));
+    Ok(Chain {
+        source: file.into(),
+        robot_name: robot.name.clone(),
+        root: robot.links[tree.root].name.clone(),
+        tip: tip_name,
+        base: base.body(&robot.links[tree.root].name),
+        joints,
+        welded,
+        locked,
+        notices,
+    })
+}
+
+/// Validates `locks` (known, movable, off the chain, within limits, once each).
+fn check_locks<'a>(robot: &urdf_rs::Robot, locks: &'a [(String, f64)], on_chain: &HashSet<usize>, tip: &str, cx: &Ctx) -> ChainResult<HashMap<&'a str, f64>> {
+    let file = cx.file;
+    let mut out = HashMap::new();
     for (name, value) in locks {
         let Some(ji) = robot.joints.iter().position(|j| &j.name == name) else {
             return Err(ChainError::UnknownLockJoint { file: file.into(), joint: name.clone() });
@@ -400,7 +339,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
             return Err(ChainError::LockNotMovable { file: file.into(), joint: name.clone(), kind: type_name(&j.joint_type).into() });
         }
         if on_chain.contains(&ji) {
-            return Err(ChainError::LockOnChain { file: file.into(), joint: name.clone(), tip: tip_name.clone() });
+            return Err(ChainError::LockOnChain { file: file.into(), joint: name.clone(), tip: tip.into() });
         }
         let (lo, hi) = match j.joint_type {
             urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
@@ -409,80 +348,11 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
         if !(value.is_finite() && *value >= lo && *value <= hi) {
             return Err(ChainError::LockOutsideLimits { file: file.into(), joint: name.clone(), value: *value, lower: lo, upper: hi });
         }
-        if lock_value.insert(name.as_str(), *value).is_some() {
+        if out.insert(name.as_str(), *value).is_some() {
             return Err(ChainError::DuplicateLock { file: file.into(), joint: name.clone() });
         }
     }
-
-    // Walk the tree from the root, parents before children: each link either starts a new body
-    // (the child of a chain joint) or is welded to its parent's body.
-    let mut notices = Vec::new();
-    let mut owner: Vec<Option<(Option<usize>, Pose)>> = vec![None; n_links];
-    owner[root] = Some((None, Pose::IDENTITY));
-    let mut bodies: Vec<Composite> = Vec::new();
-    let mut base = Composite::empty();
-    let mut joints: Vec<ChainJoint> = Vec::new();
-    let mut welded = Vec::new();
-    let mut locked = Vec::new();
-    let mut queue = std::collections::VecDeque::from([root]);
-    add_inertial(&robot.links[root], &Pose::IDENTITY, &mut base, &cx)?;
-    while let Some(l) = queue.pop_front() {
-        let Some((body, pose)) = owner[l] else { continue };
-        for &ji in &children[l] {
-            let j = &robot.joints[ji];
-            let c = link_index[j.child.link.as_str()];
-            let origin = pose.compose(&Pose::from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0));
-            if on_chain.contains(&ji) {
-                let k = joints.len();
-                joints.push(chain_joint(j, origin, &cx)?);
-                bodies.push(Composite::empty());
-                add_inertial(&robot.links[c], &Pose::IDENTITY, &mut bodies[k], &cx)?;
-                owner[c] = Some((Some(k), Pose::IDENTITY));
-            } else {
-                let motion = if is_movable(&j.joint_type) {
-                    let value = weld_value(j, lock_value.get(j.name.as_str()).copied(), &mut notices);
-                    locked.push((j.name.clone(), value));
-                    joint_motion(j, value, &cx)?
-                } else {
-                    if !matches!(j.joint_type, urdf_rs::JointType::Fixed) {
-                        notices.push(format!("{} joint '{}' is off the chain: welded at its origin", type_name(&j.joint_type), j.name));
-                    }
-                    Pose::IDENTITY
-                };
-                let at = origin.compose(&motion);
-                match body {
-                    Some(k) => add_inertial(&robot.links[c], &at, &mut bodies[k], &cx)?,
-                    None => add_inertial(&robot.links[c], &at, &mut base, &cx)?,
-                }
-                welded.push(WeldedLink { link: j.child.link.clone(), body, pose: at });
-                owner[c] = Some((body, at));
-            }
-            queue.push_back(c);
-        }
-    }
-    // Joints were pushed in breadth-first order; a serial chain is visited root to tip.
-    for (k, j) in joints.iter_mut().enumerate() {
-        j.body = bodies[k].body(&j.body.link);
-        if j.body.mass <= TOL {
-            return Err(ChainError::MovingLinkWithoutInertia { file: file.into(), link: j.body.link.clone(), joint: j.name.clone(), mass: j.body.mass });
-        }
-    }
-
-    notices.extend(ignored_notices(text, &robot));
-    if let Some(n) = mesh_notice(&robot, mesh_dir) {
-        notices.push(n);
-    }
-    Ok(Chain {
-        source: file.into(),
-        robot_name: robot.name.clone(),
-        root: robot.links[root].name.clone(),
-        tip: tip_name,
-        base: base.body(&robot.links[root].name),
-        joints,
-        welded,
-        locked,
-        notices,
-    })
+    Ok(out)
 }
 
 /// The actuated joint as the chain stores it (its body is filled in later).
@@ -559,32 +429,6 @@ fn joint_motion(j: &urdf_rs::Joint, value: f64, cx: &Ctx) -> ChainResult<Pose> {
     })
 }
 
-/// Welds a link's `<inertial>` into `acc`, the link frame being at `at` in `acc`'s frame.
-fn add_inertial(link: &urdf_rs::Link, at: &Pose, acc: &mut Composite, cx: &Ctx) -> ChainResult<()> {
-    let i = &link.inertial;
-    let m = i.mass.value;
-    let elem = || format!("link '{}' <inertial>", link.name);
-    if m < 0.0 {
-        return Err(cx.invalid(elem(), format!("negative mass ({m} kg)")));
-    }
-    let t = &i.inertia;
-    let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
-    let eig = local.symmetric_eigenvalues();
-    let scale = local.abs().max().max(1.0);
-    if eig.iter().any(|&e| e < -1e-12 * scale) {
-        return Err(cx.invalid(
-            elem(),
-            format!("inertia is not positive semi-definite (ixx {} ixy {} ixz {} iyy {} iyz {} izz {})", t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz),
-        ));
-    }
-    if m == 0.0 && local.abs().max() == 0.0 {
-        return Ok(());
-    }
-    let frame = at.compose(&Pose::from_xyz_rpy(i.origin.xyz.0, i.origin.rpy.0));
-    acc.add(m, frame.pos, frame.rot * local * frame.rot.transpose());
-    Ok(())
-}
-
 /// Every number in the URDF is finite.
 fn check_values(robot: &urdf_rs::Robot, cx: &Ctx) -> ChainResult<()> {
     let bad = |elem: String, what: &str, v: &[f64]| -> ChainResult<()> {
@@ -613,89 +457,3 @@ fn check_values(robot: &urdf_rs::Robot, cx: &Ctx) -> ChainResult<()> {
     Ok(())
 }
 
-/// Notices for what the URDF states and armlab ignores: `<mimic>`, `<transmission>`, `<gazebo>`.
-fn ignored_notices(text: &str, robot: &urdf_rs::Robot) -> Vec<String> {
-    let mut out = Vec::new();
-    let mimic: Vec<String> = robot
-        .joints
-        .iter()
-        .filter_map(|j| j.mimic.as_ref().map(|m| format!("{} (follows {})", j.name, m.joint)))
-        .collect();
-    if !mimic.is_empty() {
-        out.push(format!("ignored <mimic> on joint(s) {}: each is treated as an independent joint", mimic.join(", ")));
-    }
-    let text = strip_comments(text);
-    for tag in ["transmission", "gazebo"] {
-        let names = top_level_blocks(&text, tag);
-        if !names.is_empty() {
-            out.push(format!("ignored {} <{tag}> block(s): {}", names.len(), names.join(", ")));
-        }
-    }
-    out
-}
-
-/// The text without `<!-- ... -->` comments.
-fn strip_comments(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(start) = rest.find("<!--") {
-        out.push_str(&rest[..start]);
-        rest = match rest[start..].find("-->") {
-            Some(end) => &rest[start + end + 3..],
-            None => "",
-        };
-    }
-    out.push_str(rest);
-    out
-}
-
-/// Each opening `<tag ...>` element, named by its `name` or `reference` attribute (or
-/// "unnamed").
-fn top_level_blocks(text: &str, tag: &str) -> Vec<String> {
-    let open = format!("<{tag}");
-    let mut names = Vec::new();
-    let mut rest = text;
-    while let Some(i) = rest.find(&open) {
-        let after = &rest[i + open.len()..];
-        let boundary = after.chars().next().is_some_and(|c| c.is_whitespace() || c == '>' || c == '/');
-        if boundary {
-            let head = &after[..after.find('>').unwrap_or(after.len())];
-            let name = ["name", "reference"].iter().find_map(|a| attribute(head, a)).unwrap_or_else(|| "unnamed".into());
-            names.push(name);
-        }
-        rest = after;
-    }
-    names
-}
-
-fn attribute(head: &str, name: &str) -> Option<String> {
-    for quote in ['"', '\''] {
-        let key = format!("{name}={quote}");
-        if let Some(i) = head.find(&key) {
-            let v = &head[i + key.len()..];
-            return v.find(quote).map(|e| v[..e].to_string());
-        }
-    }
-    None
-}
-
-/// One notice listing the mesh files of visuals and collisions that are not found: accepted,
-/// since the dynamics does not need them. `package://` URIs are not resolved here.
-fn mesh_notice(robot: &urdf_rs::Robot, dir: Option<&Path>) -> Option<String> {
-    let mut missing = Vec::new();
-    for l in &robot.links {
-        let geoms = l.visual.iter().map(|v| &v.geometry).chain(l.collision.iter().map(|c| &c.geometry));
-        for g in geoms {
-            if let urdf_rs::Geometry::Mesh { filename, .. } = g {
-                let found = !filename.starts_with("package://")
-                    && dir.is_some_and(|d| d.join(filename.strip_prefix("file://").unwrap_or(filename)).is_file());
-                if !found && !missing.contains(filename) {
-                    missing.push(filename.clone());
-                }
-            }
-        }
-    }
-    (!missing.is_empty()).then(|| {
-        format!("{} mesh file(s) not loaded (not needed for the dynamics; package:// is not resolved): {}", missing.len(), missing.join(", "))
-    })
-}

@@ -1,0 +1,93 @@
+//! One-line notices, returned as data: what the URDF states and armlab ignores (`<mimic>`,
+//! `<transmission>`, `<gazebo>`), and the mesh files that are not loaded (the dynamics does not
+//! need them).
+
+use rapier3d_urdf::urdf_rs;
+use std::path::Path;
+
+/// Notices for what the URDF states and armlab ignores: `<mimic>`, `<transmission>`, `<gazebo>`.
+pub(super) fn ignored_notices(text: &str, robot: &urdf_rs::Robot) -> Vec<String> {
+    let mut out = Vec::new();
+    let mimic: Vec<String> = robot
+        .joints
+        .iter()
+        .filter_map(|j| j.mimic.as_ref().map(|m| format!("{} (follows {})", j.name, m.joint)))
+        .collect();
+    if !mimic.is_empty() {
+        out.push(format!("ignored <mimic> on joint(s) {}: each is treated as an independent joint", mimic.join(", ")));
+    }
+    let text = strip_comments(text);
+    for tag in ["transmission", "gazebo"] {
+        let names = top_level_blocks(&text, tag);
+        if !names.is_empty() {
+            out.push(format!("ignored {} <{tag}> block(s): {}", names.len(), names.join(", ")));
+        }
+    }
+    out
+}
+
+/// The text without `<!-- ... -->` comments.
+fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find("<!--") {
+        out.push_str(&rest[..start]);
+        rest = match rest[start..].find("-->") {
+            Some(end) => &rest[start + end + 3..],
+            None => "",
+        };
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Each opening `<tag ...>` element, named by its `name` or `reference` attribute (or
+/// "unnamed").
+fn top_level_blocks(text: &str, tag: &str) -> Vec<String> {
+    let open = format!("<{tag}");
+    let mut names = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find(&open) {
+        let after = &rest[i + open.len()..];
+        let boundary = after.chars().next().is_some_and(|c| c.is_whitespace() || c == '>' || c == '/');
+        if boundary {
+            let head = &after[..after.find('>').unwrap_or(after.len())];
+            let name = ["name", "reference"].iter().find_map(|a| attribute(head, a)).unwrap_or_else(|| "unnamed".into());
+            names.push(name);
+        }
+        rest = after;
+    }
+    names
+}
+
+fn attribute(head: &str, name: &str) -> Option<String> {
+    for quote in ['"', '\''] {
+        let key = format!("{name}={quote}");
+        if let Some(i) = head.find(&key) {
+            let v = &head[i + key.len()..];
+            return v.find(quote).map(|e| v[..e].to_string());
+        }
+    }
+    None
+}
+
+/// One notice listing the mesh files of visuals and collisions that are not found: accepted,
+/// since the dynamics does not need them. `package://` URIs are not resolved here.
+pub(super) fn mesh_notice(robot: &urdf_rs::Robot, dir: Option<&Path>) -> Option<String> {
+    let mut missing = Vec::new();
+    for l in &robot.links {
+        let geoms = l.visual.iter().map(|v| &v.geometry).chain(l.collision.iter().map(|c| &c.geometry));
+        for g in geoms {
+            if let urdf_rs::Geometry::Mesh { filename, .. } = g {
+                let found = !filename.starts_with("package://")
+                    && dir.is_some_and(|d| d.join(filename.strip_prefix("file://").unwrap_or(filename)).is_file());
+                if !found && !missing.contains(filename) {
+                    missing.push(filename.clone());
+                }
+            }
+        }
+    }
+    (!missing.is_empty()).then(|| {
+        format!("{} mesh file(s) not loaded (not needed for the dynamics; package:// is not resolved): {}", missing.len(), missing.join(", "))
+    })
+}

@@ -1,0 +1,120 @@
+//! The URDF's kinematic tree, validated: unique names, joints between known links, one parent
+//! joint per link, no cycle, one root; and the tip of the controlled chain (the named link, or
+//! the leaf reached through the most movable joints, a tie being an error).
+
+use super::{is_movable, ChainError, ChainResult, Ctx};
+use rapier3d_urdf::urdf_rs;
+use std::collections::{HashMap, HashSet};
+
+/// Links and joints by index, with each link's parent joint and child joints.
+pub(super) struct Tree<'r> {
+    pub robot: &'r urdf_rs::Robot,
+    pub link_index: HashMap<&'r str, usize>,
+    pub parent_joint: Vec<Option<usize>>,
+    pub children: Vec<Vec<usize>>,
+    pub root: usize,
+}
+
+impl<'r> Tree<'r> {
+    pub fn new(robot: &'r urdf_rs::Robot, cx: &Ctx) -> ChainResult<Tree<'r>> {
+        let file = cx.file;
+        if robot.links.is_empty() {
+            return Err(cx.invalid("robot", "no links"));
+        }
+        let mut link_index = HashMap::new();
+        for (i, l) in robot.links.iter().enumerate() {
+            if l.name.is_empty() {
+                return Err(cx.invalid("link", "empty name"));
+            }
+            if link_index.insert(l.name.as_str(), i).is_some() {
+                return Err(cx.invalid(format!("link '{}'", l.name), "duplicate link name"));
+            }
+        }
+        let mut joint_names = HashSet::new();
+        for j in &robot.joints {
+            if !joint_names.insert(j.name.as_str()) {
+                return Err(cx.invalid(format!("joint '{}'", j.name), "duplicate joint name"));
+            }
+            for l in [&j.parent.link, &j.child.link] {
+                if !link_index.contains_key(l.as_str()) {
+                    return Err(cx.invalid(format!("joint '{}'", j.name), format!("refers to unknown link '{l}'")));
+                }
+            }
+            if j.parent.link == j.child.link {
+                return Err(ChainError::Loop { file: file.into(), links: vec![j.parent.link.clone(), j.child.link.clone()] });
+            }
+        }
+
+        let n = robot.links.len();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; n];
+        for (ji, j) in robot.joints.iter().enumerate() {
+            let c = link_index[j.child.link.as_str()];
+            if let Some(first) = parent_joint[c] {
+                let joints = robot.joints.iter().enumerate().filter(|(k, o)| o.child.link == j.child.link && (*k == first || *k >= ji)).map(|(_, o)| o.name.clone()).collect();
+                return Err(ChainError::MultipleParents { file: file.into(), link: j.child.link.clone(), joints });
+            }
+            parent_joint[c] = Some(ji);
+        }
+        let parent_link = |l: usize| parent_joint[l].map(|j| link_index[robot.joints[j].parent.link.as_str()]);
+        for start in 0..n {
+            let mut seen = vec![start];
+            let mut at = start;
+            while let Some(p) = parent_link(at) {
+                if let Some(pos) = seen.iter().position(|&s| s == p) {
+                    let mut links: Vec<String> = seen[pos..].iter().rev().map(|&i| robot.links[i].name.clone()).collect();
+                    links.push(robot.links[p].name.clone());
+                    return Err(ChainError::Loop { file: file.into(), links });
+                }
+                seen.push(p);
+                at = p;
+            }
+        }
+        let roots: Vec<usize> = (0..n).filter(|&l| parent_joint[l].is_none()).collect();
+        if roots.len() != 1 {
+            return Err(ChainError::Roots { file: file.into(), roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect() });
+        }
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (ji, j) in robot.joints.iter().enumerate() {
+            children[link_index[j.parent.link.as_str()]].push(ji);
+        }
+        Ok(Tree { robot, link_index, parent_joint, children, root: roots[0] })
+    }
+
+    /// The link index of joint `j`'s child.
+    pub fn child(&self, j: usize) -> usize {
+        self.link_index[self.robot.joints[j].child.link.as_str()]
+    }
+
+    /// The joints from the root to link `l`, root first.
+    pub fn path_to(&self, l: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut at = l;
+        while let Some(j) = self.parent_joint[at] {
+            path.push(j);
+            at = self.link_index[self.robot.joints[j].parent.link.as_str()];
+        }
+        path.reverse();
+        path
+    }
+
+    /// The tip link: `name`, or the leaf reached through the most movable joints.
+    pub fn tip(&self, name: Option<&str>, cx: &Ctx) -> ChainResult<usize> {
+        let leaves: Vec<usize> = (0..self.robot.links.len()).filter(|&l| self.children[l].is_empty()).collect();
+        let link_name = |l: &usize| self.robot.links[*l].name.clone();
+        if let Some(name) = name {
+            return self
+                .link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| ChainError::UnknownTip { file: cx.file.into(), tip: name.into(), leaves: leaves.iter().map(link_name).collect() });
+        }
+        let movable = |l: usize| self.path_to(l).iter().filter(|&&j| is_movable(&self.robot.joints[j].joint_type)).count();
+        let counts: Vec<usize> = leaves.iter().map(|&l| movable(l)).collect();
+        let best = counts.iter().copied().max().unwrap_or(0);
+        let candidates: Vec<usize> = leaves.iter().zip(&counts).filter(|(_, c)| **c == best).map(|(l, _)| *l).collect();
+        if candidates.len() > 1 {
+            return Err(ChainError::AmbiguousTip { file: cx.file.into(), joints: best, candidates: candidates.iter().map(link_name).collect() });
+        }
+        Ok(candidates.first().copied().unwrap_or(self.root))
+    }
+}

@@ -1,0 +1,72 @@
+//! Welding links into one rigid body (a composite rigid body): the masses add, the centre of
+//! mass is the mass-weighted mean, and each link's inertia is rotated into the body's axes
+//! (`R I R^T`) and then shifted by the parallel-axis theorem.
+
+use super::{Body, ChainResult, Ctx, Pose, TOL};
+use nalgebra::{Matrix3, Vector3};
+use rapier3d_urdf::urdf_rs;
+
+/// Accumulates rigid bodies in one frame: mass, first moment `sum m c` and inertia about the
+/// frame origin.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Composite {
+    mass: f64,
+    first_moment: Vector3<f64>,
+    inertia_origin: Matrix3<f64>,
+}
+
+impl Composite {
+    pub fn empty() -> Self {
+        Composite { mass: 0.0, first_moment: Vector3::zeros(), inertia_origin: Matrix3::zeros() }
+    }
+
+    /// Adds a body of mass `m` whose centre of mass is at `c` and whose inertia about it is
+    /// `ic`, both already expressed in this frame.
+    pub fn add(&mut self, m: f64, c: Vector3<f64>, ic: Matrix3<f64>) {
+        self.mass += m;
+        self.first_moment += c * m;
+        self.inertia_origin += ic + parallel_axis(m, &c);
+    }
+
+    pub fn body(&self, link: &str) -> Body {
+        let (com, inertia) = if self.mass > TOL {
+            let com = self.first_moment / self.mass;
+            (com, self.inertia_origin - parallel_axis(self.mass, &com))
+        } else {
+            (Vector3::zeros(), self.inertia_origin)
+        };
+        Body { link: link.to_string(), mass: self.mass, com, inertia: (inertia + inertia.transpose()) * 0.5 }
+    }
+}
+
+/// `m (|d|^2 I - d d^T)`: the inertia a point mass `m` at `d` adds about the origin.
+fn parallel_axis(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
+}
+
+/// Welds a link's `<inertial>` into `acc`, the link frame being at `at` in `acc`'s frame.
+pub(super) fn add_inertial(link: &urdf_rs::Link, at: &Pose, acc: &mut Composite, cx: &Ctx) -> ChainResult<()> {
+    let i = &link.inertial;
+    let m = i.mass.value;
+    let elem = || format!("link '{}' <inertial>", link.name);
+    if m < 0.0 {
+        return Err(cx.invalid(elem(), format!("negative mass ({m} kg)")));
+    }
+    let t = &i.inertia;
+    let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
+    let eig = local.symmetric_eigenvalues();
+    let scale = local.abs().max().max(1.0);
+    if eig.iter().any(|&e| e < -1e-12 * scale) {
+        return Err(cx.invalid(
+            elem(),
+            format!("inertia is not positive semi-definite (ixx {} ixy {} ixz {} iyy {} iyz {} izz {})", t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz),
+        ));
+    }
+    if m == 0.0 && local.abs().max() == 0.0 {
+        return Ok(());
+    }
+    let frame = at.compose(&Pose::from_xyz_rpy(i.origin.xyz.0, i.origin.rpy.0));
+    acc.add(m, frame.pos, frame.rot * local * frame.rot.transpose());
+    Ok(())
+}
+
