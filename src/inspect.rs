@@ -107,9 +107,16 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
     let (mass_matrix, bias_v, gravity_v) = match args.nominal.as_str() {
         "urdf" => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
         "paper" => {
-            ArmDescription::from_file(&args.urdf).map_err(|e| {
+            let arm = ArmDescription::from_file(&args.urdf).map_err(|e| {
                 Error::param("nominal", "paper", format!("the paper's closed form holds only for the paper's two-link family, and {e}"))
             })?;
+            if names != arm.joint_names() {
+                return Err(Error::param(
+                    "nominal",
+                    "paper",
+                    format!("the paper's closed form is of the chain {:?}, the chain to tip '{}' is {names:?}", arm.joint_names(), chain.tip),
+                ));
+            }
             let p = ArmParams::paper();
             let (q2, qd2) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
             let m = p.mass_matrix(&q2);

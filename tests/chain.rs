@@ -559,3 +559,48 @@ fn every_shipped_arm_loads_with_its_published_numbers() {
     let panda = Chain::from_file(arms_dir().join("panda.urdf"), None, &[]).unwrap();
     assert_eq!(panda.joints[3].kind, ChainJointKind::Revolute { lower: -3.0718, upper: -0.0698 });
 }
+
+// ---------------------------------------------------------------- no panic on bad text
+
+#[test]
+fn mutated_descriptions_give_errors_not_panics() {
+    // 400 mutations of the real-style Panda: a span cut out, or a number replaced by an
+    // out-of-domain one. Each must load or fail with a ChainError; a loaded chain's model runs.
+    let text = std::fs::read_to_string(arms_dir().join("panda_hand.urdf")).unwrap();
+    let bytes: Vec<usize> = text.char_indices().map(|(i, _)| i).collect();
+    let mut rng = TestRng(61);
+    let (mut ok, mut refused) = (0, 0);
+    for k in 0..400 {
+        let a = bytes[(rng.next_f64() * bytes.len() as f64) as usize];
+        let mutated = if k % 2 == 0 {
+            let b = (a + 1 + (rng.next_f64() * 40.0) as usize).min(text.len());
+            let b = (b..=text.len()).find(|&i| text.is_char_boundary(i)).unwrap_or(text.len());
+            format!("{}{}", &text[..a], &text[b..])
+        } else {
+            let bad = ["nan", "-1", "1e309", "0", "-0.5", "inf", ""][(rng.next_f64() * 7.0) as usize];
+            match text[a..].find('"') {
+                Some(i) => {
+                    let start = a + i + 1;
+                    let end = text[start..].find('"').map_or(start, |e| start + e);
+                    format!("{}{bad}{}", &text[..start], &text[end..])
+                }
+                None => text.clone(),
+            }
+        };
+        let result = std::panic::catch_unwind(|| {
+            let c = Chain::from_urdf_str(&mutated, "mutant", Some("panda_hand_tcp"), &[])?;
+            let model = Model::from_chain(&c);
+            let mut data = Data::new(&model);
+            let q = vec![0.1; model.nv()];
+            let _ = crba(&model, &mut data, &q);
+            let _ = gravity(&model, &mut data, &q);
+            Ok::<_, ChainError>(())
+        });
+        match result {
+            Ok(Ok(())) => ok += 1,
+            Ok(Err(_)) => refused += 1,
+            Err(_) => panic!("mutation {k} panicked"),
+        }
+    }
+    assert!(ok > 0 && refused > 0, "{ok} loaded, {refused} refused");
+}

@@ -57,6 +57,9 @@ fn nominal_paper_and_urdf_agree_on_the_papers_arm() {
     // `paper` is refused outside the paper's family.
     let e = inspect(&InspectArgs { nominal: "paper".into(), ..args("urdf/arms/three_link.urdf") }).unwrap_err();
     assert!(e.to_string().contains("paper's two-link family"), "{e}");
+    // ... and for a shorter chain of the paper's arm.
+    let e = inspect(&InspectArgs { nominal: "paper".into(), tip: Some("link1".into()), ..args("urdf/two_link.urdf") }).unwrap_err();
+    assert!(e.to_string().contains("link1"), "{e}");
 }
 
 #[test]
