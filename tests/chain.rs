@@ -13,7 +13,7 @@
 mod common;
 
 use armlab::chain::{Chain, ChainError, ChainJointKind};
-use armlab::dynamics::{bias, crba, gravity, ChainPlant, Data, Model};
+use armlab::dynamics::{bias, crba, forward_kinematics, gravity, ChainPlant, Data, Model};
 use common::TestRng;
 use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
 use std::path::PathBuf;
@@ -603,4 +603,34 @@ fn mutated_descriptions_give_errors_not_panics() {
         }
     }
     assert!(ok > 0 && refused > 0, "{ok} loaded, {refused} refused");
+}
+
+/// A link's position in the root frame at `q`.
+fn link_position(chain: &Chain, link: &str, q: &[f64]) -> Vector3<f64> {
+    let model = Model::from_chain(chain);
+    let mut data = Data::new(&model);
+    let world = forward_kinematics(&model, &mut data, q).to_vec();
+    let (body, pose) = chain.link_frame(link).unwrap();
+    match body {
+        Some(k) => world[k].compose(&pose).pos,
+        None => pose.pos,
+    }
+}
+
+#[test]
+fn the_shipped_kinematics_put_the_tools_where_the_makers_do() {
+    // UR5 at q = 0, from UR's DH table: in the DH base frame tool0 is at (a2 + a3, -(d4 + d6),
+    // d1 - d5) = (-0.81725, -0.19145, -0.005491) m; base_link is that frame turned by pi about z.
+    let ur5 = Chain::from_file(arms_dir().join("ur5.urdf"), None, &[]).unwrap();
+    let p = link_position(&ur5, "tool0", &[0.0; 6]);
+    assert!((p - Vector3::new(0.81725, 0.19145, 0.089159 - 0.09465)).norm() < 1e-12, "ur5 tool0 at {p}");
+    // Panda at q = 0 (franka_arm.xacro): the flange is 0.088 m forward and
+    // 0.333 + 0.316 + 0.384 - 0.107 = 0.926 m up; the hand's TCP 0.1034 m further down.
+    let panda = Chain::from_file(arms_dir().join("panda_hand.urdf"), Some("panda_hand_tcp"), &[]).unwrap();
+    let p = link_position(&panda, "panda_link8", &[0.0; 7]);
+    assert!((p - Vector3::new(0.088, 0.0, 0.926)).norm() < 1e-12, "panda flange at {p}");
+    let t = link_position(&panda, "panda_hand_tcp", &[0.0; 7]);
+    assert!((t - Vector3::new(0.088, 0.0, 0.926 - 0.1034)).norm() < 1e-12, "panda tcp at {t}");
+    assert_eq!(panda.link_frame("world"), Some((None, armlab::chain::Pose::IDENTITY)));
+    assert!(panda.link_frame("nowhere").is_none());
 }

@@ -177,6 +177,18 @@ impl Chain {
         self.welded.iter().map(|w| w.link.as_str()).collect()
     }
 
+    /// Where a link is: the body that holds it (`None` for the fixed base) and the link frame in
+    /// that body's frame. `None` for an unknown link.
+    pub fn link_frame(&self, link: &str) -> Option<(Option<usize>, Pose)> {
+        if link == self.root {
+            return Some((None, Pose::IDENTITY));
+        }
+        if let Some(k) = self.joints.iter().position(|j| j.body.link == link) {
+            return Some((Some(k), Pose::IDENTITY));
+        }
+        self.welded.iter().find(|w| w.link == link).map(|w| (w.body, w.pose))
+    }
+
     /// The same chain without damping and dry friction: the rigid-body part a controller may
     /// know (`--nominal urdf`).
     pub fn without_friction(&self) -> Chain {

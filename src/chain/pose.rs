@@ -56,9 +56,8 @@ pub fn rpy_matrix([r, p, y]: [f64; 3]) -> Matrix3<f64> {
     rz * ry * rx
 }
 
-/// Rodrigues' formula for a unit axis: `I + sin(a) [k]x + (1 - cos(a)) [k]x^2`.
+/// Rodrigues' formula for a unit axis: `cos(a) I + sin(a) [k]x + (1 - cos(a)) k k^T`.
 pub fn axis_angle(k: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    let kx = k.cross_matrix();
-    Matrix3::identity() + kx * s + kx * kx * (1.0 - c)
+    Matrix3::identity() * c + k.cross_matrix() * s + k * k.transpose() * (1.0 - c)
 }

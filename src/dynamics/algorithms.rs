@@ -77,29 +77,34 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<
     &data.gravity
 }
 
-/// CRBA: the joint-space inertia `M(q)`, both triangles filled.
+/// CRBA: the joint-space inertia `M(q)`, both triangles filled. Featherstone's Table 6.2 with
+/// every quantity expressed in the root frame: the composite inertias are then plain sums and
+/// `M_ij = S_j . (I^c_i S_i)` needs no transform per pair.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
-    check_len(model, "q", q);
+    forward_kinematics(model, data, q);
     let n = model.nv();
     for i in 0..n {
-        data.pose[i] = model.joint_pose(i, q[i]);
-        data.composite[i] = model.inertia[i];
+        let w = &data.world[i];
+        data.composite[i] = model.inertia[i].to_parent(w);
+        let s = model.subspace(i);
+        let (aw, vw) = (w.rot * s.w, w.rot * s.v);
+        // The joint's motion about the root origin: [a; p x a] for a rotation about an axis
+        // through p, [0; a] for a translation.
+        data.s_world[i] = Motion { w: aw, v: vw + w.pos.cross(&aw) };
     }
     for i in (0..n).rev() {
         if let Some(p) = model.parent[i] {
-            let c = data.composite[i].to_parent(&data.pose[i]);
+            let c = data.composite[i];
             data.composite[p] = data.composite[p].add(&c);
         }
     }
     for i in 0..n {
-        let s = model.subspace(i);
-        let mut f: Force = data.composite[i].mul_motion(&s);
-        data.mass[(i, i)] = s.dot(&f);
+        let f: Force = data.composite[i].mul_motion(&data.s_world[i]);
+        data.mass[(i, i)] = data.s_world[i].dot(&f);
         let mut j = i;
         while let Some(p) = model.parent[j] {
-            f = force_to_parent(&data.pose[j], &f);
             j = p;
-            let hij = model.subspace(j).dot(&f);
+            let hij = data.s_world[j].dot(&f);
             data.mass[(i, j)] = hij;
             data.mass[(j, i)] = hij;
         }

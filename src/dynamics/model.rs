@@ -115,8 +115,10 @@ pub struct Data {
     pub v: Vec<Motion>,
     pub a: Vec<Motion>,
     pub f: Vec<Force>,
-    /// Composite inertia of each body's subtree, body frame (CRBA).
+    /// Composite inertia of each body's subtree, root frame (CRBA).
     pub composite: Vec<RigidInertia>,
+    /// Each joint's motion subspace in the root frame, about the root origin (CRBA).
+    pub s_world: Vec<Motion>,
     /// Inverse dynamics torque ([`super::rnea`]).
     pub tau: DVector<f64>,
     /// Joint-space inertia M(q), full symmetric ([`super::crba`]).
@@ -142,6 +144,7 @@ impl Data {
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
             composite: model.inertia.clone(),
+            s_world: vec![Motion::ZERO; n],
             tau: DVector::zeros(n),
             mass: DMatrix::zeros(n, n),
             bias: DVector::zeros(n),
