@@ -451,8 +451,9 @@ fn finger() -> String {
 
 #[test]
 fn every_bad_input_has_its_named_error() {
-    // Not XML.
+    // Not XML; no file.
     assert!(matches!(load("<robot name='x'><link"), Err(ChainError::Parse { .. })));
+    assert!(matches!(Chain::from_file(arms_dir().join("absent.urdf"), None, &[]), Err(ChainError::Read { file, .. }) if file.ends_with("absent.urdf")));
     // A loop: a -> b -> c -> a (every link has one parent, none is the root).
     let looped = r#"<robot name="l"><link name="a"/><link name="b"/><link name="c"/>
   <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>

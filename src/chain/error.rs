@@ -5,6 +5,10 @@
 /// Everything that can be wrong with a URDF, a tip or a lock when building the controlled chain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChainError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the URDF: {reason}")]
+    Read { file: String, reason: String },
+
     /// Not well-formed XML, or not a `<robot>`.
     #[error("{file}: not a valid URDF: {reason}")]
     Parse { file: String, reason: String },

@@ -152,7 +152,7 @@ impl Chain {
     pub fn from_file(path: impl AsRef<Path>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ChainError::Parse { file: file.clone(), reason: format!("cannot read: {e}") })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         build(&text, &file, Some(dir), tip, locks)
     }

@@ -18,7 +18,7 @@ pub(super) fn ignored_notices(text: &str, robot: &urdf_rs::Robot) -> Vec<String>
     }
     let text = strip_comments(text);
     for tag in ["transmission", "gazebo"] {
-        let names = top_level_blocks(&text, tag);
+        let names = blocks(&text, tag);
         if !names.is_empty() {
             out.push(format!("ignored {} <{tag}> block(s): {}", names.len(), names.join(", ")));
         }
@@ -43,7 +43,7 @@ fn strip_comments(text: &str) -> String {
 
 /// Each opening `<tag ...>` element, named by its `name` or `reference` attribute (or
 /// "unnamed").
-fn top_level_blocks(text: &str, tag: &str) -> Vec<String> {
+fn blocks(text: &str, tag: &str) -> Vec<String> {
     let open = format!("<{tag}");
     let mut names = Vec::new();
     let mut rest = text;
