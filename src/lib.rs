@@ -26,6 +26,7 @@ pub mod error;
 pub mod interrupt;
 pub mod kinematics;
 pub mod log;
+pub mod mesh;
 pub mod metrics;
 pub mod model;
 pub mod plot;

@@ -130,3 +130,35 @@ pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &Vector2<f64>, trail: &
         entities: vec![target, tr],
     }
 }
+
+/// The arm's mesh visuals as one scene update, sent once on a latched topic: an entity per mesh,
+/// in its link's frame (`frame_locked`, so `/tf` moves it), with no lifetime (it never expires),
+/// holding the mesh as embedded binary STL (`model/stl`). The log then draws the arm without any
+/// of the original files, and stores each mesh once.
+pub fn mesh_scene(t: Timestamp, meshes: &[crate::mesh::LinkMesh]) -> SceneUpdate {
+    let entities = meshes
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            let mut e = entity(t, &m.link, &format!("mesh/{}/{k}", m.link));
+            let q = m.origin.rotation;
+            let p = m.origin.translation;
+            let color = m.color.map(|[r, g, b, a]| Color { r, g, b, a });
+            e.models.push(foxglove::messages::ModelPrimitive {
+                pose: Some(Pose {
+                    position: Some(foxglove::messages::Vector3 { x: p.x, y: p.y, z: p.z }),
+                    orientation: Some(Quaternion { x: q.i, y: q.j, z: q.k, w: q.w }),
+                }),
+                // The URDF scale is already in the vertices.
+                scale: Some(foxglove::messages::Vector3 { x: 1.0, y: 1.0, z: 1.0 }),
+                override_color: color.is_some(),
+                color: Some(color.unwrap_or(Color { r: 0.7, g: 0.7, b: 0.7, a: 1.0 })),
+                url: String::new(),
+                media_type: "model/stl".into(),
+                data: crate::mesh::stl::encode(&m.mesh).into(),
+            });
+            e
+        })
+        .collect();
+    SceneUpdate { deletions: Vec::new(), entities }
+}

@@ -1,0 +1,117 @@
+//! URDF mesh URIs to files. `package://NAME/rest` is the ROS convention: the folder of the
+//! package named NAME, found (in this order) under the `--package-path` folders, under the
+//! folders of `ROS_PACKAGE_PATH`, and upward from the URDF's folder; a package is a folder that
+//! holds a `package.xml`, named by that file's `<name>` (or, without one, by the folder).
+//! `file://PATH` is PATH. Anything else without a scheme is a path relative to the URDF's folder
+//! (the URDF specification); other schemes (`http://`, ...) are refused, since armlab fetches
+//! nothing at run time.
+
+use super::MeshProblem;
+use std::path::{Path, PathBuf};
+
+/// How deep below a search folder a package may sit (ROS searches the tree; a bound keeps a
+/// mistaken `/` from walking the disk).
+const MAX_DEPTH: usize = 4;
+
+/// Where `package://` URIs are looked for.
+#[derive(Debug, Clone, Default)]
+pub struct PackageSearch {
+    /// The URDF's folder (relative URIs, and the upward search).
+    pub urdf_dir: PathBuf,
+    /// `--package-path` folders, in order.
+    pub package_paths: Vec<PathBuf>,
+    /// `ROS_PACKAGE_PATH`'s folders, in order (the caller reads the variable).
+    pub ros_package_path: Vec<PathBuf>,
+}
+
+impl PackageSearch {
+    /// A search from a URDF file, with `--package-path` folders and the value of
+    /// `ROS_PACKAGE_PATH` (colon-separated; `None` when unset).
+    pub fn new(urdf: &Path, package_paths: &[PathBuf], ros_package_path: Option<&str>) -> Self {
+        PackageSearch {
+            urdf_dir: urdf.parent().map(Path::to_path_buf).unwrap_or_default(),
+            package_paths: package_paths.to_vec(),
+            ros_package_path: ros_package_path
+                .map(|v| v.split(':').filter(|s| !s.is_empty()).map(PathBuf::from).collect())
+                .unwrap_or_default(),
+        }
+    }
+}
+
+/// The file a mesh URI names; an error says which URI and why.
+pub fn resolve(uri: &str, search: &PackageSearch) -> Result<PathBuf, MeshProblem> {
+    let path = if let Some(rest) = uri.strip_prefix("package://") {
+        let (name, inner) = rest.split_once('/').ok_or_else(|| MeshProblem::new(uri, "a package URI needs package://NAME/PATH"))?;
+        if name.is_empty() {
+            return Err(MeshProblem::new(uri, "empty package name"));
+        }
+        let root = find_package(name, search).ok_or_else(|| {
+            MeshProblem::new(
+                uri,
+                format!(
+                    "package `{name}` not found (looked in --package-path {:?}, ROS_PACKAGE_PATH {:?}, and upward from {}); pass --package-path DIR",
+                    search.package_paths,
+                    search.ros_package_path,
+                    search.urdf_dir.display()
+                ),
+            )
+        })?;
+        root.join(inner)
+    } else if let Some(rest) = uri.strip_prefix("file://") {
+        PathBuf::from(rest)
+    } else if let Some((scheme, _)) = uri.split_once("://") {
+        return Err(MeshProblem::new(uri, format!("URI scheme `{scheme}://` is not supported (armlab reads local files only)")));
+    } else {
+        let p = Path::new(uri);
+        if p.is_absolute() { p.to_path_buf() } else { search.urdf_dir.join(p) }
+    };
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(MeshProblem::new(uri, format!("{} does not exist", path.display())))
+    }
+}
+
+/// The package's name: `package.xml`'s `<name>`, else the folder's.
+fn package_name(dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join("package.xml")).ok()?;
+    let named = text
+        .split_once("<name>")
+        .and_then(|(_, r)| r.split_once("</name>"))
+        .map(|(n, _)| n.trim().to_string())
+        .filter(|n| !n.is_empty());
+    named.or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
+}
+
+/// A package folder named `name` at or below `dir` (depth-first, sorted, bounded).
+fn find_below(name: &str, dir: &Path, depth: usize) -> Option<PathBuf> {
+    if dir.join("package.xml").is_file() && package_name(dir).as_deref() == Some(name) {
+        return Some(dir.to_path_buf());
+    }
+    if depth == 0 {
+        return None;
+    }
+    let mut subdirs: Vec<PathBuf> = std::fs::read_dir(dir).ok()?.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    subdirs.sort();
+    subdirs.iter().find_map(|d| find_below(name, d, depth - 1))
+}
+
+fn find_package(name: &str, search: &PackageSearch) -> Option<PathBuf> {
+    let roots = search.package_paths.iter().chain(&search.ros_package_path);
+    if let Some(p) = roots.clone().find_map(|r| find_below(name, r, MAX_DEPTH)) {
+        return Some(p);
+    }
+    // Upward from the URDF: the URDF usually sits inside its own package (pkg/urdf/arm.urdf),
+    // or beside it in a workspace.
+    let start = std::fs::canonicalize(&search.urdf_dir).unwrap_or_else(|_| search.urdf_dir.clone());
+    for dir in start.ancestors() {
+        if dir.join("package.xml").is_file() && package_name(dir).as_deref() == Some(name) {
+            return Some(dir.to_path_buf());
+        }
+        let child = dir.join(name);
+        if child.join("package.xml").is_file() {
+            return Some(child);
+        }
+    }
+    None
+}
