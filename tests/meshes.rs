@@ -121,7 +121,7 @@ fn package_uris_resolve_through_each_search_path() {
 
     // --package-path: the workspace folder (searched below) or the package itself.
     assert_eq!(mesh::resolve(uri, &search(&elsewhere, &[root.join("ws")], None)).unwrap(), want);
-    assert_eq!(mesh::resolve(uri, &search(&elsewhere, &[pkg.clone()], None)).unwrap(), want);
+    assert_eq!(mesh::resolve(uri, &search(&elsewhere, std::slice::from_ref(&pkg), None)).unwrap(), want);
     // ROS_PACKAGE_PATH, colon-separated, with a folder that does not hold it first.
     let ros = format!("{}:{}", root.join("elsewhere").display(), root.join("ws/src").display());
     assert_eq!(mesh::resolve(uri, &search(&elsewhere, &[], Some(&ros))).unwrap(), want);
