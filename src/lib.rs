@@ -29,6 +29,7 @@ pub mod inspect;
 pub mod interrupt;
 pub mod kinematics;
 pub mod log;
+pub mod mesh;
 pub mod metrics;
 pub mod model;
 pub mod plot;
