@@ -259,7 +259,6 @@ mod live {
     use armlab::log::LiveTarget;
     use std::collections::BTreeMap;
     use std::sync::Arc;
-    use tungstenite::client::IntoClientRequest;
     use tungstenite::Message;
 
     /// What a client that subscribes to every channel receives: messages per topic, and the
@@ -271,12 +270,7 @@ mod live {
     }
 
     fn subscribe_all(port: u16, until: Instant) -> Received {
-        let mut req = format!("ws://127.0.0.1:{port}").into_client_request().unwrap();
-        req.headers_mut().insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
-        let (mut ws, _) = tungstenite::connect(req).expect("connect to the live server");
-        if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
-            s.set_read_timeout(Some(Duration::from_millis(100))).unwrap();
-        }
+        let mut ws = common::ws_connect(port, Duration::from_millis(100));
         let mut topics: BTreeMap<u32, String> = BTreeMap::new();
         let mut got = Received::default();
         while Instant::now() < until {

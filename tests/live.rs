@@ -11,7 +11,6 @@ use armlab::run::{run, LogOptions};
 use armlab::scenario::Scenario;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use tungstenite::client::IntoClientRequest;
 use tungstenite::Message;
 
 #[derive(Default, Debug)]
@@ -22,12 +21,7 @@ struct Seen {
 }
 
 fn client(port: u16, deadline: Instant) -> Seen {
-    let mut req = format!("ws://127.0.0.1:{port}").into_client_request().unwrap();
-    req.headers_mut().insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
-    let (mut ws, _) = tungstenite::connect(req).expect("connect to the live server");
-    if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
-        s.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
-    }
+    let mut ws = common::ws_connect(port, Duration::from_millis(200));
     let mut seen = Seen::default();
     while Instant::now() < deadline {
         match ws.read() {
@@ -68,7 +62,9 @@ fn client(port: u16, deadline: Instant) -> Seen {
 
 #[test]
 fn live_server_serves_channels_and_tf_then_stops() {
-    let server = Arc::new(LiveServer::start(0, 4.0).unwrap());
+    // 200 Hz: every logged sample at 4x real time (50 Hz x 4), as before the display-rate
+    // throttle; the throttle itself is tested in issue_viewer_log.rs.
+    let server = Arc::new(LiveServer::start_with_hz(0, 4.0, 200.0).unwrap());
     let port = server.port();
     assert!(port > 0);
     let deadline = Instant::now() + Duration::from_secs(20);

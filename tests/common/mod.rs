@@ -41,3 +41,16 @@ impl TestRng {
         lo + (hi - lo) * self.next_f64()
     }
 }
+
+/// A Foxglove WebSocket client (subprotocol `foxglove.sdk.v1`) on the loopback live server at
+/// `port`, reading with `read_timeout`.
+pub fn ws_connect(port: u16, read_timeout: std::time::Duration) -> tungstenite::WebSocket<tungstenite::stream::MaybeTlsStream<std::net::TcpStream>> {
+    use tungstenite::client::IntoClientRequest;
+    let mut req = format!("ws://127.0.0.1:{port}").into_client_request().unwrap();
+    req.headers_mut().insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+    let (ws, _) = tungstenite::connect(req).expect("connect to the live server");
+    if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
+        s.set_read_timeout(Some(read_timeout)).unwrap();
+    }
+    ws
+}
