@@ -3,6 +3,7 @@
 //! partial), so an interrupted run, comparison, sweep or training loses nothing already
 //! computed. The CLI installs the handler; the library only reads the flag.
 
+use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static REQUESTED: AtomicBool = AtomicBool::new(false);
@@ -17,7 +18,8 @@ pub fn install_handler() {
                 // A second signal: the user insists; leave now.
                 std::process::exit(130);
             }
-            eprintln!("\narmlab: interrupted: finishing the open logs and writing partial results (again to quit at once)");
+            // Not eprintln!, which panics when stderr is a closed pipe.
+            let _ = writeln!(std::io::stderr(), "\narmlab: interrupted: finishing the open logs and writing partial results (again to quit at once)");
         });
     });
 }

@@ -8,6 +8,56 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Printing that never panics. std's `println!` panics when stdout is a closed pipe
+/// (`armlab merge ... | head -1`: "failed printing to stdout: Broken pipe", exit 101). The
+/// macros below shadow std's for this whole file: a write that fails (a closed pipe, or any
+/// other error) turns that stream off for the rest of the process and the work goes on, so
+/// every result file is still written and the exit status is the work's. (Resetting SIGPIPE to
+/// its default instead would kill the process at its first print, before the files that follow
+/// it are written, and exists only on Unix.)
+mod out {
+    use std::io::Write;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    static STDOUT_OFF: AtomicBool = AtomicBool::new(false);
+    static STDERR_OFF: AtomicBool = AtomicBool::new(false);
+
+    fn write(off: &AtomicBool, w: &mut dyn Write, args: std::fmt::Arguments, newline: bool) {
+        if off.load(Ordering::Relaxed) {
+            return;
+        }
+        let r = w.write_fmt(args).and_then(|_| if newline { w.write_all(b"\n") } else { Ok(()) }).and_then(|_| w.flush());
+        if r.is_err() {
+            off.store(true, Ordering::Relaxed);
+        }
+    }
+
+    pub fn stdout(args: std::fmt::Arguments, newline: bool) {
+        write(&STDOUT_OFF, &mut std::io::stdout().lock(), args, newline);
+    }
+
+    pub fn stderr(args: std::fmt::Arguments, newline: bool) {
+        write(&STDERR_OFF, &mut std::io::stderr().lock(), args, newline);
+    }
+}
+
+macro_rules! println {
+    () => { $crate::out::stdout(format_args!(""), true) };
+    ($($t:tt)*) => { $crate::out::stdout(format_args!($($t)*), true) };
+}
+#[allow(unused_macros)] // for print! calls to come
+macro_rules! print {
+    ($($t:tt)*) => { $crate::out::stdout(format_args!($($t)*), false) };
+}
+macro_rules! eprintln {
+    () => { $crate::out::stderr(format_args!(""), true) };
+    ($($t:tt)*) => { $crate::out::stderr(format_args!($($t)*), true) };
+}
+#[allow(unused_macros)]
+macro_rules! eprint {
+    ($($t:tt)*) => { $crate::out::stderr(format_args!($($t)*), false) };
+}
+
 #[derive(Parser)]
 #[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of a two-link arm on a rapier3d plant loaded from URDF")]
 struct Cli {
@@ -64,9 +114,16 @@ struct SweepArgs {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
-    /// Run only shard K of N of the work (K in 1..=N).
-    #[arg(long)]
+    /// Run only shard K of N of the work (1-based: K in 1..=N).
+    #[arg(long, value_name = "K/N", conflicts_with_all = ["shard_index", "shard_count"])]
     shard: Option<String>,
+    /// Run only shard I of --shard-count N, 0-based (I in 0..=N-1): a Slurm task ID of
+    /// --array=0-(N-1), or a Kubernetes JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "I", requires = "shard_count")]
+    shard_index: Option<String>,
+    /// The number of shards N, with --shard-index.
+    #[arg(long, value_name = "N", requires = "shard_index")]
+    shard_count: Option<String>,
     /// Write one MCAP per run.
     #[arg(long)]
     logs: bool,
@@ -83,7 +140,10 @@ struct MergeArgs {
     /// Output directory for the merged runs.csv and summary.
     #[arg(long, default_value = "runs/merged")]
     out: PathBuf,
-    /// Overwrite existing outputs.
+    /// Merge the shards that are there when some are missing; the summary lists the missing.
+    #[arg(long)]
+    allow_partial: bool,
+    /// Overwrite existing outputs (an earlier merge of the same study is replaced without it).
     #[arg(long)]
     force: bool,
 }
@@ -493,23 +553,13 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     Ok(!r.partial)
 }
 
-fn write_summary(dir: &std::path::Path, rows: &[armlab::sweep::Row], title: &str, force: bool) -> anyhow::Result<()> {
-    let cells = armlab::sweep::summarise(rows);
-    for name in ["summary.json", "summary.md"] {
-        armlab::log::check_output_path(&dir.join(name), force)?;
-    }
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&cells)? + "\n")?;
-    let md = armlab::sweep::summary_markdown(&cells, title);
-    std::fs::write(dir.join("summary.md"), &md)?;
-    println!("{md}");
-    Ok(())
-}
-
 fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
+    use armlab::sweep::{Action, Shard};
     let base = a.scenario.resolve()?;
-    let shard = match &a.shard {
-        Some(t) => armlab::sweep::Shard::parse(t)?,
-        None => armlab::sweep::Shard::ALL,
+    let shard = match (&a.shard, &a.shard_index, &a.shard_count) {
+        (Some(t), _, _) => Shard::parse(t)?,
+        (None, Some(i), Some(n)) => Shard::from_index(i, n, ("--shard-index", "--shard-count"))?,
+        _ => Shard::ALL,
     };
     let spec = armlab::sweep::SweepSpec {
         urdfs: if a.urdfs.is_empty() { vec![base.urdf.clone()] } else { a.urdfs.clone() },
@@ -522,36 +572,52 @@ fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
         force: a.force,
         base,
     };
-    let csv = a.out.join(armlab::sweep::csv_name(shard));
-    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
-    armlab::log::check_output_path(&csv, a.force)?;
-    let total = spec.items().iter().filter(|i| shard.owns(i.index)).count();
-    let b = bar(total, "sweep");
+    let b = bar(0, "sweep");
     let start = std::time::Instant::now();
-    let rows = armlab::sweep::run_sweep(&spec, &|done, _| b.set_position(done as u64))?;
+    let r = armlab::sweep::run_shard(&spec, &|done, total| {
+        b.set_length(total as u64);
+        b.set_position(done as u64);
+    })?;
     b.finish_and_clear();
-    armlab::sweep::write_csv(&csv, &rows, a.force)?;
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
-    println!("armlab sweep: {} plants x {} controllers x {} seeds, shard {}/{}: {} runs ({failed} failed) in {:.2} s with {} workers",
-        spec.urdfs.len(), spec.controllers.len(), spec.seeds.len(), shard.k, shard.n, rows.len(), start.elapsed().as_secs_f64(),
-        if a.jobs == 0 { rayon::current_num_threads() } else { a.jobs });
-    println!("  rows: {}", csv.display());
-    if shard == armlab::sweep::Shard::ALL {
-        write_summary(&a.out, &rows, "armlab sweep summary", a.force)?;
+    let failed = r.rows.iter().filter(|r| r.status != "ok").count();
+    let s = &r.study;
+    if r.action == Action::Skipped {
+        println!("armlab sweep: shard {}/{} of study {} is already complete in {}: nothing to run (--force reruns it)", shard.k, shard.n, s.id(), r.csv.display());
     } else {
-        println!("  (a shard: combine all shards with `armlab merge` for the summary)");
+        println!("armlab sweep: study {}, {} plants x {} controllers x {} seeds, shard {}/{}: {} runs ({failed} failed) in {:.2} s with {} workers; networks: {} trained, {} from the cache{}",
+            s.id(), s.plants.len(), s.controllers.len(), s.seeds.len(), shard.k, shard.n, r.rows.len(), start.elapsed().as_secs_f64(),
+            if a.jobs == 0 { rayon::current_num_threads() } else { a.jobs }, r.trained, r.cached,
+            if r.action == Action::Replaced { "; replaced the earlier file of this shard" } else { "" });
+    }
+    println!("  rows: {}", r.csv.display());
+    match &r.summary_md {
+        Some(md) => println!("{md}"),
+        None => println!("  (a shard: combine all shards with `armlab merge` for the summary)"),
     }
     Ok(failed == 0)
 }
 
 fn cmd_merge(a: &MergeArgs) -> anyhow::Result<bool> {
-    let rows = armlab::sweep::merge(&a.inputs)?;
+    use armlab::sweep::{FileHeader, Summary};
+    let m = armlab::sweep::merge(&a.inputs, a.allow_partial)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
     let csv = a.out.join("runs.csv");
-    armlab::sweep::write_csv(&csv, &rows, a.force)?;
-    println!("armlab merge: {} runs from {} input(s) -> {}", rows.len(), a.inputs.len(), csv.display());
-    write_summary(&a.out, &rows, "armlab sweep summary (merged)", a.force)?;
-    Ok(true)
+    // An earlier merge of this study is replaced; another study's files are refused unless --force.
+    let ours = a.force || armlab::sweep::own_file(&csv, &m.study, None)?.is_some();
+    let summary_force = ours || Summary::study_of(&a.out.join("summary.json")).as_ref() == Some(&m.study);
+    for name in ["summary.json", "summary.md"] {
+        armlab::log::check_output_path(&a.out.join(name), summary_force)?;
+    }
+    let header = FileHeader { study: m.study.clone(), shard: None, missing_shards: m.missing_shards.clone() };
+    armlab::sweep::write_csv(&csv, &header, &m.rows, ours)?;
+    println!("armlab merge: study {}: {} of {} runs from {} file(s) of {} shard(s) -> {}", m.study.id(), m.rows.len(), m.study.len(), m.files.len(), m.shard_count, csv.display());
+    if !m.complete() {
+        let list: Vec<String> = m.missing_shards.iter().map(|s| format!("{}/{}", s.k, s.n)).collect();
+        eprintln!("armlab merge: PARTIAL (--allow-partial): {} of {} runs; missing shards: {}", m.rows.len(), m.study.len(), if list.is_empty() { "none".into() } else { list.join(", ") });
+    }
+    let md = Summary::new(&m.study, &m.rows, &m.missing_shards).write(&a.out, armlab::sweep::SUMMARY_TITLE, summary_force)?;
+    println!("{md}");
+    Ok(m.rows.iter().all(|r| r.status == "ok"))
 }
 
 fn same_numbers(a: &armlab::run::RunReport, b: &armlab::run::RunReport) -> bool {

@@ -2,26 +2,41 @@
 //! per run, and a summary (mean, standard deviation, 95% interval per metric per plant x
 //! controller).
 //!
-//! Work is a fixed, ordered list; `--shard K/N` takes every item whose index is K-1 modulo N,
+//! Work is a fixed, ordered list ([`Study::items`]: plants by URDF hash, so neither argument
+//! order nor locale changes it); `--shard K/N` takes every item whose index is K-1 modulo N,
 //! so N machines (a Slurm job array, a Kubernetes Indexed Job) split a study without talking to
-//! each other, and [`merge`] of their CSVs is exactly the unsharded result. Rows are written in
-//! work order and hold no wall-clock value, so they do not depend on the thread count. The
-//! network is trained once per plant and training config and cached by their hash, so every
-//! shard trains (or finds) the same weights.
+//! each other, and [`merge`] of their files is exactly the unsharded result. Every results file
+//! records the study's fingerprint and its shard: a rerun shard replaces (or, when complete,
+//! keeps) its own file and refuses another study's, and merge refuses missing shards and
+//! shards of other studies. Rows are written in work order and hold no wall-clock value, so
+//! they do not depend on the thread count. The network is trained once per plant and training
+//! config and cached by their hash (under a lock, so concurrent shards train it once), so every
+//! shard uses the same weights.
+
+mod cache;
+mod file;
+mod merge;
+mod study;
+mod summary;
+
+pub use cache::{cached_weights, training_key, weights, Source};
+pub use file::{read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
+pub use merge::{merge, shard_files, Merged};
+pub use study::{Plant, Study};
+pub use summary::{summarise, Cell, MetricSummary, Summary};
 
 use crate::controller::Network;
 use crate::error::{Error, Result};
-use crate::run::{build_controller, run_arm, LogOptions, RunReport};
+use crate::run::{build_controller, run_arm, LogOptions};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::train::{train, WeightsFile};
-use crate::urdf::{hex, ArmDescription};
+use crate::urdf::ArmDescription;
 use rayon::prelude::*;
-use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// `K/N`: this is shard K of N (1-based).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Shard {
     pub k: usize,
     pub n: usize,
@@ -37,15 +52,40 @@ impl Shard {
         let (k, n) = text.split_once('/').ok_or_else(|| bad("expected K/N, e.g. 2/8"))?;
         let k: usize = k.trim().parse().map_err(|_| bad("K is not a whole number"))?;
         let n: usize = n.trim().parse().map_err(|_| bad("N is not a whole number"))?;
-        if n == 0 || k == 0 || k > n {
+        if n == 0 {
+            return Err(bad("need 1 <= K <= N"));
+        }
+        if k == 0 {
+            return Err(bad("K is 1-based (1..=N); for 0-based task IDs, e.g. of --array=0-7, use --shard-index ID --shard-count N"));
+        }
+        if k > n {
             return Err(bad("need 1 <= K <= N"));
         }
         Ok(Shard { k, n })
     }
 
+    /// Shard `index` (0-based) of `count`; `names` are the two values' names for errors (the
+    /// options or environment variables they came from).
+    pub fn from_index(index: &str, count: &str, names: (&str, &str)) -> Result<Self> {
+        let n: usize = count.trim().parse().map_err(|_| Error::param(names.1, count, "not a whole number"))?;
+        if n == 0 {
+            return Err(Error::param(names.1, count, "need at least one shard"));
+        }
+        let i: usize = index.trim().parse().map_err(|_| Error::param(names.0, index, "not a whole number"))?;
+        if i >= n {
+            return Err(Error::param(names.0, index, format!("is 0-based and must be below {} = {n} (0..={}); for 1-based numbers use --shard K/N", names.1, n - 1)));
+        }
+        Ok(Shard { k: i + 1, n })
+    }
+
+    /// Whether `1 <= K <= N`.
+    pub fn is_valid(&self) -> bool {
+        self.n >= 1 && self.k >= 1 && self.k <= self.n
+    }
+
     /// Whether work item `i` belongs to this shard.
     pub fn owns(&self, i: usize) -> bool {
-        i % self.n == self.k - 1
+        self.n > 0 && i % self.n == self.k.wrapping_sub(1)
     }
 }
 
@@ -54,6 +94,7 @@ impl Shard {
 pub struct SweepSpec {
     /// The base scenario (its `urdf`, `controller` and `seed` are replaced per run).
     pub base: Scenario,
+    /// The plants, in any order.
     pub urdfs: Vec<PathBuf>,
     pub controllers: Vec<ControllerKind>,
     /// Evaluation seeds.
@@ -72,378 +113,180 @@ pub struct SweepSpec {
 pub struct Item {
     pub index: usize,
     pub urdf: PathBuf,
+    pub urdf_sha256: String,
     pub controller: ControllerKind,
     pub seed: u64,
 }
 
 impl SweepSpec {
-    /// Every item of the study in its fixed order (plant-major, then controller, then seed).
-    pub fn items(&self) -> Vec<Item> {
-        let mut out = Vec::new();
-        for u in &self.urdfs {
-            for &c in &self.controllers {
-                for &seed in &self.seeds {
-                    out.push(Item {
-                        index: out.len(),
-                        urdf: u.clone(),
-                        controller: c,
-                        seed,
-                    });
-                }
-            }
-        }
-        out
+    /// The study (its fingerprint and work list) and its plants, read and validated.
+    pub fn study(&self) -> Result<(Study, Vec<ArmDescription>)> {
+        self.base.validate()?;
+        Study::new(&self.base, &self.urdfs, &self.controllers, &self.seeds)
     }
 }
 
-/// The CSV columns, in order.
-pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
-
-/// The metric columns summarised.
-pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail", "tv_per_s", "max_abs_tau", "saturated_fraction"];
-
-/// One CSV row: the run's identity and every measure (no wall-clock value: rows reproduce).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    pub index: usize,
-    pub urdf: String,
-    pub urdf_sha256: String,
-    pub controller: String,
-    pub seed: u64,
-    pub status: String,
-    pub steps: usize,
-    /// Per metric of [`METRICS`], joint 1 and 2.
-    pub values: [[f64; 2]; 7],
-    pub failure: String,
+/// Rows of a shard, and how its networks were obtained.
+struct Rows {
+    rows: Vec<Row>,
+    trained: usize,
+    cached: usize,
 }
 
-impl Row {
-    fn from_report(index: usize, r: &RunReport) -> Self {
-        let m = &r.metrics;
-        Row {
-            index,
-            urdf: r.urdf.clone(),
-            urdf_sha256: r.urdf_sha256.clone(),
-            controller: r.controller.clone(),
-            seed: r.seed,
-            status: r.status.clone(),
-            steps: r.steps,
-            values: [m.ise, m.settle_s, m.rms_late, m.max_abs_e_tail, m.tv_per_s, m.max_abs_tau, m.saturated_fraction],
-            failure: r.failure.clone().unwrap_or_default(),
-        }
-    }
-
-    /// The CSV line (no newline). Floats print shortest-round-trip, so they read back exactly.
-    pub fn to_csv(&self) -> String {
-        let mut f = vec![
-            self.index.to_string(),
-            csv_field(&self.urdf),
-            self.urdf_sha256.clone(),
-            self.controller.clone(),
-            self.seed.to_string(),
-            self.status.clone(),
-            self.steps.to_string(),
-        ];
-        for v in &self.values {
-            f.push(v[0].to_string());
-            f.push(v[1].to_string());
-        }
-        f.push(csv_field(&self.failure));
-        f.join(",")
-    }
-
-    /// Parses [`Row::to_csv`]'s output; `at` names the line in errors.
-    pub fn from_csv(line: &str, at: &str) -> Result<Self> {
-        let bad = |why: String| Error::param("csv", at, why);
-        let f = split_csv(line);
-        if f.len() != 22 {
-            return Err(bad(format!("{} columns, expected 22", f.len())));
-        }
-        let num = |i: usize| -> Result<f64> { f[i].parse::<f64>().map_err(|_| bad(format!("column {} is not a number: {}", i + 1, f[i]))) };
-        let mut values = [[0.0; 2]; 7];
-        for (k, v) in values.iter_mut().enumerate() {
-            *v = [num(7 + 2 * k)?, num(8 + 2 * k)?];
-        }
-        Ok(Row {
-            index: f[0].parse().map_err(|_| bad("index".into()))?,
-            urdf: f[1].clone(),
-            urdf_sha256: f[2].clone(),
-            controller: f[3].clone(),
-            seed: f[4].parse().map_err(|_| bad("seed".into()))?,
-            status: f[5].clone(),
-            steps: f[6].parse().map_err(|_| bad("steps".into()))?,
-            values,
-            failure: f[21].clone(),
-        })
-    }
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
-    } else {
-        s.to_string()
-    }
-}
-
-fn split_csv(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
-    }
-    out.push(cur);
-    out
-}
-
-/// Mean, sample standard deviation and 95% interval of a metric over runs, per joint.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct MetricSummary {
-    pub mean: [f64; 2],
-    pub std: [f64; 2],
-    /// Student-t 95% interval of the mean: [lower, upper] per joint.
-    pub ci95: [[f64; 2]; 2],
-}
-
-/// One plant x controller cell of the summary.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Cell {
-    pub urdf: String,
-    pub urdf_sha256: String,
-    pub controller: String,
-    pub runs: usize,
-    pub failed: usize,
-    pub metrics: BTreeMap<String, MetricSummary>,
-}
-
-/// Two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
-fn t975(df: usize) -> f64 {
-    const T: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110,
-        2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::NAN,
-        d if d <= 30 => T[d - 1],
-        d if d <= 60 => 2.0 + 1.2 / d as f64,
-        _ => 1.96,
-    }
-}
-
-/// The summary of rows, per plant x controller in first-seen order; failed runs are counted,
-/// not averaged.
-pub fn summarise(rows: &[Row]) -> Vec<Cell> {
-    let mut keys: Vec<(String, String)> = Vec::new();
-    for r in rows {
-        let k = (r.urdf_sha256.clone(), r.controller.clone());
-        if !keys.contains(&k) {
-            keys.push(k);
-        }
-    }
-    keys.into_iter()
-        .map(|(hash, controller)| {
-            let all: Vec<&Row> = rows.iter().filter(|r| r.urdf_sha256 == hash && r.controller == controller).collect();
-            let ok: Vec<&&Row> = all.iter().filter(|r| r.status == "ok").collect();
-            let n = ok.len();
-            let metrics = METRICS
-                .iter()
-                .enumerate()
-                .map(|(k, name)| {
-                    let mut s = MetricSummary { mean: [f64::NAN; 2], std: [f64::NAN; 2], ci95: [[f64::NAN; 2]; 2] };
-                    for j in 0..2 {
-                        let v: Vec<f64> = ok.iter().map(|r| r.values[k][j]).collect();
-                        if n == 0 {
-                            continue;
-                        }
-                        let mean = v.iter().sum::<f64>() / n as f64;
-                        let sd = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { 0.0 };
-                        let half = if n > 1 { t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
-                        s.mean[j] = mean;
-                        s.std[j] = sd;
-                        s.ci95[j] = [mean - half, mean + half];
-                    }
-                    (name.to_string(), s)
-                })
-                .collect();
-            Cell {
-                urdf: all[0].urdf.clone(),
-                urdf_sha256: hash,
-                controller,
-                runs: all.len(),
-                failed: all.len() - n,
-                metrics,
-            }
-        })
-        .collect()
-}
-
-/// Writes `rows` as CSV (header + rows in index order).
-pub fn write_csv(path: &Path, rows: &[Row], force: bool) -> Result<()> {
-    crate::log::check_output_path(path, force)?;
-    let mut text = String::from(CSV_HEADER);
-    text.push('\n');
-    for r in rows {
-        text += &r.to_csv();
-        text.push('\n');
-    }
-    std::fs::write(path, text).map_err(|e| Error::io(path, "writing results", e))
-}
-
-/// Reads a CSV written by [`write_csv`].
-pub fn read_csv(path: &Path) -> Result<Vec<Row>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading results", e))?;
-    let mut lines = text.lines();
-    if lines.next() != Some(CSV_HEADER) {
-        return Err(Error::param("csv", path.display(), "not an armlab sweep CSV (header differs)"));
-    }
-    lines
-        .enumerate()
-        .filter(|(_, l)| !l.is_empty())
-        .map(|(i, l)| Row::from_csv(l, &format!("{}:{}", path.display(), i + 2)))
-        .collect()
-}
-
-/// Rows from several CSVs (or directories holding `runs*.csv`) combined into the unsharded
-/// result: sorted by index, duplicates (the same run in two shards) must agree.
-pub fn merge(inputs: &[PathBuf]) -> Result<Vec<Row>> {
-    let mut files = Vec::new();
-    for p in inputs {
-        if p.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| Error::io(p, "listing", e))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("runs") && n.ends_with(".csv")))
-                .collect();
-            found.sort();
-            if found.is_empty() {
-                return Err(Error::param("merge", p.display(), "directory holds no runs*.csv"));
-            }
-            files.extend(found);
-        } else {
-            files.push(p.clone());
-        }
-    }
-    let mut by_index: BTreeMap<usize, Row> = BTreeMap::new();
-    for f in &files {
-        for r in read_csv(f)? {
-            if by_index.get(&r.index).is_some_and(|prev| *prev != r) {
-                return Err(Error::param("merge", f.display(), format!("run {} differs from the same run in another file", r.index)));
-            }
-            by_index.insert(r.index, r);
-        }
-    }
-    Ok(by_index.into_values().collect())
-}
-
-/// The summary as Markdown.
-pub fn summary_markdown(cells: &[Cell], title: &str) -> String {
-    let mut md = format!("# {title}\n\nMean ± standard deviation [95% interval of the mean], joint 1 / joint 2; failed runs are counted, not averaged.\n\n");
-    let failed: usize = cells.iter().map(|c| c.failed).sum();
-    if failed > 0 {
-        md += &format!("**PARTIAL:** {failed} run(s) did not complete (see the status column of the CSV).\n\n");
-    }
-    md += "| plant | controller | runs | failed | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|\n";
-    let fmt = |s: &MetricSummary, j: usize| {
-        format!("{} ± {} [{}, {}]", crate::compare::sig(s.mean[j]), crate::compare::sig(s.std[j]), crate::compare::sig(s.ci95[j][0]), crate::compare::sig(s.ci95[j][1]))
-    };
-    for c in cells {
-        let m = |k: &str| c.metrics.get(k).map(|s| format!("{} / {}", fmt(s, 0), fmt(s, 1))).unwrap_or_default();
-        md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.urdf, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
-    }
-    md
-}
-
-/// Hash of what determines trained weights: the URDF text and the training-relevant scenario.
-pub fn training_key(arm: &ArmDescription, s: &Scenario) -> String {
-    let key = serde_json::json!({
-        "urdf": arm.hash(),
-        "training": s.training,
-        "dt": s.dt, "duration": s.duration, "disturbance": s.disturbance, "plant": s.plant.as_str(),
-        "gains": s.gains, "nominal": s.nominal, "noise": s.measurement_noise, "reference": s.reference,
-        "initial": s.initial, "solver_iterations": s.solver_iterations,
-    });
-    hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
-}
-
-/// Trained weights for `arm` under `s`, from `cache_dir` when present, else trained and stored.
-pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path) -> Result<Network> {
-    let arm = ArmDescription::from_file(arm_path)?;
-    let path = cache_dir.join(format!("weights-{}.json", training_key(&arm, s)));
-    if path.is_file() {
-        return Ok(WeightsFile::load(&path)?.1);
-    }
-    let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
-    let w = train(&sc, &s.training, &mut |_, _| {})?;
-    std::fs::create_dir_all(cache_dir).map_err(|e| Error::io(cache_dir, "creating cache", e))?;
-    // Write-then-rename so a concurrent shard on a shared disk never reads half a file.
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    w.save(&tmp, true)?;
-    std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, "storing weights", e))?;
-    w.network(&path.display().to_string())
-}
-
-/// Runs this shard of the study; `progress(done, total)` after each run. Returns its rows in
-/// index order.
-pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Row>> {
-    spec.base.validate()?;
-    if spec.urdfs.is_empty() || spec.controllers.is_empty() || spec.seeds.is_empty() {
-        return Err(Error::param("sweep", "empty", "need at least one URDF, one controller and one seed"));
-    }
-    if !spec.out_dir.is_dir() {
-        std::fs::create_dir_all(&spec.out_dir).map_err(|e| Error::io(&spec.out_dir, "creating output directory", e))?;
-    }
-    let mine: Vec<Item> = spec.items().into_iter().filter(|i| spec.shard.owns(i.index)).collect();
-    let arms: BTreeMap<PathBuf, ArmDescription> =
-        spec.urdfs.iter().map(|u| Ok((u.clone(), ArmDescription::from_file(u)?))).collect::<Result<_>>()?;
+fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_force: bool, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rows> {
+    let mine: Vec<Item> = study.items().into_iter().filter(|i| spec.shard.owns(i.index)).collect();
+    let arms: BTreeMap<PathBuf, &ArmDescription> = arms.iter().map(|a| (PathBuf::from(&a.source), a)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(spec.jobs)
         .build()
         .map_err(|e| Error::param("jobs", spec.jobs, e.to_string()))?;
     let cache = spec.out_dir.join("cache");
     pool.install(|| {
-        // Train once per plant that this shard needs a network for (plants in parallel).
-        let need: Vec<&PathBuf> = spec
-            .urdfs
-            .iter()
-            .filter(|u| mine.iter().any(|i| &i.urdf == *u && i.controller.needs_weights()))
-            .collect();
-        let nets: BTreeMap<PathBuf, Network> = need
+        // Train (or find) once per plant that this shard needs a network for, plants in parallel.
+        let need: Vec<(&PathBuf, &&ArmDescription)> =
+            arms.iter().filter(|(u, _)| mine.iter().any(|i| &i.urdf == *u && i.controller.needs_weights())).collect();
+        let nets: Vec<(PathBuf, Network, Source)> = need
             .par_iter()
-            .map(|u| Ok(((*u).clone(), cached_weights(u, &spec.base, &cache)?)))
+            .map(|(u, arm)| {
+                let (net, src) = weights(u, arm, &spec.base, &cache)?;
+                Ok(((*u).clone(), net, src))
+            })
             .collect::<Result<_>>()?;
+        let trained = nets.iter().filter(|n| n.2 == Source::Trained).count();
+        let cached = nets.len() - trained;
+        let nets: BTreeMap<PathBuf, Network> = nets.into_iter().map(|(u, n, _)| (u, n)).collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
-        mine.par_iter()
+        let rows = mine
+            .par_iter()
             .map(|item| {
                 let s = Scenario { urdf: item.urdf.clone(), controller: item.controller, seed: item.seed, ..spec.base.clone() };
                 let mut c = build_controller(&s, nets.get(&item.urdf))?;
                 let name = item.urdf.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 let log = LogOptions {
                     mcap: spec.logs.then(|| spec.out_dir.join(format!("{name}-{}-seed{}.mcap", item.controller.as_str(), item.seed))),
-                    force: spec.force,
+                    force: log_force,
                     live: None,
                     record_tape: false,
                 };
-                let out = run_arm(&s, &arms[&item.urdf], c.as_mut(), &log)?;
+                let out = run_arm(&s, arms[&item.urdf], c.as_mut(), &log)?;
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
                 Ok(Row::from_report(item.index, &out.report))
             })
-            .collect::<Result<Vec<Row>>>()
+            .collect::<Result<Vec<Row>>>()?;
+        Ok(Rows { rows, trained, cached })
     })
 }
 
-/// The CSV file name of a shard.
+/// Runs this shard of the study, writing nothing but the weights cache (and the MCAP logs when
+/// asked); `progress(done, total)` after each run. Returns its rows in index order.
+pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Row>> {
+    let (study, arms) = spec.study()?;
+    if !spec.out_dir.is_dir() {
+        std::fs::create_dir_all(&spec.out_dir).map_err(|e| Error::io(&spec.out_dir, "creating output directory", e))?;
+    }
+    Ok(sweep_rows(spec, &study, &arms, spec.force, progress)?.rows)
+}
+
+/// What [`run_shard`] did with the shard's file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// No file was there: ran and wrote it.
+    Ran,
+    /// The file held this shard of this study, incomplete (or `force` was given): ran and
+    /// replaced it.
+    Replaced,
+    /// The file held this shard of this study, complete: kept as it is, nothing ran.
+    Skipped,
+}
+
+/// One shard run by [`run_shard`].
+#[derive(Debug, Clone)]
+pub struct ShardRun {
+    pub study: Study,
+    /// The shard's results file.
+    pub csv: PathBuf,
+    pub rows: Vec<Row>,
+    pub action: Action,
+    /// Networks trained by this shard, and found in the cache.
+    pub trained: usize,
+    pub cached: usize,
+    /// For the whole study: the summary written (`summary.json`, `summary.md`) as Markdown.
+    pub summary_md: Option<String>,
+}
+
+/// The title of a sweep's summary.
+pub const SUMMARY_TITLE: &str = "armlab sweep summary";
+
+/// The file at `path`, if it holds results of `study` (as `shard`, `None` for the whole study);
+/// `Ok(None)` if there is none; an error naming it if it holds anything else.
+pub fn own_file(path: &Path, study: &Study, shard: Option<Shard>) -> Result<Option<ResultsFile>> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let refuse = |why: String| Err(Error::param("out", path.display(), format!("{why}; pass --force to overwrite it, or choose another --out")));
+    let file = match read_csv(path) {
+        Ok(f) => f,
+        Err(e) => return refuse(format!("exists and is not a results file of armlab ({e})")),
+    };
+    match &file.header {
+        None => refuse("exists and has no study line (written by an older armlab)".into()),
+        Some(h) if h.study != *study => refuse(format!("holds another study (study {}; this one is {}; they differ in: {})", h.study.id(), study.id(), study.differences(&h.study).join(", "))),
+        Some(h) if h.shard != shard => {
+            let part = |s: Option<Shard>| s.map_or("the whole study".to_string(), |s| format!("shard {}/{}", s.k, s.n));
+            refuse(format!("holds {} of this study, not {}", part(h.shard), part(shard)))
+        }
+        Some(_) => Ok(Some(file)),
+    }
+}
+
+/// Whether `rows` are every run of `shard` of `study`, each completed (not interrupted).
+fn shard_complete(rows: &[Row], study: &Study, shard: Shard) -> bool {
+    let items: Vec<Item> = study.items().into_iter().filter(|i| shard.owns(i.index)).collect();
+    rows.len() == items.len()
+        && rows.iter().zip(&items).all(|(r, i)| {
+            r.index == i.index && r.urdf_sha256 == i.urdf_sha256 && r.controller == i.controller.as_str() && r.seed == i.seed && r.status != "interrupted"
+        })
+}
+
+/// Runs this shard of the study into `out_dir`: its results file (`runs.csv` for the whole
+/// study, with `summary.json` and `summary.md`; `runs-shard-K-of-N.csv` for a shard) and the
+/// weights cache. Idempotent: a file of this shard of this study is kept when complete and
+/// replaced when not; another study's file is refused unless `force` (which also reruns a
+/// complete shard). Every check happens before any run.
+pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<ShardRun> {
+    let (study, arms) = spec.study()?;
+    let whole = spec.shard.n == 1;
+    let shard = spec.shard;
+    let header_shard = (!whole).then_some(shard);
+    std::fs::create_dir_all(&spec.out_dir).map_err(|e| Error::io(&spec.out_dir, "creating output directory", e))?;
+    let csv = spec.out_dir.join(csv_name(shard));
+    let existing = if spec.force { None } else { own_file(&csv, &study, header_shard)? };
+    let ours = existing.is_some();
+    let existed = csv.exists();
+    // The summary of a whole study belongs to its runs.csv: replaced with it, else refused
+    // unless it is this study's.
+    let summary_force = spec.force || ours || Summary::study_of(&spec.out_dir.join("summary.json")).as_ref() == Some(&study);
+    if whole {
+        for name in ["summary.json", "summary.md"] {
+            crate::log::check_output_path(&spec.out_dir.join(name), summary_force)?;
+        }
+    }
+    let (rows, action, trained, cached) = match existing {
+        Some(f) if shard_complete(&f.rows, &study, shard) => (f.rows, Action::Skipped, 0, 0),
+        _ => {
+            let r = sweep_rows(spec, &study, &arms, spec.force || ours, progress)?;
+            let header = FileHeader { study: study.clone(), shard: header_shard, missing_shards: Vec::new() };
+            write_csv(&csv, &header, &r.rows, true)?;
+            (r.rows, if existed { Action::Replaced } else { Action::Ran }, r.trained, r.cached)
+        }
+    };
+    let summary_md = if whole { Some(Summary::new(&study, &rows, &[]).write(&spec.out_dir, SUMMARY_TITLE, true)?) } else { None };
+    Ok(ShardRun { study, csv, rows, action, trained, cached, summary_md })
+}
+
+/// The file name of a shard's results.
 pub fn csv_name(shard: Shard) -> String {
-    if shard == Shard::ALL {
+    if shard.n == 1 {
         "runs.csv".into()
     } else {
         format!("runs-shard-{}-of-{}.csv", shard.k, shard.n)

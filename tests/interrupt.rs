@@ -106,7 +106,7 @@ fn sigint_during_compare_sweep_and_train_writes_partial_results() {
     let (code, err) = interrupt(child, || sw.is_dir());
     assert_eq!(code, 130, "{err}");
     let csv = std::fs::read_to_string(sw.join("runs.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 7, "a row for every run");
+    assert_eq!(csv.lines().count(), 8, "the study line, the header and a row for every run");
     assert!(csv.contains(",interrupted,"), "{csv}");
     assert!(std::fs::read_to_string(sw.join("summary.md")).unwrap().contains("PARTIAL"));
 

@@ -1,0 +1,94 @@
+//! The weights cache of a study: the network of each plant (trained by the offline stage,
+//! CONTROL.md section 6) stored under the hash of what determines it, so every shard of a study
+//! uses the same weights. Shards that start together do not all train: the first takes an
+//! exclusive lock on `weights-<key>.lock` (an OS file lock, released by the kernel if the
+//! process dies), trains and stores the file; the others wait for the lock and then load it.
+//! Where the file system has no locking, each shard trains (same weights, only slower).
+
+use crate::controller::Network;
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+use crate::train::{train, WeightsFile};
+use crate::urdf::{hex, ArmDescription};
+use sha2::{Digest, Sha256};
+use std::path::Path;
+
+/// Hash of what determines trained weights: the URDF text and the training-relevant scenario.
+pub fn training_key(arm: &ArmDescription, s: &Scenario) -> String {
+    let key = serde_json::json!({
+        "urdf": arm.hash(),
+        "training": s.training,
+        "dt": s.dt, "duration": s.duration, "disturbance": s.disturbance, "plant": s.plant.as_str(),
+        "gains": s.gains, "nominal": s.nominal, "noise": s.measurement_noise, "reference": s.reference,
+        "initial": s.initial, "solver_iterations": s.solver_iterations,
+    });
+    hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
+}
+
+/// Where the weights come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// Trained by this call.
+    Trained,
+    /// Read from the cache (stored earlier, or by another shard while this one waited).
+    Cached,
+}
+
+/// Trained weights for `arm` (read from `arm_path`) under `s`, from `cache_dir` when present,
+/// else trained and stored, with at most one trainer per network at a time across processes.
+pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &Path) -> Result<(Network, Source)> {
+    let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)));
+    if path.is_file() {
+        return Ok((WeightsFile::load(&path)?.1, Source::Cached));
+    }
+    std::fs::create_dir_all(cache_dir).map_err(|e| Error::io(cache_dir, "creating cache", e))?;
+    let lock_path = path.with_extension("lock");
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(|e| Error::io(&lock_path, "opening the weights lock", e))?;
+    let locked = loop {
+        match lock.try_lock() {
+            Ok(()) => break true,
+            Err(std::fs::TryLockError::WouldBlock) => {
+                if crate::interrupt::requested() {
+                    return Err(Error::Interrupted { t: 0.0, step: 0 });
+                }
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            // No locking on this file system: train without it (the rename below stays safe).
+            Err(std::fs::TryLockError::Error(_)) => break false,
+        }
+    };
+    // Another shard may have stored the weights while this one waited.
+    if path.is_file() {
+        return Ok((WeightsFile::load(&path)?.1, Source::Cached));
+    }
+    let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
+    let w = train(&sc, &s.training, &mut |_, _| {})?;
+    if w.provenance.partial {
+        // Interrupted: weights of fewer episodes must not be cached as the study's.
+        let n = w.provenance.loss_per_episode.len();
+        let why = format!("training stopped after {n} of {} episodes; partial weights are not cached", s.training.episodes);
+        return Err(Error::param("training", arm.source.as_str(), why));
+    }
+    // Write-then-rename so a concurrent reader on a shared disk never reads half a file.
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    w.save(&tmp, true)?;
+    std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, "storing weights", e))?;
+    if locked {
+        // Safe while holding the lock: a waiter on the old lock file finds the weights stored.
+        std::fs::remove_file(&lock_path).ok();
+    }
+    drop(lock);
+    Ok((w.network(&path.display().to_string())?, Source::Trained))
+}
+
+/// Trained weights for `arm_path` under `s`, from `cache_dir` when present, else trained and
+/// stored (see [`weights`]).
+pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path) -> Result<Network> {
+    let arm = ArmDescription::from_file(arm_path)?;
+    Ok(weights(arm_path, &arm, s, cache_dir)?.0)
+}

@@ -1,0 +1,165 @@
+//! The summary of a study's rows: per plant x controller, the mean, sample standard deviation
+//! and Student-t 95% interval of the mean of every measure (CONTROL.md's measures), with failed
+//! runs counted, not averaged; and, for a partial merge, which shards are missing.
+
+use super::{Row, Shard, Study, METRICS};
+use crate::error::{Error, Result};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Mean, sample standard deviation and 95% interval of a metric over runs, per joint.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MetricSummary {
+    pub mean: [f64; 2],
+    pub std: [f64; 2],
+    /// Student-t 95% interval of the mean: [lower, upper] per joint.
+    pub ci95: [[f64; 2]; 2],
+}
+
+/// One plant x controller cell of the summary.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cell {
+    pub urdf: String,
+    pub urdf_sha256: String,
+    pub controller: String,
+    pub runs: usize,
+    pub failed: usize,
+    pub metrics: BTreeMap<String, MetricSummary>,
+}
+
+/// Two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
+fn t975(df: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110,
+        2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::NAN,
+        d if d <= 30 => T[d - 1],
+        d if d <= 60 => 2.0 + 1.2 / d as f64,
+        _ => 1.96,
+    }
+}
+
+/// The summary of rows, per plant x controller in first-seen order; failed runs are counted,
+/// not averaged.
+pub fn summarise(rows: &[Row]) -> Vec<Cell> {
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for r in rows {
+        let k = (r.urdf_sha256.clone(), r.controller.clone());
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys.into_iter()
+        .map(|(hash, controller)| {
+            let all: Vec<&Row> = rows.iter().filter(|r| r.urdf_sha256 == hash && r.controller == controller).collect();
+            let ok: Vec<&&Row> = all.iter().filter(|r| r.status == "ok").collect();
+            let n = ok.len();
+            let metrics = METRICS
+                .iter()
+                .enumerate()
+                .map(|(k, name)| {
+                    let mut s = MetricSummary { mean: [f64::NAN; 2], std: [f64::NAN; 2], ci95: [[f64::NAN; 2]; 2] };
+                    for j in 0..2 {
+                        let v: Vec<f64> = ok.iter().map(|r| r.values[k][j]).collect();
+                        if n == 0 {
+                            continue;
+                        }
+                        let mean = v.iter().sum::<f64>() / n as f64;
+                        let sd = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { 0.0 };
+                        let half = if n > 1 { t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
+                        s.mean[j] = mean;
+                        s.std[j] = sd;
+                        s.ci95[j] = [mean - half, mean + half];
+                    }
+                    (name.to_string(), s)
+                })
+                .collect();
+            Cell {
+                urdf: all[0].urdf.clone(),
+                urdf_sha256: hash,
+                controller,
+                runs: all.len(),
+                failed: all.len() - n,
+                metrics,
+            }
+        })
+        .collect()
+}
+
+/// What `summary.json` holds.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Summary {
+    pub study: Study,
+    /// Runs in the study, and how many of them have a row here.
+    pub runs_expected: usize,
+    pub runs_present: usize,
+    /// Shards absent from a partial merge (`--allow-partial`); empty when whole.
+    pub missing_shards: Vec<Shard>,
+    pub cells: Vec<Cell>,
+}
+
+impl Summary {
+    /// The summary of `rows` of `study`.
+    pub fn new(study: &Study, rows: &[Row], missing_shards: &[Shard]) -> Self {
+        Summary {
+            study: study.clone(),
+            runs_expected: study.len(),
+            runs_present: rows.len(),
+            missing_shards: missing_shards.to_vec(),
+            cells: summarise(rows),
+        }
+    }
+
+    /// The summary as Markdown.
+    pub fn markdown(&self, title: &str) -> String {
+        let mut md = format!(
+            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], joint 1 / joint 2; failed runs are counted, not averaged.\n\n",
+            self.study.id(),
+            self.study.armlab_version
+        );
+        if !self.missing_shards.is_empty() || self.runs_present < self.runs_expected {
+            let list: Vec<String> = self.missing_shards.iter().map(|s| format!("{}/{}", s.k, s.n)).collect();
+            md += &format!(
+                "**PARTIAL:** {} of {} runs present; missing shards: {}.\n\n",
+                self.runs_present,
+                self.runs_expected,
+                if list.is_empty() { "none (runs missing from shard files)".into() } else { list.join(", ") }
+            );
+        }
+        let failed: usize = self.cells.iter().map(|c| c.failed).sum();
+        if failed > 0 {
+            md += &format!("**PARTIAL:** {failed} run(s) did not complete (see the status column of the CSV).\n\n");
+        }
+        md += "| plant | controller | runs | failed | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|\n";
+        let fmt = |s: &MetricSummary, j: usize| {
+            format!("{} ± {} [{}, {}]", crate::compare::sig(s.mean[j]), crate::compare::sig(s.std[j]), crate::compare::sig(s.ci95[j][0]), crate::compare::sig(s.ci95[j][1]))
+        };
+        for c in &self.cells {
+            let m = |k: &str| c.metrics.get(k).map(|s| format!("{} / {}", fmt(s, 0), fmt(s, 1))).unwrap_or_default();
+            md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.urdf, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
+        }
+        md
+    }
+
+    /// Writes `summary.json` and `summary.md` into `dir` (refused over existing files unless
+    /// `force`); returns the Markdown.
+    pub fn write(&self, dir: &Path, title: &str, force: bool) -> Result<String> {
+        let (json_path, md_path) = (dir.join("summary.json"), dir.join("summary.md"));
+        for p in [&json_path, &md_path] {
+            crate::log::check_output_path(p, force)?;
+        }
+        let json = serde_json::to_string_pretty(self).map_err(|e| Error::param("summary", dir.display(), e.to_string()))?;
+        std::fs::write(&json_path, json + "\n").map_err(|e| Error::io(&json_path, "writing summary", e))?;
+        let md = self.markdown(title);
+        std::fs::write(&md_path, &md).map_err(|e| Error::io(&md_path, "writing summary", e))?;
+        Ok(md)
+    }
+
+    /// The study recorded in an existing `summary.json`, if it parses.
+    pub fn study_of(path: &Path) -> Option<Study> {
+        let text = std::fs::read_to_string(path).ok()?;
+        serde_json::from_str::<Summary>(&text).ok().map(|s| s.study)
+    }
+}
