@@ -143,8 +143,14 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
     let cache = spec.out_dir.join("cache");
     pool.install(|| {
         // Train (or find) once per plant that this shard needs a network for, plants in parallel.
-        let need: Vec<(&PathBuf, &&ArmDescription)> =
+        let mut need: Vec<(&PathBuf, &&ArmDescription)> =
             arms.iter().filter(|(u, _)| mine.iter().any(|i| &i.urdf == *u && i.controller.needs_weights())).collect();
+        // Shards that start together begin with different plants, so they train in parallel
+        // instead of queueing on the same lock.
+        if !need.is_empty() {
+            let first = (spec.shard.k - 1) % need.len();
+            need.rotate_left(first);
+        }
         let nets: Vec<(PathBuf, Network, Source)> = need
             .par_iter()
             .map(|(u, arm)| {
