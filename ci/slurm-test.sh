@@ -19,7 +19,11 @@ cargo build --release -q || fail "cargo build --release"
 
 W=$ROOT/runs/ci-slurm
 rm -rf "$W"; mkdir -p "$W"
-export SHARDS=4 SEEDS=3 OUT=$W/study ARMLAB=$ROOT/target/release/armlab
+# The binary cargo built (CARGO_TARGET_DIR, if set, is relative to the checkout like cargo's).
+TARGET=${CARGO_TARGET_DIR:-target}
+case $TARGET in /*) ;; *) TARGET=$ROOT/$TARGET ;; esac
+export SHARDS=4 SEEDS=3 OUT=$W/study ARMLAB=$TARGET/release/armlab
+[ -x "$ARMLAB" ] || fail "$ARMLAB: not built"
 export URDFS="urdf/two_link.urdf urdf/two_link_high_friction.urdf"
 export SWEEP_ARGS="--controllers smc annsmc --duration 2"
 
