@@ -11,11 +11,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 t0=$(date +%s)
-say() { echo "slurm-test: $*"; }
+say() { echo "slurm-test: [${SECONDS}s] $*"; }
 fail() { echo "slurm-test: FAILED: $*" >&2; exit 1; }
 
 ci/slurm-up.sh || fail "the Slurm cluster did not start (see above)"
+say "cluster up"
 cargo build --release -q || fail "cargo build --release"
+say "armlab built"
 
 W=$ROOT/runs/ci-slurm
 rm -rf "$W"; mkdir -p "$W"

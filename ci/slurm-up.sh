@@ -53,10 +53,10 @@ fi
 if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! command -v munged >/dev/null; then
   say "installing slurm-wlm munge (apt-get)"
   export DEBIAN_FRONTEND=noninteractive
-  if ! apt-get install -y -q slurm-wlm munge >/tmp/slurm-up-apt.log 2>&1; then
+  if ! apt-get install -y -q --no-install-recommends slurm-wlm munge >/tmp/slurm-up-apt.log 2>&1; then
     say "install failed; apt-get update and retry"
     apt-get update -q >>/tmp/slurm-up-apt.log 2>&1 || true
-    apt-get install -y -q slurm-wlm munge >>/tmp/slurm-up-apt.log 2>&1 \
+    apt-get install -y -q --no-install-recommends slurm-wlm munge >>/tmp/slurm-up-apt.log 2>&1 \
       || { tail -n 20 /tmp/slurm-up-apt.log >&2; fail "apt-get install slurm-wlm munge failed (log: /tmp/slurm-up-apt.log)"; }
   fi
 fi
