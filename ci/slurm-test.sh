@@ -16,7 +16,9 @@ fail() { echo "slurm-test: FAILED: $*" >&2; exit 1; }
 
 ci/slurm-up.sh || fail "the Slurm cluster did not start (see above)"
 say "cluster up"
-cargo build --release -q || fail "cargo build --release"
+# The binary of `cargo test --release` (built as the integration tests build it: after the test
+# step of .ci/run this is a no-op, where `cargo build --release` would rebuild with other features).
+cargo test --release --no-run -q 2>/dev/null || fail "cargo test --release --no-run"
 say "armlab built"
 
 W=$ROOT/runs/ci-slurm
