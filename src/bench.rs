@@ -154,6 +154,6 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     ];
     let mut figures = vec![plant, bare, logged, run20];
     figures.extend(throughput);
-    figures.push(figure("paper comparison (train, 12 runs, logs, figures)", "s", vec![compare_s]));
+    figures.push(figure(&format!("comparison (train, {} runs, logs, figures)", ControllerKind::ALL.len() * 3), "s", vec![compare_s]));
     Ok(BenchReport { figures, targets })
 }

@@ -1,14 +1,22 @@
-//! The paper's comparison (section 4, Table 1): train the network once (or load weights), run
-//! SMC, NNSMC, ANNSMC and ANNSMC-literal on the same evaluation seeds, and summarise the
-//! measures per controller (mean and spread over seeds), with the paper's claims checked:
-//! the ISE ordering and ANNSMC's convergence-speed improvement over NNSMC ("41.13% / 40.15%").
+//! The comparison (section 4, Table 1, and issue 10): train the network once (or load weights),
+//! run every controller on the same evaluation seeds, and summarise the measures per controller
+//! (mean and spread over seeds) in three tables: the paper's controllers (SMC, NNSMC, ANNSMC,
+//! ANNSMC-literal), the baselines (CTC, PID, STSMC), the ablations of ANNSMC (untrained,
+//! printed bounds, Wk only). The claims section decides, from this run's numbers, the paper's
+//! claims (the ISE ordering of Table 1 and the "41.13% / 40.15%" convergence speed-up), ANNSMC
+//! against each baseline, and what each ingredient of ANNSMC contributes.
 //!
-//! Runs are independent and go to a rayon pool; results are collected in job order, so the
-//! report does not depend on the number of threads.
+//! A claim "A < B" holds when no run of A or B failed and, on every joint, the Student-t 95%
+//! interval of the per-seed paired difference `A - B` lies below zero (the margin is the
+//! interval's upper end). Settling claims also need every run of both to have settled.
+//!
+//! Runs are independent and go to a rayon pool (the controllers without a network run while
+//! the network trains); results are collected in job order, so the report does not depend on
+//! the number of threads.
 
 use crate::error::{Error, Result};
 use crate::metrics;
-use crate::run::{build_controller, run_arm, LogOptions, RunReport};
+use crate::run::{build_controller_from, run_arm, LogOptions, RunReport};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::train::{train, WeightsFile};
 use crate::urdf::ArmDescription;
@@ -66,6 +74,11 @@ pub struct ControllerSummary {
     pub controller: String,
     pub runs: usize,
     pub failed: usize,
+    /// Completed runs whose error did not end inside the settling band, per joint: their
+    /// settling time never happened (shown as `> T`; the settling statistics then cover no
+    /// meaningful value).
+    #[serde(default)]
+    pub never_settled: [usize; 2],
     pub ise: Stat,
     pub settle_s: Stat,
     pub rms_late: Stat,
@@ -85,11 +98,46 @@ pub struct WeightsRef {
     pub file: WeightsFile,
 }
 
-/// A claim of the paper, checked on this run.
+/// A claim, decided on this run's numbers.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Claim {
+    /// "paper", "baselines" or "ablations".
+    #[serde(default)]
+    pub group: String,
     pub claim: String,
     pub holds: bool,
+    /// The numbers it was decided on (see [`PairedDifference`]).
+    #[serde(default)]
+    pub numbers: serde_json::Value,
+}
+
+/// Per-seed paired differences `A - B` of a measure, per joint, over the seeds where both ran.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PairedDifference {
+    pub a: String,
+    pub b: String,
+    pub measure: String,
+    pub seeds: Vec<u64>,
+    /// Per joint, per seed (in `seeds` order).
+    pub per_seed: [Vec<f64>; 2],
+    pub mean_a: [f64; 2],
+    pub mean_b: [f64; 2],
+    pub mean_difference: [f64; 2],
+    /// Student-t 95% interval of the mean difference, `[low, high]` per joint (NaN with one
+    /// seed).
+    pub ci95: [[f64; 2]; 2],
+    /// Failed runs of A and of B.
+    pub failed: [usize; 2],
+    /// Completed runs that never settled, of A and of B, per joint (settling only).
+    pub never_settled: [[usize; 2]; 2],
+}
+
+impl PairedDifference {
+    /// Whether A is below B on joint `j` with the margin: the interval's upper end below zero,
+    /// no failed run, and (for settling) every run settled.
+    pub fn a_below(&self, j: usize) -> bool {
+        self.failed == [0, 0] && self.never_settled[0][j] == 0 && self.never_settled[1][j] == 0 && self.ci95[j][1] < 0.0
+    }
 }
 
 /// Everything `compare` found, with what is needed to reproduce it.
@@ -152,37 +200,6 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     }
     let arm = ArmDescription::from_file(&s.urdf)?;
 
-    let t_train = Instant::now();
-    let weights = match &s.weights {
-        Some(path) => {
-            let (file, _) = WeightsFile::load(path)?;
-            WeightsRef {
-                path: path.display().to_string(),
-                sha256: file.hash(),
-                trained_here: false,
-                file,
-            }
-        }
-        None => {
-            let total = s.training.episodes;
-            let file = train(s, &s.training, &mut |e, _| progress("training", e + 1, total))?;
-            let path = opts.out_dir.join("weights.json");
-            file.save(&path, true)?;
-            WeightsRef {
-                path: path.display().to_string(),
-                sha256: file.hash(),
-                trained_here: true,
-                file,
-            }
-        }
-    };
-    let training_wall_s = t_train.elapsed().as_secs_f64();
-    if weights.file.provenance.partial {
-        return Err(Error::Interrupted { t: 0.0, step: 0 });
-    }
-    let warnings: Vec<String> = weights.file.mismatch_warning(&arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
-    let net = weights.file.network(&weights.path)?;
-
     let jobs: Vec<(ControllerKind, u64)> =
         ControllerKind::ALL.iter().flat_map(|&c| opts.seeds.iter().map(move |&k| (c, k))).collect();
     for &(c, seed) in &jobs {
@@ -192,32 +209,71 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let first_seed = opts.seeds[0];
-    let runs: Vec<Result<(RunReport, Option<crate::plot::Trace>)>> = jobs
-        .par_iter()
-        .map(|&(c, seed)| {
-            let sc = Scenario { controller: c, seed, ..s.clone() };
-            let mut ctl = build_controller(&sc, Some(&net))?;
-            let log = LogOptions {
-                mcap: opts.logs.then(|| log_path(&opts.out_dir, c, seed)),
-                force: opts.force,
-                live: None,
-                // Only the figures' seed needs its steps kept.
-                record_tape: seed == first_seed && opts.figures,
+    let one = |c: ControllerKind, seed: u64, net: Option<&crate::controller::Network>, initial: &crate::controller::Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
+        let sc = Scenario { controller: c, seed, ..s.clone() };
+        let mut ctl = build_controller_from(&sc, net, initial)?;
+        // Only the figures' seed of the paper's controllers needs its steps kept.
+        let traced = seed == first_seed && ControllerKind::PAPER.contains(&c);
+        let log = LogOptions {
+            mcap: opts.logs.then(|| log_path(&opts.out_dir, c, seed)),
+            force: opts.force,
+            live: None,
+            record_tape: traced && opts.figures,
+        };
+        let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress("runs", n, jobs.len());
+        let trace = traced.then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape));
+        Ok((out.report, trace))
+    };
+
+    // The controllers without a network run while it trains.
+    let (plain, neural): (Vec<usize>, Vec<usize>) = (0..jobs.len()).partition(|&i| !jobs[i].0.needs_weights());
+    let untrained = crate::run::untrained_network(&s.training);
+    let t_train = Instant::now();
+    let (weights, plain_runs) = rayon::join(
+        || -> Result<(WeightsRef, f64)> {
+            let w = match &s.weights {
+                Some(path) => {
+                    let (file, _) = WeightsFile::load(path)?;
+                    file.check_disjoint(&opts.seeds, &path.display().to_string())?;
+                    WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file }
+                }
+                None => {
+                    let total = s.training.episodes;
+                    let file = train(s, &s.training, &mut |e, _| progress("training", e + 1, total))?;
+                    let path = opts.out_dir.join("weights.json");
+                    file.save(&path, true)?;
+                    WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: true, file }
+                }
             };
-            let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
-            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            progress("runs", n, jobs.len());
-            let trace = (seed == first_seed).then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape));
-            let mut report = out.report;
-            if c.needs_weights() {
-                report.weights_sha256 = Some(weights.sha256.clone());
-            }
-            Ok((report, trace))
-        })
-        .collect();
-    let runs: Vec<(RunReport, Option<crate::plot::Trace>)> = runs.into_iter().collect::<Result<_>>()?;
-    let (runs, traces): (Vec<RunReport>, Vec<Option<crate::plot::Trace>>) = runs.into_iter().unzip();
-    let traces: Vec<crate::plot::Trace> = traces.into_iter().flatten().collect();
+            Ok((w, t_train.elapsed().as_secs_f64()))
+        },
+        || plain.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, None, &untrained)).collect::<Vec<_>>(),
+    );
+    let (weights, training_wall_s) = weights?;
+    if weights.file.provenance.partial {
+        return Err(Error::Interrupted { t: 0.0, step: 0 });
+    }
+    let warnings: Vec<String> = weights.file.mismatch_warning(&arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
+    let net = weights.file.network(&weights.path)?;
+    let initial = weights.file.initial_network();
+    let neural_runs: Vec<_> = neural.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, Some(&net), &initial)).collect();
+
+    let mut slots: Vec<Option<Result<(RunReport, Option<crate::plot::Trace>)>>> = (0..jobs.len()).map(|_| None).collect();
+    for (i, r) in plain.iter().zip(plain_runs).chain(neural.iter().zip(neural_runs)) {
+        slots[*i] = Some(r);
+    }
+    let mut runs = Vec::with_capacity(jobs.len());
+    let mut traces = Vec::new();
+    for (slot, &(c, _)) in slots.into_iter().zip(&jobs) {
+        let (mut report, trace) = slot.ok_or_else(|| Error::param("runs", "?", "comparison lost a run"))??;
+        if c.needs_weights() {
+            report.weights_sha256 = Some(weights.sha256.clone());
+        }
+        runs.push(report);
+        traces.extend(trace);
+    }
     let figures = if opts.figures {
         progress("figures", 0, 1);
         let files = crate::plot::write_figures(&traces, &opts.out_dir.join("figures"))?;
@@ -232,22 +288,18 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         .map(|c| summarise(c.as_str(), runs.iter().filter(|r| r.controller == c.as_str())))
         .collect();
     let find = |c: ControllerKind| summary.iter().find(|x| x.controller == c.as_str());
-    let (nn, ann, smc) = match (find(ControllerKind::Nnsmc), find(ControllerKind::Annsmc), find(ControllerKind::Smc)) {
-        (Some(a), Some(b), Some(c)) => (a, b, c),
+    let (nn, ann) = match (find(ControllerKind::Nnsmc), find(ControllerKind::Annsmc)) {
+        (Some(a), Some(b)) => (a, b),
         _ => return Err(Error::param("controllers", "?", "comparison lost a controller")),
     };
-    let improvement = [0, 1].map(|j| metrics::improvement(ann.settle_s.mean[j], nn.settle_s.mean[j]));
+    // Defined only when both settled in every completed run on that joint.
+    let improvement = [0, 1].map(|j| {
+        (ann.never_settled[j] == 0 && nn.never_settled[j] == 0)
+            .then(|| metrics::improvement(ann.settle_s.mean[j], nn.settle_s.mean[j]))
+            .flatten()
+    });
     let ise_reduction = [0, 1].map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]);
-    let lt = |a: &ControllerSummary, b: &ControllerSummary, j: usize| a.ise.mean[j] < b.ise.mean[j];
-    let claims = vec![
-        Claim { claim: "ISE(ANNSMC) < ISE(NNSMC) on both joints".into(), holds: lt(ann, nn, 0) && lt(ann, nn, 1) },
-        Claim { claim: "ISE(ANNSMC) < ISE(SMC) on both joints".into(), holds: lt(ann, smc, 0) && lt(ann, smc, 1) },
-        Claim { claim: "ISE(NNSMC) < ISE(SMC) on both joints".into(), holds: lt(nn, smc, 0) && lt(nn, smc, 1) },
-        Claim {
-            claim: "ANNSMC settles faster than NNSMC on both joints (paper: 41.13% / 40.15%)".into(),
-            holds: improvement.iter().all(|i| i.is_some_and(|v| v > 0.0)),
-        },
-    ];
+    let claims = claims(&runs, &opts.seeds);
     Ok(CompareReport {
         armlab_version: env!("CARGO_PKG_VERSION").into(),
         urdf_sha256: arm.hash(),
@@ -265,6 +317,78 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         training_wall_s,
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The paired per-seed difference `A - B` of `measure` ("ise" or "settle_s") over `seeds`.
+pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: &str) -> PairedDifference {
+    let get = |c: ControllerKind, k: u64| runs.iter().find(|r| r.controller == c.as_str() && r.seed == k);
+    let value = |r: &RunReport| if measure == "settle_s" { r.metrics.settle_s } else { r.metrics.ise };
+    let failed = [a, b].map(|c| seeds.iter().filter(|&&k| get(c, k).is_none_or(|r| !r.ok())).count());
+    let never_settled = [a, b].map(|c| {
+        [0, 1].map(|j| {
+            if measure == "settle_s" {
+                seeds.iter().filter(|&&k| get(c, k).is_some_and(|r| r.ok() && !r.metrics.settled[j])).count()
+            } else {
+                0
+            }
+        })
+    });
+    let pairs: Vec<(u64, [f64; 2], [f64; 2])> = seeds
+        .iter()
+        .filter_map(|&k| match (get(a, k), get(b, k)) {
+            (Some(x), Some(y)) if x.ok() && y.ok() => Some((k, value(x), value(y))),
+            _ => None,
+        })
+        .collect();
+    let n = pairs.len();
+    let mean = |f: &dyn Fn(&(u64, [f64; 2], [f64; 2])) -> f64| if n > 0 { pairs.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
+    let per_seed = [0, 1].map(|j| pairs.iter().map(|p| p.1[j] - p.2[j]).collect::<Vec<f64>>());
+    let mean_difference = [0, 1].map(|j| mean(&|p| p.1[j] - p.2[j]));
+    let ci95 = [0, 1].map(|j| {
+        if n < 2 {
+            return [f64::NAN, f64::NAN];
+        }
+        let m = mean_difference[j];
+        let sd = (per_seed[j].iter().map(|d| (d - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        let half = crate::sweep::t975(n - 1) * sd / (n as f64).sqrt();
+        [m - half, m + half]
+    });
+    PairedDifference {
+        a: a.as_str().into(),
+        b: b.as_str().into(),
+        measure: measure.into(),
+        seeds: pairs.iter().map(|p| p.0).collect(),
+        per_seed,
+        mean_a: [0, 1].map(|j| mean(&|p| p.1[j])),
+        mean_b: [0, 1].map(|j| mean(&|p| p.2[j])),
+        mean_difference,
+        ci95,
+        failed,
+        never_settled,
+    }
+}
+
+/// Every claim of the comparison, decided on `runs`.
+pub fn claims(runs: &[RunReport], seeds: &[u64]) -> Vec<Claim> {
+    use ControllerKind as K;
+    let less = |group: &str, claim: String, a: K, b: K, measure: &str| {
+        let d = paired(runs, seeds, a, b, measure);
+        Claim { group: group.into(), claim, holds: d.a_below(0) && d.a_below(1), numbers: serde_json::to_value(&d).unwrap_or_default() }
+    };
+    let ise = |a: K, b: K| format!("ISE({}) < ISE({}) on both joints", a.as_str(), b.as_str());
+    let mut v = vec![
+        less("paper", ise(K::Annsmc, K::Nnsmc), K::Annsmc, K::Nnsmc, "ise"),
+        less("paper", ise(K::Annsmc, K::Smc), K::Annsmc, K::Smc, "ise"),
+        less("paper", ise(K::Nnsmc, K::Smc), K::Nnsmc, K::Smc, "ise"),
+        less("paper", "annsmc settles faster than nnsmc on both joints (paper: 41.13% / 40.15%)".into(), K::Annsmc, K::Nnsmc, "settle_s"),
+    ];
+    for b in ControllerKind::BASELINES {
+        v.push(less("baselines", ise(K::Annsmc, b), K::Annsmc, b, "ise"));
+    }
+    v.push(less("ablations", format!("offline training improves ANNSMC: {}", ise(K::Annsmc, K::AnnsmcUntrained)), K::Annsmc, K::AnnsmcUntrained, "ise"));
+    v.push(less("ablations", format!("bounds from the injected weights beat the printed bounds: {}", ise(K::Annsmc, K::AnnsmcPrintedBounds)), K::Annsmc, K::AnnsmcPrintedBounds, "ise"));
+    v.push(less("ablations", format!("adapting the hidden layer helps: {}", ise(K::Annsmc, K::AnnsmcWkOnly)), K::Annsmc, K::AnnsmcWkOnly, "ise"));
+    v
 }
 
 fn runs_json<S: serde::Serializer>(runs: &[RunReport], s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -289,6 +413,7 @@ fn summarise<'a>(name: &str, runs: impl Iterator<Item = &'a RunReport>) -> Contr
         controller: name.to_string(),
         runs: runs.len(),
         failed: runs.len() - ok.len(),
+        never_settled: [0, 1].map(|j| ok.iter().filter(|r| !r.metrics.settled[j]).count()),
         ise: stat(|r| r.metrics.ise),
         settle_s: stat(|r| r.metrics.settle_s),
         rms_late: stat(|r| r.metrics.rms_late),
@@ -315,16 +440,102 @@ pub fn sig(v: f64) -> String {
     }
 }
 
-/// The report as Markdown: Table 1's shape next to the paper's, then the other measures.
+/// A settling cell: mean ± sd, or `> T` when some completed run never settled.
+fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
+    match c.never_settled[j] {
+        0 => pm(&c.settle_s, j),
+        k => format!("> {} ({k} of {} never)", sig(duration), c.runs - c.failed),
+    }
+}
+
+fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_columns: bool) {
+    let duration = r.scenario.duration;
+    *md += "| controller | ISE e1 | ISE e2 |";
+    if paper_columns {
+        *md += " paper e1 | paper e2 |";
+    }
+    *md += " settling e1 (s) | settling e2 (s) | RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|---|---|";
+    if paper_columns {
+        *md += "---|---|";
+    }
+    *md += "---|---|---|---|---|---|---|---|\n";
+    for k in kinds {
+        let Some(c) = r.get(*k) else { continue };
+        *md += &format!("| {} | {} | {} |", c.controller, pm(&c.ise, 0), pm(&c.ise, 1));
+        if paper_columns {
+            let paper = PAPER_TABLE1.iter().find(|(n, _)| *n == c.controller);
+            let (p1, p2) = paper.map_or(("—".into(), "—".into()), |(_, v)| (sig(v[0]), sig(v[1])));
+            *md += &format!(" {p1} | {p2} |");
+        }
+        *md += &format!(
+            " {} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} | {} of {} |\n",
+            settle_cell(c, 0, duration),
+            settle_cell(c, 1, duration),
+            sig(c.rms_late.mean[0]),
+            sig(c.rms_late.mean[1]),
+            sig(c.max_abs_e_tail.mean[0]),
+            sig(c.max_abs_e_tail.mean[1]),
+            sig(c.tv_per_s.mean[0]),
+            sig(c.tv_per_s.mean[1]),
+            sig(c.max_abs_tau.mean[0]),
+            sig(c.max_abs_tau.mean[1]),
+            sig(c.saturated_fraction.mean[0]),
+            sig(c.saturated_fraction.mean[1]),
+            c.failed,
+            c.runs
+        );
+    }
+    *md += "\n";
+}
+
+/// The numbers of a claim as one line: per joint, mean A vs mean B, the mean paired
+/// difference and its 95% interval.
+fn claim_numbers(c: &Claim) -> String {
+    let Ok(d) = serde_json::from_value::<PairedDifference>(c.numbers.clone()) else {
+        return String::new();
+    };
+    let mut parts = Vec::new();
+    for j in 0..2 {
+        let unsettled = d.never_settled[0][j] + d.never_settled[1][j];
+        if unsettled > 0 {
+            parts.push(format!("joint {}: not defined ({unsettled} run(s) never settled)", j + 1));
+            continue;
+        }
+        let ratio = if d.measure == "settle_s" {
+            format!("improvement {:.2}%", 100.0 * (d.mean_b[j] - d.mean_a[j]) / d.mean_b[j])
+        } else {
+            format!("ratio {}", sig(d.mean_a[j] / d.mean_b[j]))
+        };
+        parts.push(format!(
+            "joint {}: {} vs {} ({ratio}), difference {} [95% CI {}, {}]",
+            j + 1,
+            sig(d.mean_a[j]),
+            sig(d.mean_b[j]),
+            sig(d.mean_difference[j]),
+            sig(d.ci95[j][0]),
+            sig(d.ci95[j][1])
+        ));
+    }
+    if c.group == "ablations" {
+        for j in 0..2 {
+            parts.push(format!("joint {} per seed [{}]", j + 1, d.per_seed[j].iter().map(|v| sig(*v)).collect::<Vec<_>>().join(", ")));
+        }
+    }
+    let failed = if d.failed != [0, 0] { format!("; failed runs: {} {}, {} {}", d.a, d.failed[0], d.b, d.failed[1]) } else { String::new() };
+    format!("{} over seeds {:?}: {}{failed}", d.measure, d.seeds, parts.join("; "))
+}
+
+/// The report as Markdown: the three tables (the paper's Table 1 beside the first), then the
+/// claims with the numbers they were decided on.
 pub fn markdown(r: &CompareReport, command: &str) -> String {
     let mut md = String::new();
     let s = &r.scenario;
     md += "# armlab comparison\n\n";
     md += &format!("Command: `{command}`  \narmlab {}; URDF `{}` (sha256 `{}`); plant {}; {} s at dt = {} s; disturbance uniform ±{} N m; seeds {:?}.  \n",
         r.armlab_version, s.urdf.display(), &r.urdf_sha256[..12], s.plant.as_str(), s.duration, s.dt, s.disturbance, r.seeds);
-    md += &format!("Weights: `{}` (sha256 `{}`), {} on {} episodes, loss per episode {:?}.  \nWall time: {:.2} s ({:.2} s training).\n\n",
+    md += &format!("Weights: `{}` (sha256 `{}`), {} on {} episodes (seeds {:?}), loss per episode {:?}.  \nWall time: {:.2} s ({:.2} s training, while the controllers without a network ran).\n\n",
         r.weights.path, &r.weights.sha256[..12], if r.weights.trained_here { "trained here" } else { "loaded" },
-        r.weights.file.provenance.training.episodes,
+        r.weights.file.provenance.training.episodes, r.weights.file.provenance.episode_seeds,
         r.weights.file.provenance.loss_per_episode.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
         r.wall_s, r.training_wall_s);
     for w in &r.warnings {
@@ -334,39 +545,37 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
         md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
     }
-    md += "## ISE (eq. 20), rad² s: mean ± standard deviation over seeds, next to the paper's Table 1\n\n";
-    md += "| controller | ISE e1 | ISE e2 | paper e1 | paper e2 |\n|---|---|---|---|---|\n";
-    for c in &r.summary {
-        let paper = PAPER_TABLE1.iter().find(|(n, _)| *n == c.controller);
-        let (p1, p2) = paper.map_or(("—".into(), "—".into()), |(_, v)| (sig(v[0]), sig(v[1])));
-        md += &format!("| {} | {} | {} | {p1} | {p2} |\n", c.controller, pm(&c.ise, 0), pm(&c.ise, 1));
-    }
-    md += "\n## Other measures (mean ± sd over seeds)\n\n";
-    md += "| controller | settling e1 (s) | settling e2 (s) | RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | failed runs |\n|---|---|---|---|---|---|---|---|\n";
-    for c in &r.summary {
-        md += &format!("| {} | {} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} of {} |\n", c.controller,
-            pm(&c.settle_s, 0), pm(&c.settle_s, 1), sig(c.rms_late.mean[0]), sig(c.rms_late.mean[1]),
-            sig(c.max_abs_e_tail.mean[0]), sig(c.max_abs_e_tail.mean[1]), sig(c.tv_per_s.mean[0]), sig(c.tv_per_s.mean[1]),
-            sig(c.max_abs_tau.mean[0]), sig(c.max_abs_tau.mean[1]), c.failed, c.runs);
-    }
-    let pct = |v: Option<f64>| v.map_or("n/a (NNSMC settled at once)".into(), |v| format!("{:.2}%", 100.0 * v));
-    md += &format!("\nSettling: first time after which |e| <= {} rad until the end (the run's length if never).  \n", s.settle_band);
+    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
+    md += "## 1. The paper's controllers, next to its Table 1\n\n";
+    table(&mut md, r, &ControllerKind::PAPER, true);
+    md += "## 2. Baselines (not in the paper; same nominal model and measurements)\n\n";
+    table(&mut md, r, &ControllerKind::BASELINES, false);
+    md += "## 3. Ablations of ANNSMC\n\n";
+    let mut ablation = vec![ControllerKind::Annsmc];
+    ablation.extend(ControllerKind::ABLATIONS);
+    table(&mut md, r, &ablation, false);
+    let pct = |v: Option<f64>| v.map_or("not defined (a run never settled, or NNSMC settled at once)".into(), |v| format!("{:.2}%", 100.0 * v));
     md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): joint 1 {}, joint 2 {}.  \n",
         pct(r.annsmc_vs_nnsmc_settling_improvement[0]), pct(r.annsmc_vs_nnsmc_settling_improvement[1]));
     md += &format!("ISE reduction of ANNSMC over NNSMC: joint 1 {:.2}%, joint 2 {:.2}%.\n\n",
         100.0 * r.annsmc_vs_nnsmc_ise_reduction[0], 100.0 * r.annsmc_vs_nnsmc_ise_reduction[1]);
     let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
     if !pngs.is_empty() {
-        md += &format!("## Figures (seed {})\n\n", r.seeds[0]);
+        md += &format!("## Figures (the paper's controllers, seed {})\n\n", r.seeds[0]);
         for f in pngs {
             let name = Path::new(f).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             md += &format!("![{name}](figures/{name})\n");
         }
         md += "\n";
     }
-    md += "## The paper's claims on this run\n\n";
-    for c in &r.claims {
-        md += &format!("- [{}] {}\n", if c.holds { "x" } else { " " }, c.claim);
+    md += "## Claims on this run\n\n";
+    md += "A claim \"A < B\" is ticked when no run of A or B failed and, on each joint, the Student-t 95% interval of the per-seed paired difference A - B lies below zero; a settling claim also needs every run of both to have settled.\n\n";
+    for (group, title) in [("paper", "The paper's claims"), ("baselines", "ANNSMC against each baseline"), ("ablations", "Which ingredient of ANNSMC does the work")] {
+        md += &format!("### {title}\n\n");
+        for c in r.claims.iter().filter(|c| c.group == group) {
+            md += &format!("- [{}] {}  \n  {}\n", if c.holds { "x" } else { " " }, c.claim, claim_numbers(c));
+        }
+        md += "\n";
     }
     md
 }

@@ -21,7 +21,8 @@ enum Command {
     Run(RunArgs),
     /// Train the network offline (backpropagation under NNSMC) and write a weights file.
     Train(TrainArgs),
-    /// Run SMC, NNSMC, ANNSMC and ANNSMC-literal on the same seeds: the paper's Table 1.
+    /// Run every controller (the paper's, the baselines, the ablations) on the same seeds: the
+    /// paper's Table 1, the baselines, the ablations, and the claims decided on them.
     Compare(CompareArgs),
     /// Monte Carlo over plants x controllers x seeds on all cores, shardable across machines.
     Sweep(SweepArgs),
@@ -52,7 +53,7 @@ struct SweepArgs {
     /// URDFs of the plants (default: the paper's arm).
     #[arg(long = "urdfs", num_args = 1.., value_name = "URDF")]
     urdfs: Vec<PathBuf>,
-    /// Controllers (default: all four).
+    /// Controllers (default: the paper's four).
     #[arg(long = "controllers", num_args = 1.., value_enum, value_name = "CONTROLLER")]
     controllers: Vec<ControllerKind>,
     /// Number of evaluation seeds (1..=N).
@@ -198,6 +199,24 @@ struct ScenarioArgs {
     /// Initial joint positions q1,q2 (rad).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     q0: Option<Vec<f64>>,
+    /// ANNSMC hidden-layer adaptation rate eta2 (paper: 1.5).
+    #[arg(long)]
+    eta2: Option<f64>,
+    /// CTC bandwidth w1,w2 (rad/s): Kp = w^2, Kd = 2w.
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    ctc_omega: Option<Vec<f64>>,
+    /// PID proportional gains kp1,kp2 (N m/rad).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    pid_kp: Option<Vec<f64>>,
+    /// PID integral gains ki1,ki2 (N m/(rad s)).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    pid_ki: Option<Vec<f64>>,
+    /// PID derivative gains kd1,kd2 (N m s/rad).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    pid_kd: Option<Vec<f64>>,
+    /// Super-twisting perturbation-rate bound L1,L2 (rad/s^3): k1 = 1.5 sqrt(L), k2 = 1.1 L.
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    stsmc_l: Option<Vec<f64>>,
 }
 
 #[derive(Args, Debug, Default)]
@@ -309,6 +328,24 @@ impl ScenarioArgs {
         }
         if let Some(v) = &self.q0 {
             s.initial.q = pair("q0", v)?;
+        }
+        if let Some(v) = self.eta2 {
+            s.adaptive.eta2 = v;
+        }
+        if let Some(v) = &self.ctc_omega {
+            s.ctc.omega = pair("ctc-omega", v)?;
+        }
+        if let Some(v) = &self.pid_kp {
+            s.pid.kp = pair("pid-kp", v)?;
+        }
+        if let Some(v) = &self.pid_ki {
+            s.pid.ki = pair("pid-ki", v)?;
+        }
+        if let Some(v) = &self.pid_kd {
+            s.pid.kd = pair("pid-kd", v)?;
+        }
+        if let Some(v) = &self.stsmc_l {
+            s.stsmc.l = pair("stsmc-l", v)?;
         }
         s.validate()?;
         Ok(s)
@@ -474,7 +511,7 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
         armlab::log::check_output_path(p, a.force)?;
     }
     let training = bar(s.training.episodes, "training");
-    let runs = bar(4 * a.seeds as usize, "runs");
+    let runs = bar(ControllerKind::ALL.len() * a.seeds as usize, "runs");
     let progress = |phase: &str, done: usize, _total: usize| match phase {
         "training" => training.set_position(done as u64),
         "runs" => runs.set_position(done as u64),
@@ -513,7 +550,7 @@ fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
     };
     let spec = armlab::sweep::SweepSpec {
         urdfs: if a.urdfs.is_empty() { vec![base.urdf.clone()] } else { a.urdfs.clone() },
-        controllers: if a.controllers.is_empty() { ControllerKind::ALL.to_vec() } else { a.controllers.clone() },
+        controllers: if a.controllers.is_empty() { ControllerKind::PAPER.to_vec() } else { a.controllers.clone() },
         seeds: (1..=a.seeds).collect(),
         shard,
         jobs: a.jobs,
@@ -572,7 +609,7 @@ fn cmd_rerun(a: &RerunArgs) -> anyhow::Result<bool> {
         old.weights.file.save(&weights, true)?;
         let s = armlab::scenario::Scenario { weights: Some(weights), ..old.scenario.clone() };
         let opts = armlab::compare::CompareOptions { seeds: old.seeds.clone(), out_dir: a.out.clone(), logs: false, force: true, figures: false };
-        let b = bar(4 * old.seeds.len(), "rerun");
+        let b = bar(ControllerKind::ALL.len() * old.seeds.len(), "rerun");
         let new = armlab::compare::compare(&s, &opts, &|phase, done, _| if phase == "runs" { b.set_position(done as u64) })?;
         b.finish_and_clear();
         let same = old.runs.iter().zip(&new.runs).filter(|(x, y)| same_numbers(x, y)).count();

@@ -3,7 +3,7 @@
 //! (divergence, a log write error) still returns its report, with the failure stated and the log
 //! finalized with every step up to it.
 
-use crate::controller::{Annsmc, Controller, Network, NnSmc, Smc};
+use crate::controller::{Annsmc, Controller, Ctc, Network, NnSmc, Pid, Smc, Stsmc};
 use crate::train::WeightsFile;
 use crate::error::{Error, Result};
 use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
@@ -112,8 +112,21 @@ pub struct RunOutput {
     pub tape: Tape,
 }
 
-/// Builds the controller a scenario names; the neural ones need `weights`.
+/// The network before any training episode under `s.training` (what `annsmc-untrained` starts
+/// from).
+pub fn untrained_network(t: &crate::train::TrainingConfig) -> Network {
+    Network::random(t.init_seed, t.init_std_wj, t.init_std_wk)
+}
+
+/// Builds the controller a scenario names; the neural ones need `weights`. `annsmc-untrained`
+/// starts from the initial weights of `s.training` (see [`build_controller_from`]).
 pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<dyn Controller>> {
+    build_controller_from(s, weights, &untrained_network(&s.training))
+}
+
+/// [`build_controller`] with the untrained weights given (a loaded weights file's initial
+/// network, from its provenance).
+pub fn build_controller_from(s: &Scenario, weights: Option<&Network>, initial: &Network) -> Result<Box<dyn Controller>> {
     s.gains.validate()?;
     let need = || {
         weights.copied().ok_or_else(|| {
@@ -125,6 +138,12 @@ pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<d
         ControllerKind::Nnsmc => Box::new(NnSmc::frozen(s.nominal, s.gains, need()?)),
         ControllerKind::Annsmc => Box::new(Annsmc::new(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
         ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
+        ControllerKind::Ctc => Box::new(Ctc::new(s.nominal, s.ctc)),
+        ControllerKind::Pid => Box::new(Pid::new(s.nominal, s.pid, s.dt)),
+        ControllerKind::Stsmc => Box::new(Stsmc::new(s.nominal, s.gains, s.stsmc, s.dt)),
+        ControllerKind::AnnsmcUntrained => Box::new(Annsmc::untrained(s.nominal, s.gains, s.adaptive, &need()?, *initial, s.dt)),
+        ControllerKind::AnnsmcPrintedBounds => Box::new(Annsmc::printed_bounds(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
+        ControllerKind::AnnsmcWkOnly => Box::new(Annsmc::wk_only(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
     })
 }
 
@@ -133,14 +152,16 @@ pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<d
 pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
     s.validate()?;
     let arm = ArmDescription::from_file(&s.urdf)?;
-    let (net, warning, hash) = match (&s.weights, s.controller.needs_weights()) {
+    let (net, warning, hash, initial) = match (&s.weights, s.controller.needs_weights()) {
         (Some(path), true) => {
             let (file, net) = WeightsFile::load(path)?;
-            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()))
+            file.check_disjoint(&[s.seed], &path.display().to_string())?;
+            let initial = file.initial_network();
+            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()), initial)
         }
-        _ => (None, None, None),
+        _ => (None, None, None, untrained_network(&s.training)),
     };
-    let mut c = build_controller(s, net.as_ref())?;
+    let mut c = build_controller_from(s, net.as_ref(), &initial)?;
     let mut out = run_arm(s, &arm, c.as_mut(), log)?;
     out.report.warnings.extend(warning);
     out.report.weights_sha256 = hash;

@@ -4,7 +4,7 @@
 //! Defaults are the paper's scenario (section 4, with CONTROL.md's readings); a TOML file can
 //! override any field (`--scenario`), and the command line overrides the file.
 
-use crate::controller::{AdaptiveConfig, SlidingGains};
+use crate::controller::{AdaptiveConfig, CtcGains, PidGains, SlidingGains, StsmcGains};
 use crate::train::TrainingConfig;
 use crate::error::{Error, Result};
 use crate::model::ArmParams;
@@ -25,6 +25,18 @@ pub enum ControllerKind {
     Annsmc,
     /// ANNSMC with the paper's printed equations: e' drives adaptation, MB = 1.35, MB2 = 2.
     AnnsmcLiteral,
+    /// Baseline: computed torque on the nominal model, critically damped PD outer loop.
+    Ctc,
+    /// Baseline: independent-joint PID with nominal gravity compensation and anti-windup.
+    Pid,
+    /// Baseline: super-twisting SMC on the same sliding surface.
+    Stsmc,
+    /// Ablation: ANNSMC from the untrained initial weights, under the trained run's bound values.
+    AnnsmcUntrained,
+    /// Ablation: ANNSMC driven by S with the printed bounds MB = 1.35, MB2 = 2.
+    AnnsmcPrintedBounds,
+    /// Ablation: ANNSMC with only the output layer adapting (eta2 = 0).
+    AnnsmcWkOnly,
 }
 
 impl ControllerKind {
@@ -35,15 +47,39 @@ impl ControllerKind {
             ControllerKind::Nnsmc => "nnsmc",
             ControllerKind::Annsmc => "annsmc",
             ControllerKind::AnnsmcLiteral => "annsmc-literal",
+            ControllerKind::Ctc => "ctc",
+            ControllerKind::Pid => "pid",
+            ControllerKind::Stsmc => "stsmc",
+            ControllerKind::AnnsmcUntrained => "annsmc-untrained",
+            ControllerKind::AnnsmcPrintedBounds => "annsmc-printed-bounds",
+            ControllerKind::AnnsmcWkOnly => "annsmc-wk-only",
         }
     }
 
-    /// All four, in the order of the comparison table.
-    pub const ALL: [ControllerKind; 4] = [ControllerKind::Smc, ControllerKind::Nnsmc, ControllerKind::Annsmc, ControllerKind::AnnsmcLiteral];
+    /// The paper's controllers, in the order of its Table 1 (and the default sweep).
+    pub const PAPER: [ControllerKind; 4] = [ControllerKind::Smc, ControllerKind::Nnsmc, ControllerKind::Annsmc, ControllerKind::AnnsmcLiteral];
+    /// The baselines (not in the paper).
+    pub const BASELINES: [ControllerKind; 3] = [ControllerKind::Ctc, ControllerKind::Pid, ControllerKind::Stsmc];
+    /// The ablations of ANNSMC.
+    pub const ABLATIONS: [ControllerKind; 3] = [ControllerKind::AnnsmcUntrained, ControllerKind::AnnsmcPrintedBounds, ControllerKind::AnnsmcWkOnly];
 
-    /// Whether it needs network weights.
+    /// Every controller, in the order of the comparison's three tables.
+    pub const ALL: [ControllerKind; 10] = [
+        ControllerKind::Smc,
+        ControllerKind::Nnsmc,
+        ControllerKind::Annsmc,
+        ControllerKind::AnnsmcLiteral,
+        ControllerKind::Ctc,
+        ControllerKind::Pid,
+        ControllerKind::Stsmc,
+        ControllerKind::AnnsmcUntrained,
+        ControllerKind::AnnsmcPrintedBounds,
+        ControllerKind::AnnsmcWkOnly,
+    ];
+
+    /// Whether it needs network weights (the untrained ablation needs them for its bounds).
     pub fn needs_weights(self) -> bool {
-        self != ControllerKind::Smc
+        !matches!(self, ControllerKind::Smc | ControllerKind::Ctc | ControllerKind::Pid | ControllerKind::Stsmc)
     }
 }
 
@@ -111,6 +147,12 @@ pub struct Scenario {
     pub training: TrainingConfig,
     /// The online stage's constants.
     pub adaptive: AdaptiveConfig,
+    /// Computed-torque baseline's bandwidth.
+    pub ctc: CtcGains,
+    /// PID baseline's gains.
+    pub pid: PidGains,
+    /// Super-twisting baseline's gains.
+    pub stsmc: StsmcGains,
 }
 
 impl Default for Scenario {
@@ -135,6 +177,9 @@ impl Default for Scenario {
             weights: None,
             training: TrainingConfig::default(),
             adaptive: AdaptiveConfig::default(),
+            ctc: CtcGains::default(),
+            pid: PidGains::default(),
+            stsmc: StsmcGains::default(),
         }
     }
 }
@@ -231,6 +276,9 @@ impl Scenario {
         }
         self.training.validate()?;
         self.adaptive.validate()?;
+        self.ctc.validate()?;
+        self.pid.validate()?;
+        self.stsmc.validate()?;
         self.gains.validate()
     }
 }

@@ -227,7 +227,7 @@ pub struct Cell {
 }
 
 /// Two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
-fn t975(df: usize) -> f64 {
+pub fn t975(df: usize) -> f64 {
     const T: [f64; 30] = [
         12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110,
         2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
@@ -375,15 +375,19 @@ pub fn training_key(arm: &ArmDescription, s: &Scenario) -> String {
     hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
 }
 
-/// Trained weights for `arm` under `s`, from `cache_dir` when present, else trained and stored.
-pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path) -> Result<Network> {
+/// Trained weights for `arm` under `s`, from `cache_dir` when present, else trained and stored;
+/// refused when their recorded episode seeds meet the evaluation `seeds`.
+pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<Network> {
     let arm = ArmDescription::from_file(arm_path)?;
     let path = cache_dir.join(format!("weights-{}.json", training_key(&arm, s)));
     if path.is_file() {
-        return Ok(WeightsFile::load(&path)?.1);
+        let (file, net) = WeightsFile::load(&path)?;
+        file.check_disjoint(seeds, &path.display().to_string())?;
+        return Ok(net);
     }
     let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
     let w = train(&sc, &s.training, &mut |_, _| {})?;
+    w.check_disjoint(seeds, &path.display().to_string())?;
     std::fs::create_dir_all(cache_dir).map_err(|e| Error::io(cache_dir, "creating cache", e))?;
     // Write-then-rename so a concurrent shard on a shared disk never reads half a file.
     let tmp = path.with_extension(format!("tmp{}", std::process::id()));
@@ -419,7 +423,7 @@ pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
             .collect();
         let nets: BTreeMap<PathBuf, Network> = need
             .par_iter()
-            .map(|u| Ok(((*u).clone(), cached_weights(u, &spec.base, &cache)?)))
+            .map(|u| Ok(((*u).clone(), cached_weights(u, &spec.base, &cache, &spec.seeds)?)))
             .collect::<Result<_>>()?;
         let done = std::sync::atomic::AtomicUsize::new(0);
         mine.par_iter()

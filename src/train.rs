@@ -174,6 +174,24 @@ impl WeightsFile {
         hex(&Sha256::digest(serde_json::to_string(self).unwrap_or_default().as_bytes()))
     }
 
+    /// The network these weights were trained from (before any episode), from the provenance.
+    pub fn initial_network(&self) -> Network {
+        crate::run::untrained_network(&self.provenance.training)
+    }
+
+    /// Refuses evaluation `seeds` that were used as training episode seeds of this file
+    /// (`file` names it): an evaluation run must not have been seen in training.
+    pub fn check_disjoint(&self, seeds: &[u64], file: &str) -> Result<()> {
+        match seeds.iter().find(|k| self.provenance.episode_seeds.contains(k)) {
+            Some(k) => Err(Error::param(
+                "seed",
+                k,
+                format!("{file} was trained on episode seeds {:?}; evaluation seeds must be disjoint from them", self.provenance.episode_seeds),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// A warning if these weights were trained on another arm than `arm`.
     pub fn mismatch_warning(&self, arm: &ArmDescription) -> Option<String> {
         (self.provenance.urdf_sha256 != arm.hash()).then(|| {

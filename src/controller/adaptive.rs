@@ -15,10 +15,17 @@
 //! - default (`annsmc`), **READING:** `s_err = S` and bounds `MB = max(1.35, 1.5 |Wk0|)`,
 //!   `MB2 = max(2, 1.5 |Wj0|)` from the injected weights: with `e'` alone the position error is
 //!   unobserved by the adaptation and drifts, and backprop weights of a real plant are far larger
-//!   than 1.35, so the printed bounds would freeze the network;
+//!   than 1.35, so the printed bounds do not hold the injected network: the projection shrinks
+//!   and rotates it onto the bound within the first second (it does not freeze it);
 //! - literal (`annsmc-literal`): `s_err = e'` and `MB = 1.35`, `MB2 = 2` exactly as printed.
+//!
+//! Three ablations isolate the ingredients (issue 10, CONTROL.md section 9):
+//! - `annsmc-untrained`: the network's initial weights (before any training episode) under the
+//!   bound *values* `annsmc` computes from the trained weights;
+//! - `annsmc-printed-bounds`: `s_err = S` with the printed bounds 1.35 and 2;
+//! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
-use super::nn::{input, Network};
+use super::nn::{input, Input, Network, Wj, Wk};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, SlidingGains};
 use crate::error::{Error, Result};
 use crate::model::ArmParams;
@@ -43,7 +50,23 @@ pub enum BoundRule {
     FromInjected { scale: f64 },
     /// The printed constants `MB`, `MB2` as they are.
     Printed,
+    /// Given values `(MB on |Wk|, MB2 on |Wj|)`.
+    Given { wk: f64, wj: f64 },
 }
+
+impl BoundRule {
+    /// The bounds `(on |Wk|, on |Wj|)` this rule sets for `injected` under `cfg`.
+    pub fn bounds(self, cfg: &AdaptiveConfig, injected: &Network) -> (f64, f64) {
+        match self {
+            BoundRule::FromInjected { scale } => (cfg.mb.max(scale * injected.wk.norm()), cfg.mb2.max(scale * injected.wj.norm())),
+            BoundRule::Printed => (cfg.mb, cfg.mb2),
+            BoundRule::Given { wk, wj } => (wk, wj),
+        }
+    }
+}
+
+/// The default reading's bound rule.
+pub const DEFAULT_BOUND_RULE: BoundRule = BoundRule::FromInjected { scale: 1.5 };
 
 /// The constants of the online stage (section 4 of the paper, CONTROL.md section 7).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -121,6 +144,23 @@ pub fn projected_step<const R: usize, const C: usize>(
     projected
 }
 
+/// The rates of eq. 17 before projection, for network `net`, input `x` and error signal
+/// `s_err`: `(r, dWk/dt, dWj/dt)` with `r = -B^T P s_err`.
+pub fn adaptation_rates(
+    net: &Network,
+    cfg: &AdaptiveConfig,
+    x: &Input,
+    s_err: &nalgebra::Vector2<f64>,
+) -> (nalgebra::Vector2<f64>, Wk, Wj) {
+    let h = net.hidden(x);
+    let bt_p = Matrix2::identity() * (cfg.b * cfg.p);
+    let r = -(bt_p * s_err);
+    let dwk = h * r.transpose() * cfg.eta1;
+    let dh = (net.wk * r).component_mul(&h.map(|v| v * (1.0 - v)));
+    let dwj = x * dh.transpose() * cfg.eta2;
+    (r, dwk, dwj)
+}
+
 /// ANNSMC: NNSMC plus online Lyapunov adaptation with projection.
 #[derive(Debug, Clone)]
 pub struct Annsmc {
@@ -142,7 +182,25 @@ pub struct Annsmc {
 impl Annsmc {
     /// The default reading (`annsmc`): `s_err = S`, bounds from the injected weights.
     pub fn new(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
-        Self::build("annsmc", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::FromInjected { scale: 1.5 }, injected, dt)
+        Self::build("annsmc", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
+    }
+
+    /// `annsmc-untrained`: starts from `initial` (the weights before training) under the bound
+    /// values that `annsmc` computes from `trained`.
+    pub fn untrained(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, trained: &Network, initial: Network, dt: f64) -> Self {
+        let (wk, wj) = DEFAULT_BOUND_RULE.bounds(&cfg, trained);
+        Self::build("annsmc-untrained", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Given { wk, wj }, initial, dt)
+    }
+
+    /// `annsmc-printed-bounds`: `s_err = S` with the printed `MB = 1.35`, `MB2 = 2`.
+    pub fn printed_bounds(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+        Self::build("annsmc-printed-bounds", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Printed, injected, dt)
+    }
+
+    /// `annsmc-wk-only`: the default reading with `eta2 = 0`.
+    pub fn wk_only(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+        let cfg = AdaptiveConfig { eta2: 0.0, ..cfg };
+        Self::build("annsmc-wk-only", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
     }
 
     /// The printed equations (`annsmc-literal`): `s_err = e'`, `MB = 1.35`, `MB2 = 2`.
@@ -162,10 +220,7 @@ impl Annsmc {
         injected: Network,
         dt: f64,
     ) -> Self {
-        let bounds = match rule {
-            BoundRule::FromInjected { scale } => (cfg.mb.max(scale * injected.wk.norm()), cfg.mb2.max(scale * injected.wj.norm())),
-            BoundRule::Printed => (cfg.mb, cfg.mb2),
-        };
+        let bounds = rule.bounds(&cfg, &injected);
         Annsmc {
             name,
             nominal,
@@ -209,12 +264,7 @@ impl Controller for Annsmc {
 
     fn observe(&mut self, prev: &Measurement, _applied: &nalgebra::Vector2<f64>, _next: &Measurement) {
         let x = input(&prev.q, &prev.qd);
-        let h = self.net.hidden(&x);
-        let bt_p = Matrix2::identity() * (self.cfg.b * self.cfg.p);
-        let r = -(bt_p * self.last_err);
-        let dwk = h * r.transpose() * self.cfg.eta1;
-        let dh = (self.net.wk * r).component_mul(&h.map(|v| v * (1.0 - v)));
-        let dwj = x * dh.transpose() * self.cfg.eta2;
+        let (_, dwk, dwj) = adaptation_rates(&self.net, &self.cfg, &x, &self.last_err);
         let pk = projected_step(&mut self.net.wk, &dwk, self.bounds.0, self.dt);
         let pj = projected_step(&mut self.net.wj, &dwj, self.bounds.1, self.dt);
         self.projecting = (pk, pj);

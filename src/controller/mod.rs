@@ -3,18 +3,26 @@
 //!
 //! All of the paper's controllers share the sliding-mode law of eq. 13 ([`sliding_law`]):
 //! `u = M_n ( -(f_n + zeta_hat) + q_d'' - beta e' - k sat(S/delta) )`, `S = e' + beta e` (eq. 5),
-//! `e = q - q_d`. They differ only in where `zeta_hat` comes from. Users plug their own
-//! controller in by implementing [`Controller`].
+//! `e = q - q_d`. They differ only in where `zeta_hat` comes from. The baselines (CONTROL.md
+//! section 9, not in the paper) use the same nominal model and measurements: computed torque
+//! ([`Ctc`]), PID with gravity compensation ([`Pid`]) and super-twisting SMC ([`Stsmc`]).
+//! Users plug their own controller in by implementing [`Controller`].
 
 pub mod adaptive;
+mod ctc;
 pub mod nn;
 mod nnsmc;
+mod pid;
 mod smc;
+mod stsmc;
 
 pub use adaptive::{AdaptiveConfig, Annsmc};
+pub use ctc::{Ctc, CtcGains};
 pub use nn::Network;
 pub use nnsmc::NnSmc;
+pub use pid::{Pid, PidGains, PID_DEFAULT_OMEGA};
 pub use smc::Smc;
+pub use stsmc::{Stsmc, StsmcGains};
 
 use crate::error::{Error, Result};
 use crate::model::ArmParams;

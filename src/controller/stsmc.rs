@@ -1,0 +1,129 @@
+//! Super-twisting sliding mode control (CONTROL.md section 9; not in the paper; Levant 1993,
+//! Moreno & Osorio 2012): the same surface `S = e' + beta e` (eq. 5) and equivalent control as
+//! eq. 13 with `zeta_hat = 0`, the discontinuous switching term replaced by the continuous
+//! second-order one, per joint:
+//! `tau = M_n ( -f_n + q''_d - beta e' - k1 |S|^(1/2) sign(S) + v )`, `v' = -k2 sign(S)`.
+//! Under this law `S' = -k1 |S|^(1/2) sign(S) + v + zeta` (zeta: the unknown dynamics in
+//! acceleration units), and S reaches 0 in finite time when `|zeta'| <= L` and
+//! `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L` (the classical sufficient choice, Levant 1998 / Moreno &
+//! Osorio 2012). `v` is an integrator: it converges to `-zeta`.
+
+use super::{ControlOutput, Controller, Measurement, SlidingGains};
+use crate::error::{Error, Result};
+use crate::model::ArmParams;
+use crate::reference::RefPoint;
+use nalgebra::Vector2;
+
+/// Super-twisting gains, from the perturbation-rate bound `L`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StsmcGains {
+    /// Assumed bound on |d zeta/dt| per joint (rad/s^3). Default 10: a design assumption, not a
+    /// property of the plant: along the paper's reference the smooth part of the gap, joint 2's
+    /// viscous friction through M_n^-1 (|M_n^-1|_22 <= 13.7, 0.5 N m s/rad, |q''_d| <= 0.26
+    /// rad/s^2), changes at about 1.8 rad/s^3; 10 leaves margin for the configuration dependence.
+    /// The dry friction and the white disturbance have unbounded derivatives and violate the
+    /// assumption; their effect is a residual, not a finite-time convergence.
+    pub l: [f64; 2],
+    /// Multipliers of the classical choice: `k1 = c1 sqrt(L)`, `k2 = c2 L` (1.5 and 1.1).
+    pub c1: f64,
+    pub c2: f64,
+}
+
+impl Default for StsmcGains {
+    fn default() -> Self {
+        StsmcGains { l: [10.0, 10.0], c1: 1.5, c2: 1.1 }
+    }
+}
+
+impl StsmcGains {
+    /// Checks `L > 0`, multipliers > 0, all finite.
+    pub fn validate(&self) -> Result<()> {
+        for (i, l) in self.l.iter().enumerate() {
+            if !(l.is_finite() && *l > 0.0) {
+                return Err(Error::param(format!("stsmc.l[{i}]"), l, "perturbation-rate bound must be > 0"));
+            }
+        }
+        for (f, v) in [("stsmc.c1", self.c1), ("stsmc.c2", self.c2)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::param(f, v, "must be > 0"));
+            }
+        }
+        Ok(())
+    }
+
+    /// `(k1, k2)` per joint.
+    pub fn k1_k2(&self) -> (Vector2<f64>, Vector2<f64>) {
+        let l = Vector2::from(self.l);
+        (l.map(|l| self.c1 * l.sqrt()), l * self.c2)
+    }
+}
+
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Super-twisting SMC with the nominal model.
+#[derive(Debug, Clone)]
+pub struct Stsmc {
+    nominal: ArmParams,
+    beta: Vector2<f64>,
+    k1: Vector2<f64>,
+    k2: Vector2<f64>,
+    dt: f64,
+    /// The integral term `v` (rad/s^2).
+    v: Vector2<f64>,
+    last_s: Vector2<f64>,
+}
+
+impl Stsmc {
+    /// A super-twisting SMC on surface slopes `gains.beta`, for a loop of step `dt`.
+    pub fn new(nominal: ArmParams, gains: SlidingGains, st: StsmcGains, dt: f64) -> Self {
+        let (k1, k2) = st.k1_k2();
+        Stsmc { nominal, beta: Vector2::from(gains.beta), k1, k2, dt, v: Vector2::zeros(), last_s: Vector2::zeros() }
+    }
+
+    /// The integral term `v` (rad/s^2).
+    pub fn v(&self) -> Vector2<f64> {
+        self.v
+    }
+}
+
+impl Controller for Stsmc {
+    fn name(&self) -> &str {
+        "stsmc"
+    }
+
+    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+        let e = m.q - r.q;
+        let de = m.qd - r.qd;
+        let s = de + self.beta.component_mul(&e);
+        let mn = self.nominal.mass_matrix(&m.q);
+        let fn_ = self.nominal.f(&m.q, &m.qd);
+        let twisting = Vector2::new(
+            -self.k1[0] * s[0].abs().sqrt() * sign(s[0]) + self.v[0],
+            -self.k1[1] * s[1].abs().sqrt() * sign(s[1]) + self.v[1],
+        );
+        let tau_nominal = mn * (-fn_ + r.qdd - self.beta.component_mul(&de));
+        let tau_switching = mn * twisting;
+        self.last_s = s;
+        ControlOutput { tau: tau_nominal + tau_switching, e, de, s, tau_nominal, tau_switching, zeta_hat: Vector2::zeros() }
+    }
+
+    fn observe(&mut self, _prev: &Measurement, _applied: &Vector2<f64>, _next: &Measurement) {
+        for j in 0..2 {
+            self.v[j] -= self.k2[j] * sign(self.last_s[j]) * self.dt;
+        }
+    }
+
+    fn reset(&mut self) {
+        self.v = Vector2::zeros();
+        self.last_s = Vector2::zeros();
+    }
+}

@@ -1,0 +1,96 @@
+//! The online laws of eq. 17 on a hand-sized example, and the ablations' constructions.
+//!
+//! With `Wj = 0` every hidden unit is `sigma(0) = 1/2`; with `P = -50 I`, `B = I`,
+//! `s_err = (0.1, -0.2)`: `r = -B^T P s_err = 50 s_err = (5, -10)`;
+//! `dWk = eta1 h r^T = 6 * 1/2 * (5, -10) = (15, -30)` in every row;
+//! with every row of `Wk` = (1, 0), `Wk r = 5` per unit, `h (1 - h) = 1/4`, so
+//! `dWj = eta2 x (1/4 * 5)^T = 1.5 * 1.25 x = 1.875 x` in every column.
+
+use armlab::controller::adaptive::{adaptation_rates, AdaptiveConfig};
+use armlab::controller::nn::{input, Wj, Wk};
+use armlab::controller::{Annsmc, Controller, Measurement, Network, SlidingGains};
+use armlab::model::ArmParams;
+use armlab::reference::RefPoint;
+use nalgebra::Vector2;
+
+fn hand_net() -> Network {
+    Network { wj: Wj::zeros(), wk: Wk::from_fn(|_, c| if c == 0 { 1.0 } else { 0.0 }) }
+}
+
+#[test]
+fn rates_have_the_hand_computed_sign_and_value() {
+    let cfg = AdaptiveConfig::default();
+    assert_eq!((cfg.eta1, cfg.eta2, cfg.p, cfg.b), (6.0, 1.5, -50.0, 1.0));
+    let x = input(&Vector2::new(1.0, 2.0), &Vector2::new(0.0, -1.0)); // (q1, q1', q2, q2', 1) = (1, 0, 2, -1, 1)
+    let (r, dwk, dwj) = adaptation_rates(&hand_net(), &cfg, &x, &Vector2::new(0.1, -0.2));
+    assert!((r - Vector2::new(5.0, -10.0)).norm() < 1e-12, "r = {r}");
+    for i in 0..5 {
+        assert!((dwk[(i, 0)] - 15.0).abs() < 1e-12 && (dwk[(i, 1)] + 30.0).abs() < 1e-12, "dWk row {i}: {}", dwk.row(i));
+    }
+    let xv = [1.0, 0.0, 2.0, -1.0, 1.0];
+    for a in 0..5 {
+        for u in 0..5 {
+            assert!((dwj[(a, u)] - 1.875 * xv[a]).abs() < 1e-12, "dWj[{a},{u}] = {}", dwj[(a, u)]);
+        }
+    }
+    // eta2 = 0 (the wk-only ablation) stops the hidden layer, not the output layer.
+    let (_, dwk0, dwj0) = adaptation_rates(&hand_net(), &AdaptiveConfig { eta2: 0.0, ..cfg }, &x, &Vector2::new(0.1, -0.2));
+    assert_eq!(dwk0, dwk);
+    assert_eq!(dwj0, Wj::zeros());
+}
+
+#[test]
+fn one_adaptive_step_moves_the_estimate_against_the_sliding_error() {
+    // S > 0 on joint 1 (ahead of the reference): the law raises zeta_hat_1, which lowers the
+    // commanded acceleration (tau = M_n(-(f_n + zeta_hat) ...)): the sign that reduces S.
+    let dt = 0.001;
+    let big = Network { wj: Wj::from_element(0.01), wk: Wk::from_element(0.01) };
+    let mut c = Annsmc::new(ArmParams::paper(), SlidingGains::default(), AdaptiveConfig::default(), big, dt);
+    // x = (1, 0, 2, 0, 1); e' = 0 and beta = 5: S = 5 e. e = (0.02, -0.04) gives S = (0.1, -0.2).
+    let m = Measurement { t: 0.0, q: Vector2::new(1.0, 2.0), qd: Vector2::zeros() };
+    let r = RefPoint { q: Vector2::new(0.98, 2.04), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    let before = c.control(&m, &r);
+    assert!((before.s - Vector2::new(0.1, -0.2)).norm() < 1e-12);
+    let w0 = *c.network();
+    let (_, dwk, dwj) = adaptation_rates(&w0, &AdaptiveConfig::default(), &input(&m.q, &m.qd), &before.s);
+    c.observe(&m, &before.tau, &m);
+    // Inside the bounds (|Wk| = 0.032 < 1.35, |Wj| = 0.05 < 2), the step is the plain Euler step.
+    assert!((c.network().wk - (w0.wk + dwk * dt)).norm() < 1e-15);
+    assert!((c.network().wj - (w0.wj + dwj * dt)).norm() < 1e-15);
+    let after = c.control(&m, &r);
+    assert!(after.zeta_hat[0] > before.zeta_hat[0] && after.zeta_hat[1] < before.zeta_hat[1], "{} -> {}", before.zeta_hat, after.zeta_hat);
+}
+
+#[test]
+fn ablations_are_built_as_specified() {
+    let p = ArmParams::paper();
+    let g = SlidingGains::default();
+    let cfg = AdaptiveConfig::default();
+    let trained = Network::random(7, 3.0, 2.0);
+    let initial = Network::random(8, 0.5, 0.1);
+    // annsmc's bounds: max(1.35, 1.5 |Wk0|), max(2, 1.5 |Wj0|) of the trained weights.
+    let want = (1.35f64.max(1.5 * trained.wk.norm()), 2.0f64.max(1.5 * trained.wj.norm()));
+    assert!(want.0 > 1.35 && want.1 > 2.0, "the example's weights are larger than the printed bounds");
+    let ann = Annsmc::new(p, g, cfg, trained, 1e-3);
+    assert_eq!(ann.bounds(), want);
+    // untrained: the initial weights, under the trained run's bound values (not recomputed).
+    let un = Annsmc::untrained(p, g, cfg, &trained, initial, 1e-3);
+    assert_eq!(un.name(), "annsmc-untrained");
+    assert_eq!(*un.network(), initial);
+    assert_eq!(un.bounds(), want);
+    assert!(un.bounds() != (1.35f64.max(1.5 * initial.wk.norm()), 2.0f64.max(1.5 * initial.wj.norm())));
+    // printed bounds: 1.35 and 2 with the trained weights.
+    let pb = Annsmc::printed_bounds(p, g, cfg, trained, 1e-3);
+    assert_eq!((pb.name(), pb.bounds(), *pb.network()), ("annsmc-printed-bounds", (1.35, 2.0), trained));
+    // wk only: Wj never moves.
+    let mut wk = Annsmc::wk_only(p, g, cfg, trained, 1e-3);
+    assert_eq!(wk.bounds(), want);
+    let m = Measurement { t: 0.0, q: Vector2::new(0.3, 0.2), qd: Vector2::new(0.1, -0.4) };
+    let r = RefPoint { q: Vector2::new(0.5, 0.0), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    for _ in 0..100 {
+        let out = wk.control(&m, &r);
+        wk.observe(&m, &out.tau, &m);
+    }
+    assert_eq!(wk.network().wj, trained.wj);
+    assert!(wk.network().wk != trained.wk);
+}

@@ -1,0 +1,135 @@
+//! The baselines of CONTROL.md section 9, each against a hand computation: computed torque's
+//! error follows the critically damped closed form on an exactly modelled arm; PID's torque is
+//! `G_n - Kp e - Ki int(e) - Kd e'` and its integral is frozen while the command is clipped;
+//! super-twisting's switching term is `M_n (-k1 |S|^(1/2) sign S + v)` with `v' = -k2 sign S`;
+//! the documented default gains are the stated rules.
+
+mod common;
+use armlab::controller::{Controller, CtcGains, Measurement, Pid, PidGains, Stsmc, StsmcGains};
+use armlab::model::ArmParams;
+use armlab::plant::PlantKind;
+use armlab::reference::{RefPoint, Reference};
+use armlab::run::{run, LogOptions};
+use armlab::scenario::{ControllerKind, InitialState, Scenario};
+use nalgebra::Vector2;
+
+#[test]
+fn ctc_error_follows_the_critically_damped_closed_form_on_an_exact_model() {
+    // Ideal arm (no friction) on the analytic plant = the nominal model exactly; no disturbance;
+    // start on the reference with e0 = (0.05, -0.05), e0' = 0. Then e'' + 2w e' + w^2 e = 0:
+    // e(t) = e0 (1 + w t) exp(-w t), with w = 10 rad/s.
+    let r0 = Reference::default().at(0.0);
+    let e0 = [0.05, -0.05];
+    let s = Scenario {
+        urdf: common::urdf_path("two_link_ideal.urdf"),
+        plant: PlantKind::Analytic,
+        controller: ControllerKind::Ctc,
+        duration: 0.6,
+        disturbance: 0.0,
+        initial: InitialState { q: [r0.q[0] + e0[0], r0.q[1] + e0[1]], qd: [r0.qd[0], r0.qd[1]] },
+        ..Scenario::default()
+    };
+    assert_eq!(s.ctc, CtcGains { omega: [10.0, 10.0] });
+    let out = run(&s, &LogOptions::default()).unwrap();
+    let w = 10.0;
+    let mut worst = 0.0f64;
+    for r in &out.tape.records {
+        assert!(!r.saturated[0] && !r.saturated[1], "t = {}: saturated", r.t);
+        for j in 0..2 {
+            let want = e0[j] * (1.0 + w * r.t) * (-w * r.t).exp();
+            worst = worst.max((r.error()[j] - want).abs());
+        }
+    }
+    println!("worst deviation from the closed form over 0.6 s: {worst:.2e} rad");
+    // The zero-order hold at dt = 1 ms (w dt = 0.01) perturbs the closed form by ~1% of e0.
+    assert!(worst < 1e-3, "CTC error departs from the closed form by {worst} rad");
+    // And it is not trivially small: at t = 0.1 s the closed form is 0.05 * 2 / e = 0.0368.
+    let at = &out.tape.records[100];
+    assert!((at.error()[0] - 0.05 * 2.0 * (-1.0f64).exp()).abs() < 1e-3, "e1(0.1) = {}", at.error()[0]);
+}
+
+#[test]
+fn pid_default_gains_are_the_stated_pole_placement() {
+    // m = M_n(q2 = 0) diagonal: 1/12 + 1/4 + 1/12 + 1 + 1/4 + 2 * 0.5 = 8/3 and 1/12 + 1/4 = 1/3;
+    // w = 5: Kp = 3 m w^2, Ki = m w^3, Kd = 3 m w.
+    let g = PidGains::default();
+    let m = [8.0 / 3.0, 1.0 / 3.0];
+    for j in 0..2 {
+        assert!((g.kp[j] - 75.0 * m[j]).abs() < 1e-9, "kp {:?}", g.kp);
+        assert!((g.ki[j] - 125.0 * m[j]).abs() < 1e-9, "ki {:?}", g.ki);
+        assert!((g.kd[j] - 15.0 * m[j]).abs() < 1e-9, "kd {:?}", g.kd);
+    }
+}
+
+#[test]
+fn pid_torque_formula_and_conditional_integration() {
+    let p = ArmParams::paper();
+    let gains = PidGains { kp: [10.0, 20.0], ki: [100.0, 200.0], kd: [1.0, 2.0] };
+    let mut c = Pid::new(p, gains, 0.01);
+    // q = 0 (arm horizontal), q' = (0.5, 0); reference (-0.1, 0.2) at rest: e = (0.1, -0.2), e' = (0.5, 0).
+    let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::new(0.5, 0.0) };
+    let r = RefPoint { q: Vector2::new(-0.1, 0.2), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    // G_n(0) = ((m1 lc1 + m2 l1) g + m2 lc2 g, m2 lc2 g) = (2 * 9.81, 0.5 * 9.81).
+    let g = [2.0 * 9.81, 0.5 * 9.81];
+    let out = c.control(&m, &r);
+    assert!((out.tau[0] - (g[0] - 10.0 * 0.1 - 1.0 * 0.5)).abs() < 1e-12, "{}", out.tau[0]);
+    assert!((out.tau[1] - (g[1] + 20.0 * 0.2)).abs() < 1e-12, "{}", out.tau[1]);
+    // Three unclipped steps: int(e) = 3 * 0.01 * e = (0.003, -0.006).
+    for _ in 0..3 {
+        let out = c.control(&m, &r);
+        c.observe(&m, &out.tau, &m);
+    }
+    assert!((c.integral() - Vector2::new(0.003, -0.006)).norm() < 1e-15, "{}", c.integral());
+    let out = c.control(&m, &r);
+    assert!((out.tau[0] - (g[0] - 1.0 - 0.5 - 100.0 * 0.003)).abs() < 1e-12);
+    assert!((out.tau[1] - (g[1] + 4.0 + 200.0 * 0.006)).abs() < 1e-12);
+    // Joint 1 clipped (applied less than commanded): its integral is frozen, joint 2's is not.
+    let applied = Vector2::new(out.tau[0] - 5.0, out.tau[1]);
+    c.observe(&m, &applied, &m);
+    assert!((c.integral() - Vector2::new(0.003, -0.008)).norm() < 1e-15, "{}", c.integral());
+    c.reset();
+    assert_eq!(c.integral(), Vector2::zeros());
+}
+
+#[test]
+fn stsmc_gains_and_switching_term() {
+    // Default L = 10: k1 = 1.5 sqrt(10) = 4.743416, k2 = 11.
+    let st = StsmcGains::default();
+    let (k1, k2) = st.k1_k2();
+    assert!((k1[0] - 4.743416490252569).abs() < 1e-12 && (k2[1] - 11.0).abs() < 1e-12);
+    let p = ArmParams::paper();
+    let gains = armlab::controller::SlidingGains::default();
+    let dt = 0.001;
+    let mut c = Stsmc::new(p, gains, st, dt);
+    // q = (0, 0), q' = 0; reference (-0.008, 0.018) at rest: e = (0.008, -0.018), e' = 0,
+    // S = 5 e = (0.04, -0.09), |S|^(1/2) = (0.2, 0.3).
+    let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::zeros() };
+    let r = RefPoint { q: Vector2::new(-0.008, 0.018), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    let out = c.control(&m, &r);
+    assert!((out.s - Vector2::new(0.04, -0.09)).norm() < 1e-12);
+    let mn = p.mass_matrix(&m.q);
+    let want = mn * Vector2::new(-k1[0] * 0.2, k1[1] * 0.3);
+    assert!((out.tau_switching - want).norm() < 1e-12, "{} vs {}", out.tau_switching, want);
+    // Equivalent control: M_n (-f_n) = G_n at rest (beta e' = 0, q''_d = 0).
+    assert!((out.tau_nominal - p.gravity(&m.q)).norm() < 1e-9);
+    // v' = -k2 sign(S): after one step v = (-11 dt, +11 dt).
+    c.observe(&m, &out.tau, &m);
+    assert!((c.v() - Vector2::new(-11.0 * dt, 11.0 * dt)).norm() < 1e-15, "{}", c.v());
+    let out2 = c.control(&m, &r);
+    let want2 = mn * Vector2::new(-k1[0] * 0.2 - 11.0 * dt, k1[1] * 0.3 + 11.0 * dt);
+    assert!((out2.tau_switching - want2).norm() < 1e-12);
+}
+
+#[test]
+fn baseline_gains_are_in_the_scenario_toml() {
+    let s = Scenario::from_toml_str("controller = \"pid\"\n[pid]\nkp = [1.0, 2.0]\n[ctc]\nomega = [3.0, 4.0]\n[stsmc]\nl = [5.0, 6.0]\n", "t.toml").unwrap();
+    assert_eq!(s.controller, ControllerKind::Pid);
+    assert_eq!(s.pid.kp, [1.0, 2.0]);
+    assert_eq!(s.pid.ki, PidGains::default().ki, "absent fields keep their defaults");
+    assert_eq!(s.ctc.omega, [3.0, 4.0]);
+    assert_eq!(s.stsmc.l, [5.0, 6.0]);
+    for (text, field) in [("[ctc]\nomega = [0.0, 1.0]\n", "ctc.omega[0]"), ("[pid]\nki = [1.0, -1.0]\n", "pid.ki[1]"), ("[stsmc]\nl = [-1.0, 1.0]\n", "stsmc.l[0]")] {
+        let e = Scenario::from_toml_str(text, "bad.toml").unwrap_err().to_string();
+        assert!(e.contains(field), "{text}: {e}");
+    }
+}

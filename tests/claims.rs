@@ -1,0 +1,110 @@
+//! The comparison's claims section on synthetic runs, expected values by hand: a claim holds
+//! only with the margin (the 95% interval of the per-seed paired difference below zero); a
+//! claim about a controller with failed runs is not ticked; a settling time that never
+//! happened is `> T` and leaves the improvement "not defined".
+
+use armlab::compare::{claims, paired};
+use armlab::metrics::Metrics;
+use armlab::run::RunReport;
+use armlab::scenario::{ControllerKind as K, Scenario};
+
+fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool) -> RunReport {
+    RunReport {
+        armlab_version: "test".into(),
+        controller: c.as_str().into(),
+        urdf: "u".into(),
+        urdf_sha256: "0".repeat(64),
+        plant: "rapier".into(),
+        seed,
+        duration_s: 20.0,
+        dt_s: 0.001,
+        steps: 20_000,
+        status: if failed { "diverged".into() } else { "ok".into() },
+        failure: failed.then(|| "diverged".to_string()),
+        metrics: Metrics {
+            ise,
+            settle_s: settle.unwrap_or([20.0, 20.0]),
+            settled: [settle.is_some(), settle.is_some()],
+            ..Default::default()
+        },
+        weights_sha256: None,
+        scenario: Scenario::default(),
+        warnings: Vec::new(),
+        wall_s: 0.0,
+    }
+}
+
+#[test]
+fn the_margin_is_the_student_t_interval_of_paired_differences() {
+    let seeds = [1, 2, 3];
+    // A = 1, 2, 3; B = 2, 4, 6: differences -1, -2, -3: mean -2, sd 1, t(2) = 4.303,
+    // half width 4.303 / sqrt(3) = 2.4843: interval [-4.4843, 0.4843] contains 0.
+    let mut runs = Vec::new();
+    for (i, &k) in seeds.iter().enumerate() {
+        let v = (i + 1) as f64;
+        runs.push(report(K::Annsmc, k, [v, v], Some([1.0, 1.0]), false));
+        runs.push(report(K::Nnsmc, k, [2.0 * v, v + 2.0], Some([2.0, 3.0]), false));
+    }
+    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, "ise");
+    assert_eq!(d.per_seed[0], vec![-1.0, -2.0, -3.0]);
+    assert!((d.mean_difference[0] + 2.0).abs() < 1e-12);
+    assert!((d.ci95[0][0] + 4.484_3).abs() < 1e-3 && (d.ci95[0][1] - 0.484_3).abs() < 1e-3, "{:?}", d.ci95[0]);
+    assert!(!d.a_below(0), "an interval that contains 0 is no margin");
+    // Joint 2: differences all -2, sd 0: interval [-2, -2]: below zero.
+    assert_eq!(d.ci95[1], [-2.0, -2.0]);
+    assert!(d.a_below(1));
+    let c = claims(&runs, &seeds);
+    let first = &c[0];
+    assert_eq!(first.claim, "ISE(annsmc) < ISE(nnsmc) on both joints");
+    assert!(!first.holds, "joint 1 has no margin");
+    assert_eq!(first.numbers["per_seed"][0][2].as_f64(), Some(-3.0));
+    // Settling: 1 vs 2 and 1 vs 3 on every seed: held, improvement (2-1)/2 = 50%.
+    let settle = c.iter().find(|x| x.claim.starts_with("annsmc settles faster")).unwrap();
+    assert!(settle.holds);
+    assert_eq!(settle.numbers["mean_b"][1].as_f64(), Some(3.0));
+}
+
+#[test]
+fn failed_runs_and_unsettled_runs_are_not_ticked() {
+    let seeds = [1, 2];
+    let mut runs = Vec::new();
+    for &k in &seeds {
+        // ANNSMC far better than NNSMC on both joints, except that NNSMC seed 2 failed.
+        runs.push(report(K::Annsmc, k, [0.1, 0.1 + k as f64 * 0.01], Some([1.0, 1.0]), false));
+        runs.push(report(K::Nnsmc, k, [5.0, 5.0 + k as f64 * 0.01], None, k == 2));
+    }
+    let c = claims(&runs, &seeds);
+    let ise = &c[0];
+    assert!(!ise.holds, "a claim about a controller with a failed run is not ticked");
+    assert_eq!(ise.numbers["failed"][1].as_u64(), Some(1));
+    // NNSMC seed 1 never settled: the settling claim is not decided, the count is recorded.
+    let settle = c.iter().find(|x| x.claim.starts_with("annsmc settles faster")).unwrap();
+    assert!(!settle.holds);
+    assert_eq!(settle.numbers["never_settled"][1][0].as_u64(), Some(1));
+}
+
+#[test]
+fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
+    // In 1 s, SMC's joint 2 (1.1 rad of lag on this arm) cannot settle within 0.02 rad.
+    let dir = std::env::temp_dir().join(format!("armlab-claims-{}", std::process::id()));
+    let s = Scenario { duration: 1.0, ..Scenario::default() };
+    let opts = armlab::compare::CompareOptions { seeds: vec![1, 2], out_dir: dir.clone(), logs: false, force: true, figures: false };
+    let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
+    let names: Vec<&str> = r.summary.iter().map(|c| c.controller.as_str()).collect();
+    assert_eq!(names, K::ALL.iter().map(|k| k.as_str()).collect::<Vec<_>>(), "one summary entry per controller");
+    assert_eq!(r.runs.len(), 20);
+    let smc = r.get(K::Smc).unwrap();
+    assert_eq!(smc.never_settled[1], 2);
+    let md = armlab::compare::markdown(&r, "test");
+    let row = md.lines().find(|l| l.starts_with("| smc |")).unwrap();
+    assert!(row.contains("> 1.000 (2 of 2 never)"), "{row}");
+    assert!(md.contains("## 2. Baselines") && md.contains("## 3. Ablations of ANNSMC"));
+    let json = serde_json::to_value(&r).unwrap();
+    for c in json["claims"].as_array().unwrap() {
+        assert!(c["claim"].is_string() && c["holds"].is_boolean() && c["numbers"]["mean_difference"].is_array(), "{c}");
+    }
+    if r.get(K::Nnsmc).unwrap().never_settled[1] > 0 {
+        assert_eq!(r.annsmc_vs_nnsmc_settling_improvement[1], None, "not defined when a run never settled");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,88 @@
+//! The measures of CONTROL.md section 8 on tiny synthetic tapes, each expected value worked out
+//! by hand in the test (not by the code under test): ISE scales with dt; the settling index;
+//! total variation divided by the run's length; the second-half window of the RMS; the tail
+//! window; the clipped fraction.
+
+use armlab::metrics::compute;
+use armlab::plant::JointState;
+use armlab::sim::{StepRecord, Tape};
+use nalgebra::Vector2;
+
+/// A tape whose true error is `e[k]` (reference at 0), applied torque `tau[k]`, clipped flags
+/// `sat[k]`.
+fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape {
+    let records = (0..e.len())
+        .map(|k| StepRecord {
+            step: k,
+            t: k as f64 * dt,
+            truth: JointState { q: Vector2::from(e[k]), qd: Vector2::zeros() },
+            tau: Vector2::from(tau.get(k).copied().unwrap_or([0.0; 2])),
+            saturated: sat.get(k).copied().unwrap_or([false; 2]),
+            ..Default::default()
+        })
+        .collect();
+    Tape { dt, records }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + b.abs())
+}
+
+#[test]
+fn ise_is_the_sum_of_squares_times_dt_and_scales_with_dt() {
+    // Four steps of e = (0.1, -0.2), (0.3, 0): sum e1^2 = 2*0.01 + 2*0.09 = 0.2; sum e2^2 = 2*0.04 = 0.08.
+    let e = [[0.1, -0.2], [0.3, 0.0], [0.1, -0.2], [0.3, 0.0]];
+    let m = compute(&tape(0.01, &e, &[], &[]), 1.0, 0.0);
+    assert!(close(m.ise[0], 0.2 * 0.01) && close(m.ise[1], 0.08 * 0.01), "{:?}", m.ise);
+    let m2 = compute(&tape(0.02, &e, &[], &[]), 1.0, 0.0);
+    assert!(close(m2.ise[0], 0.2 * 0.02) && close(m2.ise[1], 0.08 * 0.02), "doubling dt doubles the ISE: {:?}", m2.ise);
+}
+
+#[test]
+fn settling_is_the_first_time_after_the_last_sample_outside_the_band() {
+    // Band 0.05, dt 0.5. Joint 1 is last outside at step 3 (t = 1.5): settled from t = 2.0.
+    // Joint 2 never leaves the band: 0. A third case below ends outside: the run's length.
+    let e = [[0.1, 0.01], [0.1, 0.0], [0.01, 0.0], [-0.1, 0.04], [0.01, 0.0], [0.0, 0.0], [0.02, 0.0], [0.01, 0.0]];
+    let m = compute(&tape(0.5, &e, &[], &[]), 0.05, 0.0);
+    assert_eq!(m.settle_s, [2.0, 0.0]);
+    assert_eq!(m.settled, [true, true]);
+    let ends_out = [[0.0, 0.0], [0.0, 0.0], [0.0, 0.2]];
+    let m = compute(&tape(0.5, &ends_out, &[], &[]), 0.05, 0.0);
+    assert_eq!(m.settle_s, [0.0, 1.5], "never settled: the run's length 3 x 0.5 s");
+    assert_eq!(m.settled, [true, false]);
+}
+
+#[test]
+fn chattering_is_total_variation_divided_by_the_duration() {
+    // tau1 = 0, 1, -1, 2: |1| + |-2| + |3| = 6 N m over T = 4 x 0.5 = 2 s -> 3 N m/s.
+    // tau2 = 5, 5, 5, 4: 1 N m over 2 s -> 0.5 N m/s.
+    let tau = [[0.0, 5.0], [1.0, 5.0], [-1.0, 5.0], [2.0, 4.0]];
+    let m = compute(&tape(0.5, &[[0.0; 2]; 4], &tau, &[]), 1.0, 0.0);
+    assert!(close(m.tv_per_s[0], 3.0) && close(m.tv_per_s[1], 0.5), "{:?}", m.tv_per_s);
+    assert_eq!(m.max_abs_tau, [2.0, 5.0]);
+}
+
+#[test]
+fn rms_late_uses_the_second_half_and_the_tail_the_last_seconds() {
+    // Nine steps, e1 = k: the second half starts at step 9/2 = 4, so RMS over k = 4..8 is
+    // sqrt((16 + 25 + 36 + 49 + 64) / 5) = sqrt(38). e2 = 1 before step 4, 0.5 after: 0.5.
+    let e: Vec<[f64; 2]> = (0..9).map(|k| [k as f64, if k < 4 { 1.0 } else { 0.5 }]).collect();
+    // Tail of 1 s at dt 0.5: the last two samples, |e1| max 8; and for e2, 0.5.
+    let m = compute(&tape(0.5, &e, &[], &[]), 100.0, 1.0);
+    assert!(close(m.rms_late[0], 38f64.sqrt()) && close(m.rms_late[1], 0.5), "{:?}", m.rms_late);
+    assert_eq!(m.max_abs_e_tail, [8.0, 0.5]);
+    // A large error before the tail does not count: e1 = 9 at step 0 only.
+    let mut e2 = vec![[0.0, 0.0]; 6];
+    e2[0] = [9.0, 0.0];
+    e2[5] = [0.25, -0.75];
+    let m = compute(&tape(0.5, &e2, &[], &[]), 100.0, 1.0);
+    assert_eq!(m.max_abs_e_tail, [0.25, 0.75]);
+}
+
+#[test]
+fn saturated_fraction_counts_clipped_steps() {
+    // Joint 1 clipped on steps 0 and 3 of 4: 0.5; joint 2 on step 3 only: 0.25.
+    let sat = [[true, false], [false, false], [false, false], [true, true]];
+    let m = compute(&tape(0.001, &[[0.0; 2]; 4], &[], &sat), 1.0, 0.0);
+    assert_eq!(m.saturated_fraction, [0.5, 0.25]);
+}

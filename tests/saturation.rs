@@ -1,0 +1,89 @@
+//! The effort limit binds: on an arm whose effort limit is 3 N m (the paper arm with
+//! `effort="3"`), the torque the plant receives is the command clipped at the limit plus the
+//! disturbance (added after saturation, so the received torque exceeds the limit), and
+//! `saturated_fraction` counts the clipped steps.
+
+mod common;
+use armlab::controller::Smc;
+use armlab::plant::{JointState, Plant, PlantKind};
+use armlab::scenario::Scenario;
+use armlab::sim::{simulate, LoopConfig, NoObserver};
+use armlab::urdf::ArmDescription;
+use nalgebra::Vector2;
+
+/// A plant that records the torque it is given each step.
+struct Recording {
+    inner: Box<dyn Plant>,
+    received: Vec<Vector2<f64>>,
+}
+
+impl Plant for Recording {
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+    fn state(&self) -> JointState {
+        self.inner.state()
+    }
+    fn set_state(&mut self, s: &JointState) {
+        self.inner.set_state(s)
+    }
+    fn step(&mut self, tau: &Vector2<f64>) {
+        self.received.push(*tau);
+        self.inner.step(tau)
+    }
+    fn name(&self) -> &'static str {
+        "recording"
+    }
+}
+
+#[test]
+fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
+    let text = common::paper_text().replace("effort=\"100\"", "effort=\"3\"");
+    let arm = ArmDescription::from_urdf_str(&text, "low_effort.urdf").unwrap();
+    assert_eq!(arm.effort(), [3.0, 3.0]);
+    let s = Scenario { duration: 0.5, ..Scenario::default() };
+    let mut plant = Recording { inner: PlantKind::Analytic.build(&arm, s.dt, 1).unwrap(), received: Vec::new() };
+    let mut smc = Smc::new(s.nominal, s.gains);
+    let cfg = LoopConfig {
+        steps: s.steps(),
+        seed: 3,
+        disturbance: 1.0,
+        noise: s.measurement_noise,
+        initial: JointState::default(),
+        reference: s.reference,
+        effort: Vector2::from(arm.effort()),
+        max_velocity: s.max_velocity,
+        nominal: s.nominal,
+        settle_band: s.settle_band,
+        record_tape: true,
+    };
+    let out = simulate(&mut plant, &mut smc, &cfg, &mut NoObserver);
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let recs = &out.tape.records;
+    assert_eq!(recs.len(), 500);
+    assert_eq!(plant.received.len(), 500);
+    let mut clipped = [0usize; 2];
+    let mut beyond_limit = 0;
+    for (r, got) in recs.iter().zip(&plant.received) {
+        for j in 0..2 {
+            let u = r.out.tau[j];
+            // Hand rule: min(max(u, -3), 3).
+            let want = if u > 3.0 { 3.0 } else if u < -3.0 { -3.0 } else { u };
+            assert_eq!(r.tau[j], want, "step {} joint {}: applied {} for command {u}", r.step, j + 1, r.tau[j]);
+            assert_eq!(r.saturated[j], u.abs() > 3.0);
+            clipped[j] += r.saturated[j] as usize;
+            // The plant receives the clipped command plus the disturbance.
+            assert_eq!(got[j], want + r.disturbance[j], "step {} joint {}", r.step, j + 1);
+            if got[j].abs() > 3.0 {
+                beyond_limit += 1;
+            }
+        }
+    }
+    // The gravity torque alone (about 19.6 N m on joint 1 at q = 0) is beyond 3 N m: joint 1
+    // is clipped on most steps.
+    assert!(clipped[0] > 250, "joint 1 clipped on only {} of 500 steps", clipped[0]);
+    assert!(beyond_limit > 100, "the disturbance is added after saturation: only {beyond_limit} received torques exceed the limit");
+    for j in 0..2 {
+        assert_eq!(out.metrics.saturated_fraction[j], clipped[j] as f64 / 500.0);
+    }
+}
