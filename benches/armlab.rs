@@ -1,4 +1,5 @@
-//! Benchmarks (`cargo bench`): the plant step alone; each controller's step; the network's
+//! Benchmarks (`cargo bench`): the plant step alone; each controller's step (the paper's, the
+//! baselines ctc, pid, stsmc, and the ablations); the network's
 //! forward pass and backpropagation; logging per step; the closed-loop step with and without
 //! logging; a 20 s paper run end to end; a sweep's throughput with 1 and 2 workers.
 //! `armlab bench` prints the headline figures and the targets' ratios from one run.
@@ -77,11 +78,21 @@ fn logging(c: &mut Criterion) {
         let info = run_info(&s, &arm, ctl.as_ref());
         let writer = LogWriter::create(&dir.join(format!("log{log_every}.mcap")), DEFAULT_T0_NS, true).unwrap();
         let mut logger = RunLogger::create(writer, info, s.dt).unwrap();
-        let mut rec = StepRecord { t: 0.0, ..Default::default() };
+        // Realistic records: the steps of a real 1 s ANNSMC run (errors, torques, saturation
+        // flags, disturbances, gaps), replayed in a cycle with a running step counter.
+        let tape = {
+            let short = Scenario { duration: 1.0, ..s.clone() };
+            let mut c = build_controller(&short, Some(&net())).unwrap();
+            run_arm(&short, &arm, c.as_mut(), &LogOptions::default()).unwrap().tape
+        };
+        let records: Vec<StepRecord> = tape.records;
+        let mut k = 0usize;
         c.bench_function(&format!("logging per step (annsmc, log_every {log_every})"), |b| {
             b.iter(|| {
-                rec.step += 1;
-                rec.t = rec.step as f64 * 1e-3;
+                let mut rec = records[k % records.len()];
+                rec.step = k;
+                rec.t = k as f64 * 1e-3;
+                k += 1;
                 logger.on_step(black_box(&rec), ctl.as_ref()).unwrap();
             })
         });

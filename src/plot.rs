@@ -122,6 +122,8 @@ struct Figure<'a> {
     signal: fn(&Trace, usize) -> &[f64],
     /// Draw the reference (dashed red) from the first trace.
     with_reference: bool,
+    /// Panel captions (default: the title and the joint).
+    panels: Option<[&'a str; 2]>,
 }
 
 fn range(traces: &[&Trace], f: &dyn Fn(&Trace) -> Vec<f64>) -> (f64, f64) {
@@ -152,7 +154,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, t
         }
         v
     });
-    let caption = format!("{} — joint {}", fig.title, joint + 1);
+    let caption = fig.panels.map_or_else(|| format!("{} — joint {}", fig.title, joint + 1), |p| p[joint].to_string());
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 22))
         .margin(12)
@@ -248,10 +250,10 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating plot directory", e))?;
     }
     let figs = [
-        Figure { name: "positions", title: "Angle response vs reference (paper Figs. 2-3)", unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true },
-        Figure { name: "torques", title: "Control torque (paper Figs. 4-5)", unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false },
-        Figure { name: "errors", title: "Tracking error e = q - q_ref (paper Figs. 8-9)", unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false },
-        Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false },
+        Figure { name: "positions", title: "Angle response vs reference (paper Figs. 2-3)", unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true, panels: None },
+        Figure { name: "torques", title: "Control torque (paper Figs. 4-5)", unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false, panels: None },
+        Figure { name: "errors", title: "Tracking error e = q - q_ref (paper Figs. 8-9)", unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false, panels: None },
+        Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false, panels: None },
     ];
     let zeta = zeta_traces(traces);
     let mut written = Vec::new();
@@ -269,4 +271,22 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
         written.push(svg);
     }
     Ok(written)
+}
+
+/// A two-panel figure of any signals, for studies: each trace carries its signals in `q` (one
+/// vector per panel) and its label in `controller`; `panels` are the captions, `unit` labels
+/// the y axes. Written as `dir/name.png` (width x height pixels) and `dir/name.svg`.
+pub fn write_signal_figure(traces: &[Trace], dir: &Path, name: &str, panels: [&str; 2], unit: &str, size: (u32, u32)) -> Result<Vec<PathBuf>> {
+    ensure_font();
+    if !dir.is_dir() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating plot directory", e))?;
+    }
+    let fig = Figure { name, title: "", unit, signal: |t, j| &t.q[j], with_reference: false, panels: Some(panels) };
+    let set: Vec<&Trace> = traces.iter().collect();
+    let png = dir.join(format!("{name}.png"));
+    let svg = dir.join(format!("{name}.svg"));
+    let fail = |p: &Path, e: String| Error::Log { path: p.to_path_buf(), reason: format!("plotting: {e}") };
+    draw_figure(BitMapBackend::new(&png, size).into_drawing_area(), &fig, &set).map_err(|e| fail(&png, e))?;
+    draw_figure(SVGBackend::new(&svg, size).into_drawing_area(), &fig, &set).map_err(|e| fail(&svg, e))?;
+    Ok(vec![png, svg])
 }

@@ -94,3 +94,26 @@ fn ablations_are_built_as_specified() {
     assert_eq!(wk.network().wj, trained.wj);
     assert!(wk.network().wk != trained.wk);
 }
+
+#[test]
+fn from_outside_the_bound_large_rates_never_grow_the_norm() {
+    // Injected weights of norm 7 under a bound of 1.35, rates of order 400 per entry at
+    // dt = 1 ms (as at the start of a run, r = 50 S with S ~ 2.6): the tangent Euler step alone
+    // would add dt^2 |dW|^2 ~ 0.16 to |W|^2 every step.
+    let mut rng = 12345u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut w = Wk::from_fn(|_, _| next());
+    w *= 7.0 / w.norm();
+    for step in 0..2000 {
+        let before = w.norm();
+        let dw = Wk::from_fn(|_, _| 400.0 * next());
+        armlab::controller::adaptive::projected_step(&mut w, &dw, 1.35, 1e-3);
+        // Outside: never further out; inside (after an inward step): never past the bound.
+        assert!(w.norm() <= before.max(1.35) * (1.0 + 1e-12), "step {step}: |W| grew from {before} to {}", w.norm());
+    }
+}

@@ -1,6 +1,8 @@
 //! Runs are deterministic given a seed: the same seed gives bit-identical tapes and metrics;
 //! a different seed gives a different disturbance (and measurement noise) sequence; measurement
-//! noise draws from its own stream, so switching it on leaves the disturbance unchanged.
+//! noise draws from its own stream, so switching it on leaves the disturbance unchanged; a run
+//! that keeps no tape gives the same measures as one that does. (The measures themselves are
+//! checked against hand computations in `metrics.rs`.)
 
 mod common;
 use armlab::run::{run, LogOptions, RunOutput};
@@ -74,7 +76,5 @@ fn streamed_measures_equal_the_tapes() {
         assert!(streamed.tape.records.is_empty());
         assert_eq!(streamed.report.steps, kept.tape.records.len());
         assert_eq!(streamed.report.metrics, kept.report.metrics);
-        let batch = armlab::metrics::compute(&kept.tape, s.settle_band, armlab::metrics::DEFAULT_TAIL_S);
-        assert_eq!(batch, kept.report.metrics);
     }
 }

@@ -112,6 +112,15 @@ proptest! {
     }
 }
 
+/// Equal JSON values, numbers compared as f64 (TOML `3` and `3.0` are the same duration).
+fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    match (a, b) {
+        (serde_json::Value::Number(x), serde_json::Value::Number(y)) => x.as_f64() == y.as_f64(),
+        (serde_json::Value::Array(x), serde_json::Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q)),
+        _ => a == b,
+    }
+}
+
 const KEYS: [&str; 16] = [
     "dt", "duration", "seed", "disturbance", "settle_band", "max_velocity", "solver_iterations", "log_every", "controller", "plant",
     "gains.beta", "gains.delta", "gains.k", "initial.q", "training.episodes", "bogus",
@@ -136,8 +145,23 @@ proptest! {
         }
         match Scenario::from_toml_str(&top, "fuzz.toml") {
             Ok(s) => {
-                prop_assert!(s.validate().is_ok());
-                prop_assert!(s.steps() >= 1);
+                // What the loader could get wrong: a value it accepted must be the one written,
+                // and every key not written must keep its default.
+                let got = serde_json::to_value(&s).unwrap();
+                let default = serde_json::to_value(Scenario::default()).unwrap();
+                for key in KEYS.iter().filter(|k| **k != "bogus") {
+                    let at = |v: &serde_json::Value| key.split('.').fold(v.clone(), |v, p| v[p].clone());
+                    let want = match pairs.iter().find(|(k, _)| k == key) {
+                        Some((_, v)) => {
+                            let t: toml::Table = toml::from_str(&format!("x = {v}")).unwrap();
+                            serde_json::to_value(&t["x"]).unwrap()
+                        }
+                        None => at(&default),
+                    };
+                    prop_assert!(same(&at(&got), &want), "{key}: loaded {} from {top:?}, expected {want}", at(&got));
+                }
+                prop_assert!(!pairs.iter().any(|(k, _)| *k == "bogus"), "an unknown key was accepted: {top:?}");
+                prop_assert!((s.steps() as f64 * s.dt - s.duration).abs() <= 1e-6 * s.duration);
             }
             Err(e) => prop_assert!(matches!(e, Error::ScenarioParse { .. } | Error::InvalidParameter { .. }), "unexpected kind {e:?}"),
         }

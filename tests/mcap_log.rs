@@ -102,13 +102,21 @@ fn log_reads_back_and_decodes() {
 
 #[test]
 fn logging_observes_only() {
+    // With a stateful controller (ANNSMC adapts every step, and the logger reads its network
+    // each step): the same tape and measures with and without the log, and the same final
+    // weights.
     let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let s = Scenario { duration: 2.0, seed: 9, ..Scenario::default() };
-    let with = run(&s, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
-    let without = run(&s, &LogOptions::default()).unwrap();
+    let s = Scenario { duration: 2.0, seed: 9, controller: armlab::scenario::ControllerKind::Annsmc, log_every: 1, ..Scenario::default() };
+    let net = armlab::controller::Network::random(4, 0.5, 0.1);
+    let mut a = armlab::controller::Annsmc::new(s.nominal, s.gains, s.adaptive, net, s.dt);
+    let mut b = a.clone();
+    let with = armlab::run::run_with(&s, &mut a, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
+    let without = armlab::run::run_with(&s, &mut b, &LogOptions::default()).unwrap();
     assert_eq!(with.tape, without.tape);
     assert_eq!(with.report.metrics, without.report.metrics);
+    assert_eq!(a.network(), b.network());
+    assert!(a.network() != &net, "the network adapted during the run");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -126,6 +126,11 @@ fn bad_weights_files_are_named_errors() {
     // Weights trained on another arm: a warning that names both.
     let arm = armlab::urdf::ArmDescription::from_file(common::urdf_path("two_link.urdf")).unwrap();
     let warn = sample_file().mismatch_warning(&arm).expect("hash differs");
-    assert!(warn.contains("urdf/two_link.urdf") && warn.contains("two_link.urdf"), "{warn}");
+    // It names the arm the weights were trained on and, separately, the arm they are used on.
+    let trained_on = "weights were trained on urdf/two_link.urdf (sha256 000000000000)";
+    let used_on = format!("not on {} (sha256 {})", arm.source, &arm.hash()[..12]);
+    assert!(warn.contains(trained_on), "{warn}");
+    assert!(warn.contains(&used_on), "{warn}");
+    assert!(arm.source != "urdf/two_link.urdf" && arm.source.ends_with("urdf/two_link.urdf"), "the two names differ: {}", arm.source);
     std::fs::remove_dir_all(&dir).ok();
 }

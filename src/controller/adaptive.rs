@@ -9,7 +9,7 @@
 //!
 //! Projection, for each of `(Wk, MB)` and `(Wj, MB2)` with Frobenius norms: keep `dW` if
 //! `|W| < bound` or `<W, dW> <= 0`, else use `dW - (<W, dW>/|W|^2) W`; a weight that crosses the
-//! bound from inside is scaled back onto it.
+//! bound from inside is scaled back onto it, and one outside it never moves further out.
 //!
 //! Two readings ship (CONTROL.md section 7):
 //! - default (`annsmc`), **READING:** `s_err = S` and bounds `MB = max(1.35, 1.5 |Wk0|)`,
@@ -134,12 +134,16 @@ pub fn projected_step<const R: usize, const C: usize>(
     let projected = !(norm < bound || inner <= 0.0);
     let step = if projected { dw - *w * (inner / (norm * norm)) } else { *dw };
     *w += step * dt;
-    // Once inside (the bound included), never outside: the Euler step along the tangent would
-    // otherwise creep outward by a second-order term every step.
+    // Once inside (the bound included), never outside; and from outside (injected weights
+    // larger than the bound), never further out: the Euler step along the tangent would
+    // otherwise creep outward by a second-order term `dt^2 |dW|^2` every step, which with
+    // large rates (a large S at the start) is not small.
     let was_within = norm <= bound * (1.0 + 1e-12);
     let now = w.norm();
     if was_within && now > bound {
         *w *= bound / now;
+    } else if !was_within && now > norm {
+        *w *= norm / now;
     }
     projected
 }
