@@ -1,5 +1,5 @@
-//! The paper's comparison from the library: train the network on the paper's arm, run SMC,
-//! NNSMC, ANNSMC and ANNSMC-literal on three evaluation seeds, print Table 1's shape.
+//! The comparison from the library: train the network on the paper's arm, run all ten
+//! controllers (the paper's, the baselines, the ablations) on three evaluation seeds, print the report.
 //!
 //! `cargo run --release --example paper_comparison [URDF]` (writes into `runs/example/`).
 

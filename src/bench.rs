@@ -5,7 +5,7 @@
 //!   target closed-loop-with-log / plant <= 1.15;
 //! - a 20 s paper run end to end (ANNSMC, MCAP log): target <= 0.2 s (100x real time);
 //! - a sweep's throughput with 1 and 2 workers: target ratio >= 1.7;
-//! - the paper comparison as `cargo run --release` runs it (training, 12 runs, logs,
+//! - the comparison as `cargo run --release` runs it (training, 30 runs, logs,
 //!   figures): target <= 5 s, peak memory <= 200 MB.
 //!
 //! `cargo bench` (criterion, `benches/armlab.rs`) has the finer-grained benchmarks.

@@ -42,6 +42,12 @@ fn variants_differ_from_the_paper_arm_as_documented() {
     assert_eq!((hf.damping(), hf.friction()), ([2.0, 2.0], [1.5, 1.5]));
     let ideal = load("two_link_ideal.urdf");
     assert_eq!((ideal.damping(), ideal.friction()), ([0.0, 0.0], [0.0, 0.0]));
+    // The held-out payload arm: rod 1 kg plus 1 kg at the tip: COM (0.5 + 1) / 2 = 0.75 m,
+    // I = 1/12 + 1 (0.25)^2 + 1 (0.25)^2 = 5/24 kg m^2; effort 150 N m.
+    let held = load("held_out/two_link_payload_1kg.urdf");
+    let h = held.params();
+    assert!((h.m2 - 2.0).abs() < 1e-12 && (h.lc2 - 0.75).abs() < 1e-12 && (h.i2 - 5.0 / 24.0).abs() < 1e-9, "{h:?}");
+    assert_eq!(held.effort(), [150.0, 150.0]);
 }
 
 /// Loads text and expects an error whose message contains every `needles` entry.
