@@ -103,8 +103,11 @@ fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
     for c in json["claims"].as_array().unwrap() {
         assert!(c["claim"].is_string() && c["holds"].is_boolean() && c["numbers"]["mean_difference"].is_array(), "{c}");
     }
-    if r.get(K::Nnsmc).unwrap().never_settled[1] > 0 {
-        assert_eq!(r.annsmc_vs_nnsmc_settling_improvement[1], None, "not defined when a run never settled");
-    }
+    // NNSMC's joint 2 does not settle in 20 s (README), let alone in 1 s: the improvement over
+    // it is not defined, and the claim is not ticked.
+    assert_eq!(r.get(K::Nnsmc).unwrap().never_settled[1], 2);
+    assert_eq!(r.annsmc_vs_nnsmc_settling_improvement[1], None, "not defined when a run never settled");
+    assert!(md.contains("joint 2 not defined"), "the report says so");
+    assert!(!r.claims.iter().find(|c| c.claim.starts_with("annsmc settles faster")).unwrap().holds);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -39,8 +39,8 @@ fn bad_scenarios_name_field_and_value() {
     }
     let e = Scenario::from_toml_str("dtt = 0.001", "typo.toml").unwrap_err();
     assert!(matches!(e, Error::ScenarioParse { .. }) && e.to_string().contains("typo.toml") && e.to_string().contains("dtt"), "{e}");
-    let e = Scenario::from_toml_str("controller = \"pid\"", "ctl.toml").unwrap_err();
-    assert!(e.to_string().contains("pid"), "{e}");
+    let e = Scenario::from_toml_str("controller = \"lqr\"", "ctl.toml").unwrap_err();
+    assert!(e.to_string().contains("lqr"), "{e}");
     let e = Scenario::from_toml_str("[gains]\nbeta = [5.0]", "dim.toml").unwrap_err();
     assert!(matches!(e, Error::ScenarioParse { .. }), "{e}");
 }
@@ -60,7 +60,7 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
         (&["run", "--dt", "0", "--no-log"], "`dt` = 0"),
         (&["run", "--beta", "-1", "--no-log"], "gains.beta[0]"),
         (&["run", "--k", "1,2,3", "--no-log"], "--k takes one value or two"),
-        (&["run", "--controller", "pid", "--no-log"], "pid"),
+        (&["run", "--controller", "lqr", "--no-log"], "lqr"),
         (&["run", "--out", "/nonexistent-dir/x.mcap"], "/nonexistent-dir"),
         (&["run", "--scenario", "nowhere.toml"], "nowhere.toml"),
         (&["run", "--out", "Cargo.toml/x.mcap"], "Cargo.toml is not a directory"),
