@@ -15,8 +15,9 @@ use nalgebra::Vector2;
 pub struct CtcGains {
     /// `w` per joint: `Kp = w^2`, `Kd = 2 w` (a double pole at `-w`). Default 10 rad/s: twice
     /// the sliding surface's slope (beta = 5 1/s, the pole of SMC's error dynamics), 100 times
-    /// below the 1 kHz control rate, and a peak command at the initial error of pi/6 rad of
-    /// about the 100 N m effort limit (M_n11 Kp e0 = 2.67 x 100 x 0.52 = 140 N m).
+    /// below the 1 kHz control rate, and a peak command at the initial error of pi/6 rad just
+    /// above the 100 N m effort limit (M_n11 Kp e0 = 2.67 x 100 x 0.52 = 140 N m: it clips for a
+    /// few steps).
     pub omega: [f64; 2],
 }
 
