@@ -256,21 +256,24 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
         Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false, panels: None },
     ];
     let zeta = zeta_traces(traces);
-    let mut written = Vec::new();
-    for fig in &figs {
-        let set: Vec<&Trace> = if fig.name == "zeta" { zeta.iter().collect() } else { traces.iter().collect() };
-        if set.is_empty() {
-            continue;
-        }
-        let png = dir.join(format!("{}.png", fig.name));
-        let svg = dir.join(format!("{}.svg", fig.name));
-        let fail = |p: &Path, e: String| Error::Log { path: p.to_path_buf(), reason: format!("plotting: {e}") };
-        draw_figure(BitMapBackend::new(&png, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&png, e))?;
-        draw_figure(SVGBackend::new(&svg, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&svg, e))?;
-        written.push(png);
-        written.push(svg);
-    }
-    Ok(written)
+    // The figures are independent: drawn in parallel, listed in this order.
+    use rayon::prelude::*;
+    let written: Vec<Vec<PathBuf>> = figs
+        .par_iter()
+        .map(|fig| -> Result<Vec<PathBuf>> {
+            let set: Vec<&Trace> = if fig.name == "zeta" { zeta.iter().collect() } else { traces.iter().collect() };
+            if set.is_empty() {
+                return Ok(Vec::new());
+            }
+            let png = dir.join(format!("{}.png", fig.name));
+            let svg = dir.join(format!("{}.svg", fig.name));
+            let fail = |p: &Path, e: String| Error::Log { path: p.to_path_buf(), reason: format!("plotting: {e}") };
+            draw_figure(BitMapBackend::new(&png, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&png, e))?;
+            draw_figure(SVGBackend::new(&svg, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&svg, e))?;
+            Ok(vec![png, svg])
+        })
+        .collect::<Result<_>>()?;
+    Ok(written.into_iter().flatten().collect())
 }
 
 /// A two-panel figure of any signals, for studies: each trace carries its signals in `q` (one
