@@ -191,7 +191,7 @@ fn main() -> anyhow::Result<()> {
     }
     std::fs::write(out.join("study.md"), &md)?;
     println!("{md}");
-    // Figures: errors and torques of the three eta2 (default bounds), and the network.
+    // Figures: the errors of the three eta2 (default bounds), and the network.
     let tmp = out.join("figures");
     write_figures(&traces, &tmp)?;
     std::fs::create_dir_all(&figs)?;
