@@ -23,7 +23,7 @@ pub use cache::{cached_weights, training_key, weights, Source};
 pub use file::{read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
 pub use merge::{merge, shard_files, Merged};
 pub use study::{Plant, Study};
-pub use summary::{summarise, Cell, MetricSummary, Summary};
+pub use summary::{summarise, t975, Cell, MetricSummary, Summary};
 
 use crate::controller::Network;
 use crate::error::{Error, Result};
@@ -154,7 +154,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
         let nets: Vec<(PathBuf, Network, Source)> = need
             .par_iter()
             .map(|(u, arm)| {
-                let (net, src) = weights(u, arm, &spec.base, &cache)?;
+                let (net, src) = weights(u, arm, &spec.base, &cache, &spec.seeds)?;
                 Ok(((*u).clone(), net, src))
             })
             .collect::<Result<_>>()?;

@@ -34,12 +34,20 @@ pub enum Source {
     Cached,
 }
 
+/// Loads cached weights, refused when their recorded episode seeds meet the evaluation `seeds`.
+fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<Network> {
+    let (file, net) = WeightsFile::load(path)?;
+    file.check_disjoint(seeds, &path.display().to_string())?;
+    Ok(net)
+}
+
 /// Trained weights for `arm` (read from `arm_path`) under `s`, from `cache_dir` when present,
-/// else trained and stored, with at most one trainer per network at a time across processes.
-pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &Path) -> Result<(Network, Source)> {
+/// else trained and stored, with at most one trainer per network at a time across processes;
+/// refused when their recorded episode seeds meet the evaluation `seeds`.
+pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<(Network, Source)> {
     let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)));
     if path.is_file() {
-        return Ok((WeightsFile::load(&path)?.1, Source::Cached));
+        return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }
     std::fs::create_dir_all(cache_dir).map_err(|e| Error::io(cache_dir, "creating cache", e))?;
     let lock_path = path.with_extension("lock");
@@ -64,7 +72,7 @@ pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &
     };
     // Another shard may have stored the weights while this one waited.
     if path.is_file() {
-        return Ok((WeightsFile::load(&path)?.1, Source::Cached));
+        return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }
     let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
     let w = train(&sc, &s.training, &mut |_, _| {})?;
@@ -74,6 +82,7 @@ pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &
         let why = format!("training stopped after {n} of {} episodes; partial weights are not cached", s.training.episodes);
         return Err(Error::param("training", arm.source.as_str(), why));
     }
+    w.check_disjoint(seeds, &path.display().to_string())?;
     // Write-then-rename so a concurrent reader on a shared disk never reads half a file.
     let tmp = path.with_extension(format!("tmp{}", std::process::id()));
     w.save(&tmp, true)?;
@@ -87,8 +96,8 @@ pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &
 }
 
 /// Trained weights for `arm_path` under `s`, from `cache_dir` when present, else trained and
-/// stored (see [`weights`]).
-pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path) -> Result<Network> {
+/// stored (see [`weights`]); refused when trained on any of the evaluation `seeds`.
+pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<Network> {
     let arm = ArmDescription::from_file(arm_path)?;
-    Ok(weights(arm_path, &arm, s, cache_dir)?.0)
+    Ok(weights(arm_path, &arm, s, cache_dir, seeds)?.0)
 }
