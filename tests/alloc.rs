@@ -11,21 +11,33 @@ use armlab::sim::{simulate, LoopConfig, NoObserver};
 use armlab::urdf::ArmDescription;
 use nalgebra::Vector2;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the simulating thread counts: the test harness's own threads allocate at times.
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTED.with(Cell::get) {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -52,7 +64,9 @@ fn allocations(kind: ControllerKind, steps: usize) -> usize {
         record_tape: true,
     };
     let before = ALLOCS.load(Ordering::Relaxed);
+    COUNTED.with(|c| c.set(true));
     let out = simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver);
+    COUNTED.with(|c| c.set(false));
     let n = ALLOCS.load(Ordering::Relaxed) - before;
     assert!(out.failure.is_none());
     n
