@@ -10,34 +10,48 @@ use std::process::ExitCode;
 
 /// Printing that never panics. std's `println!` panics when stdout is a closed pipe
 /// (`armlab merge ... | head -1`: "failed printing to stdout: Broken pipe", exit 101). The
-/// macros below shadow std's for this whole file: a write that fails (a closed pipe, or any
-/// other error) turns that stream off for the rest of the process and the work goes on, so
-/// every result file is still written and the exit status is the work's. (Resetting SIGPIPE to
-/// its default instead would kill the process at its first print, before the files that follow
-/// it are written, and exists only on Unix.)
+/// macros below shadow std's for this whole file: a write that fails turns that stream off for
+/// the rest of the process and the work goes on, so every result file is still written. A
+/// closed pipe is the reader's choice and stays quiet (the exit status is the work's); any
+/// other failure (a full disk behind `> file`) is remembered, and the process then ends with
+/// an error that says so ([`out::failure`]). (Resetting SIGPIPE to its default instead would
+/// kill the process at its first print, before the files that follow it are written, and
+/// exists only on Unix.)
 mod out {
     use std::io::Write;
     use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Mutex;
 
     static STDOUT_OFF: AtomicBool = AtomicBool::new(false);
     static STDERR_OFF: AtomicBool = AtomicBool::new(false);
+    static FAILURE: Mutex<Option<String>> = Mutex::new(None);
 
-    fn write(off: &AtomicBool, w: &mut dyn Write, args: std::fmt::Arguments, newline: bool) {
+    fn write(off: &AtomicBool, name: &str, w: &mut dyn Write, args: std::fmt::Arguments, newline: bool) {
         if off.load(Ordering::Relaxed) {
             return;
         }
         let r = w.write_fmt(args).and_then(|_| if newline { w.write_all(b"\n") } else { Ok(()) }).and_then(|_| w.flush());
-        if r.is_err() {
+        if let Err(e) = r {
             off.store(true, Ordering::Relaxed);
+            if e.kind() != std::io::ErrorKind::BrokenPipe
+                && let Ok(mut f) = FAILURE.lock()
+            {
+                f.get_or_insert_with(|| format!("writing to {name} failed: {e}"));
+            }
         }
     }
 
+    /// A write to stdout or stderr that failed for another reason than a closed pipe.
+    pub fn failure() -> Option<String> {
+        FAILURE.lock().ok().and_then(|f| f.clone())
+    }
+
     pub fn stdout(args: std::fmt::Arguments, newline: bool) {
-        write(&STDOUT_OFF, &mut std::io::stdout().lock(), args, newline);
+        write(&STDOUT_OFF, "stdout", &mut std::io::stdout().lock(), args, newline);
     }
 
     pub fn stderr(args: std::fmt::Arguments, newline: bool) {
-        write(&STDERR_OFF, &mut std::io::stderr().lock(), args, newline);
+        write(&STDERR_OFF, "stderr", &mut std::io::stderr().lock(), args, newline);
     }
 }
 
@@ -701,7 +715,18 @@ fn cmd_merge(a: &MergeArgs) -> anyhow::Result<bool> {
     }
     let md = Summary::new(&m.study, &m.rows, &m.missing_shards).write(&a.out, armlab::sweep::SUMMARY_TITLE, summary_force)?;
     println!("{md}");
-    Ok(m.rows.iter().all(|r| r.status == "ok"))
+    // The exit status says what the merge is, not how the runs went: 0 = the whole study
+    // (runs that diverged or failed are results, counted in the rows and the summary), 3 = a
+    // labelled partial merge (--allow-partial with shards to rerun), 2 = refused (missing,
+    // foreign or conflicting shards: the error names them).
+    let failed = m.rows.iter().filter(|r| r.status != "ok").count();
+    if failed > 0 {
+        eprintln!("armlab merge: {failed} of the {} runs present did not complete (their status is in runs.csv)", m.rows.len());
+    }
+    if !m.complete() || !m.missing_shards.is_empty() {
+        std::process::exit(3);
+    }
+    Ok(true)
 }
 
 fn same_numbers(a: &armlab::run::RunReport, b: &armlab::run::RunReport) -> bool {
@@ -779,6 +804,11 @@ fn main() -> ExitCode {
         None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
     let interrupted = armlab::interrupt::requested();
+    if let (Some(f), Ok(_)) = (out::failure(), &result) {
+        // The work is done and its files written, but what it printed was lost.
+        let _ = std::io::Write::write_fmt(&mut std::io::stderr(), format_args!("armlab: error: {f}\n"));
+        return ExitCode::from(2);
+    }
     match result {
         Ok(true) if !interrupted => ExitCode::SUCCESS,
         Ok(_) if interrupted => {

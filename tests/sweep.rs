@@ -173,6 +173,31 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     write_csv(&copy.join("runs-shard-2-of-3.csv"), g.header.as_ref().unwrap(), &g.rows, true).unwrap();
     let e = merge(&[copy.join("runs-shard-2-of-3.csv")], true).unwrap_err().to_string();
     assert!(e.contains("seed 9 in the file"), "{e}");
+    // A shard whose task was stopped (a Slurm time limit: its rows say `interrupted`) is a
+    // shard to rerun: refused by name and index, and under --allow-partial left out and listed.
+    let mut h = read_csv(&f2).unwrap();
+    h.rows[1].status = "interrupted".into();
+    write_csv(&copy.join("runs-shard-2-of-3.csv"), h.header.as_ref().unwrap(), &h.rows, true).unwrap();
+    let parts = [dir.join("runs-shard-1-of-3.csv"), copy.join("runs-shard-2-of-3.csv"), dir.join("runs-shard-3-of-3.csv")];
+    let e = merge(&parts, false).unwrap_err().to_string();
+    assert!(e.contains("1 interrupted run(s) of shard 2/3") && e.contains("--shard-index 1") && e.contains("copy"), "{e}");
+    let part = merge(&parts, true).unwrap();
+    assert_eq!(part.missing_shards, vec![Shard { k: 2, n: 3 }]);
+    assert_eq!(part.rows.len(), 5, "the interrupted row is left out");
+    assert!(part.rows.iter().all(|r| r.status == "ok"));
+    // Shards of another build of armlab (same version, other source): another study.
+    let mut b = read_csv(&f2).unwrap();
+    let mut header = b.header.take().unwrap();
+    header.study.armlab_build = "0000000000000000".into();
+    write_csv(&copy.join("runs-shard-2-of-3.csv"), &header, &b.rows, true).unwrap();
+    let e = merge(&parts, false).unwrap_err().to_string();
+    assert!(e.contains("another study") && e.contains("armlab_build") && e.contains("another build of armlab"), "{e}");
+    // A study line written before the build was recorded is refused, not read with a default.
+    let text = std::fs::read_to_string(&f2).unwrap();
+    let old = text.replacen(&format!("\"armlab_build\":\"{}\",", env!("ARMLAB_BUILD")), "", 1);
+    assert_ne!(old, text, "the study line holds the build");
+    std::fs::write(copy.join("runs-shard-2-of-3.csv"), old).unwrap();
+    assert!(merge(&parts, false).is_err());
     // A file without the study line is not a shard.
     let plain = copy.join("runs-shard-1-of-3.csv");
     std::fs::write(&plain, format!("{}\n", armlab::sweep::CSV_HEADER)).unwrap();

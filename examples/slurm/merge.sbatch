@@ -19,11 +19,16 @@ if [ ! -x "$ARMLAB" ]; then
   echo "merge.sbatch: $ARMLAB not found in $PWD: build it (cargo build --release), submit from the checkout or with --chdir, or set ARMLAB" >&2
   exit 2
 fi
-if "$ARMLAB" merge "$OUT" --out "$OUT/merged"; then
+# armlab merge exits 0 for the whole study (failed runs are results), 2 when it refuses
+# (missing, foreign or conflicting shards, named in its error).
+"$ARMLAB" merge "$OUT" --out "$OUT/merged"
+rc=$?
+if [ "$rc" -eq 0 ]; then
   exit 0
 fi
-echo "merge.sbatch: the merge failed (see above). If shards are missing, resubmit their tasks with" >&2
+echo "merge.sbatch: the merge was refused (exit $rc, see above). If shards are missing or interrupted, resubmit their tasks with" >&2
 echo "  sbatch --array=<their --shard-index values, comma-separated> examples/slurm/study.sbatch" >&2
 echo "merge.sbatch: summarising the shards that are there in $OUT/partial" >&2
+# Exit 3 is the expected "partial" status here.
 "$ARMLAB" merge "$OUT" --allow-partial --out "$OUT/partial" >/dev/null || true
 exit 1

@@ -1,8 +1,9 @@
 //! Merging the shard files of one study into the whole: the rows of every shard, in work order,
 //! exactly the unsharded result. Refused, with the files named: a file without a study line,
 //! shards of different studies or shard counts, a shard present twice with different rows, rows
-//! that are not the shard's work items, and (unless partial merges are allowed) missing shards
-//! or missing runs. (Bookkeeping; no paper equation.)
+//! that are not the shard's work items, and (unless partial merges are allowed) missing shards,
+//! missing runs or interrupted runs (a task stopped by its time limit). (Bookkeeping; no paper
+//! equation.)
 
 use super::{read_csv, Row, Shard, Study};
 use crate::error::{Error, Result};
@@ -17,7 +18,8 @@ pub struct Merged {
     pub shard_count: usize,
     /// The rows found, by index.
     pub rows: Vec<Row>,
-    /// Shards of which no file was given (empty unless partial merges are allowed).
+    /// Shards to rerun: no file was given, or its file lacks runs or holds interrupted ones
+    /// (whose rows are left out). Empty unless partial merges are allowed.
     pub missing_shards: Vec<Shard>,
     /// The shard files read.
     pub files: Vec<PathBuf>,
@@ -136,32 +138,44 @@ pub fn merge(inputs: &[PathBuf], allow_partial: bool) -> Result<Merged> {
     let Some((_, study, n)) = reference else {
         return Err(Error::param("merge", "none", "no shard file given"));
     };
-    let missing_shards: Vec<Shard> = (1..=n).filter(|k| !shards.contains_key(k)).map(|k| Shard { k, n }).collect();
-    if !allow_partial {
-        if !missing_shards.is_empty() {
-            let ks: Vec<String> = missing_shards.iter().map(|s| format!("{}/{}", s.k, s.n)).collect();
-            let names: Vec<String> = missing_shards.iter().map(|&s| super::csv_name(s)).collect();
-            let idx: Vec<String> = missing_shards.iter().map(|s| (s.k - 1).to_string()).collect();
+    let mut missing_shards: Vec<Shard> = (1..=n).filter(|k| !shards.contains_key(k)).map(|k| Shard { k, n }).collect();
+    if !allow_partial && !missing_shards.is_empty() {
+        let ks: Vec<String> = missing_shards.iter().map(|s| format!("{}/{}", s.k, s.n)).collect();
+        let names: Vec<String> = missing_shards.iter().map(|&s| super::csv_name(s)).collect();
+        let idx: Vec<String> = missing_shards.iter().map(|s| (s.k - 1).to_string()).collect();
+        return Err(Error::param(
+            "merge",
+            inputs.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" "),
+            format!(
+                "missing {} of {n} shards: {} (files {}; --shard-index {} of --shard-count {n}); rerun them, or pass --allow-partial to merge what is there",
+                ks.len(),
+                ks.join(", "),
+                names.join(", "),
+                idx.join(", ")
+            ),
+        ));
+    }
+    // A shard file that lacks runs, or holds interrupted ones (a task stopped by its time
+    // limit writes those), is a shard to rerun.
+    let items = study.items();
+    for (&k, (f, rows)) in shards.iter_mut() {
+        let want = items.iter().filter(|i| Shard { k, n }.owns(i.index)).count();
+        let interrupted = rows.iter().filter(|r| r.status == "interrupted").count();
+        if rows.len() == want && interrupted == 0 {
+            continue;
+        }
+        if !allow_partial {
+            let what = if interrupted > 0 { format!("holds {interrupted} interrupted run(s)") } else { format!("holds {} of the {want} runs", rows.len()) };
             return Err(Error::param(
                 "merge",
-                inputs.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" "),
-                format!(
-                    "missing {} of {n} shards: {} (files {}; --shard-index {} of --shard-count {n}); rerun them, or pass --allow-partial to merge what is there",
-                    ks.len(),
-                    ks.join(", "),
-                    names.join(", "),
-                    idx.join(", ")
-                ),
+                f.display(),
+                format!("{what} of shard {k}/{n}; rerun that shard (--shard-index {} of --shard-count {n}), or pass --allow-partial", k - 1),
             ));
         }
-        let items = study.items();
-        for (&k, (f, rows)) in &shards {
-            let want = items.iter().filter(|i| Shard { k, n }.owns(i.index)).count();
-            if rows.len() != want {
-                return Err(Error::param("merge", f.display(), format!("holds {} of the {want} runs of shard {k}/{n}; rerun that shard, or pass --allow-partial", rows.len())));
-            }
-        }
+        rows.retain(|r| r.status != "interrupted");
+        missing_shards.push(Shard { k, n });
     }
+    missing_shards.sort_by_key(|s| s.k);
     let mut rows: Vec<Row> = shards.into_values().flat_map(|(_, r)| r).collect();
     rows.sort_by_key(|r| r.index);
     Ok(Merged { study, shard_count: n, rows, missing_shards, files })

@@ -25,6 +25,10 @@ pub struct Plant {
 #[serde(deny_unknown_fields)]
 pub struct Study {
     pub armlab_version: String,
+    /// The build: a hash of the source armlab was built from (`build.rs`), so that shards of
+    /// two builds of the same version are not one study. Required: a results file written
+    /// before it existed is refused, not read with a default.
+    pub armlab_build: String,
     /// In work order: by URDF hash, then path.
     pub plants: Vec<Plant>,
     /// In canonical order (that of [`ControllerKind::ALL`]).
@@ -71,6 +75,7 @@ impl Study {
         seeds.dedup();
         let study = Study {
             armlab_version: env!("CARGO_PKG_VERSION").into(),
+            armlab_build: env!("ARMLAB_BUILD").into(),
             plants: arms.iter().map(|(h, a)| Plant { sha256: h.clone(), urdf: a.source.clone() }).collect(),
             controllers,
             seeds,
@@ -113,6 +118,9 @@ impl Study {
         let mut out = Vec::new();
         if self.armlab_version != other.armlab_version {
             out.push(format!("armlab_version ({} vs {})", self.armlab_version, other.armlab_version));
+        }
+        if self.armlab_build != other.armlab_build {
+            out.push(format!("armlab_build ({} vs {}: another build of armlab)", self.armlab_build, other.armlab_build));
         }
         if self.plants != other.plants {
             out.push("plants".into());
