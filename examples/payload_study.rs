@@ -3,7 +3,9 @@
 //! under both bound rules (`annsmc`: from the injected weights; `annsmc-printed-bounds`: 1.35
 //! and 2), the literal reading with the paper's constants, and the same three readings with the
 //! paper's constants on a held-out payload arm (`urdf/held_out/two_link_payload_1kg.urdf`,
-//! 150 N m). Seed 1, weights trained on each arm as `armlab compare` trains them. Every run is logged to MCAP; every number below is then read
+//! 150 N m). The control: the payload arm with its effort limit lifted (100 000 N m, so that no
+//! step clips) under the same network, and the decisive rows on seeds 2 and 3. Seed 1
+//! otherwise; weights trained on each arm as shipped, as `armlab compare` trains them. Every run is logged to MCAP; every number below is then read
 //! back from the logs (`/controller/state`, `/nn/state`), not from the loop:
 //!
 //! - tracking: RMS of e over the second half;
@@ -32,6 +34,10 @@ struct Case {
     urdf: &'static str,
     controller: ControllerKind,
     eta2: f64,
+    /// The arm's effort limit replaced by this (N m), to test whether the limit is needed for
+    /// the loss; the network is still the one trained on the arm as shipped.
+    effort: Option<f64>,
+    seed: u64,
 }
 
 #[derive(Default)]
@@ -142,16 +148,27 @@ fn main() -> anyhow::Result<()> {
     let payload = "urdf/two_link_payload.urdf";
     let held_out = "urdf/held_out/two_link_payload_1kg.urdf";
     let mut cases = Vec::new();
+    let case = |urdf, controller, eta2, effort, seed| Case { urdf, controller, eta2, effort, seed };
     for controller in [ControllerKind::Annsmc, ControllerKind::AnnsmcPrintedBounds] {
         for eta2 in [0.1, 0.5, 1.5] {
-            cases.push(Case { urdf: payload, controller, eta2 });
+            cases.push(case(payload, controller, eta2, None, 1));
         }
     }
-    cases.push(Case { urdf: payload, controller: ControllerKind::AnnsmcLiteral, eta2: 1.5 });
+    cases.push(case(payload, ControllerKind::AnnsmcLiteral, 1.5, None, 1));
+    // The control: the same arm and network with the effort limit lifted (no step clips), and
+    // the decisive rows on two more seeds.
     for controller in [ControllerKind::Annsmc, ControllerKind::AnnsmcPrintedBounds, ControllerKind::AnnsmcLiteral] {
-        cases.push(Case { urdf: held_out, controller, eta2: 1.5 });
+        cases.push(case(payload, controller, 1.5, Some(100_000.0), 1));
     }
-    let mut md = String::from("| arm (effort) | controller | eta2 | RMS e late (rad) | clipped samples, t < 2 s / t >= 2 s | saturated hidden units, t < 2 s / t >= 5 s | abs Wj injected / end / MB2 | abs Wj reaches MB2 at | max abs Wk / MB | samples after 5 s with abs e > 0.1 rad |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for seed in [2, 3] {
+        for effort in [None, Some(100_000.0)] {
+            cases.push(case(payload, ControllerKind::Annsmc, 1.5, effort, seed));
+        }
+    }
+    for controller in [ControllerKind::Annsmc, ControllerKind::AnnsmcPrintedBounds, ControllerKind::AnnsmcLiteral] {
+        cases.push(case(held_out, controller, 1.5, None, 1));
+    }
+    let mut md = String::from("| arm (effort) | controller | eta2 | seed | RMS e late (rad) | clipped samples, t < 2 s / t >= 2 s | saturated hidden units, t < 2 s / t >= 5 s | abs Wj injected / end / MB2 | abs Wj reaches MB2 at | max abs Wk / MB | samples after 5 s with abs e > 0.1 rad |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     let mut traces: Vec<Trace> = Vec::new();
     let mut net_traces: Vec<Trace> = Vec::new();
     let mut weights = std::collections::BTreeMap::new();
@@ -161,22 +178,31 @@ fn main() -> anyhow::Result<()> {
             eprintln!("training on {}", case.urdf);
             weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network("trained")?);
         }
-        let mut s = Scenario { controller: case.controller, ..base };
+        let mut s = Scenario { controller: case.controller, seed: case.seed, ..base };
         s.adaptive.eta2 = case.eta2;
-        let arm = ArmDescription::from_file(&s.urdf)?;
-        let stem = Path::new(case.urdf).file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let path = out.join(format!("{stem}-{}-eta2-{}.mcap", case.controller.as_str(), case.eta2));
+        let mut stem = Path::new(case.urdf).file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let arm = match case.effort {
+            None => ArmDescription::from_file(&s.urdf)?,
+            Some(e) => {
+                let text = std::fs::read_to_string(case.urdf)?;
+                let lifted = text.replace("effort=\"100\"", &format!("effort=\"{e}\""));
+                anyhow::ensure!(lifted != text, "{}: no effort=\"100\" to lift", case.urdf);
+                stem += "-effort-lifted";
+                ArmDescription::from_urdf_str(&lifted, &stem)?
+            }
+        };
+        let path = out.join(format!("{stem}-{}-eta2-{}-seed{}.mcap", case.controller.as_str(), case.eta2, case.seed));
         let mut c = build_controller(&s, weights.get(case.urdf))?;
         let report = run_arm(&s, &arm, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
         let f = analyse(&path)?;
         eprintln!("{}: {} (RMS late from the run {:?})", path.display(), report.status, report.metrics.rms_late);
         md += &format!(
-            "| {} ({} N m) | {} | {} | {} / {} | {:.3} / {:.3} | {:.2} / {:.2} | {} / {} / {} | {} | {} / {} | {:.2} |\n",
-            stem, arm.effort()[0], case.controller.as_str(), case.eta2, sig(f.rms_late[0]), sig(f.rms_late[1]), f.sat_early, f.sat_late,
+            "| {} ({} N m) | {} | {} | {} | {} / {} | {:.3} / {:.3} | {:.2} / {:.2} | {} / {} / {} | {} | {} / {} | {:.2} |\n",
+            stem, arm.effort()[0], case.controller.as_str(), case.eta2, case.seed, sig(f.rms_late[0]), sig(f.rms_late[1]), f.sat_early, f.sat_late,
             f.hidden_early, f.hidden_late, sig(f.wj_start), sig(f.wj_end), sig(f.wj_bound),
             f.wj_at_bound_t.map_or("never".into(), |t| format!("{t:.2} s")), sig(f.wk_max), sig(f.wk_bound), f.lost,
         );
-        if case.urdf == payload && case.controller == ControllerKind::Annsmc {
+        if case.urdf == payload && case.controller == ControllerKind::Annsmc && case.effort.is_none() && case.seed == 1 {
             let mut tr = Trace::from_mcap(&path)?;
             tr.controller = format!("annsmc, eta2 = {}", case.eta2);
             traces.push(tr);

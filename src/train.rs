@@ -212,7 +212,8 @@ pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize,
     cfg.validate()?;
     s.validate()?;
     let arm = ArmDescription::from_file(&s.urdf)?;
-    let net = Network::random(cfg.init_seed, cfg.init_std_wj, cfg.init_std_wk);
+    // The one definition of the initial weights, which `annsmc-untrained` also uses.
+    let net = crate::run::untrained_network(cfg);
     let mut ctl = NnSmc::learning(s.nominal, s.gains, net, cfg.learning_rate, s.dt);
     let mut seeds = Vec::with_capacity(cfg.episodes);
     let mut losses = Vec::with_capacity(cfg.episodes);

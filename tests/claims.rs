@@ -66,21 +66,29 @@ fn the_margin_is_the_student_t_interval_of_paired_differences() {
 
 #[test]
 fn failed_runs_and_unsettled_runs_are_not_ticked() {
-    let seeds = [1, 2];
-    let mut runs = Vec::new();
-    for &k in &seeds {
-        // ANNSMC far better than NNSMC on both joints, except that NNSMC seed 2 failed.
-        runs.push(report(K::Annsmc, k, [0.1, 0.1 + k as f64 * 0.01], Some([1.0, 1.0]), false));
-        runs.push(report(K::Nnsmc, k, [5.0, 5.0 + k as f64 * 0.01], None, k == 2));
-    }
+    // Four seeds, so that the three pairs left without the failed one would have a margin.
+    let seeds = [1, 2, 3, 4];
+    let make = |failed_seed: Option<u64>| {
+        let mut runs = Vec::new();
+        for &k in &seeds {
+            // ANNSMC far better than NNSMC on both joints (differences -4.9 on every seed).
+            runs.push(report(K::Annsmc, k, [0.1, 0.1 + k as f64 * 0.01], Some([1.0, 1.0]), false));
+            runs.push(report(K::Nnsmc, k, [5.0, 5.0 + k as f64 * 0.01], None, Some(k) == failed_seed));
+        }
+        runs
+    };
+    // The control: without a failed run the claim holds.
+    assert!(claims(&make(None), &seeds)[0].holds, "the margin is there without the failed run");
+    let runs = make(Some(2));
     let c = claims(&runs, &seeds);
     let ise = &c[0];
     assert!(!ise.holds, "a claim about a controller with a failed run is not ticked");
     assert_eq!(ise.numbers["failed"][1].as_u64(), Some(1));
-    // NNSMC seed 1 never settled: the settling claim is not decided, the count is recorded.
+    // NNSMC never settled on the three seeds that did not fail: the settling claim is not
+    // decided, the count is recorded.
     let settle = c.iter().find(|x| x.claim.starts_with("annsmc settles faster")).unwrap();
     assert!(!settle.holds);
-    assert_eq!(settle.numbers["never_settled"][1][0].as_u64(), Some(1));
+    assert_eq!(settle.numbers["never_settled"][1][0].as_u64(), Some(3));
 }
 
 #[test]

@@ -41,8 +41,15 @@ fn training_improves_the_held_out_fit_of_the_model_gap() {
     let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
     println!("loss per episode {:?}", w.provenance.loss_per_episode);
     assert_eq!(w.provenance.loss_per_episode.len(), 5);
-    let init = armlab::run::untrained_network(&s.training);
-    assert_eq!(init, w.initial_network(), "the file's provenance gives back the initial weights");
+    let init = w.initial_network();
+    // Training starts from exactly the weights the file's provenance gives back (what
+    // `annsmc-untrained` runs): with a step too small to change any weight, one episode
+    // returns them unchanged.
+    let still = Scenario { duration: 0.2, ..s.clone() };
+    let cfg = armlab::train::TrainingConfig { episodes: 1, learning_rate: 1e-300, ..s.training };
+    let w0 = train(&still, &cfg, &mut |_, _| {}).unwrap();
+    assert_eq!(w0.network("w0").unwrap(), w0.initial_network(), "training starts from the provenance's initial weights");
+    assert_eq!(w0.initial_network(), init, "the same initial weights for the same init seed");
     let trained = w.network("trained").unwrap();
     let held_out = Scenario { seed: 7, disturbance: 0.0, ..s.clone() };
     let (before, after) = (fit_loss(&init, &trained, &held_out), fit_loss(&trained, &trained, &held_out));
@@ -146,9 +153,10 @@ fn expectations() -> Vec<Expect> {
             file: "two_link_payload.urdf",
             rms: PAPER_RMS,
             tail: PAPER_TAIL,
-            note: "the tip payload: with the paper's eta2 = 1.5 the hidden layer saturates in the first transient and \
-                   tracking is lost (RMS ~1-2 rad); eta2 = 0.1 meets the paper's bounds (the literal run keeps the \
-                   printed constants, eta2 = 1.5)",
+            note: "the tip payload: with the paper's eta2 = 1.5 the torque clipping of the first transient (the \
+                   100 N m limit binds) winds the hidden layer's adaptation up until its units saturate, and tracking \
+                   is lost (RMS ~1-2 rad on seeds 1 and 2); with the limit lifted it tracks, and eta2 = 0.1 meets the \
+                   paper's bounds (the literal run keeps the printed constants, eta2 = 1.5)",
             eta2: Some(0.1),
             seeds: &[1],
         },

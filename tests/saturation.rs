@@ -87,3 +87,20 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
         assert_eq!(out.metrics.saturated_fraction[j], clipped[j] as f64 / 500.0);
     }
 }
+
+#[test]
+fn the_urdf_effort_limit_reaches_the_loop_through_run() {
+    // The same 3 N m arm through `run_arm` (the path every command takes): the URDF's limit,
+    // not a hand-built loop configuration, clips the command.
+    let text = common::paper_text_with("effort=\"100\"", "effort=\"3\"").replace("effort=\"100\"", "effort=\"3\"");
+    let arm = ArmDescription::from_urdf_str(&text, "effort3.urdf").unwrap();
+    assert_eq!(arm.effort(), [3.0, 3.0]);
+    let s = Scenario { duration: 1.0, ..Scenario::default() };
+    let mut c = armlab::run::build_controller(&s, None).unwrap();
+    let out = armlab::run::run_arm(&s, &arm, c.as_mut(), &armlab::run::LogOptions::default()).unwrap();
+    let m = &out.report.metrics;
+    // SMC asks for ~22 N m at the shoulder against gravity alone: clipped at 3.
+    assert_eq!(m.max_abs_tau[0], 3.0, "{:?}", m.max_abs_tau);
+    assert!(m.max_abs_tau[1] <= 3.0);
+    assert!(m.saturated_fraction[0] > 0.5, "{:?}", m.saturated_fraction);
+}

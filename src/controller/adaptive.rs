@@ -16,7 +16,8 @@
 //!   `MB2 = max(2, 1.5 |Wj0|)` from the injected weights: with `e'` alone the position error is
 //!   unobserved by the adaptation and drifts, and backprop weights of a real plant are far larger
 //!   than 1.35, so the printed bounds do not hold the injected network: the projection shrinks
-//!   and rotates it onto the bound within the first second (it does not freeze it);
+//!   and rotates Wk onto its bound within the first second (it does not freeze it), while |Wj|,
+//!   injected far outside MB2 = 2, is only kept from growing (about 9.8 for all 20 s);
 //! - literal (`annsmc-literal`): `s_err = e'` and `MB = 1.35`, `MB2 = 2` exactly as printed.
 //!
 //! Three ablations isolate the ingredients (issue 10, CONTROL.md section 9):

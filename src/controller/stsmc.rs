@@ -5,8 +5,10 @@
 //! `tau = M_n ( -f_n + q''_d - beta e' - k1 |S|^(1/2) sign(S) + v )`, `v' = -k2 sign(S)`.
 //! Under this law `S' = -k1 |S|^(1/2) sign(S) + v + zeta` (zeta: the unknown dynamics in
 //! acceleration units), and S reaches 0 in finite time when `|zeta'| <= L` and
-//! `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L` (the classical sufficient choice, Levant 1998 / Moreno &
-//! Osorio 2012). `v` is an integrator: it converges to `-zeta`.
+//! the gains are large enough for L. `k1 = 1.5 sqrt(L)`, `k2 = 1.1 L` is Levant's recommended
+//! choice (Levant 1998), validated in simulation, not a proof: the sufficient conditions
+//! (Levant's, or the Lyapunov conditions of Moreno & Osorio 2012) ask for a larger k1 for the
+//! same k2. `v` is an integrator: it converges to `-zeta`.
 
 use super::{ControlOutput, Controller, Measurement, SlidingGains};
 use crate::error::{Error, Result};
