@@ -221,7 +221,8 @@ fn main() -> anyhow::Result<()> {
     let tmp = out.join("figures");
     write_figures(&traces, &tmp)?;
     std::fs::create_dir_all(&figs)?;
-    for name in ["errors"] {
+    {
+        let name = "errors";
         std::fs::copy(tmp.join(format!("{name}.png")), figs.join(format!("{name}.png")))?;
     }
     write_signal_figure(

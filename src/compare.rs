@@ -24,6 +24,11 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// One run of the comparison: its report, and its trace when a figure needs it.
+type RunResult = Result<(RunReport, Option<crate::plot::Trace>)>;
+/// One seed's pair of values (A, B) of a measure, per joint.
+type SeedPair = (u64, [f64; 2], [f64; 2]);
+
 /// The paper's Table 1 (its own MATLAB run): ISE e1, e2 for NNSMC, ANNSMC, SMC.
 pub const PAPER_TABLE1: [(&str, [f64; 2]); 3] = [("nnsmc", [6.1398, 80.2373]), ("annsmc", [2.8940, 47.241]), ("smc", [9.6930, 108.6011])];
 /// The paper's claimed convergence-speed improvement of ANNSMC over NNSMC (joint 1, joint 2).
@@ -260,7 +265,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     let initial = weights.file.initial_network();
     let neural_runs: Vec<_> = neural.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, Some(&net), &initial)).collect();
 
-    let mut slots: Vec<Option<Result<(RunReport, Option<crate::plot::Trace>)>>> = (0..jobs.len()).map(|_| None).collect();
+    let mut slots: Vec<Option<RunResult>> = (0..jobs.len()).map(|_| None).collect();
     for (i, r) in plain.iter().zip(plain_runs).chain(neural.iter().zip(neural_runs)) {
         slots[*i] = Some(r);
     }
@@ -341,7 +346,7 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
         })
         .collect();
     let n = pairs.len();
-    let mean = |f: &dyn Fn(&(u64, [f64; 2], [f64; 2])) -> f64| if n > 0 { pairs.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
+    let mean = |f: &dyn Fn(&SeedPair) -> f64| if n > 0 { pairs.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
     let per_seed = [0, 1].map(|j| pairs.iter().map(|p| p.1[j] - p.2[j]).collect::<Vec<f64>>());
     let mean_difference = [0, 1].map(|j| mean(&|p| p.1[j] - p.2[j]));
     let ci95 = [0, 1].map(|j| {

@@ -3,6 +3,8 @@
 //! `G_n - Kp e - Ki int(e) - Kd e'` and its integral is frozen while the command is clipped;
 //! super-twisting's switching term is `M_n (-k1 |S|^(1/2) sign S + v)` with `v' = -k2 sign S`;
 //! the documented default gains are the stated rules.
+// Expected values are written out by hand, per joint.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 use armlab::controller::{Controller, CtcGains, Measurement, Pid, PidGains, Stsmc, StsmcGains};

@@ -2,6 +2,8 @@
 //! `effort="3"`), the torque the plant receives is the command clipped at the limit plus the
 //! disturbance (added after saturation, so the received torque exceeds the limit), and
 //! `saturated_fraction` counts the clipped steps.
+// Expected values are written out by hand, independently of the code under test.
+#![allow(clippy::needless_range_loop, clippy::manual_clamp)]
 
 mod common;
 use armlab::controller::Smc;

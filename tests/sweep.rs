@@ -66,7 +66,7 @@ fn rows_do_not_depend_on_threads_or_shards() {
         let r = run_shard(&spec(&dir, 2, Shard { k, n: 3 }), &|_, _| {}).unwrap();
         assert_eq!(r.rows.len(), 4);
     }
-    let merged = merge(&[dir.clone()], false).unwrap();
+    let merged = merge(std::slice::from_ref(&dir), false).unwrap();
     assert!(merged.complete() && merged.missing_shards.is_empty());
     assert_eq!(merged.rows, one);
     assert_eq!(summarise(&merged.rows), summarise(&one));
@@ -125,17 +125,17 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     for k in 1..=3 {
         run_shard(&smc_spec(&dir, Shard { k, n: 3 }, vec![1, 2]), &|_, _| {}).unwrap();
     }
-    let whole = merge(&[dir.clone()], false).unwrap();
+    let whole = merge(std::slice::from_ref(&dir), false).unwrap();
     assert_eq!(whole.rows.len(), 6);
 
     // A missing shard: the error names it, its file and its 0-based index.
     let f2 = dir.join("runs-shard-2-of-3.csv");
     let saved = std::fs::read(&f2).unwrap();
     std::fs::remove_file(&f2).unwrap();
-    let e = merge(&[dir.clone()], false).unwrap_err().to_string();
+    let e = merge(std::slice::from_ref(&dir), false).unwrap_err().to_string();
     assert!(e.contains("missing 1 of 3 shards: 2/3") && e.contains("runs-shard-2-of-3.csv") && e.contains("--shard-index 1"), "{e}");
     // --allow-partial merges what is there and the summary says what is missing.
-    let part = merge(&[dir.clone()], true).unwrap();
+    let part = merge(std::slice::from_ref(&dir), true).unwrap();
     assert_eq!(part.missing_shards, vec![Shard { k: 2, n: 3 }]);
     assert_eq!(part.rows.len(), 4);
     assert!(!part.complete());
@@ -285,7 +285,7 @@ fn two_shards_started_at_once_train_each_network_once() {
     names.sort();
     assert_eq!(names.len(), 2, "{names:?}");
     assert!(names.iter().all(|n| n.starts_with("weights-") && n.ends_with(".json")), "{names:?}");
-    let merged = merge(&[dir.clone()], false).unwrap();
+    let merged = merge(std::slice::from_ref(&dir), false).unwrap();
     assert_eq!(merged.rows.len(), 4);
     assert!(merged.rows.iter().all(|r| r.status == "ok"));
     std::fs::remove_dir_all(&dir).ok();

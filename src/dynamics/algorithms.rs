@@ -7,6 +7,8 @@
 //! # Panics
 //! When a slice's length is not the model's joint count (a programming error; user input is
 //! checked where it is read).
+// The kernels index several per-joint arrays with one index, as the algorithms are written.
+#![allow(clippy::needless_range_loop)]
 
 use super::model::{Data, Model};
 use super::spatial::{force_to_parent, motion_to_child, Force, Motion};

@@ -5,6 +5,8 @@
 //! engine's independent twin for parity tests and fast sweeps. It stands alone: the two-joint
 //! [`crate::plant::Plant`] trait is not implemented here (wiring it in comes with the n-joint
 //! controllers). Torques are held constant over a step; the step allocates nothing.
+// RK4 stages index several per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
 
 use super::algorithms::{forward_dynamics, kinetic_energy, potential_energy, NotPositiveDefinite};
 use super::model::{Data, Model};
