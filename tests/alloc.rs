@@ -10,40 +10,8 @@ use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sim::{simulate, LoopConfig, NoObserver};
 use armlab::urdf::ArmDescription;
 use nalgebra::Vector2;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // Only the simulating thread counts: the test harness's own threads allocate at times.
-    static COUNTED: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTED.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
 
 fn allocations(kind: ControllerKind, steps: usize) -> usize {
     let arm = ArmDescription::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")).unwrap();
@@ -63,11 +31,7 @@ fn allocations(kind: ControllerKind, steps: usize) -> usize {
         settle_band: s.settle_band,
         record_tape: true,
     };
-    let before = ALLOCS.load(Ordering::Relaxed);
-    COUNTED.with(|c| c.set(true));
-    let out = simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver);
-    COUNTED.with(|c| c.set(false));
-    let n = ALLOCS.load(Ordering::Relaxed) - before;
+    let (out, n) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
     assert!(out.failure.is_none());
     n
 }

@@ -6,40 +6,9 @@
 
 use armlab::chain::Chain;
 use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, potential_energy, rnea, ChainPlant, Data, Model};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static COUNTED: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTED.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn the_algorithms_and_the_plant_step_do_not_allocate() {
@@ -54,9 +23,8 @@ fn the_algorithms_and_the_plant_step_do_not_allocate() {
         let qd: Vec<f64> = (0..dof).map(|i| 0.3 - 0.1 * i as f64).collect();
         let tau: Vec<f64> = (0..dof).map(|i| 1.0 + i as f64).collect();
         plant.set_state(&q, &qd);
-        let before = ALLOCS.load(Ordering::Relaxed);
-        COUNTED.with(|c| c.set(true));
-        for _ in 0..1000 {
+        let ((), n) = counting_alloc::counted(|| {
+            for _ in 0..1000 {
             black_box(rnea(&model, &mut data, &q, &qd, &tau)[0]);
             black_box(crba(&model, &mut data, &q)[(0, 0)]);
             black_box(bias(&model, &mut data, &q, &qd)[0]);
@@ -64,9 +32,8 @@ fn the_algorithms_and_the_plant_step_do_not_allocate() {
             black_box(forward_dynamics(&model, &mut data, &q, &qd, &tau).map(|a| a[0]).unwrap_or(f64::NAN));
             black_box(kinetic_energy(&model, &mut data, &q, &qd) + potential_energy(&model, &mut data, &q));
             black_box(plant.step(&tau).is_ok());
-        }
-        COUNTED.with(|c| c.set(false));
-        let n = ALLOCS.load(Ordering::Relaxed) - before;
+            }
+        });
         assert_eq!(n, 0, "{file}: {n} allocations in 1000 calls of each algorithm and plant step");
     }
 }
