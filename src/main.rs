@@ -654,6 +654,11 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
 fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
     use armlab::sweep::{Action, Shard};
     let base = a.scenario.resolve()?;
+    if let Some(w) = &base.weights {
+        // A sweep trains each plant's network itself (cached by hash, once across shards);
+        // ignoring a given file silently would mislead.
+        bail!("--weights {}: a sweep does not take a weights file: it trains each plant's network once and caches it in <out>/cache/ (use `armlab compare --weights` for a fixed network)", w.display());
+    }
     let shard = match (&a.shard, &a.shard_index, &a.shard_count) {
         (Some(t), _, _) => Shard::parse(t)?,
         (None, Some(i), Some(n)) => Shard::from_index(i, n, ("--shard-index", "--shard-count"))?,

@@ -69,6 +69,7 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
         (&["compare", "--seeds", "0", "--no-logs", "--out", "/tmp/armlab-cli-seeds0"], "`seeds` = 0"),
         (&["run", "--log-every", "0", "--no-log"], "`log_every` = 0"),
         (&["run", "--controller", "annsmc", "--weights", "nowhere.json", "--no-log"], "nowhere.json"),
+        (&["sweep", "--weights", "w.json", "--seeds", "1", "--out", "/tmp/armlab-cli-sweep-weights"], "a sweep does not take a weights file"),
     ];
     for (args, needle) in cases {
         let out = armlab(args);
