@@ -5,11 +5,14 @@
 //! rigid-body model (eq. 1 with the URDF's own parameters and friction), for parity tests and fast
 //! controller tests. Neither imports a controller. Both apply what they are given as joint torques
 //! held constant over one step (zero-order hold); saturation and disturbance are the loop's job.
+//! [`ChainRapierPlant`] is the engine for any serial chain (issue 11), not yet behind the trait.
 
 mod analytic;
+mod chain_rapier;
 mod rapier;
 
 pub use analytic::AnalyticPlant;
+pub use chain_rapier::ChainRapierPlant;
 pub use rapier::{RapierPlant, DEFAULT_SOLVER_ITERATIONS};
 
 use crate::error::{Error, Result};

@@ -1,0 +1,222 @@
+//! The true plant of any serial chain (issue 11, first step): the rapier3d multibody that
+//! rapier3d-urdf builds from the whole URDF, driven and read through the joints of a
+//! [`Chain`], in the chain's order. The same recipe as the two-link [`super::RapierPlant`]
+//! (PLANT.md): no colliders, a fixed root, mass properties merged before the first step, the
+//! URDF's damping and dry friction written over rapier's defaults, and a joint effort applied as
+//! equal and opposite body torques (revolute) or forces (prismatic) along the joint's world
+//! axis. Fixed joints stay in the engine as locked links (the chain welds them; the dynamics
+//! are the same). Movable joints the chain welds (a gripper off the chain) are not supported
+//! here yet: such a URDF is refused with the joints named.
+//!
+//! rapier3d-urdf 0.36.1 reads an `<inertial>`'s origin translation but not its `rpy`
+//! (`urdf_to_rigid_body`: the tensor is taken as given in the link frame). Real descriptions
+//! rotate their inertial frames (UR5's upper arm and forearm: rpy = 0 pi/2 0), which made the
+//! engine's M differ from the URDF's by 15%. [`inertias_in_link_frames`] rotates each tensor
+//! into its link frame (R I R^T, the URDF semantics) before the loader sees it.
+//!
+//! Not yet wired into the closed loop (whose `Plant` trait is two-joint today); the parity
+//! tests (`tests/chain_engine_parity.rs`) compare it with the recursive algorithms.
+
+use crate::chain::{Chain, ChainJointKind};
+use crate::error::{Error, Result};
+use nalgebra::DMatrix;
+use rapier3d::prelude::*;
+use rapier3d_urdf::{urdf_rs, UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+
+/// Rotates every link's inertia tensor from its `<inertial><origin rpy>` frame into the link
+/// frame (`I_link = R I R^T`, R = Rz(yaw) Ry(pitch) Rx(roll)) and zeroes the rpy, so that a
+/// loader that ignores the rpy reads the same body. The centre of mass is unchanged.
+pub fn inertias_in_link_frames(robot: &mut urdf_rs::Robot) {
+    for link in &mut robot.links {
+        let inertial = &mut link.inertial;
+        let [r, p, y] = inertial.origin.rpy.0;
+        if r == 0.0 && p == 0.0 && y == 0.0 {
+            continue;
+        }
+        let rot = nalgebra::Rotation3::from_euler_angles(r, p, y);
+        let i = &inertial.inertia;
+        let tensor = nalgebra::Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let t = rot.matrix() * tensor * rot.matrix().transpose();
+        inertial.inertia = urdf_rs::Inertia { ixx: t[(0, 0)], ixy: t[(0, 1)], ixz: t[(0, 2)], iyy: t[(1, 1)], iyz: t[(1, 2)], izz: t[(2, 2)] };
+        inertial.origin.rpy = urdf_rs::Vec3([0.0, 0.0, 0.0]);
+    }
+}
+
+/// One chain joint as the engine sees it.
+#[derive(Debug, Clone, Copy)]
+struct EngineJoint {
+    parent: RigidBodyHandle,
+    child: RigidBodyHandle,
+    link: usize,
+    dof: usize,
+    /// The joint axis in the child link's frame (= the joint frame).
+    axis: Vector,
+    prismatic: bool,
+}
+
+/// rapier3d multibody of a serial chain.
+pub struct ChainRapierPlant {
+    world: PhysicsWorld,
+    joints: Vec<EngineJoint>,
+    handle: MultibodyJointHandle,
+    /// Scratch for displacements (engine DoF order).
+    disp: Vec<Real>,
+}
+
+impl ChainRapierPlant {
+    /// Builds the engine from the URDF text the chain was read from, stepping at `dt` (s) with
+    /// `solver_iterations` (rapier integrates once per iteration).
+    pub fn new(urdf_text: &str, chain: &Chain, dt: f64, solver_iterations: usize) -> Result<Self> {
+        let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
+        let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
+        inertias_in_link_frames(&mut robot);
+        let options = UrdfLoaderOptions {
+            create_colliders_from_collision_shapes: false,
+            create_colliders_from_visual_shapes: false,
+            apply_imported_mass_props: true,
+            make_roots_fixed: true,
+            squeeze_empty_fixed_links: false,
+            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+            ..Default::default()
+        };
+        let urdf_robot = UrdfRobot::from_robot(&robot, options, std::path::Path::new("."));
+        let urdf_index: Vec<usize> = urdf_robot.joints.iter().map(|j| j.urdf_joint_index).collect();
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -(crate::model::GRAVITY as Real));
+        world.integration_parameters.dt = dt as Real;
+        world.integration_parameters.num_solver_iterations = solver_iterations.max(1);
+        let handles = urdf_robot.insert_using_multibody_joints(
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.multibody_joints,
+            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        );
+        let mut found = Vec::with_capacity(chain.dof());
+        for j in &chain.joints {
+            let pos = urdf_index
+                .iter()
+                .position(|&i| robot.joints.get(i).is_some_and(|r| r.name == j.name))
+                .ok_or_else(|| engine_err(format!("joint '{}' was not created by the loader", j.name)))?;
+            let h = &handles.joints[pos];
+            let mb = h.joint.ok_or_else(|| engine_err(format!("joint '{}' is not a multibody joint", j.name)))?;
+            found.push((h.link1, h.link2, mb, j.axis, matches!(j.kind, ChainJointKind::Prismatic { .. })));
+        }
+        let handle = found.first().map(|f| f.2).ok_or_else(|| engine_err("the chain has no joint".into()))?;
+        let body_handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
+        for h in body_handles {
+            if let Some(rb) = world.bodies.get_mut(h) {
+                rb.recompute_mass_properties_from_colliders(&world.colliders);
+            }
+        }
+        let (mb, _) = world.multibody_joints.get_mut(handle).ok_or_else(|| engine_err("multibody missing".into()))?;
+        mb.forward_kinematics(&world.bodies, true);
+        mb.update_rigid_bodies(&mut world.bodies, true);
+        if mb.ndofs() != chain.dof() {
+            return Err(engine_err(format!(
+                "the engine built {} degrees of freedom for a chain of {} (movable joints off the chain are not welded in the engine yet; locked: {:?})",
+                mb.ndofs(),
+                chain.dof(),
+                chain.locked
+            )));
+        }
+        let mut joints = Vec::with_capacity(found.len());
+        for (parent, child, jh, axis, prismatic) in &found {
+            let (_, link) = world.multibody_joints.get(*jh).ok_or_else(|| engine_err("joint handle lost".into()))?;
+            let (mb, _) = world.multibody_joints.get(handle).ok_or_else(|| engine_err("multibody lost".into()))?;
+            let dof = mb.link(link).map(|l| l.assembly_id()).ok_or_else(|| engine_err("link lost".into()))?;
+            joints.push(EngineJoint {
+                parent: *parent,
+                child: *child,
+                link,
+                dof,
+                axis: Vector::new(axis.x as Real, axis.y as Real, axis.z as Real),
+                prismatic: *prismatic,
+            });
+        }
+        let (mb, _) = world.multibody_joints.get_mut(handle).ok_or_else(|| engine_err("multibody lost".into()))?;
+        // Overwrite the whole vectors: rapier's default damping must not leak in.
+        mb.damping_mut().fill(0.0);
+        mb.frictions_mut().fill(0.0);
+        for (e, j) in joints.iter().zip(&chain.joints) {
+            mb.damping_mut()[e.dof] = j.damping as Real;
+            mb.frictions_mut()[e.dof] = j.friction as Real;
+        }
+        let n = chain.dof();
+        Ok(ChainRapierPlant { world, joints, handle, disp: vec![0.0; n] })
+    }
+
+    fn multibody(&self) -> Option<&Multibody> {
+        self.world.multibody_joints.get(self.handle).map(|(mb, _)| mb)
+    }
+
+    /// The joint positions (rad or m) and velocities, in the chain's order.
+    pub fn state(&self, q: &mut [f64], qd: &mut [f64]) {
+        let Some(mb) = self.multibody() else { return };
+        let v = mb.generalized_velocity();
+        for (i, j) in self.joints.iter().enumerate() {
+            // The joint frame's X is the URDF axis: angular X for a revolute joint, linear X
+            // for a prismatic one.
+            let k = if j.prismatic { 0 } else { 3 };
+            q[i] = mb.link(j.link).map_or(f64::NAN, |l| l.joint().coords()[k] as f64);
+            qd[i] = v[j.dof] as f64;
+        }
+    }
+
+    /// Sets the joint positions and velocities (chain order).
+    pub fn set_state(&mut self, q: &[f64], qd: &[f64]) {
+        let n = self.joints.len();
+        let (mut now_q, mut now_qd) = (vec![0.0; n], vec![0.0; n]);
+        self.state(&mut now_q, &mut now_qd);
+        for (i, j) in self.joints.iter().enumerate() {
+            self.disp[j.dof] = (q[i] - now_q[i]) as Real;
+        }
+        let world = &mut self.world;
+        if let Some((mb, _)) = world.multibody_joints.get_mut(self.handle) {
+            mb.apply_displacements(&self.disp);
+            for (i, j) in self.joints.iter().enumerate() {
+                mb.generalized_velocity_mut()[j.dof] = qd[i] as Real;
+            }
+            mb.forward_kinematics(&world.bodies, false);
+            mb.update_rigid_bodies(&mut world.bodies, true);
+        }
+    }
+
+    /// The engine's joint-space inertia at the current configuration (chain order).
+    pub fn mass_matrix(&mut self) -> Option<DMatrix<f64>> {
+        let world = &mut self.world;
+        let (mb, _) = world.multibody_joints.get_mut(self.handle)?;
+        mb.dof_inverse_inertia(&world.bodies);
+        let minv = mb.inv_augmented_mass().clone().try_inverse()?;
+        let n = self.joints.len();
+        let m = DMatrix::from_fn(n, n, |r, c| minv[(self.joints[r].dof, self.joints[c].dof)] as f64);
+        m.try_inverse()
+    }
+
+    /// One engine step under joint efforts `tau` (N m or N, chain order), held over the step.
+    pub fn step(&mut self, tau: &[f64]) {
+        for j in &self.joints {
+            for h in [j.parent, j.child] {
+                if let Some(rb) = self.world.bodies.get_mut(h) {
+                    rb.reset_torques(false);
+                    rb.reset_forces(false);
+                }
+            }
+        }
+        for (i, j) in self.joints.iter().enumerate() {
+            let (axis_world, at) = match self.world.bodies.get(j.child) {
+                Some(rb) => (*rb.rotation() * j.axis, rb.center_of_mass()),
+                None => continue,
+            };
+            let f = axis_world * (tau[i] as Real);
+            // A prismatic pair acts at one point (the child's centre of mass), so it adds no
+            // moment about the joints upstream; a revolute pair is a couple.
+            if let Some(rb) = self.world.bodies.get_mut(j.child) {
+                if j.prismatic { rb.add_force(f, true) } else { rb.add_torque(f, true) }
+            }
+            if let Some(rb) = self.world.bodies.get_mut(j.parent) {
+                if j.prismatic { rb.add_force_at_point(-f, at, true) } else { rb.add_torque(-f, true) }
+            }
+        }
+        self.world.step();
+    }
+}
