@@ -1,5 +1,6 @@
-//! rapier's multibody step on a bare serial chain, as armlab builds its plant (rapier3d-urdf,
-//! fixed root, no colliders), for profiling the engine's cost by DoF count (issue 12).
+//! rapier's multibody step on a bare serial chain, loaded as armlab loads its plants
+//! (`armlab::plant::engine::load`: rapier3d-urdf, fixed root, no colliders), for profiling the
+//! engine's cost by DoF count (issue 12).
 //!
 //! `cargo run --release --example engine_profile -- DOF ITERATIONS LIMITS STEPS`
 //! e.g. `... -- 7 6 on 20000`. It prints the median cost per step of 5 repeats. The chain has
@@ -8,7 +9,6 @@
 //! Run it under `valgrind --tool=callgrind` to see where the step spends its instructions.
 
 use rapier3d::prelude::*;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::time::Instant;
 
 fn chain_urdf(dof: usize, limits: bool) -> String {
@@ -34,28 +34,12 @@ fn chain_urdf(dof: usize, limits: bool) -> String {
 
 fn build(dof: usize, iterations: usize, limits: bool) -> PhysicsWorld {
     let robot = rapier3d_urdf::urdf_rs::read_from_string(&chain_urdf(dof, limits)).expect("chain URDF");
-    let options = UrdfLoaderOptions {
-        create_colliders_from_collision_shapes: false,
-        create_colliders_from_visual_shapes: false,
-        apply_imported_mass_props: true,
-        make_roots_fixed: true,
-        squeeze_empty_fixed_links: false,
-        rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
-        ..Default::default()
-    };
-    let urdf_robot = UrdfRobot::from_robot(&robot, options, std::path::Path::new("."));
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -9.81);
-    world.integration_parameters.dt = 1e-3;
-    world.integration_parameters.num_solver_iterations = iterations;
-    let handles = urdf_robot.insert_using_multibody_joints(
-        &mut world.bodies,
-        &mut world.colliders,
-        &mut world.multibody_joints,
-        UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-    );
+    // armlab's own loading (no colliders, fixed root, mass properties merged).
+    let engine = armlab::plant::engine::load(&robot, std::path::Path::new("."), 1e-3, iterations);
+    let first = engine.joints.first().and_then(|(_, h)| h.joint);
+    let mut world = engine.world;
     // Bend every joint a little so that the chain swings.
-    if let Some(h) = handles.joints.first().and_then(|j| j.joint) {
+    if let Some(h) = first {
         world.step();
         if let Some((mb, _)) = world.multibody_joints.get_mut(h) {
             let disp: Vec<Real> = (0..mb.ndofs()).map(|k| 0.3 * if k % 2 == 0 { 1.0 } else { -1.0 }).collect();

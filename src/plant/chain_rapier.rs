@@ -1,18 +1,16 @@
 //! The true plant of any serial chain (issue 11, first step): the rapier3d multibody that
 //! rapier3d-urdf builds from the whole URDF, driven and read through the joints of a
 //! [`Chain`], in the chain's order. The same recipe as the two-link [`super::RapierPlant`]
-//! (PLANT.md): no colliders, a fixed root, mass properties merged before the first step, the
-//! URDF's damping and dry friction written over rapier's defaults, and a joint effort applied as
+//! (PLANT.md), loaded by the same `engine::load`: no colliders, a fixed root, mass properties
+//! merged before the first step; then the URDF's damping and dry friction written over rapier's
+//! defaults, and a joint effort applied as
 //! equal and opposite body torques (revolute) or forces (prismatic) along the joint's world
 //! axis. Fixed joints stay in the engine as locked links (the chain welds them; the dynamics
 //! are the same). Movable joints the chain welds (a gripper off the chain) are not supported
 //! here yet: such a URDF is refused with the joints named.
 //!
-//! rapier3d-urdf 0.36.1 reads an `<inertial>`'s origin translation but not its `rpy`
-//! (`urdf_to_rigid_body`: the tensor is taken as given in the link frame). Real descriptions
-//! rotate their inertial frames (UR5's upper arm and forearm: rpy = 0 pi/2 0), which made the
-//! engine's M differ from the URDF's by 15%. [`inertias_in_link_frames`] rotates each tensor
-//! into its link frame (R I R^T, the URDF semantics) before the loader sees it.
+//! Inertias are rotated into their link frames before loading (`engine::inertias_in_link_frames`:
+//! rapier3d-urdf ignores an inertial's rpy).
 //!
 //! Not yet wired into the closed loop (whose `Plant` trait is two-joint today); the parity
 //! tests (`tests/chain_engine_parity.rs`) compare it with the recursive algorithms.
@@ -21,26 +19,7 @@ use crate::chain::{Chain, ChainJointKind};
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use rapier3d::prelude::*;
-use rapier3d_urdf::{urdf_rs, UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
-
-/// Rotates every link's inertia tensor from its `<inertial><origin rpy>` frame into the link
-/// frame (`I_link = R I R^T`, R = Rz(yaw) Ry(pitch) Rx(roll)) and zeroes the rpy, so that a
-/// loader that ignores the rpy reads the same body. The centre of mass is unchanged.
-pub fn inertias_in_link_frames(robot: &mut urdf_rs::Robot) {
-    for link in &mut robot.links {
-        let inertial = &mut link.inertial;
-        let [r, p, y] = inertial.origin.rpy.0;
-        if r == 0.0 && p == 0.0 && y == 0.0 {
-            continue;
-        }
-        let rot = nalgebra::Rotation3::from_euler_angles(r, p, y);
-        let i = &inertial.inertia;
-        let tensor = nalgebra::Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-        let t = rot.matrix() * tensor * rot.matrix().transpose();
-        inertial.inertia = urdf_rs::Inertia { ixx: t[(0, 0)], ixy: t[(0, 1)], ixz: t[(0, 2)], iyy: t[(1, 1)], iyz: t[(1, 2)], izz: t[(2, 2)] };
-        inertial.origin.rpy = urdf_rs::Vec3([0.0, 0.0, 0.0]);
-    }
-}
+use rapier3d_urdf::urdf_rs;
 
 /// One chain joint as the engine sees it.
 #[derive(Debug, Clone, Copy)]
@@ -68,46 +47,18 @@ impl ChainRapierPlant {
     /// `solver_iterations` (rapier integrates once per iteration).
     pub fn new(urdf_text: &str, chain: &Chain, dt: f64, solver_iterations: usize) -> Result<Self> {
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
-        let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
-        inertias_in_link_frames(&mut robot);
-        let options = UrdfLoaderOptions {
-            create_colliders_from_collision_shapes: false,
-            create_colliders_from_visual_shapes: false,
-            apply_imported_mass_props: true,
-            make_roots_fixed: true,
-            squeeze_empty_fixed_links: false,
-            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
-            ..Default::default()
-        };
-        let urdf_robot = UrdfRobot::from_robot(&robot, options, std::path::Path::new("."));
-        let urdf_index: Vec<usize> = urdf_robot.joints.iter().map(|j| j.urdf_joint_index).collect();
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -(crate::model::GRAVITY as Real));
-        world.integration_parameters.dt = dt as Real;
-        world.integration_parameters.num_solver_iterations = solver_iterations.max(1);
-        let handles = urdf_robot.insert_using_multibody_joints(
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
+        let robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
+        let engine = super::engine::load(&robot, std::path::Path::new("."), dt, solver_iterations);
         let mut found = Vec::with_capacity(chain.dof());
         for j in &chain.joints {
-            let pos = urdf_index
-                .iter()
-                .position(|&i| robot.joints.get(i).is_some_and(|r| r.name == j.name))
+            let (parent, child, mb) = engine
+                .joint(&robot, &j.name)
                 .ok_or_else(|| engine_err(format!("joint '{}' was not created by the loader", j.name)))?;
-            let h = &handles.joints[pos];
-            let mb = h.joint.ok_or_else(|| engine_err(format!("joint '{}' is not a multibody joint", j.name)))?;
-            found.push((h.link1, h.link2, mb, j.axis, matches!(j.kind, ChainJointKind::Prismatic { .. })));
+            let mb = mb.ok_or_else(|| engine_err(format!("joint '{}' is not a multibody joint", j.name)))?;
+            found.push((parent, child, mb, j.axis, matches!(j.kind, ChainJointKind::Prismatic { .. })));
         }
         let handle = found.first().map(|f| f.2).ok_or_else(|| engine_err("the chain has no joint".into()))?;
-        let body_handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
-        for h in body_handles {
-            if let Some(rb) = world.bodies.get_mut(h) {
-                rb.recompute_mass_properties_from_colliders(&world.colliders);
-            }
-        }
+        let mut world = engine.world;
         let (mb, _) = world.multibody_joints.get_mut(handle).ok_or_else(|| engine_err("multibody missing".into()))?;
         mb.forward_kinematics(&world.bodies, true);
         mb.update_rigid_bodies(&mut world.bodies, true);

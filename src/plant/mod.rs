@@ -9,6 +9,7 @@
 
 mod analytic;
 mod chain_rapier;
+pub mod engine;
 mod rapier;
 
 pub use analytic::AnalyticPlant;

@@ -1,5 +1,6 @@
 //! The true plant: a rapier3d reduced-coordinate multibody built from the URDF by rapier3d-urdf.
-//! The only file in armlab that touches rapier (f32 inside; f64 at the boundary).
+//! rapier is touched only inside `plant/` (f32 inside; f64 at the boundary); the loading is
+//! shared with the chain plant (`engine.rs`).
 //!
 //! What the loader ignores we apply ourselves (PLANT.md): `<dynamics damping>` goes to
 //! `Multibody::damping_mut` (overwriting rapier's default 0.1 per angular DoF, which would be
@@ -16,7 +17,6 @@ use crate::error::{Error, Result};
 use crate::urdf::ArmDescription;
 use nalgebra::{Matrix2, Vector2};
 use rapier3d::prelude::*;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
 /// Solver iterations per step. rapier integrates once per solver iteration (substeps), so the
 /// open-loop error against RK4 falls as 1/iterations: measured on the ideal arm over 2 s at
@@ -55,53 +55,17 @@ impl RapierPlant {
             file: arm.source.clone(),
             reason,
         };
-        let options = UrdfLoaderOptions {
-            // The arm never touches anything: no colliders, so no broad/narrow phase work.
-            create_colliders_from_collision_shapes: false,
-            create_colliders_from_visual_shapes: false,
-            apply_imported_mass_props: true,
-            make_roots_fixed: true,
-            squeeze_empty_fixed_links: false,
-            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
-            ..Default::default()
-        };
-        let urdf_robot = UrdfRobot::from_robot(&arm.robot, options, &arm.mesh_dir);
-        // The loader's joint order follows `robot.joints`; remember which URDF joint each is.
-        let urdf_index: Vec<usize> = urdf_robot.joints.iter().map(|j| j.urdf_joint_index).collect();
-
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -(crate::model::GRAVITY as Real));
-        world.integration_parameters.dt = dt as Real;
-        world.integration_parameters.num_solver_iterations = DEFAULT_SOLVER_ITERATIONS;
-        let handles = urdf_robot.insert_using_multibody_joints(
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
-
+        let engine = super::engine::load(&arm.robot, &arm.mesh_dir, dt, DEFAULT_SOLVER_ITERATIONS);
         let mut found = Vec::with_capacity(2);
         for desc in &arm.joints {
-            let pos = urdf_index
-                .iter()
-                .position(|&i| arm.robot.joints[i].name == desc.name)
+            let (parent, child, mb_handle) = engine
+                .joint(&arm.robot, &desc.name)
                 .ok_or_else(|| engine_err(format!("joint '{}' was not created by the loader", desc.name)))?;
-            let h = &handles.joints[pos];
-            let mb_handle = h
-                .joint
-                .ok_or_else(|| engine_err(format!("joint '{}' is not a multibody joint", desc.name)))?;
-            found.push((h.link1, h.link2, mb_handle, desc.axis));
+            let mb_handle = mb_handle.ok_or_else(|| engine_err(format!("joint '{}' is not a multibody joint", desc.name)))?;
+            found.push((parent, child, mb_handle, desc.axis));
         }
         let handle = found[0].2;
-
-        // Mass properties live in the bodies' `additional_mass_properties` until the first step
-        // merges them; merge them now so that the engine's M is right before any step.
-        let body_handles: Vec<RigidBodyHandle> = world.bodies.iter().map(|(h, _)| h).collect();
-        for h in body_handles {
-            if let Some(rb) = world.bodies.get_mut(h) {
-                rb.recompute_mass_properties_from_colliders(&world.colliders);
-            }
-        }
+        let mut world = engine.world;
 
         // Collapse the fixed root to 0 DoFs without advancing the dynamics, then index DoFs.
         let (mb, _) = world
