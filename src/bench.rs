@@ -13,12 +13,10 @@
 use crate::compare::{compare, CompareOptions};
 use crate::controller::Network;
 use crate::error::Result;
-use crate::plant::{JointState, PlantKind};
-use crate::run::{build_controller, run_arm, LogOptions};
+use crate::run::{LogOptions, Setup};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sweep::{run_sweep, Shard, SweepSpec};
-use crate::urdf::ArmDescription;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;
 
@@ -75,37 +73,66 @@ pub fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-/// Measures everything on scenario `s` (its URDF), `repeats` times each; files go to `scratch`.
-pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchReport> {
-    let arm = ArmDescription::from_file(&s.urdf)?;
+/// The per-step figures of one arm (`N` joints) under `s`: the plant step alone, the closed loop
+/// (ANNSMC with a random network) without and with the MCAP log, and the whole run with the
+/// log; `repeats` times each, medians.
+pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
     let steps = s.steps();
-    let net = Network::random(1, 0.5, 0.5);
-    let ann = Scenario { controller: ControllerKind::Annsmc, ..s.clone() };
+    let ann = setup.with_controller(ControllerKind::Annsmc);
+    let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
     let log_path = scratch.join("armlab-bench.mcap");
-    let (mut plant_us, mut loop_us, mut logged_us, mut paper_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut plant_us, mut loop_us, mut logged_us, mut run_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let effort = setup.effort;
     for _ in 0..repeats.max(1) {
-        let mut plant = PlantKind::Rapier.build(&arm, s.dt, s.solver_iterations)?;
-        plant.set_state(&JointState::default());
+        let mut plant = setup.plant()?;
+        plant.set_state(&setup.initial);
+        // A smooth command within the efforts (a fifth and a thirtieth of them), not a constant.
         let (t, _) = time(|| {
             for k in 0..steps {
                 let t = k as f64 * s.dt;
-                plant.step(&Vector2::new(20.0 * t.cos(), 3.0 * (2.0 * t).sin()));
+                let tau = SVector::<f64, N>::from_fn(|i, _| effort[i] * if i % 2 == 0 { 0.2 * t.cos() } else { 0.03 * (2.0 * t).sin() });
+                plant.step(&tau);
             }
             Ok(())
         })?;
         plant_us.push(t * 1e6 / steps as f64);
 
-        let mut c = build_controller(&ann, Some(&net))?;
-        let (t, _) = time(|| run_arm(&ann, &arm, c.as_mut(), &LogOptions::default()))?;
+        let mut c = ann.controller(Some(&net), &net)?;
+        let (t, _) = time(|| ann.run(c.as_mut(), &LogOptions::default()))?;
         loop_us.push(t * 1e6 / steps as f64);
 
-        let mut c = build_controller(&ann, Some(&net))?;
+        let mut c = ann.controller(Some(&net), &net)?;
         let log = LogOptions { mcap: Some(log_path.clone()), force: true, ..Default::default() };
-        let (t, _) = time(|| run_arm(&ann, &arm, c.as_mut(), &log))?;
+        let (t, _) = time(|| ann.run(c.as_mut(), &log))?;
         logged_us.push(t * 1e6 / steps as f64);
-        paper_s.push(t);
+        run_s.push(t);
     }
     std::fs::remove_file(&log_path).ok();
+    Ok([
+        figure(&format!("plant step ({}, alone)", s.plant.as_str()), "us", plant_us),
+        figure("closed-loop step, annsmc, no log", "us", loop_us),
+        figure("closed-loop step, annsmc, MCAP log", "us", logged_us),
+        figure(&format!("{} s run end to end (annsmc, MCAP log)", s.duration), "s", run_s),
+    ])
+}
+
+/// Measures everything on scenario `s` (its URDF), `repeats` times each; files go to `scratch`.
+/// The sweep and comparison figures are the paper's job and are measured on the paper's family
+/// only.
+pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchReport> {
+    let arm = crate::run::load_arm(s)?;
+    let paper_family = arm.is_paper_family();
+    let n = arm.dof();
+    let [plant, bare, logged, run20] = crate::with_dof!(n, N => arm_figures::<N>(s, &Setup::<N>::new(s, arm)?, repeats, scratch))?;
+    let ratio = logged.median / plant.median;
+    let mut targets = vec![
+        Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },
+        Target { what: format!("{} s run wall time (s)", s.duration), value: run20.median, limit: "<= 0.2".into(), met: run20.median <= 0.2 },
+    ];
+    let mut figures = vec![plant, bare, logged, run20];
+    if !paper_family {
+        return Ok(BenchReport { figures, targets });
+    }
 
     // Sweep throughput: 8 runs of 5 s (SMC and ANNSMC), weights cached beforehand.
     let mut throughput = Vec::new();
@@ -139,20 +166,12 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     std::fs::remove_dir_all(&out_dir).ok();
     let rss = peak_rss_mb().unwrap_or(f64::NAN);
 
-    let plant = figure("plant step (rapier, alone)", "us", plant_us);
-    let bare = figure("closed-loop step, annsmc, no log", "us", loop_us);
-    let logged = figure("closed-loop step, annsmc, MCAP log", "us", logged_us);
-    let run20 = figure(&format!("{} s paper run end to end (annsmc, MCAP log)", s.duration), "s", paper_s);
-    let ratio = logged.median / plant.median;
     let speedup = throughput[1].median / throughput[0].median;
-    let targets = vec![
-        Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },
-        Target { what: format!("{} s paper run wall time (s)", s.duration), value: run20.median, limit: "<= 0.2".into(), met: run20.median <= 0.2 },
+    targets.extend([
         Target { what: "sweep throughput, 2 workers / 1 worker".into(), value: speedup, limit: ">= 1.7".into(), met: speedup >= 1.7 },
         Target { what: "paper comparison wall time (s)".into(), value: compare_s, limit: "<= 5".into(), met: compare_s <= 5.0 },
         Target { what: "peak memory of this process (MB)".into(), value: rss, limit: "<= 200".into(), met: rss <= 200.0 },
-    ];
-    let mut figures = vec![plant, bare, logged, run20];
+    ]);
     figures.extend(throughput);
     figures.push(figure(&format!("comparison (train, {} runs, logs, figures)", ControllerKind::ALL.len() * 3), "s", vec![compare_s]));
     Ok(BenchReport { figures, targets })

@@ -14,12 +14,12 @@
 //! the network trains); results are collected in job order, so the report does not depend on
 //! the number of threads.
 
+use crate::controller::Network;
 use crate::error::{Error, Result};
 use crate::metrics;
-use crate::run::{build_controller_from, run_arm, LogOptions, RunReport};
+use crate::run::{LogOptions, RunReport, Setup};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::train::{train, WeightsFile};
-use crate::urdf::ArmDescription;
+use crate::train::{train_setup, WeightsFile};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -27,7 +27,7 @@ use std::time::Instant;
 /// One run of the comparison: its report, and its trace when a figure needs it.
 type RunResult = Result<(RunReport, Option<crate::plot::Trace>)>;
 /// One seed's pair of values (A, B) of a measure, per joint.
-type SeedPair = (u64, [f64; 2], [f64; 2]);
+type SeedPair = (u64, Vec<f64>, Vec<f64>);
 
 /// The paper's Table 1 (its own MATLAB run): ISE e1, e2 for NNSMC, ANNSMC, SMC.
 pub const PAPER_TABLE1: [(&str, [f64; 2]); 3] = [("nnsmc", [6.1398, 80.2373]), ("annsmc", [2.8940, 47.241]), ("smc", [9.6930, 108.6011])];
@@ -50,18 +50,18 @@ pub struct CompareOptions {
 }
 
 /// Mean and sample standard deviation per joint.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stat {
-    pub mean: [f64; 2],
-    pub std: [f64; 2],
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
 }
 
 impl Stat {
-    fn of(values: &[[f64; 2]]) -> Self {
+    fn of(values: &[Vec<f64>], joints: usize) -> Self {
         let n = values.len().max(1) as f64;
-        let mut mean = [0.0; 2];
-        let mut std = [0.0; 2];
-        for j in 0..2 {
+        let mut mean = vec![0.0; joints];
+        let mut std = vec![0.0; joints];
+        for j in 0..joints {
             mean[j] = values.iter().map(|v| v[j]).sum::<f64>() / n;
             std[j] = if values.len() > 1 {
                 (values.iter().map(|v| (v[j] - mean[j]).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
@@ -83,7 +83,7 @@ pub struct ControllerSummary {
     /// settling time never happened (shown as `> T`; the settling statistics then cover no
     /// meaningful value).
     #[serde(default)]
-    pub never_settled: [usize; 2],
+    pub never_settled: Vec<usize>,
     pub ise: Stat,
     pub settle_s: Stat,
     pub rms_late: Stat,
@@ -124,24 +124,34 @@ pub struct PairedDifference {
     pub measure: String,
     pub seeds: Vec<u64>,
     /// Per joint, per seed (in `seeds` order).
-    pub per_seed: [Vec<f64>; 2],
-    pub mean_a: [f64; 2],
-    pub mean_b: [f64; 2],
-    pub mean_difference: [f64; 2],
+    pub per_seed: Vec<Vec<f64>>,
+    pub mean_a: Vec<f64>,
+    pub mean_b: Vec<f64>,
+    pub mean_difference: Vec<f64>,
     /// Student-t 95% interval of the mean difference, `[low, high]` per joint (NaN with one
     /// seed).
-    pub ci95: [[f64; 2]; 2],
+    pub ci95: Vec<[f64; 2]>,
     /// Failed runs of A and of B.
     pub failed: [usize; 2],
     /// Completed runs that never settled, of A and of B, per joint (settling only).
-    pub never_settled: [[usize; 2]; 2],
+    pub never_settled: [Vec<usize>; 2],
 }
 
 impl PairedDifference {
+    /// Joints.
+    pub fn joints(&self) -> usize {
+        self.mean_a.len()
+    }
+
     /// Whether A is below B on joint `j` with the margin: the interval's upper end below zero,
     /// no failed run, and (for settling) every run settled.
     pub fn a_below(&self, j: usize) -> bool {
         self.failed == [0, 0] && self.never_settled[0][j] == 0 && self.never_settled[1][j] == 0 && self.ci95[j][1] < 0.0
+    }
+
+    /// Whether A is below B on every joint.
+    pub fn a_below_everywhere(&self) -> bool {
+        self.joints() > 0 && (0..self.joints()).all(|j| self.a_below(j))
     }
 }
 
@@ -155,9 +165,9 @@ pub struct CompareReport {
     pub weights: WeightsRef,
     pub summary: Vec<ControllerSummary>,
     /// `(settle_nnsmc - settle_annsmc) / settle_nnsmc` of the mean settling times, per joint.
-    pub annsmc_vs_nnsmc_settling_improvement: [Option<f64>; 2],
+    pub annsmc_vs_nnsmc_settling_improvement: Vec<Option<f64>>,
     /// `1 - ISE_annsmc / ISE_nnsmc` of the mean ISEs, per joint.
-    pub annsmc_vs_nnsmc_ise_reduction: [f64; 2],
+    pub annsmc_vs_nnsmc_ise_reduction: Vec<f64>,
     pub claims: Vec<Claim>,
     /// E.g. weights trained on another arm.
     #[serde(default)]
@@ -203,8 +213,12 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     if !opts.out_dir.is_dir() {
         std::fs::create_dir_all(&opts.out_dir).map_err(|e| Error::io(&opts.out_dir, "creating output directory", e))?;
     }
-    let arm = ArmDescription::from_file(&s.urdf)?;
+    let arm = crate::run::load_arm(s)?;
+    let n = arm.dof();
+    crate::with_dof!(n, N => compare_setup(&Setup::<N>::new(s, arm)?, s, opts, progress, start))
+}
 
+fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareOptions, progress: Progress, start: Instant) -> Result<CompareReport> {
     let jobs: Vec<(ControllerKind, u64)> =
         ControllerKind::ALL.iter().flat_map(|&c| opts.seeds.iter().map(move |&k| (c, k))).collect();
     for &(c, seed) in &jobs {
@@ -214,9 +228,10 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let first_seed = opts.seeds[0];
-    let one = |c: ControllerKind, seed: u64, net: Option<&crate::controller::Network>, initial: &crate::controller::Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
-        let sc = Scenario { controller: c, seed, ..s.clone() };
-        let mut ctl = build_controller_from(&sc, net, initial)?;
+    let kin = setup.arm.kinematics();
+    let one = |c: ControllerKind, seed: u64, net: Option<&Network<N>>, initial: &Network<N>| -> Result<(RunReport, Option<crate::plot::Trace>)> {
+        let sc = setup.with_controller(c).with_seed(seed);
+        let mut ctl = sc.controller(net, initial)?;
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && ControllerKind::PAPER.contains(&c);
         let log = LogOptions {
@@ -225,28 +240,28 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
             live: None,
             record_tape: traced && opts.figures,
         };
-        let out = run_arm(&sc, &arm, ctl.as_mut(), &log)?;
+        let out = sc.run(ctl.as_mut(), &log)?;
         let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress("runs", n, jobs.len());
-        let trace = traced.then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape));
+        let trace = traced.then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape, &kin));
         Ok((out.report, trace))
     };
 
     // The controllers without a network run while it trains.
     let (plain, neural): (Vec<usize>, Vec<usize>) = (0..jobs.len()).partition(|&i| !jobs[i].0.needs_weights());
-    let untrained = crate::run::untrained_network(&s.training);
+    let untrained = setup.untrained_network();
     let t_train = Instant::now();
     let (weights, plain_runs) = rayon::join(
         || -> Result<(WeightsRef, f64)> {
             let w = match &s.weights {
                 Some(path) => {
-                    let (file, _) = WeightsFile::load(path)?;
+                    let (file, _) = WeightsFile::load::<N>(path)?;
                     file.check_disjoint(&opts.seeds, &path.display().to_string())?;
                     WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file }
                 }
                 None => {
                     let total = s.training.episodes;
-                    let file = train(s, &s.training, &mut |e, _| progress("training", e + 1, total))?;
+                    let file = train_setup(setup, &s.training, &mut |e, _| progress("training", e + 1, total))?;
                     let path = opts.out_dir.join("weights.json");
                     file.save(&path, true)?;
                     WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: true, file }
@@ -260,9 +275,9 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     if weights.file.provenance.partial {
         return Err(Error::Interrupted { t: 0.0, step: 0 });
     }
-    let warnings: Vec<String> = weights.file.mismatch_warning(&arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
-    let net = weights.file.network(&weights.path)?;
-    let initial = weights.file.initial_network();
+    let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
+    let net = weights.file.network::<N>(&weights.path)?;
+    let initial = weights.file.initial_network::<N>();
     let neural_runs: Vec<_> = neural.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, Some(&net), &initial)).collect();
 
     let mut slots: Vec<Option<RunResult>> = (0..jobs.len()).map(|_| None).collect();
@@ -290,7 +305,7 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
 
     let summary: Vec<ControllerSummary> = ControllerKind::ALL
         .iter()
-        .map(|c| summarise(c.as_str(), runs.iter().filter(|r| r.controller == c.as_str())))
+        .map(|c| summarise(c.as_str(), N, runs.iter().filter(|r| r.controller == c.as_str())))
         .collect();
     let find = |c: ControllerKind| summary.iter().find(|x| x.controller == c.as_str());
     let (nn, ann) = match (find(ControllerKind::Nnsmc), find(ControllerKind::Annsmc)) {
@@ -298,17 +313,17 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         _ => return Err(Error::param("controllers", "?", "comparison lost a controller")),
     };
     // Defined only when both settled in every completed run on that joint.
-    let improvement = [0, 1].map(|j| {
+    let improvement: Vec<Option<f64>> = (0..N).map(|j| {
         (ann.never_settled[j] == 0 && nn.never_settled[j] == 0)
             .then(|| metrics::improvement(ann.settle_s.mean[j], nn.settle_s.mean[j]))
             .flatten()
-    });
-    let ise_reduction = [0, 1].map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]);
-    let claims = claims(&runs, &opts.seeds);
+    }).collect();
+    let ise_reduction: Vec<f64> = (0..N).map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]).collect();
+    let claims = claims(&runs, &opts.seeds, N);
     Ok(CompareReport {
         armlab_version: env!("CARGO_PKG_VERSION").into(),
-        urdf_sha256: arm.hash(),
-        scenario: s.clone(),
+        urdf_sha256: setup.arm.hash(),
+        scenario: setup.scenario.clone(),
         seeds: opts.seeds.clone(),
         weights,
         summary,
@@ -325,20 +340,21 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
 }
 
 /// The paired per-seed difference `A - B` of `measure` ("ise" or "settle_s") over `seeds`.
-pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: &str) -> PairedDifference {
+/// `joints` is the arm's joint count.
+pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
     let get = |c: ControllerKind, k: u64| runs.iter().find(|r| r.controller == c.as_str() && r.seed == k);
-    let value = |r: &RunReport| if measure == "settle_s" { r.metrics.settle_s } else { r.metrics.ise };
+    let value = |r: &RunReport| if measure == "settle_s" { r.metrics.settle_s.clone() } else { r.metrics.ise.clone() };
     let failed = [a, b].map(|c| seeds.iter().filter(|&&k| get(c, k).is_none_or(|r| !r.ok())).count());
     let never_settled = [a, b].map(|c| {
-        [0, 1].map(|j| {
+        (0..joints).map(|j| {
             if measure == "settle_s" {
                 seeds.iter().filter(|&&k| get(c, k).is_some_and(|r| r.ok() && !r.metrics.settled[j])).count()
             } else {
                 0
             }
-        })
+        }).collect::<Vec<usize>>()
     });
-    let pairs: Vec<(u64, [f64; 2], [f64; 2])> = seeds
+    let pairs: Vec<SeedPair> = seeds
         .iter()
         .filter_map(|&k| match (get(a, k), get(b, k)) {
             (Some(x), Some(y)) if x.ok() && y.ok() => Some((k, value(x), value(y))),
@@ -347,9 +363,9 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
         .collect();
     let n = pairs.len();
     let mean = |f: &dyn Fn(&SeedPair) -> f64| if n > 0 { pairs.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
-    let per_seed = [0, 1].map(|j| pairs.iter().map(|p| p.1[j] - p.2[j]).collect::<Vec<f64>>());
-    let mean_difference = [0, 1].map(|j| mean(&|p| p.1[j] - p.2[j]));
-    let ci95 = [0, 1].map(|j| {
+    let per_seed: Vec<Vec<f64>> = (0..joints).map(|j| pairs.iter().map(|p| p.1[j] - p.2[j]).collect::<Vec<f64>>()).collect();
+    let mean_difference: Vec<f64> = (0..joints).map(|j| mean(&|p| p.1[j] - p.2[j])).collect();
+    let ci95: Vec<[f64; 2]> = (0..joints).map(|j| {
         if n < 2 {
             return [f64::NAN, f64::NAN];
         }
@@ -357,15 +373,15 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
         let sd = (per_seed[j].iter().map(|d| (d - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
         let half = crate::sweep::t975(n - 1) * sd / (n as f64).sqrt();
         [m - half, m + half]
-    });
+    }).collect();
     PairedDifference {
         a: a.as_str().into(),
         b: b.as_str().into(),
         measure: measure.into(),
         seeds: pairs.iter().map(|p| p.0).collect(),
         per_seed,
-        mean_a: [0, 1].map(|j| mean(&|p| p.1[j])),
-        mean_b: [0, 1].map(|j| mean(&|p| p.2[j])),
+        mean_a: (0..joints).map(|j| mean(&|p| p.1[j])).collect(),
+        mean_b: (0..joints).map(|j| mean(&|p| p.2[j])).collect(),
         mean_difference,
         ci95,
         failed,
@@ -373,19 +389,25 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
     }
 }
 
-/// Every claim of the comparison, decided on `runs`.
-pub fn claims(runs: &[RunReport], seeds: &[u64]) -> Vec<Claim> {
+/// "both joints" on two joints, "all N joints" beyond.
+pub fn every_joint(joints: usize) -> String {
+    if joints == 2 { "both joints".into() } else { format!("all {joints} joints") }
+}
+
+/// Every claim of the comparison, decided on `runs` of an arm of `joints` joints.
+pub fn claims(runs: &[RunReport], seeds: &[u64], joints: usize) -> Vec<Claim> {
     use ControllerKind as K;
     let less = |group: &str, claim: String, a: K, b: K, measure: &str| {
-        let d = paired(runs, seeds, a, b, measure);
-        Claim { group: group.into(), claim, holds: d.a_below(0) && d.a_below(1), numbers: serde_json::to_value(&d).unwrap_or_default() }
+        let d = paired(runs, seeds, a, b, measure, joints);
+        Claim { group: group.into(), claim, holds: d.a_below_everywhere(), numbers: serde_json::to_value(&d).unwrap_or_default() }
     };
-    let ise = |a: K, b: K| format!("ISE({}) < ISE({}) on both joints", a.as_str(), b.as_str());
+    let on = every_joint(joints);
+    let ise = |a: K, b: K| format!("ISE({}) < ISE({}) on {on}", a.as_str(), b.as_str());
     let mut v = vec![
         less("paper", ise(K::Annsmc, K::Nnsmc), K::Annsmc, K::Nnsmc, "ise"),
         less("paper", ise(K::Annsmc, K::Smc), K::Annsmc, K::Smc, "ise"),
         less("paper", ise(K::Nnsmc, K::Smc), K::Nnsmc, K::Smc, "ise"),
-        less("paper", "annsmc settles faster than nnsmc on both joints (paper: 41.13% / 40.15%)".into(), K::Annsmc, K::Nnsmc, "settle_s"),
+        less("paper", format!("annsmc settles faster than nnsmc on {on} (paper: 41.13% / 40.15%)"), K::Annsmc, K::Nnsmc, "settle_s"),
     ];
     for b in ControllerKind::BASELINES {
         v.push(less("baselines", ise(K::Annsmc, b), K::Annsmc, b, "ise"));
@@ -410,22 +432,22 @@ pub fn log_path(dir: &Path, c: ControllerKind, seed: u64) -> PathBuf {
     dir.join(format!("{}-seed{seed}.mcap", c.as_str()))
 }
 
-fn summarise<'a>(name: &str, runs: impl Iterator<Item = &'a RunReport>) -> ControllerSummary {
+fn summarise<'a>(name: &str, joints: usize, runs: impl Iterator<Item = &'a RunReport>) -> ControllerSummary {
     let runs: Vec<&RunReport> = runs.collect();
     let ok: Vec<&&RunReport> = runs.iter().filter(|r| r.failure.is_none()).collect();
-    let stat = |f: fn(&RunReport) -> [f64; 2]| Stat::of(&ok.iter().map(|r| f(r)).collect::<Vec<_>>());
+    let stat = |f: fn(&RunReport) -> &Vec<f64>| Stat::of(&ok.iter().map(|r| f(r).clone()).collect::<Vec<_>>(), joints);
     ControllerSummary {
         controller: name.to_string(),
         runs: runs.len(),
         failed: runs.len() - ok.len(),
-        never_settled: [0, 1].map(|j| ok.iter().filter(|r| !r.metrics.settled[j]).count()),
-        ise: stat(|r| r.metrics.ise),
-        settle_s: stat(|r| r.metrics.settle_s),
-        rms_late: stat(|r| r.metrics.rms_late),
-        max_abs_e_tail: stat(|r| r.metrics.max_abs_e_tail),
-        tv_per_s: stat(|r| r.metrics.tv_per_s),
-        max_abs_tau: stat(|r| r.metrics.max_abs_tau),
-        saturated_fraction: stat(|r| r.metrics.saturated_fraction),
+        never_settled: (0..joints).map(|j| ok.iter().filter(|r| !r.metrics.settled[j]).count()).collect(),
+        ise: stat(|r| &r.metrics.ise),
+        settle_s: stat(|r| &r.metrics.settle_s),
+        rms_late: stat(|r| &r.metrics.rms_late),
+        max_abs_e_tail: stat(|r| &r.metrics.max_abs_e_tail),
+        tv_per_s: stat(|r| &r.metrics.tv_per_s),
+        max_abs_tau: stat(|r| &r.metrics.max_abs_tau),
+        saturated_fraction: stat(|r| &r.metrics.saturated_fraction),
     }
 }
 
@@ -455,37 +477,41 @@ fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
 
 fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_columns: bool) {
     let duration = r.scenario.duration;
-    *md += "| controller | ISE e1 | ISE e2 |";
+    let n = r.summary.first().map_or(2, |c| c.ise.mean.len());
+    let per_joint = |name: &str, unit: &str| (1..=n).map(|j| format!(" {name} e{j}{unit} |")).collect::<String>();
+    *md += "| controller |";
+    *md += &per_joint("ISE", "");
     if paper_columns {
-        *md += " paper e1 | paper e2 |";
+        *md += &per_joint("paper", "");
     }
-    *md += " settling e1 (s) | settling e2 (s) | RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|---|---|";
-    if paper_columns {
-        *md += "---|---|";
-    }
-    *md += "---|---|---|---|---|---|---|---|\n";
+    *md += &per_joint("settling", " (s)");
+    *md += " RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|";
+    let columns = n * (2 + paper_columns as usize) + 6;
+    *md += &"---|".repeat(columns);
+    *md += "\n";
+    let joined = |s: &Stat| s.mean.iter().map(|v| sig(*v)).collect::<Vec<_>>().join(" / ");
     for k in kinds {
         let Some(c) = r.get(*k) else { continue };
-        *md += &format!("| {} | {} | {} |", c.controller, pm(&c.ise, 0), pm(&c.ise, 1));
+        *md += &format!("| {} |", c.controller);
+        for j in 0..n {
+            *md += &format!(" {} |", pm(&c.ise, j));
+        }
         if paper_columns {
-            let paper = PAPER_TABLE1.iter().find(|(n, _)| *n == c.controller);
-            let (p1, p2) = paper.map_or(("—".into(), "—".into()), |(_, v)| (sig(v[0]), sig(v[1])));
-            *md += &format!(" {p1} | {p2} |");
+            let paper = PAPER_TABLE1.iter().find(|(name, _)| *name == c.controller);
+            for j in 0..n {
+                *md += &format!(" {} |", paper.and_then(|(_, v)| v.get(j)).map_or("—".into(), |v| sig(*v)));
+            }
+        }
+        for j in 0..n {
+            *md += &format!(" {} |", settle_cell(c, j, duration));
         }
         *md += &format!(
-            " {} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} | {} of {} |\n",
-            settle_cell(c, 0, duration),
-            settle_cell(c, 1, duration),
-            sig(c.rms_late.mean[0]),
-            sig(c.rms_late.mean[1]),
-            sig(c.max_abs_e_tail.mean[0]),
-            sig(c.max_abs_e_tail.mean[1]),
-            sig(c.tv_per_s.mean[0]),
-            sig(c.tv_per_s.mean[1]),
-            sig(c.max_abs_tau.mean[0]),
-            sig(c.max_abs_tau.mean[1]),
-            sig(c.saturated_fraction.mean[0]),
-            sig(c.saturated_fraction.mean[1]),
+            " {} | {} | {} | {} | {} | {} of {} |\n",
+            joined(&c.rms_late),
+            joined(&c.max_abs_e_tail),
+            joined(&c.tv_per_s),
+            joined(&c.max_abs_tau),
+            joined(&c.saturated_fraction),
             c.failed,
             c.runs
         );
@@ -500,7 +526,7 @@ fn claim_numbers(c: &Claim) -> String {
         return String::new();
     };
     let mut parts = Vec::new();
-    for j in 0..2 {
+    for j in 0..d.joints() {
         let unsettled = d.never_settled[0][j] + d.never_settled[1][j];
         if unsettled > 0 {
             parts.push(format!("joint {}: not defined ({unsettled} run(s) never settled)", j + 1));
@@ -522,7 +548,7 @@ fn claim_numbers(c: &Claim) -> String {
         ));
     }
     if c.group == "ablations" {
-        for j in 0..2 {
+        for j in 0..d.joints() {
             parts.push(format!("joint {} per seed [{}]", j + 1, d.per_seed[j].iter().map(|v| sig(*v)).collect::<Vec<_>>().join(", ")));
         }
     }
@@ -552,7 +578,9 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     }
     md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
     md += "## 1. The paper's controllers, next to its Table 1\n\n";
-    table(&mut md, r, &ControllerKind::PAPER, true);
+    // The paper's Table 1 columns only beside the paper's own arm and model.
+    let paper_arm = matches!(s.nominal, crate::scenario::NominalSpec::Params(_));
+    table(&mut md, r, &ControllerKind::PAPER, paper_arm);
     md += "## 2. Baselines (not in the paper; same nominal model and measurements)\n\n";
     table(&mut md, r, &ControllerKind::BASELINES, false);
     md += "## 3. Ablations of ANNSMC\n\n";
@@ -560,10 +588,11 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     ablation.extend(ControllerKind::ABLATIONS);
     table(&mut md, r, &ablation, false);
     let pct = |v: Option<f64>| v.map_or("not defined (a run never settled, or NNSMC settled at once)".into(), |v| format!("{:.2}%", 100.0 * v));
-    md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): joint 1 {}, joint 2 {}.  \n",
-        pct(r.annsmc_vs_nnsmc_settling_improvement[0]), pct(r.annsmc_vs_nnsmc_settling_improvement[1]));
-    md += &format!("ISE reduction of ANNSMC over NNSMC: joint 1 {:.2}%, joint 2 {:.2}%.\n\n",
-        100.0 * r.annsmc_vs_nnsmc_ise_reduction[0], 100.0 * r.annsmc_vs_nnsmc_ise_reduction[1]);
+    let joints = |v: Vec<String>| v.iter().enumerate().map(|(j, x)| format!("joint {} {x}", j + 1)).collect::<Vec<_>>().join(", ");
+    md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): {}.  \n",
+        joints(r.annsmc_vs_nnsmc_settling_improvement.iter().map(|v| pct(*v)).collect()));
+    md += &format!("ISE reduction of ANNSMC over NNSMC: {}.\n\n",
+        joints(r.annsmc_vs_nnsmc_ise_reduction.iter().map(|v| format!("{:.2}%", 100.0 * v)).collect()));
     let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
     if !pngs.is_empty() {
         md += &format!("## Figures (the paper's controllers, seed {})\n\n", r.seeds[0]);

@@ -1,53 +1,140 @@
-//! Forward kinematics of the URDF chain in 3D (base_link frame): each joint's transform is
-//! `T(origin xyz) R(origin rpy) R(axis, q)`, exactly as a URDF consumer (Foxglove's 3D panel)
-//! composes it. Used for `/tf`, the tip trail and the reference path; the planar model's
-//! `ArmParams::tip` gives the same tip in the arm's plane.
+//! Forward kinematics of every URDF joint, for the log (`/tf`, the tip trail, the reference
+//! path): each joint's transform parent link -> child link is `T(origin xyz) R(origin rpy)`
+//! followed by `R(axis, q)` (revolute, continuous) or `T(axis q)` (prismatic), exactly as a URDF
+//! consumer (Foxglove's 3D panel) composes it. Chain joints take the run's `q`; movable joints
+//! the chain welds take their lock value; fixed joints none. The dynamics never use this module
+//! (they use `dynamics::forward_kinematics` on the welded chain).
 
-use crate::urdf::ArmDescription;
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector2, Vector3};
+use crate::chain::Chain;
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use rapier3d_urdf::urdf_rs;
+use std::collections::HashMap;
+
+/// Where a movable joint's value comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Source {
+    /// Chain joint `i` (0-based, root to tip).
+    Joint(usize),
+    /// Welded at this value (rad or m).
+    Locked(f64),
+}
+
+/// How a joint moves its child.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrameMotion {
+    Fixed,
+    Revolute(Source),
+    Prismatic(Source),
+}
+
+/// One URDF joint as a frame transform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameJoint {
+    pub parent: String,
+    pub child: String,
+    pub origin_xyz: Vector3<f64>,
+    pub origin_rpy: [f64; 3],
+    pub axis: Unit<Vector3<f64>>,
+    pub motion: FrameMotion,
+}
 
 /// What FK needs of the arm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
-    /// Frame names: base, link 1, link 2 (the URDF link names).
-    pub frames: [String; 3],
-    /// Joint origins (parent frame), their rotations, and unit axes.
-    pub origins: [Vector3<f64>; 2],
-    pub origin_rpy: [[f64; 3]; 2],
-    pub axes: [Unit<Vector3<f64>>; 2],
-    /// The tip in link 2's frame.
-    pub tip: Vector3<f64>,
+    /// The root link (the base frame).
+    pub base: String,
+    /// Every URDF joint, parents before children.
+    pub joints: Vec<FrameJoint>,
+    /// Indices into `joints` from the root to the tip link.
+    tip_path: Vec<usize>,
+    /// The tracked point in the tip link's frame (m): the tip link's origin, or the paper arm's
+    /// link-2 end.
+    pub tip_offset: Vector3<f64>,
 }
 
 impl Kinematics {
-    /// From a validated arm.
-    pub fn new(arm: &ArmDescription) -> Self {
-        let j = &arm.joints;
-        Kinematics {
-            frames: [arm.base_link.clone(), j[0].child.clone(), j[1].child.clone()],
-            origins: [Vector3::from(j[0].origin_xyz), Vector3::from(j[1].origin_xyz)],
-            origin_rpy: [j[0].origin_rpy, j[1].origin_rpy],
-            axes: [Unit::new_normalize(Vector3::from(j[0].axis)), Unit::new_normalize(Vector3::from(j[1].axis))],
-            tip: Vector3::new(arm.links[1].reach, 0.0, 0.0),
+    /// From the URDF `robot` the `chain` was read from; `tip_offset` is the tracked point in the
+    /// tip link's frame.
+    pub fn new(robot: &urdf_rs::Robot, chain: &Chain, tip_offset: Vector3<f64>) -> Self {
+        let chain_index: HashMap<&str, usize> = chain.joints.iter().enumerate().map(|(i, j)| (j.name.as_str(), i)).collect();
+        let locked: HashMap<&str, f64> = chain.locked.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        // Parents before children: a breadth-first walk from the root.
+        let mut order = Vec::new();
+        let mut frontier = vec![chain.root.clone()];
+        let mut placed = vec![false; robot.joints.len()];
+        while let Some(link) = frontier.pop() {
+            for (k, j) in robot.joints.iter().enumerate() {
+                if !placed[k] && j.parent.link == link {
+                    placed[k] = true;
+                    order.push(k);
+                    frontier.push(j.child.link.clone());
+                }
+            }
+        }
+        let joints: Vec<FrameJoint> = order
+            .iter()
+            .map(|&k| {
+                let j = &robot.joints[k];
+                let source = chain_index.get(j.name.as_str()).map(|&i| Source::Joint(i)).unwrap_or(Source::Locked(locked.get(j.name.as_str()).copied().unwrap_or(0.0)));
+                let motion = match j.joint_type {
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => FrameMotion::Revolute(source),
+                    urdf_rs::JointType::Prismatic => FrameMotion::Prismatic(source),
+                    _ => FrameMotion::Fixed,
+                };
+                let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                FrameJoint {
+                    parent: j.parent.link.clone(),
+                    child: j.child.link.clone(),
+                    origin_xyz: Vector3::new(j.origin.xyz[0], j.origin.xyz[1], j.origin.xyz[2]),
+                    origin_rpy: [j.origin.rpy[0], j.origin.rpy[1], j.origin.rpy[2]],
+                    axis: Unit::try_new(a, 1e-12).unwrap_or(Vector3::x_axis()),
+                    motion,
+                }
+            })
+            .collect();
+        // The path root -> tip, walking up from the tip.
+        let mut tip_path = Vec::new();
+        let mut link = chain.tip.clone();
+        while let Some(k) = joints.iter().position(|j| j.child == link) {
+            tip_path.push(k);
+            link = joints[k].parent.clone();
+        }
+        tip_path.reverse();
+        Kinematics { base: chain.root.clone(), joints, tip_path, tip_offset }
+    }
+
+    /// The transform of joint `k` (parent link -> child link) at the chain's positions `q`.
+    pub fn joint_transform(&self, k: usize, q: &[f64]) -> Isometry3<f64> {
+        let j = &self.joints[k];
+        let [r, p, y] = j.origin_rpy;
+        let value = |s: Source| match s {
+            Source::Joint(i) => q.get(i).copied().unwrap_or(0.0),
+            Source::Locked(v) => v,
+        };
+        let origin = UnitQuaternion::from_euler_angles(r, p, y);
+        match j.motion {
+            FrameMotion::Fixed => Isometry3::from_parts(Translation3::from(j.origin_xyz), origin),
+            FrameMotion::Revolute(s) => {
+                Isometry3::from_parts(Translation3::from(j.origin_xyz), origin * UnitQuaternion::from_axis_angle(&j.axis, value(s)))
+            }
+            FrameMotion::Prismatic(s) => {
+                Isometry3::from_parts(Translation3::from(j.origin_xyz + origin * (j.axis.into_inner() * value(s))), origin)
+            }
         }
     }
 
-    /// The transform of joint `i` (parent link -> child link) at angle `q` (rad).
-    pub fn joint_transform(&self, i: usize, q: f64) -> Isometry3<f64> {
-        let [r, p, y] = self.origin_rpy[i];
-        let rot = UnitQuaternion::from_euler_angles(r, p, y) * UnitQuaternion::from_axis_angle(&self.axes[i], q);
-        Isometry3::from_parts(Translation3::from(self.origins[i]), rot)
+    /// The tip link's pose in the base frame at `q`.
+    pub fn tip_pose(&self, q: &[f64]) -> Isometry3<f64> {
+        let mut pose = Isometry3::identity();
+        for (n, &k) in self.tip_path.iter().enumerate() {
+            // The first factor alone, not identity * it: the two-link arm keeps its bits.
+            pose = if n == 0 { self.joint_transform(k, q) } else { pose * self.joint_transform(k, q) };
+        }
+        pose
     }
 
-    /// Poses of link 1 and link 2 in the base frame.
-    pub fn link_poses(&self, q: &Vector2<f64>) -> [Isometry3<f64>; 2] {
-        let a = self.joint_transform(0, q[0]);
-        let b = a * self.joint_transform(1, q[1]);
-        [a, b]
-    }
-
-    /// The tip position in the base frame (m).
-    pub fn tip(&self, q: &Vector2<f64>) -> Vector3<f64> {
-        (self.link_poses(q)[1] * nalgebra::Point3::from(self.tip)).coords
+    /// The tracked tip point in the base frame (m).
+    pub fn tip(&self, q: &[f64]) -> Vector3<f64> {
+        (self.tip_pose(q) * nalgebra::Point3::from(self.tip_offset)).coords
     }
 }

@@ -19,6 +19,7 @@
 //! positive q lifts the arm. q1 is measured from the horizontal, q2 relative to link 1.
 //! `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
 
+pub mod arm;
 pub mod bench;
 pub mod chain;
 pub mod compare;
@@ -26,6 +27,7 @@ pub mod controller;
 pub mod dynamics;
 pub mod error;
 pub mod inspect;
+pub mod joints;
 pub mod interrupt;
 pub mod kinematics;
 pub mod log;
@@ -42,5 +44,6 @@ pub mod sim;
 pub mod sweep;
 pub mod train;
 pub mod urdf;
+pub mod weights;
 
 pub use error::{Error, Result};

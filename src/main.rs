@@ -73,7 +73,7 @@ macro_rules! eprint {
 }
 
 #[derive(Parser)]
-#[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of a two-link arm on a rapier3d plant loaded from URDF")]
+#[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of any serial arm (2 to 7 joints; the paper's two-link arm by default) on a rapier3d plant loaded from URDF")]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -116,9 +116,6 @@ struct RerunArgs {
 struct SweepArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// URDFs of the plants (default: the paper's arm).
-    #[arg(long = "urdfs", num_args = 1.., value_name = "URDF")]
-    urdfs: Vec<PathBuf>,
     /// Controllers (default: the paper's four).
     #[arg(long = "controllers", num_args = 1.., value_enum, value_name = "CONTROLLER")]
     controllers: Vec<ControllerKind>,
@@ -229,9 +226,9 @@ struct ScenarioArgs {
     /// TOML scenario file (fields as in `Scenario`; absent fields keep the paper's defaults).
     #[arg(long)]
     scenario: Option<PathBuf>,
-    /// URDF of the true arm.
-    #[arg(long)]
-    urdf: Option<PathBuf>,
+    /// URDF of the true arm (`sweep` takes several: `--urdf A B C`; `--urdfs` is an alias).
+    #[arg(long, visible_alias = "urdfs", num_args = 1.., value_name = "URDF")]
+    urdf: Vec<PathBuf>,
     /// Controller.
     #[arg(long, value_enum)]
     controller: Option<ControllerKind>,
@@ -257,13 +254,41 @@ struct ScenarioArgs {
     /// Gaussian measurement noise on q' (rad/s, standard deviation).
     #[arg(long)]
     meas_noise_qd: Option<f64>,
-    /// Sliding-surface slopes beta1,beta2 (1/s).
+    /// What the controller believes the arm is: `paper` (the paper's closed form, its
+    /// two-link family only), `urdf` (the true URDF's rigid bodies, without friction), or a
+    /// URDF path (e.g. the arm without its payload). Default: paper on the paper's family, urdf
+    /// otherwise.
+    #[arg(long, value_name = "paper|urdf|PATH")]
+    nominal: Option<String>,
+    /// The chain's tip link (default: the leaf reached through the most actuated joints).
+    #[arg(long, value_name = "LINK")]
+    tip: Option<String>,
+    /// Weld a movable joint off the chain at a value (rad or m): NAME=VALUE; repeatable.
+    #[arg(long = "lock", value_name = "NAME=VALUE")]
+    locks: Vec<String>,
+    /// Reference centres c_i of q_d,i = c_i + a_i sin(w_i t + phi_i): one value (every joint) or
+    /// one per joint, comma-separated (rad or m).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    ref_center: Option<Vec<f64>>,
+    /// Reference amplitudes a_i (rad or m).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    ref_amplitude: Option<Vec<f64>>,
+    /// Reference angular frequencies w_i (rad/s).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    ref_omega: Option<Vec<f64>>,
+    /// Reference phases phi_i (rad).
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    ref_phase: Option<Vec<f64>>,
+    /// Hidden units of the network (default 2n + 1 for n joints: 5 on the paper's arm).
+    #[arg(long)]
+    hidden: Option<usize>,
+    /// Sliding-surface slopes beta (1/s): one value or one per joint.
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     beta: Option<Vec<f64>>,
     /// Boundary layer delta (rad/s).
     #[arg(long)]
     delta: Option<f64>,
-    /// Switching gains k1,k2.
+    /// Switching gains k: one value or one per joint.
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     k: Option<Vec<f64>>,
     /// Weights file for the neural controllers (trained first when absent).
@@ -272,25 +297,26 @@ struct ScenarioArgs {
     /// Steps between logged samples in the MCAP (1 = every step; the measures always use all).
     #[arg(long)]
     log_every: Option<usize>,
-    /// Initial joint positions q1,q2 (rad).
+    /// Initial joint positions (rad or m): one value or one per joint (default: 0 on the
+    /// paper's arm, the reference's centres otherwise).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     q0: Option<Vec<f64>>,
     /// ANNSMC hidden-layer adaptation rate eta2 (paper: 1.5).
     #[arg(long)]
     eta2: Option<f64>,
-    /// CTC bandwidth w1,w2 (rad/s): Kp = w^2, Kd = 2w.
+    /// CTC bandwidth w per joint (rad/s): Kp = w^2, Kd = 2w.
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     ctc_omega: Option<Vec<f64>>,
-    /// PID proportional gains kp1,kp2 (N m/rad).
+    /// PID proportional gains per joint (N m/rad; default: pole placement).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     pid_kp: Option<Vec<f64>>,
-    /// PID integral gains ki1,ki2 (N m/(rad s)).
+    /// PID integral gains per joint (N m/(rad s)).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     pid_ki: Option<Vec<f64>>,
-    /// PID derivative gains kd1,kd2 (N m s/rad).
+    /// PID derivative gains per joint (N m s/rad).
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     pid_kd: Option<Vec<f64>>,
-    /// Super-twisting perturbation-rate bound L1,L2 (rad/s^3): k1 = 1.5 sqrt(L), k2 = 1.1 L.
+    /// Super-twisting perturbation-rate bound L per joint (rad/s^3): k1 = 1.5 sqrt(L), k2 = 1.1 L.
     #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
     stsmc_l: Option<Vec<f64>>,
 }
@@ -373,21 +399,43 @@ fn start_live(a: &RunArgs) -> anyhow::Result<Option<std::sync::Arc<Live>>> {
     Ok(None)
 }
 
-fn pair(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
-    match v {
-        [a] => Ok([*a, *a]),
-        [a, b] => Ok([*a, *b]),
-        _ => bail!("--{name} takes one value or two comma-separated values (joint 1, joint 2), got {}", v.len()),
+/// A per-joint flag's values: one (every joint) or one per joint; the count is checked against
+/// the arm when the run resolves its scenario.
+fn per_joint(name: &str, v: &[f64]) -> anyhow::Result<armlab::joints::PerJoint> {
+    if v.is_empty() {
+        bail!("--{name} needs a value");
     }
+    Ok(if v.len() == 1 { armlab::joints::PerJoint::all(v[0]) } else { armlab::joints::PerJoint::each(v.to_vec()) })
+}
+
+/// `NAME=VALUE` of `--lock`.
+fn lock(spec: &str) -> anyhow::Result<(String, f64)> {
+    let Some((name, value)) = spec.split_once('=') else {
+        bail!("--lock {spec}: expected NAME=VALUE (a joint name and its value in rad or m)");
+    };
+    let v: f64 = value.trim().parse().map_err(|_| anyhow::anyhow!("--lock {spec}: '{value}' is not a number"))?;
+    if name.trim().is_empty() || !v.is_finite() {
+        bail!("--lock {spec}: needs a joint name and a finite value");
+    }
+    Ok((name.trim().to_string(), v))
 }
 
 impl ScenarioArgs {
+    /// The scenario of a one-arm command: at most one `--urdf`.
     fn resolve(&self) -> anyhow::Result<Scenario> {
+        if self.urdf.len() > 1 {
+            bail!("--urdf: {} files given; this command runs one arm (`armlab sweep --urdf A B ...` runs several)", self.urdf.len());
+        }
+        self.resolve_base()
+    }
+
+    /// The scenario with the first `--urdf` (if any); a sweep reads the whole list itself.
+    fn resolve_base(&self) -> anyhow::Result<Scenario> {
         let mut s = match &self.scenario {
             Some(p) => Scenario::from_toml_file(p)?,
             None => Scenario::default(),
         };
-        if let Some(v) = &self.urdf {
+        if let Some(v) = self.urdf.first() {
             s.urdf = v.clone();
         }
         if let Some(v) = self.controller {
@@ -415,13 +463,13 @@ impl ScenarioArgs {
             s.measurement_noise.qd_std = v;
         }
         if let Some(v) = &self.beta {
-            s.gains.beta = pair("beta", v)?;
+            s.gains.beta = per_joint("beta", v)?;
         }
         if let Some(v) = self.delta {
             s.gains.delta = v;
         }
         if let Some(v) = &self.k {
-            s.gains.k = pair("k", v)?;
+            s.gains.k = per_joint("k", v)?;
         }
         if let Some(v) = &self.weights {
             s.weights = Some(v.clone());
@@ -430,25 +478,59 @@ impl ScenarioArgs {
             s.log_every = v;
         }
         if let Some(v) = &self.q0 {
-            s.initial.q = pair("q0", v)?;
+            s.initial.q = Some(per_joint("q0", v)?);
         }
         if let Some(v) = self.eta2 {
             s.adaptive.eta2 = v;
         }
         if let Some(v) = &self.ctc_omega {
-            s.ctc.omega = pair("ctc-omega", v)?;
+            s.ctc.omega = per_joint("ctc-omega", v)?;
         }
         if let Some(v) = &self.pid_kp {
-            s.pid.kp = pair("pid-kp", v)?;
+            s.pid.kp = Some(per_joint("pid-kp", v)?);
         }
         if let Some(v) = &self.pid_ki {
-            s.pid.ki = pair("pid-ki", v)?;
+            s.pid.ki = Some(per_joint("pid-ki", v)?);
         }
         if let Some(v) = &self.pid_kd {
-            s.pid.kd = pair("pid-kd", v)?;
+            s.pid.kd = Some(per_joint("pid-kd", v)?);
         }
         if let Some(v) = &self.stsmc_l {
-            s.stsmc.l = pair("stsmc-l", v)?;
+            s.stsmc.l = per_joint("stsmc-l", v)?;
+        }
+        if let Some(v) = &self.nominal {
+            s.nominal = armlab::scenario::NominalSpec::parse(v);
+        }
+        if let Some(v) = &self.tip {
+            s.tip = Some(v.clone());
+        }
+        if !self.locks.is_empty() {
+            s.locks = self.locks.iter().map(|l| lock(l)).collect::<anyhow::Result<_>>()?;
+        }
+        if let Some(h) = self.hidden {
+            s.training.hidden = Some(h);
+        }
+        if self.ref_center.is_some() || self.ref_amplitude.is_some() || self.ref_omega.is_some() || self.ref_phase.is_some() {
+            use armlab::reference::{Reference, Sines};
+            // Flags give per-joint sines; what they leave out keeps the scenario's sines, or the
+            // arm's defaults (the paper's reference written as sines on its family).
+            let mut sines = match &s.reference {
+                Some(Reference::Sines(x)) => x.clone(),
+                _ => Sines::default(),
+            };
+            if let Some(v) = &self.ref_center {
+                sines.center = Some(per_joint("ref-center", v)?);
+            }
+            if let Some(v) = &self.ref_amplitude {
+                sines.amplitude = Some(per_joint("ref-amplitude", v)?);
+            }
+            if let Some(v) = &self.ref_omega {
+                sines.omega = per_joint("ref-omega", v)?;
+            }
+            if let Some(v) = &self.ref_phase {
+                sines.phase = per_joint("ref-phase", v)?;
+            }
+            s.reference = Some(Reference::Sines(sines));
         }
         s.validate()?;
         Ok(s)
@@ -457,16 +539,18 @@ impl ScenarioArgs {
 
 fn print_report(r: &RunReport) {
     println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", r.controller, r.urdf, r.plant, r.seed, r.duration_s, r.dt_s, r.steps);
-    println!("  {:<26} {:>12} {:>12}", "measure", "joint 1", "joint 2");
     let m = &r.metrics;
-    let row = |name: &str, v: [f64; 2]| println!("  {:<26} {:>12.6} {:>12.6}", name, v[0], v[1]);
-    row("ISE (rad^2 s)", m.ise);
-    row("settling time (s)", m.settle_s);
-    row("RMS e, second half (rad)", m.rms_late);
-    row(&format!("max |e|, last {} s (rad)", m.tail_s), m.max_abs_e_tail);
-    row("chattering TV (N m/s)", m.tv_per_s);
-    row("max |tau| (N m)", m.max_abs_tau);
-    row("saturated fraction", m.saturated_fraction);
+    let joints = m.ise.len();
+    let header: String = (1..=joints).map(|j| format!(" {:>12}", format!("joint {j}"))).collect();
+    println!("  {:<26}{header}", "measure");
+    let row = |name: &str, v: &[f64]| println!("  {:<26}{}", name, v.iter().map(|x| format!(" {x:>12.6}")).collect::<String>());
+    row("ISE (rad^2 s)", &m.ise);
+    row("settling time (s)", &m.settle_s);
+    row("RMS e, second half (rad)", &m.rms_late);
+    row(&format!("max |e|, last {} s (rad)", m.tail_s), &m.max_abs_e_tail);
+    row("chattering TV (N m/s)", &m.tv_per_s);
+    row("max |tau| (N m)", &m.max_abs_tau);
+    row("saturated fraction", &m.saturated_fraction);
     println!("  status: {}{}   wall: {:.3} s", r.status, r.failure.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(), r.wall_s);
 }
 
@@ -507,7 +591,8 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     }
     let live = start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
-    let output = run::run(&s, &LogOptions { mcap: mcap.clone(), force: mcap_force, live: live_target, record_tape: false })?;
+    let report = run::run(&s, &LogOptions { mcap: mcap.clone(), force: mcap_force, live: live_target, record_tape: false })?;
+    let output = RunOutputView { report };
     for w in &output.report.warnings {
         eprintln!("armlab: warning: {w}");
     }
@@ -541,6 +626,11 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         }
     }
     Ok(output.report.ok())
+}
+
+/// What `cmd_run` prints from.
+struct RunOutputView {
+    report: RunReport,
 }
 
 fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
@@ -653,7 +743,7 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
 
 fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
     use armlab::sweep::{Action, Shard};
-    let base = a.scenario.resolve()?;
+    let base = a.scenario.resolve_base()?;
     if let Some(w) = &base.weights {
         // A sweep trains each plant's network itself (cached by hash, once across shards);
         // ignoring a given file silently would mislead.
@@ -665,7 +755,7 @@ fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
         _ => Shard::ALL,
     };
     let spec = armlab::sweep::SweepSpec {
-        urdfs: if a.urdfs.is_empty() { vec![base.urdf.clone()] } else { a.urdfs.clone() },
+        urdfs: if a.scenario.urdf.is_empty() { vec![base.urdf.clone()] } else { a.scenario.urdf.clone() },
         controllers: if a.controllers.is_empty() { ControllerKind::PAPER.to_vec() } else { a.controllers.clone() },
         seeds: (1..=a.seeds).collect(),
         shard,
@@ -761,7 +851,7 @@ fn cmd_rerun(a: &RerunArgs) -> anyhow::Result<bool> {
         Ok(same == old.runs.len() && old.runs.len() == new.runs.len())
     } else {
         let old: armlab::run::RunReport = serde_json::from_value(v).with_context(|| format!("{}: not a run report", a.report.display()))?;
-        let new = run::run(&old.scenario, &LogOptions { record_tape: false, ..Default::default() })?;
+        let new = RunOutputView { report: run::run(&old.scenario, &LogOptions { record_tape: false, ..Default::default() })? };
         if let (Some(want), Some(got)) = (&old.weights_sha256, &new.report.weights_sha256)
             && want != got
         {

@@ -1,4 +1,5 @@
-//! The paper's measures and a few more (CONTROL.md section 8), as pure functions of a [`Tape`].
+//! The paper's measures and a few more (CONTROL.md section 8), accumulated step by step from
+//! the true tracking error and the applied torque (`sim::Tape::metrics` runs them over a tape).
 //! All are per joint and computed on the *true* tracking error `e = q - q_d`, not the measured.
 //!
 //! - ISE_i = sum_k e_i(k)^2 dt (eq. 20).
@@ -8,48 +9,38 @@
 //! - max |tau|, RMS error over the second half, max |e| over the last `tail_s` seconds,
 //!   fraction of steps at the torque limit.
 
-use crate::sim::Tape;
-
-/// Measures of one run, per joint.
+/// Measures of one run, per joint (one entry per joint, in the chain's order).
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct Metrics {
     /// Integral of squared error (rad^2 s).
-    pub ise: [f64; 2],
+    pub ise: Vec<f64>,
     /// Settling time into the band (s).
-    pub settle_s: [f64; 2],
+    pub settle_s: Vec<f64>,
     /// Whether the error ended inside the band.
-    pub settled: [bool; 2],
+    pub settled: Vec<bool>,
     /// Torque total variation per second (N m / s).
-    pub tv_per_s: [f64; 2],
+    pub tv_per_s: Vec<f64>,
     /// Largest applied torque magnitude (N m).
-    pub max_abs_tau: [f64; 2],
+    pub max_abs_tau: Vec<f64>,
     /// RMS error over the second half of the run (rad).
-    pub rms_late: [f64; 2],
+    pub rms_late: Vec<f64>,
     /// Largest |e| over the last `tail_s` seconds (rad).
-    pub max_abs_e_tail: [f64; 2],
+    pub max_abs_e_tail: Vec<f64>,
     /// The tail window used (s).
     pub tail_s: f64,
     /// Fraction of steps whose command was clipped at the effort limit.
-    pub saturated_fraction: [f64; 2],
+    pub saturated_fraction: Vec<f64>,
 }
 
 /// The default tail window for `max_abs_e_tail` (s).
 pub const DEFAULT_TAIL_S: f64 = 5.0;
 
-/// Computes every measure of a tape. `band` is the settling band (rad).
-pub fn compute(tape: &Tape, band: f64, tail_s: f64) -> Metrics {
-    let mut acc = Accumulator::new(tape.dt, tape.records.len(), band, tail_s);
-    for r in &tape.records {
-        acc.push(r);
-    }
-    acc.finish()
-}
-
-/// The same measures computed step by step, so that a run need not keep its tape (sweeps).
+/// The measures computed step by step, so that a run need not keep its tape (sweeps).
 /// `planned` is the run's number of steps: it places the second half and the tail window.
 /// For a run that stops early those windows are those of the planned run (its measures are
-/// then partial and not reported as results).
+/// then partial and not reported as results). Its buffers are sized once; `push` allocates
+/// nothing.
 #[derive(Debug, Clone)]
 pub struct Accumulator {
     dt: f64,
@@ -58,21 +49,23 @@ pub struct Accumulator {
     half: usize,
     tail_start: usize,
     k: usize,
-    ise: [f64; 2],
-    last_out: [Option<usize>; 2],
-    last_e_out: [bool; 2],
-    tv: [f64; 2],
-    prev_u: Option<[f64; 2]>,
-    max_tau: [f64; 2],
-    late_sq: [f64; 2],
+    ise: Vec<f64>,
+    last_out: Vec<Option<usize>>,
+    last_e_out: Vec<bool>,
+    tv: Vec<f64>,
+    prev_u: Vec<f64>,
+    max_tau: Vec<f64>,
+    late_sq: Vec<f64>,
     late_n: usize,
-    tail_max: [f64; 2],
-    saturated: [usize; 2],
+    tail_max: Vec<f64>,
+    saturated: Vec<usize>,
 }
 
 impl Accumulator {
-    /// For a run of `planned` steps of `dt` (s), settling band `band` (rad), tail `tail_s` (s).
-    pub fn new(dt: f64, planned: usize, band: f64, tail_s: f64) -> Self {
+    /// For a run of `joints` joints and `planned` steps of `dt` (s), settling band `band`
+    /// (rad), tail `tail_s` (s).
+    pub fn new(joints: usize, dt: f64, planned: usize, band: f64, tail_s: f64) -> Self {
+        let z = vec![0.0; joints];
         Accumulator {
             dt,
             band,
@@ -80,48 +73,48 @@ impl Accumulator {
             half: planned / 2,
             tail_start: planned.saturating_sub((tail_s / dt).round() as usize),
             k: 0,
-            ise: [0.0; 2],
-            last_out: [None; 2],
-            last_e_out: [false; 2],
-            tv: [0.0; 2],
-            prev_u: None,
-            max_tau: [0.0; 2],
-            late_sq: [0.0; 2],
+            ise: z.clone(),
+            last_out: vec![None; joints],
+            last_e_out: vec![false; joints],
+            tv: z.clone(),
+            prev_u: z.clone(),
+            max_tau: z.clone(),
+            late_sq: z.clone(),
             late_n: 0,
-            tail_max: [0.0; 2],
-            saturated: [0; 2],
+            tail_max: z,
+            saturated: vec![0; joints],
         }
     }
 
-    /// Adds one step.
-    pub fn push(&mut self, r: &crate::sim::StepRecord) {
-        let e = r.error();
+    /// Adds one step: the true tracking error `e` (rad), the applied torque `tau` (N m) and
+    /// whether each command was clipped.
+    pub fn push(&mut self, e: &[f64], tau: &[f64], saturated: &[bool]) {
         let k = self.k;
-        for j in 0..2 {
+        for j in 0..self.ise.len() {
             self.ise[j] += e[j] * e[j] * self.dt;
             let out = e[j].abs() > self.band;
             if out {
                 self.last_out[j] = Some(k);
             }
             self.last_e_out[j] = out;
-            if let Some(p) = self.prev_u {
-                self.tv[j] += (r.tau[j] - p[j]).abs();
+            if k > 0 {
+                self.tv[j] += (tau[j] - self.prev_u[j]).abs();
             }
-            self.max_tau[j] = self.max_tau[j].max(r.tau[j].abs());
+            self.max_tau[j] = self.max_tau[j].max(tau[j].abs());
             if k >= self.half {
                 self.late_sq[j] += e[j] * e[j];
             }
             if k >= self.tail_start {
                 self.tail_max[j] = self.tail_max[j].max(e[j].abs());
             }
-            if r.saturated[j] {
+            if saturated[j] {
                 self.saturated[j] += 1;
             }
+            self.prev_u[j] = tau[j];
         }
         if k >= self.half {
             self.late_n += 1;
         }
-        self.prev_u = Some([r.tau[0], r.tau[1]]);
         self.k += 1;
     }
 
@@ -133,27 +126,36 @@ impl Accumulator {
     /// The measures of the steps pushed so far.
     pub fn finish(&self) -> Metrics {
         let n = self.k;
-        let mut m = Metrics {
-            tail_s: self.tail_s,
-            ..Default::default()
-        };
+        let joints = self.ise.len();
         if n == 0 {
-            return m;
+            let z = vec![0.0; joints];
+            return Metrics {
+                ise: z.clone(),
+                settle_s: z.clone(),
+                settled: vec![false; joints],
+                tv_per_s: z.clone(),
+                max_abs_tau: z.clone(),
+                rms_late: z.clone(),
+                max_abs_e_tail: z.clone(),
+                tail_s: self.tail_s,
+                saturated_fraction: z,
+            };
         }
+        let mut m = Metrics { tail_s: self.tail_s, ..Default::default() };
         let duration = n as f64 * self.dt;
-        for j in 0..2 {
-            m.ise[j] = self.ise[j];
-            m.settled[j] = !self.last_e_out[j];
-            m.settle_s[j] = match self.last_out[j] {
+        for j in 0..joints {
+            m.ise.push(self.ise[j]);
+            m.settled.push(!self.last_e_out[j]);
+            m.settle_s.push(match self.last_out[j] {
                 None => 0.0,
                 Some(k) if k == n - 1 => duration,
                 Some(k) => (k + 1) as f64 * self.dt,
-            };
-            m.tv_per_s[j] = self.tv[j] / duration;
-            m.max_abs_tau[j] = self.max_tau[j];
-            m.rms_late[j] = if self.late_n > 0 { (self.late_sq[j] / self.late_n as f64).sqrt() } else { 0.0 };
-            m.max_abs_e_tail[j] = self.tail_max[j];
-            m.saturated_fraction[j] = self.saturated[j] as f64 / n as f64;
+            });
+            m.tv_per_s.push(self.tv[j] / duration);
+            m.max_abs_tau.push(self.max_tau[j]);
+            m.rms_late.push(if self.late_n > 0 { (self.late_sq[j] / self.late_n as f64).sqrt() } else { 0.0 });
+            m.max_abs_e_tail.push(self.tail_max[j]);
+            m.saturated_fraction.push(self.saturated[j] as f64 / n as f64);
         }
         m
     }

@@ -1,13 +1,16 @@
 //! The paper's figures as PNG and SVG, with no system library (plotters' bitmap and SVG
 //! backends, and a DejaVu Sans font shipped in `assets/fonts`): joint positions against the
 //! reference (Figures 2-3), torques (4-5), tracking errors (8-9), and the network's estimate
-//! zeta_hat against the measured gap zeta.
+//! zeta_hat against the measured gap zeta, one panel per joint (stacked up to three joints, a
+//! two-column grid beyond, so that seven stay readable); and the tip's Cartesian tracking error
+//! `|p(q) - p(q_d)|`, which is what a user of a 6- or 7-joint arm looks at first.
 //!
 //! A [`Trace`] is what one run's figure needs; it is read back from an MCAP's
 //! `/controller/state` ([`Trace::from_mcap`], so the plots show what the log holds) or taken
 //! from a tape ([`Trace::from_tape`]).
 
 use crate::error::{Error, Result};
+use crate::kinematics::Kinematics;
 use crate::sim::Tape;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -27,23 +30,47 @@ fn ensure_font() {
     });
 }
 
-/// One run's signals, per joint, over time.
+/// One run's signals, per joint (outer index), over time.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trace {
     pub controller: String,
     pub t: Vec<f64>,
-    pub q: [Vec<f64>; 2],
-    pub q_ref: [Vec<f64>; 2],
-    pub e: [Vec<f64>; 2],
-    pub tau: [Vec<f64>; 2],
-    pub zeta_hat: [Vec<f64>; 2],
-    pub zeta_measured: [Vec<f64>; 2],
+    pub q: Vec<Vec<f64>>,
+    pub q_ref: Vec<Vec<f64>>,
+    pub e: Vec<Vec<f64>>,
+    pub tau: Vec<Vec<f64>>,
+    pub zeta_hat: Vec<Vec<f64>>,
+    pub zeta_measured: Vec<Vec<f64>>,
+    /// The tip's Cartesian distance from the desired tip (m).
+    pub tip_error: Vec<f64>,
 }
 
 impl Trace {
-    fn push(&mut self, t: f64, f: impl Fn(usize) -> [f64; 6]) {
+    /// An empty trace of `joints` joints.
+    pub fn new(controller: &str, joints: usize) -> Self {
+        let z = vec![Vec::new(); joints];
+        Trace {
+            controller: controller.to_string(),
+            t: Vec::new(),
+            q: z.clone(),
+            q_ref: z.clone(),
+            e: z.clone(),
+            tau: z.clone(),
+            zeta_hat: z.clone(),
+            zeta_measured: z,
+            tip_error: Vec::new(),
+        }
+    }
+
+    /// Joints.
+    pub fn joints(&self) -> usize {
+        self.q.len()
+    }
+
+    fn push(&mut self, t: f64, tip_error: f64, f: impl Fn(usize) -> [f64; 6]) {
         self.t.push(t);
-        for j in 0..2 {
+        self.tip_error.push(tip_error);
+        for j in 0..self.q.len() {
             let [q, q_ref, e, tau, zh, zm] = f(j);
             self.q[j].push(q);
             self.q_ref[j].push(q_ref);
@@ -54,16 +81,14 @@ impl Trace {
         }
     }
 
-    /// From a recorded tape.
-    pub fn from_tape(controller: &str, tape: &Tape) -> Self {
+    /// From a recorded tape; `kin` gives the tip's position.
+    pub fn from_tape<const N: usize>(controller: &str, tape: &Tape<N>, kin: &Kinematics) -> Self {
         let stride = tape.records.len().div_ceil(MAX_POINTS).max(1);
-        let mut tr = Trace {
-            controller: controller.to_string(),
-            ..Default::default()
-        };
+        let mut tr = Trace::new(controller, N);
         for r in tape.records.iter().step_by(stride) {
             let e = r.error();
-            tr.push(r.t, |j| [r.truth.q[j], r.reference.q[j], e[j], r.tau[j], r.out.zeta_hat[j], r.zeta_measured[j]]);
+            let tip = (kin.tip(r.truth.q.as_slice()) - kin.tip(r.reference.q.as_slice())).norm();
+            tr.push(r.t, tip, |j| [r.truth.q[j], r.reference.q[j], e[j], r.tau[j], r.out.zeta_hat[j], r.zeta_measured[j]]);
         }
         tr
     }
@@ -83,14 +108,17 @@ impl Trace {
         }
         let stride = rows.len().div_ceil(MAX_POINTS).max(1);
         let t0 = rows[0].log_time;
-        let mut tr = Trace::default();
+        let first: serde_json::Value = serde_json::from_slice(&rows[0].data).map_err(|e| bad(format!("/controller/state: {e}")))?;
+        let joints = (0..).take_while(|&j| first.get(crate::log::schema::joint_key(j)).is_some()).count();
+        if joints == 0 {
+            return Err(bad("/controller/state has no joint1: not an armlab run log".into()));
+        }
+        let mut tr = Trace::new(first["controller"].as_str().unwrap_or("?"), joints);
         for m in rows.iter().step_by(stride) {
             let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| bad(format!("/controller/state: {e}")))?;
-            if tr.controller.is_empty() {
-                tr.controller = v["controller"].as_str().unwrap_or("?").to_string();
-            }
-            let field = |j: usize, f: &str| v[["joint1", "joint2"][j]][f].as_f64().unwrap_or(f64::NAN);
-            tr.push((m.log_time - t0) as f64 * 1e-9, |j| {
+            let field = |j: usize, f: &str| v[crate::log::schema::joint_key(j)][f].as_f64().unwrap_or(f64::NAN);
+            let tip = v["tip_error"].as_f64().unwrap_or(f64::NAN);
+            tr.push((m.log_time - t0) as f64 * 1e-9, tip, |j| {
                 [field(j, "q"), field(j, "q_ref"), field(j, "e"), field(j, "tau"), field(j, "zeta_hat"), field(j, "zeta_measured")]
             });
         }
@@ -124,6 +152,8 @@ struct Figure<'a> {
     with_reference: bool,
     /// Panel captions (default: the title and the joint).
     panels: Option<[&'a str; 2]>,
+    /// One panel (a signal of the whole arm, in `signal(trace, 0)`), not one per joint.
+    single: bool,
 }
 
 fn range(traces: &[&Trace], f: &dyn Fn(&Trace) -> Vec<f64>) -> (f64, f64) {
@@ -154,7 +184,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, t
         }
         v
     });
-    let caption = fig.panels.map_or_else(|| format!("{} — joint {}", fig.title, joint + 1), |p| p[joint].to_string());
+    let caption = match fig.panels {
+        Some(p) => p[joint].to_string(),
+        None if fig.single => fig.title.to_string(),
+        None => format!("{} — joint {}", fig.title, joint + 1),
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 22))
         .margin(12)
@@ -202,10 +236,22 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, t
     Ok(())
 }
 
+/// The panel grid (rows, columns) for `n` panels: stacked up to three, two columns beyond.
+pub fn grid(n: usize) -> (usize, usize) {
+    if n <= 3 { (n.max(1), 1) } else { (n.div_ceil(2), 2) }
+}
+
+/// The figure size for `n` panels (pixels): 450 high per row, the paper's 1400 x 900 at two.
+pub fn figure_size(n: usize) -> (u32, u32) {
+    let (rows, cols) = grid(n);
+    (if cols == 1 { 1400 } else { 2000 }, (450 * rows as u32).max(450))
+}
+
 fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure, traces: &[&Trace]) -> std::result::Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let panels = root.split_evenly((2, 1));
-    for (j, area) in panels.iter().enumerate() {
+    let n = if fig.single { 1 } else { traces.iter().map(|t| t.joints()).max().unwrap_or(0) };
+    let panels = root.split_evenly(grid(n));
+    for (j, area) in panels.iter().enumerate().take(n) {
         draw_panel(area, fig, traces, j)?;
     }
     root.present().map_err(|e| e.to_string())
@@ -237,7 +283,7 @@ fn zeta_traces(traces: &[Trace]) -> Vec<Trace> {
     raw.zeta_hat = first.zeta_measured.clone();
     let mut mean = (*first).clone();
     mean.controller = format!("measured zeta, 50 ms mean ({})", first.controller);
-    mean.zeta_hat = [moving_average(&first.zeta_measured[0], w), moving_average(&first.zeta_measured[1], w)];
+    mean.zeta_hat = first.zeta_measured.iter().map(|z| moving_average(z, w)).collect();
     let mut out = vec![raw, mean];
     out.extend(neural.iter().map(|t| (*t).clone()));
     out
@@ -250,11 +296,13 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating plot directory", e))?;
     }
     let figs = [
-        Figure { name: "positions", title: "Angle response vs reference (paper Figs. 2-3)", unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true, panels: None },
-        Figure { name: "torques", title: "Control torque (paper Figs. 4-5)", unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false, panels: None },
-        Figure { name: "errors", title: "Tracking error e = q - q_ref (paper Figs. 8-9)", unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false, panels: None },
-        Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false, panels: None },
+        Figure { name: "positions", title: "Angle response vs reference (paper Figs. 2-3)", unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true, panels: None, single: false },
+        Figure { name: "torques", title: "Control torque (paper Figs. 4-5)", unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false, panels: None, single: false },
+        Figure { name: "errors", title: "Tracking error e = q - q_ref (paper Figs. 8-9)", unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false, panels: None, single: false },
+        Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false, panels: None, single: false },
+        Figure { name: "tip_error", title: "Tip Cartesian tracking error |p(q) - p(q_ref)|", unit: "m", signal: |t, _| &t.tip_error, with_reference: false, panels: None, single: true },
     ];
+    let joints = traces.iter().map(|t| t.joints()).max().unwrap_or(2);
     let zeta = zeta_traces(traces);
     // The figures are independent: drawn in parallel, listed in this order.
     use rayon::prelude::*;
@@ -262,14 +310,16 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
         .par_iter()
         .map(|fig| -> Result<Vec<PathBuf>> {
             let set: Vec<&Trace> = if fig.name == "zeta" { zeta.iter().collect() } else { traces.iter().collect() };
-            if set.is_empty() {
+            // A log without the tip's error (written before armlab had it) has no such figure.
+            if set.is_empty() || (fig.single && set.iter().all(|t| t.tip_error.iter().all(|v| !v.is_finite()))) {
                 return Ok(Vec::new());
             }
+            let size = if fig.single { (1400, 450) } else { figure_size(joints) };
             let png = dir.join(format!("{}.png", fig.name));
             let svg = dir.join(format!("{}.svg", fig.name));
             let fail = |p: &Path, e: String| Error::Log { path: p.to_path_buf(), reason: format!("plotting: {e}") };
-            draw_figure(BitMapBackend::new(&png, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&png, e))?;
-            draw_figure(SVGBackend::new(&svg, (1400, 900)).into_drawing_area(), fig, &set).map_err(|e| fail(&svg, e))?;
+            draw_figure(BitMapBackend::new(&png, size).into_drawing_area(), fig, &set).map_err(|e| fail(&png, e))?;
+            draw_figure(SVGBackend::new(&svg, size).into_drawing_area(), fig, &set).map_err(|e| fail(&svg, e))?;
             Ok(vec![png, svg])
         })
         .collect::<Result<_>>()?;
@@ -284,7 +334,7 @@ pub fn write_signal_figure(traces: &[Trace], dir: &Path, name: &str, panels: [&s
     if !dir.is_dir() {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating plot directory", e))?;
     }
-    let fig = Figure { name, title: "", unit, signal: |t, j| &t.q[j], with_reference: false, panels: Some(panels) };
+    let fig = Figure { name, title: "", unit, signal: |t, j| &t.q[j], with_reference: false, panels: Some(panels), single: false };
     let set: Vec<&Trace> = traces.iter().collect();
     let png = dir.join(format!("{name}.png"));
     let svg = dir.join(format!("{name}.svg"));

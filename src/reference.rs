@@ -1,22 +1,38 @@
-//! The desired trajectory of the paper's task (section 4):
-//! `x1d = pi/2 - (pi/3) cos(0.5 t)`, `x3d = (pi/3) sin(0.5 t)`, with analytic velocities and
-//! accelerations (the controller's `q_d'` and `q_d''`, eq. 13).
+//! The desired trajectory, with analytic velocities and accelerations (the controller's `q_d'`
+//! and `q_d''`, eq. 13). Two forms:
+//!
+//! - the paper's task (section 4), for its two-link arm: `x1d = pi/2 - (pi/3) cos(0.5 t)`,
+//!   `x3d = (pi/3) sin(0.5 t)` ([`PaperReference`], the default on the paper's family);
+//! - any arm: per joint `q_d,i(t) = c_i + a_i sin(w_i t + phi_i)` ([`Sines`], the default on any
+//!   other arm, with centres and amplitudes chosen from the joint limits, see
+//!   [`Sines::defaults_for`]).
+//!
+//! A scenario holds the written form ([`Reference`], per-joint values as [`PerJoint`]); a run
+//! resolves it to the arm's joint count `N` ([`Trajectory`]).
 
-use nalgebra::Vector2;
+use crate::error::{Error, Result};
+use crate::joints::PerJoint;
+use nalgebra::{SVector, Vector2};
 use std::f64::consts::PI;
 
 /// Desired position (rad), velocity (rad/s) and acceleration (rad/s^2) at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RefPoint {
-    pub q: Vector2<f64>,
-    pub qd: Vector2<f64>,
-    pub qdd: Vector2<f64>,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefPoint<const N: usize> {
+    pub q: SVector<f64, N>,
+    pub qd: SVector<f64, N>,
+    pub qdd: SVector<f64, N>,
+}
+
+impl<const N: usize> Default for RefPoint<N> {
+    fn default() -> Self {
+        RefPoint { q: SVector::zeros(), qd: SVector::zeros(), qdd: SVector::zeros() }
+    }
 }
 
 /// The paper's sinusoidal reference, with its amplitude, frequency and offset overridable.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct Reference {
+pub struct PaperReference {
     /// Joint-1 centre (rad), pi/2 in the paper.
     pub offset1: f64,
     /// Amplitude of both joints (rad), pi/3 in the paper.
@@ -25,19 +41,15 @@ pub struct Reference {
     pub omega: f64,
 }
 
-impl Default for Reference {
+impl Default for PaperReference {
     fn default() -> Self {
-        Reference {
-            offset1: PI / 2.0,
-            amplitude: PI / 3.0,
-            omega: 0.5,
-        }
+        PaperReference { offset1: PI / 2.0, amplitude: PI / 3.0, omega: 0.5 }
     }
 }
 
-impl Reference {
+impl PaperReference {
     /// The reference at time `t` (s).
-    pub fn at(&self, t: f64) -> RefPoint {
+    pub fn at(&self, t: f64) -> RefPoint<2> {
         let (a, w) = (self.amplitude, self.omega);
         let (s, c) = (w * t).sin_cos();
         RefPoint {
@@ -45,5 +57,237 @@ impl Reference {
             qd: Vector2::new(a * w * s, a * w * c),
             qdd: Vector2::new(a * w * w * c, -a * w * w * s),
         }
+    }
+}
+
+/// Per-joint sines `c_i + a_i sin(w_i t + phi_i)`. Absent centres and amplitudes take the arm's
+/// defaults ([`Sines::defaults_for`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sines {
+    /// Centres `c_i` (rad or m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center: Option<PerJoint>,
+    /// Amplitudes `a_i` (rad or m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<PerJoint>,
+    /// Angular frequencies `w_i` (rad/s); default 0.5, the paper's.
+    pub omega: PerJoint,
+    /// Phases `phi_i` (rad); default 0.
+    pub phase: PerJoint,
+}
+
+impl Default for Sines {
+    fn default() -> Self {
+        Sines { center: None, amplitude: None, omega: PerJoint::all(0.5), phase: PerJoint::all(0.0) }
+    }
+}
+
+/// The default amplitude cap of a revolute or continuous joint (rad).
+pub const DEFAULT_AMPLITUDE_RAD: f64 = 0.5;
+/// The default amplitude cap of a prismatic joint (m).
+pub const DEFAULT_AMPLITUDE_M: f64 = 0.02;
+/// The default amplitude as a fraction of the joint's range: the sine then stays a quarter of
+/// the range away from either limit.
+pub const DEFAULT_AMPLITUDE_FRACTION: f64 = 0.25;
+
+/// What the defaults of a joint's sine need to know.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointRange {
+    /// Position limits, `None` for a continuous joint.
+    pub limits: Option<(f64, f64)>,
+    pub prismatic: bool,
+}
+
+impl Sines {
+    /// The paper's reference written as sines: centres (pi/2, 0), amplitudes pi/3, phases
+    /// (-pi/2, 0) (equal to [`PaperReference`] in exact arithmetic; not bit for bit).
+    pub fn paper() -> Self {
+        Sines {
+            center: Some(PerJoint::each([PI / 2.0, 0.0])),
+            amplitude: Some(PerJoint::all(PI / 3.0)),
+            omega: PerJoint::all(0.5),
+            phase: PerJoint::each([-PI / 2.0, 0.0]),
+        }
+    }
+
+    /// Fills absent centres and amplitudes for an arm: the centre of each joint's range (0 for a
+    /// continuous joint), and an amplitude of a quarter of the range capped at 0.5 rad (0.02 m
+    /// for a prismatic joint), so that every joint stays a quarter of its range from its limits.
+    pub fn defaults_for(&self, joints: &[JointRange]) -> Sines {
+        let center = self.center.clone().unwrap_or_else(|| {
+            PerJoint::each(joints.iter().map(|j| j.limits.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi))).collect::<Vec<_>>())
+        });
+        let amplitude = self.amplitude.clone().unwrap_or_else(|| {
+            PerJoint::each(
+                joints
+                    .iter()
+                    .map(|j| {
+                        let cap = if j.prismatic { DEFAULT_AMPLITUDE_M } else { DEFAULT_AMPLITUDE_RAD };
+                        j.limits.map_or(cap, |(lo, hi)| (DEFAULT_AMPLITUDE_FRACTION * (hi - lo)).min(cap))
+                    })
+                    .collect::<Vec<_>>(),
+            )
+        });
+        Sines { center: Some(center), amplitude: Some(amplitude), ..self.clone() }
+    }
+
+    /// Checks that every given value is finite.
+    pub fn validate(&self) -> Result<()> {
+        let finite = |v: f64| v.is_finite();
+        if let Some(c) = &self.center {
+            c.check("reference.center", finite, "must be finite")?;
+        }
+        if let Some(a) = &self.amplitude {
+            a.check("reference.amplitude", finite, "must be finite")?;
+        }
+        self.omega.check("reference.omega", finite, "must be finite")?;
+        self.phase.check("reference.phase", finite, "must be finite")
+    }
+}
+
+/// A scenario's reference as written: the paper's form, or per-joint sines.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum Reference {
+    Paper(PaperReference),
+    Sines(Sines),
+}
+
+impl Reference {
+    /// Checks every value is finite.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Reference::Paper(r) => {
+                for (f, v) in [("reference.offset1", r.offset1), ("reference.amplitude", r.amplitude), ("reference.omega", r.omega)] {
+                    if !v.is_finite() {
+                        return Err(Error::param(f, v, "must be finite"));
+                    }
+                }
+                Ok(())
+            }
+            Reference::Sines(s) => s.validate(),
+        }
+    }
+
+    /// The trajectory for an arm of `N` joints (the sines' defaults already filled).
+    pub fn trajectory<const N: usize>(&self) -> Result<Trajectory<N>> {
+        match self {
+            Reference::Paper(p) if N == 2 => Ok(Trajectory::Paper(*p)),
+            Reference::Paper(_) => Err(Error::param(
+                "reference",
+                "the paper's form (offset1, amplitude, omega)",
+                format!("is the two-link arm's; an arm of {N} joints takes per-joint sines (center, amplitude, omega, phase)"),
+            )),
+            Reference::Sines(s) => {
+                let need = |v: &Option<PerJoint>, f: &str| -> Result<SVector<f64, N>> {
+                    v.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved for the arm"))?.vector::<N>(f)
+                };
+                Ok(Trajectory::Sines {
+                    c: need(&s.center, "reference.center")?,
+                    a: need(&s.amplitude, "reference.amplitude")?,
+                    w: s.omega.vector::<N>("reference.omega")?,
+                    phi: s.phase.vector::<N>("reference.phase")?,
+                })
+            }
+        }
+    }
+}
+
+/// A reference resolved for an arm of `N` joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Trajectory<const N: usize> {
+    /// The paper's task (`N` = 2).
+    Paper(PaperReference),
+    /// Per-joint sines.
+    Sines { c: SVector<f64, N>, a: SVector<f64, N>, w: SVector<f64, N>, phi: SVector<f64, N> },
+}
+
+impl<const N: usize> Trajectory<N> {
+    /// The reference at time `t` (s).
+    pub fn at(&self, t: f64) -> RefPoint<N> {
+        match self {
+            Trajectory::Paper(p) => {
+                let r = p.at(t);
+                let copy = |v: &Vector2<f64>| SVector::<f64, N>::from_fn(|i, _| v[i]);
+                RefPoint { q: copy(&r.q), qd: copy(&r.qd), qdd: copy(&r.qdd) }
+            }
+            Trajectory::Sines { c, a, w, phi } => {
+                let mut r = RefPoint::default();
+                for i in 0..N {
+                    let (s, co) = (w[i] * t + phi[i]).sin_cos();
+                    r.q[i] = c[i] + a[i] * s;
+                    r.qd[i] = a[i] * w[i] * co;
+                    r.qdd[i] = -a[i] * w[i] * w[i] * s;
+                }
+                r
+            }
+        }
+    }
+
+    /// The first time in `[0, duration]` (on the grid of `dt`) at which joint `i` leaves its
+    /// limits `[lo, hi]` is an error naming the joint and the time. `names` are the joints'.
+    pub fn check_limits(&self, limits: &[Option<(f64, f64)>], names: &[&str], duration: f64, dt: f64) -> Result<()> {
+        let steps = (duration / dt).round() as usize;
+        for k in 0..=steps {
+            let t = k as f64 * dt;
+            let q = self.at(t).q;
+            for i in 0..N {
+                if let Some(Some((lo, hi))) = limits.get(i)
+                    && !(q[i] >= *lo && q[i] <= *hi)
+                {
+                    return Err(Error::param(
+                        "reference",
+                        format!("q_d = {:.4} at t = {t:.3} s", q[i]),
+                        format!("leaves joint '{}' limits [{lo}, {hi}]", names.get(i).copied().unwrap_or("?")),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_papers_sines_equal_its_closed_form() {
+        let paper = Trajectory::<2>::Paper(PaperReference::default());
+        let sines = Reference::Sines(Sines::paper()).trajectory::<2>().unwrap();
+        for k in 0..200 {
+            let t = k as f64 * 0.1;
+            let (a, b) = (paper.at(t), sines.at(t));
+            assert!((a.q - b.q).abs().max() < 1e-12 && (a.qd - b.qd).abs().max() < 1e-12 && (a.qdd - b.qdd).abs().max() < 1e-12, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn defaults_stay_a_quarter_range_inside_the_limits() {
+        let joints = [
+            JointRange { limits: Some((-1.0, 3.0)), prismatic: false },
+            JointRange { limits: None, prismatic: false },
+            JointRange { limits: Some((0.0, 0.04)), prismatic: true },
+        ];
+        let s = Sines::default().defaults_for(&joints);
+        // Hand values: centre 1, amplitude min(1, 0.5) = 0.5; continuous 0 +- 0.5; prismatic
+        // 0.02 +- min(0.01, 0.02).
+        assert_eq!(s.center.as_ref().unwrap().values(), &[1.0, 0.0, 0.02]);
+        assert_eq!(s.amplitude.as_ref().unwrap().values(), &[0.5, 0.5, 0.01]);
+    }
+
+    #[test]
+    fn a_reference_that_leaves_a_limit_names_the_joint_and_the_time() {
+        let tr = Trajectory::<2>::Sines {
+            c: Vector2::new(0.0, 0.0),
+            a: Vector2::new(0.1, 1.0),
+            w: Vector2::new(1.0, 1.0),
+            phi: Vector2::zeros(),
+        };
+        // Joint b: sin t > 0.5 first at t = pi/6 = 0.5236 s.
+        let e = tr.check_limits(&[Some((-1.0, 1.0)), Some((-0.5, 0.5))], &["a", "b"], 2.0, 0.001).unwrap_err().to_string();
+        assert!(e.contains("'b'") && e.contains("t = 0.524"), "{e}");
+        assert!(tr.check_limits(&[Some((-1.0, 1.0)), Some((-1.5, 1.5))], &["a", "b"], 2.0, 0.001).is_ok());
     }
 }

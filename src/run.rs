@@ -1,20 +1,46 @@
-//! One run from a [`Scenario`]: load the URDF, build the plant and the controller, run the loop
-//! with the logger watching, compute the measures, finalize the log. A run that fails part way
-//! (divergence, a log write error) still returns its report, with the failure stated and the log
-//! finalized with every step up to it.
+//! One run from a [`Scenario`]: load the arm ([`Arm`]), resolve the scenario for its joint count
+//! ([`Setup`]: the nominal model, gains, reference and initial state, typed for `N` joints),
+//! build the plant and the controller, run the loop with the logger watching, compute the
+//! measures, finalize the log. A run that fails part way (divergence, a log write error) still
+//! returns its report, with the failure stated and the log finalized with every step up to it.
+//!
+//! The joint count is a const generic (`N`, see `plant`): [`with_dof!`] turns the arm's count,
+//! known once its URDF is read, into one of the monomorphized runs (2 to 7 joints).
 
-use crate::controller::{Annsmc, Controller, Ctc, Network, NnSmc, Pid, Smc, Stsmc};
-use crate::train::WeightsFile;
+use crate::arm::Arm;
+use crate::chain::Chain;
+use crate::controller::nominal::Nominal;
+use crate::controller::{Annsmc, Controller, Ctc, Network, NnSmc, Pid, Sliding, Smc, Stsmc};
+use crate::dynamics::Model;
 use crate::error::{Error, Result};
+use crate::joints::PerJoint;
 use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
 use crate::metrics::Metrics;
-use crate::plant::JointState;
-use crate::scenario::{ControllerKind, Scenario};
+use crate::plant::{JointState, Plant};
+use crate::reference::{PaperReference, Reference, Sines, Trajectory};
+use crate::scenario::{ControllerKind, NominalSpec, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
-use crate::urdf::ArmDescription;
-use nalgebra::Vector2;
+use crate::weights::{untrained_network, WeightsFile};
+use nalgebra::SVector;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// Runs `$body` with the const `$N` equal to the joint count `$n` (2 to 7); any other count is
+/// an error naming it.
+#[macro_export]
+macro_rules! with_dof {
+    ($n:expr, $N:ident => $body:expr) => {
+        match $n {
+            2 => { const $N: usize = 2; $body }
+            3 => { const $N: usize = 3; $body }
+            4 => { const $N: usize = 4; $body }
+            5 => { const $N: usize = 5; $body }
+            6 => { const $N: usize = 6; $body }
+            7 => { const $N: usize = 7; $body }
+            n => Err($crate::error::Error::param("joints", n, "armlab runs arms of 2 to 7 actuated joints")),
+        }
+    };
+}
 
 /// Where a run writes its log, and whether it keeps its tape.
 #[derive(Clone)]
@@ -107,166 +133,345 @@ impl RunReport {
 
 /// A run's report and its tape.
 #[derive(Debug)]
-pub struct RunOutput {
+pub struct RunOutput<const N: usize> {
     pub report: RunReport,
-    pub tape: Tape,
+    pub tape: Tape<N>,
 }
 
-/// The network before any training episode under `s.training` (what `annsmc-untrained` starts
-/// from).
-pub fn untrained_network(t: &crate::train::TrainingConfig) -> Network {
-    Network::random(t.init_seed, t.init_std_wj, t.init_std_wk)
+/// A scenario resolved for an arm of `N` joints: everything a run needs, typed. `scenario` is
+/// the resolved form (every per-joint value explicit, the arm's defaults filled in), which the
+/// report records so that a rerun does not depend on the defaults of a later armlab.
+#[derive(Debug, Clone)]
+pub struct Setup<const N: usize> {
+    pub scenario: Scenario,
+    pub arm: Arm,
+    pub nominal: Nominal<N>,
+    pub gains: Sliding<N>,
+    pub trajectory: Trajectory<N>,
+    pub initial: JointState<N>,
+    pub effort: SVector<f64, N>,
+    pub limits: [Option<(f64, f64)>; N],
 }
 
-/// Builds the controller a scenario names; the neural ones need `weights`. `annsmc-untrained`
-/// starts from the initial weights of `s.training` (see [`build_controller_from`]).
-pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<dyn Controller>> {
-    build_controller_from(s, weights, &untrained_network(&s.training))
+fn array<const N: usize, T: Copy + Default>(v: &[T]) -> [T; N] {
+    std::array::from_fn(|i| v.get(i).copied().unwrap_or_default())
 }
 
-/// [`build_controller`] with the untrained weights given (a loaded weights file's initial
-/// network, from its provenance).
-pub fn build_controller_from(s: &Scenario, weights: Option<&Network>, initial: &Network) -> Result<Box<dyn Controller>> {
-    s.gains.validate()?;
-    let need = || {
-        weights.copied().ok_or_else(|| {
-            Error::param("weights", "none", format!("controller {} needs network weights (train them first)", s.controller.as_str()))
+impl<const N: usize> Setup<N> {
+    /// Resolves `s` for `arm` (which must have `N` joints). Errors name the field: a per-joint
+    /// value of the wrong count, the paper's model or reference on another arm, a nominal URDF
+    /// whose chain differs, a reference or an initial position outside the limits.
+    pub fn new(s: &Scenario, arm: Arm) -> Result<Self> {
+        s.validate()?;
+        if arm.dof() != N {
+            return Err(Error::param("joints", arm.dof(), format!("the run was built for {N} joints")));
+        }
+        let mut r = s.clone();
+        let names = arm.joint_names();
+        let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
+
+        // What the controller believes.
+        r.nominal = match &s.nominal {
+            NominalSpec::Auto if arm.is_paper_family() => NominalSpec::Params(crate::model::ArmParams::paper()),
+            NominalSpec::Auto => NominalSpec::Urdf,
+            other => other.clone(),
+        };
+        let nominal = match &r.nominal {
+            NominalSpec::Params(p) => {
+                if !arm.is_paper_family() {
+                    return Err(Error::param(
+                        "nominal",
+                        "paper",
+                        format!("the paper's closed form is valid only for its planar two-link family; {} is not one (use --nominal urdf or a URDF path)", arm.source),
+                    ));
+                }
+                Nominal::paper(*p)?
+            }
+            NominalSpec::Urdf => Nominal::chain(Model::from_chain(&arm.chain.without_friction()))?,
+            NominalSpec::Path(p) => {
+                let nominal_chain = Chain::from_file(p, s.tip.as_deref(), &s.locks)?;
+                arm.chain.check_nominal(&nominal_chain)?;
+                Nominal::chain(Model::from_chain(&nominal_chain.without_friction()))?
+            }
+            NominalSpec::Auto => unreachable_auto()?,
+        };
+
+        // The reference, with the arm's defaults.
+        let reference = match &s.reference {
+            None if arm.is_paper_family() => Reference::Paper(PaperReference::default()),
+            None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
+            Some(Reference::Sines(sines)) => {
+                let base = if arm.is_paper_family() { Sines::paper() } else { Sines::default().defaults_for(&arm.joint_ranges()) };
+                Reference::Sines(Sines {
+                    center: sines.center.clone().or(base.center),
+                    amplitude: sines.amplitude.clone().or(base.amplitude),
+                    ..sines.clone()
+                })
+            }
+            Some(other) => other.clone(),
+        };
+        let trajectory = reference.trajectory::<N>()?;
+        let limits = arm.limits();
+        trajectory.check_limits(&limits, &name_refs, s.duration, s.dt)?;
+        if let Reference::Sines(sn) = &reference {
+            // Record every per-joint value explicitly.
+            let full = |v: &PerJoint, f: &str| v.for_joints(N, f);
+            r.reference = Some(Reference::Sines(Sines {
+                center: Some(full(sn.center.as_ref().unwrap_or(&PerJoint::all(0.0)), "reference.center")?),
+                amplitude: Some(full(sn.amplitude.as_ref().unwrap_or(&PerJoint::all(0.0)), "reference.amplitude")?),
+                omega: full(&sn.omega, "reference.omega")?,
+                phase: full(&sn.phase, "reference.phase")?,
+            }));
+        } else {
+            r.reference = Some(reference.clone());
+        }
+        let center: SVector<f64, N> = match &trajectory {
+            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
+            Trajectory::Sines { c, .. } => *c,
+        };
+
+        // The initial state: the paper starts at rest at 0; any other arm at rest at the
+        // reference's centres.
+        let q0 = match &s.initial.q {
+            Some(q) => q.vector::<N>("initial.q")?,
+            None if arm.is_paper_family() => SVector::zeros(),
+            None => center,
+        };
+        let qd0 = s.initial.qd.vector::<N>("initial.qd")?;
+        for (i, lim) in limits.iter().enumerate() {
+            if let Some((lo, hi)) = lim
+                && !(q0[i] >= *lo && q0[i] <= *hi)
+            {
+                return Err(Error::param("initial.q", q0[i], format!("is outside joint '{}' limits [{lo}, {hi}]", names[i])));
+            }
+        }
+        r.initial.q = Some(PerJoint::each(q0.as_slice().to_vec()));
+        r.initial.qd = PerJoint::each(qd0.as_slice().to_vec());
+
+        // Per-joint gains, explicit; the PID's placed on the nominal inertia at the centre.
+        let gains = s.gains.resolve::<N>()?;
+        r.gains.beta = s.gains.beta.for_joints(N, "gains.beta")?;
+        r.gains.k = s.gains.k.for_joints(N, "gains.k")?;
+        r.ctc.omega = s.ctc.omega.for_joints(N, "ctc.omega")?;
+        r.stsmc.l = s.stsmc.l.for_joints(N, "stsmc.l")?;
+        let mut nominal_for_pid = nominal.clone();
+        let pid = s.pid.resolve(&mut nominal_for_pid, &center);
+        r.pid = crate::controller::PidGains {
+            kp: pid.kp.map(|v| v.for_joints(N, "pid.kp")).transpose()?,
+            ki: pid.ki.map(|v| v.for_joints(N, "pid.ki")).transpose()?,
+            kd: pid.kd.map(|v| v.for_joints(N, "pid.kd")).transpose()?,
+        };
+        let effort = SVector::from_column_slice(&arm.effort());
+        Ok(Setup {
+            scenario: r,
+            limits: array(&limits),
+            arm,
+            nominal,
+            gains,
+            trajectory,
+            initial: JointState { q: q0, qd: qd0 },
+            effort,
         })
-    };
-    Ok(match s.controller {
-        ControllerKind::Smc => Box::new(Smc::new(s.nominal, s.gains)),
-        ControllerKind::Nnsmc => Box::new(NnSmc::frozen(s.nominal, s.gains, need()?)),
-        ControllerKind::Annsmc => Box::new(Annsmc::new(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
-        ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
-        ControllerKind::Ctc => Box::new(Ctc::new(s.nominal, s.ctc)),
-        ControllerKind::Pid => Box::new(Pid::new(s.nominal, s.pid, s.dt)),
-        ControllerKind::Stsmc => Box::new(Stsmc::new(s.nominal, s.gains, s.stsmc, s.dt)),
-        ControllerKind::AnnsmcUntrained => Box::new(Annsmc::untrained(s.nominal, s.gains, s.adaptive, &need()?, *initial, s.dt)),
-        ControllerKind::AnnsmcPrintedBounds => Box::new(Annsmc::printed_bounds(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
-        ControllerKind::AnnsmcWkOnly => Box::new(Annsmc::wk_only(s.nominal, s.gains, s.adaptive, need()?, s.dt)),
-    })
+    }
+
+    /// The plant the scenario names: the paper family's own two-link plants (bit for bit what
+    /// they always were), or the chain's engine or analytic twin.
+    pub fn plant(&self) -> Result<Box<dyn Plant<N>>> {
+        let s = &self.scenario;
+        if let Some(desc) = &self.arm.paper {
+            let two = s.plant.build(desc, s.dt, s.solver_iterations)?;
+            // `N` is 2 here (the family has two joints): the box has the type asked for.
+            let any: Box<dyn std::any::Any> = Box::new(two);
+            return any.downcast::<Box<dyn Plant<N>>>().map(|b| *b).map_err(|_| Error::param("joints", N, "the paper's family has 2 joints"));
+        }
+        crate::plant::build_chain_plant::<N>(s.plant, &self.arm.text, &self.arm.chain, s.dt, s.solver_iterations)
+    }
+
+    /// The loop's settings.
+    pub fn loop_config(&self, record_tape: bool) -> LoopConfig<N> {
+        let s = &self.scenario;
+        LoopConfig {
+            steps: s.steps(),
+            seed: s.seed,
+            disturbance: s.disturbance,
+            noise: s.measurement_noise,
+            initial: self.initial,
+            reference: self.trajectory,
+            effort: self.effort,
+            limits: self.limits,
+            max_velocity: s.max_velocity,
+            nominal: self.nominal.clone(),
+            settle_band: s.settle_band,
+            record_tape,
+        }
+    }
+
+    /// The network before any training episode (what `annsmc-untrained` starts from).
+    pub fn untrained_network(&self) -> Network<N> {
+        untrained_network::<N>(&self.scenario.training)
+    }
+
+    /// Builds the controller the scenario names; the neural ones need `weights`.
+    /// `annsmc-untrained` starts from `initial` (a loaded weights file's initial network, from
+    /// its provenance, or [`Setup::untrained_network`]).
+    pub fn controller(&self, weights: Option<&Network<N>>, initial: &Network<N>) -> Result<Box<dyn Controller<N>>> {
+        let s = &self.scenario;
+        let need = || {
+            weights.cloned().ok_or_else(|| {
+                Error::param("weights", "none", format!("controller {} needs network weights (train them first)", s.controller.as_str()))
+            })
+        };
+        let (nom, g, dt) = (self.nominal.clone(), self.gains, s.dt);
+        let center = match &self.trajectory {
+            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
+            Trajectory::Sines { c, .. } => *c,
+        };
+        Ok(match s.controller {
+            ControllerKind::Smc => Box::new(Smc::new(nom, g)),
+            ControllerKind::Nnsmc => Box::new(NnSmc::frozen(nom, g, need()?)),
+            ControllerKind::Annsmc => Box::new(Annsmc::new(nom, g, s.adaptive, need()?, dt)),
+            ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(nom, g, s.adaptive, need()?, dt)),
+            ControllerKind::Ctc => Box::new(Ctc::new(nom, &s.ctc)?),
+            ControllerKind::Pid => Box::new(Pid::new(nom, &s.pid, &center, dt)?),
+            ControllerKind::Stsmc => Box::new(Stsmc::new(nom, &g, &s.stsmc, dt)?),
+            ControllerKind::AnnsmcUntrained => Box::new(Annsmc::untrained(nom, g, s.adaptive, &need()?, initial.clone(), dt)),
+            ControllerKind::AnnsmcPrintedBounds => Box::new(Annsmc::printed_bounds(nom, g, s.adaptive, need()?, dt)),
+            ControllerKind::AnnsmcWkOnly => Box::new(Annsmc::wk_only(nom, g, s.adaptive, need()?, dt)),
+        })
+    }
+
+    /// The provenance and layout facts a run's log needs.
+    pub fn run_info(&self, controller: &dyn Controller<N>) -> RunInfo<N> {
+        let s = &self.scenario;
+        RunInfo {
+            controller: controller.name().to_string(),
+            joint_names: self.arm.joint_names(),
+            urdf_path: self.arm.source.clone(),
+            urdf_text: self.arm.text.clone(),
+            urdf_hash: self.arm.hash(),
+            scenario_json: serde_json::to_string(s).unwrap_or_default(),
+            t0_ns: DEFAULT_T0_NS,
+            has_nn: controller.nn_state().is_some(),
+            kinematics: self.arm.kinematics(),
+            reference: self.trajectory,
+            duration: s.duration,
+            log_every: s.log_every,
+        }
+    }
+
+    /// Runs the closed loop with `controller` (the scenario's `controller` field is then only a
+    /// label when it differs).
+    pub fn run(&self, controller: &mut dyn Controller<N>, log: &LogOptions) -> Result<RunOutput<N>> {
+        let s = &self.scenario;
+        let mut plant = self.plant()?;
+        let cfg = self.loop_config(log.record_tape);
+        let mut logger = if log.mcap.is_some() || log.live.is_some() {
+            let info = self.run_info(controller);
+            let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
+            if let Some(path) = &log.mcap {
+                sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
+            }
+            if let Some(live) = &log.live {
+                sinks.push(live.sink(controller.name())?);
+            }
+            let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
+            let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
+            Some(RunLogger::create(writer, info, s.dt)?)
+        } else {
+            None
+        };
+
+        let start = Instant::now();
+        let outcome = match logger.as_mut() {
+            Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer<N>),
+            None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
+        };
+        let wall_s = start.elapsed().as_secs_f64();
+
+        let metrics = outcome.metrics.clone();
+        let failure = outcome.failure.as_ref().map(Error::to_string);
+        let status = match &outcome.failure {
+            None => "ok",
+            Some(Error::Diverged { .. }) => "diverged",
+            Some(Error::Interrupted { .. }) => "interrupted",
+            Some(_) => "failed",
+        };
+        if let Some(l) = logger {
+            l.finish(Some(&metrics), failure.as_deref())?;
+        }
+        let report = RunReport {
+            armlab_version: env!("CARGO_PKG_VERSION").to_string(),
+            controller: controller.name().to_string(),
+            urdf: self.arm.source.clone(),
+            urdf_sha256: self.arm.hash(),
+            plant: s.plant.as_str().to_string(),
+            seed: s.seed,
+            duration_s: s.duration,
+            dt_s: s.dt,
+            steps: outcome.steps,
+            status: status.to_string(),
+            failure,
+            metrics,
+            weights_sha256: None,
+            scenario: s.clone(),
+            warnings: Vec::new(),
+            wall_s,
+        };
+        Ok(RunOutput { report, tape: outcome.tape })
+    }
+
+    /// The same setup with another seed (training episodes, seed sweeps).
+    pub fn with_seed(&self, seed: u64) -> Setup<N> {
+        let mut s = self.clone();
+        s.scenario.seed = seed;
+        s
+    }
+
+    /// The same setup with another controller.
+    pub fn with_controller(&self, c: ControllerKind) -> Setup<N> {
+        let mut s = self.clone();
+        s.scenario.controller = c;
+        s
+    }
 }
 
-/// Runs a scenario with its controller; neural controllers load `s.weights` (a warning in the
-/// report says so when they were trained on another arm).
-pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
-    s.validate()?;
-    let arm = ArmDescription::from_file(&s.urdf)?;
+fn unreachable_auto<T>() -> Result<T> {
+    Err(Error::param("nominal", "auto", "was not resolved"))
+}
+
+/// Loads the scenario's arm (its URDF, tip and locks).
+pub fn load_arm(s: &Scenario) -> Result<Arm> {
+    Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)
+}
+
+/// Runs a scenario with its controller on an arm of `N` joints, keeping the tape; neural
+/// controllers load `s.weights` (a warning in the report says so when they were trained on
+/// another arm).
+pub fn run_n<const N: usize>(s: &Scenario, log: &LogOptions) -> Result<RunOutput<N>> {
+    let setup = Setup::<N>::new(s, load_arm(s)?)?;
     let (net, warning, hash, initial) = match (&s.weights, s.controller.needs_weights()) {
         (Some(path), true) => {
-            let (file, net) = WeightsFile::load(path)?;
+            let (file, net) = WeightsFile::load::<N>(path)?;
             file.check_disjoint(&[s.seed], &path.display().to_string())?;
-            let initial = file.initial_network();
-            (Some(net), file.mismatch_warning(&arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()), initial)
+            let initial = file.initial_network::<N>();
+            (Some(net), file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()), initial)
         }
-        _ => (None, None, None, untrained_network(&s.training)),
+        _ => (None, None, None, setup.untrained_network()),
     };
-    let mut c = build_controller_from(s, net.as_ref(), &initial)?;
-    let mut out = run_arm(s, &arm, c.as_mut(), log)?;
+    let mut c = setup.controller(net.as_ref(), &initial)?;
+    let mut out = setup.run(c.as_mut(), log)?;
     out.report.warnings.extend(warning);
     out.report.weights_sha256 = hash;
     Ok(out)
 }
 
-/// Runs a scenario with any controller (the scenario's `controller` field is then only a label
-/// when it differs).
-pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-    let arm = ArmDescription::from_file(&s.urdf)?;
-    run_arm(s, &arm, controller, log)
+/// Runs a scenario on whatever arm its URDF describes (2 to 7 joints) and returns the report.
+pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunReport> {
+    let n = load_arm(s)?.dof();
+    with_dof!(n, N => run_n::<N>(s, log).map(|o| o.report))
 }
 
-/// The provenance and layout facts a run's log needs.
-pub fn run_info(s: &Scenario, arm: &ArmDescription, controller: &dyn Controller) -> RunInfo {
-    RunInfo {
-        controller: controller.name().to_string(),
-        joint_names: arm.joint_names().map(String::from),
-        urdf_path: arm.source.clone(),
-        urdf_text: arm.text.clone(),
-        urdf_hash: arm.hash(),
-        scenario_json: serde_json::to_string(s).unwrap_or_default(),
-        t0_ns: DEFAULT_T0_NS,
-        has_nn: controller.nn_state().is_some(),
-        kinematics: crate::kinematics::Kinematics::new(arm),
-        reference: s.reference,
-        duration: s.duration,
-        log_every: s.log_every,
-    }
-}
-
-/// Runs a scenario on an already loaded arm.
-pub fn run_arm(s: &Scenario, arm: &ArmDescription, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-    s.validate()?;
-    let mut plant = s.plant.build(arm, s.dt, s.solver_iterations)?;
-    let cfg = LoopConfig {
-        steps: s.steps(),
-        seed: s.seed,
-        disturbance: s.disturbance,
-        noise: s.measurement_noise,
-        initial: JointState {
-            q: Vector2::from(s.initial.q),
-            qd: Vector2::from(s.initial.qd),
-        },
-        reference: s.reference,
-        effort: Vector2::from(arm.effort()),
-        max_velocity: s.max_velocity,
-        nominal: s.nominal,
-        settle_band: s.settle_band,
-        record_tape: log.record_tape,
-    };
-    let mut logger = if log.mcap.is_some() || log.live.is_some() {
-        let info = run_info(s, arm, controller);
-        let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
-        if let Some(path) = &log.mcap {
-            sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
-        }
-        if let Some(live) = &log.live {
-            sinks.push(live.sink(controller.name())?);
-        }
-        let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
-        let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
-        Some(RunLogger::create(writer, info, s.dt)?)
-    } else {
-        None
-    };
-
-    let start = Instant::now();
-    let outcome = match logger.as_mut() {
-        Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer),
-        None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
-    };
-    let wall_s = start.elapsed().as_secs_f64();
-
-    let metrics = outcome.metrics.clone();
-    let failure = outcome.failure.as_ref().map(Error::to_string);
-    let status = match &outcome.failure {
-        None => "ok",
-        Some(Error::Diverged { .. }) => "diverged",
-        Some(Error::Interrupted { .. }) => "interrupted",
-        Some(_) => "failed",
-    };
-    if let Some(l) = logger {
-        l.finish(Some(&metrics), failure.as_deref())?;
-    }
-    let report = RunReport {
-        armlab_version: env!("CARGO_PKG_VERSION").to_string(),
-        controller: controller.name().to_string(),
-        urdf: arm.source.clone(),
-        urdf_sha256: arm.hash(),
-        plant: s.plant.as_str().to_string(),
-        seed: s.seed,
-        duration_s: s.duration,
-        dt_s: s.dt,
-        steps: outcome.steps,
-        status: status.to_string(),
-        failure,
-        metrics,
-        weights_sha256: None,
-        scenario: s.clone(),
-        warnings: Vec::new(),
-        wall_s,
-    };
-    Ok(RunOutput {
-        report,
-        tape: outcome.tape,
-    })
+/// Runs a scenario with any controller of `N` joints.
+pub fn run_with<const N: usize>(s: &Scenario, controller: &mut dyn Controller<N>, log: &LogOptions) -> Result<RunOutput<N>> {
+    Setup::<N>::new(s, load_arm(s)?)?.run(controller, log)
 }

@@ -5,12 +5,128 @@
 //! override any field (`--scenario`), and the command line overrides the file.
 
 use crate::controller::{AdaptiveConfig, CtcGains, PidGains, SlidingGains, StsmcGains};
-use crate::train::TrainingConfig;
 use crate::error::{Error, Result};
+use crate::joints::PerJoint;
 use crate::model::ArmParams;
 use crate::plant::PlantKind;
 use crate::reference::Reference;
 use std::path::{Path, PathBuf};
+
+pub use crate::sim::MeasurementNoise;
+
+/// Settings of the offline stage (`train`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainingConfig {
+    /// Training episodes (each a full run of the task).
+    pub episodes: usize,
+    /// SGD learning rate.
+    pub learning_rate: f64,
+    /// Seed of the initial weights.
+    pub init_seed: u64,
+    /// Standard deviations of the initial Wj and Wk.
+    pub init_std_wj: f64,
+    pub init_std_wk: f64,
+    /// Episode e uses disturbance seed `seed_base + e`; evaluation seeds must be below it.
+    pub seed_base: u64,
+    /// Hidden units of the network; absent: `2n + 1` for n joints (5 on the paper's arm, see
+    /// `controller::nn::default_hidden`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hidden: Option<usize>,
+}
+
+impl Default for TrainingConfig {
+    fn default() -> Self {
+        TrainingConfig {
+            episodes: 5,
+            learning_rate: 0.002,
+            init_seed: 0,
+            init_std_wj: 0.5,
+            init_std_wk: 0.1,
+            seed_base: 1_000_000,
+            hidden: None,
+        }
+    }
+}
+
+impl TrainingConfig {
+    /// Checks the domains.
+    pub fn validate(&self) -> Result<()> {
+        if self.episodes == 0 || self.episodes > 10_000 {
+            return Err(Error::param("training.episodes", self.episodes, "must be between 1 and 10000"));
+        }
+        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
+            return Err(Error::param("training.learning_rate", self.learning_rate, "must be > 0"));
+        }
+        for (f, v) in [("training.init_std_wj", self.init_std_wj), ("training.init_std_wk", self.init_std_wk)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::param(f, v, "must be >= 0"));
+            }
+        }
+        if let Some(h) = self.hidden
+            && !(1..=crate::controller::nn::MAX_HIDDEN).contains(&h)
+        {
+            return Err(Error::param("training.hidden", h, format!("must be between 1 and {}", crate::controller::nn::MAX_HIDDEN)));
+        }
+        Ok(())
+    }
+
+    /// The hidden width for an arm of `n` joints.
+    pub fn hidden_for(&self, n: usize) -> usize {
+        self.hidden.unwrap_or_else(|| crate::controller::nn::default_hidden(n))
+    }
+}
+
+/// What the controller believes the arm is (`--nominal`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum NominalSpec {
+    /// `paper` for the paper's two-link family, `urdf` for any other arm (the default).
+    Auto,
+    /// The paper's closed form with these parameters (`paper`: [`ArmParams::paper`]).
+    Params(ArmParams),
+    /// The true URDF's rigid-body part, without friction (`urdf`).
+    Urdf,
+    /// Another URDF's rigid-body part (e.g. the arm without its payload).
+    Path(PathBuf),
+}
+
+impl NominalSpec {
+    /// From the command line's word: `paper`, `urdf`, `auto` or a path.
+    pub fn parse(s: &str) -> NominalSpec {
+        match s {
+            "paper" => NominalSpec::Params(ArmParams::paper()),
+            "urdf" => NominalSpec::Urdf,
+            "auto" => NominalSpec::Auto,
+            p => NominalSpec::Path(PathBuf::from(p)),
+        }
+    }
+}
+
+impl serde::Serialize for NominalSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            NominalSpec::Auto => s.serialize_str("auto"),
+            NominalSpec::Params(p) => p.serialize(s),
+            NominalSpec::Urdf => s.serialize_str("urdf"),
+            NominalSpec::Path(p) => s.serialize_str(&p.display().to_string()),
+        }
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for NominalSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(untagged)]
+        enum Form {
+            Params(ArmParams),
+            Word(String),
+        }
+        Ok(match Form::deserialize(d)? {
+            Form::Params(p) => NominalSpec::Params(p),
+            Form::Word(w) => NominalSpec::parse(&w),
+        })
+    }
+}
 
 /// The controllers armlab ships.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
@@ -83,24 +199,22 @@ impl ControllerKind {
     }
 }
 
-/// Gaussian measurement noise on what the controller reads (standard deviations; 0 = off).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MeasurementNoise {
-    /// On joint positions (rad).
-    pub q_std: f64,
-    /// On joint velocities (rad/s).
-    pub qd_std: f64,
-}
-
 /// Initial joint state.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialState {
-    /// Positions (rad); the paper starts at 0.
-    pub q: [f64; 2],
-    /// Velocities (rad/s); the paper starts at 0.
-    pub qd: [f64; 2],
+    /// Positions (rad or m); absent: 0 on the paper's family (the paper starts there), the
+    /// reference's centres on any other arm (inside its limits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub q: Option<PerJoint>,
+    /// Velocities (rad/s or m/s); the paper starts at 0.
+    pub qd: PerJoint,
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        InitialState { q: None, qd: PerJoint::all(0.0) }
+    }
 }
 
 /// Everything that determines a run.
@@ -128,10 +242,19 @@ pub struct Scenario {
     pub measurement_noise: MeasurementNoise,
     /// Initial state.
     pub initial: InitialState,
-    /// The desired trajectory.
-    pub reference: Reference,
-    /// The model the controller believes in (the paper's arm by default).
-    pub nominal: ArmParams,
+    /// The desired trajectory; absent: the paper's on its family, per-joint sines inside the
+    /// limits on any other arm (`reference::Sines::defaults_for`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Reference>,
+    /// The model the controller believes in (`auto`: the paper's on its family, the URDF's
+    /// rigid bodies otherwise).
+    pub nominal: NominalSpec,
+    /// The tip link of the chain (absent: the leaf reached through the most actuated joints).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip: Option<String>,
+    /// Values (rad or m) of movable joints off the chain, which are welded (default 0).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub locks: Vec<(String, f64)>,
     /// Settling band for the settling-time measure (rad).
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
@@ -168,8 +291,10 @@ impl Default for Scenario {
             disturbance: 1.0,
             measurement_noise: MeasurementNoise::default(),
             initial: InitialState::default(),
-            reference: Reference::default(),
-            nominal: ArmParams::paper(),
+            reference: None,
+            nominal: NominalSpec::Auto,
+            tip: None,
+            locks: Vec::new(),
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
@@ -246,18 +371,37 @@ impl Scenario {
         if self.solver_iterations == 0 || self.solver_iterations > 1000 {
             return Err(Error::param("solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
         }
-        for (i, v) in self.initial.q.iter().chain(&self.initial.qd).enumerate() {
+        if let Some(q) = &self.initial.q {
+            q.check("initial.q", f64::is_finite, "must be finite")?;
+        }
+        self.initial.qd.check("initial.qd", f64::is_finite, "must be finite")?;
+        if let Some(r) = &self.reference {
+            r.validate()?;
+        }
+        for (name, v) in &self.locks {
             if !v.is_finite() {
-                return Err(Error::param(format!("initial[{i}]"), v, "must be finite"));
+                return Err(Error::param(format!("locks.{name}"), v, "must be finite"));
             }
         }
-        let r = &self.reference;
-        for (f, v) in [("reference.offset1", r.offset1), ("reference.amplitude", r.amplitude), ("reference.omega", r.omega)] {
-            if !v.is_finite() {
-                return Err(Error::param(f, v, "must be finite"));
-            }
+        if let NominalSpec::Params(p) = &self.nominal {
+            Self::validate_params(p)?;
         }
-        let p = &self.nominal;
+        self.training.validate()?;
+        self.adaptive.validate()?;
+        self.ctc.validate()?;
+        self.pid.validate()?;
+        self.stsmc.validate()?;
+        self.gains.validate()
+    }
+
+    fn validate_params(p: &ArmParams) -> Result<()> {
+        let pos = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::param(field, v, "must be a positive finite number"))
+            }
+        };
         for (f, v) in [
             ("nominal.m1", p.m1),
             ("nominal.m2", p.m2),
@@ -268,17 +412,14 @@ impl Scenario {
         ] {
             pos(f, v)?;
         }
-        nonneg("nominal.g", p.g)?;
+        if !(p.g.is_finite() && p.g >= 0.0) {
+            return Err(Error::param("nominal.g", p.g, "must be >= 0 and finite"));
+        }
         for (f, v) in [("nominal.lc1", p.lc1), ("nominal.lc2", p.lc2)] {
             if !v.is_finite() {
                 return Err(Error::param(f, v, "must be finite"));
             }
         }
-        self.training.validate()?;
-        self.adaptive.validate()?;
-        self.ctc.validate()?;
-        self.pid.validate()?;
-        self.stsmc.validate()?;
-        self.gains.validate()
+        Ok(())
     }
 }

@@ -8,87 +8,113 @@
 //! command or speed becomes non-finite or exceeds the scenario's velocity bound stops there: the
 //! tape keeps every step up to it and the failure is returned beside it, never instead of it.
 
-use crate::controller::{ControlOutput, Controller, Measurement};
+use crate::controller::{ControlOutput, Controller, Measurement, Nominal};
 use crate::error::{Error, Result};
-use crate::metrics::Accumulator;
-use crate::model::ArmParams;
+use crate::metrics::{Accumulator, Metrics};
 use crate::plant::{JointState, Plant};
-use crate::reference::{RefPoint, Reference};
+use crate::reference::{RefPoint, Trajectory};
 use crate::rng::{SeededRng, Stream};
-use crate::scenario::MeasurementNoise;
-use nalgebra::Vector2;
+use nalgebra::SVector;
+
+/// How close to a position limit a joint counts as at it (rad or m).
+pub const LIMIT_TOLERANCE: f64 = 1e-3;
+
+/// Gaussian measurement noise on what the controller reads (standard deviations; 0 = off).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeasurementNoise {
+    /// On joint positions (rad).
+    pub q_std: f64,
+    /// On joint velocities (rad/s).
+    pub qd_std: f64,
+}
 
 /// Everything that happened in one control step, at time `t` = step * dt.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct StepRecord {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord<const N: usize> {
     /// Step index.
     pub step: usize,
     /// Time (s).
     pub t: f64,
     /// True joint state at `t` (from the plant).
-    pub truth: JointState,
+    pub truth: JointState<N>,
     /// What the controller measured at `t`.
-    pub measured: Measurement,
+    pub measured: Measurement<N>,
     /// The reference at `t`.
-    pub reference: RefPoint,
+    pub reference: RefPoint<N>,
     /// The controller's output.
-    pub out: ControlOutput,
+    pub out: ControlOutput<N>,
     /// The torque the actuators delivered: `out.tau` saturated at the effort limits (N m).
-    pub tau: Vector2<f64>,
+    pub tau: SVector<f64, N>,
     /// Whether each joint's command was clipped.
-    pub saturated: [bool; 2],
+    pub saturated: [bool; N],
+    /// Whether each joint is at (within [`LIMIT_TOLERANCE`] of) or past a position limit.
+    pub at_limit: [bool; N],
     /// The disturbance torque added this step (N m).
-    pub disturbance: Vector2<f64>,
+    pub disturbance: SVector<f64, N>,
     /// The measured model gap of this step against the nominal model (rad/s^2), see
-    /// [`ArmParams::measured_gap`]: what a network is asked to learn.
-    pub zeta_measured: Vector2<f64>,
+    /// [`Nominal::measured_gap`]: what a network is asked to learn.
+    pub zeta_measured: SVector<f64, N>,
 }
 
-impl StepRecord {
+impl<const N: usize> StepRecord<N> {
     /// The true tracking error `q - q_d` (rad): what the measures are computed on.
-    pub fn error(&self) -> Vector2<f64> {
+    pub fn error(&self) -> SVector<f64, N> {
         self.truth.q - self.reference.q
     }
 }
 
 /// The recorded run.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Tape {
+pub struct Tape<const N: usize> {
     pub dt: f64,
-    pub records: Vec<StepRecord>,
+    pub records: Vec<StepRecord<N>>,
+}
+
+impl<const N: usize> Tape<N> {
+    /// Every measure of the tape (see `metrics`), settling band `band` (rad), tail `tail_s` (s).
+    pub fn metrics(&self, band: f64, tail_s: f64) -> Metrics {
+        let mut acc = Accumulator::new(N, self.dt, self.records.len(), band, tail_s);
+        for r in &self.records {
+            acc.push(r.error().as_slice(), r.tau.as_slice(), &r.saturated);
+        }
+        acc.finish()
+    }
 }
 
 /// Sees every step of a run; must not influence it (it gets shared references only).
-pub trait Observer {
+pub trait Observer<const N: usize> {
     /// Called once per step, after the step was taken; `controller` is shown read-only.
-    fn on_step(&mut self, rec: &StepRecord, controller: &dyn Controller) -> Result<()>;
+    fn on_step(&mut self, rec: &StepRecord<N>, controller: &dyn Controller<N>) -> Result<()>;
 }
 
 /// An observer that does nothing.
 pub struct NoObserver;
 
-impl Observer for NoObserver {
-    fn on_step(&mut self, _rec: &StepRecord, _controller: &dyn Controller) -> Result<()> {
+impl<const N: usize> Observer<N> for NoObserver {
+    fn on_step(&mut self, _rec: &StepRecord<N>, _controller: &dyn Controller<N>) -> Result<()> {
         Ok(())
     }
 }
 
 /// The loop's settings (the parts of a scenario the loop itself needs).
-#[derive(Debug, Clone, Copy)]
-pub struct LoopConfig {
+#[derive(Debug, Clone)]
+pub struct LoopConfig<const N: usize> {
     pub steps: usize,
     pub seed: u64,
     /// Disturbance amplitude (N m).
     pub disturbance: f64,
     pub noise: MeasurementNoise,
-    pub initial: JointState,
-    pub reference: Reference,
+    pub initial: JointState<N>,
+    pub reference: Trajectory<N>,
     /// Effort limits (N m).
-    pub effort: Vector2<f64>,
+    pub effort: SVector<f64, N>,
+    /// Position limits per joint (`None`: continuous), for the at-limit flags.
+    pub limits: [Option<(f64, f64)>; N],
     /// Divergence bound on joint speed (rad/s).
     pub max_velocity: f64,
     /// The controller's nominal model, for the measured gap `zeta_measured`.
-    pub nominal: ArmParams,
+    pub nominal: Nominal<N>,
     /// Settling band of the measures (rad).
     pub settle_band: f64,
     /// Keep every step in the tape (false: the measures are still computed, step by step).
@@ -98,8 +124,8 @@ pub struct LoopConfig {
 /// The outcome of a run: the measures, the tape (empty unless recorded) and why it stopped
 /// early (if it did).
 #[derive(Debug)]
-pub struct RunOutcome {
-    pub tape: Tape,
+pub struct RunOutcome<const N: usize> {
+    pub tape: Tape<N>,
     pub metrics: crate::metrics::Metrics,
     /// Steps run.
     pub steps: usize,
@@ -107,22 +133,24 @@ pub struct RunOutcome {
 }
 
 /// Runs the closed loop.
-pub fn simulate(
-    plant: &mut dyn Plant,
-    controller: &mut dyn Controller,
-    cfg: &LoopConfig,
-    observer: &mut dyn Observer,
-) -> RunOutcome {
+pub fn simulate<const N: usize>(
+    plant: &mut dyn Plant<N>,
+    controller: &mut dyn Controller<N>,
+    cfg: &LoopConfig<N>,
+    observer: &mut dyn Observer<N>,
+) -> RunOutcome<N> {
     let dt = plant.dt();
+    let mut nominal = cfg.nominal.clone();
     let mut dist_rng = SeededRng::new(cfg.seed, Stream::Disturbance);
     let mut noise_rng = SeededRng::new(cfg.seed, Stream::MeasurementNoise);
-    let mut measure = |s: &JointState, t: f64| -> Measurement {
+    // Draws in joint order (joint 1 first), as the two-joint loop always did.
+    let mut measure = |s: &JointState<N>, t: f64| -> Measurement<N> {
         let mut m = Measurement { t, q: s.q, qd: s.qd };
         if cfg.noise.q_std > 0.0 {
-            m.q += Vector2::new(noise_rng.normal(), noise_rng.normal()) * cfg.noise.q_std;
+            m.q += SVector::<f64, N>::from_fn(|_, _| noise_rng.normal()) * cfg.noise.q_std;
         }
         if cfg.noise.qd_std > 0.0 {
-            m.qd += Vector2::new(noise_rng.normal(), noise_rng.normal()) * cfg.noise.qd_std;
+            m.qd += SVector::<f64, N>::from_fn(|_, _| noise_rng.normal()) * cfg.noise.qd_std;
         }
         m
     };
@@ -133,7 +161,7 @@ pub fn simulate(
         dt,
         records: Vec::with_capacity(if cfg.record_tape { cfg.steps } else { 0 }),
     };
-    let mut acc = Accumulator::new(dt, cfg.steps, cfg.settle_band, crate::metrics::DEFAULT_TAIL_S);
+    let mut acc = Accumulator::new(N, dt, cfg.steps, cfg.settle_band, crate::metrics::DEFAULT_TAIL_S);
     let mut truth = plant.state();
     let mut measured = measure(&truth, 0.0);
     for step in 0..cfg.steps {
@@ -144,11 +172,14 @@ pub fn simulate(
         let reference = cfg.reference.at(t);
         let out = controller.control(&measured, &reference);
         let tau = out.tau.zip_map(&cfg.effort, |u, lim| u.clamp(-lim, lim));
-        let saturated = [out.tau[0].abs() > cfg.effort[0], out.tau[1].abs() > cfg.effort[1]];
+        let saturated: [bool; N] = std::array::from_fn(|i| out.tau[i].abs() > cfg.effort[i]);
+        let at_limit: [bool; N] = std::array::from_fn(|i| {
+            cfg.limits[i].is_some_and(|(lo, hi)| truth.q[i] <= lo + LIMIT_TOLERANCE || truth.q[i] >= hi - LIMIT_TOLERANCE)
+        });
         let disturbance = if cfg.disturbance > 0.0 {
-            Vector2::new(dist_rng.symmetric(cfg.disturbance), dist_rng.symmetric(cfg.disturbance))
+            SVector::<f64, N>::from_fn(|_, _| dist_rng.symmetric(cfg.disturbance))
         } else {
-            Vector2::zeros()
+            SVector::zeros()
         };
         let mut rec = StepRecord {
             step,
@@ -159,8 +190,9 @@ pub fn simulate(
             out,
             tau,
             saturated,
+            at_limit,
             disturbance,
-            zeta_measured: Vector2::zeros(),
+            zeta_measured: SVector::zeros(),
         };
         if let Some(what) = check_finite(&rec) {
             return done(tape, &acc, Some(Error::Diverged { t, step, what }));
@@ -168,8 +200,8 @@ pub fn simulate(
         plant.step(&(tau + disturbance));
         let next = plant.state();
         let next_measured = measure(&next, t + dt);
-        rec.zeta_measured = cfg.nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
-        acc.push(&rec);
+        rec.zeta_measured = nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
+        acc.push(rec.error().as_slice(), rec.tau.as_slice(), &rec.saturated);
         if cfg.record_tape {
             tape.records.push(rec);
         }
@@ -187,7 +219,7 @@ pub fn simulate(
     done(tape, &acc, None)
 }
 
-fn done(tape: Tape, acc: &Accumulator, failure: Option<Error>) -> RunOutcome {
+fn done<const N: usize>(tape: Tape<N>, acc: &Accumulator, failure: Option<Error>) -> RunOutcome<N> {
     let metrics = acc.finish();
     RunOutcome {
         steps: acc.steps(),
@@ -197,18 +229,16 @@ fn done(tape: Tape, acc: &Accumulator, failure: Option<Error>) -> RunOutcome {
     }
 }
 
-fn check_finite(rec: &StepRecord) -> Option<String> {
+fn check_finite<const N: usize>(rec: &StepRecord<N>) -> Option<String> {
     if !rec.out.tau.iter().all(|v| v.is_finite()) {
-        return Some(format!(
-            "controller commanded a non-finite torque [{}, {}] N m",
-            rec.out.tau[0], rec.out.tau[1]
-        ));
+        let list: Vec<String> = rec.out.tau.iter().map(|v| v.to_string()).collect();
+        return Some(format!("controller commanded a non-finite torque [{}] N m", list.join(", ")));
     }
     None
 }
 
-fn check_state(s: &JointState, max_velocity: f64) -> Option<String> {
-    for i in 0..2 {
+fn check_state<const N: usize>(s: &JointState<N>, max_velocity: f64) -> Option<String> {
+    for i in 0..N {
         if !s.q[i].is_finite() || !s.qd[i].is_finite() {
             return Some(format!("joint {} state is not finite (q = {}, qd = {})", i + 1, s.q[i], s.qd[i]));
         }

@@ -20,16 +20,16 @@ mod study;
 mod summary;
 
 pub use cache::{cached_weights, training_key, weights, Source};
-pub use file::{read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
+pub use file::{csv_header, read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
 pub use merge::{merge, shard_files, Merged};
 pub use study::{Plant, Study};
 pub use summary::{summarise, t975, Cell, MetricSummary, Summary};
 
-use crate::controller::Network;
 use crate::error::{Error, Result};
-use crate::run::{build_controller, run_arm, LogOptions};
+use crate::arm::Arm;
+use crate::run::{LogOptions, Setup};
+use crate::train::WeightsFile;
 use crate::scenario::{ControllerKind, Scenario};
-use crate::urdf::ArmDescription;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -120,7 +120,7 @@ pub struct Item {
 
 impl SweepSpec {
     /// The study (its fingerprint and work list) and its plants, read and validated.
-    pub fn study(&self) -> Result<(Study, Vec<ArmDescription>)> {
+    pub fn study(&self) -> Result<(Study, Vec<Arm>)> {
         self.base.validate()?;
         Study::new(&self.base, &self.urdfs, &self.controllers, &self.seeds)
     }
@@ -133,9 +133,17 @@ struct Rows {
     cached: usize,
 }
 
-fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_force: bool, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rows> {
+/// One run of a sweep on an arm of `N` joints.
+fn sweep_run<const N: usize>(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOptions) -> Result<crate::run::RunReport> {
+    let setup = Setup::<N>::new(s, arm.clone())?;
+    let net = weights.map(|w| w.network::<N>(&arm.source)).transpose()?;
+    let mut c = setup.controller(net.as_ref(), &setup.untrained_network())?;
+    Ok(setup.run(c.as_mut(), log)?.report)
+}
+
+fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rows> {
     let mine: Vec<Item> = study.items().into_iter().filter(|i| spec.shard.owns(i.index)).collect();
-    let arms: BTreeMap<PathBuf, &ArmDescription> = arms.iter().map(|a| (PathBuf::from(&a.source), a)).collect();
+    let arms: BTreeMap<PathBuf, &Arm> = arms.iter().map(|a| (PathBuf::from(&a.source), a)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(spec.jobs)
         .build()
@@ -143,7 +151,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
     let cache = spec.out_dir.join("cache");
     pool.install(|| {
         // Train (or find) once per plant that this shard needs a network for, plants in parallel.
-        let mut need: Vec<(&PathBuf, &&ArmDescription)> =
+        let mut need: Vec<(&PathBuf, &&Arm)> =
             arms.iter().filter(|(u, _)| mine.iter().any(|i| &i.urdf == *u && i.controller.needs_weights())).collect();
         // Shards that start together begin with different plants, so they train in parallel
         // instead of queueing on the same lock.
@@ -151,7 +159,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
             let first = (spec.shard.k - 1) % need.len();
             need.rotate_left(first);
         }
-        let nets: Vec<(PathBuf, Network, Source)> = need
+        let nets: Vec<(PathBuf, WeightsFile, Source)> = need
             .par_iter()
             .map(|(u, arm)| {
                 let (net, src) = weights(u, arm, &spec.base, &cache, &spec.seeds)?;
@@ -160,13 +168,12 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
             .collect::<Result<_>>()?;
         let trained = nets.iter().filter(|n| n.2 == Source::Trained).count();
         let cached = nets.len() - trained;
-        let nets: BTreeMap<PathBuf, Network> = nets.into_iter().map(|(u, n, _)| (u, n)).collect();
+        let nets: BTreeMap<PathBuf, WeightsFile> = nets.into_iter().map(|(u, n, _)| (u, n)).collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         let rows = mine
             .par_iter()
             .map(|item| {
                 let s = Scenario { urdf: item.urdf.clone(), controller: item.controller, seed: item.seed, ..spec.base.clone() };
-                let mut c = build_controller(&s, nets.get(&item.urdf))?;
                 let name = item.urdf.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 let log = LogOptions {
                     mcap: spec.logs.then(|| spec.out_dir.join(format!("{name}-{}-seed{}.mcap", item.controller.as_str(), item.seed))),
@@ -174,9 +181,11 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[ArmDescription], log_forc
                     live: None,
                     record_tape: false,
                 };
-                let out = run_arm(&s, arms[&item.urdf], c.as_mut(), &log)?;
+                let arm = arms[&item.urdf];
+                let weights = if item.controller.needs_weights() { nets.get(&item.urdf) } else { None };
+                let report = crate::with_dof!(arm.dof(), N => sweep_run::<N>(&s, arm, weights, &log))?;
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
-                Ok(Row::from_report(item.index, &out.report))
+                Ok(Row::from_report(item.index, &report))
             })
             .collect::<Result<Vec<Row>>>()?;
         Ok(Rows { rows, trained, cached })

@@ -3,8 +3,8 @@
 //! eq. 19, one Euler step per control step.
 //!
 //! Error signal `r = -B^T P s_err`, `h = sigma(Wj^T x_bar)`:
-//! - `dWk/dt = eta1 h r^T` (5x2),
-//! - `dWj/dt = eta2 x_bar (h (1 - h) * (Wk r))^T` (5x5). **READING:** the paper's dWj (eq. 17) is
+//! - `dWk/dt = eta1 h r^T` (H x N; 5 x 2 on the paper's arm),
+//! - `dWj/dt = eta2 x_bar (h (1 - h) * (Wk r))^T` ((2N+1) x H; 5 x 5). **READING:** the paper's dWj (eq. 17) is
 //!   not dimensionally consistent; this is the standard two-layer tuning law it abbreviates.
 //!
 //! Projection, for each of `(Wk, MB)` and `(Wj, MB2)` with Frobenius norms: keep `dW` if
@@ -26,12 +26,11 @@
 //! - `annsmc-printed-bounds`: `s_err = S` with the printed bounds 1.35 and 2;
 //! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
-use super::nn::{input, Input, Network, Wj, Wk};
-use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, SlidingGains};
+use super::nn::{input, Input, Network};
+use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::error::{Error, Result};
-use crate::model::ArmParams;
 use crate::reference::RefPoint;
-use nalgebra::{Matrix2, SMatrix};
+use nalgebra::{DMatrix, SVector};
 
 /// What the adaptation law is driven by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -57,7 +56,7 @@ pub enum BoundRule {
 
 impl BoundRule {
     /// The bounds `(on |Wk|, on |Wj|)` this rule sets for `injected` under `cfg`.
-    pub fn bounds(self, cfg: &AdaptiveConfig, injected: &Network) -> (f64, f64) {
+    pub fn bounds<const N: usize>(self, cfg: &AdaptiveConfig, injected: &Network<N>) -> (f64, f64) {
         match self {
             BoundRule::FromInjected { scale } => (cfg.mb.max(scale * injected.wk.norm()), cfg.mb2.max(scale * injected.wj.norm())),
             BoundRule::Printed => (cfg.mb, cfg.mb2),
@@ -123,18 +122,16 @@ impl AdaptiveConfig {
 }
 
 /// One projected Euler step of eq. 19 on `w` with rate `dw` and `bound`; returns whether the
-/// projection changed the update.
-pub fn projected_step<const R: usize, const C: usize>(
-    w: &mut SMatrix<f64, R, C>,
-    dw: &SMatrix<f64, R, C>,
-    bound: f64,
-    dt: f64,
-) -> bool {
+/// projection changed the update. In place, entry by entry.
+pub fn projected_step(w: &mut DMatrix<f64>, dw: &DMatrix<f64>, bound: f64, dt: f64) -> bool {
     let norm = w.norm();
     let inner = w.dot(dw);
     let projected = !(norm < bound || inner <= 0.0);
-    let step = if projected { dw - *w * (inner / (norm * norm)) } else { *dw };
-    *w += step * dt;
+    let c = inner / (norm * norm);
+    for (we, de) in w.iter_mut().zip(dw.iter()) {
+        let step = if projected { de - *we * c } else { *de };
+        *we += step * dt;
+    }
     // Once inside (the bound included), never outside; and from outside (injected weights
     // larger than the bound), never further out: the Euler step along the tangent would
     // otherwise creep outward by a second-order term `dt^2 |dW|^2` every step, which with
@@ -150,66 +147,82 @@ pub fn projected_step<const R: usize, const C: usize>(
 }
 
 /// The rates of eq. 17 before projection, for network `net`, input `x` and error signal
-/// `s_err`: `(r, dWk/dt, dWj/dt)` with `r = -B^T P s_err`.
-pub fn adaptation_rates(
-    net: &Network,
+/// `s_err`, written into `dwk` (H x N) and `dwj` ((2N+1) x H); returns `r = -B^T P s_err`
+/// (`B^T P = b p I`).
+pub fn adaptation_rates<const N: usize>(
+    net: &Network<N>,
     cfg: &AdaptiveConfig,
-    x: &Input,
-    s_err: &nalgebra::Vector2<f64>,
-) -> (nalgebra::Vector2<f64>, Wk, Wj) {
+    x: &Input<N>,
+    s_err: &SVector<f64, N>,
+    dwk: &mut DMatrix<f64>,
+    dwj: &mut DMatrix<f64>,
+) -> SVector<f64, N> {
     let h = net.hidden(x);
-    let bt_p = Matrix2::identity() * (cfg.b * cfg.p);
-    let r = -(bt_p * s_err);
-    let dwk = h * r.transpose() * cfg.eta1;
-    let dh = (net.wk * r).component_mul(&h.map(|v| v * (1.0 - v)));
-    let dwj = x * dh.transpose() * cfg.eta2;
-    (r, dwk, dwj)
+    let bp = cfg.b * cfg.p;
+    // The diagonal product `(b p I) s_err`, summed as the 2 x 2 product did (the off-diagonal
+    // zeros add nothing).
+    let r = SVector::<f64, N>::from_fn(|k, _| -(s_err[k] * bp));
+    for k in 0..N {
+        for j in 0..h.len {
+            dwk[(j, k)] = (h.h[j] * r[k]) * cfg.eta1;
+        }
+    }
+    let dh = net.back_to_hidden(&r, &h);
+    for j in 0..h.len {
+        for i in 0..Input::<N>::LEN {
+            dwj[(i, j)] = (x.get(i) * dh.h[j]) * cfg.eta2;
+        }
+    }
+    r
 }
 
 /// ANNSMC: NNSMC plus online Lyapunov adaptation with projection.
 #[derive(Debug, Clone)]
-pub struct Annsmc {
+pub struct Annsmc<const N: usize> {
     name: &'static str,
-    nominal: ArmParams,
-    gains: SlidingGains,
+    nominal: Nominal<N>,
+    gains: Sliding<N>,
     cfg: AdaptiveConfig,
     signal: ErrorSignal,
-    injected: Network,
-    net: Network,
+    injected: Network<N>,
+    net: Network<N>,
     /// Bounds on |Wk| and |Wj| in force.
     bounds: (f64, f64),
     dt: f64,
     /// The error signal of the last control step, used by `observe`.
-    last_err: nalgebra::Vector2<f64>,
+    last_err: SVector<f64, N>,
     projecting: (bool, bool),
+    /// Workspaces of the rates (H x N and (2N+1) x H), allocated once.
+    dwk: DMatrix<f64>,
+    dwj: DMatrix<f64>,
 }
 
-impl Annsmc {
+impl<const N: usize> Annsmc<N> {
     /// The default reading (`annsmc`): `s_err = S`, bounds from the injected weights.
-    pub fn new(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+    pub fn new(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
         Self::build("annsmc", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
     }
 
     /// `annsmc-untrained`: starts from `initial` (the weights before training) under the bound
     /// values that `annsmc` computes from `trained`.
-    pub fn untrained(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, trained: &Network, initial: Network, dt: f64) -> Self {
+    pub fn untrained(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, trained: &Network<N>, initial: Network<N>, dt: f64) -> Self {
         let (wk, wj) = DEFAULT_BOUND_RULE.bounds(&cfg, trained);
         Self::build("annsmc-untrained", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Given { wk, wj }, initial, dt)
     }
 
     /// `annsmc-printed-bounds`: `s_err = S` with the printed `MB = 1.35`, `MB2 = 2`.
-    pub fn printed_bounds(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+    pub fn printed_bounds(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
         Self::build("annsmc-printed-bounds", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Printed, injected, dt)
     }
 
     /// `annsmc-wk-only`: the default reading with `eta2 = 0`.
-    pub fn wk_only(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+    pub fn wk_only(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
         let cfg = AdaptiveConfig { eta2: 0.0, ..cfg };
         Self::build("annsmc-wk-only", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
     }
 
     /// The printed equations (`annsmc-literal`): `s_err = e'`, `MB = 1.35`, `MB2 = 2`.
-    pub fn literal(nominal: ArmParams, gains: SlidingGains, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
+    pub fn literal(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
         Self::build("annsmc-literal", nominal, gains, cfg, ErrorSignal::VelocityError, BoundRule::Printed, injected, dt)
     }
 
@@ -217,12 +230,12 @@ impl Annsmc {
     #[allow(clippy::too_many_arguments)]
     pub fn build(
         name: &'static str,
-        nominal: ArmParams,
-        gains: SlidingGains,
+        nominal: Nominal<N>,
+        gains: Sliding<N>,
         cfg: AdaptiveConfig,
         signal: ErrorSignal,
         rule: BoundRule,
-        injected: Network,
+        injected: Network<N>,
         dt: f64,
     ) -> Self {
         let bounds = rule.bounds(&cfg, &injected);
@@ -232,17 +245,19 @@ impl Annsmc {
             gains,
             cfg,
             signal,
+            dwk: DMatrix::zeros(injected.wk.nrows(), injected.wk.ncols()),
+            dwj: DMatrix::zeros(injected.wj.nrows(), injected.wj.ncols()),
+            net: injected.clone(),
             injected,
-            net: injected,
             bounds,
             dt,
-            last_err: nalgebra::Vector2::zeros(),
+            last_err: SVector::zeros(),
             projecting: (false, false),
         }
     }
 
     /// The current weights.
-    pub fn network(&self) -> &Network {
+    pub fn network(&self) -> &Network<N> {
         &self.net
     }
 
@@ -252,14 +267,14 @@ impl Annsmc {
     }
 }
 
-impl Controller for Annsmc {
+impl<const N: usize> Controller<N> for Annsmc<N> {
     fn name(&self) -> &str {
         self.name
     }
 
-    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
         let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
-        let out = sliding_law(&self.nominal, &self.gains, m, r, &zeta_hat);
+        let out = sliding_law(&mut self.nominal, &self.gains, m, r, &zeta_hat);
         self.last_err = match self.signal {
             ErrorSignal::Sliding => out.s,
             ErrorSignal::VelocityError => out.de,
@@ -267,17 +282,17 @@ impl Controller for Annsmc {
         out
     }
 
-    fn observe(&mut self, prev: &Measurement, _applied: &nalgebra::Vector2<f64>, _next: &Measurement) {
+    fn observe(&mut self, prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {
         let x = input(&prev.q, &prev.qd);
-        let (_, dwk, dwj) = adaptation_rates(&self.net, &self.cfg, &x, &self.last_err);
-        let pk = projected_step(&mut self.net.wk, &dwk, self.bounds.0, self.dt);
-        let pj = projected_step(&mut self.net.wj, &dwj, self.bounds.1, self.dt);
+        adaptation_rates(&self.net, &self.cfg, &x, &self.last_err, &mut self.dwk, &mut self.dwj);
+        let pk = projected_step(&mut self.net.wk, &self.dwk, self.bounds.0, self.dt);
+        let pj = projected_step(&mut self.net.wj, &self.dwj, self.bounds.1, self.dt);
         self.projecting = (pk, pj);
     }
 
     fn reset(&mut self) {
-        self.net = self.injected;
-        self.last_err = nalgebra::Vector2::zeros();
+        self.net.clone_from(&self.injected);
+        self.last_err = SVector::zeros();
         self.projecting = (false, false);
     }
 

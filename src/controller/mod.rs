@@ -12,6 +12,7 @@ pub mod adaptive;
 mod ctc;
 pub mod nn;
 mod nnsmc;
+pub mod nominal;
 mod pid;
 mod smc;
 mod stsmc;
@@ -20,54 +21,68 @@ pub use adaptive::{AdaptiveConfig, Annsmc};
 pub use ctc::{Ctc, CtcGains};
 pub use nn::Network;
 pub use nnsmc::NnSmc;
+pub use nominal::Nominal;
 pub use pid::{Pid, PidGains, PID_DEFAULT_OMEGA};
 pub use smc::Smc;
 pub use stsmc::{Stsmc, StsmcGains};
 
 use crate::error::{Error, Result};
-use crate::model::ArmParams;
+use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
 /// What the controller is given each step: measured (possibly noisy) joint state at time `t`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measurement {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement<const N: usize> {
     /// Time (s).
     pub t: f64,
-    /// Measured joint positions (rad).
-    pub q: Vector2<f64>,
-    /// Measured joint velocities (rad/s).
-    pub qd: Vector2<f64>,
+    /// Measured joint positions (rad, or m).
+    pub q: SVector<f64, N>,
+    /// Measured joint velocities (rad/s, or m/s).
+    pub qd: SVector<f64, N>,
+}
+
+impl<const N: usize> Default for Measurement<N> {
+    fn default() -> Self {
+        Measurement { t: 0.0, q: SVector::zeros(), qd: SVector::zeros() }
+    }
 }
 
 /// A controller's command and the internal signals worth logging.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControlOutput {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput<const N: usize> {
     /// Commanded joint torque before saturation (N m).
-    pub tau: Vector2<f64>,
+    pub tau: SVector<f64, N>,
     /// Tracking error `e = q - q_d` (rad).
-    pub e: Vector2<f64>,
+    pub e: SVector<f64, N>,
     /// Its derivative `e' = q' - q_d'` (rad/s).
-    pub de: Vector2<f64>,
+    pub de: SVector<f64, N>,
     /// Sliding variable `S = e' + beta e` (rad/s).
-    pub s: Vector2<f64>,
+    pub s: SVector<f64, N>,
     /// The equivalent-control part of `tau` (N m).
-    pub tau_nominal: Vector2<f64>,
+    pub tau_nominal: SVector<f64, N>,
     /// The switching part of `tau`, `-M_n k sat(S/delta)` (N m).
-    pub tau_switching: Vector2<f64>,
+    pub tau_switching: SVector<f64, N>,
     /// The estimate of the unknown dynamics used (rad/s^2); zero for SMC.
-    pub zeta_hat: Vector2<f64>,
+    pub zeta_hat: SVector<f64, N>,
 }
 
-/// A feedback controller for the two-link arm.
-pub trait Controller {
+impl<const N: usize> Default for ControlOutput<N> {
+    fn default() -> Self {
+        let z = SVector::zeros();
+        ControlOutput { tau: z, e: z, de: z, s: z, tau_nominal: z, tau_switching: z, zeta_hat: z }
+    }
+}
+
+/// A feedback controller for an arm of `N` joints.
+pub trait Controller<const N: usize> {
     /// Name for tables and logs.
     fn name(&self) -> &str;
     /// The command for this step.
-    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput;
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N>;
     /// Told after each step: the torque that was actually applied (after saturation, without the
     /// unknown disturbance) and the next measurement. Learning controllers adapt here.
-    fn observe(&mut self, _prev: &Measurement, _applied: &Vector2<f64>, _next: &Measurement) {}
+    fn observe(&mut self, _prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {}
     /// Back to the state it had before the run.
     fn reset(&mut self) {}
     /// The network's state, for controllers that have one (logged on `/nn/state`).
@@ -80,10 +95,10 @@ pub trait Controller {
 /// arrays of arrays), Frobenius norms, and the projection's bounds and activity.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct NnState {
-    /// `Wj` row-major (inputs x hidden = 5 x 5).
-    pub wj: [f64; nn::INPUTS * nn::HIDDEN],
-    /// `Wk` row-major (hidden x outputs = 5 x 2).
-    pub wk: [f64; nn::HIDDEN * 2],
+    /// `Wj` row-major (inputs x hidden, 5 x 5 on two joints).
+    pub wj: Vec<f64>,
+    /// `Wk` row-major (hidden x outputs, 5 x 2 on two joints).
+    pub wk: Vec<f64>,
     pub wj_norm: f64,
     pub wk_norm: f64,
     /// Projection bounds (MB2 on |Wj|, MB on |Wk|); absent for frozen networks.
@@ -98,22 +113,11 @@ pub struct NnState {
 
 impl NnState {
     /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
-    pub fn of(net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
-        let mut wj = [0.0; nn::INPUTS * nn::HIDDEN];
-        let mut wk = [0.0; nn::HIDDEN * 2];
-        for r in 0..nn::INPUTS {
-            for c in 0..nn::HIDDEN {
-                wj[r * nn::HIDDEN + c] = net.wj[(r, c)];
-            }
-        }
-        for r in 0..nn::HIDDEN {
-            for c in 0..2 {
-                wk[r * 2 + c] = net.wk[(r, c)];
-            }
-        }
+    pub fn of<const N: usize>(net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
+        let rows = |m: &nalgebra::DMatrix<f64>| m.row_iter().flat_map(|r| r.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>();
         NnState {
-            wj,
-            wk,
+            wj: rows(&net.wj),
+            wk: rows(&net.wk),
             wj_norm: net.wj.norm(),
             wk_norm: net.wk.norm(),
             wj_bound: adaptive.map(|a| a.0 .1),
@@ -125,45 +129,46 @@ impl NnState {
 }
 
 /// Gains of the sliding surface and switching term (CONTROL.md section 4).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SlidingGains {
     /// Surface slope per joint, `S = e' + beta e` (1/s). READING: the paper gives none; 5.
-    pub beta: [f64; 2],
+    pub beta: PerJoint,
     /// Boundary-layer thickness of sat(S/delta) (rad/s). READING: the paper gives none; 0.05.
     pub delta: f64,
     /// Switching gain per joint (rad/s^2), k1 = k2 = 1.5 in the paper.
-    pub k: [f64; 2],
+    pub k: PerJoint,
 }
 
 impl Default for SlidingGains {
     fn default() -> Self {
-        SlidingGains {
-            beta: [5.0, 5.0],
-            delta: 0.05,
-            k: [1.5, 1.5],
-        }
+        SlidingGains { beta: PerJoint::all(5.0), delta: 0.05, k: PerJoint::all(1.5) }
     }
 }
 
 impl SlidingGains {
     /// Checks signs: beta > 0 (a Hurwitz surface, eq. 6), delta > 0, k >= 0, all finite.
     pub fn validate(&self) -> Result<()> {
-        for (i, b) in self.beta.iter().enumerate() {
-            if !(b.is_finite() && *b > 0.0) {
-                return Err(Error::param(format!("gains.beta[{i}]"), b, "must be > 0 (eq. 6 needs a Hurwitz surface)"));
-            }
-        }
+        self.beta.check("gains.beta", |b| b.is_finite() && b > 0.0, "must be > 0 (eq. 6 needs a Hurwitz surface)")?;
         if !(self.delta.is_finite() && self.delta > 0.0) {
             return Err(Error::param("gains.delta", self.delta, "boundary layer must be > 0"));
         }
-        for (i, k) in self.k.iter().enumerate() {
-            if !(k.is_finite() && *k >= 0.0) {
-                return Err(Error::param(format!("gains.k[{i}]"), k, "switching gain must be >= 0"));
-            }
-        }
-        Ok(())
+        self.k.check("gains.k", |k| k.is_finite() && k >= 0.0, "switching gain must be >= 0")
     }
+
+    /// The gains for `N` joints.
+    pub fn resolve<const N: usize>(&self) -> Result<Sliding<N>> {
+        self.validate()?;
+        Ok(Sliding { beta: self.beta.vector::<N>("gains.beta")?, delta: self.delta, k: self.k.vector::<N>("gains.k")? })
+    }
+}
+
+/// [`SlidingGains`] resolved for `N` joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sliding<const N: usize> {
+    pub beta: SVector<f64, N>,
+    pub delta: f64,
+    pub k: SVector<f64, N>,
 }
 
 /// The boundary-layer saturation of eq. 11, per component: `S/delta` inside, `sgn(S)` outside.
@@ -172,20 +177,19 @@ pub fn sat(s: f64, delta: f64) -> f64 {
 }
 
 /// Eq. 13 with a given estimate `zeta_hat` of the unknown dynamics (acceleration units).
-pub fn sliding_law(
-    nominal: &ArmParams,
-    gains: &SlidingGains,
-    m: &Measurement,
-    r: &RefPoint,
-    zeta_hat: &Vector2<f64>,
-) -> ControlOutput {
-    let beta = Vector2::from(gains.beta);
+pub fn sliding_law<const N: usize>(
+    nominal: &mut Nominal<N>,
+    gains: &Sliding<N>,
+    m: &Measurement<N>,
+    r: &RefPoint<N>,
+    zeta_hat: &SVector<f64, N>,
+) -> ControlOutput<N> {
+    let beta = gains.beta;
     let e = m.q - r.q;
     let de = m.qd - r.qd;
     let s = de + beta.component_mul(&e);
-    let mn = nominal.mass_matrix(&m.q);
-    let fn_ = nominal.f(&m.q, &m.qd);
-    let switching = Vector2::new(gains.k[0] * sat(s[0], gains.delta), gains.k[1] * sat(s[1], gains.delta));
+    let (mn, fn_) = nominal.mass_and_f(&m.q, &m.qd);
+    let switching = SVector::<f64, N>::from_fn(|i, _| gains.k[i] * sat(s[i], gains.delta));
     let tau_nominal = mn * (-(fn_ + zeta_hat) + r.qdd - beta.component_mul(&de));
     let tau_switching = mn * (-switching);
     ControlOutput {

@@ -1,23 +1,22 @@
 //! NNSMC (Theorem 1, eq. 13): the sliding law with `zeta_hat = NN(x)`. With frozen weights this
 //! is the paper's non-adaptive controller; with a learning rate it is the offline stage's
 //! trainer (section 6): after every step one SGD step on `|NN(x_k) - zeta_k|^2`, where `zeta_k`
-//! is the measured gap of the step (`ArmParams::measured_gap`), never the engine's internals.
+//! is the measured gap of the step (`Nominal::measured_gap`), never the engine's internals.
 
 use super::nn::{input, Network};
-use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, SlidingGains};
-use crate::model::ArmParams;
+use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::reference::RefPoint;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
 /// Sliding mode control with a neural estimate of the unknown dynamics.
 #[derive(Debug, Clone)]
-pub struct NnSmc {
-    nominal: ArmParams,
-    gains: SlidingGains,
+pub struct NnSmc<const N: usize> {
+    nominal: Nominal<N>,
+    gains: Sliding<N>,
     /// The weights as injected (restored by `reset`).
-    initial: Network,
+    initial: Network<N>,
     /// The weights in use.
-    net: Network,
+    net: Network<N>,
     /// SGD learning rate; `None` = frozen (NNSMC proper).
     learning_rate: Option<f64>,
     dt: f64,
@@ -26,22 +25,22 @@ pub struct NnSmc {
     loss_n: usize,
 }
 
-impl NnSmc {
+impl<const N: usize> NnSmc<N> {
     /// NNSMC with frozen weights.
-    pub fn frozen(nominal: ArmParams, gains: SlidingGains, net: Network) -> Self {
+    pub fn frozen(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>) -> Self {
         Self::new(nominal, gains, net, None, 0.0)
     }
 
     /// The training controller: NNSMC whose weights follow SGD at `lr`, for a loop of step `dt`.
-    pub fn learning(nominal: ArmParams, gains: SlidingGains, net: Network, lr: f64, dt: f64) -> Self {
+    pub fn learning(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>, lr: f64, dt: f64) -> Self {
         Self::new(nominal, gains, net, Some(lr), dt)
     }
 
-    fn new(nominal: ArmParams, gains: SlidingGains, net: Network, learning_rate: Option<f64>, dt: f64) -> Self {
+    fn new(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>, learning_rate: Option<f64>, dt: f64) -> Self {
         NnSmc {
             nominal,
             gains,
-            initial: net,
+            initial: net.clone(),
             net,
             learning_rate,
             dt,
@@ -51,7 +50,7 @@ impl NnSmc {
     }
 
     /// The current weights.
-    pub fn network(&self) -> &Network {
+    pub fn network(&self) -> &Network<N> {
         &self.net
     }
 
@@ -65,21 +64,21 @@ impl NnSmc {
 
     /// Keeps the learned weights as the new starting point (between training episodes).
     pub fn commit(&mut self) {
-        self.initial = self.net;
+        self.initial.clone_from(&self.net);
     }
 }
 
-impl Controller for NnSmc {
+impl<const N: usize> Controller<N> for NnSmc<N> {
     fn name(&self) -> &str {
         "nnsmc"
     }
 
-    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
         let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
-        sliding_law(&self.nominal, &self.gains, m, r, &zeta_hat)
+        sliding_law(&mut self.nominal, &self.gains, m, r, &zeta_hat)
     }
 
-    fn observe(&mut self, prev: &Measurement, applied: &Vector2<f64>, next: &Measurement) {
+    fn observe(&mut self, prev: &Measurement<N>, applied: &SVector<f64, N>, next: &Measurement<N>) {
         if let Some(lr) = self.learning_rate {
             let zeta = self.nominal.measured_gap(&prev.q, &prev.qd, applied, &next.qd, self.dt);
             self.loss_sum += self.net.sgd_step(&input(&prev.q, &prev.qd), &zeta, lr);
@@ -88,7 +87,7 @@ impl Controller for NnSmc {
     }
 
     fn reset(&mut self) {
-        self.net = self.initial;
+        self.net.clone_from(&self.initial);
     }
 
     fn nn_state(&self) -> Option<NnState> {

@@ -7,93 +7,113 @@
 //! command).
 //!
 //! Default gains: pole placement on each joint seen as a double integrator of inertia `m_i`
-//! (the nominal `M_n,ii` at q2 = 0: 8/3 and 1/3 kg m^2): `m s^3 + Kd s^2 + Kp s + Ki = m (s + w)^3`
-//! gives `Kp = 3 m w^2`, `Kd = 3 m w`, `Ki = m w^3`; `w` = 5 rad/s (the sliding surface's beta).
+//! (the nominal `M_n,ii` at the reference's centre; on the paper's arm 8/3 and 1/3 kg m^2, which
+//! depend on q2 only): `m s^3 + Kd s^2 + Kp s + Ki = m (s + w)^3` gives `Kp = 3 m w^2`,
+//! `Kd = 3 m w`, `Ki = m w^3`; `w` = 5 rad/s (the sliding surface's beta). A run fills them in
+//! (`PidGains::resolve`) and records them in its scenario.
 
-use super::{ControlOutput, Controller, Measurement};
+use super::{ControlOutput, Controller, Measurement, Nominal};
 use crate::error::{Error, Result};
-use crate::model::ArmParams;
+use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
-/// PID gains per joint (N m/rad, N m/(rad s), N m s/rad).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+/// PID gains per joint (N m/rad, N m/(rad s), N m s/rad); absent gains are placed by
+/// [`PidGains::resolve`].
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PidGains {
-    pub kp: [f64; 2],
-    pub ki: [f64; 2],
-    pub kd: [f64; 2],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kp: Option<PerJoint>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ki: Option<PerJoint>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kd: Option<PerJoint>,
 }
 
 /// The default bandwidth of the pole placement (rad/s).
 pub const PID_DEFAULT_OMEGA: f64 = 5.0;
 
-impl Default for PidGains {
-    fn default() -> Self {
-        let p = ArmParams::paper();
-        let m = p.mass_matrix(&Vector2::zeros());
-        Self::pole_placement([m[(0, 0)], m[(1, 1)]], PID_DEFAULT_OMEGA)
-    }
-}
-
 impl PidGains {
     /// `m (s + w)^3` per joint: `Kp = 3 m w^2`, `Ki = m w^3`, `Kd = 3 m w`.
-    pub fn pole_placement(m: [f64; 2], w: f64) -> Self {
+    pub fn pole_placement(m: &[f64], w: f64) -> Self {
+        let each = |f: &dyn Fn(f64) -> f64| Some(PerJoint::each(m.iter().map(|m| f(*m)).collect::<Vec<_>>()));
+        PidGains { kp: each(&|m| 3.0 * m * w * w), ki: each(&|m| m * w * w * w), kd: each(&|m| 3.0 * m * w) }
+    }
+
+    /// The gains with absent ones placed on the nominal `M_n,ii(q_center)` at
+    /// [`PID_DEFAULT_OMEGA`].
+    pub fn resolve<const N: usize>(&self, nominal: &mut Nominal<N>, q_center: &SVector<f64, N>) -> PidGains {
+        let m = nominal.mass_matrix(q_center);
+        let diag: Vec<f64> = (0..N).map(|i| m[(i, i)]).collect();
+        let placed = Self::pole_placement(&diag, PID_DEFAULT_OMEGA);
         PidGains {
-            kp: m.map(|m| 3.0 * m * w * w),
-            ki: m.map(|m| m * w * w * w),
-            kd: m.map(|m| 3.0 * m * w),
+            kp: self.kp.clone().or(placed.kp),
+            ki: self.ki.clone().or(placed.ki),
+            kd: self.kd.clone().or(placed.kd),
         }
     }
 
     /// Checks gains >= 0, finite.
     pub fn validate(&self) -> Result<()> {
-        for (name, g) in [("pid.kp", self.kp), ("pid.ki", self.ki), ("pid.kd", self.kd)] {
-            for (i, v) in g.iter().enumerate() {
-                if !(v.is_finite() && *v >= 0.0) {
-                    return Err(Error::param(format!("{name}[{i}]"), v, "gain must be >= 0 and finite"));
-                }
+        for (name, g) in [("pid.kp", &self.kp), ("pid.ki", &self.ki), ("pid.kd", &self.kd)] {
+            if let Some(g) = g {
+                g.check(name, |v| v.is_finite() && v >= 0.0, "gain must be >= 0 and finite")?;
             }
         }
         Ok(())
+    }
+
+    /// `(Kp, Ki, Kd)` for `N` joints; every gain must be given or resolved.
+    pub fn vectors<const N: usize>(&self) -> Result<[SVector<f64, N>; 3]> {
+        self.validate()?;
+        let get = |g: &Option<PerJoint>, f: &str| -> Result<SVector<f64, N>> {
+            g.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved (PidGains::resolve)"))?.vector::<N>(f)
+        };
+        Ok([get(&self.kp, "pid.kp")?, get(&self.ki, "pid.ki")?, get(&self.kd, "pid.kd")?])
     }
 }
 
 /// PID with gravity compensation and conditional-integration anti-windup.
 #[derive(Debug, Clone)]
-pub struct Pid {
-    nominal: ArmParams,
-    gains: PidGains,
+pub struct Pid<const N: usize> {
+    nominal: Nominal<N>,
+    kp: SVector<f64, N>,
+    ki: SVector<f64, N>,
+    kd: SVector<f64, N>,
     dt: f64,
     /// `int(e) dt` per joint (rad s).
-    integral: Vector2<f64>,
+    integral: SVector<f64, N>,
     /// The last command and error, for `observe`.
-    last_cmd: Vector2<f64>,
-    last_e: Vector2<f64>,
+    last_cmd: SVector<f64, N>,
+    last_e: SVector<f64, N>,
 }
 
-impl Pid {
-    /// A PID for a loop of step `dt`, compensating gravity with `nominal`.
-    pub fn new(nominal: ArmParams, gains: PidGains, dt: f64) -> Self {
-        Pid { nominal, gains, dt, integral: Vector2::zeros(), last_cmd: Vector2::zeros(), last_e: Vector2::zeros() }
+impl<const N: usize> Pid<N> {
+    /// A PID for a loop of step `dt`, compensating gravity with `nominal`; absent gains are
+    /// placed at the nominal inertia at `q_center` (see [`PidGains::resolve`]).
+    pub fn new(mut nominal: Nominal<N>, gains: &PidGains, q_center: &SVector<f64, N>, dt: f64) -> Result<Self> {
+        let [kp, ki, kd] = gains.resolve(&mut nominal, q_center).vectors::<N>()?;
+        let z = SVector::zeros();
+        Ok(Pid { nominal, kp, ki, kd, dt, integral: z, last_cmd: z, last_e: z })
     }
 
     /// The integral of the error so far (rad s).
-    pub fn integral(&self) -> Vector2<f64> {
+    pub fn integral(&self) -> SVector<f64, N> {
         self.integral
     }
 }
 
-impl Controller for Pid {
+impl<const N: usize> Controller<N> for Pid<N> {
     fn name(&self) -> &str {
         "pid"
     }
 
-    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
         let e = m.q - r.q;
         let de = m.qd - r.qd;
         let g = self.nominal.gravity(&m.q);
-        let (kp, ki, kd) = (Vector2::from(self.gains.kp), Vector2::from(self.gains.ki), Vector2::from(self.gains.kd));
+        let (kp, ki, kd) = (self.kp, self.ki, self.kd);
         let feedback = -(kp.component_mul(&e) + ki.component_mul(&self.integral) + kd.component_mul(&de));
         let tau = g + feedback;
         self.last_cmd = tau;
@@ -105,12 +125,12 @@ impl Controller for Pid {
             s: de + e * PID_DEFAULT_OMEGA,
             tau_nominal: g,
             tau_switching: feedback,
-            zeta_hat: Vector2::zeros(),
+            zeta_hat: SVector::zeros(),
         }
     }
 
-    fn observe(&mut self, _prev: &Measurement, applied: &Vector2<f64>, _next: &Measurement) {
-        for j in 0..2 {
+    fn observe(&mut self, _prev: &Measurement<N>, applied: &SVector<f64, N>, _next: &Measurement<N>) {
+        for j in 0..N {
             let clipped = (applied[j] - self.last_cmd[j]).abs() > 1e-12 * (1.0 + self.last_cmd[j].abs());
             if !clipped {
                 self.integral[j] += self.last_e[j] * self.dt;
@@ -119,8 +139,8 @@ impl Controller for Pid {
     }
 
     fn reset(&mut self) {
-        self.integral = Vector2::zeros();
-        self.last_cmd = Vector2::zeros();
-        self.last_e = Vector2::zeros();
+        self.integral = SVector::zeros();
+        self.last_cmd = SVector::zeros();
+        self.last_e = SVector::zeros();
     }
 }

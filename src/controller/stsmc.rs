@@ -10,14 +10,14 @@
 //! (Levant's, or the Lyapunov conditions of Moreno & Osorio 2012) ask for a larger k1 for the
 //! same k2. `v` is an integrator: it converges to `-zeta`.
 
-use super::{ControlOutput, Controller, Measurement, SlidingGains};
+use super::{ControlOutput, Controller, Measurement, Nominal, Sliding};
 use crate::error::{Error, Result};
-use crate::model::ArmParams;
+use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
 /// Super-twisting gains, from the perturbation-rate bound `L`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StsmcGains {
     /// Assumed bound on |d zeta/dt| per joint (rad/s^3). Default 10: a design assumption, not a
@@ -26,7 +26,7 @@ pub struct StsmcGains {
     /// rad/s^2), changes at about 1.8 rad/s^3; 10 leaves margin for the configuration dependence.
     /// The dry friction and the white disturbance have unbounded derivatives and violate the
     /// assumption; their effect is a residual, not a finite-time convergence.
-    pub l: [f64; 2],
+    pub l: PerJoint,
     /// Multipliers of the classical choice: `k1 = c1 sqrt(L)`, `k2 = c2 L` (1.5 and 1.1).
     pub c1: f64,
     pub c2: f64,
@@ -34,18 +34,14 @@ pub struct StsmcGains {
 
 impl Default for StsmcGains {
     fn default() -> Self {
-        StsmcGains { l: [10.0, 10.0], c1: 1.5, c2: 1.1 }
+        StsmcGains { l: PerJoint::all(10.0), c1: 1.5, c2: 1.1 }
     }
 }
 
 impl StsmcGains {
     /// Checks `L > 0`, multipliers > 0, all finite.
     pub fn validate(&self) -> Result<()> {
-        for (i, l) in self.l.iter().enumerate() {
-            if !(l.is_finite() && *l > 0.0) {
-                return Err(Error::param(format!("stsmc.l[{i}]"), l, "perturbation-rate bound must be > 0"));
-            }
-        }
+        self.l.check("stsmc.l", |l| l.is_finite() && l > 0.0, "perturbation-rate bound must be > 0")?;
         for (f, v) in [("stsmc.c1", self.c1), ("stsmc.c2", self.c2)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::param(f, v, "must be > 0"));
@@ -55,9 +51,10 @@ impl StsmcGains {
     }
 
     /// `(k1, k2)` per joint.
-    pub fn k1_k2(&self) -> (Vector2<f64>, Vector2<f64>) {
-        let l = Vector2::from(self.l);
-        (l.map(|l| self.c1 * l.sqrt()), l * self.c2)
+    pub fn k1_k2<const N: usize>(&self) -> Result<(SVector<f64, N>, SVector<f64, N>)> {
+        self.validate()?;
+        let l = self.l.vector::<N>("stsmc.l")?;
+        Ok((l.map(|l| self.c1 * l.sqrt()), l * self.c2))
     }
 }
 
@@ -73,59 +70,55 @@ fn sign(x: f64) -> f64 {
 
 /// Super-twisting SMC with the nominal model.
 #[derive(Debug, Clone)]
-pub struct Stsmc {
-    nominal: ArmParams,
-    beta: Vector2<f64>,
-    k1: Vector2<f64>,
-    k2: Vector2<f64>,
+pub struct Stsmc<const N: usize> {
+    nominal: Nominal<N>,
+    beta: SVector<f64, N>,
+    k1: SVector<f64, N>,
+    k2: SVector<f64, N>,
     dt: f64,
     /// The integral term `v` (rad/s^2).
-    v: Vector2<f64>,
-    last_s: Vector2<f64>,
+    v: SVector<f64, N>,
+    last_s: SVector<f64, N>,
 }
 
-impl Stsmc {
+impl<const N: usize> Stsmc<N> {
     /// A super-twisting SMC on surface slopes `gains.beta`, for a loop of step `dt`.
-    pub fn new(nominal: ArmParams, gains: SlidingGains, st: StsmcGains, dt: f64) -> Self {
-        let (k1, k2) = st.k1_k2();
-        Stsmc { nominal, beta: Vector2::from(gains.beta), k1, k2, dt, v: Vector2::zeros(), last_s: Vector2::zeros() }
+    pub fn new(nominal: Nominal<N>, gains: &Sliding<N>, st: &StsmcGains, dt: f64) -> Result<Self> {
+        let (k1, k2) = st.k1_k2::<N>()?;
+        Ok(Stsmc { nominal, beta: gains.beta, k1, k2, dt, v: SVector::zeros(), last_s: SVector::zeros() })
     }
 
     /// The integral term `v` (rad/s^2).
-    pub fn v(&self) -> Vector2<f64> {
+    pub fn v(&self) -> SVector<f64, N> {
         self.v
     }
 }
 
-impl Controller for Stsmc {
+impl<const N: usize> Controller<N> for Stsmc<N> {
     fn name(&self) -> &str {
         "stsmc"
     }
 
-    fn control(&mut self, m: &Measurement, r: &RefPoint) -> ControlOutput {
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
         let e = m.q - r.q;
         let de = m.qd - r.qd;
         let s = de + self.beta.component_mul(&e);
-        let mn = self.nominal.mass_matrix(&m.q);
-        let fn_ = self.nominal.f(&m.q, &m.qd);
-        let twisting = Vector2::new(
-            -self.k1[0] * s[0].abs().sqrt() * sign(s[0]) + self.v[0],
-            -self.k1[1] * s[1].abs().sqrt() * sign(s[1]) + self.v[1],
-        );
+        let (mn, fn_) = self.nominal.mass_and_f(&m.q, &m.qd);
+        let twisting = SVector::<f64, N>::from_fn(|i, _| -self.k1[i] * s[i].abs().sqrt() * sign(s[i]) + self.v[i]);
         let tau_nominal = mn * (-fn_ + r.qdd - self.beta.component_mul(&de));
         let tau_switching = mn * twisting;
         self.last_s = s;
-        ControlOutput { tau: tau_nominal + tau_switching, e, de, s, tau_nominal, tau_switching, zeta_hat: Vector2::zeros() }
+        ControlOutput { tau: tau_nominal + tau_switching, e, de, s, tau_nominal, tau_switching, zeta_hat: SVector::zeros() }
     }
 
-    fn observe(&mut self, _prev: &Measurement, _applied: &Vector2<f64>, _next: &Measurement) {
-        for j in 0..2 {
+    fn observe(&mut self, _prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {
+        for j in 0..N {
             self.v[j] -= self.k2[j] * sign(self.last_s[j]) * self.dt;
         }
     }
 
     fn reset(&mut self) {
-        self.v = Vector2::zeros();
-        self.last_s = Vector2::zeros();
+        self.v = SVector::zeros();
+        self.last_s = SVector::zeros();
     }
 }

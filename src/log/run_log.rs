@@ -27,7 +27,7 @@ use super::events::{Change, Episodes, DEFAULT_HOLD_S};
 use super::scene;
 use super::schema;
 use crate::kinematics::Kinematics;
-use crate::reference::Reference;
+use crate::reference::Trajectory;
 use foxglove::messages::{FrameTransforms, Log, SceneUpdate};
 use crate::error::Result;
 use crate::metrics::Metrics;
@@ -66,7 +66,7 @@ impl From<&foxglove::messages::Timestamp> for Stamp {
 }
 
 /// One joint's signals on `/controller/state` (fields: `schema::CONTROLLER_JOINT_FIELDS`).
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Clone, Copy)]
 struct JointSignals {
     q: f64,
     qd: f64,
@@ -84,14 +84,29 @@ struct JointSignals {
     zeta_measured: f64,
     disturbance: f64,
     saturated: bool,
+    at_limit: bool,
 }
 
-#[derive(serde::Serialize)]
-struct ControllerState<'a> {
+/// `/controller/state`: `joint1` ... `jointN` and the tip's Cartesian error.
+struct ControllerState<'a, const N: usize> {
     timestamp: Stamp,
     controller: &'a str,
-    joint1: JointSignals,
-    joint2: JointSignals,
+    joints: [JointSignals; N],
+    tip_error: f64,
+}
+
+impl<const N: usize> serde::Serialize for ControllerState<'_, N> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(N + 3))?;
+        m.serialize_entry("timestamp", &self.timestamp)?;
+        m.serialize_entry("controller", self.controller)?;
+        for (i, j) in self.joints.iter().enumerate() {
+            m.serialize_entry(&schema::joint_key(i), j)?;
+        }
+        m.serialize_entry("tip_error", &self.tip_error)?;
+        m.end()
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -103,17 +118,18 @@ struct NnMessage<'a> {
 }
 
 #[derive(serde::Serialize)]
-struct RunningMetrics {
+struct RunningMetrics<'a> {
     timestamp: Stamp,
     r#final: bool,
-    ise: [f64; 2],
+    ise: &'a [f64],
 }
 
 /// Provenance written into the log's metadata.
 #[derive(Debug, Clone)]
-pub struct RunInfo {
+pub struct RunInfo<const N: usize> {
     pub controller: String,
-    pub joint_names: [String; 2],
+    /// The chain's joint names (the URDF's), root to tip.
+    pub joint_names: Vec<String>,
     pub urdf_path: String,
     pub urdf_text: String,
     pub urdf_hash: String,
@@ -122,19 +138,19 @@ pub struct RunInfo {
     pub t0_ns: u64,
     /// Whether the controller has a network (then `/nn/state` is written).
     pub has_nn: bool,
-    /// The arm's kinematic chain (for `/tf` and `/reference`).
+    /// The arm's kinematics (for `/tf` and `/reference`).
     pub kinematics: Kinematics,
     /// The reference, and the run's length, for the desired tip path.
-    pub reference: Reference,
+    pub reference: Trajectory<N>,
     pub duration: f64,
     /// Steps between logged samples (1 = every step).
     pub log_every: usize,
 }
 
 /// Writes a run to an MCAP file as it happens.
-pub struct RunLogger {
+pub struct RunLogger<const N: usize> {
     file: LogWriter,
-    info: RunInfo,
+    info: RunInfo<N>,
     joint_states: ChannelId,
     controller_state: ChannelId,
     metrics: ChannelId,
@@ -145,21 +161,23 @@ pub struct RunLogger {
     /// Projection activity since the last `/nn/state` message (Wk, Wj).
     projected: (bool, bool),
     /// Episodes of torque saturation per joint, and of projection per matrix (Wk, Wj).
-    saturation: [Episodes; 2],
+    saturation: [Episodes; N],
+    /// Episodes of a joint at (or past) a position limit.
+    at_limit: [Episodes; N],
     projection: [Episodes; 2],
     trail: std::collections::VecDeque<nalgebra::Vector3<f64>>,
-    ise: [f64; 2],
+    ise: [f64; N],
     dt: f64,
     last_t: f64,
 }
 
-impl RunLogger {
+impl<const N: usize> RunLogger<N> {
     /// Starts a run's log on `file` (an MCAP, a live server, or both) with its header records.
-    pub fn create(mut file: LogWriter, info: RunInfo, dt: f64) -> Result<Self> {
+    pub fn create(mut file: LogWriter, info: RunInfo<N>, dt: f64) -> Result<Self> {
         let joint_states = file.add_proto_channel::<JointStates>("/joint_states")?;
         let controller_state =
-            file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state())?;
-        let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics())?;
+            file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state(N))?;
+        let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics(N))?;
         let tf_static = file.add_proto_channel::<FrameTransforms>("/tf_static")?;
         let tf = file.add_proto_channel::<FrameTransforms>("/tf")?;
         let reference_path = file.add_proto_channel::<SceneUpdate>("/reference_path")?;
@@ -211,10 +229,11 @@ impl RunLogger {
             reference,
             events,
             projected: (false, false),
-            saturation: [Episodes::new(DEFAULT_HOLD_S); 2],
+            saturation: [Episodes::new(DEFAULT_HOLD_S); N],
+            at_limit: [Episodes::new(DEFAULT_HOLD_S); N],
             projection: [Episodes::new(DEFAULT_HOLD_S); 2],
             trail: std::collections::VecDeque::with_capacity(TRAIL_POINTS),
-            ise: [0.0; 2],
+            ise: [0.0; N],
             dt,
             last_t: 0.0,
         };
@@ -241,9 +260,13 @@ impl RunLogger {
         use foxglove::messages::log::Level;
         // Episodes still open: on at the last step, or ended less than the hold before it.
         let last = self.last_t;
-        for j in 0..2 {
+        for j in 0..N {
             if let Some(c) = self.saturation[j].close() {
                 let msg = saturation_message(j, c, None, on_at(c, last, self.dt));
+                self.event(last, Level::Info, &msg)?;
+            }
+            if let Some(c) = self.at_limit[j].close() {
+                let msg = limit_message(&self.info.joint_names[j], c, None, on_at(c, last, self.dt));
                 self.event(last, Level::Info, &msg)?;
             }
         }
@@ -261,7 +284,7 @@ impl RunLogger {
         let mut msg = json!({
             "timestamp": schema::stamp_json(&stamp),
             "final": true,
-            "ise": self.ise,
+            "ise": self.ise.as_slice(),
             "status": if failure.is_some() { "failed" } else { "ok" },
             "failure": failure.unwrap_or(""),
         });
@@ -296,6 +319,21 @@ fn saturation_message(j: usize, c: Change, command: Option<(f64, f64)>, at_end: 
     }
 }
 
+/// The `/log` text of a position-limit episode's change of joint `name`; `q` is its position
+/// when it began.
+fn limit_message(name: &str, c: Change, q: Option<f64>, at_end: bool) -> String {
+    match (c, q) {
+        (Change::Began, Some(q)) => format!("joint '{name}' at its position limit: q = {q:.4}"),
+        (Change::Began, None) => format!("joint '{name}' at its position limit"),
+        (Change::Ended { since, until, duty }, _) => format!(
+            "joint '{name}' position limit {}: {:.3} s from t = {since:.3} s to {until:.3} s, at the limit on {:.0}% of those steps",
+            if at_end { "still reached at the end of the run" } else { "left" },
+            until - since,
+            100.0 * duty
+        ),
+    }
+}
+
 /// The `/log` text of a projection episode's change; `norms` is (|Wk|, |Wj|).
 fn projection_message(k: usize, c: Change, norms: Option<(f64, f64)>, at_end: bool) -> String {
     let name = ["Wk (bound MB)", "Wj (bound MB2)"][k];
@@ -311,20 +349,25 @@ fn projection_message(k: usize, c: Change, norms: Option<(f64, f64)>, at_end: bo
     }
 }
 
-impl Observer for RunLogger {
-    fn on_step(&mut self, r: &StepRecord, controller: &dyn Controller) -> Result<()> {
+impl<const N: usize> Observer<N> for RunLogger<N> {
+    fn on_step(&mut self, r: &StepRecord<N>, controller: &dyn Controller<N>) -> Result<()> {
         use foxglove::messages::log::Level;
         let t = r.t;
         self.last_t = t;
         let e = r.error();
-        for i in 0..2 {
+        for i in 0..N {
             self.ise[i] += e[i] * e[i] * self.dt;
         }
 
         // Events are checked every step, as episodes; samples are written every `log_every` steps.
-        for j in 0..2 {
+        for j in 0..N {
             if let Some(c) = self.saturation[j].update(t, r.saturated[j]) {
                 let msg = saturation_message(j, c, Some((r.out.tau[j], r.tau[j])), false);
+                let level = if c == Change::Began { Level::Warning } else { Level::Info };
+                self.event(t, level, &msg)?;
+            }
+            if let Some(c) = self.at_limit[j].update(t, r.at_limit[j]) {
+                let msg = limit_message(&self.info.joint_names[j], c, Some(r.truth.q[j]), false);
                 let level = if c == Change::Began { Level::Warning } else { Level::Info };
                 self.event(t, level, &msg)?;
             }
@@ -347,7 +390,7 @@ impl Observer for RunLogger {
         }
         let every = |n: usize| r.step.is_multiple_of(n.max(log_every));
         let stamp = self.file.timestamp(t);
-        let joints = (0..2)
+        let joints = (0..N)
             .map(|i| JointState {
                 name: self.info.joint_names[i].clone(),
                 position: Some(r.truth.q[i]),
@@ -361,15 +404,15 @@ impl Observer for RunLogger {
             joints,
         };
         self.file.write_proto(self.joint_states, t, &js)?;
-        self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, &r.truth.q))?;
+        self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, r.truth.q.as_slice()))?;
 
         if every(TIP_EVERY) {
             if self.trail.len() == TRAIL_POINTS {
                 self.trail.pop_front();
             }
-            self.trail.push_back(self.info.kinematics.tip(&r.truth.q));
+            self.trail.push_back(self.info.kinematics.tip(r.truth.q.as_slice()));
             let trail: Vec<_> = self.trail.iter().copied().collect();
-            let update = scene::tip_update(stamp, &self.info.kinematics, &r.reference.q, &trail);
+            let update = scene::tip_update(stamp, &self.info.kinematics, r.reference.q.as_slice(), &trail);
             self.file.write_proto(self.reference, t, &update)?;
         }
 
@@ -390,12 +433,14 @@ impl Observer for RunLogger {
             zeta_measured: r.zeta_measured[i],
             disturbance: r.disturbance[i],
             saturated: r.saturated[i],
+            at_limit: r.at_limit[i],
         };
-        let msg = ControllerState {
+        let kin = &self.info.kinematics;
+        let msg = ControllerState::<N> {
             timestamp: Stamp::from(&stamp),
             controller: &self.info.controller,
-            joint1: joint(0),
-            joint2: joint(1),
+            joints: std::array::from_fn(joint),
+            tip_error: (kin.tip(r.truth.q.as_slice()) - kin.tip(r.reference.q.as_slice())).norm(),
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
@@ -415,7 +460,7 @@ impl Observer for RunLogger {
             let msg = RunningMetrics {
                 timestamp: Stamp::from(&stamp),
                 r#final: false,
-                ise: self.ise,
+                ise: &self.ise,
             };
             self.file.write_json(self.metrics, t, &msg)?;
         }

@@ -4,12 +4,12 @@
 //! scene entities: the desired tip path, the desired tip now, and the actual tip's trail.
 
 use crate::kinematics::Kinematics;
-use crate::reference::Reference;
+use crate::reference::Trajectory;
 use foxglove::messages::{
     Color, FrameTransform, FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneUpdate,
     SpherePrimitive, Timestamp, Vector3,
 };
-use nalgebra::{Isometry3, Vector2};
+use nalgebra::Isometry3;
 
 /// The world frame the base hangs from.
 pub const WORLD_FRAME: &str = "world";
@@ -48,15 +48,16 @@ fn transform(t: Timestamp, parent: &str, child: &str, iso: &Isometry3<f64>) -> F
 /// The static `world -> base` transform (identity).
 pub fn world_transform(t: Timestamp, kin: &Kinematics) -> FrameTransforms {
     FrameTransforms {
-        transforms: vec![transform(t, WORLD_FRAME, &kin.frames[0], &Isometry3::identity())],
+        transforms: vec![transform(t, WORLD_FRAME, &kin.base, &Isometry3::identity())],
     }
 }
 
-/// One transform per joint at `q`: parent link -> child link.
-pub fn joint_transforms(t: Timestamp, kin: &Kinematics, q: &Vector2<f64>) -> FrameTransforms {
+/// One transform per URDF joint at the chain's positions `q`: parent link -> child link, for
+/// every link (welded ones included).
+pub fn joint_transforms(t: Timestamp, kin: &Kinematics, q: &[f64]) -> FrameTransforms {
     FrameTransforms {
-        transforms: (0..2)
-            .map(|i| transform(t, &kin.frames[i], &kin.frames[i + 1], &kin.joint_transform(i, q[i])))
+        transforms: (0..kin.joints.len())
+            .map(|k| transform(t, &kin.joints[k].parent, &kin.joints[k].child, &kin.joint_transform(k, q)))
             .collect(),
     }
 }
@@ -98,12 +99,17 @@ fn entity(t: Timestamp, frame: &str, id: &str) -> SceneEntity {
 
 /// The desired tip path over `duration` s (at most one period of the reference), in the base
 /// frame, as a red line.
-pub fn reference_path(t: Timestamp, kin: &Kinematics, reference: &Reference, duration: f64) -> SceneUpdate {
-    let period = std::f64::consts::TAU / reference.omega.abs().max(1e-9);
+pub fn reference_path<const N: usize>(t: Timestamp, kin: &Kinematics, reference: &Trajectory<N>, duration: f64) -> SceneUpdate {
+    let omega = match reference {
+        Trajectory::Paper(p) => p.omega.abs(),
+        // The slowest joint's period (the path repeats only at the common period, if any).
+        Trajectory::Sines { w, .. } => w.iter().map(|w| w.abs()).filter(|w| *w > 0.0).fold(f64::INFINITY, f64::min),
+    };
+    let period = std::f64::consts::TAU / omega.max(1e-9);
     let span = duration.min(period);
     let n = 400;
-    let points = (0..=n).map(|k| point(&kin.tip(&reference.at(span * k as f64 / n as f64).q))).collect();
-    let mut e = entity(t, &kin.frames[0], "reference_path");
+    let points = (0..=n).map(|k| point(&kin.tip(reference.at(span * k as f64 / n as f64).q.as_slice()))).collect();
+    let mut e = entity(t, &kin.base, "reference_path");
     e.lines.push(line(points, Color { r: 0.9, g: 0.2, b: 0.2, a: 0.9 }, 2.0));
     SceneUpdate {
         deletions: Vec::new(),
@@ -112,8 +118,8 @@ pub fn reference_path(t: Timestamp, kin: &Kinematics, reference: &Reference, dur
 }
 
 /// The desired tip now (a red sphere) and the actual tip's recent trail (a green line).
-pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &Vector2<f64>, trail: &[nalgebra::Vector3<f64>]) -> SceneUpdate {
-    let mut target = entity(t, &kin.frames[0], "reference_tip");
+pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &[f64], trail: &[nalgebra::Vector3<f64>]) -> SceneUpdate {
+    let mut target = entity(t, &kin.base, "reference_tip");
     let p = kin.tip(q_ref);
     target.spheres.push(SpherePrimitive {
         pose: Some(Pose {
@@ -123,7 +129,7 @@ pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &Vector2<f64>, trail: &
         size: Some(foxglove::messages::Vector3 { x: 0.06, y: 0.06, z: 0.06 }),
         color: Some(Color { r: 0.9, g: 0.2, b: 0.2, a: 0.8 }),
     });
-    let mut tr = entity(t, &kin.frames[0], "tip_trail");
+    let mut tr = entity(t, &kin.base, "tip_trail");
     tr.lines.push(line(trail.iter().map(point).collect(), Color { r: 0.2, g: 0.8, b: 0.3, a: 1.0 }, 3.0));
     SceneUpdate {
         deletions: Vec::new(),

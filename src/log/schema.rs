@@ -32,28 +32,41 @@ pub const CONTROLLER_JOINT_FIELDS: &[&str] = &[
     "tau_switching", "zeta_hat", "zeta_measured", "disturbance",
 ];
 
-/// Schema of `/controller/state`.
-pub fn controller_state() -> Value {
+/// The key of joint `i` (0-based) in `/controller/state`: `joint1`, `joint2`, ...
+pub fn joint_key(i: usize) -> String {
+    format!("joint{}", i + 1)
+}
+
+/// Schema of `/controller/state` for `joints` joints (`joint1` ... `jointN`).
+pub fn controller_state(joints: usize) -> Value {
     let mut joint = numbers(CONTROLLER_JOINT_FIELDS);
     joint["saturated"] = json!({ "type": "boolean" });
+    joint["at_limit"] = json!({ "type": "boolean" });
     let joint = json!({ "type": "object", "properties": joint });
+    let mut props = serde_json::Map::new();
+    props.insert("timestamp".into(), time_schema());
+    props.insert("controller".into(), json!({ "type": "string" }));
+    let mut required = vec![json!("timestamp"), json!("controller")];
+    for i in 0..joints {
+        props.insert(joint_key(i), joint.clone());
+        required.push(json!(joint_key(i)));
+    }
     json!({
         "title": "armlab.ControllerState",
-        "description": "Per-joint controller signals: e = q - q_ref (rad), s = de + beta e, torques in N m, zeta in rad/s^2",
+        "description": "Per-joint controller signals: e = q - q_ref (rad or m), s = de + beta e, torques in N m (N), zeta in rad/s^2; tip_error: the tip's Cartesian distance from the desired tip (m)",
         "type": "object",
-        "properties": {
-            "timestamp": time_schema(),
-            "controller": { "type": "string" },
-            "joint1": joint.clone(),
-            "joint2": joint
-        },
-        "required": ["timestamp", "controller", "joint1", "joint2"]
+        "properties": Value::Object({
+            let mut p = props;
+            p.insert("tip_error".into(), json!({ "type": "number" }));
+            p
+        }),
+        "required": required
     })
 }
 
-/// Schema of `/metrics`.
-pub fn metrics() -> Value {
-    let pair = json!({ "type": "array", "items": { "type": "number" }, "minItems": 2, "maxItems": 2 });
+/// Schema of `/metrics` for `joints` joints.
+pub fn metrics(joints: usize) -> Value {
+    let pair = json!({ "type": "array", "items": { "type": "number" }, "minItems": joints, "maxItems": joints });
     json!({
         "title": "armlab.Metrics",
         "description": "Running ISE per joint (rad^2 s); the last message (final = true) carries the run's measures",
@@ -75,7 +88,7 @@ pub fn nn_state() -> Value {
     let arr = json!({ "type": "array", "items": { "type": "number" } });
     json!({
         "title": "armlab.NnState",
-        "description": "Network weights (row-major Wj 5x5, Wk 5x2), Frobenius norms, projection bounds and activity",
+        "description": "Network weights (row-major Wj (2N+1)xH, Wk HxN; 5x5 and 5x2 on the paper arm), Frobenius norms, projection bounds and activity",
         "type": "object",
         "properties": {
             "timestamp": time_schema(),

@@ -20,7 +20,7 @@ pub struct AnalyticPlant {
     damping: Vector2<f64>,
     friction: Vector2<f64>,
     dt: f64,
-    state: JointState,
+    state: JointState<2>,
 }
 
 impl AnalyticPlant {
@@ -49,22 +49,22 @@ impl AnalyticPlant {
     }
 }
 
-impl Plant for AnalyticPlant {
+impl Plant<2> for AnalyticPlant {
     fn dt(&self) -> f64 {
         self.dt
     }
 
-    fn state(&self) -> JointState {
+    fn state(&self) -> JointState<2> {
         self.state
     }
 
-    fn set_state(&mut self, s: &JointState) {
+    fn set_state(&mut self, s: &JointState<2>) {
         self.state = *s;
     }
 
     fn step(&mut self, tau: &Vector2<f64>) {
         let h = self.dt;
-        let JointState { q, qd } = self.state;
+        let JointState::<2> { q, qd } = self.state;
         let k1q = qd;
         let k1v = self.accel(&q, &qd, tau);
         let k2q = qd + k1v * (h / 2.0);
@@ -73,7 +73,7 @@ impl Plant for AnalyticPlant {
         let k3v = self.accel(&(q + k2q * (h / 2.0)), &k3q, tau);
         let k4q = qd + k3v * h;
         let k4v = self.accel(&(q + k3q * h), &k4q, tau);
-        self.state = JointState {
+        self.state = JointState::<2> {
             q: q + (k1q + 2.0 * k2q + 2.0 * k3q + k4q) * (h / 6.0),
             qd: qd + (k1v + 2.0 * k2v + 2.0 * k3v + k4v) * (h / 6.0),
         };

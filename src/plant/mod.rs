@@ -5,9 +5,16 @@
 //! rigid-body model (eq. 1 with the URDF's own parameters and friction), for parity tests and fast
 //! controller tests. Neither imports a controller. Both apply what they are given as joint torques
 //! held constant over one step (zero-order hold); saturation and disturbance are the loop's job.
-//! [`ChainRapierPlant`] is the engine for any serial chain (issue 11), not yet behind the trait.
+//! For any serial chain (issue 11) the same pair exists: [`ChainRapierPlant`] (the engine) and
+//! [`crate::dynamics::ChainPlant`] (RK4 of CRBA + RNEA forward dynamics), both behind the same
+//! trait for the chain's joint count `N` (`chain_plants.rs`).
+//!
+//! The joint count is a const generic: a run is monomorphized for its arm's `N` (2 to 7, see
+//! `run::dispatch`), so every per-step quantity is a stack `SVector<f64, N>` and the two-link
+//! arm's types are exactly the nalgebra `Vector2`/`Matrix2` they always were.
 
 mod analytic;
+mod chain_plants;
 mod chain_rapier;
 pub mod engine;
 mod rapier;
@@ -18,25 +25,33 @@ pub use rapier::{RapierPlant, DEFAULT_SOLVER_ITERATIONS};
 
 use crate::error::{Error, Result};
 use crate::urdf::ArmDescription;
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
-/// Joint positions (rad) and velocities (rad/s).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct JointState {
-    pub q: Vector2<f64>,
-    pub qd: Vector2<f64>,
+pub use chain_plants::build_chain_plant;
+
+/// Joint positions (rad, or m for a prismatic joint) and velocities (rad/s, m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointState<const N: usize> {
+    pub q: SVector<f64, N>,
+    pub qd: SVector<f64, N>,
 }
 
-/// A simulated two-joint arm.
-pub trait Plant {
+impl<const N: usize> Default for JointState<N> {
+    fn default() -> Self {
+        JointState { q: SVector::zeros(), qd: SVector::zeros() }
+    }
+}
+
+/// A simulated arm of `N` joints.
+pub trait Plant<const N: usize> {
     /// Integration step (s).
     fn dt(&self) -> f64;
     /// The current true joint state.
-    fn state(&self) -> JointState;
+    fn state(&self) -> JointState<N>;
     /// Places the arm at a state (the initial condition of a run).
-    fn set_state(&mut self, s: &JointState);
-    /// Advances one step of `dt` with joint torques `tau` (N m) held constant.
-    fn step(&mut self, tau: &Vector2<f64>);
+    fn set_state(&mut self, s: &JointState<N>);
+    /// Advances one step of `dt` with joint torques `tau` (N m, or N) held constant.
+    fn step(&mut self, tau: &SVector<f64, N>);
     /// Short name for logs ("rapier", "analytic").
     fn name(&self) -> &'static str;
 }
@@ -54,7 +69,7 @@ pub enum PlantKind {
 
 impl PlantKind {
     /// Builds the plant for an arm at step `dt` (s); `solver_iterations` applies to rapier.
-    pub fn build(self, arm: &ArmDescription, dt: f64, solver_iterations: usize) -> Result<Box<dyn Plant>> {
+    pub fn build(self, arm: &ArmDescription, dt: f64, solver_iterations: usize) -> Result<Box<dyn Plant<2>>> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(Error::param("dt", dt, "must be a positive number of seconds"));
         }

@@ -184,12 +184,12 @@ impl RapierPlant {
     }
 }
 
-impl Plant for RapierPlant {
+impl Plant<2> for RapierPlant {
     fn dt(&self) -> f64 {
         self.dt
     }
 
-    fn state(&self) -> JointState {
+    fn state(&self) -> JointState<2> {
         let mb = self.multibody();
         let v = mb.generalized_velocity();
         let mut s = JointState::default();
@@ -201,7 +201,7 @@ impl Plant for RapierPlant {
         s
     }
 
-    fn set_state(&mut self, s: &JointState) {
+    fn set_state(&mut self, s: &JointState<2>) {
         let now = self.state();
         let joints = self.joints;
         let mb = self.multibody_mut();

@@ -5,22 +5,22 @@
 //! process dies), trains and stores the file; the others wait for the lock and then load it.
 //! Where the file system has no locking, each shard trains (same weights, only slower).
 
-use crate::controller::Network;
+use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::train::{train, WeightsFile};
-use crate::urdf::{hex, ArmDescription};
+use crate::urdf::hex;
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
 /// Hash of what determines trained weights: the URDF text and the training-relevant scenario.
-pub fn training_key(arm: &ArmDescription, s: &Scenario) -> String {
+pub fn training_key(arm: &Arm, s: &Scenario) -> String {
     let key = serde_json::json!({
         "urdf": arm.hash(),
         "training": s.training,
         "dt": s.dt, "duration": s.duration, "disturbance": s.disturbance, "plant": s.plant.as_str(),
         "gains": s.gains, "nominal": s.nominal, "noise": s.measurement_noise, "reference": s.reference,
-        "initial": s.initial, "solver_iterations": s.solver_iterations,
+        "initial": s.initial, "solver_iterations": s.solver_iterations, "tip": s.tip, "locks": s.locks,
     });
     hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
 }
@@ -35,16 +35,18 @@ pub enum Source {
 }
 
 /// Loads cached weights, refused when their recorded episode seeds meet the evaluation `seeds`.
-fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<Network> {
-    let (file, net) = WeightsFile::load(path)?;
+fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<WeightsFile> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading weights", e))?;
+    let file: WeightsFile = serde_json::from_str(&text)
+        .map_err(|e| Error::Weights { file: path.display().to_string(), reason: format!("not a valid weights JSON: {e}") })?;
     file.check_disjoint(seeds, &path.display().to_string())?;
-    Ok(net)
+    Ok(file)
 }
 
 /// Trained weights for `arm` (read from `arm_path`) under `s`, from `cache_dir` when present,
 /// else trained and stored, with at most one trainer per network at a time across processes;
 /// refused when their recorded episode seeds meet the evaluation `seeds`.
-pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<(Network, Source)> {
+pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<(WeightsFile, Source)> {
     let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)));
     if path.is_file() {
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
@@ -92,12 +94,12 @@ pub fn weights(arm_path: &Path, arm: &ArmDescription, s: &Scenario, cache_dir: &
         std::fs::remove_file(&lock_path).ok();
     }
     drop(lock);
-    Ok((w.network(&path.display().to_string())?, Source::Trained))
+    Ok((w, Source::Trained))
 }
 
 /// Trained weights for `arm_path` under `s`, from `cache_dir` when present, else trained and
 /// stored (see [`weights`]); refused when trained on any of the evaluation `seeds`.
-pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<Network> {
-    let arm = ArmDescription::from_file(arm_path)?;
+pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<WeightsFile> {
+    let arm = Arm::load(arm_path, s.tip.as_deref(), &s.locks)?;
     Ok(weights(arm_path, &arm, s, cache_dir, seeds)?.0)
 }

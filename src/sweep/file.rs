@@ -12,11 +12,29 @@ use std::path::Path;
 /// What opens every results file, before the fingerprint's JSON.
 pub const STUDY_LINE: &str = "# armlab-study ";
 
-/// The CSV columns, in order.
+/// The CSV columns of a study of two-joint arms (the paper's), in order.
 pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
 
 /// The metric columns summarised.
 pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail", "tv_per_s", "max_abs_tau", "saturated_fraction"];
+
+/// The CSV columns of a study whose arms have at most `joints` joints: every metric per joint
+/// (`ise_1` ... `ise_J`); a row of an arm with fewer joints leaves the rest empty.
+pub fn csv_header(joints: usize) -> String {
+    let mut h = String::from("index,urdf,urdf_sha256,controller,seed,status,steps");
+    for m in METRICS {
+        for j in 1..=joints {
+            h += &format!(",{m}_{j}");
+        }
+    }
+    h + ",failure"
+}
+
+/// The joint count of a CSV header written by [`csv_header`], if it is one.
+pub fn header_joints(line: &str) -> Option<usize> {
+    let j = line.split(',').filter(|c| c.starts_with("ise_")).count();
+    (j > 0 && csv_header(j) == line).then_some(j)
+}
 
 /// One CSV row: the run's identity and every measure (no wall-clock value: rows reproduce).
 #[derive(Debug, Clone, PartialEq)]
@@ -28,8 +46,8 @@ pub struct Row {
     pub seed: u64,
     pub status: String,
     pub steps: usize,
-    /// Per metric of [`METRICS`], joint 1 and 2.
-    pub values: [[f64; 2]; 7],
+    /// Per metric of [`METRICS`], one value per joint of the run's arm.
+    pub values: Vec<Vec<f64>>,
     pub failure: String,
 }
 
@@ -44,13 +62,27 @@ impl Row {
             seed: r.seed,
             status: r.status.clone(),
             steps: r.steps,
-            values: [m.ise, m.settle_s, m.rms_late, m.max_abs_e_tail, m.tv_per_s, m.max_abs_tau, m.saturated_fraction],
+            values: vec![
+                m.ise.clone(),
+                m.settle_s.clone(),
+                m.rms_late.clone(),
+                m.max_abs_e_tail.clone(),
+                m.tv_per_s.clone(),
+                m.max_abs_tau.clone(),
+                m.saturated_fraction.clone(),
+            ],
             failure: r.failure.clone().unwrap_or_default(),
         }
     }
 
-    /// The CSV line (no newline). Floats print shortest-round-trip, so they read back exactly.
-    pub fn to_csv(&self) -> String {
+    /// Joints of the run's arm.
+    pub fn joints(&self) -> usize {
+        self.values.first().map_or(0, Vec::len)
+    }
+
+    /// The CSV line (no newline) for a file of `joints` joint columns per metric. Floats print
+    /// shortest-round-trip, so they read back exactly.
+    pub fn to_csv(&self, joints: usize) -> String {
         let mut f = vec![
             self.index.to_string(),
             csv_field(&self.urdf),
@@ -61,24 +93,29 @@ impl Row {
             self.steps.to_string(),
         ];
         for v in &self.values {
-            f.push(v[0].to_string());
-            f.push(v[1].to_string());
+            for j in 0..joints {
+                f.push(v.get(j).map_or(String::new(), |x| x.to_string()));
+            }
         }
         f.push(csv_field(&self.failure));
         f.join(",")
     }
 
-    /// Parses [`Row::to_csv`]'s output; `at` names the line in errors.
-    pub fn from_csv(line: &str, at: &str) -> Result<Self> {
+    /// Parses [`Row::to_csv`]'s output of a file of `joints` columns per metric; `at` names
+    /// the line in errors.
+    pub fn from_csv(line: &str, at: &str, joints: usize) -> Result<Self> {
         let bad = |why: String| Error::param("csv", at, why);
         let f = split_csv(line);
-        if f.len() != 22 {
-            return Err(bad(format!("{} columns, expected 22", f.len())));
+        let columns = 8 + METRICS.len() * joints;
+        if f.len() != columns {
+            return Err(bad(format!("{} columns, expected {columns}", f.len())));
         }
         let num = |i: usize| -> Result<f64> { f[i].parse::<f64>().map_err(|_| bad(format!("column {} is not a number: {}", i + 1, f[i]))) };
-        let mut values = [[0.0; 2]; 7];
-        for (k, v) in values.iter_mut().enumerate() {
-            *v = [num(7 + 2 * k)?, num(8 + 2 * k)?];
+        // The run's joints: the cells of the first metric that are filled.
+        let n = (0..joints).take_while(|&j| !f[7 + j].is_empty()).count();
+        let mut values = Vec::with_capacity(METRICS.len());
+        for k in 0..METRICS.len() {
+            values.push((0..n).map(|j| num(7 + joints * k + j)).collect::<Result<Vec<f64>>>()?);
         }
         Ok(Row {
             index: f[0].parse().map_err(|_| bad("index".into()))?,
@@ -89,7 +126,7 @@ impl Row {
             status: f[5].clone(),
             steps: f[6].parse().map_err(|_| bad("steps".into()))?,
             values,
-            failure: f[21].clone(),
+            failure: f[columns - 1].clone(),
         })
     }
 }
@@ -147,9 +184,10 @@ pub struct ResultsFile {
 pub fn write_csv(path: &Path, header: &FileHeader, rows: &[Row], force: bool) -> Result<()> {
     crate::log::check_output_path(path, force)?;
     let json = serde_json::to_string(header).map_err(|e| Error::param("csv", path.display(), format!("fingerprint: {e}")))?;
-    let mut text = format!("{STUDY_LINE}{json}\n{CSV_HEADER}\n");
+    let joints = rows.iter().map(Row::joints).max().unwrap_or(2).max(2);
+    let mut text = format!("{STUDY_LINE}{json}\n{}\n", csv_header(joints));
     for r in rows {
-        text += &r.to_csv();
+        text += &r.to_csv(joints);
         text.push('\n');
     }
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -175,13 +213,13 @@ pub fn read_csv(path: &Path) -> Result<ResultsFile> {
         }
         _ => None,
     };
-    match lines.next() {
-        Some((_, l)) if l == CSV_HEADER => {}
-        _ => return Err(Error::param("csv", path.display(), "not an armlab sweep CSV (header differs)")),
-    }
+    let joints = match lines.next().and_then(|(_, l)| header_joints(l)) {
+        Some(j) => j,
+        None => return Err(Error::param("csv", path.display(), "not an armlab sweep CSV (header differs)")),
+    };
     let rows = lines
         .filter(|(_, l)| !l.is_empty())
-        .map(|(i, l)| Row::from_csv(l, &format!("{}:{}", path.display(), i + 1)))
+        .map(|(i, l)| Row::from_csv(l, &format!("{}:{}", path.display(), i + 1), joints))
         .collect::<Result<_>>()?;
     Ok(ResultsFile { header, rows })
 }

@@ -8,7 +8,8 @@
 use super::Item;
 use crate::error::{Error, Result};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::urdf::{hex, ArmDescription};
+use crate::arm::Arm;
+use crate::urdf::hex;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
@@ -48,13 +49,13 @@ fn rank(c: ControllerKind) -> (usize, &'static str) {
 impl Study {
     /// The study of `base` over these plants, controllers and seeds (in any order; a path given
     /// twice counts once), with the plants read and validated, in work order.
-    pub fn new(base: &Scenario, urdfs: &[PathBuf], controllers: &[ControllerKind], seeds: &[u64]) -> Result<(Study, Vec<ArmDescription>)> {
+    pub fn new(base: &Scenario, urdfs: &[PathBuf], controllers: &[ControllerKind], seeds: &[u64]) -> Result<(Study, Vec<Arm>)> {
         if urdfs.is_empty() || controllers.is_empty() || seeds.is_empty() {
             return Err(Error::param("sweep", "empty", "need at least one URDF, one controller and one seed"));
         }
-        let mut arms: Vec<(String, ArmDescription)> = Vec::new();
+        let mut arms: Vec<(String, Arm)> = Vec::new();
         for u in urdfs {
-            let arm = ArmDescription::from_file(u)?;
+            let arm = Arm::load(u, base.tip.as_deref(), &base.locks)?;
             if !arms.iter().any(|(_, a)| a.source == arm.source) {
                 arms.push((arm.hash(), arm));
             }

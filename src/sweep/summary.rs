@@ -10,10 +10,10 @@ use std::path::Path;
 /// Mean, sample standard deviation and 95% interval of a metric over runs, per joint.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MetricSummary {
-    pub mean: [f64; 2],
-    pub std: [f64; 2],
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
     /// Student-t 95% interval of the mean: [lower, upper] per joint.
-    pub ci95: [[f64; 2]; 2],
+    pub ci95: Vec<[f64; 2]>,
 }
 
 /// One plant x controller cell of the summary.
@@ -56,12 +56,13 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
             let all: Vec<&Row> = rows.iter().filter(|r| r.urdf_sha256 == hash && r.controller == controller).collect();
             let ok: Vec<&&Row> = all.iter().filter(|r| r.status == "ok").collect();
             let n = ok.len();
+            let joints = all.iter().map(|r| r.joints()).max().unwrap_or(0);
             let metrics = METRICS
                 .iter()
                 .enumerate()
                 .map(|(k, name)| {
-                    let mut s = MetricSummary { mean: [f64::NAN; 2], std: [f64::NAN; 2], ci95: [[f64::NAN; 2]; 2] };
-                    for j in 0..2 {
+                    let mut s = MetricSummary { mean: vec![f64::NAN; joints], std: vec![f64::NAN; joints], ci95: vec![[f64::NAN; 2]; joints] };
+                    for j in 0..joints {
                         let v: Vec<f64> = ok.iter().map(|r| r.values[k][j]).collect();
                         if n == 0 {
                             continue;
@@ -115,7 +116,7 @@ impl Summary {
     /// The summary as Markdown.
     pub fn markdown(&self, title: &str) -> String {
         let mut md = format!(
-            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], joint 1 / joint 2; failed runs are counted, not averaged.\n\n",
+            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], per joint (joint 1 / joint 2 / ...); failed runs are counted, not averaged.\n\n",
             self.study.id(),
             self.study.armlab_version
         );
@@ -137,7 +138,7 @@ impl Summary {
             format!("{} ± {} [{}, {}]", crate::compare::sig(s.mean[j]), crate::compare::sig(s.std[j]), crate::compare::sig(s.ci95[j][0]), crate::compare::sig(s.ci95[j][1]))
         };
         for c in &self.cells {
-            let m = |k: &str| c.metrics.get(k).map(|s| format!("{} / {}", fmt(s, 0), fmt(s, 1))).unwrap_or_default();
+            let m = |k: &str| c.metrics.get(k).map(|s| (0..s.mean.len()).map(|j| fmt(s, j)).collect::<Vec<_>>().join(" / ")).unwrap_or_default();
             md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.urdf, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
         }
         md

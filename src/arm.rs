@@ -1,0 +1,96 @@
+//! The arm a run drives, read once from its URDF: the controlled chain (`chain`, any serial arm,
+//! 2 to 7 joints in a run) and, when the URDF is one of the paper's planar two-link family, its
+//! [`ArmDescription`] too (`urdf`). The family keeps the plants, closed-form nominal model and
+//! reference it has always had, so the paper's numbers do not move; every other arm runs on the
+//! chain's engine and recursive algorithms.
+
+use crate::chain::{Chain, ChainJointKind};
+use crate::error::{Error, Result};
+use crate::kinematics::Kinematics;
+use crate::reference::JointRange;
+use crate::urdf::{hex, ArmDescription};
+use nalgebra::Vector3;
+use rapier3d_urdf::urdf_rs;
+use sha2::{Digest, Sha256};
+use std::path::Path;
+
+/// The joint counts a run supports.
+pub const MIN_JOINTS: usize = 2;
+pub const MAX_JOINTS: usize = 7;
+
+/// A loaded arm.
+#[derive(Debug, Clone)]
+pub struct Arm {
+    /// The URDF's path, as given.
+    pub source: String,
+    /// The URDF text.
+    pub text: String,
+    /// The parsed URDF (for the log's kinematics).
+    pub robot: urdf_rs::Robot,
+    /// The controlled chain.
+    pub chain: Chain,
+    /// The paper's description, when the URDF is of the paper's two-link family.
+    pub paper: Option<ArmDescription>,
+}
+
+impl Arm {
+    /// Reads a URDF file with the chain's tip and the locks of off-chain joints.
+    pub fn load(path: &Path, tip: Option<&str>, locks: &[(String, f64)]) -> Result<Arm> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading URDF", e))?;
+        let chain = Chain::from_file(path, tip, locks)?;
+        let source = path.display().to_string();
+        let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::UrdfParse { file: source.clone(), reason: e.to_string() })?;
+        let paper = if tip.is_none() && locks.is_empty() { ArmDescription::from_file(path).ok() } else { None };
+        let n = chain.dof();
+        if !(MIN_JOINTS..=MAX_JOINTS).contains(&n) {
+            return Err(Error::UrdfInvalid {
+                file: source,
+                element: format!("chain to tip '{}'", chain.tip),
+                reason: format!("{n} actuated joint(s): armlab runs arms of {MIN_JOINTS} to {MAX_JOINTS} joints"),
+            });
+        }
+        Ok(Arm { source, text, robot, chain, paper })
+    }
+
+    /// Actuated joints.
+    pub fn dof(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// Whether this is the paper's two-link family.
+    pub fn is_paper_family(&self) -> bool {
+        self.paper.is_some()
+    }
+
+    /// Joint names, root to tip (the URDF's).
+    pub fn joint_names(&self) -> Vec<String> {
+        self.chain.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// Effort limits (N m or N).
+    pub fn effort(&self) -> Vec<f64> {
+        self.chain.joints.iter().map(|j| j.effort).collect()
+    }
+
+    /// Position limits, `None` for continuous joints.
+    pub fn limits(&self) -> Vec<Option<(f64, f64)>> {
+        self.chain.joints.iter().map(|j| j.kind.limits()).collect()
+    }
+
+    /// What the reference's defaults need of each joint.
+    pub fn joint_ranges(&self) -> Vec<JointRange> {
+        self.chain.joints.iter().map(|j| JointRange { limits: j.kind.limits(), prismatic: matches!(j.kind, ChainJointKind::Prismatic { .. }) }).collect()
+    }
+
+    /// SHA-256 of the URDF text, hex.
+    pub fn hash(&self) -> String {
+        hex(&Sha256::digest(self.text.as_bytes()))
+    }
+
+    /// The log's kinematics: every URDF joint; the tracked tip is the paper arm's link-2 end on
+    /// its family, the tip link's origin otherwise.
+    pub fn kinematics(&self) -> Kinematics {
+        let offset = self.paper.as_ref().map_or(Vector3::zeros(), |p| Vector3::new(p.links[1].reach, 0.0, 0.0));
+        Kinematics::new(&self.robot, &self.chain, offset)
+    }
+}
