@@ -454,7 +454,7 @@ impl ScenarioArgs {
             s.seed = v;
         }
         if let Some(v) = self.noise {
-            s.disturbance = v;
+            s.disturbance = Some(armlab::joints::PerJoint::all(v));
         }
         if let Some(v) = self.meas_noise_q {
             s.measurement_noise.q_std = v;

@@ -151,6 +151,8 @@ pub struct Setup<const N: usize> {
     pub initial: JointState<N>,
     pub effort: SVector<f64, N>,
     pub limits: [Option<(f64, f64)>; N],
+    /// Disturbance amplitude per joint (N m or N).
+    pub disturbance: SVector<f64, N>,
 }
 
 fn array<const N: usize, T: Copy + Default>(v: &[T]) -> [T; N] {
@@ -261,8 +263,21 @@ impl<const N: usize> Setup<N> {
             ki: pid.ki.map(|v| v.for_joints(N, "pid.ki")).transpose()?,
             kd: pid.kd.map(|v| v.for_joints(N, "pid.kd")).transpose()?,
         };
+        // The disturbance: the paper's 1 N m on its family, M_ii(c) x 1 rad/s^2 otherwise.
+        r.disturbance = Some(match &s.disturbance {
+            Some(d) => d.clone(),
+            None if arm.is_paper_family() => PerJoint::all(1.0),
+            None => {
+                let model = Model::from_chain(&arm.chain);
+                let mut data = crate::dynamics::Data::new(&model);
+                let m = crate::dynamics::crba(&model, &mut data, center.as_slice());
+                PerJoint::each((0..N).map(|i| m[(i, i)] * DEFAULT_DISTURBANCE_ACCEL).collect::<Vec<_>>())
+            }
+        });
+        let disturbance = r.disturbance.as_ref().map_or(Ok(SVector::zeros()), |d| d.vector::<N>("disturbance"))?;
         let effort = SVector::from_column_slice(&arm.effort());
         Ok(Setup {
+            disturbance,
             scenario: r,
             limits: array(&limits),
             arm,
@@ -293,7 +308,7 @@ impl<const N: usize> Setup<N> {
         LoopConfig {
             steps: s.steps(),
             seed: s.seed,
-            disturbance: s.disturbance,
+            disturbance: self.disturbance,
             noise: s.measurement_noise,
             initial: self.initial,
             reference: self.trajectory,
@@ -420,6 +435,11 @@ impl<const N: usize> Setup<N> {
         Ok(RunOutput { report, tape: outcome.tape })
     }
 
+    /// The disturbance amplitudes as the resolved scenario writes them.
+    pub fn disturbance_spec(&self) -> PerJoint {
+        self.scenario.disturbance.clone().unwrap_or_else(|| PerJoint::each(self.disturbance.as_slice().to_vec()))
+    }
+
     /// The same setup with another seed (training episodes, seed sweeps).
     pub fn with_seed(&self, seed: u64) -> Setup<N> {
         let mut s = self.clone();
@@ -434,6 +454,10 @@ impl<const N: usize> Setup<N> {
         s
     }
 }
+
+/// The acceleration (rad/s^2) the default disturbance of an arm outside the paper's family
+/// imparts on each joint: its torque is `M_ii(c)` times this.
+pub const DEFAULT_DISTURBANCE_ACCEL: f64 = 1.0;
 
 fn unreachable_auto<T>() -> Result<T> {
     Err(Error::param("nominal", "auto", "was not resolved"))

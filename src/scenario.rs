@@ -235,9 +235,14 @@ pub struct Scenario {
     pub duration: f64,
     /// Seed of every random stream of the run.
     pub seed: u64,
-    /// Disturbance amplitude `a` (N m): `tau_d` uniform in `[-a, a]` per joint per step (the
-    /// paper's "random noise with a value of unity": 1.0).
-    pub disturbance: f64,
+    /// Disturbance amplitude `a_i` (N m or N): `tau_d,i` uniform in `[-a_i, a_i]` per joint per
+    /// step. Absent: the paper's "random noise with a value of unity" (1 N m on every joint) on
+    /// its family; on any other arm `M_ii(c) x 1 rad/s^2` with the true arm's inertia at the
+    /// reference's centre, so that every joint, a wrist of 1e-4 kg m^2 as a shoulder of
+    /// 3 kg m^2, is shaken by the same acceleration (a 1 N m kick on such a wrist would be
+    /// 10^4 rad/s^2, and no controller of the paper rejects that).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<PerJoint>,
     /// Measurement noise (default off).
     pub measurement_noise: MeasurementNoise,
     /// Initial state.
@@ -288,7 +293,7 @@ impl Default for Scenario {
             dt: 0.001,
             duration: 20.0,
             seed: 1,
-            disturbance: 1.0,
+            disturbance: None,
             measurement_noise: MeasurementNoise::default(),
             initial: InitialState::default(),
             reference: None,
@@ -360,7 +365,9 @@ impl Scenario {
         if n > 1e9 {
             return Err(Error::param("duration", self.duration, format!("{n:.0} steps is more than armlab will record")));
         }
-        nonneg("disturbance", self.disturbance)?;
+        if let Some(d) = &self.disturbance {
+            d.check("disturbance", |v| v.is_finite() && v >= 0.0, "must be >= 0 and finite")?;
+        }
         nonneg("measurement_noise.q_std", self.measurement_noise.q_std)?;
         nonneg("measurement_noise.qd_std", self.measurement_noise.qd_std)?;
         pos("settle_band", self.settle_band)?;

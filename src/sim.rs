@@ -102,8 +102,8 @@ impl<const N: usize> Observer<N> for NoObserver {
 pub struct LoopConfig<const N: usize> {
     pub steps: usize,
     pub seed: u64,
-    /// Disturbance amplitude (N m).
-    pub disturbance: f64,
+    /// Disturbance amplitude per joint (N m).
+    pub disturbance: SVector<f64, N>,
     pub noise: MeasurementNoise,
     pub initial: JointState<N>,
     pub reference: Trajectory<N>,
@@ -176,8 +176,8 @@ pub fn simulate<const N: usize>(
         let at_limit: [bool; N] = std::array::from_fn(|i| {
             cfg.limits[i].is_some_and(|(lo, hi)| truth.q[i] <= lo + LIMIT_TOLERANCE || truth.q[i] >= hi - LIMIT_TOLERANCE)
         });
-        let disturbance = if cfg.disturbance > 0.0 {
-            SVector::<f64, N>::from_fn(|_, _| dist_rng.symmetric(cfg.disturbance))
+        let disturbance = if cfg.disturbance.iter().any(|a| *a > 0.0) {
+            SVector::<f64, N>::from_fn(|i, _| dist_rng.symmetric(cfg.disturbance[i]))
         } else {
             SVector::zeros()
         };

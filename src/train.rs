@@ -70,7 +70,7 @@ pub fn train_setup<const N: usize>(setup: &Setup<N>, cfg: &TrainingConfig, progr
         loss_per_episode: losses,
         dt: s.dt,
         duration: s.duration,
-        disturbance: s.disturbance,
+        disturbance: setup.disturbance_spec(),
     };
     Ok(WeightsFile::new(ctl.network(), provenance))
 }

@@ -34,7 +34,7 @@ pub struct Provenance {
     pub loss_per_episode: Vec<f64>,
     pub dt: f64,
     pub duration: f64,
-    pub disturbance: f64,
+    pub disturbance: crate::joints::PerJoint,
     /// True when training was interrupted: fewer episodes than configured were completed.
     #[serde(default)]
     pub partial: bool,
