@@ -7,7 +7,19 @@
 //! uniform 1 kg, 0.3 m links along +x, joint axes alternating z and y, and (with LIMITS `on`)
 //! position limits of +-2.5 rad; it swings under gravity from a bent start, so no limit is hit.
 //! Run it under `valgrind --tool=callgrind` to see where the step spends its instructions.
+//!
+//! `cargo run --release --example engine_profile -- study [STEPS REPEATS DURATION]` instead
+//! runs `armlab::plant::engine_study` on the shipped arms (two_link, three_link, ur5, panda):
+//! per engine configuration, the plant step's median µs over REPEATS runs of STEPS steps and
+//! the open-loop error against the RK4 twin over DURATION s, as a Markdown table
+//! (issue 12; BENCHMARKS.md).
+//!
+//! `... -- arm FILE ITERATIONS LIMITS STEPS` (LIMITS: always, near, off) steps one shipped arm
+//! through `ChainRapierPlant` under the study's torque profile, for callgrind.
 
+use armlab::chain::Chain;
+use armlab::plant::engine::{EngineConfig, JointLimits};
+use armlab::plant::engine_study;
 use rapier3d::prelude::*;
 use std::time::Instant;
 
@@ -50,8 +62,90 @@ fn build(dof: usize, iterations: usize, limits: bool) -> PhysicsWorld {
     world
 }
 
+fn configs() -> Vec<EngineConfig> {
+    let near = JointLimits::Near { margin: 0.01 };
+    let it = |n: usize, limits: JointLimits| EngineConfig { solver_iterations: n, limits, ..EngineConfig::default() };
+    vec![
+        EngineConfig::default(),
+        it(6, near),
+        it(4, near),
+        it(3, near),
+        it(2, near),
+        it(1, JointLimits::Always),
+        it(1, near),
+        EngineConfig { solver_iterations: 1, stabilization_iterations: 0, ccd_substeps: 0, limits: near, ..EngineConfig::default() },
+    ]
+}
+
+fn study(args: &[String]) {
+    let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
+    let steps: usize = arg(2, "2000").parse().expect("STEPS");
+    let repeats: usize = arg(3, "9").parse().expect("REPEATS");
+    let duration: f64 = arg(4, "2").parse().expect("DURATION");
+    let configs = configs();
+    println!("engine study: dt = 1 ms, plant step median of {repeats} runs of {steps} steps (configurations interleaved), open loop over {duration} s against RK4");
+    println!();
+    println!("| DoF | arm | configuration | plant step µs, median [min, max] | / today | open loop max err (rad) | at (s) | compared (s) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for file in ["urdf/two_link.urdf", "urdf/arms/three_link.urdf", "urdf/arms/ur5.urdf", "urdf/arms/panda.urdf"] {
+        let text = std::fs::read_to_string(file).expect("read the arm");
+        let chain = match Chain::from_urdf_str(&text, file, None, &[]) {
+            Ok(c) => c,
+            Err(e) => {
+                println!("| | {file} | not a chain: {e} | | | | | |");
+                continue;
+            }
+        };
+        let rows = match engine_study::study(&text, &chain, 1e-3, &configs, duration, steps, repeats) {
+            Ok(r) => r,
+            Err(e) => {
+                println!("| {} | {file} | study failed: {e} | | | | | |", chain.dof());
+                continue;
+            }
+        };
+        let today = rows[0].cost.median_us;
+        for r in &rows {
+            println!(
+                "| {} | {} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.2e} | {:.3} | {:.3} |",
+                chain.dof(),
+                file.rsplit('/').next().unwrap_or(file),
+                r.config.label(),
+                r.cost.median_us,
+                r.cost.min_us,
+                r.cost.max_us,
+                r.cost.median_us / today,
+                r.open_loop.max_error,
+                r.open_loop.at,
+                r.open_loop.compared
+            );
+        }
+    }
+}
+
+fn arm(args: &[String]) {
+    let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
+    let file = arg(2, "urdf/arms/panda.urdf");
+    let iterations: usize = arg(3, "6").parse().expect("ITERATIONS");
+    let limits = match arg(4, "always").as_str() {
+        "near" => JointLimits::Near { margin: 0.01 },
+        "off" => JointLimits::Off,
+        _ => JointLimits::Always,
+    };
+    let steps: usize = arg(5, "2000").parse().expect("STEPS");
+    let text = std::fs::read_to_string(&file).expect("read the arm");
+    let chain = engine_study::study_chain(&Chain::from_urdf_str(&text, &file, None, &[]).expect("a chain"));
+    let config = EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() };
+    let cost = engine_study::step_cost(&text, &chain, 1e-3, &config, steps, 5).expect("the study");
+    println!("{file}, {}: median {:.2} us/step (min {:.2}, max {:.2})", config.label(), cost.median_us, cost.min_us, cost.max_us);
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    match args.get(1).map(String::as_str) {
+        Some("study") => return study(&args),
+        Some("arm") => return arm(&args),
+        _ => {}
+    }
     let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
     let dof: usize = arg(1, "7").parse().expect("DOF");
     let iterations: usize = arg(2, "6").parse().expect("ITERATIONS");

@@ -132,3 +132,171 @@ fn open_loop_engine_follows_the_recursive_algorithms() {
         assert!(worst < 1e-2, "{file}: {worst}");
     }
 }
+
+// ---- issue 12: the engine's configuration -------------------------------------------------
+
+use armlab::plant::engine::{EngineConfig, JointLimits};
+use armlab::plant::engine_study::{self, study_chain, TorqueProfile};
+
+const NEAR: JointLimits = JointLimits::Near { margin: 0.01 };
+
+fn config(iterations: usize, limits: JointLimits) -> EngineConfig {
+    EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() }
+}
+
+/// The lean configuration: one substep, limits near, no unbiased pass, no CCD.
+fn lean() -> EngineConfig {
+    EngineConfig { solver_iterations: 1, stabilization_iterations: 0, ccd_substeps: 0, limits: NEAR, ..EngineConfig::default() }
+}
+
+/// The shipped arm as the study reads it (the URDF text as shipped; the study zeroes the dry
+/// friction in the chain, which is where both plants read it).
+fn shipped(file: &str) -> (String, armlab::chain::Chain) {
+    let path = common::urdf_path(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let chain = Chain::from_urdf_str(&text, file, None, &[]).unwrap();
+    (text, chain)
+}
+
+/// The open-loop bound of the n-DoF parity (the bound of `open_loop_engine_follows_the_recursive_algorithms`).
+const OPEN_LOOP_BOUND: f64 = 1e-2;
+
+#[test]
+fn the_chosen_low_cost_configs_meet_the_open_loop_bound() {
+    // The candidates of BENCHMARKS.md ("The engine's configuration by DoF").
+    let chosen: [(&str, Vec<EngineConfig>); 3] = [
+        ("arms/three_link.urdf", vec![config(3, NEAR)]),
+        ("arms/ur5.urdf", vec![config(1, NEAR), lean()]),
+        ("arms/panda.urdf", vec![config(1, NEAR), lean()]),
+    ];
+    for (file, configs) in chosen {
+        let (text, chain) = shipped(file);
+        let chain = study_chain(&chain);
+        for c in configs {
+            let r = engine_study::open_loop(&text, &chain, 1e-3, &c, 2.0).unwrap();
+            println!("{file}, {}: max |q_engine - q_rk4| = {:.3e} rad at {:.3} s (joint {}), compared {:.3} s", c.label(), r.max_error, r.at, r.joint, r.compared);
+            assert!(r.compared >= 0.7, "{file}: compared only {} s", r.compared);
+            assert!(r.max_error < OPEN_LOOP_BOUND, "{file}, {}: {}", c.label(), r.max_error);
+        }
+    }
+}
+
+#[test]
+fn the_open_loop_error_is_the_engines_discretization() {
+    // If the two plants modelled different arms (gravity, damping, friction, start), the error
+    // would not shrink with the engine's substeps; rapier's integrator is first order in its
+    // substep, so 8 substeps should give about a quarter of the error of 2. The RK4 reference
+    // itself is converged: at dt / 10 it moves by far less than the engine's error.
+    for file in ARMS {
+        let (text, chain) = shipped(file);
+        let chain = study_chain(&chain);
+        let e2 = engine_study::open_loop(&text, &chain, 1e-3, &config(2, NEAR), 2.0).unwrap();
+        let e8 = engine_study::open_loop(&text, &chain, 1e-3, &config(8, NEAR), 2.0).unwrap();
+        let ratio = e2.max_error / e8.max_error;
+        // RK4 at 1 ms against RK4 at 0.1 ms over the window the engine was compared on.
+        let n = chain.dof();
+        let q0 = engine_study::start_pose(&chain);
+        let mut coarse = ChainPlant::new(Model::from_chain(&chain), 1e-3);
+        let mut fine = ChainPlant::new(Model::from_chain(&chain), 1e-4);
+        coarse.set_state(&q0, &vec![0.0; n]);
+        fine.set_state(&q0, &vec![0.0; n]);
+        let mut profile = TorqueProfile::new(&chain, &q0);
+        let mut tau = vec![0.0; n];
+        let mut rk4_gap: f64 = 0.0;
+        for k in 0..(e8.compared.min(e2.compared) / 1e-3).round() as usize {
+            profile.torque(k as f64 * 1e-3, &mut tau);
+            coarse.step(&tau).unwrap();
+            for _ in 0..10 {
+                fine.step(&tau).unwrap();
+            }
+            rk4_gap = coarse.q().iter().zip(fine.q().iter()).fold(rk4_gap, |w, (a, b)| w.max((a - b).abs()));
+        }
+        println!("{file}: open loop 2 substeps {:.3e}, 8 substeps {:.3e} rad (ratio {ratio:.2}); RK4 1 ms vs 0.1 ms {rk4_gap:.1e} rad", e2.max_error, e8.max_error);
+        assert!(ratio > 2.5, "{file}: ratio {ratio}");
+        assert!(rk4_gap < 1e-3 * e8.max_error, "{file}: RK4 gap {rk4_gap}");
+    }
+}
+
+/// Drives joint 3 of the three-link arm into its upper limit (3.1 rad) at its full effort
+/// (20 N m) from the horizontal pose, the others free under gravity, for 1 s; returns the
+/// largest overshoot past any limit (rad), the path, the steps with some limit not handed to
+/// rapier, the steps with joint 3's limit handed to it, the engine's misses, and the largest
+/// speed (rad/s).
+fn drive_into_the_limit(c: &EngineConfig) -> (f64, Vec<Vec<f64>>, usize, usize, u64, f64) {
+    let (text, chain) = shipped("arms/three_link.urdf");
+    let chain = study_chain(&chain);
+    let mut engine = ChainRapierPlant::with_config(&text, &chain, 1e-3, c).unwrap();
+    engine.set_state(&[0.0, 0.0, 2.0], &[0.0; 3]);
+    let (mut q, mut qd) = ([0.0; 3], [0.0; 3]);
+    let mut over: f64 = 0.0;
+    let mut path = Vec::new();
+    let mut gated_steps = 0;
+    let mut driven_on = 0;
+    let mut speed: f64 = 0.0;
+    for _ in 0..1000 {
+        gated_steps += engine.limits_handed_over().iter().any(|on| !on) as usize;
+        driven_on += engine.limits_handed_over()[2] as usize;
+        engine.step(&[0.0, 0.0, 20.0]);
+        engine.state(&mut q, &mut qd);
+        speed = qd.iter().fold(speed, |w, v| w.max(v.abs()));
+        for (j, x) in chain.joints.iter().zip(q) {
+            let (lo, hi) = j.kind.limits().unwrap();
+            over = over.max(x - hi).max(lo - x);
+        }
+        path.push(q.to_vec());
+    }
+    (over, path, gated_steps, driven_on, engine.limit_misses(), speed)
+}
+
+#[test]
+fn a_joint_limit_holds_when_it_is_hit() {
+    // rapier pushes a limit back once the joint is past it at the start of a substep, so a
+    // joint may pass its limit by what it travels in one substep: the bound is 1.5 times the
+    // largest speed times the substep (plus 0.1 mrad), at most 15 mrad here (10 rad/s, 1 ms).
+    let bound = |c: &EngineConfig, speed: f64| 1.5 * speed * 1e-3 / c.solver_iterations as f64 + 1e-4;
+    let off_config = config(6, JointLimits::Off);
+    let (off, _, _, _, _, off_speed) = drive_into_the_limit(&off_config);
+    println!("limits off: the joint passes its limit by {off:.3} rad (bound if it were on {:.2e})", bound(&off_config, off_speed));
+    assert!(off > 0.5, "without limits the driven joint should pass 3.1 rad: {off}");
+    for c in [EngineConfig::default(), config(6, NEAR), config(3, NEAR), config(1, NEAR), config(1, JointLimits::Always), lean()] {
+        let (over, _, _, driven_on, misses, speed) = drive_into_the_limit(&c);
+        let b = bound(&c, speed);
+        println!("{}: largest overshoot past a limit {over:.2e} rad (bound {b:.2e}, top speed {speed:.2} rad/s); joint 3's limit handed over in {driven_on} of 1000 steps, {misses} misses", c.label());
+        assert!(over < b, "{}: {over} >= {b}", c.label());
+        assert!(over < 15e-3, "{}: {over}", c.label());
+        assert_eq!(misses, 0, "{}", c.label());
+    }
+}
+
+#[test]
+fn limits_near_move_the_arm_as_limits_always_do() {
+    for iterations in [1, 6] {
+        let (_, always, gated_always, _, _, _) = drive_into_the_limit(&config(iterations, JointLimits::Always));
+        let (_, near, gated_near, driven_on, _, _) = drive_into_the_limit(&config(iterations, NEAR));
+        let gap = always.iter().flatten().zip(near.iter().flatten()).fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
+        println!("{iterations} substeps: limits near vs always, max |dq| over 1 s = {gap:.1e} rad; some limit off in {gated_near} of 1000 steps, joint 3's on in {driven_on}");
+        assert_eq!(gated_always, 0);
+        // The gating must actually have turned limits off (or this compares a mode with itself),
+        // and joint 3's on for the hit, but not from the start.
+        assert!(gated_near > 500, "{gated_near}");
+        assert!(driven_on > 100 && driven_on < 1000, "{driven_on}");
+        assert!(gap <= 1e-6, "{iterations}: {gap}");
+    }
+}
+
+#[test]
+fn engine_config_reads_back_and_refuses_bad_values() {
+    let c = EngineConfig { solver_iterations: 2, limits: JointLimits::Near { margin: 0.02 }, ..EngineConfig::default() };
+    let text = serde_json::to_string(&c).unwrap();
+    assert_eq!(serde_json::from_str::<EngineConfig>(&text).unwrap(), c);
+    // Today's behaviour is the default, and an empty table is the default.
+    assert_eq!(EngineConfig::default(), config(6, JointLimits::Always));
+    assert_eq!(serde_json::from_str::<EngineConfig>("{}").unwrap(), EngineConfig::default());
+    let unknown = serde_json::from_str::<EngineConfig>(r#"{"solver_iteration": 2}"#).unwrap_err().to_string();
+    assert!(unknown.contains("solver_iteration"), "{unknown}");
+    let (text, chain) = shipped("arms/three_link.urdf");
+    for bad in [config(0, NEAR), config(1, JointLimits::Near { margin: -1.0 }), config(1, JointLimits::Near { margin: f64::NAN })] {
+        let e = ChainRapierPlant::with_config(&text, &chain, 1e-3, &bad).err().expect("refused").to_string();
+        assert!(e.contains("engine."), "{e}");
+    }
+}

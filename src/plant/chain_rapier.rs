@@ -12,10 +12,15 @@
 //! Inertias are rotated into their link frames before loading (`engine::inertias_in_link_frames`:
 //! rapier3d-urdf ignores an inertial's rpy).
 //!
+//! The engine's configuration ([`EngineConfig`], issue 12) is taken whole by
+//! [`ChainRapierPlant::with_config`]; with [`JointLimits::Near`] the plant hands a joint's limit
+//! to rapier only for the steps that start within the margin of it (see that variant).
+//!
 //! Not yet wired into the closed loop (whose `Plant` trait is two-joint today); the parity
 //! tests (`tests/chain_engine_parity.rs`) compare it with the recursive algorithms.
 
 use crate::chain::{Chain, ChainJointKind};
+use super::engine::{EngineConfig, JointLimits};
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use rapier3d::prelude::*;
@@ -31,6 +36,8 @@ struct EngineJoint {
     /// The joint axis in the child link's frame (= the joint frame).
     axis: Vector,
     prismatic: bool,
+    /// The joint's limits (lower, upper) and its bit in rapier's joint data, if it has any.
+    limit: Option<(f64, f64, JointAxesMask)>,
 }
 
 /// rapier3d multibody of a serial chain.
@@ -40,15 +47,32 @@ pub struct ChainRapierPlant {
     handle: MultibodyJointHandle,
     /// Scratch for displacements (engine DoF order).
     disp: Vec<Real>,
+    config: EngineConfig,
+    dt: f64,
+    /// Per chain joint: is its limit handed to rapier for the coming step (`Near` only).
+    limit_on: Vec<bool>,
+    /// Per chain joint: the velocity at the start of the last step (`Near` only).
+    qd_prev: Vec<f64>,
+    /// Steps that ended past a limit which was not handed to rapier for that step.
+    misses: u64,
 }
 
 impl ChainRapierPlant {
     /// Builds the engine from the URDF text the chain was read from, stepping at `dt` (s) with
     /// `solver_iterations` (rapier integrates once per iteration).
     pub fn new(urdf_text: &str, chain: &Chain, dt: f64, solver_iterations: usize) -> Result<Self> {
+        Self::with_config(urdf_text, chain, dt, &EngineConfig::with_solver_iterations(solver_iterations))
+    }
+
+    /// [`Self::new`] with a whole engine configuration (issue 12).
+    pub fn with_config(urdf_text: &str, chain: &Chain, dt: f64, config: &EngineConfig) -> Result<Self> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::param("dt", dt, "must be a positive number of seconds"));
+        }
+        config.validate()?;
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
         let robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
-        let engine = super::engine::load(&robot, std::path::Path::new("."), dt, solver_iterations);
+        let engine = super::engine::load_with(&robot, std::path::Path::new("."), dt, config);
         let mut found = Vec::with_capacity(chain.dof());
         for j in &chain.joints {
             let (parent, child, mb) = engine
@@ -75,6 +99,17 @@ impl ChainRapierPlant {
             let (_, link) = world.multibody_joints.get(*jh).ok_or_else(|| engine_err("joint handle lost".into()))?;
             let (mb, _) = world.multibody_joints.get(handle).ok_or_else(|| engine_err("multibody lost".into()))?;
             let dof = mb.link(link).map(|l| l.assembly_id()).ok_or_else(|| engine_err("link lost".into()))?;
+            let axis_bit = if *prismatic { JointAxesMask::LIN_X } else { JointAxesMask::ANG_X };
+            let limited = mb.link(link).is_some_and(|l| l.joint().data.limit_axes.contains(axis_bit));
+            let limit = if limited {
+                mb.link(link).map(|l| {
+                    let k = if *prismatic { 0 } else { 3 };
+                    let lim = l.joint().data.limits[k];
+                    (lim.min as f64, lim.max as f64, axis_bit)
+                })
+            } else {
+                None
+            };
             joints.push(EngineJoint {
                 parent: *parent,
                 child: *child,
@@ -82,6 +117,7 @@ impl ChainRapierPlant {
                 dof,
                 axis: Vector::new(axis.x as Real, axis.y as Real, axis.z as Real),
                 prismatic: *prismatic,
+                limit,
             });
         }
         let (mb, _) = world.multibody_joints.get_mut(handle).ok_or_else(|| engine_err("multibody lost".into()))?;
@@ -93,7 +129,70 @@ impl ChainRapierPlant {
             mb.frictions_mut()[e.dof] = j.friction as Real;
         }
         let n = chain.dof();
-        Ok(ChainRapierPlant { world, joints, handle, disp: vec![0.0; n] })
+        let mut plant = ChainRapierPlant {
+            world,
+            joints,
+            handle,
+            disp: vec![0.0; n],
+            config: config.clone(),
+            dt,
+            limit_on: vec![true; n],
+            qd_prev: vec![0.0; n],
+            misses: 0,
+        };
+        plant.gate_limits();
+        Ok(plant)
+    }
+
+    /// The configuration the engine was built with.
+    pub fn config(&self) -> &EngineConfig {
+        &self.config
+    }
+
+    /// How many times a joint ended a step past a limit that [`JointLimits::Near`] had not
+    /// handed to rapier for that step (it is handed over from the next step on). Always 0 for
+    /// the other modes.
+    pub fn limit_misses(&self) -> u64 {
+        self.misses
+    }
+
+    /// Which chain joints' limits are handed to rapier for the coming step.
+    pub fn limits_handed_over(&self) -> &[bool] {
+        &self.limit_on
+    }
+
+    /// [`JointLimits::Near`]: turns each limited joint's limit bit on in rapier's joint data
+    /// while the joint is within reach of a limit, off otherwise; counts the misses of the step
+    /// that just ended. A no-op for the other modes.
+    fn gate_limits(&mut self) {
+        let JointLimits::Near { margin } = self.config.limits else { return };
+        let dt = self.dt;
+        let Some((mb, _)) = self.world.multibody_joints.get_mut(self.handle) else { return };
+        for (i, j) in self.joints.iter().enumerate() {
+            let Some((lower, upper, bit)) = j.limit else { continue };
+            let k = if j.prismatic { 0 } else { 3 };
+            let q = mb.link(j.link).map_or(0.0, |l| l.joint().coords()[k] as f64);
+            let qd = mb.generalized_velocity()[j.dof] as f64;
+            let gap = (q - lower).min(upper - q);
+            if gap < 0.0 && !self.limit_on[i] {
+                self.misses += 1;
+            }
+            // Reach over the coming step: this speed and twice the last step's change of it
+            // (an acceleration that keeps growing), twice over, plus the margin.
+            let reach = margin + 2.0 * dt * (qd.abs() + 2.0 * (qd - self.qd_prev[i]).abs());
+            let on = gap <= reach;
+            self.qd_prev[i] = qd;
+            if on != self.limit_on[i] {
+                if let Some(l) = mb.link_mut(j.link) {
+                    if on {
+                        l.joint.data.limit_axes.insert(bit);
+                    } else {
+                        l.joint.data.limit_axes.remove(bit);
+                    }
+                }
+                self.limit_on[i] = on;
+            }
+        }
     }
 
     fn multibody(&self) -> Option<&Multibody> {
@@ -130,6 +229,11 @@ impl ChainRapierPlant {
             mb.forward_kinematics(&world.bodies, false);
             mb.update_rigid_bodies(&mut world.bodies, true);
         }
+        // A placed state is a new start: its velocity change is not a step's.
+        self.qd_prev.copy_from_slice(qd);
+        let misses = self.misses;
+        self.gate_limits();
+        self.misses = misses;
     }
 
     /// The engine's joint-space inertia at the current configuration (chain order).
@@ -169,5 +273,6 @@ impl ChainRapierPlant {
             }
         }
         self.world.step();
+        self.gate_limits();
     }
 }

@@ -5,11 +5,104 @@
 //! properties merged into the bodies, so that the engine's M is right before any step
 //! (rapier-urdf leaves them in `additional_mass_properties` until a step merges them).
 //! [`super::RapierPlant`] (the paper's two joints) and [`super::ChainRapierPlant`] (any chain)
-//! index the result by their joints.
+//! index the result by their joints. [`EngineConfig`] is the engine's configuration per arm
+//! (issue 12): rapier's substeps and inner iterations, CCD, and how joint limits are handed to
+//! rapier; its default is the configuration every run used before it existed.
 
 use rapier3d::prelude::*;
 use rapier3d_urdf::{urdf_rs, UrdfJointHandle, UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::path::Path;
+
+/// How the URDF's joint limits reach rapier (issue 12). rapier 0.36.1 builds a constraint row
+/// for every limited DoF at every substep (an `M^-1 J` solve each), even when the joint is far
+/// inside its range, where the row's impulse bounds are `[0, 0]` and it does nothing; and the
+/// row only pushes once the joint is *past* the limit at the start of a substep
+/// (`unit_joint_limit_constraint`: `min_enabled = curr_pos < limits[0]`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum JointLimits {
+    /// Every limit handed to rapier at every step (rapier's own behaviour; the default).
+    Always,
+    /// A joint's limit is handed to rapier for the next step only while the joint is within
+    /// `margin` (rad or m) plus twice the travel of the last step's speed and speed change of
+    /// it, or past it; otherwise the limit row, which would be inert, is not built. Within a step
+    /// rapier only acts on a limit the joint has already passed, so this gives the same motion as
+    /// `Always` whenever no joint covers more than that distance in one step
+    /// (`ChainRapierPlant::limit_misses` counts the steps where one did).
+    Near { margin: f64 },
+    /// No limits at all: the joints pass them. For studies of the limits' cost only.
+    Off,
+}
+
+/// The engine's configuration (issue 12). `Default` is the configuration armlab used before
+/// this type existed: 6 solver iterations, rapier's inner iterations and CCD, limits always on.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineConfig {
+    /// `IntegrationParameters::num_solver_iterations`: in rapier 0.36.1 each is a substep of
+    /// `dt / solver_iterations` (the multibody's mass matrix is rebuilt and LU-factorized in
+    /// every one), so this is the integrator's resolution and the cost's main factor.
+    pub solver_iterations: usize,
+    /// `num_internal_pgs_iterations`: constraint sweeps per substep (joint limits, dry friction).
+    pub pgs_iterations: usize,
+    /// `num_internal_stabilization_iterations`: unbiased constraint sweeps per substep.
+    pub stabilization_iterations: usize,
+    /// `max_ccd_substeps`; 0 turns CCD off (armlab builds no colliders, so there is nothing to
+    /// sweep either way).
+    pub ccd_substeps: usize,
+    /// How the joint limits reach rapier.
+    pub limits: JointLimits,
+}
+
+impl Default for EngineConfig {
+    fn default() -> Self {
+        EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, ccd_substeps: 1, limits: JointLimits::Always }
+    }
+}
+
+impl EngineConfig {
+    /// Today's configuration with another iteration count.
+    pub fn with_solver_iterations(solver_iterations: usize) -> Self {
+        EngineConfig { solver_iterations, ..EngineConfig::default() }
+    }
+
+    /// Checks the values: at least one solver and one PGS iteration, a finite margin >= 0.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        use crate::error::Error;
+        if self.solver_iterations == 0 {
+            return Err(Error::param("engine.solver_iterations", self.solver_iterations, "must be at least 1"));
+        }
+        if self.pgs_iterations == 0 {
+            return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, "must be at least 1"));
+        }
+        if let JointLimits::Near { margin } = self.limits {
+            if !(margin.is_finite() && margin >= 0.0) {
+                return Err(Error::param("engine.limits.near.margin", margin, "must be a finite distance >= 0 (rad or m)"));
+            }
+        }
+        Ok(())
+    }
+
+    /// A short label for tables: `6 it, limits always`.
+    pub fn label(&self) -> String {
+        let limits = match self.limits {
+            JointLimits::Always => "limits always".to_string(),
+            JointLimits::Near { margin } => format!("limits near ({margin} margin)"),
+            JointLimits::Off => "limits off".to_string(),
+        };
+        let mut s = format!("{} it, {limits}", self.solver_iterations);
+        if self.pgs_iterations != 1 {
+            s += &format!(", {} pgs", self.pgs_iterations);
+        }
+        if self.stabilization_iterations != 1 {
+            s += &format!(", {} stab", self.stabilization_iterations);
+        }
+        if self.ccd_substeps != 1 {
+            s += &format!(", ccd {}", self.ccd_substeps);
+        }
+        s
+    }
+}
 
 /// A loaded engine: the world, and per URDF joint the handles the loader made for it.
 pub struct Engine {
@@ -53,9 +146,16 @@ pub fn inertias_in_link_frames(robot: &mut urdf_rs::Robot) {
 }
 
 /// Loads `robot` into a new world stepping at `dt` (s) with `solver_iterations` (rapier
-/// integrates once per iteration). `mesh_dir` is where the loader would look for meshes (it
-/// builds no colliders, so it reads none).
+/// integrates once per iteration) and the rest of [`EngineConfig::default`]. `mesh_dir` is
+/// where the loader would look for meshes (it builds no colliders, so it reads none).
 pub fn load(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, solver_iterations: usize) -> Engine {
+    load_with(robot, mesh_dir, dt, &EngineConfig::with_solver_iterations(solver_iterations))
+}
+
+/// [`load`] with a whole [`EngineConfig`]. The loader's integration parameters are set here;
+/// [`JointLimits::Near`] is applied step by step by the plant ([`super::ChainRapierPlant`]);
+/// [`JointLimits::Off`] clears every joint's limit here.
+pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &EngineConfig) -> Engine {
     let mut robot = robot.clone();
     inertias_in_link_frames(&mut robot);
     let options = UrdfLoaderOptions {
@@ -73,7 +173,10 @@ pub fn load(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, solver_iterations:
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -(crate::model::GRAVITY as Real));
     world.integration_parameters.dt = dt as Real;
-    world.integration_parameters.num_solver_iterations = solver_iterations.max(1);
+    world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
+    world.integration_parameters.num_internal_pgs_iterations = config.pgs_iterations.max(1);
+    world.integration_parameters.num_internal_stabilization_iterations = config.stabilization_iterations;
+    world.integration_parameters.max_ccd_substeps = config.ccd_substeps;
     let handles = urdf_robot.insert_using_multibody_joints(
         &mut world.bodies,
         &mut world.colliders,
@@ -84,6 +187,16 @@ pub fn load(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, solver_iterations:
     for h in body_handles {
         if let Some(rb) = world.bodies.get_mut(h) {
             rb.recompute_mass_properties_from_colliders(&world.colliders);
+        }
+    }
+    if config.limits == JointLimits::Off {
+        let multibodies: Vec<MultibodyJointHandle> = handles.joints.iter().filter_map(|h| h.joint).collect();
+        for h in multibodies {
+            if let Some((mb, link)) = world.multibody_joints.get_mut(h) {
+                if let Some(l) = mb.link_mut(link) {
+                    l.joint.data.limit_axes = JointAxesMask::empty();
+                }
+            }
         }
     }
     Engine { world, joints: urdf_index.into_iter().zip(handles.joints).collect() }

@@ -10,6 +10,7 @@
 mod analytic;
 mod chain_rapier;
 pub mod engine;
+pub mod engine_study;
 mod rapier;
 
 pub use analytic::AnalyticPlant;
