@@ -14,11 +14,13 @@
 //! the open-loop error against the RK4 twin over DURATION s, as a Markdown table
 //! (issue 12; BENCHMARKS.md).
 //!
-//! `... -- arm FILE ITERATIONS LIMITS STEPS` (LIMITS: always, near, off) steps one shipped arm
-//! through `ChainRapierPlant` under the study's torque profile, for callgrind.
+//! `... -- arm FILE ITERATIONS LIMITS STEPS` (LIMITS: always, near, off, or lean = near with no
+//! unbiased pass and no CCD) steps one shipped arm through `ChainRapierPlant` under the study's
+//! torque profile, 5 x STEPS steps, for callgrind
+//! (`--toggle-collect='*ChainRapierPlant::step'` counts the plant step alone).
 
 use armlab::chain::Chain;
-use armlab::plant::engine::{EngineConfig, JointLimits};
+use armlab::plant::engine::{EngineConfig, LimitMode};
 use armlab::plant::engine_study;
 use rapier3d::prelude::*;
 use std::time::Instant;
@@ -63,15 +65,15 @@ fn build(dof: usize, iterations: usize, limits: bool) -> PhysicsWorld {
 }
 
 fn configs() -> Vec<EngineConfig> {
-    let near = JointLimits::Near { margin: 0.01 };
-    let it = |n: usize, limits: JointLimits| EngineConfig { solver_iterations: n, limits, ..EngineConfig::default() };
+    let near = LimitMode::Near { margin: 0.01 };
+    let it = |n: usize, limits: LimitMode| EngineConfig { solver_iterations: n, limits, ..EngineConfig::default() };
     vec![
         EngineConfig::default(),
         it(6, near),
         it(4, near),
         it(3, near),
         it(2, near),
-        it(1, JointLimits::Always),
+        it(1, LimitMode::Always),
         it(1, near),
         EngineConfig { solver_iterations: 1, stabilization_iterations: 0, ccd_substeps: 0, limits: near, ..EngineConfig::default() },
     ]
@@ -126,15 +128,21 @@ fn arm(args: &[String]) {
     let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
     let file = arg(2, "urdf/arms/panda.urdf");
     let iterations: usize = arg(3, "6").parse().expect("ITERATIONS");
-    let limits = match arg(4, "always").as_str() {
-        "near" => JointLimits::Near { margin: 0.01 },
-        "off" => JointLimits::Off,
-        _ => JointLimits::Always,
+    let mode = arg(4, "always");
+    let limits = match mode.as_str() {
+        "near" | "lean" => LimitMode::Near { margin: 0.01 },
+        "off" => LimitMode::Off,
+        _ => LimitMode::Always,
     };
     let steps: usize = arg(5, "2000").parse().expect("STEPS");
     let text = std::fs::read_to_string(&file).expect("read the arm");
     let chain = engine_study::study_chain(&Chain::from_urdf_str(&text, &file, None, &[]).expect("a chain"));
-    let config = EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() };
+    let mut config = EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() };
+    if mode == "lean" {
+        // No unbiased pass, no CCD.
+        config.stabilization_iterations = 0;
+        config.ccd_substeps = 0;
+    }
     let cost = engine_study::step_cost(&text, &chain, 1e-3, &config, steps, 5).expect("the study");
     println!("{file}, {}: median {:.2} us/step (min {:.2}, max {:.2})", config.label(), cost.median_us, cost.min_us, cost.max_us);
 }

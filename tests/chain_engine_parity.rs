@@ -135,12 +135,12 @@ fn open_loop_engine_follows_the_recursive_algorithms() {
 
 // ---- issue 12: the engine's configuration -------------------------------------------------
 
-use armlab::plant::engine::{EngineConfig, JointLimits};
+use armlab::plant::engine::{EngineConfig, LimitMode};
 use armlab::plant::engine_study::{self, study_chain, TorqueProfile};
 
-const NEAR: JointLimits = JointLimits::Near { margin: 0.01 };
+const NEAR: LimitMode = LimitMode::Near { margin: 0.01 };
 
-fn config(iterations: usize, limits: JointLimits) -> EngineConfig {
+fn config(iterations: usize, limits: LimitMode) -> EngineConfig {
     EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() }
 }
 
@@ -254,11 +254,11 @@ fn a_joint_limit_holds_when_it_is_hit() {
     // joint may pass its limit by what it travels in one substep: the bound is 1.5 times the
     // largest speed times the substep (plus 0.1 mrad), at most 15 mrad here (10 rad/s, 1 ms).
     let bound = |c: &EngineConfig, speed: f64| 1.5 * speed * 1e-3 / c.solver_iterations as f64 + 1e-4;
-    let off_config = config(6, JointLimits::Off);
+    let off_config = config(6, LimitMode::Off);
     let (off, _, _, _, _, off_speed) = drive_into_the_limit(&off_config);
     println!("limits off: the joint passes its limit by {off:.3} rad (bound if it were on {:.2e})", bound(&off_config, off_speed));
     assert!(off > 0.5, "without limits the driven joint should pass 3.1 rad: {off}");
-    for c in [EngineConfig::default(), config(6, NEAR), config(3, NEAR), config(1, NEAR), config(1, JointLimits::Always), lean()] {
+    for c in [EngineConfig::default(), config(6, NEAR), config(3, NEAR), config(1, NEAR), config(1, LimitMode::Always), lean()] {
         let (over, _, _, driven_on, misses, speed) = drive_into_the_limit(&c);
         let b = bound(&c, speed);
         println!("{}: largest overshoot past a limit {over:.2e} rad (bound {b:.2e}, top speed {speed:.2} rad/s); joint 3's limit handed over in {driven_on} of 1000 steps, {misses} misses", c.label());
@@ -271,7 +271,7 @@ fn a_joint_limit_holds_when_it_is_hit() {
 #[test]
 fn limits_near_move_the_arm_as_limits_always_do() {
     for iterations in [1, 6] {
-        let (_, always, gated_always, _, _, _) = drive_into_the_limit(&config(iterations, JointLimits::Always));
+        let (_, always, gated_always, _, _, _) = drive_into_the_limit(&config(iterations, LimitMode::Always));
         let (_, near, gated_near, driven_on, _, _) = drive_into_the_limit(&config(iterations, NEAR));
         let gap = always.iter().flatten().zip(near.iter().flatten()).fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
         println!("{iterations} substeps: limits near vs always, max |dq| over 1 s = {gap:.1e} rad; some limit off in {gated_near} of 1000 steps, joint 3's on in {driven_on}");
@@ -286,16 +286,16 @@ fn limits_near_move_the_arm_as_limits_always_do() {
 
 #[test]
 fn engine_config_reads_back_and_refuses_bad_values() {
-    let c = EngineConfig { solver_iterations: 2, limits: JointLimits::Near { margin: 0.02 }, ..EngineConfig::default() };
+    let c = EngineConfig { solver_iterations: 2, limits: LimitMode::Near { margin: 0.02 }, ..EngineConfig::default() };
     let text = serde_json::to_string(&c).unwrap();
     assert_eq!(serde_json::from_str::<EngineConfig>(&text).unwrap(), c);
     // Today's behaviour is the default, and an empty table is the default.
-    assert_eq!(EngineConfig::default(), config(6, JointLimits::Always));
+    assert_eq!(EngineConfig::default(), config(6, LimitMode::Always));
     assert_eq!(serde_json::from_str::<EngineConfig>("{}").unwrap(), EngineConfig::default());
     let unknown = serde_json::from_str::<EngineConfig>(r#"{"solver_iteration": 2}"#).unwrap_err().to_string();
     assert!(unknown.contains("solver_iteration"), "{unknown}");
     let (text, chain) = shipped("arms/three_link.urdf");
-    for bad in [config(0, NEAR), config(1, JointLimits::Near { margin: -1.0 }), config(1, JointLimits::Near { margin: f64::NAN })] {
+    for bad in [config(0, NEAR), config(1, LimitMode::Near { margin: -1.0 }), config(1, LimitMode::Near { margin: f64::NAN })] {
         let e = ChainRapierPlant::with_config(&text, &chain, 1e-3, &bad).err().expect("refused").to_string();
         assert!(e.contains("engine."), "{e}");
     }

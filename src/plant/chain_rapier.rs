@@ -13,14 +13,14 @@
 //! rapier3d-urdf ignores an inertial's rpy).
 //!
 //! The engine's configuration ([`EngineConfig`], issue 12) is taken whole by
-//! [`ChainRapierPlant::with_config`]; with [`JointLimits::Near`] the plant hands a joint's limit
+//! [`ChainRapierPlant::with_config`]; with [`LimitMode::Near`] the plant hands a joint's limit
 //! to rapier only for the steps that start within the margin of it (see that variant).
 //!
 //! Not yet wired into the closed loop (whose `Plant` trait is two-joint today); the parity
 //! tests (`tests/chain_engine_parity.rs`) compare it with the recursive algorithms.
 
 use crate::chain::{Chain, ChainJointKind};
-use super::engine::{EngineConfig, JointLimits};
+use super::engine::{EngineConfig, LimitMode};
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use rapier3d::prelude::*;
@@ -129,6 +129,8 @@ impl ChainRapierPlant {
             mb.frictions_mut()[e.dof] = j.friction as Real;
         }
         let n = chain.dof();
+        // rapier-urdf hands every limit over; a joint without one has none to hand over.
+        let limit_on = joints.iter().map(|j| j.limit.is_some()).collect();
         let mut plant = ChainRapierPlant {
             world,
             joints,
@@ -136,7 +138,7 @@ impl ChainRapierPlant {
             disp: vec![0.0; n],
             config: config.clone(),
             dt,
-            limit_on: vec![true; n],
+            limit_on,
             qd_prev: vec![0.0; n],
             misses: 0,
         };
@@ -149,23 +151,24 @@ impl ChainRapierPlant {
         &self.config
     }
 
-    /// How many times a joint ended a step past a limit that [`JointLimits::Near`] had not
+    /// How many times a joint ended a step past a limit that [`LimitMode::Near`] had not
     /// handed to rapier for that step (it is handed over from the next step on). Always 0 for
     /// the other modes.
     pub fn limit_misses(&self) -> u64 {
         self.misses
     }
 
-    /// Which chain joints' limits are handed to rapier for the coming step.
+    /// Which chain joints' limits are handed to rapier for the coming step (false for a joint
+    /// without limits).
     pub fn limits_handed_over(&self) -> &[bool] {
         &self.limit_on
     }
 
-    /// [`JointLimits::Near`]: turns each limited joint's limit bit on in rapier's joint data
+    /// [`LimitMode::Near`]: turns each limited joint's limit bit on in rapier's joint data
     /// while the joint is within reach of a limit, off otherwise; counts the misses of the step
     /// that just ended. A no-op for the other modes.
     fn gate_limits(&mut self) {
-        let JointLimits::Near { margin } = self.config.limits else { return };
+        let LimitMode::Near { margin } = self.config.limits else { return };
         let dt = self.dt;
         let Some((mb, _)) = self.world.multibody_joints.get_mut(self.handle) else { return };
         for (i, j) in self.joints.iter().enumerate() {

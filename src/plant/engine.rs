@@ -20,7 +20,7 @@ use std::path::Path;
 /// (`unit_joint_limit_constraint`: `min_enabled = curr_pos < limits[0]`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum JointLimits {
+pub enum LimitMode {
     /// Every limit handed to rapier at every step (rapier's own behaviour; the default).
     Always,
     /// A joint's limit is handed to rapier for the next step only while the joint is within
@@ -51,12 +51,12 @@ pub struct EngineConfig {
     /// sweep either way).
     pub ccd_substeps: usize,
     /// How the joint limits reach rapier.
-    pub limits: JointLimits,
+    pub limits: LimitMode,
 }
 
 impl Default for EngineConfig {
     fn default() -> Self {
-        EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, ccd_substeps: 1, limits: JointLimits::Always }
+        EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, ccd_substeps: 1, limits: LimitMode::Always }
     }
 }
 
@@ -75,7 +75,7 @@ impl EngineConfig {
         if self.pgs_iterations == 0 {
             return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, "must be at least 1"));
         }
-        if let JointLimits::Near { margin } = self.limits {
+        if let LimitMode::Near { margin } = self.limits {
             if !(margin.is_finite() && margin >= 0.0) {
                 return Err(Error::param("engine.limits.near.margin", margin, "must be a finite distance >= 0 (rad or m)"));
             }
@@ -86,9 +86,9 @@ impl EngineConfig {
     /// A short label for tables: `6 it, limits always`.
     pub fn label(&self) -> String {
         let limits = match self.limits {
-            JointLimits::Always => "limits always".to_string(),
-            JointLimits::Near { margin } => format!("limits near ({margin} margin)"),
-            JointLimits::Off => "limits off".to_string(),
+            LimitMode::Always => "limits always".to_string(),
+            LimitMode::Near { margin } => format!("limits near ({margin} margin)"),
+            LimitMode::Off => "limits off".to_string(),
         };
         let mut s = format!("{} it, {limits}", self.solver_iterations);
         if self.pgs_iterations != 1 {
@@ -153,8 +153,8 @@ pub fn load(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, solver_iterations:
 }
 
 /// [`load`] with a whole [`EngineConfig`]. The loader's integration parameters are set here;
-/// [`JointLimits::Near`] is applied step by step by the plant ([`super::ChainRapierPlant`]);
-/// [`JointLimits::Off`] clears every joint's limit here.
+/// [`LimitMode::Near`] is applied step by step by the plant ([`super::ChainRapierPlant`]);
+/// [`LimitMode::Off`] clears every joint's limit here.
 pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &EngineConfig) -> Engine {
     let mut robot = robot.clone();
     inertias_in_link_frames(&mut robot);
@@ -189,7 +189,7 @@ pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &Engi
             rb.recompute_mass_properties_from_colliders(&world.colliders);
         }
     }
-    if config.limits == JointLimits::Off {
+    if config.limits == LimitMode::Off {
         let multibodies: Vec<MultibodyJointHandle> = handles.joints.iter().filter_map(|h| h.joint).collect();
         for h in multibodies {
             if let Some((mb, link)) = world.multibody_joints.get_mut(h) {
