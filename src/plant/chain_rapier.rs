@@ -180,8 +180,9 @@ impl ChainRapierPlant {
             if gap < 0.0 && !self.limit_on[i] {
                 self.misses += 1;
             }
-            // Reach over the coming step: this speed and twice the last step's change of it
-            // (an acceleration that keeps growing), twice over, plus the margin.
+            // What the joint may cover in the coming step, with room to spare: twice the step
+            // at its speed plus twice the last step's speed change (an acceleration that
+            // doubles), plus the margin.
             let reach = margin + 2.0 * dt * (qd.abs() + 2.0 * (qd - self.qd_prev[i]).abs());
             let on = gap <= reach;
             self.qd_prev[i] = qd;

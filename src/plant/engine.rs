@@ -23,9 +23,10 @@ use std::path::Path;
 pub enum LimitMode {
     /// Every limit handed to rapier at every step (rapier's own behaviour; the default).
     Always,
-    /// A joint's limit is handed to rapier for the next step only while the joint is within
-    /// `margin` (rad or m) plus twice the travel of the last step's speed and speed change of
-    /// it, or past it; otherwise the limit row, which would be inert, is not built. Within a step
+    /// A joint's limit is handed to rapier for the next step only while the joint's distance to
+    /// it is at most `margin + 2 dt (|q'| + 2 |q' - q'_prev|)` (rad or m; q'_prev the speed a
+    /// step earlier), or the joint is past it; otherwise the limit row, which would be inert,
+    /// is not built. Within a step
     /// rapier only acts on a limit the joint has already passed, so this gives the same motion as
     /// `Always` whenever no joint covers more than that distance in one step
     /// (`ChainRapierPlant::limit_misses` counts the steps where one did).
