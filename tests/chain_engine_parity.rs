@@ -292,6 +292,11 @@ fn engine_config_reads_back_and_refuses_bad_values() {
     // Today's behaviour is the default, and an empty table is the default.
     assert_eq!(EngineConfig::default(), config(6, LimitMode::Always));
     assert_eq!(serde_json::from_str::<EngineConfig>("{}").unwrap(), EngineConfig::default());
+    // As a scenario file would write it.
+    let toml_text = "solver_iterations = 1\nlimits = { near = { margin = 0.01 } }\n";
+    assert_eq!(toml::from_str::<EngineConfig>(toml_text).unwrap(), config(1, NEAR));
+    assert_eq!(toml::from_str::<EngineConfig>("limits = \"off\"").unwrap(), config(6, LimitMode::Off));
+    assert!(toml::from_str::<EngineConfig>("limits = { near = { margin = 0.01, slack = 1 } }").is_err());
     let unknown = serde_json::from_str::<EngineConfig>(r#"{"solver_iteration": 2}"#).unwrap_err().to_string();
     assert!(unknown.contains("solver_iteration"), "{unknown}");
     let (text, chain) = shipped("arms/three_link.urdf");

@@ -76,10 +76,10 @@ impl EngineConfig {
         if self.pgs_iterations == 0 {
             return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, "must be at least 1"));
         }
-        if let LimitMode::Near { margin } = self.limits {
-            if !(margin.is_finite() && margin >= 0.0) {
-                return Err(Error::param("engine.limits.near.margin", margin, "must be a finite distance >= 0 (rad or m)"));
-            }
+        if let LimitMode::Near { margin } = self.limits
+            && !(margin.is_finite() && margin >= 0.0)
+        {
+            return Err(Error::param("engine.limits.near.margin", margin, "must be a finite distance >= 0 (rad or m)"));
         }
         Ok(())
     }
@@ -193,10 +193,10 @@ pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &Engi
     if config.limits == LimitMode::Off {
         let multibodies: Vec<MultibodyJointHandle> = handles.joints.iter().filter_map(|h| h.joint).collect();
         for h in multibodies {
-            if let Some((mb, link)) = world.multibody_joints.get_mut(h) {
-                if let Some(l) = mb.link_mut(link) {
-                    l.joint.data.limit_axes = JointAxesMask::empty();
-                }
+            if let Some((mb, link)) = world.multibody_joints.get_mut(h)
+                && let Some(l) = mb.link_mut(link)
+            {
+                l.joint.data.limit_axes = JointAxesMask::empty();
             }
         }
     }
