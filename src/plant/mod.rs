@@ -17,6 +17,7 @@ mod analytic;
 mod chain_plants;
 mod chain_rapier;
 pub mod engine;
+pub mod engine_study;
 mod rapier;
 
 pub use analytic::AnalyticPlant;
