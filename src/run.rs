@@ -463,6 +463,20 @@ fn unreachable_auto<T>() -> Result<T> {
     Err(Error::param("nominal", "auto", "was not resolved"))
 }
 
+impl<const N: usize> Setup<N> {
+    /// Loads the scenario's arm and resolves the scenario for it (it must have `N` joints).
+    pub fn from_scenario(s: &Scenario) -> Result<Self> {
+        Setup::new(s, load_arm(s)?)
+    }
+}
+
+/// The controller scenario `s` names, for its arm of `N` joints, with `weights` for the
+/// neural ones (`annsmc-untrained` starts from the untrained network of `s.training`).
+pub fn build_controller<const N: usize>(s: &Scenario, weights: Option<&Network<N>>) -> Result<Box<dyn Controller<N>>> {
+    let setup = Setup::<N>::from_scenario(s)?;
+    setup.controller(weights, &setup.untrained_network())
+}
+
 /// Loads the scenario's arm (its URDF, tip and locks).
 pub fn load_arm(s: &Scenario) -> Result<Arm> {
     Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)
