@@ -275,6 +275,9 @@ impl<const N: usize> Setup<N> {
             }
         });
         let disturbance = r.disturbance.as_ref().map_or(Ok(SVector::zeros()), |d| d.vector::<N>("disturbance"))?;
+        if !arm.is_paper_family() {
+            r.engine = Some(s.engine.clone().unwrap_or_else(crate::scenario::chain_engine_default));
+        }
         let effort = SVector::from_column_slice(&arm.effort());
         Ok(Setup {
             disturbance,
@@ -299,7 +302,8 @@ impl<const N: usize> Setup<N> {
             let any: Box<dyn std::any::Any> = Box::new(two);
             return any.downcast::<Box<dyn Plant<N>>>().map(|b| *b).map_err(|_| Error::param("joints", N, "the paper's family has 2 joints"));
         }
-        crate::plant::build_chain_plant::<N>(s.plant, &self.arm.text, &self.arm.chain, s.dt, s.solver_iterations)
+        let engine = s.engine.clone().unwrap_or_else(crate::scenario::chain_engine_default);
+        crate::plant::build_chain_plant::<N>(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
     }
 
     /// The loop's settings.

@@ -77,6 +77,18 @@ impl TrainingConfig {
     }
 }
 
+/// The engine configuration of an arm outside the paper's family, when the scenario gives
+/// none: the fewest substeps at which SMC's ISE on the engine stays within 2% of the analytic
+/// plant's on every shipped arm (measured in BENCHMARKS.md, asserted by
+/// `tests/chain_closed_loop.rs`), with joint limits handed to rapier only near them.
+pub fn chain_engine_default() -> crate::plant::engine::EngineConfig {
+    use crate::plant::engine::{EngineConfig, LimitMode};
+    EngineConfig { solver_iterations: CHAIN_SOLVER_ITERATIONS, limits: LimitMode::Near { margin: 0.01 }, ..EngineConfig::default() }
+}
+
+/// Substeps of [`chain_engine_default`].
+pub const CHAIN_SOLVER_ITERATIONS: usize = 2;
+
 /// What the controller believes the arm is (`--nominal`).
 #[derive(Debug, Clone, PartialEq)]
 pub enum NominalSpec {
@@ -264,8 +276,13 @@ pub struct Scenario {
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
     pub max_velocity: f64,
-    /// rapier solver iterations (= integration substeps) per step.
+    /// rapier solver iterations (= integration substeps) per step of the paper family's
+    /// two-link engine.
     pub solver_iterations: usize,
+    /// The engine's configuration for any other arm (absent: [`chain_engine_default`], chosen
+    /// by closed-loop parity, see BENCHMARKS.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub engine: Option<crate::plant::engine::EngineConfig>,
     /// Steps between logged samples in the MCAP (20 = 50 Hz at dt = 1 ms; 1 = every step).
     /// Measures are always computed on every step.
     pub log_every: usize,
@@ -303,6 +320,7 @@ impl Default for Scenario {
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
+            engine: None,
             log_every: 20,
             weights: None,
             training: TrainingConfig::default(),
@@ -389,6 +407,9 @@ impl Scenario {
             if !v.is_finite() {
                 return Err(Error::param(format!("locks.{name}"), v, "must be finite"));
             }
+        }
+        if let Some(e) = &self.engine {
+            e.validate()?;
         }
         if let NominalSpec::Params(p) = &self.nominal {
             Self::validate_params(p)?;

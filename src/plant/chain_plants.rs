@@ -74,26 +74,24 @@ impl<const N: usize> Plant<N> for AnalyticChain<N> {
     }
 }
 
-/// Builds the plant of `kind` for `chain` (read from `urdf_text`) at step `dt` (s) with
-/// `solver_iterations` (the engine's). The chain must have `N` joints.
+/// Builds the plant of `kind` for `chain` (read from `urdf_text`) at step `dt` (s) with the
+/// engine's configuration `engine`. The chain must have `N` joints.
 pub fn build_chain_plant<const N: usize>(
     kind: PlantKind,
     urdf_text: &str,
     chain: &Chain,
     dt: f64,
-    solver_iterations: usize,
+    engine: &super::engine::EngineConfig,
 ) -> Result<Box<dyn Plant<N>>> {
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Error::param("dt", dt, "must be a positive number of seconds"));
     }
-    if solver_iterations == 0 {
-        return Err(Error::param("solver_iterations", solver_iterations, "must be at least 1"));
-    }
+    engine.validate()?;
     if chain.dof() != N {
         return Err(Error::param("dof", chain.dof(), format!("the plant was asked for {N} joints")));
     }
     Ok(match kind {
-        PlantKind::Rapier => Box::new(EnginePlant::<N> { engine: ChainRapierPlant::new(urdf_text, chain, dt, solver_iterations)?, dt }),
+        PlantKind::Rapier => Box::new(EnginePlant::<N> { engine: ChainRapierPlant::with_config(urdf_text, chain, dt, engine)?, dt }),
         PlantKind::Analytic => Box::new(AnalyticChain::<N> { plant: ChainPlant::new(Model::from_chain(chain), dt) }),
     })
 }

@@ -6,8 +6,9 @@
 //! defaults, and a joint effort applied as
 //! equal and opposite body torques (revolute) or forces (prismatic) along the joint's world
 //! axis. Fixed joints stay in the engine as locked links (the chain welds them; the dynamics
-//! are the same). Movable joints the chain welds (a gripper off the chain) are not supported
-//! here yet: such a URDF is refused with the joints named.
+//! are the same). Movable joints the chain welds (a gripper off the chain, joints beyond the
+//! tip) become fixed joints at their lock value before loading (`weld_locked`), so the engine
+//! carries them as payload exactly as the chain's model does.
 //!
 //! Inertias are rotated into their link frames before loading (`engine::inertias_in_link_frames`:
 //! rapier3d-urdf ignores an inertial's rpy).
@@ -71,7 +72,8 @@ impl ChainRapierPlant {
         }
         config.validate()?;
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
-        let robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
+        let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
+        weld_locked(&mut robot, chain);
         let engine = super::engine::load_with(&robot, std::path::Path::new("."), dt, config);
         let mut found = Vec::with_capacity(chain.dof());
         for j in &chain.joints {
@@ -88,7 +90,7 @@ impl ChainRapierPlant {
         mb.update_rigid_bodies(&mut world.bodies, true);
         if mb.ndofs() != chain.dof() {
             return Err(engine_err(format!(
-                "the engine built {} degrees of freedom for a chain of {} (movable joints off the chain are not welded in the engine yet; locked: {:?})",
+                "the engine built {} degrees of freedom for a chain of {} (the joints the chain locks, {:?}, should have been welded)",
                 mb.ndofs(),
                 chain.dof(),
                 chain.locked
@@ -278,5 +280,31 @@ impl ChainRapierPlant {
         }
         self.world.step();
         self.gate_limits();
+    }
+}
+
+/// Turns every joint the chain locks into a fixed joint at its lock value: the origin absorbs
+/// the joint's motion (`R(rpy) R(axis, v)` for a rotation, `xyz + R(rpy) axis v` for a
+/// translation).
+fn weld_locked(robot: &mut urdf_rs::Robot, chain: &Chain) {
+    use nalgebra::{Rotation3, Unit, Vector3 as V3};
+    for (name, value) in &chain.locked {
+        let Some(j) = robot.joints.iter_mut().find(|j| &j.name == name) else { continue };
+        let o = &j.origin;
+        let rot = Rotation3::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]);
+        let axis = V3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+        match j.joint_type {
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                let r = rot * Rotation3::from_axis_angle(&Unit::new_normalize(axis), *value);
+                let (roll, pitch, yaw) = r.euler_angles();
+                j.origin.rpy = urdf_rs::Vec3([roll, pitch, yaw]);
+            }
+            urdf_rs::JointType::Prismatic => {
+                let p = V3::new(o.xyz[0], o.xyz[1], o.xyz[2]) + rot * (axis * *value);
+                j.origin.xyz = urdf_rs::Vec3([p.x, p.y, p.z]);
+            }
+            _ => {}
+        }
+        j.joint_type = urdf_rs::JointType::Fixed;
     }
 }
