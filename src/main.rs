@@ -260,6 +260,10 @@ struct ScenarioArgs {
     /// otherwise.
     #[arg(long, value_name = "paper|urdf|PATH")]
     nominal: Option<String>,
+    /// A folder holding ROS packages, for `package://NAME/...` mesh URIs (repeatable; searched
+    /// before ROS_PACKAGE_PATH and the folders above the URDF).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_paths: Vec<PathBuf>,
     /// The chain's tip link (default: the leaf reached through the most actuated joints).
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
@@ -503,6 +507,9 @@ impl ScenarioArgs {
         }
         if let Some(v) = &self.tip {
             s.tip = Some(v.clone());
+        }
+        if !self.package_paths.is_empty() {
+            s.package_paths = self.package_paths.clone();
         }
         if !self.locks.is_empty() {
             s.locks = self.locks.iter().map(|l| lock(l)).collect::<anyhow::Result<_>>()?;

@@ -359,10 +359,38 @@ impl<const N: usize> Setup<N> {
         })
     }
 
+    /// The arm's mesh visuals, loaded for the log, and a warning per mesh that could not be
+    /// found or read (`package://` through the scenario's package paths, `ROS_PACKAGE_PATH` and
+    /// the folders above the URDF).
+    pub fn meshes(&self) -> (Vec<crate::mesh::LinkMesh>, Vec<String>) {
+        let ros = std::env::var("ROS_PACKAGE_PATH").ok();
+        let search = crate::mesh::PackageSearch::new(&self.scenario.urdf, &self.scenario.package_paths, ros.as_deref());
+        let (meshes, problems) = crate::mesh::visual_meshes(&self.arm.robot, &search);
+        (meshes, problems.iter().map(|p| format!("{p} (the run goes on; the 3D view lacks it)")).collect())
+    }
+
+    /// The URDF for the viewer's URDF layer: the arm's text, or without its mesh visuals when it
+    /// has any (the log embeds the meshes it could load).
+    pub fn viewer_urdf(&self) -> String {
+        use rapier3d_urdf::urdf_rs::Geometry;
+        let has_mesh = self.arm.robot.links.iter().any(|l| l.visual.iter().any(|v| matches!(v.geometry, Geometry::Mesh { .. })));
+        if !has_mesh {
+            return self.arm.text.clone();
+        }
+        let mut robot = self.arm.robot.clone();
+        for l in &mut robot.links {
+            l.visual.retain(|v| !matches!(v.geometry, Geometry::Mesh { .. }));
+            l.collision.clear();
+        }
+        rapier3d_urdf::urdf_rs::write_to_string(&robot).unwrap_or_else(|_| self.arm.text.clone())
+    }
+
     /// The provenance and layout facts a run's log needs.
     pub fn run_info(&self, controller: &dyn Controller<N>) -> RunInfo<N> {
         let s = &self.scenario;
         RunInfo {
+            meshes: Vec::new(),
+            viewer_urdf: self.viewer_urdf(),
             controller: controller.name().to_string(),
             joint_names: self.arm.joint_names(),
             urdf_path: self.arm.source.clone(),
@@ -384,8 +412,12 @@ impl<const N: usize> Setup<N> {
         let s = &self.scenario;
         let mut plant = self.plant()?;
         let cfg = self.loop_config(log.record_tape);
+        let mut warnings = Vec::new();
         let mut logger = if log.mcap.is_some() || log.live.is_some() {
-            let info = self.run_info(controller);
+            let mut info = self.run_info(controller);
+            let (meshes, problems) = self.meshes();
+            info.meshes = meshes;
+            warnings.extend(problems);
             let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
             if let Some(path) = &log.mcap {
                 sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
@@ -433,7 +465,7 @@ impl<const N: usize> Setup<N> {
             metrics,
             weights_sha256: None,
             scenario: s.clone(),
-            warnings: Vec::new(),
+            warnings,
             wall_s,
         };
         Ok(RunOutput { report, tape: outcome.tape })

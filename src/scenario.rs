@@ -272,6 +272,10 @@ pub struct Scenario {
     /// Values (rad or m) of movable joints off the chain, which are welded (default 0).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub locks: Vec<(String, f64)>,
+    /// Folders that hold ROS packages, for `package://NAME/...` mesh URIs (searched before
+    /// `ROS_PACKAGE_PATH` and the URDF's own folders).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub package_paths: Vec<PathBuf>,
     /// Settling band for the settling-time measure (rad).
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
@@ -317,6 +321,7 @@ impl Default for Scenario {
             nominal: NominalSpec::Auto,
             tip: None,
             locks: Vec::new(),
+            package_paths: Vec::new(),
             settle_band: 0.02,
             max_velocity: 100.0,
             solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,

@@ -18,7 +18,7 @@ pub use run_log::{RunInfo, RunLogger, LAYOUT_JSON};
 /// and the static scene. They are kept apart from the streaming topics (a viewer replays only
 /// the last message of each topic after a seek), and the live server replays them to every
 /// client that subscribes after they were sent.
-pub const LATCHED_TOPICS: &[&str] = &["/robot_description", "/tf_static", "/reference_path"];
+pub const LATCHED_TOPICS: &[&str] = &["/robot_description", "/tf_static", "/reference_path", "/robot_meshes"];
 
 /// The live view's default display rate of the streaming topics (messages per second of wall
 /// time, at most). 25, not the log's 50: Lichtblick estimates a live topic's rate as the

@@ -145,6 +145,12 @@ pub struct RunInfo<const N: usize> {
     pub duration: f64,
     /// Steps between logged samples (1 = every step).
     pub log_every: usize,
+    /// The arm's mesh visuals, loaded, embedded once on `/robot_meshes`.
+    pub meshes: Vec<crate::mesh::LinkMesh>,
+    /// The URDF the viewer's URDF layer reads on `/robot_description`: the URDF itself, or,
+    /// when it has mesh visuals, the URDF without them (their files are not on the viewer's
+    /// machine; the meshes come from `/robot_meshes`).
+    pub viewer_urdf: String,
 }
 
 /// Writes a run to an MCAP file as it happens.
@@ -190,6 +196,7 @@ impl<const N: usize> RunLogger<N> {
             scene::STRING_MSG_DEF.as_bytes(),
             "cdr",
         )?;
+        let meshes = if info.meshes.is_empty() { None } else { Some(file.add_proto_channel::<SceneUpdate>("/robot_meshes")?) };
         let nn = if info.has_nn {
             Some(file.add_json_channel("/nn/state", "armlab.NnState", &schema::nn_state())?)
         } else {
@@ -214,7 +221,10 @@ impl<const N: usize> RunLogger<N> {
         file.attach("armlab-layout.json", "application/json", 0.0, LAYOUT_JSON.as_bytes())?;
 
         let t0 = file.timestamp(0.0);
-        file.write_bytes(description, 0.0, &scene::cdr_string(&info.urdf_text))?;
+        file.write_bytes(description, 0.0, &scene::cdr_string(&info.viewer_urdf))?;
+        if let Some(ch) = meshes {
+            file.write_proto(ch, 0.0, &scene::mesh_scene(t0, &info.meshes))?;
+        }
         file.write_proto(tf_static, 0.0, &scene::world_transform(t0, &info.kinematics))?;
         file.write_proto(reference_path, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
 
