@@ -7,32 +7,44 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
-use armlab::controller::{Controller, CtcGains, Measurement, Pid, PidGains, Stsmc, StsmcGains};
+use armlab::controller::{Controller, Measurement, Nominal, Pid, PidGains, Stsmc, StsmcGains};
+use armlab::joints::PerJoint;
 use armlab::model::ArmParams;
 use armlab::plant::PlantKind;
-use armlab::reference::{RefPoint, Reference};
-use armlab::run::{run, LogOptions};
+use armlab::reference::{PaperReference, RefPoint};
+use armlab::run::{run_n, LogOptions, Setup};
 use armlab::scenario::{ControllerKind, InitialState, Scenario};
 use nalgebra::Vector2;
+use std::f64::consts::PI;
+
+/// The paper's nominal model as a controller's.
+fn paper_nominal() -> Nominal<2> {
+    Nominal::paper(ArmParams::paper()).unwrap()
+}
+
+/// A per-joint gain as the two values it resolves to on the paper arm.
+fn two(g: &Option<PerJoint>) -> Vec<f64> {
+    g.as_ref().expect("gain resolved").for_joints(2, "gain").unwrap().values().to_vec()
+}
 
 #[test]
 fn ctc_error_follows_the_critically_damped_closed_form_on_an_exact_model() {
     // Ideal arm (no friction) on the analytic plant = the nominal model exactly; no disturbance;
     // start on the reference with e0 = (0.05, -0.05), e0' = 0. Then e'' + 2w e' + w^2 e = 0:
     // e(t) = e0 (1 + w t) exp(-w t), with w = 10 rad/s.
-    let r0 = Reference::default().at(0.0);
+    let r0 = PaperReference::default().at(0.0);
     let e0 = [0.05, -0.05];
     let s = Scenario {
         urdf: common::urdf_path("two_link_ideal.urdf"),
         plant: PlantKind::Analytic,
         controller: ControllerKind::Ctc,
         duration: 0.6,
-        disturbance: 0.0,
-        initial: InitialState { q: [r0.q[0] + e0[0], r0.q[1] + e0[1]], qd: [r0.qd[0], r0.qd[1]] },
+        disturbance: Some(PerJoint::all(0.0)),
+        initial: InitialState { q: Some(PerJoint::each([r0.q[0] + e0[0], r0.q[1] + e0[1]])), qd: PerJoint::each([r0.qd[0], r0.qd[1]]) },
         ..Scenario::default()
     };
-    assert_eq!(s.ctc, CtcGains { omega: [10.0, 10.0] });
-    let out = run(&s, &LogOptions::default()).unwrap();
+    assert_eq!(s.ctc.omega.for_joints(2, "ctc.omega").unwrap().values(), &[10.0, 10.0]);
+    let out = run_n::<2>(&s, &LogOptions::default()).unwrap();
     let w = 10.0;
     let mut worst = 0.0f64;
     for r in &out.tape.records {
@@ -53,21 +65,29 @@ fn ctc_error_follows_the_critically_damped_closed_form_on_an_exact_model() {
 #[test]
 fn pid_default_gains_are_the_stated_pole_placement() {
     // m = M_n(q2 = 0) diagonal: 1/12 + 1/4 + 1/12 + 1 + 1/4 + 2 * 0.5 = 8/3 and 1/12 + 1/4 = 1/3;
-    // w = 5: Kp = 3 m w^2, Ki = m w^3, Kd = 3 m w.
-    let g = PidGains::default();
+    // w = 5: Kp = 3 m w^2, Ki = m w^3, Kd = 3 m w. The defaults are absent until placed on the
+    // nominal inertia at the reference's centre q_c = (pi/2, 0) (M_n depends on q2 only).
+    assert_eq!(PidGains::default(), PidGains { kp: None, ki: None, kd: None });
     let m = [8.0 / 3.0, 1.0 / 3.0];
-    for j in 0..2 {
-        assert!((g.kp[j] - 75.0 * m[j]).abs() < 1e-9, "kp {:?}", g.kp);
-        assert!((g.ki[j] - 125.0 * m[j]).abs() < 1e-9, "ki {:?}", g.ki);
-        assert!((g.kd[j] - 15.0 * m[j]).abs() < 1e-9, "kd {:?}", g.kd);
+    let placed = PidGains::default().resolve(&mut paper_nominal(), &Vector2::new(PI / 2.0, 0.0));
+    // And a run of the paper scenario records the same placement in its resolved scenario.
+    let s = Scenario { controller: ControllerKind::Pid, ..Scenario::default() };
+    let recorded = Setup::<2>::from_scenario(&s).unwrap().scenario.pid;
+    for g in [&placed, &recorded] {
+        let (kp, ki, kd) = (two(&g.kp), two(&g.ki), two(&g.kd));
+        for j in 0..2 {
+            assert!((kp[j] - 75.0 * m[j]).abs() < 1e-9, "kp {kp:?}");
+            assert!((ki[j] - 125.0 * m[j]).abs() < 1e-9, "ki {ki:?}");
+            assert!((kd[j] - 15.0 * m[j]).abs() < 1e-9, "kd {kd:?}");
+        }
     }
 }
 
 #[test]
 fn pid_torque_formula_and_conditional_integration() {
     let p = ArmParams::paper();
-    let gains = PidGains { kp: [10.0, 20.0], ki: [100.0, 200.0], kd: [1.0, 2.0] };
-    let mut c = Pid::new(p, gains, 0.01);
+    let gains = PidGains { kp: Some(PerJoint::each([10.0, 20.0])), ki: Some(PerJoint::each([100.0, 200.0])), kd: Some(PerJoint::each([1.0, 2.0])) };
+    let mut c = Pid::new(Nominal::paper(p).unwrap(), &gains, &Vector2::new(PI / 2.0, 0.0), 0.01).unwrap();
     // q = 0 (arm horizontal), q' = (0.5, 0); reference (-0.1, 0.2) at rest: e = (0.1, -0.2), e' = (0.5, 0).
     let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::new(0.5, 0.0) };
     let r = RefPoint { q: Vector2::new(-0.1, 0.2), qd: Vector2::zeros(), qdd: Vector2::zeros() };
@@ -97,12 +117,12 @@ fn pid_torque_formula_and_conditional_integration() {
 fn stsmc_gains_and_switching_term() {
     // Default L = 10: k1 = 1.5 sqrt(10) = 4.743416, k2 = 11.
     let st = StsmcGains::default();
-    let (k1, k2) = st.k1_k2();
+    let (k1, k2) = st.k1_k2::<2>().unwrap();
     assert!((k1[0] - 4.743416490252569).abs() < 1e-12 && (k2[1] - 11.0).abs() < 1e-12);
     let p = ArmParams::paper();
-    let gains = armlab::controller::SlidingGains::default();
+    let gains = armlab::controller::SlidingGains::default().resolve::<2>().unwrap();
     let dt = 0.001;
-    let mut c = Stsmc::new(p, gains, st, dt);
+    let mut c = Stsmc::new(Nominal::paper(p).unwrap(), &gains, &st, dt).unwrap();
     // q = (0, 0), q' = 0; reference (-0.008, 0.018) at rest: e = (0.008, -0.018), e' = 0,
     // S = 5 e = (0.04, -0.09), |S|^(1/2) = (0.2, 0.3).
     let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::zeros() };
@@ -126,10 +146,15 @@ fn stsmc_gains_and_switching_term() {
 fn baseline_gains_are_in_the_scenario_toml() {
     let s = Scenario::from_toml_str("controller = \"pid\"\n[pid]\nkp = [1.0, 2.0]\n[ctc]\nomega = [3.0, 4.0]\n[stsmc]\nl = [5.0, 6.0]\n", "t.toml").unwrap();
     assert_eq!(s.controller, ControllerKind::Pid);
-    assert_eq!(s.pid.kp, [1.0, 2.0]);
+    assert_eq!(s.pid.kp, Some(PerJoint::each([1.0, 2.0])));
     assert_eq!(s.pid.ki, PidGains::default().ki, "absent fields keep their defaults");
-    assert_eq!(s.ctc.omega, [3.0, 4.0]);
-    assert_eq!(s.stsmc.l, [5.0, 6.0]);
+    assert_eq!(s.ctc.omega, PerJoint::each([3.0, 4.0]));
+    assert_eq!(s.stsmc.l, PerJoint::each([5.0, 6.0]));
+    // The absent PID gains are then placed (Ki = 125 m_i), the given one kept.
+    let resolved = Setup::<2>::from_scenario(&s).unwrap().scenario.pid;
+    assert_eq!(two(&resolved.kp), vec![1.0, 2.0]);
+    let ki = two(&resolved.ki);
+    assert!((ki[0] - 125.0 * 8.0 / 3.0).abs() < 1e-9 && (ki[1] - 125.0 / 3.0).abs() < 1e-9, "ki {ki:?}");
     for (text, field) in [("[ctc]\nomega = [0.0, 1.0]\n", "ctc.omega[0]"), ("[pid]\nki = [1.0, -1.0]\n", "pid.ki[1]"), ("[stsmc]\nl = [-1.0, 1.0]\n", "stsmc.l[0]")] {
         let e = Scenario::from_toml_str(text, "bad.toml").unwrap_err().to_string();
         assert!(e.contains(field), "{text}: {e}");

@@ -3,7 +3,7 @@
 //! the messages, and the logged values are the tape's. Logging observes only.
 
 mod common;
-use armlab::run::{run, LogOptions};
+use armlab::run::{run, run_n, LogOptions, Setup};
 use armlab::scenario::Scenario;
 use foxglove::Decode;
 use std::collections::BTreeMap;
@@ -22,7 +22,7 @@ fn log_reads_back_and_decodes() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("run.mcap");
     let s = Scenario { duration: 2.0, log_every: 1, ..Scenario::default() };
-    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let out = run_n::<2>(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let steps = out.tape.records.len();
     assert_eq!(steps, 2000);
 
@@ -76,7 +76,15 @@ fn log_reads_back_and_decodes() {
             for f in armlab::log::schema::CONTROLLER_JOINT_FIELDS {
                 assert!(v[j][f].is_f64(), "{j}.{f} missing or not a number");
             }
+            assert!(v[j]["saturated"].is_boolean() && v[j]["at_limit"].is_boolean(), "{j}: flags");
         }
+        assert!(v.get("joint3").is_none(), "two joints only");
+        // The tip's Cartesian error, by hand for two unit links in their plane: the distance
+        // between (cos q1 + cos(q1 + q2), sin q1 + sin(q1 + q2)) at q and at q_ref.
+        let tip = |q: &nalgebra::Vector2<f64>| nalgebra::Vector2::new(q[0].cos() + (q[0] + q[1]).cos(), q[0].sin() + (q[0] + q[1]).sin());
+        let want = (tip(&rec.truth.q) - tip(&rec.reference.q)).norm();
+        let got = v["tip_error"].as_f64().expect("tip_error is a number");
+        assert!((got - want).abs() < 1e-9, "step {k}: tip_error {got} vs {want} by hand");
     }
     let last: serde_json::Value = serde_json::from_slice(&by_topic["/metrics"].last().unwrap().data).unwrap();
     assert_eq!(last["final"], true);
@@ -94,7 +102,9 @@ fn log_reads_back_and_decodes() {
     assert_eq!(meta.name, "run_config");
     assert_eq!(meta.metadata["urdf_sha256"], out.report.urdf_sha256);
     let scenario: Scenario = serde_json::from_str(&meta.metadata["scenario"]).unwrap();
-    assert_eq!(scenario, s, "the metadata holds the resolved scenario");
+    assert_eq!(scenario, out.report.scenario, "the metadata holds the scenario of the report");
+    assert_eq!(scenario, Setup::<2>::from_scenario(&s).unwrap().scenario, "the metadata holds the resolved scenario");
+    assert_eq!((scenario.duration, scenario.log_every, scenario.seed), (s.duration, s.log_every, s.seed));
     let att = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
     assert!(std::str::from_utf8(&att.data).unwrap().contains("<robot"));
     std::fs::remove_dir_all(&dir).ok();
@@ -108,8 +118,9 @@ fn logging_observes_only() {
     let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let s = Scenario { duration: 2.0, seed: 9, controller: armlab::scenario::ControllerKind::Annsmc, log_every: 1, ..Scenario::default() };
-    let net = armlab::controller::Network::random(4, 0.5, 0.1);
-    let mut a = armlab::controller::Annsmc::new(s.nominal, s.gains, s.adaptive, net, s.dt);
+    let net = armlab::controller::Network::<2>::random(4, 0.5, 0.1, 5);
+    let nominal = armlab::controller::Nominal::paper(armlab::model::ArmParams::paper()).unwrap();
+    let mut a = armlab::controller::Annsmc::new(nominal, s.gains.resolve::<2>().unwrap(), s.adaptive, net.clone(), s.dt);
     let mut b = a.clone();
     let with = armlab::run::run_with(&s, &mut a, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
     let without = armlab::run::run_with(&s, &mut b, &LogOptions::default()).unwrap();
@@ -139,8 +150,8 @@ fn neural_controller_logs_nn_state() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("ann.mcap");
     let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
-    let net = armlab::controller::Network::random(4, 0.5, 0.1);
-    let mut c = armlab::run::build_controller(&s, Some(&net)).unwrap();
+    let net = armlab::controller::Network::<2>::random(4, 0.5, 0.1, 5);
+    let mut c = armlab::run::build_controller::<2>(&s, Some(&net)).unwrap();
     let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&path);
     let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
@@ -173,7 +184,7 @@ fn log_every_decimates_samples_not_measures() {
     let dir = std::env::temp_dir().join(format!("armlab-every-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let s = Scenario { duration: 1.0, log_every: 25, ..Scenario::default() };
-    let out = run(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
+    let out = run_n::<2>(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&dir.join("d.mcap"));
     let js: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/joint_states").collect();
     assert_eq!(js.len(), 40, "1000 steps / 25");

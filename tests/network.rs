@@ -3,12 +3,13 @@
 
 mod common;
 use armlab::controller::nn::{input, Network};
+use armlab::joints::PerJoint;
 use armlab::train::{Provenance, TrainingConfig, WeightsFile};
 use armlab::Error;
 use common::TestRng;
 use nalgebra::Vector2;
 
-fn loss(net: &Network, x: &armlab::controller::nn::Input, t: &Vector2<f64>) -> f64 {
+fn loss(net: &Network<2>, x: &armlab::controller::nn::Input<2>, t: &Vector2<f64>) -> f64 {
     (net.forward(x).0 - t).norm_squared()
 }
 
@@ -16,7 +17,7 @@ fn loss(net: &Network, x: &armlab::controller::nn::Input, t: &Vector2<f64>) -> f
 fn backprop_matches_central_finite_differences() {
     let mut rng = TestRng(23);
     for case in 0..20 {
-        let net = Network::random(case, 0.5, 0.8);
+        let net = Network::<2>::random(case, 0.5, 0.8, 5);
         let x = input(&Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)), &Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)));
         let t = Vector2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
         let (l, g) = net.gradients(&x, &t);
@@ -24,14 +25,14 @@ fn backprop_matches_central_finite_differences() {
         let h = 1e-6;
         for i in 0..5 {
             for j in 0..5 {
-                let (mut a, mut b) = (net, net);
+                let (mut a, mut b) = (net.clone(), net.clone());
                 a.wj[(i, j)] += h;
                 b.wj[(i, j)] -= h;
                 let fd = (loss(&a, &x, &t) - loss(&b, &x, &t)) / (2.0 * h);
                 assert!((fd - g.wj[(i, j)]).abs() < 1e-6 * (1.0 + fd.abs()), "dWj[{i},{j}]: fd {fd} vs backprop {}", g.wj[(i, j)]);
             }
             for j in 0..2 {
-                let (mut a, mut b) = (net, net);
+                let (mut a, mut b) = (net.clone(), net.clone());
                 a.wk[(i, j)] += h;
                 b.wk[(i, j)] -= h;
                 let fd = (loss(&a, &x, &t) - loss(&b, &x, &t)) / (2.0 * h);
@@ -44,11 +45,11 @@ fn backprop_matches_central_finite_differences() {
 #[test]
 fn sgd_fits_a_smooth_function() {
     // A function of the state the network can represent: SGD drives the loss down by 10x.
-    let mut net = Network::random(1, 0.5, 0.1);
+    let mut net = Network::<2>::random(1, 0.5, 0.1, 5);
     let target = |q: &Vector2<f64>| Vector2::new(3.0 * q[0].cos(), -2.0 * (q[0] + q[1]).sin());
     let mut rng = TestRng(5);
     let sample = |rng: &mut TestRng| Vector2::new(rng.range(0.0, 3.0), rng.range(-1.0, 1.0));
-    let eval = |net: &Network| {
+    let eval = |net: &Network<2>| {
         let mut r = TestRng(99);
         (0..500).map(|_| { let q = sample(&mut r); loss(net, &input(&q, &Vector2::zeros()), &target(&q)) }).sum::<f64>() / 500.0
     };
@@ -73,10 +74,10 @@ fn sample_file() -> WeightsFile {
         loss_per_episode: vec![1.0],
         dt: 0.001,
         duration: 20.0,
-        disturbance: 1.0,
+        disturbance: PerJoint::all(1.0),
         partial: false,
     };
-    WeightsFile::new(&Network::random(3, 0.5, 0.1), p)
+    WeightsFile::new(&Network::<2>::random(3, 0.5, 0.1, 5), p)
 }
 
 #[test]
@@ -86,9 +87,9 @@ fn weights_file_round_trips() {
     let path = dir.join("w.json");
     let w = sample_file();
     w.save(&path, false).unwrap();
-    let (back, net) = WeightsFile::load(&path).unwrap();
+    let (back, net) = WeightsFile::load::<2>(&path).unwrap();
     assert_eq!(back, w);
-    assert_eq!(net, Network::random(3, 0.5, 0.1), "weights survive the file bit for bit");
+    assert_eq!(net, Network::<2>::random(3, 0.5, 0.1, 5), "weights survive the file bit for bit");
     assert!(w.save(&path, false).is_err(), "refuses to overwrite without force");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -97,7 +98,7 @@ fn weights_file_round_trips() {
 fn bad_weights_files_are_named_errors() {
     let dir = std::env::temp_dir().join(format!("armlab-wbad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let missing = WeightsFile::load(&dir.join("none.json")).unwrap_err();
+    let missing = WeightsFile::load::<2>(&dir.join("none.json")).unwrap_err();
     assert!(matches!(missing, Error::Io { .. }) && missing.to_string().contains("none.json"));
 
     let write = |name: &str, text: &str| {
@@ -114,17 +115,17 @@ fn bad_weights_files_are_named_errors() {
         ("version.json", { let mut v = good.clone(); v["version"] = 99.into(); v.to_string() }, "version 99"),
     ];
     for (name, text, needle) in cases {
-        let e = WeightsFile::load(&write(name, &text)).unwrap_err();
+        let e = WeightsFile::load::<2>(&write(name, &text)).unwrap_err();
         assert!(matches!(e, Error::Weights { .. }), "{name}: {e:?}");
         assert!(e.to_string().contains(name) && e.to_string().contains(needle), "{name}: {e}");
     }
     // NaN cannot be written as JSON; a file holding a non-finite weight in memory is refused.
     let mut w = sample_file();
     w.wj[0][0] = f64::NAN;
-    let e = w.network("nan.json").unwrap_err();
+    let e = w.network::<2>("nan.json").unwrap_err();
     assert!(e.to_string().contains("non-finite"), "{e}");
     // Weights trained on another arm: a warning that names both.
-    let arm = armlab::urdf::ArmDescription::from_file(common::urdf_path("two_link.urdf")).unwrap();
+    let arm = armlab::arm::Arm::load(&common::urdf_path("two_link.urdf"), None, &[]).unwrap();
     let warn = sample_file().mismatch_warning(&arm).expect("hash differs");
     // It names the arm the weights were trained on and, separately, the arm they are used on.
     let trained_on = "weights were trained on urdf/two_link.urdf (sha256 000000000000)";

@@ -6,8 +6,10 @@
 #![allow(clippy::needless_range_loop, clippy::manual_clamp)]
 
 mod common;
-use armlab::controller::Smc;
+use armlab::controller::{Nominal, Smc};
+use armlab::model::ArmParams;
 use armlab::plant::{JointState, Plant, PlantKind};
+use armlab::reference::{PaperReference, Trajectory};
 use armlab::scenario::Scenario;
 use armlab::sim::{simulate, LoopConfig, NoObserver};
 use armlab::urdf::ArmDescription;
@@ -15,18 +17,18 @@ use nalgebra::Vector2;
 
 /// A plant that records the torque it is given each step.
 struct Recording {
-    inner: Box<dyn Plant>,
+    inner: Box<dyn Plant<2>>,
     received: Vec<Vector2<f64>>,
 }
 
-impl Plant for Recording {
+impl Plant<2> for Recording {
     fn dt(&self) -> f64 {
         self.inner.dt()
     }
-    fn state(&self) -> JointState {
+    fn state(&self) -> JointState<2> {
         self.inner.state()
     }
-    fn set_state(&mut self, s: &JointState) {
+    fn set_state(&mut self, s: &JointState<2>) {
         self.inner.set_state(s)
     }
     fn step(&mut self, tau: &Vector2<f64>) {
@@ -45,17 +47,21 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
     assert_eq!(arm.effort(), [3.0, 3.0]);
     let s = Scenario { duration: 0.5, ..Scenario::default() };
     let mut plant = Recording { inner: PlantKind::Analytic.build(&arm, s.dt, 1).unwrap(), received: Vec::new() };
-    let mut smc = Smc::new(s.nominal, s.gains);
+    // The paper's nominal model, reference and gains; a 1 N m disturbance on both joints.
+    let nominal = Nominal::paper(ArmParams::paper()).unwrap();
+    let mut smc = Smc::new(nominal.clone(), s.gains.resolve::<2>().unwrap());
     let cfg = LoopConfig {
         steps: s.steps(),
         seed: 3,
-        disturbance: 1.0,
+        disturbance: Vector2::new(1.0, 1.0),
         noise: s.measurement_noise,
         initial: JointState::default(),
-        reference: s.reference,
+        reference: Trajectory::Paper(PaperReference::default()),
         effort: Vector2::from(arm.effort()),
+        // The paper arm's joints are continuous: no position limits.
+        limits: [None, None],
         max_velocity: s.max_velocity,
-        nominal: s.nominal,
+        nominal,
         settle_band: s.settle_band,
         record_tape: true,
     };
@@ -92,14 +98,21 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
 
 #[test]
 fn the_urdf_effort_limit_reaches_the_loop_through_run() {
-    // The same 3 N m arm through `run_arm` (the path every command takes): the URDF's limit,
+    // The same 3 N m arm through `Setup` (the path every command takes): the URDF's limit,
     // not a hand-built loop configuration, clips the command.
     let text = common::paper_text_with("effort=\"100\"", "effort=\"3\"").replace("effort=\"100\"", "effort=\"3\"");
-    let arm = ArmDescription::from_urdf_str(&text, "effort3.urdf").unwrap();
-    assert_eq!(arm.effort(), [3.0, 3.0]);
-    let s = Scenario { duration: 1.0, ..Scenario::default() };
-    let mut c = armlab::run::build_controller(&s, None).unwrap();
-    let out = armlab::run::run_arm(&s, &arm, c.as_mut(), &armlab::run::LogOptions::default()).unwrap();
+    let dir = std::env::temp_dir().join(format!("armlab-effort3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("effort3.urdf");
+    std::fs::write(&path, &text).unwrap();
+    let arm = armlab::arm::Arm::load(&path, None, &[]).unwrap();
+    assert_eq!(arm.effort(), vec![3.0, 3.0]);
+    assert!(arm.is_paper_family(), "still the paper's family: the paper's nominal model and reference");
+    let s = Scenario { urdf: path.clone(), duration: 1.0, ..Scenario::default() };
+    let setup = armlab::run::Setup::<2>::new(&s, arm).unwrap();
+    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let out = setup.run(c.as_mut(), &armlab::run::LogOptions::default()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
     let m = &out.report.metrics;
     // SMC asks for ~22 N m at the shoulder against gravity alone: clipped at 3.
     assert_eq!(m.max_abs_tau[0], 3.0, "{:?}", m.max_abs_tau);

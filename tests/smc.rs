@@ -3,11 +3,12 @@
 //! after 3 s. Also: the controller's torque decomposes as documented.
 
 mod common;
-use armlab::controller::{sliding_law, Measurement, SlidingGains};
+use armlab::controller::{sliding_law, Measurement, Nominal, SlidingGains};
+use armlab::joints::PerJoint;
 use armlab::model::ArmParams;
 use armlab::plant::PlantKind;
-use armlab::reference::Reference;
-use armlab::run::{run, LogOptions};
+use armlab::reference::PaperReference;
+use armlab::run::{run_n, LogOptions};
 use armlab::scenario::Scenario;
 use common::urdf_path;
 use nalgebra::Vector2;
@@ -17,11 +18,11 @@ fn smc_tracks_the_ideal_arm_within_a_centiradian_after_three_seconds() {
     for plant in [PlantKind::Rapier, PlantKind::Analytic] {
         let s = Scenario {
             urdf: urdf_path("two_link_ideal.urdf"),
-            disturbance: 0.0,
+            disturbance: Some(PerJoint::all(0.0)),
             plant,
             ..Scenario::default()
         };
-        let out = run(&s, &LogOptions::default()).unwrap();
+        let out = run_n::<2>(&s, &LogOptions::default()).unwrap();
         assert!(out.report.failure.is_none());
         let worst = out
             .tape
@@ -40,15 +41,15 @@ fn smc_tracks_the_ideal_arm_within_a_centiradian_after_three_seconds() {
 #[test]
 fn sliding_law_terms_add_up_and_cancel_the_nominal_dynamics() {
     let p = ArmParams::paper();
-    let g = SlidingGains::default();
-    let r = Reference::default().at(1.3);
+    let g = SlidingGains::default().resolve::<2>().unwrap();
+    let r = PaperReference::default().at(1.3);
     let m = Measurement { t: 1.3, q: r.q + Vector2::new(0.01, -0.02), qd: r.qd + Vector2::new(-0.1, 0.05) };
-    let out = sliding_law(&p, &g, &m, &r, &Vector2::zeros());
+    let out = sliding_law(&mut Nominal::paper(p).unwrap(), &g, &m, &r, &Vector2::zeros());
     assert!((out.tau - out.tau_nominal - out.tau_switching).norm() < 1e-12);
     // Applied to the nominal model itself, the closed loop gives S' = -k sat(S/delta) exactly
     // (Theorem 1 with zeta = zeta_hat = 0): q'' = q_d'' - beta e' - k sat(S/delta).
     let qdd = p.forward_dynamics(&m.q, &m.qd, &out.tau).unwrap();
-    let beta = Vector2::from(g.beta);
+    let beta = g.beta;
     let sdot = qdd - r.qdd + beta.component_mul(&out.de);
     for j in 0..2 {
         let expect = -g.k[j] * (out.s[j] / g.delta).clamp(-1.0, 1.0);
