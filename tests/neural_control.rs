@@ -11,19 +11,19 @@ use armlab::compare::{compare, CompareOptions};
 use armlab::controller::adaptive::projected_step;
 use armlab::controller::nn::input;
 use armlab::controller::Network;
-use armlab::run::{build_controller, run_arm, LogOptions};
+use armlab::joints::PerJoint;
+use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::train::train;
-use armlab::urdf::ArmDescription;
 use common::{urdf_path, TestRng};
-use nalgebra::SMatrix;
+use nalgebra::DMatrix;
 
 /// Mean |NN(x_k) - zeta_k|^2 of `net` over the measured gaps of a run of `driver` (NNSMC).
-fn fit_loss(net: &Network, driver: &Network, s: &Scenario) -> f64 {
-    let arm = ArmDescription::from_file(&s.urdf).unwrap();
+fn fit_loss(net: &Network<2>, driver: &Network<2>, s: &Scenario) -> f64 {
     let sc = Scenario { controller: ControllerKind::Nnsmc, ..s.clone() };
-    let mut c = build_controller(&sc, Some(driver)).unwrap();
-    let out = run_arm(&sc, &arm, c.as_mut(), &LogOptions::default()).unwrap();
+    let setup = Setup::<2>::from_scenario(&sc).unwrap();
+    let mut c = setup.controller(Some(driver), &setup.untrained_network()).unwrap();
+    let out = setup.run(c.as_mut(), &LogOptions::default()).unwrap();
     let recs = &out.tape.records;
     recs.iter().map(|r| (net.forward(&input(&r.measured.q, &r.measured.qd)).0 - r.zeta_measured).norm_squared()).sum::<f64>()
         / recs.len() as f64
@@ -41,17 +41,17 @@ fn training_improves_the_held_out_fit_of_the_model_gap() {
     let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
     println!("loss per episode {:?}", w.provenance.loss_per_episode);
     assert_eq!(w.provenance.loss_per_episode.len(), 5);
-    let init = w.initial_network();
+    let init = w.initial_network::<2>();
     // Training starts from exactly the weights the file's provenance gives back (what
     // `annsmc-untrained` runs): with a step too small to change any weight, one episode
     // returns them unchanged.
     let still = Scenario { duration: 0.2, ..s.clone() };
     let cfg = armlab::train::TrainingConfig { episodes: 1, learning_rate: 1e-300, ..s.training };
     let w0 = train(&still, &cfg, &mut |_, _| {}).unwrap();
-    assert_eq!(w0.network("w0").unwrap(), w0.initial_network(), "training starts from the provenance's initial weights");
-    assert_eq!(w0.initial_network(), init, "the same initial weights for the same init seed");
-    let trained = w.network("trained").unwrap();
-    let held_out = Scenario { seed: 7, disturbance: 0.0, ..s.clone() };
+    assert_eq!(w0.network::<2>("w0").unwrap(), w0.initial_network::<2>(), "training starts from the provenance's initial weights");
+    assert_eq!(w0.initial_network::<2>(), init, "the same initial weights for the same init seed");
+    let trained = w.network::<2>("trained").unwrap();
+    let held_out = Scenario { seed: 7, disturbance: Some(PerJoint::all(0.0)), ..s.clone() };
     let (before, after) = (fit_loss(&init, &trained, &held_out), fit_loss(&trained, &trained, &held_out));
     println!("held-out fit without disturbance: initial weights {before:.3}, trained {after:.3}");
     assert!(after * 5.0 < before, "held-out fit: trained {after} vs initial {before}");
@@ -63,17 +63,17 @@ fn projection_keeps_norms_bounded_and_never_steps_outward() {
     let mut rng = TestRng(31);
     for case in 0..2000 {
         let bound = rng.range(0.5, 5.0);
-        let mut w = SMatrix::<f64, 5, 2>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let mut w = DMatrix::<f64>::from_fn(5, 2, |_, _| rng.range(-1.0, 1.0));
         w *= rng.range(0.1, 0.99) * bound / w.norm();
         for _ in 0..50 {
-            let dw = SMatrix::<f64, 5, 2>::from_fn(|_, _| rng.range(-50.0, 50.0));
-            let before = w;
+            let dw = DMatrix::<f64>::from_fn(5, 2, |_, _| rng.range(-50.0, 50.0));
+            let before = w.clone();
             let at_bound = before.norm() >= bound - 1e-12;
             projected_step(&mut w, &dw, bound, 1e-2);
             assert!(w.norm() <= bound * (1.0 + 1e-9), "case {case}: |W| = {} exceeds bound {bound}", w.norm());
             if at_bound {
                 // The projected update is tangent or inward: it never increases <W, W>.
-                let step = w - before;
+                let step = &w - &before;
                 assert!(before.dot(&step) <= 1e-9 * bound * bound, "case {case}: outward step at the bound");
             }
         }
@@ -85,12 +85,12 @@ fn projection_from_outside_only_lets_the_norm_shrink() {
     // Literal bounds below the injected norm: the update may rotate or shrink W, never grow it
     // (to first order; the Euler step adds a second-order term).
     let mut rng = TestRng(37);
-    let mut w = SMatrix::<f64, 5, 5>::from_fn(|_, _| rng.range(-3.0, 3.0));
+    let mut w = DMatrix::<f64>::from_fn(5, 5, |_, _| rng.range(-3.0, 3.0));
     let bound = 2.0;
     assert!(w.norm() > bound);
     for _ in 0..1000 {
         let before = w.norm();
-        let dw = SMatrix::<f64, 5, 5>::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let dw = DMatrix::<f64>::from_fn(5, 5, |_, _| rng.range(-1.0, 1.0));
         projected_step(&mut w, &dw, bound, 1e-3);
         assert!(w.norm() <= before + 1e-6, "norm grew from {before} to {}", w.norm());
     }
@@ -101,14 +101,14 @@ fn ise_ordering_on_the_default_arm_over_three_seeds() {
     let dir = std::env::temp_dir().join(format!("armlab-order-{}", std::process::id()));
     let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: dir.clone(), logs: false, force: true, figures: false };
     let r = compare(&Scenario::default(), &opts, &|_, _, _| {}).unwrap();
-    let ise = |c: ControllerKind| r.get(c).unwrap().ise.mean;
+    let ise = |c: ControllerKind| r.get(c).unwrap().ise.mean.clone();
     let (smc, nn, ann) = (ise(ControllerKind::Smc), ise(ControllerKind::Nnsmc), ise(ControllerKind::Annsmc));
     println!("ISE smc {smc:?} nnsmc {nn:?} annsmc {ann:?}");
     for run in &r.runs {
         assert!(run.failure.is_none(), "{} seed {} failed", run.controller, run.seed);
     }
     for seed in [1, 2, 3] {
-        let get = |c: &str| r.runs.iter().find(|x| x.controller == c && x.seed == seed).unwrap().metrics.ise;
+        let get = |c: &str| r.runs.iter().find(|x| x.controller == c && x.seed == seed).unwrap().metrics.ise.clone();
         let (s, n, a) = (get("smc"), get("nnsmc"), get("annsmc"));
         for j in 0..2 {
             assert!(a[j] < n[j], "seed {seed} joint {}: ISE annsmc {} >= nnsmc {}", j + 1, a[j], n[j]);
@@ -184,19 +184,23 @@ fn annsmc_meets_tracking_bounds_on_every_urdf_and_literal_completes() {
     }
 }
 
+/// Runs `sc` with `c`, without a tape.
+fn run_with(sc: &Scenario, c: &mut dyn armlab::controller::Controller<2>) -> armlab::run::RunOutput<2> {
+    armlab::run::run_with::<2>(sc, c, &LogOptions { record_tape: false, ..Default::default() }).unwrap()
+}
+
 fn check_variant(ex: &Expect) -> String {
     let s = Scenario { urdf: urdf_path(ex.file), ..Scenario::default() };
     let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
-    let net = w.network("trained").unwrap();
-    let arm = ArmDescription::from_file(&s.urdf).unwrap();
+    let net = w.network::<2>("trained").unwrap();
     let mut line = format!("{}:", ex.file);
     for &seed in ex.seeds {
         let mut sc = Scenario { controller: ControllerKind::Annsmc, seed, ..s.clone() };
         if let Some(eta2) = ex.eta2 {
             sc.adaptive.eta2 = eta2;
         }
-        let mut c = build_controller(&sc, Some(&net)).unwrap();
-        let out = run_arm(&sc, &arm, c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        let mut c = armlab::run::build_controller::<2>(&sc, Some(&net)).unwrap();
+        let out = run_with(&sc, c.as_mut());
         assert!(out.report.failure.is_none(), "{} seed {seed}: annsmc failed: {:?}", ex.file, out.report.failure);
         let m = &out.report.metrics;
         for j in 0..2 {
@@ -209,8 +213,8 @@ fn check_variant(ex: &Expect) -> String {
     // reported, not bounded; they must run to completion.
     let lit = Scenario { controller: ControllerKind::AnnsmcLiteral, seed: 1, adaptive: armlab::controller::AdaptiveConfig::default(), ..s.clone() };
     assert_eq!(lit.adaptive.eta2, 1.5);
-    let mut c = build_controller(&lit, Some(&net)).unwrap();
-    let lout = run_arm(&lit, &arm, c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+    let mut c = armlab::run::build_controller::<2>(&lit, Some(&net)).unwrap();
+    let lout = run_with(&lit, c.as_mut());
     assert!(lout.report.failure.is_none(), "{}: annsmc-literal failed: {:?}", ex.file, lout.report.failure);
     assert_eq!(lout.report.steps, 20_000);
     format!(
