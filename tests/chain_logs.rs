@@ -1,0 +1,213 @@
+//! Logs of arms of any joint count (issues 11 and 12): for every shipped arm outside the paper's
+//! family, a short run's MCAP reads back with every CRC checked and holds what a viewer needs:
+//! `/joint_states` with the URDF's joint names in chain order, `/tf` with one transform per URDF
+//! joint (every link, welded ones included) that composes to the same tip as an independent FK,
+//! `/controller/state` with `joint1`..`jointN` and the tip's Cartesian error, schemas without
+//! union types. For the mesh arm, every mesh is in the log once, on the latched
+//! `/robot_meshes`, and decodes to the triangle count of its source file; the URDF the viewer
+//! reads has no mesh left for it to fetch.
+
+use armlab::log::read::read_validated;
+use armlab::log::scene::decode_cdr_string;
+use armlab::run::{LogOptions, Setup};
+use armlab::scenario::{ControllerKind, Scenario};
+use foxglove::messages::{FrameTransforms, JointStates, SceneUpdate};
+use foxglove::Decode;
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+fn arm(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/arms").join(rel)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armlab-chain-logs-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// Writes a 2 s SMC run of `urdf` (with `tip`) and returns the log's messages by topic, and the
+/// run's report.
+fn log_of<const N: usize>(urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+    let s = Scenario { urdf: urdf.to_path_buf(), tip: tip.map(String::from), controller: ControllerKind::Smc, duration: 2.0, ..Scenario::default() };
+    let setup = Setup::<N>::from_scenario(&s).unwrap();
+    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let path = tmp(&format!("{name}.mcap"));
+    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
+    assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
+    let mut by_topic: BTreeMap<String, Vec<mcap::Message<'static>>> = BTreeMap::new();
+    for m in read_validated(&path).unwrap() {
+        by_topic.entry(m.channel.topic.clone()).or_default().push(m);
+    }
+    (by_topic, out.report)
+}
+
+/// The URDF's joints as (name, type, parent, child, xyz, rpy, axis), read here with the URDF
+/// parser, not through armlab's chain.
+fn urdf_joints(path: &Path) -> Vec<(String, String, String, String, [f64; 3], [f64; 3], [f64; 3])> {
+    let robot = rapier3d_urdf::urdf_rs::read_file(path).unwrap();
+    robot
+        .joints
+        .iter()
+        .map(|j| (j.name.clone(), format!("{:?}", j.joint_type), j.parent.link.clone(), j.child.link.clone(), j.origin.xyz.0, j.origin.rpy.0, j.axis.xyz.0))
+        .collect()
+}
+
+fn iso(t: &foxglove::messages::FrameTransform) -> Isometry3<f64> {
+    let p = t.translation.as_ref().unwrap();
+    let q = t.rotation.as_ref().unwrap();
+    Isometry3::from_parts(Translation3::new(p.x, p.y, p.z), UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z)))
+}
+
+/// Everything a viewer needs of an n-joint arm's log.
+fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
+    let urdf = arm(rel);
+    let (by_topic, report) = log_of::<N>(&urdf, tip, &rel.replace('/', "_"));
+    for t in ["/joint_states", "/tf", "/tf_static", "/controller/state", "/metrics", "/reference", "/reference_path", "/robot_description", "/log"] {
+        assert!(by_topic.contains_key(t), "{rel}: no {t}");
+    }
+    let joints = urdf_joints(&urdf);
+    let movable: BTreeSet<&str> = joints.iter().filter(|j| j.1 != "Fixed").map(|j| j.0.as_str()).collect();
+
+    // /joint_states: the chain's joints, by their URDF names, all movable.
+    let js = JointStates::decode(&by_topic["/joint_states"][0].data[..]).unwrap();
+    let names: Vec<&str> = js.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names.len(), N, "{rel}: {names:?}");
+    assert!(names.iter().all(|n| movable.contains(n)), "{rel}: {names:?} not all movable URDF joints");
+
+    // /tf: one transform per URDF joint, parent -> child as the URDF says; every link appears.
+    let last_tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
+    let pairs: BTreeSet<(String, String)> = last_tf.transforms.iter().map(|t| (t.parent_frame_id.clone(), t.child_frame_id.clone())).collect();
+    let want: BTreeSet<(String, String)> = joints.iter().map(|j| (j.2.clone(), j.3.clone())).collect();
+    assert_eq!(pairs, want, "{rel}: /tf pairs differ from the URDF's joints");
+
+    // The tip from the transforms along the URDF path equals an independent FK of the URDF at
+    // the logged joint positions (off-chain joints at 0).
+    let js_last = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
+    let q: BTreeMap<&str, f64> = js_last.joints.iter().map(|j| (j.name.as_str(), j.position.unwrap())).collect();
+    let by_child: BTreeMap<&str, &foxglove::messages::FrameTransform> = last_tf.transforms.iter().map(|t| (t.child_frame_id.as_str(), t)).collect();
+    let joint_of: BTreeMap<&str, &(String, String, String, String, [f64; 3], [f64; 3], [f64; 3])> = joints.iter().map(|j| (j.3.as_str(), j)).collect();
+    let (mut from_tf, mut from_urdf) = (Isometry3::identity(), Isometry3::identity());
+    let mut link = tip_link.to_string();
+    while let Some(j) = joint_of.get(link.as_str()) {
+        from_tf = iso(by_child[link.as_str()]) * from_tf;
+        let [r, p, y] = j.5;
+        let origin = Isometry3::from_parts(Translation3::new(j.4[0], j.4[1], j.4[2]), UnitQuaternion::from_euler_angles(r, p, y));
+        let v = q.get(j.0.as_str()).copied().unwrap_or(0.0);
+        let axis = Vector3::new(j.6[0], j.6[1], j.6[2]);
+        let motion = match j.1.as_str() {
+            "Revolute" | "Continuous" => Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_scaled_axis(axis.normalize() * v)),
+            "Prismatic" => Isometry3::from_parts(Translation3::from(axis.normalize() * v), UnitQuaternion::identity()),
+            _ => Isometry3::identity(),
+        };
+        from_urdf = origin * motion * from_urdf;
+        link = j.2.clone();
+    }
+    let d = (from_tf.translation.vector - from_urdf.translation.vector).norm();
+    assert!(d < 1e-9, "{rel}: tip from /tf {:?} vs URDF FK {:?}", from_tf.translation, from_urdf.translation);
+
+    // /controller/state: joint1..jointN with every field, and the tip's error.
+    let v: serde_json::Value = serde_json::from_slice(&by_topic["/controller/state"].last().unwrap().data).unwrap();
+    for j in 1..=N {
+        let o = v[format!("joint{j}")].as_object().unwrap_or_else(|| panic!("{rel}: no joint{j}"));
+        for f in armlab::log::schema::CONTROLLER_JOINT_FIELDS {
+            assert!(o[*f].as_f64().is_some_and(f64::is_finite), "{rel}: joint{j}.{f}");
+        }
+        assert!(o["at_limit"].is_boolean() && o["saturated"].is_boolean());
+    }
+    assert!(v.get(format!("joint{}", N + 1)).is_none());
+    assert!(v["tip_error"].as_f64().is_some_and(|e| e.is_finite() && e >= 0.0), "{rel}: tip_error {:?}", v["tip_error"]);
+
+    // Schemas: one type per field (a viewer rejects unions).
+    for msgs in by_topic.values() {
+        let ch = &msgs[0].channel;
+        if let Some(schema) = &ch.schema
+            && schema.encoding == "jsonschema"
+        {
+            let text = String::from_utf8(schema.data.to_vec()).unwrap();
+            assert!(!text.contains("\"type\":["), "{}: union type in {text}", ch.topic);
+        }
+    }
+    assert_eq!(report.metrics.ise.len(), N);
+}
+
+#[test]
+fn a_three_link_log_has_what_a_viewer_needs() {
+    check_arm::<3>("three_link.urdf", None, "link3");
+}
+
+#[test]
+fn a_ur5_log_has_what_a_viewer_needs() {
+    check_arm::<6>("ur5.urdf", None, "tool0");
+}
+
+#[test]
+fn a_panda_log_with_its_welded_hand_has_what_a_viewer_needs() {
+    check_arm::<7>("panda_hand.urdf", Some("panda_hand_tcp"), "panda_hand_tcp");
+}
+
+/// Triangles in a source mesh file, counted here from the file format: OBJ `f` lines (each a
+/// triangle in these files), binary STL's header count, COLLADA's `<triangles count>`.
+fn source_triangles(path: &Path) -> usize {
+    let bytes = std::fs::read(path).unwrap();
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("obj") => String::from_utf8(bytes).unwrap().lines().filter(|l| l.starts_with("f ")).count(),
+        Some("stl") => u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize,
+        Some("dae") => {
+            let t = String::from_utf8(bytes).unwrap();
+            let at = t.find("<triangles count=\"").unwrap() + 18;
+            t[at..].split('"').next().unwrap().parse().unwrap()
+        }
+        _ => panic!("unknown mesh {}", path.display()),
+    }
+}
+
+#[test]
+fn a_mesh_arms_log_carries_every_mesh_once_and_the_viewer_urdf_needs_no_file() {
+    let urdf = arm("mesh_arm/urdf/mesh_arm.urdf");
+    let (by_topic, report) = log_of::<3>(&urdf, None, "mesh_arm");
+    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    let meshes = &by_topic["/robot_meshes"];
+    assert_eq!(meshes.len(), 1, "the meshes are sent once");
+    let scene = SceneUpdate::decode(&meshes[0].data[..]).unwrap();
+    let dir = arm("mesh_arm/meshes");
+    let mut want: BTreeMap<String, usize> = BTreeMap::new();
+    for (link, file) in [("base_link", "base.obj"), ("link1", "link1.stl"), ("link2", "link2.dae"), ("link3", "link3.stl")] {
+        want.insert(link.to_string(), source_triangles(&dir.join(file)));
+    }
+    let mut got: BTreeMap<String, usize> = BTreeMap::new();
+    for e in &scene.entities {
+        assert!(e.frame_locked && e.lifetime.is_none(), "{}: must follow its frame and never expire", e.id);
+        assert_eq!(e.models.len(), 1);
+        let m = &e.models[0];
+        assert_eq!(m.media_type, "model/stl");
+        // Binary STL: 80-byte header, u32 count, 50 bytes per triangle.
+        let n = u32::from_le_bytes(m.data[80..84].try_into().unwrap()) as usize;
+        assert_eq!(m.data.len(), 84 + 50 * n, "{}: STL length", e.id);
+        got.insert(e.frame_id.clone(), n);
+    }
+    assert_eq!(got, want);
+    let viewer_urdf = decode_cdr_string(&by_topic["/robot_description"][0].data).unwrap();
+    assert!(!viewer_urdf.contains("<mesh") && !viewer_urdf.contains("package://"), "{viewer_urdf}");
+    assert!(viewer_urdf.contains("link3"), "the viewer URDF keeps the links");
+}
+
+#[test]
+fn a_missing_mesh_is_a_warning_and_the_run_completes() {
+    let dir = tmp("missing-mesh");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(arm("three_link.urdf")).unwrap().replacen(
+        "<geometry><box size=\"0.5 0.04 0.04\"/></geometry>",
+        "<geometry><mesh filename=\"meshes/not_there.stl\"/></geometry>",
+        1,
+    );
+    assert!(text.contains("not_there.stl"));
+    let urdf = dir.join("three_link_missing_mesh.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let (by_topic, report) = log_of::<3>(&urdf, None, "missing_mesh");
+    assert!(report.ok());
+    assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
+    assert!(report.warnings[0].contains("meshes/not_there.stl"), "{}", report.warnings[0]);
+    assert!(!by_topic.contains_key("/robot_meshes"), "no mesh loaded, no mesh topic");
+}
