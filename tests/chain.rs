@@ -121,6 +121,53 @@ fn fixed_tool_link_equals_its_inertia_merged_by_hand() {
 
 /// base -j1-> l1 -j2-> l2 -j3-> l3 (three movable joints to l3); l1 -j4-> side (two to side);
 /// a fixed sensor on the base (no movable joint).
+
+/// The two URDFs of [`fixed_tool_link_equals_its_inertia_merged_by_hand`], written to files.
+fn merge_pair() -> (PathBuf, PathBuf) {
+    let tool = format!(
+        r#"<link name="tool">{}</link>
+  <joint name="tool_joint" type="fixed"><origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/><parent link="link2"/><child link="tool"/></joint>"#,
+        inertial(0.5, "0.1 0 0", "0 0 0", [0.01, 0.02, 0.03])
+    );
+    let limits = |t: String| t.replace("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 1\"/><limit effort=\"50\" velocity=\"10\"/>").replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 0\"/><limit effort=\"50\" velocity=\"10\"/>");
+    let with_tool = limits(two_dof(&inertial(1.0, "0.5 0 0", "0 0 0", [0.001, 0.08, 0.08]), &tool));
+    let (ixx, iyy, izz, ixy) = (0.021 + 3.0 / 900.0, 0.09 + 75.0 / 900.0, 0.11 + 78.0 / 900.0, -15.0 / 900.0);
+    let merged = limits(two_dof(
+        &format!(r#"<inertial><origin xyz="{} {} 0"/><mass value="1.5"/><inertia ixx="{ixx}" ixy="{ixy}" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>"#, 2.0 / 3.0, 1.0 / 30.0),
+        "",
+    ));
+    let dir = std::env::temp_dir().join(format!("armlab-merge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("with_tool.urdf"), dir.join("merged.urdf"));
+    std::fs::write(&a, with_tool).unwrap();
+    std::fs::write(&b, merged).unwrap();
+    (a, b)
+}
+
+#[test]
+fn a_fixed_tool_link_and_its_hand_merge_give_the_same_run() {
+    use armlab::plant::PlantKind;
+    use armlab::run::{LogOptions, Setup};
+    use armlab::scenario::{ControllerKind, Scenario};
+    let (with_tool, merged) = merge_pair();
+    let ise = |urdf: &PathBuf, plant: PlantKind| {
+        let s = Scenario { urdf: urdf.clone(), plant, controller: ControllerKind::Smc, duration: 3.0, ..Scenario::default() };
+        let setup = Setup::<2>::from_scenario(&s).unwrap();
+        let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+        let out = setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        assert!(out.report.ok(), "{:?}", out.report.failure);
+        out.report.metrics.ise
+    };
+    // The analytic plant and the nominal model see the same merged body: the same run to
+    // rounding. The engine keeps the tool as a locked link: the same run to its f32 precision.
+    for (plant, tol) in [(PlantKind::Analytic, 1e-9), (PlantKind::Rapier, 1e-3)] {
+        let (a, b) = (ise(&with_tool, plant), ise(&merged, plant));
+        for j in 0..2 {
+            assert!(a[j] > 0.0 && ((a[j] - b[j]) / b[j]).abs() < tol, "{plant:?} joint {}: ISE with the tool link {:.6e}, merged by hand {:.6e}", j + 1, a[j], b[j]);
+        }
+    }
+}
+
 fn tree() -> String {
     let body = inertial(1.0, "0.2 0 0", "0 0 0", [0.01, 0.02, 0.03]);
     format!(
