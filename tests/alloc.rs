@@ -1,46 +1,118 @@
 //! The per-step path of armlab's own code does not allocate: with the analytic plant, every
 //! controller, and no log, a run of 2000 steps makes exactly as many allocations as a run of
-//! 1000 (the tape is preallocated once). rapier's own step allocates internally (its
-//! multibody LU factorisation), which is outside this test.
+//! 1000 (the tape is preallocated once). This holds on the paper's arm (its closed-form nominal
+//! model and two-link analytic plant) and on any serial chain: the 3-joint `three_link` arm and
+//! the 7-joint Panda, on the chain's analytic plant (RK4 of CRBA + RNEA) with the URDF-derived
+//! nominal model. rapier's own step allocates internally (its multibody LU factorisation),
+//! which is outside this test.
 
-use armlab::controller::Network;
-use armlab::plant::{JointState, PlantKind};
-use armlab::run::build_controller;
-use armlab::scenario::{ControllerKind, Scenario};
-use armlab::sim::{simulate, LoopConfig, NoObserver};
-use armlab::urdf::ArmDescription;
-use nalgebra::Vector2;
+use armlab::controller::{ControlOutput, Controller, Measurement, Network};
+use armlab::metrics::{Accumulator, DEFAULT_TAIL_S};
+use armlab::plant::PlantKind;
+use armlab::reference::RefPoint;
+use armlab::run::Setup;
+use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
+use armlab::sim::{simulate, NoObserver};
+use std::path::PathBuf;
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 
-fn allocations(kind: ControllerKind, steps: usize) -> usize {
-    let arm = ArmDescription::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")).unwrap();
-    let s = Scenario { controller: kind, ..Scenario::default() };
-    let mut plant = PlantKind::Analytic.build(&arm, s.dt, 1).unwrap();
-    let mut c = build_controller(&s, Some(&Network::random(1, 0.5, 0.5))).unwrap();
-    let cfg = LoopConfig {
-        steps,
-        seed: 1,
-        disturbance: 1.0,
-        noise: s.measurement_noise,
-        initial: JointState::default(),
-        reference: s.reference,
-        effort: Vector2::new(100.0, 100.0),
-        max_velocity: 100.0,
-        nominal: s.nominal,
-        settle_band: s.settle_band,
-        record_tape: true,
-    };
-    let (out, n) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
-    assert!(out.failure.is_none());
-    n
+fn urdf(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf").join(name)
 }
+
+/// The allocations `simulate` makes in a run of `steps` steps of controller `kind` on the
+/// analytic plant of `file` (everything but the loop itself is built outside the count), and
+/// the allocations of the copies the loop makes of its inputs once per run: the measures'
+/// per-joint buffers (an accumulator and its `Metrics`), its own copy of the nominal model,
+/// and the network a neural controller restores on `reset`.
+fn allocations<const N: usize>(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: usize) -> (usize, usize) {
+    let s = Scenario { controller: kind, plant: PlantKind::Analytic, urdf: urdf(file), nominal, seed: 1, ..Scenario::default() };
+    let setup = Setup::<N>::from_scenario(&s).unwrap();
+    let mut plant = setup.plant().unwrap();
+    assert_eq!(plant.name(), "analytic");
+    let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
+    let mut c = setup.controller(Some(&net), &setup.untrained_network()).unwrap();
+    let mut cfg = setup.loop_config(true);
+    cfg.steps = steps;
+    let (out, n) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
+    assert!(out.failure.is_none(), "{file} {}: {:?}", kind.as_str(), out.failure);
+    assert_eq!(out.tape.records.len(), steps);
+
+    let (_, measures) = counting_alloc::counted(|| {
+        let mut acc = Accumulator::new(N, s.dt, steps, s.settle_band, DEFAULT_TAIL_S);
+        acc.push(&[0.0; N], &[0.0; N], &[false; N]);
+        acc.finish()
+    });
+    let (_, nominal_copy) = counting_alloc::counted(|| cfg.nominal.clone());
+    let (_, network_copy) = counting_alloc::counted(|| net.clone());
+    let copies = measures + nominal_copy + if kind.needs_weights() { network_copy } else { 0 };
+    (n, copies)
+}
+
+/// Every controller on one arm: runs of 1, 1000 and 2000 steps make the same number of
+/// allocations, and the loop's set-up makes at most 2 beyond the copies of its inputs (the
+/// tape, preallocated once, is one). Returns the set-up counts per controller.
+fn check<const N: usize>(file: &str, nominal: NominalSpec) -> Vec<(&'static str, usize)> {
+    let mut setups = Vec::new();
+    for kind in ControllerKind::ALL {
+        let (one, _) = allocations::<N>(file, nominal.clone(), kind, 1);
+        let (a, copies) = allocations::<N>(file, nominal.clone(), kind, 1000);
+        let (b, _) = allocations::<N>(file, nominal.clone(), kind, 2000);
+        assert_eq!(a, b, "{file} {}: {a} allocations for 1000 steps, {b} for 2000", kind.as_str());
+        assert_eq!(one, a, "{file} {}: {one} allocations for 1 step, {a} for 1000", kind.as_str());
+        assert!(a <= 2 + copies, "{file} {}: {a} allocations in the loop's set-up, {copies} of them copies of its inputs", kind.as_str());
+        setups.push((kind.as_str(), a));
+    }
+    setups
+}
+
+// The allocation counter is shared by the test binary's threads (only a counting thread adds to
+// it, but two tests counting at once would add to each other's count): one test per arm family
+// would race, so the arms run in one test, and the control below keeps its counts apart by
+// taking a lock shared with it.
+static COUNTING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 #[test]
 fn per_step_path_does_not_allocate() {
-    for kind in ControllerKind::ALL {
-        let (a, b) = (allocations(kind, 1000), allocations(kind, 2000));
-        assert_eq!(a, b, "{}: {a} allocations for 1000 steps, {b} for 2000", kind.as_str());
-        assert!(a <= 2, "{}: {a} allocations in the loop's set-up", kind.as_str());
+    let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
+    // The paper's arm: closed-form nominal model (`auto` resolves to the paper's parameters),
+    // its own two-link analytic plant.
+    let two = check::<2>("two_link.urdf", NominalSpec::Auto);
+    eprintln!("set-up allocations: two_link {two:?}");
+    // Serial chains of 3 and 7 joints: the chain's analytic plant, the URDF's nominal model.
+    let three = check::<3>("arms/three_link.urdf", NominalSpec::Urdf);
+    let panda = check::<7>("arms/panda.urdf", NominalSpec::Urdf);
+    eprintln!("set-up allocations: three_link {three:?}, panda {panda:?}");
+}
+
+/// A controller that allocates once per step, wrapped around another.
+struct Allocating<const N: usize>(Box<dyn Controller<N>>);
+
+impl<const N: usize> Controller<N> for Allocating<N> {
+    fn name(&self) -> &str {
+        "allocating"
     }
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
+        std::hint::black_box(vec![0u8; 8]);
+        self.0.control(m, r)
+    }
+}
+
+#[test]
+fn the_count_sees_an_allocation_per_step() {
+    // The control: the same loop with a controller that allocates once per step makes exactly
+    // 1000 more allocations in 2000 steps than in 1000 (so the equality above can fail).
+    let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
+    let s = Scenario { plant: PlantKind::Analytic, ..Scenario::default() };
+    let setup = Setup::<2>::from_scenario(&s).unwrap();
+    let count = |steps: usize| {
+        let mut plant = setup.plant().unwrap();
+        let mut c = Allocating(setup.controller(None, &setup.untrained_network()).unwrap());
+        let mut cfg = setup.loop_config(true);
+        cfg.steps = steps;
+        counting_alloc::counted(|| simulate(plant.as_mut(), &mut c, &cfg, &mut NoObserver).steps).1
+    };
+    let (a, b) = (count(1000), count(2000));
+    assert_eq!(b - a, 1000, "{a} allocations for 1000 steps, {b} for 2000");
 }

@@ -22,9 +22,9 @@ fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool
         status: if failed { "diverged".into() } else { "ok".into() },
         failure: failed.then(|| "diverged".to_string()),
         metrics: Metrics {
-            ise,
-            settle_s: settle.unwrap_or([20.0, 20.0]),
-            settled: [settle.is_some(), settle.is_some()],
+            ise: ise.to_vec(),
+            settle_s: settle.unwrap_or([20.0, 20.0]).to_vec(),
+            settled: vec![settle.is_some(), settle.is_some()],
             ..Default::default()
         },
         weights_sha256: None,
@@ -45,7 +45,7 @@ fn the_margin_is_the_student_t_interval_of_paired_differences() {
         runs.push(report(K::Annsmc, k, [v, v], Some([1.0, 1.0]), false));
         runs.push(report(K::Nnsmc, k, [2.0 * v, v + 2.0], Some([2.0, 3.0]), false));
     }
-    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, "ise");
+    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, "ise", 2);
     assert_eq!(d.per_seed[0], vec![-1.0, -2.0, -3.0]);
     assert!((d.mean_difference[0] + 2.0).abs() < 1e-12);
     assert!((d.ci95[0][0] + 4.484_3).abs() < 1e-3 && (d.ci95[0][1] - 0.484_3).abs() < 1e-3, "{:?}", d.ci95[0]);
@@ -53,7 +53,7 @@ fn the_margin_is_the_student_t_interval_of_paired_differences() {
     // Joint 2: differences all -2, sd 0: interval [-2, -2]: below zero.
     assert_eq!(d.ci95[1], [-2.0, -2.0]);
     assert!(d.a_below(1));
-    let c = claims(&runs, &seeds);
+    let c = claims(&runs, &seeds, 2);
     let first = &c[0];
     assert_eq!(first.claim, "ISE(annsmc) < ISE(nnsmc) on both joints");
     assert!(!first.holds, "joint 1 has no margin");
@@ -78,9 +78,9 @@ fn failed_runs_and_unsettled_runs_are_not_ticked() {
         runs
     };
     // The control: without a failed run the claim holds.
-    assert!(claims(&make(None), &seeds)[0].holds, "the margin is there without the failed run");
+    assert!(claims(&make(None), &seeds, 2)[0].holds, "the margin is there without the failed run");
     let runs = make(Some(2));
-    let c = claims(&runs, &seeds);
+    let c = claims(&runs, &seeds, 2);
     let ise = &c[0];
     assert!(!ise.holds, "a claim about a controller with a failed run is not ticked");
     assert_eq!(ise.numbers["failed"][1].as_u64(), Some(1));

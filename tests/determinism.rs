@@ -5,11 +5,11 @@
 //! checked against hand computations in `metrics.rs`.)
 
 mod common;
-use armlab::run::{run, LogOptions, RunOutput};
+use armlab::run::{run_n, LogOptions, RunOutput};
 use armlab::scenario::{MeasurementNoise, Scenario};
 
-fn go(s: &Scenario) -> RunOutput {
-    run(s, &LogOptions::default()).unwrap()
+fn go(s: &Scenario) -> RunOutput<2> {
+    run_n::<2>(s, &LogOptions::default()).unwrap()
 }
 
 fn short(seed: u64) -> Scenario {
@@ -68,11 +68,11 @@ fn streamed_measures_equal_the_tapes() {
     // also for the neural controllers.
     for controller in [armlab::scenario::ControllerKind::Smc, armlab::scenario::ControllerKind::Annsmc] {
         let s = Scenario { controller, ..short(11) };
-        let net = armlab::controller::Network::random(3, 0.5, 0.5);
+        let net = armlab::controller::Network::<2>::random(3, 0.5, 0.5, s.training.hidden_for(2));
         let mut a = armlab::run::build_controller(&s, Some(&net)).unwrap();
         let mut b = armlab::run::build_controller(&s, Some(&net)).unwrap();
-        let kept = armlab::run::run_with(&s, a.as_mut(), &LogOptions::default()).unwrap();
-        let streamed = armlab::run::run_with(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        let kept = armlab::run::run_with::<2>(&s, a.as_mut(), &LogOptions::default()).unwrap();
+        let streamed = armlab::run::run_with::<2>(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
         assert!(streamed.tape.records.is_empty());
         assert_eq!(streamed.report.steps, kept.tape.records.len());
         assert_eq!(streamed.report.metrics, kept.report.metrics);

@@ -27,7 +27,7 @@ fn engine_vectors_hold_the_urdf_values() {
     }
 }
 
-fn hanging() -> JointState {
+fn hanging() -> JointState<2> {
     JointState {
         q: Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0),
         qd: Vector2::new(2.0, -3.0),
@@ -45,12 +45,12 @@ fn viscous_damping_acts_as_in_the_model() {
     let mut engine = RapierPlant::new(&damped, dt).unwrap();
     let mut model = AnalyticPlant::new(&damped, dt);
     let mut free = AnalyticPlant::new(&undamped, dt);
-    for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
+    for p in [&mut engine as &mut dyn Plant<2>, &mut model, &mut free] {
         p.set_state(&hanging());
     }
     let (mut vs_model, mut vs_free): (f64, f64) = (0.0, 0.0);
     for _ in 0..1000 {
-        for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
+        for p in [&mut engine as &mut dyn Plant<2>, &mut model, &mut free] {
             p.step(&Vector2::zeros());
         }
         vs_model = vs_model.max((engine.state().q - model.state().q).abs().max());
@@ -67,7 +67,7 @@ fn no_default_damping_leaks_in() {
     // leaked 0.1 damping would show as a clear loss.
     let arm = arm("two_link_ideal.urdf");
     let p = arm.params();
-    let energy = |s: &JointState| {
+    let energy = |s: &JointState<2>| {
         0.5 * (s.qd.transpose() * p.mass_matrix(&s.q) * s.qd)[0]
             + p.g * (p.m1 * p.lc1 * s.q[0].sin() + p.m2 * (p.l1 * s.q[0].sin() + p.lc2 * (s.q[0] + s.q[1]).sin()))
     };

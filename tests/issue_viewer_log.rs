@@ -32,9 +32,9 @@ fn tmp(name: &str) -> PathBuf {
 fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Scenario) {
     let path = tmp(name).join("run.mcap");
     let s = Scenario { duration, controller, ..Scenario::default() };
-    let net = Network::random(3, 0.5, 1.0);
+    let net = Network::<2>::random(3, 0.5, 1.0, s.training.hidden_for(2));
     let mut c = build_controller(&s, Some(&net)).unwrap();
-    run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    run_with::<2>(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, s)
 }
 
@@ -226,12 +226,16 @@ fn torque_saturation_is_reported_as_episodes() {
     // The paper's arm with a 6 N m effort limit: gravity alone needs ~22 N m at the shoulder,
     // so joint 1 saturates for most of the run (measured: 63% of the steps, in two episodes).
     let text = common::paper_text().replace("effort=\"100\"", "effort=\"6\"");
-    let arm = armlab::urdf::ArmDescription::from_urdf_str(&text, "low_effort.urdf").unwrap();
-    let path = tmp("saturation").join("run.mcap");
+    let dir = tmp("saturation");
+    let urdf = dir.join("low_effort.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let path = dir.join("run.mcap");
     let duration = 5.0;
-    let s = Scenario { duration, controller: ControllerKind::Smc, ..Scenario::default() };
-    let mut c = build_controller(&s, None).unwrap();
-    let out = armlab::run::run_arm(&s, &arm, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let s = Scenario { duration, controller: ControllerKind::Smc, urdf, ..Scenario::default() };
+    let setup = armlab::run::Setup::<2>::from_scenario(&s).unwrap();
+    assert!(setup.arm.is_paper_family(), "precondition: still the paper's family");
+    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     assert!(out.report.metrics.saturated_fraction[0] > 0.5, "precondition: {:?}", out.report.metrics.saturated_fraction);
     let events: Vec<(i32, String)> = messages(&path)
         .iter()

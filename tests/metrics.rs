@@ -3,14 +3,19 @@
 //! total variation divided by the run's length; the second-half window of the RMS; the tail
 //! window; the clipped fraction.
 
-use armlab::metrics::compute;
+use armlab::metrics::Metrics;
 use armlab::plant::JointState;
 use armlab::sim::{StepRecord, Tape};
 use nalgebra::Vector2;
 
+/// The measures of a tape (settling band `band`, tail `tail_s`).
+fn compute(tape: &Tape<2>, band: f64, tail_s: f64) -> Metrics {
+    tape.metrics(band, tail_s)
+}
+
 /// A tape whose true error is `e[k]` (reference at 0), applied torque `tau[k]`, clipped flags
 /// `sat[k]`.
-fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape {
+fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape<2> {
     let records = (0..e.len())
         .map(|k| StepRecord {
             step: k,
@@ -18,7 +23,12 @@ fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape {
             truth: JointState { q: Vector2::from(e[k]), qd: Vector2::zeros() },
             tau: Vector2::from(tau.get(k).copied().unwrap_or([0.0; 2])),
             saturated: sat.get(k).copied().unwrap_or([false; 2]),
-            ..Default::default()
+            measured: Default::default(),
+            reference: Default::default(),
+            out: Default::default(),
+            at_limit: [false; 2],
+            disturbance: Vector2::zeros(),
+            zeta_measured: Vector2::zeros(),
         })
         .collect();
     Tape { dt, records }

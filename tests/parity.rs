@@ -3,13 +3,14 @@
 //! inertia against M(q); a 2 s open-loop torque profile against RK4; closed-loop SMC on both.
 
 mod common;
-use armlab::controller::{SlidingGains, Smc};
+use armlab::controller::{Nominal, SlidingGains, Smc};
 use armlab::model::ArmParams;
 use armlab::plant::{AnalyticPlant, JointState, Plant, RapierPlant};
-use armlab::run::{run_arm, LogOptions};
+use armlab::joints::PerJoint;
+use armlab::run::{LogOptions, Setup};
 use armlab::scenario::Scenario;
 use armlab::plant::PlantKind;
-use common::{arm, TestRng};
+use common::{arm, urdf_path, TestRng};
 use nalgebra::Vector2;
 
 #[test]
@@ -99,13 +100,13 @@ fn gravity_direction_and_sign_convention() {
 
 #[test]
 fn closed_loop_smc_agrees_on_both_plants() {
-    let arm = arm("two_link_ideal.urdf");
-    let mut s = Scenario { disturbance: 0.0, ..Scenario::default() };
+    let mut s = Scenario { urdf: urdf_path("two_link_ideal.urdf"), disturbance: Some(PerJoint::all(0.0)), ..Scenario::default() };
     let mut results = Vec::new();
     for kind in [PlantKind::Rapier, PlantKind::Analytic] {
         s.plant = kind;
-        let mut c = Smc::new(ArmParams::paper(), SlidingGains::default());
-        results.push(run_arm(&s, &arm, &mut c, &LogOptions::default()).unwrap());
+        let setup = Setup::<2>::from_scenario(&s).unwrap();
+        let mut c = Smc::new(Nominal::paper(ArmParams::paper()).unwrap(), SlidingGains::default().resolve::<2>().unwrap());
+        results.push(setup.run(&mut c, &LogOptions::default()).unwrap());
     }
     let (a, b) = (&results[0].tape.records, &results[1].tape.records);
     let worst = a

@@ -29,8 +29,7 @@ fn divergence_stops_with_when_and_where_and_keeps_the_log() {
     let path = dir.join("div.mcap");
     // A speed bound the first transient exceeds: the run must stop there.
     let s = Scenario { max_velocity: 0.5, log_every: 1, ..Scenario::default() };
-    let out = run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
-    let r = &out.report;
+    let r = &run(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     assert_eq!(r.status, "diverged");
     let f = r.failure.as_deref().unwrap();
     assert!(f.contains("diverged at t = ") && f.contains("joint") && f.contains("max_velocity = 0.5"), "{f}");
@@ -51,11 +50,11 @@ fn divergence_stops_with_when_and_where_and_keeps_the_log() {
 }
 
 struct NanController;
-impl Controller for NanController {
+impl Controller<2> for NanController {
     fn name(&self) -> &str {
         "nan"
     }
-    fn control(&mut self, m: &Measurement, _r: &RefPoint) -> ControlOutput {
+    fn control(&mut self, m: &Measurement<2>, _r: &RefPoint<2>) -> ControlOutput<2> {
         let mut out = ControlOutput::default();
         out.tau[0] = if m.t > 0.5 { f64::NAN } else { 1.0 };
         out
@@ -65,7 +64,7 @@ impl Controller for NanController {
 #[test]
 fn non_finite_command_is_a_named_divergence() {
     let s = Scenario { duration: 2.0, ..Scenario::default() };
-    let out = run_with(&s, &mut NanController, &LogOptions::default()).unwrap();
+    let out = run_with::<2>(&s, &mut NanController, &LogOptions::default()).unwrap();
     assert_eq!(out.report.status, "diverged");
     let f = out.report.failure.unwrap();
     assert!(f.contains("non-finite torque") && f.contains("t = 0.501"), "{f}");

@@ -9,7 +9,7 @@ use armlab::run::{run, LogOptions};
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{run_sweep, training_key, Shard, SweepSpec};
 use armlab::train::{Provenance, TrainingConfig, WeightsFile};
-use armlab::urdf::ArmDescription;
+use armlab::arm::Arm;
 
 /// A weights file that says it was trained on episode seeds 2 and 5.
 fn weights_trained_on(seeds: Vec<u64>) -> WeightsFile {
@@ -24,10 +24,10 @@ fn weights_trained_on(seeds: Vec<u64>) -> WeightsFile {
         loss_per_episode: vec![1.0, 1.0],
         dt: 0.001,
         duration: 20.0,
-        disturbance: 1.0,
+        disturbance: armlab::joints::PerJoint::all(1.0),
         partial: false,
     };
-    WeightsFile::new(&Network::random(3, 0.5, 0.1), p)
+    WeightsFile::new(&Network::<2>::random(3, 0.5, 0.1, TrainingConfig::default().hidden_for(2)), p)
 }
 
 fn dir(name: &str) -> std::path::PathBuf {
@@ -69,7 +69,7 @@ fn sweep_refuses_cached_weights_trained_on_its_seeds() {
     let d = dir("sweep");
     let base = Scenario { duration: 0.01, ..Scenario::default() };
     let urdf = common::urdf_path("two_link.urdf");
-    let arm = ArmDescription::from_file(&urdf).unwrap();
+    let arm = Arm::load(&urdf, None, &[]).unwrap();
     // Plant a cache entry whose provenance says it was trained on seed 2.
     std::fs::create_dir_all(d.join("cache")).unwrap();
     let cached = d.join("cache").join(format!("weights-{}.json", training_key(&arm, &base)));
