@@ -82,7 +82,7 @@ fn live_server_serves_channels_and_tf_then_stops() {
     assert!(paced >= Duration::from_millis(200), "not paced: {paced:?}");
     // A second run on the same server: a new session.
     let second = run(&s, &LogOptions { live, ..Default::default() }).unwrap();
-    assert_eq!(first.report.metrics, second.report.metrics);
+    assert_eq!(first.metrics, second.metrics);
     let seen = c.join().unwrap();
     println!("client saw {} channels, {} /tf messages, sessions {:?}", seen.advertised.len(), seen.tf_messages, seen.sessions);
     for topic in ["/tf", "/tf_static", "/joint_states", "/controller/state", "/robot_description", "/metrics", "/reference", "/reference_path", "/log"] {

@@ -3,7 +3,7 @@
 
 mod common;
 use armlab::plot::{write_figures, Trace};
-use armlab::run::{run, LogOptions};
+use armlab::run::{load_arm, run_n, LogOptions};
 use armlab::scenario::Scenario;
 use std::process::Command;
 
@@ -13,9 +13,9 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("smc.mcap");
     let s = Scenario { duration: 4.0, log_every: 1, ..Scenario::default() };
-    let out = run(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
+    let out = run_n::<2>(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
     let from_log = Trace::from_mcap(&log).unwrap();
-    let from_tape = Trace::from_tape("smc", &out.tape);
+    let from_tape = Trace::from_tape("smc", &out.tape, &load_arm(&s).unwrap().kinematics());
     assert_eq!(from_log.controller, "smc");
     assert_eq!(from_log.t.len(), from_tape.t.len());
     for (a, b) in from_log.t.iter().zip(&from_tape.t) {
@@ -25,21 +25,26 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
     assert_eq!(from_log.e, from_tape.e);
     assert_eq!(from_log.tau, from_tape.tau);
     assert_eq!(from_log.zeta_measured, from_tape.zeta_measured);
+    assert_eq!(from_log.tip_error, from_tape.tip_error);
+    assert!(from_tape.tip_error.iter().all(|v| v.is_finite()) && from_tape.tip_error.iter().any(|v| *v > 0.0));
 
     let files = write_figures(&[from_log], &dir.join("fig")).unwrap();
-    // SMC has no network: positions, torques, errors (PNG + SVG each), no zeta figure.
-    assert_eq!(files.len(), 6, "{files:?}");
+    // SMC has no network: positions, torques, errors (one panel per joint) and the tip's
+    // Cartesian error (one panel), PNG + SVG each; no zeta figure.
+    assert_eq!(files.len(), 8, "{files:?}");
     for f in &files {
         let bytes = std::fs::read(f).unwrap();
+        let single = f.file_stem().unwrap() == "tip_error";
         if f.extension().unwrap() == "png" {
             assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-            // IHDR: width and height.
+            // IHDR: width and height (450 px a panel row).
             assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 1400);
-            assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 900);
+            assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), if single { 450 } else { 900 });
             assert!(bytes.len() > 20_000, "{} is suspiciously small", f.display());
         } else {
             let text = String::from_utf8(bytes).unwrap();
-            assert!(text.contains("<svg") && text.contains("joint 2") && text.contains("smc"));
+            assert!(text.contains("<svg") && text.contains("smc"));
+            assert!(single || text.contains("joint 2"), "{}", f.display());
         }
     }
 

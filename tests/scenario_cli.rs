@@ -10,8 +10,9 @@ use std::process::Command;
 #[test]
 fn toml_overrides_and_defaults() {
     let s = Scenario::from_toml_str("duration = 5.0\nseed = 7\n[gains]\nbeta = [4.0, 6.0]\n", "t.toml").unwrap();
-    assert_eq!((s.duration, s.seed, s.gains.beta), (5.0, 7, [4.0, 6.0]));
-    assert_eq!(s.gains.k, [1.5, 1.5], "absent fields keep defaults");
+    assert_eq!((s.duration, s.seed, s.gains.beta.values()), (5.0, 7, &[4.0, 6.0][..]));
+    // Absent fields keep defaults: k = 1.5 on every joint (one value for all).
+    assert_eq!(s.gains.k.for_joints(2, "gains.k").unwrap().values(), [1.5, 1.5], "absent fields keep defaults");
     assert_eq!(s.dt, 0.001);
     // Round trip: a serialized scenario reads back identical.
     let text = toml::to_string(&s).unwrap();
@@ -41,8 +42,14 @@ fn bad_scenarios_name_field_and_value() {
     assert!(matches!(e, Error::ScenarioParse { .. }) && e.to_string().contains("typo.toml") && e.to_string().contains("dtt"), "{e}");
     let e = Scenario::from_toml_str("controller = \"lqr\"", "ctl.toml").unwrap_err();
     assert!(e.to_string().contains("lqr"), "{e}");
-    let e = Scenario::from_toml_str("[gains]\nbeta = [5.0]", "dim.toml").unwrap_err();
-    assert!(matches!(e, Error::ScenarioParse { .. }), "{e}");
+    // Per-joint values are one for every joint or one per joint: a single-element list is the
+    // former; a count that is neither is refused when the scenario is resolved for its arm.
+    let one = Scenario::from_toml_str("[gains]\nbeta = [5.0]", "dim.toml").unwrap();
+    assert_eq!(one.gains.beta.for_joints(2, "gains.beta").unwrap().values(), [5.0, 5.0]);
+    let three = Scenario::from_toml_str("[gains]\nbeta = [5.0, 4.0, 3.0]", "dim.toml").unwrap();
+    let e = armlab::run::Setup::<2>::from_scenario(&three).unwrap_err();
+    assert!(matches!(e, Error::InvalidParameter { .. }), "{e:?}");
+    assert!(e.to_string().contains("gains.beta") && e.to_string().contains("3 values") && e.to_string().contains("2 joints"), "{e}");
 }
 
 fn armlab(args: &[&str]) -> std::process::Output {
@@ -58,8 +65,9 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
     let cases: &[(&[&str], &str)] = &[
         (&["run", "--urdf", "urdf/missing.urdf", "--no-log"], "urdf/missing.urdf"),
         (&["run", "--dt", "0", "--no-log"], "`dt` = 0"),
-        (&["run", "--beta", "-1", "--no-log"], "gains.beta[0]"),
-        (&["run", "--k", "1,2,3", "--no-log"], "--k takes one value or two"),
+        (&["run", "--beta", "-1", "--no-log"], "`gains.beta` = -1"),
+        (&["run", "--beta", "5,-1", "--no-log"], "`gains.beta[1]` = -1"),
+        (&["run", "--k", "1,2,3", "--no-log"], "`gains.k` = [1.0, 2.0, 3.0]: has 3 values for an arm of 2 joints"),
         (&["run", "--controller", "lqr", "--no-log"], "lqr"),
         (&["run", "--out", "/nonexistent-dir/x.mcap"], "/nonexistent-dir"),
         (&["run", "--scenario", "nowhere.toml"], "nowhere.toml"),
