@@ -8,9 +8,9 @@ use armlab::controller::nn::{input, Network};
 use armlab::controller::Measurement;
 use armlab::log::{LogWriter, RunLogger, DEFAULT_T0_NS};
 use armlab::plant::{JointState, PlantKind};
-use armlab::reference::Reference;
-use armlab::run::{build_controller, run_arm, run_info, LogOptions};
-use armlab::scenario::{ControllerKind, Scenario};
+use armlab::reference::PaperReference;
+use armlab::run::{build_controller, LogOptions, Setup};
+use armlab::scenario::{ControllerKind, Scenario, TrainingConfig};
 use armlab::sim::{Observer, StepRecord};
 use armlab::sweep::{run_sweep, Shard, SweepSpec};
 use armlab::urdf::ArmDescription;
@@ -23,8 +23,13 @@ fn arm() -> ArmDescription {
     ArmDescription::from_file("urdf/two_link.urdf").unwrap()
 }
 
-fn net() -> Network {
-    Network::random(1, 0.5, 0.5)
+fn net() -> Network<2> {
+    Network::random(1, 0.5, 0.5, TrainingConfig::default().hidden_for(2))
+}
+
+/// The paper arm's scenario `s`, resolved.
+fn setup(s: &Scenario) -> Setup<2> {
+    Setup::from_scenario(s).unwrap()
 }
 
 fn plant_step(c: &mut Criterion) {
@@ -44,12 +49,12 @@ fn plant_step(c: &mut Criterion) {
 }
 
 fn controller_step(c: &mut Criterion) {
-    let r = Reference::default().at(1.0);
+    let r = PaperReference::default().at(1.0);
     let m = Measurement { t: 1.0, q: r.q + Vector2::new(0.01, -0.02), qd: r.qd };
     let next = Measurement { t: 1.001, ..m };
     for kind in ControllerKind::ALL {
         let s = Scenario { controller: kind, ..Scenario::default() };
-        let mut ctl = build_controller(&s, Some(&net())).unwrap();
+        let mut ctl = build_controller::<2>(&s, Some(&net())).unwrap();
         c.bench_function(&format!("controller step ({})", kind.as_str()), |b| {
             b.iter(|| {
                 let out = ctl.control(black_box(&m), black_box(&r));
@@ -69,23 +74,22 @@ fn network(c: &mut Criterion) {
 }
 
 fn logging(c: &mut Criterion) {
-    let arm = arm();
     let dir = std::env::temp_dir().join("armlab-bench");
     std::fs::create_dir_all(&dir).unwrap();
     for log_every in [1usize, 20] {
         let s = Scenario { controller: ControllerKind::Annsmc, log_every, ..Scenario::default() };
-        let ctl = build_controller(&s, Some(&net())).unwrap();
-        let info = run_info(&s, &arm, ctl.as_ref());
+        let ctl = build_controller::<2>(&s, Some(&net())).unwrap();
+        let info = setup(&s).run_info(ctl.as_ref());
         let writer = LogWriter::create(&dir.join(format!("log{log_every}.mcap")), DEFAULT_T0_NS, true).unwrap();
         let mut logger = RunLogger::create(writer, info, s.dt).unwrap();
         // Realistic records: the steps of a real 1 s ANNSMC run (errors, torques, saturation
         // flags, disturbances, gaps), replayed in a cycle with a running step counter.
         let tape = {
             let short = Scenario { duration: 1.0, ..s.clone() };
-            let mut c = build_controller(&short, Some(&net())).unwrap();
-            run_arm(&short, &arm, c.as_mut(), &LogOptions::default()).unwrap().tape
+            let mut c = build_controller::<2>(&short, Some(&net())).unwrap();
+            setup(&short).run(c.as_mut(), &LogOptions::default()).unwrap().tape
         };
-        let records: Vec<StepRecord> = tape.records;
+        let records: Vec<StepRecord<2>> = tape.records;
         let mut k = 0usize;
         c.bench_function(&format!("logging per step (annsmc, log_every {log_every})"), |b| {
             b.iter(|| {
@@ -101,28 +105,29 @@ fn logging(c: &mut Criterion) {
 }
 
 fn closed_loop(c: &mut Criterion) {
-    let arm = arm();
     let dir = std::env::temp_dir().join("armlab-bench");
     std::fs::create_dir_all(&dir).unwrap();
     let mut g = c.benchmark_group("closed loop");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     let s = Scenario { controller: ControllerKind::Annsmc, duration: 2.0, ..Scenario::default() };
     g.throughput(Throughput::Elements(s.steps() as u64));
+    let short = setup(&s);
     for (name, log) in [("annsmc 2 s, no log", None), ("annsmc 2 s, MCAP log", Some(dir.join("loop.mcap")))] {
         g.bench_function(name, |b| {
             b.iter_batched(
-                || build_controller(&s, Some(&net())).unwrap(),
-                |mut ctl| run_arm(&s, &arm, ctl.as_mut(), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps,
+                || build_controller::<2>(&s, Some(&net())).unwrap(),
+                |mut ctl| short.run(ctl.as_mut(), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps,
                 BatchSize::LargeInput,
             )
         });
     }
     let paper = Scenario { controller: ControllerKind::Annsmc, ..Scenario::default() };
     g.throughput(Throughput::Elements(paper.steps() as u64));
+    let full = setup(&paper);
     g.bench_function("paper run 20 s end to end (annsmc, MCAP log)", |b| {
         b.iter_batched(
-            || build_controller(&paper, Some(&net())).unwrap(),
-            |mut ctl| run_arm(&paper, &arm, ctl.as_mut(), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps,
+            || build_controller::<2>(&paper, Some(&net())).unwrap(),
+            |mut ctl| full.run(ctl.as_mut(), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps,
             BatchSize::LargeInput,
         )
     });

@@ -24,10 +24,9 @@
 use armlab::compare::sig;
 use armlab::controller::nn::sigmoid;
 use armlab::plot::{write_figures, write_signal_figure, Trace};
-use armlab::run::{build_controller, run_arm, LogOptions};
+use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::train::train;
-use armlab::urdf::ArmDescription;
 use std::path::{Path, PathBuf};
 
 struct Case {
@@ -176,24 +175,25 @@ fn main() -> anyhow::Result<()> {
         let base = Scenario { urdf: case.urdf.into(), log_every: 10, seed: 1, ..Scenario::default() };
         if !weights.contains_key(case.urdf) {
             eprintln!("training on {}", case.urdf);
-            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network("trained")?);
+            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network::<2>("trained")?);
         }
         let mut s = Scenario { controller: case.controller, seed: case.seed, ..base };
         s.adaptive.eta2 = case.eta2;
         let mut stem = Path::new(case.urdf).file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let arm = match case.effort {
-            None => ArmDescription::from_file(&s.urdf)?,
-            Some(e) => {
-                let text = std::fs::read_to_string(case.urdf)?;
-                let lifted = text.replace("effort=\"100\"", &format!("effort=\"{e}\""));
-                anyhow::ensure!(lifted != text, "{}: no effort=\"100\" to lift", case.urdf);
-                stem += "-effort-lifted";
-                ArmDescription::from_urdf_str(&lifted, &stem)?
-            }
-        };
+        if let Some(e) = case.effort {
+            // The lifted arm is written beside the logs and run from there.
+            let text = std::fs::read_to_string(case.urdf)?;
+            let lifted = text.replace("effort=\"100\"", &format!("effort=\"{e}\""));
+            anyhow::ensure!(lifted != text, "{}: no effort=\"100\" to lift", case.urdf);
+            stem += "-effort-lifted";
+            s.urdf = out.join(format!("{stem}.urdf"));
+            std::fs::write(&s.urdf, lifted)?;
+        }
+        let setup = Setup::<2>::from_scenario(&s)?;
+        let arm = &setup.arm;
         let path = out.join(format!("{stem}-{}-eta2-{}-seed{}.mcap", case.controller.as_str(), case.eta2, case.seed));
-        let mut c = build_controller(&s, weights.get(case.urdf))?;
-        let report = run_arm(&s, &arm, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
+        let mut c = setup.controller(weights.get(case.urdf), &setup.untrained_network())?;
+        let report = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
         let f = analyse(&path)?;
         eprintln!("{}: {} (RMS late from the run {:?})", path.display(), report.status, report.metrics.rms_late);
         md += &format!(
@@ -206,7 +206,7 @@ fn main() -> anyhow::Result<()> {
             let mut tr = Trace::from_mcap(&path)?;
             tr.controller = format!("annsmc, eta2 = {}", case.eta2);
             traces.push(tr);
-            let mut nt = Trace { controller: format!("annsmc, eta2 = {}", case.eta2), ..Default::default() };
+            let mut nt = Trace::new(&format!("annsmc, eta2 = {}", case.eta2), 2);
             for p in &f.series {
                 nt.t.push(p[0]);
                 nt.q[0].push(p[1]);
