@@ -29,6 +29,8 @@ fn urdf(name: &str) -> PathBuf {
 fn allocations<const N: usize>(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: usize) -> (usize, usize) {
     let s = Scenario { controller: kind, plant: PlantKind::Analytic, urdf: urdf(file), nominal, seed: 1, ..Scenario::default() };
     let setup = Setup::<N>::from_scenario(&s).unwrap();
+    // The paper's closed form on its arm, the chain's recursive algorithms on the others.
+    assert_eq!(setup.nominal.paper_params().is_some(), setup.arm.is_paper_family(), "{file}");
     let mut plant = setup.plant().unwrap();
     assert_eq!(plant.name(), "analytic");
     let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
