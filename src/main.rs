@@ -101,6 +101,34 @@ enum Command {
     Bench(BenchArgs),
     /// Print the controlled chain of any URDF and its M(q), bias and G(q) at a state.
     Inspect(armlab::inspect::InspectArgs),
+    /// Write the Foxglove layout for an arm (a plot per joint; the paper's layout for two
+    /// joints), to import with Layouts -> Import from file.
+    Layout(LayoutArgs),
+}
+
+#[derive(Args, Debug)]
+struct LayoutArgs {
+    /// URDF of the arm.
+    #[arg(long)]
+    urdf: PathBuf,
+    /// The chain's tip link.
+    #[arg(long)]
+    tip: Option<String>,
+    /// Layout file to write.
+    #[arg(long, default_value = "armlab-layout.json")]
+    out: PathBuf,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
+fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
+    let arm = armlab::arm::Arm::load(&a.urdf, a.tip.as_deref(), &[])?;
+    armlab::log::check_output_path(&a.out, a.force)?;
+    let text = if arm.dof() == 2 { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true))? + "\n" };
+    std::fs::write(&a.out, text).with_context(|| format!("{}: writing the layout", a.out.display()))?;
+    println!("{}: layout for {} ({} joints); import it in Foxglove with Layouts -> Import from file", a.out.display(), a.urdf.display(), arm.dof());
+    Ok(true)
 }
 
 #[derive(Args, Debug)]
@@ -895,6 +923,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a),
         Some(Command::Bench(a)) => cmd_bench(a),
+        Some(Command::Layout(a)) => cmd_layout(a),
         Some(Command::Train(a)) => cmd_train(a),
         Some(Command::Compare(a)) => cmd_compare(a),
         Some(Command::Plot(a)) => cmd_plot(a),

@@ -3,6 +3,7 @@
 //! `live`); [`RunLogger`] is the observer that writes a run.
 
 pub mod events;
+pub mod layout;
 #[cfg(feature = "live")]
 pub mod live;
 mod mcap_file;

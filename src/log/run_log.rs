@@ -218,7 +218,9 @@ impl<const N: usize> RunLogger<N> {
         // Attachments at t0 (sim time 0); the file sink writes them and the metadata after the
         // last message.
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
-        file.attach("armlab-layout.json", "application/json", 0.0, LAYOUT_JSON.as_bytes())?;
+        // Two joints: the shipped file, byte for byte.
+        let layout = if N == 2 { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(N, info.has_nn)).unwrap_or_default() };
+        file.attach("armlab-layout.json", "application/json", 0.0, layout.as_bytes())?;
 
         let t0 = file.timestamp(0.0);
         file.write_bytes(description, 0.0, &scene::cdr_string(&info.viewer_urdf))?;
