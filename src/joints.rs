@@ -6,19 +6,27 @@
 use crate::error::{Error, Result};
 use nalgebra::SVector;
 
-/// One value for all joints (`5.0`) or one per joint (`[5.0, 4.0, ...]`).
+/// One value for all joints (`5.0`) or one per joint (`[5.0, 4.0, ...]`). A list of one value
+/// means the same as the number (every joint), and is written back as it was written.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PerJoint(Vec<f64>);
+pub struct PerJoint(Vec<f64>, Form);
+
+/// How the values were written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    Number,
+    List,
+}
 
 impl PerJoint {
     /// The same value on every joint.
     pub fn all(v: f64) -> Self {
-        PerJoint(vec![v])
+        PerJoint(vec![v], Form::Number)
     }
 
     /// One value per joint, in the chain's order.
     pub fn each(v: impl Into<Vec<f64>>) -> Self {
-        PerJoint(v.into())
+        PerJoint(v.into(), Form::List)
     }
 
     /// The values as written (one, or one per joint).
@@ -35,7 +43,7 @@ impl PerJoint {
     /// neither 1 nor `n`.
     pub fn for_joints(&self, n: usize, field: &str) -> Result<PerJoint> {
         match self.0.len() {
-            1 => Ok(PerJoint(vec![self.0[0]; n])),
+            1 => Ok(PerJoint(vec![self.0[0]; n], Form::List)),
             k if k == n => Ok(self.clone()),
             k => Err(Error::param(
                 field,
@@ -68,7 +76,10 @@ impl PerJoint {
 
 impl serde::Serialize for PerJoint {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        if self.0.len() == 1 { s.serialize_f64(self.0[0]) } else { self.0.serialize(s) }
+        match (self.1, self.0.as_slice()) {
+            (Form::Number, [v]) => s.serialize_f64(*v),
+            _ => self.0.serialize(s),
+        }
     }
 }
 
@@ -76,13 +87,13 @@ impl<'de> serde::Deserialize<'de> for PerJoint {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         #[derive(serde::Deserialize)]
         #[serde(untagged)]
-        enum Form {
+        enum Written {
             One(f64),
             Each(Vec<f64>),
         }
-        Ok(match Form::deserialize(d)? {
-            Form::One(v) => PerJoint(vec![v]),
-            Form::Each(v) => PerJoint(v),
+        Ok(match Written::deserialize(d)? {
+            Written::One(v) => PerJoint::all(v),
+            Written::Each(v) => PerJoint::each(v),
         })
     }
 }
@@ -107,6 +118,10 @@ mod tests {
         assert_eq!(each.values(), &[1.0, 2.5]);
         assert_eq!(serde_json::to_string(&one).unwrap(), "5.0");
         assert_eq!(serde_json::to_string(&each).unwrap(), "[1.0,2.5]");
+        // A list of one stays a list (it means every joint, as the number does).
+        let listed: PerJoint = serde_json::from_str("[3.0]").unwrap();
+        assert_eq!(serde_json::to_string(&listed).unwrap(), "[3.0]");
+        assert_eq!(listed.for_joints(2, "x").unwrap().values(), &[3.0, 3.0]);
         assert!(serde_json::from_str::<PerJoint>("\"x\"").is_err());
     }
 }

@@ -86,6 +86,11 @@ impl<const N: usize> Tape<N> {
 pub trait Observer<const N: usize> {
     /// Called once per step, after the step was taken; `controller` is shown read-only.
     fn on_step(&mut self, rec: &StepRecord<N>, controller: &dyn Controller<N>) -> Result<()>;
+    /// Whether step `step`'s record needs its measured model gap (`zeta_measured`, one more
+    /// evaluation of the nominal model); when neither this nor the tape needs it, it is zero.
+    fn wants_gap(&self, _step: usize) -> bool {
+        true
+    }
 }
 
 /// An observer that does nothing.
@@ -94,6 +99,10 @@ pub struct NoObserver;
 impl<const N: usize> Observer<N> for NoObserver {
     fn on_step(&mut self, _rec: &StepRecord<N>, _controller: &dyn Controller<N>) -> Result<()> {
         Ok(())
+    }
+
+    fn wants_gap(&self, _step: usize) -> bool {
+        false
     }
 }
 
@@ -200,7 +209,9 @@ pub fn simulate<const N: usize>(
         plant.step(&(tau + disturbance));
         let next = plant.state();
         let next_measured = measure(&next, t + dt);
-        rec.zeta_measured = nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
+        if cfg.record_tape || observer.wants_gap(step) {
+            rec.zeta_measured = nominal.measured_gap(&measured.q, &measured.qd, &tau, &next_measured.qd, dt);
+        }
         acc.push(rec.error().as_slice(), rec.tau.as_slice(), &rec.saturated);
         if cfg.record_tape {
             tape.records.push(rec);

@@ -584,8 +584,14 @@ fn every_shipped_arm_loads_with_its_published_numbers() {
         ("panda.urdf", None, 7, "panda_link8"),
         ("panda_payload.urdf", None, 7, "payload"),
         ("panda_hand.urdf", Some("panda_hand_tcp"), 7, "panda_hand_tcp"),
+        ("mesh_arm/urdf/mesh_arm.urdf", None, 3, "link3"),
     ];
-    let mut files: Vec<String> = std::fs::read_dir(arms_dir()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut files: Vec<String> = std::fs::read_dir(arms_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        // The mesh arm is a ROS package folder; its URDF is listed by its path inside it.
+        .map(|f| if f == "mesh_arm" { "mesh_arm/urdf/mesh_arm.urdf".to_string() } else { f })
+        .collect();
     files.sort();
     let mut listed: Vec<String> = expect.iter().map(|e| e.0.to_string()).collect();
     listed.sort();

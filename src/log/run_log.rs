@@ -362,6 +362,11 @@ fn projection_message(k: usize, c: Change, norms: Option<(f64, f64)>, at_end: bo
 }
 
 impl<const N: usize> Observer<N> for RunLogger<N> {
+    /// Only the logged samples carry the measured gap.
+    fn wants_gap(&self, step: usize) -> bool {
+        step.is_multiple_of(self.info.log_every)
+    }
+
     fn on_step(&mut self, r: &StepRecord<N>, controller: &dyn Controller<N>) -> Result<()> {
         use foxglove::messages::log::Level;
         let t = r.t;
