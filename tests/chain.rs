@@ -119,9 +119,6 @@ fn fixed_tool_link_equals_its_inertia_merged_by_hand() {
 
 // ---------------------------------------------------------------- tip selection and locks
 
-/// base -j1-> l1 -j2-> l2 -j3-> l3 (three movable joints to l3); l1 -j4-> side (two to side);
-/// a fixed sensor on the base (no movable joint).
-
 /// The two URDFs of [`fixed_tool_link_equals_its_inertia_merged_by_hand`], written to files.
 fn merge_pair() -> (PathBuf, PathBuf) {
     let tool = format!(
@@ -168,6 +165,8 @@ fn a_fixed_tool_link_and_its_hand_merge_give_the_same_run() {
     }
 }
 
+/// base -j1-> l1 -j2-> l2 -j3-> l3 (three movable joints to l3); l1 -j4-> side (two to side);
+/// a fixed sensor on the base (no movable joint).
 fn tree() -> String {
     let body = inertial(1.0, "0.2 0 0", "0 0 0", [0.01, 0.02, 0.03]);
     format!(

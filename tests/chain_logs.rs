@@ -45,7 +45,10 @@ fn log_of<const N: usize>(urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeM
 
 /// The URDF's joints as (name, type, parent, child, xyz, rpy, axis), read here with the URDF
 /// parser, not through armlab's chain.
-fn urdf_joints(path: &Path) -> Vec<(String, String, String, String, [f64; 3], [f64; 3], [f64; 3])> {
+/// One URDF joint: (name, type, parent, child, xyz, rpy, axis).
+type UrdfJoint = (String, String, String, String, [f64; 3], [f64; 3], [f64; 3]);
+
+fn urdf_joints(path: &Path) -> Vec<UrdfJoint> {
     let robot = rapier3d_urdf::urdf_rs::read_file(path).unwrap();
     robot
         .joints
@@ -87,7 +90,7 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
     let js_last = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
     let q: BTreeMap<&str, f64> = js_last.joints.iter().map(|j| (j.name.as_str(), j.position.unwrap())).collect();
     let by_child: BTreeMap<&str, &foxglove::messages::FrameTransform> = last_tf.transforms.iter().map(|t| (t.child_frame_id.as_str(), t)).collect();
-    let joint_of: BTreeMap<&str, &(String, String, String, String, [f64; 3], [f64; 3], [f64; 3])> = joints.iter().map(|j| (j.3.as_str(), j)).collect();
+    let joint_of: BTreeMap<&str, &UrdfJoint> = joints.iter().map(|j| (j.3.as_str(), j)).collect();
     let (mut from_tf, mut from_urdf) = (Isometry3::identity(), Isometry3::identity());
     let mut link = tip_link.to_string();
     while let Some(j) = joint_of.get(link.as_str()) {

@@ -40,7 +40,7 @@ impl<const N: usize> Input<N> {
     pub fn get(&self, i: usize) -> f64 {
         if i == 2 * N {
             1.0
-        } else if i % 2 == 0 {
+        } else if i.is_multiple_of(2) {
             self.q[i / 2]
         } else {
             self.qd[i / 2]
