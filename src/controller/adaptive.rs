@@ -299,4 +299,8 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
     fn nn_state(&self) -> Option<NnState> {
         Some(NnState::of(&self.net, Some((self.bounds, self.projecting))))
     }
+
+    fn projecting(&self) -> Option<(bool, bool)> {
+        Some(self.projecting)
+    }
 }

@@ -89,6 +89,12 @@ pub trait Controller<const N: usize> {
     fn nn_state(&self) -> Option<NnState> {
         None
     }
+    /// Whether the projection changed this step's update of (Wk, Wj), for adaptive
+    /// controllers: what the log checks every step (the whole [`NnState`] is taken only for
+    /// the logged samples and the events).
+    fn projecting(&self) -> Option<(bool, bool)> {
+        None
+    }
 }
 
 /// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot

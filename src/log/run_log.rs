@@ -389,16 +389,16 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
                 self.event(t, level, &msg)?;
             }
         }
-        let nn = if self.nn.is_some() { controller.nn_state() } else { None };
-        if let Some(state) = &nn {
-            for (k, now) in [state.wk_projecting, state.wj_projecting].into_iter().enumerate() {
+        if let Some((wk, wj)) = controller.projecting().filter(|_| self.nn.is_some()) {
+            for (k, now) in [wk, wj].into_iter().enumerate() {
                 if let Some(c) = self.projection[k].update(t, now) {
-                    let msg = projection_message(k, c, Some((state.wk_norm, state.wj_norm)), false);
+                    let norms = controller.nn_state().map(|s| (s.wk_norm, s.wj_norm));
+                    let msg = projection_message(k, c, norms, false);
                     self.event(t, Level::Info, &msg)?;
                 }
             }
-            self.projected.0 |= state.wk_projecting;
-            self.projected.1 |= state.wj_projecting;
+            self.projected.0 |= wk;
+            self.projected.1 |= wj;
         }
 
         let log_every = self.info.log_every;
@@ -461,7 +461,8 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        if let (Some(ch), Some(mut state), true) = (self.nn, nn, every(NN_EVERY)) {
+        let nn = if self.nn.is_some() && every(NN_EVERY) { controller.nn_state() } else { None };
+        if let (Some(ch), Some(mut state)) = (self.nn, nn) {
             state.wk_projecting = self.projected.0;
             state.wj_projecting = self.projected.1;
             self.projected = (false, false);
