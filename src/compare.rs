@@ -564,7 +564,7 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     md += "# armlab comparison\n\n";
     md += &format!("Command: `{command}`  \narmlab {}; URDF `{}` (sha256 `{}`); plant {}; {} s at dt = {} s; disturbance uniform ±{} N m; seeds {:?}.  \n",
         r.armlab_version, s.urdf.display(), &r.urdf_sha256[..12], s.plant.as_str(), s.duration, s.dt,
-        s.disturbance.as_ref().map_or("?".into(), |d| d.values().iter().map(|v| sig(*v)).collect::<Vec<_>>().join(" / ")), r.seeds);
+        s.disturbance.as_ref().map_or("?".into(), |d| d.values().iter().map(|v| if *v == v.round() { format!("{v}") } else { sig(*v) }).collect::<Vec<_>>().join(" / ")), r.seeds);
     md += &format!("Weights: `{}` (sha256 `{}`), {} on {} episodes (seeds {:?}), loss per episode {:?}.  \nWall time: {:.2} s ({:.2} s training, while the controllers without a network ran).\n\n",
         r.weights.path, &r.weights.sha256[..12], if r.weights.trained_here { "trained here" } else { "loaded" },
         r.weights.file.provenance.training.episodes, r.weights.file.provenance.episode_seeds,
