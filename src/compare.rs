@@ -577,7 +577,7 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
         md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
     }
-    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
+    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2 / ...). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
     md += "## 1. The paper's controllers, next to its Table 1\n\n";
     // The paper's Table 1 columns only beside the paper's own arm and model.
     let paper_arm = matches!(s.nominal, crate::scenario::NominalSpec::Params(_));

@@ -125,7 +125,7 @@ struct LayoutArgs {
 fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
     let arm = armlab::arm::Arm::load(&a.urdf, a.tip.as_deref(), &[])?;
     armlab::log::check_output_path(&a.out, a.force)?;
-    let text = if arm.dof() == 2 { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true))? + "\n" };
+    let text = if arm.is_paper_family() { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true, false))? + "\n" };
     std::fs::write(&a.out, text).with_context(|| format!("{}: writing the layout", a.out.display()))?;
     println!("{}: layout for {} ({} joints); import it in Foxglove with Layouts -> Import from file", a.out.display(), a.urdf.display(), arm.dof());
     Ok(true)
@@ -560,10 +560,10 @@ impl ScenarioArgs {
                 sines.amplitude = Some(per_joint("ref-amplitude", v)?);
             }
             if let Some(v) = &self.ref_omega {
-                sines.omega = per_joint("ref-omega", v)?;
+                sines.omega = Some(per_joint("ref-omega", v)?);
             }
             if let Some(v) = &self.ref_phase {
-                sines.phase = per_joint("ref-phase", v)?;
+                sines.phase = Some(per_joint("ref-phase", v)?);
             }
             s.reference = Some(Reference::Sines(sines));
         }

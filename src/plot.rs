@@ -295,15 +295,17 @@ pub fn write_figures(traces: &[Trace], dir: &Path) -> Result<Vec<PathBuf>> {
     if !dir.is_dir() {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating plot directory", e))?;
     }
+    let joints = traces.iter().map(|t| t.joints()).max().unwrap_or(2);
     let figs = [
-        Figure { name: "positions", title: "Angle response vs reference (paper Figs. 2-3)", unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true, panels: None, single: false },
-        Figure { name: "torques", title: "Control torque (paper Figs. 4-5)", unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false, panels: None, single: false },
-        Figure { name: "errors", title: "Tracking error e = q - q_ref (paper Figs. 8-9)", unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false, panels: None, single: false },
+        Figure { name: "positions", title: if joints == 2 { "Angle response vs reference (paper Figs. 2-3)" } else { "Joint position vs reference" }, unit: "q (rad)", signal: |t, j| &t.q[j], with_reference: true, panels: None, single: false },
+        Figure { name: "torques", title: if joints == 2 { "Control torque (paper Figs. 4-5)" } else { "Control torque" }, unit: "tau (N m)", signal: |t, j| &t.tau[j], with_reference: false, panels: None, single: false },
+        Figure { name: "errors", title: if joints == 2 { "Tracking error e = q - q_ref (paper Figs. 8-9)" } else { "Tracking error e = q - q_ref" }, unit: "e (rad)", signal: |t, j| &t.e[j], with_reference: false, panels: None, single: false },
         Figure { name: "zeta", title: "Network estimate zeta_hat vs measured gap zeta", unit: "zeta (rad/s^2)", signal: |t, j| &t.zeta_hat[j], with_reference: false, panels: None, single: false },
         Figure { name: "tip_error", title: "Tip Cartesian tracking error |p(q) - p(q_ref)|", unit: "m", signal: |t, _| &t.tip_error, with_reference: false, panels: None, single: true },
     ];
-    let joints = traces.iter().map(|t| t.joints()).max().unwrap_or(2);
+
     let zeta = zeta_traces(traces);
+
     // The figures are independent: drawn in parallel, listed in this order.
     use rayon::prelude::*;
     let written: Vec<Vec<PathBuf>> = figs

@@ -60,9 +60,9 @@ impl PaperReference {
     }
 }
 
-/// Per-joint sines `c_i + a_i sin(w_i t + phi_i)`. Absent centres and amplitudes take the arm's
-/// defaults ([`Sines::defaults_for`]).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+/// Per-joint sines `c_i + a_i sin(w_i t + phi_i)`. Absent values take the arm's defaults
+/// ([`Sines::defaults_for`]; on the paper's family its reference's, [`Sines::paper`]).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sines {
     /// Centres `c_i` (rad or m).
@@ -72,16 +72,15 @@ pub struct Sines {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<PerJoint>,
     /// Angular frequencies `w_i` (rad/s); default 0.5, the paper's.
-    pub omega: PerJoint,
-    /// Phases `phi_i` (rad); default 0.
-    pub phase: PerJoint,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega: Option<PerJoint>,
+    /// Phases `phi_i` (rad); default 0 (the paper's family: -pi/2 and 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phase: Option<PerJoint>,
 }
 
-impl Default for Sines {
-    fn default() -> Self {
-        Sines { center: None, amplitude: None, omega: PerJoint::all(0.5), phase: PerJoint::all(0.0) }
-    }
-}
+/// The default angular frequency of a joint's sine (rad/s), the paper's.
+pub const DEFAULT_OMEGA: f64 = 0.5;
 
 /// The default amplitude cap of a revolute or continuous joint (rad).
 pub const DEFAULT_AMPLITUDE_RAD: f64 = 0.5;
@@ -106,9 +105,26 @@ impl Sines {
         Sines {
             center: Some(PerJoint::each([PI / 2.0, 0.0])),
             amplitude: Some(PerJoint::all(PI / 3.0)),
-            omega: PerJoint::all(0.5),
-            phase: PerJoint::each([-PI / 2.0, 0.0]),
+            omega: Some(PerJoint::all(DEFAULT_OMEGA)),
+            phase: Some(PerJoint::each([-PI / 2.0, 0.0])),
         }
+    }
+
+    /// These values, with each absent one taken from `base`.
+    pub fn or(&self, base: &Sines) -> Sines {
+        Sines {
+            center: self.center.clone().or_else(|| base.center.clone()),
+            amplitude: self.amplitude.clone().or_else(|| base.amplitude.clone()),
+            omega: self.omega.clone().or_else(|| base.omega.clone()),
+            phase: self.phase.clone().or_else(|| base.phase.clone()),
+        }
+    }
+
+    /// Whether only scalar amplitude and frequency are given: on the paper's family that is the
+    /// paper's own form with them overridden ([`PaperReference`]).
+    pub fn is_paper_form(&self) -> bool {
+        let scalar = |v: &Option<PerJoint>| v.as_ref().is_none_or(|p| p.values().len() == 1);
+        self.center.is_none() && self.phase.is_none() && scalar(&self.amplitude) && scalar(&self.omega)
     }
 
     /// Fills absent centres and amplitudes for an arm: the centre of each joint's range (0 for a
@@ -129,7 +145,12 @@ impl Sines {
                     .collect::<Vec<_>>(),
             )
         });
-        Sines { center: Some(center), amplitude: Some(amplitude), ..self.clone() }
+        Sines {
+            center: Some(center),
+            amplitude: Some(amplitude),
+            omega: Some(self.omega.clone().unwrap_or(PerJoint::all(DEFAULT_OMEGA))),
+            phase: Some(self.phase.clone().unwrap_or(PerJoint::all(0.0))),
+        }
     }
 
     /// Checks that every given value is finite.
@@ -141,17 +162,57 @@ impl Sines {
         if let Some(a) = &self.amplitude {
             a.check("reference.amplitude", finite, "must be finite")?;
         }
-        self.omega.check("reference.omega", finite, "must be finite")?;
-        self.phase.check("reference.phase", finite, "must be finite")
+        if let Some(w) = &self.omega {
+            w.check("reference.omega", finite, "must be finite")?;
+        }
+        if let Some(p) = &self.phase {
+            p.check("reference.phase", finite, "must be finite")?;
+        }
+        Ok(())
     }
 }
 
-/// A scenario's reference as written: the paper's form, or per-joint sines.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+/// A scenario's reference as written: the paper's form (`offset1`, `amplitude`, `omega`: it has
+/// an `offset1`), or per-joint sines (`center`, `amplitude`, `omega`, `phase`: anything else).
+/// A table with only `amplitude` or `omega` is sines; on the paper's family, scalar sines with
+/// no centre or phase are read as the paper's form (see [`Sines::is_paper_form`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub enum Reference {
     Paper(PaperReference),
     Sines(Sines),
+}
+
+impl<'de> serde::Deserialize<'de> for Reference {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Written {
+            offset1: Option<f64>,
+            center: Option<PerJoint>,
+            amplitude: Option<PerJoint>,
+            omega: Option<PerJoint>,
+            phase: Option<PerJoint>,
+        }
+        let w = Written::deserialize(d)?;
+        match w.offset1 {
+            Some(offset1) => {
+                let one = |v: Option<PerJoint>, name: &str, default: f64| -> std::result::Result<f64, D::Error> {
+                    match v {
+                        None => Ok(default),
+                        Some(p) if p.values().len() == 1 => Ok(p.values()[0]),
+                        Some(_) => Err(serde::de::Error::custom(format!("reference: the paper's form (offset1) takes one {name} for both joints"))),
+                    }
+                };
+                if w.center.is_some() || w.phase.is_some() {
+                    return Err(serde::de::Error::custom("reference: offset1 (the paper's form) and center/phase (per-joint sines) do not mix"));
+                }
+                let p = PaperReference::default();
+                Ok(Reference::Paper(PaperReference { offset1, amplitude: one(w.amplitude, "amplitude", p.amplitude)?, omega: one(w.omega, "omega", p.omega)? }))
+            }
+            None => Ok(Reference::Sines(Sines { center: w.center, amplitude: w.amplitude, omega: w.omega, phase: w.phase })),
+        }
+    }
 }
 
 impl Reference {
@@ -186,8 +247,8 @@ impl Reference {
                 Ok(Trajectory::Sines {
                     c: need(&s.center, "reference.center")?,
                     a: need(&s.amplitude, "reference.amplitude")?,
-                    w: s.omega.vector::<N>("reference.omega")?,
-                    phi: s.phase.vector::<N>("reference.phase")?,
+                    w: s.omega.as_ref().unwrap_or(&PerJoint::all(DEFAULT_OMEGA)).vector::<N>("reference.omega")?,
+                    phi: s.phase.as_ref().unwrap_or(&PerJoint::all(0.0)).vector::<N>("reference.phase")?,
                 })
             }
         }
@@ -260,6 +321,21 @@ mod tests {
             let t = k as f64 * 0.1;
             let (a, b) = (paper.at(t), sines.at(t));
             assert!((a.q - b.q).abs().max() < 1e-12 && (a.qd - b.qd).abs().max() < 1e-12 && (a.qdd - b.qdd).abs().max() < 1e-12, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn a_table_is_read_as_the_form_its_keys_say() {
+        let r: Reference = toml::from_str("amplitude = 0.3").unwrap();
+        assert_eq!(r, Reference::Sines(Sines { amplitude: Some(PerJoint::all(0.3)), ..Sines::default() }));
+        let r: Reference = toml::from_str("offset1 = 1.0\nomega = 0.7").unwrap();
+        assert_eq!(r, Reference::Paper(PaperReference { offset1: 1.0, omega: 0.7, ..PaperReference::default() }));
+        assert!(toml::from_str::<Reference>("offset1 = 1.0\nphase = 0.1").is_err());
+        assert!(toml::from_str::<Reference>("offset1 = 1.0\namplitude = [0.1, 0.2]").is_err());
+        assert!(toml::from_str::<Reference>("amplitud = 0.3").is_err());
+        // The written form round-trips.
+        for r in [Reference::Paper(PaperReference::default()), Reference::Sines(Sines::paper())] {
+            assert_eq!(serde_json::from_str::<Reference>(&serde_json::to_string(&r).unwrap()).unwrap(), r);
         }
     }
 

@@ -198,18 +198,19 @@ impl<const N: usize> Setup<N> {
             NominalSpec::Auto => unreachable_auto()?,
         };
 
-        // The reference, with the arm's defaults.
+        // The reference, with the arm's defaults: on the paper's family its own (scalar
+        // amplitude and frequency alone keep the paper's form), on any other arm per-joint
+        // sines inside the limits.
         let reference = match &s.reference {
             None if arm.is_paper_family() => Reference::Paper(PaperReference::default()),
             None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
-            Some(Reference::Sines(sines)) => {
-                let base = if arm.is_paper_family() { Sines::paper() } else { Sines::default().defaults_for(&arm.joint_ranges()) };
-                Reference::Sines(Sines {
-                    center: sines.center.clone().or(base.center),
-                    amplitude: sines.amplitude.clone().or(base.amplitude),
-                    ..sines.clone()
-                })
+            Some(Reference::Sines(sines)) if arm.is_paper_family() && sines.is_paper_form() => {
+                let p = PaperReference::default();
+                let one = |v: &Option<PerJoint>, d: f64| v.as_ref().map_or(d, |x| x.get(0));
+                Reference::Paper(PaperReference { amplitude: one(&sines.amplitude, p.amplitude), omega: one(&sines.omega, p.omega), ..p })
             }
+            Some(Reference::Sines(sines)) if arm.is_paper_family() => Reference::Sines(sines.or(&Sines::paper())),
+            Some(Reference::Sines(sines)) => Reference::Sines(sines.or(&Sines::default()).defaults_for(&arm.joint_ranges())),
             Some(other) => other.clone(),
         };
         let trajectory = reference.trajectory::<N>()?;
@@ -218,11 +219,12 @@ impl<const N: usize> Setup<N> {
         if let Reference::Sines(sn) = &reference {
             // Record every per-joint value explicitly.
             let full = |v: &PerJoint, f: &str| v.for_joints(N, f);
+            let get = |v: &Option<PerJoint>, d: f64| v.clone().unwrap_or(PerJoint::all(d));
             r.reference = Some(Reference::Sines(Sines {
-                center: Some(full(sn.center.as_ref().unwrap_or(&PerJoint::all(0.0)), "reference.center")?),
-                amplitude: Some(full(sn.amplitude.as_ref().unwrap_or(&PerJoint::all(0.0)), "reference.amplitude")?),
-                omega: full(&sn.omega, "reference.omega")?,
-                phase: full(&sn.phase, "reference.phase")?,
+                center: Some(full(&get(&sn.center, 0.0), "reference.center")?),
+                amplitude: Some(full(&get(&sn.amplitude, 0.0), "reference.amplitude")?),
+                omega: Some(full(&get(&sn.omega, crate::reference::DEFAULT_OMEGA), "reference.omega")?),
+                phase: Some(full(&get(&sn.phase, 0.0), "reference.phase")?),
             }));
         } else {
             r.reference = Some(reference.clone());
@@ -390,6 +392,7 @@ impl<const N: usize> Setup<N> {
         let s = &self.scenario;
         RunInfo {
             meshes: Vec::new(),
+            paper_family: self.arm.is_paper_family(),
             viewer_urdf: self.viewer_urdf(),
             controller: controller.name().to_string(),
             joint_names: self.arm.joint_names(),

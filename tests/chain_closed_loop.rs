@@ -11,7 +11,8 @@
 //!   meets it.
 //!
 //! Measured on this revision (seed 1, max |e| last 5 s, worst joint): SMC three_link 0.48 rad
-//! (joint 3, see below), ur5 0.006, panda 0.035; ANNSMC three_link 0.006, ur5 0.0065, panda
+//! (joint 3, see below), ur5 0.006, panda 0.035, the Panda with its hand 0.103 (joint 3, see
+//! below); ANNSMC three_link 0.006, ur5 0.0065, panda
 //! 0.032; with unknown payloads SMC 1.44 / 1.87 / 2.03 rad, ANNSMC 0.004 / 0.043 / 0.004.
 
 use armlab::plant::PlantKind;
@@ -63,6 +64,14 @@ fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_ur5() {
 }
 
 #[test]
+fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_on_the_payload_arms() {
+    // Measured 1.18%, 0.91% and 1.61% (BENCHMARKS.md).
+    parity::<3>(scenario("three_link_payload", ControllerKind::Smc));
+    parity::<6>(scenario("ur5_payload", ControllerKind::Smc));
+    parity::<7>(scenario("panda_payload", ControllerKind::Smc));
+}
+
+#[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_panda_and_its_welded_hand() {
     parity::<7>(scenario("panda", ControllerKind::Smc));
     // The gripper's fingers are welded at 0 (payload) in the engine as in the model.
@@ -101,8 +110,20 @@ fn ur5_tracking_bounds() {
 
 #[test]
 fn panda_tracking_bounds() {
-    bounds(&run::<7>(&scenario("panda", ControllerKind::Smc)), "panda smc", &[]);
-    bounds(&run::<7>(&scenario("panda", ControllerKind::Annsmc)), "panda annsmc", &[]);
+    let smc = run::<7>(&scenario("panda", ControllerKind::Smc));
+    let annsmc = run::<7>(&scenario("panda", ControllerKind::Annsmc));
+    bounds(&smc, "panda smc", &[]);
+    bounds(&annsmc, "panda annsmc", &[]);
+    // The bounds alone do not tell the two apart here; the adaptation does its work: ANNSMC's
+    // summed ISE is below half of SMC's (seeds 1-3: 0.00586 against 0.0230).
+    let (a, s): (f64, f64) = (annsmc.ise.iter().sum(), smc.ise.iter().sum());
+    assert!(a < 0.5 * s, "panda: ISE annsmc {a:.4e}, smc {s:.4e}");
+    let hand = Scenario { tip: Some("panda_hand_tcp".into()), ..scenario("panda_hand", ControllerKind::Smc) };
+    // With the hand, SMC misses the bound on joint 3 (measured |e| 0.103 rad over the last 5 s):
+    // the hand's inertia, far out, enlarges the default disturbance (M_ii(c) x 1 rad/s^2) and
+    // couples it onto joint 3 through M^-1 beyond what k = 1.5 rad/s^2 rejects; ANNSMC meets it.
+    bounds(&run::<7>(&hand), "panda_hand smc", &[2]);
+    bounds(&run::<7>(&Scenario { controller: ControllerKind::Annsmc, ..hand }), "panda_hand annsmc", &[]);
 }
 
 fn payload(name: &str, c: ControllerKind) -> Scenario {

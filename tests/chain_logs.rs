@@ -27,10 +27,21 @@ fn tmp(name: &str) -> PathBuf {
     d.join(name)
 }
 
-/// Writes a 2 s SMC run of `urdf` (with `tip`) and returns the log's messages by topic, and the
-/// run's report.
+/// Writes a 2 s SMC run of `urdf` (with `tip` and `locks`) and returns the log's messages by
+/// topic, and the run's report.
 fn log_of<const N: usize>(urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
-    let s = Scenario { urdf: urdf.to_path_buf(), tip: tip.map(String::from), controller: ControllerKind::Smc, duration: 2.0, ..Scenario::default() };
+    log_locked::<N>(urdf, tip, &[], name)
+}
+
+fn log_locked<const N: usize>(urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+    let s = Scenario {
+        urdf: urdf.to_path_buf(),
+        tip: tip.map(String::from),
+        locks: locks.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+        controller: ControllerKind::Smc,
+        duration: 2.0,
+        ..Scenario::default()
+    };
     let setup = Setup::<N>::from_scenario(&s).unwrap();
     let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
     let path = tmp(&format!("{name}.mcap"));
@@ -63,10 +74,51 @@ fn iso(t: &foxglove::messages::FrameTransform) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::new(p.x, p.y, p.z), UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z)))
 }
 
+/// The transform of URDF joint `j` at value `v`, composed here from the URDF's numbers: origin
+/// T(xyz) R(rpy), then R(axis, v) or T(axis v) for a unit `axis`.
+fn joint_iso(j: &UrdfJoint, v: f64) -> Isometry3<f64> {
+    let [r, p, y] = j.5;
+    let origin = Isometry3::from_parts(Translation3::new(j.4[0], j.4[1], j.4[2]), UnitQuaternion::from_euler_angles(r, p, y));
+    let axis = Vector3::new(j.6[0], j.6[1], j.6[2]);
+    let motion = match j.1.as_str() {
+        "Revolute" | "Continuous" => Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_scaled_axis(axis.normalize() * v)),
+        "Prismatic" => Isometry3::from_parts(Translation3::from(axis.normalize() * v), UnitQuaternion::identity()),
+        _ => Isometry3::identity(),
+    };
+    origin * motion
+}
+
+/// Every `/tf` transform of the last sample equals the URDF joint's own transform at the logged
+/// position (chain joints), the lock value (`locks`) or 0, rotation and translation, and each
+/// rotation is a unit quaternion.
+fn check_every_transform(rel: &str, by_topic: &BTreeMap<String, Vec<mcap::Message<'static>>>, joints: &[UrdfJoint], locks: &[(&str, f64)]) {
+    let js = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
+    let mut value: BTreeMap<&str, f64> = js.joints.iter().map(|j| (j.name.as_str(), j.position.unwrap())).collect();
+    value.extend(locks.iter().map(|(n, v)| (*n, *v)));
+    let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
+    for t in &tf.transforms {
+        let q = t.rotation.as_ref().unwrap();
+        assert!(((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt() - 1.0).abs() < 1e-12, "{rel}: {} not a unit quaternion", t.child_frame_id);
+        let j = joints.iter().find(|j| j.3 == t.child_frame_id).unwrap();
+        let want = joint_iso(j, value.get(j.0.as_str()).copied().unwrap_or(0.0));
+        let got = iso(t);
+        assert!((got.translation.vector - want.translation.vector).norm() < 1e-12, "{rel}: {} translation {:?} vs {:?}", j.0, got.translation, want.translation);
+        assert!(got.rotation.angle_to(&want.rotation) < 1e-12, "{rel}: {} rotation differs by {}", j.0, got.rotation.angle_to(&want.rotation));
+    }
+}
+
 /// Everything a viewer needs of an n-joint arm's log.
 fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
     let urdf = arm(rel);
     let (by_topic, report) = log_of::<N>(&urdf, tip, &rel.replace('/', "_"));
+    check_every_transform(rel, &by_topic, &urdf_joints(&urdf), &[]);
+    // One clock: log time = publish time = the message's own stamp, for the joint states.
+    for m in &by_topic["/joint_states"] {
+        let js = JointStates::decode(&m.data[..]).unwrap();
+        let ts = js.timestamp.unwrap();
+        assert_eq!(m.log_time, m.publish_time);
+        assert_eq!(m.log_time, ts.sec() as u64 * 1_000_000_000 + ts.nsec() as u64, "{rel}");
+    }
     for t in ["/joint_states", "/tf", "/tf_static", "/controller/state", "/metrics", "/reference", "/reference_path", "/robot_description", "/log"] {
         assert!(by_topic.contains_key(t), "{rel}: no {t}");
     }
@@ -95,16 +147,7 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
     let mut link = tip_link.to_string();
     while let Some(j) = joint_of.get(link.as_str()) {
         from_tf = iso(by_child[link.as_str()]) * from_tf;
-        let [r, p, y] = j.5;
-        let origin = Isometry3::from_parts(Translation3::new(j.4[0], j.4[1], j.4[2]), UnitQuaternion::from_euler_angles(r, p, y));
-        let v = q.get(j.0.as_str()).copied().unwrap_or(0.0);
-        let axis = Vector3::new(j.6[0], j.6[1], j.6[2]);
-        let motion = match j.1.as_str() {
-            "Revolute" | "Continuous" => Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_scaled_axis(axis.normalize() * v)),
-            "Prismatic" => Isometry3::from_parts(Translation3::from(axis.normalize() * v), UnitQuaternion::identity()),
-            _ => Isometry3::identity(),
-        };
-        from_urdf = origin * motion * from_urdf;
+        from_urdf = joint_iso(j, q.get(j.0.as_str()).copied().unwrap_or(0.0)) * from_urdf;
         link = j.2.clone();
     }
     let d = (from_tf.translation.vector - from_urdf.translation.vector).norm();
@@ -136,18 +179,79 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
 }
 
 #[test]
-fn a_three_link_log_has_what_a_viewer_needs() {
+fn the_three_link_logs_have_what_a_viewer_needs() {
     check_arm::<3>("three_link.urdf", None, "link3");
+    check_arm::<3>("three_link_payload.urdf", None, "payload");
+    check_arm::<3>("mesh_arm/urdf/mesh_arm.urdf", None, "link3");
 }
 
 #[test]
-fn a_ur5_log_has_what_a_viewer_needs() {
+fn the_ur5_logs_have_what_a_viewer_needs() {
     check_arm::<6>("ur5.urdf", None, "tool0");
+    check_arm::<6>("ur5_payload.urdf", None, "payload");
 }
 
 #[test]
-fn a_panda_log_with_its_welded_hand_has_what_a_viewer_needs() {
+fn the_panda_logs_with_and_without_the_welded_hand_have_what_a_viewer_needs() {
+    check_arm::<7>("panda.urdf", None, "panda_link8");
+    check_arm::<7>("panda_payload.urdf", None, "payload");
     check_arm::<7>("panda_hand.urdf", Some("panda_hand_tcp"), "panda_hand_tcp");
+}
+
+#[test]
+fn locked_fingers_are_drawn_at_their_lock_value() {
+    // The fingers are prismatic joints off the chain, welded at 0.03 m: their /tf must move them
+    // by 0.03 m along their axes (0 at the default lock would fail here).
+    let urdf = arm("panda_hand.urdf");
+    let locks = [("panda_finger_joint1", 0.03), ("panda_finger_joint2", 0.03)];
+    let (by_topic, report) = log_locked::<7>(&urdf, Some("panda_hand_tcp"), &locks, "panda_hand_locked");
+    assert!(report.ok());
+    check_every_transform("panda_hand (locked)", &by_topic, &urdf_joints(&urdf), &locks);
+    let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
+    let left = tf.transforms.iter().find(|t| t.child_frame_id == "panda_leftfinger").unwrap();
+    let p = left.translation.as_ref().unwrap();
+    assert!((p.y - 0.03).abs() < 1e-12, "left finger at y = {}", p.y);
+}
+
+#[test]
+fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
+    // A cart (prismatic along x) carrying a pendulum (revolute about y), written here.
+    let dir = tmp("cart");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("cart_pole.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="cart_pole">
+  <link name="rail"/>
+  <link name="cart"><inertial><mass value="2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="pole"><inertial><origin xyz="0 0 -0.25"/><mass value="0.5"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/></inertial></link>
+  <joint name="slide" type="prismatic"><parent link="rail"/><child link="cart"/><origin xyz="0 0 1" rpy="0 0 0.3"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="50" velocity="5"/></joint>
+  <joint name="swing" type="revolute"><parent link="cart"/><child link="pole"/><origin xyz="0.1 0 0"/><axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" effort="20" velocity="10"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (by_topic, report) = log_of::<2>(&urdf, None, "cart_pole");
+    assert!(report.ok(), "{:?}", report.failure);
+    check_every_transform("cart_pole", &by_topic, &urdf_joints(&urdf), &[]);
+    let js = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
+    let x = js.joints[0].position.unwrap();
+    assert!(x.abs() > 1e-3, "the cart moved: {x}");
+    let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
+    let cart = tf.transforms.iter().find(|t| t.child_frame_id == "cart").unwrap().translation.clone().unwrap();
+    // Along the rail's x turned by yaw 0.3, 1 m up.
+    assert!((cart.x - x * 0.3f64.cos()).abs() < 1e-12 && (cart.y - x * 0.3f64.sin()).abs() < 1e-12 && (cart.z - 1.0).abs() < 1e-12, "{cart:?} for x = {x}");
+}
+
+#[test]
+fn an_n_joint_log_attaches_its_own_layout() {
+    let (_, _) = log_of::<3>(&arm("three_link.urdf"), None, "layout_three");
+    let bytes = std::fs::read(tmp("layout_three.mcap")).unwrap();
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    let index = summary.attachment_indexes.iter().find(|a| a.name == "armlab-layout.json").unwrap();
+    let att = mcap::read::attachment(&bytes, index).unwrap();
+    let layout: serde_json::Value = serde_json::from_slice(&att.data).unwrap();
+    assert_eq!(layout["configById"]["Plot!q3"]["paths"][0]["value"], "/controller/state.joint3.q");
+    assert_eq!(layout["configById"]["Plot!tip"]["paths"][0]["value"], "/controller/state.tip_error");
 }
 
 /// Triangles in a source mesh file, counted here from the file format: OBJ `f` lines (each a
@@ -180,8 +284,32 @@ fn a_mesh_arms_log_carries_every_mesh_once_and_the_viewer_urdf_needs_no_file() {
         want.insert(link.to_string(), source_triangles(&dir.join(file)));
     }
     let mut got: BTreeMap<String, usize> = BTreeMap::new();
+    // The visual origins of the URDF (base.obj sits 0.6 m up) and the meshes' extents (the
+    // boxes made for the package; link3's scaled 1.5 in y and z).
+    let origin_z: BTreeMap<&str, f64> = [("base_link", 0.6), ("link1", 0.0), ("link2", 0.0), ("link3", 0.0)].into();
+    let extent: BTreeMap<&str, [f64; 3]> =
+        [("base_link", [0.15, 0.15, 1.2]), ("link1", [0.5, 0.05, 0.05]), ("link2", [0.4, 0.045, 0.045]), ("link3", [0.3, 0.06, 0.06])].into();
     for e in &scene.entities {
         assert!(e.frame_locked && e.lifetime.is_none(), "{}: must follow its frame and never expire", e.id);
+        let pose = e.models[0].pose.as_ref().unwrap().position.as_ref().unwrap();
+        assert!((pose.z - origin_z[e.frame_id.as_str()]).abs() < 1e-12 && pose.x.abs() < 1e-12, "{}: pose {pose:?}", e.id);
+        // The bounding box of the embedded STL's vertices.
+        let d = &e.models[0].data;
+        let n = u32::from_le_bytes(d[80..84].try_into().unwrap()) as usize;
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for t in 0..n {
+            for v in 0..3 {
+                for (k, (l, h)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+                    let at = 84 + 50 * t + 12 + 12 * v + 4 * k;
+                    let c = f32::from_le_bytes(d[at..at + 4].try_into().unwrap()) as f64;
+                    *l = l.min(c);
+                    *h = h.max(c);
+                }
+            }
+        }
+        for k in 0..3 {
+            assert!((hi[k] - lo[k] - extent[e.frame_id.as_str()][k]).abs() < 1e-6, "{}: extent {k} is {}", e.id, hi[k] - lo[k]);
+        }
         assert_eq!(e.models.len(), 1);
         let m = &e.models[0];
         assert_eq!(m.media_type, "model/stl");

@@ -51,10 +51,10 @@ fn a_nominal_urdf_whose_chain_differs_names_both_files() {
     let s = Scenario { nominal: NominalSpec::Path(arm("ur5")), ..three_link() };
     let e = error(&s);
     assert!(e.contains("ur5.urdf") && e.contains("three_link.urdf") && e.contains("6 actuated joint(s)"), "{e}");
-    // Same count, other names: the two-link paper arm against a 2-DoF chain of other names is
-    // refused as well (the names are part of the chain).
+    // The other way round: the two-link paper arm against three_link's chain (3 joints).
     let two = Scenario { urdf: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")), nominal: NominalSpec::Path(arm("three_link")), ..Scenario::default() };
-    assert!(Setup::<2>::from_scenario(&two).is_err());
+    let e = Setup::<2>::from_scenario(&two).unwrap_err().to_string();
+    assert!(e.contains("three_link.urdf") && e.contains("3 actuated joint(s)") && e.contains("has 2"), "{e}");
 }
 
 #[test]

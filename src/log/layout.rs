@@ -1,16 +1,18 @@
 //! The Foxglove layout of a run (LOGGING.md), attached to its log: the shipped
-//! `foxglove/armlab-layout.json` for two joints (the paper's arm), and for any other count a
+//! `foxglove/armlab-layout.json` for the paper's two-link family, and for any other arm a
 //! layout built from the same panels: the 3D arm (its meshes from `/robot_meshes` too) and the
 //! event log on the left; on the right one plot per joint of q against q_ref, in two columns so
-//! that seven stay readable, then the tracking errors, the torques, the tip's Cartesian error,
-//! the running ISE (and the network's weight norms for a neural controller).
+//! that seven stay readable, then the tracking errors, the sliding variables, the torques, the
+//! network's estimates, the tip's Cartesian error, the running ISE (and the network's weight
+//! norms for a neural controller).
 
 use serde_json::{json, Value};
 
-/// The layout for an arm of `joints` joints (`nn`: the controller has a network).
-pub fn layout(joints: usize, nn: bool) -> Value {
+/// The layout for an arm of `joints` joints (`nn`: the controller has a network; `paper`: the
+/// arm is of the paper's family, whose layout is the shipped file).
+pub fn layout(joints: usize, nn: bool, paper: bool) -> Value {
     let shipped: Value = serde_json::from_str(super::LAYOUT_JSON).unwrap_or(Value::Null);
-    if joints == 2 || shipped.is_null() {
+    if paper || shipped.is_null() {
         return shipped;
     }
     let mut config = serde_json::Map::new();
@@ -38,11 +40,13 @@ pub fn layout(joints: usize, nn: bool) -> Value {
     }
     let all = |field: &str, name: &str| (1..=joints).map(|k| (joint(k, field), format!("{name}{k}"))).collect::<Vec<_>>();
     config.insert("Plot!e".into(), plot("Tracking error e = q - q_ref, every joint".into(), all("e", "e")));
+    config.insert("Plot!s".into(), plot("Sliding variable S = e' + beta e, every joint".into(), all("s", "S")));
     config.insert("Plot!tau".into(), plot("Applied torque tau, every joint".into(), all("tau", "tau")));
+    config.insert("Plot!zeta".into(), plot("Network estimate zeta_hat, every joint (rad/s^2)".into(), all("zeta_hat", "zeta_hat")));
     config.insert("Plot!tip".into(), plot("Tip Cartesian error |p(q) - p(q_ref)| (m)".into(), vec![("/controller/state.tip_error".into(), "tip error".into())]));
     let ise: Vec<(String, String)> = (0..joints).map(|j| (format!("/metrics.ise[{j}]"), format!("ISE{}", j + 1))).collect();
     config.insert("Plot!ise".into(), plot("Running ISE (rad^2 s)".into(), ise));
-    right.extend(["Plot!e", "Plot!tau", "Plot!tip", "Plot!ise"].map(String::from));
+    right.extend(["Plot!e", "Plot!s", "Plot!tau", "Plot!zeta", "Plot!tip", "Plot!ise"].map(String::from));
     if nn {
         config.insert("Plot!norms".into(), shipped["configById"]["Plot!norms"].clone());
         right.push("Plot!norms".into());
@@ -90,10 +94,39 @@ mod tests {
         }
     }
 
+    /// Every plot path names a field the log writes: `/controller/state.jointK.F` with F one
+    /// of the schema's fields and K within the arm, `.tip_error`, or `/metrics.ise[j]`.
+    fn paths_exist(l: &Value, joints: usize) {
+        let mut fields: Vec<String> = crate::log::schema::CONTROLLER_JOINT_FIELDS.iter().map(|f| f.to_string()).collect();
+        fields.extend(["saturated".into(), "at_limit".into()]);
+        for (id, c) in l["configById"].as_object().unwrap() {
+            for p in c["paths"].as_array().into_iter().flatten() {
+                let v = p["value"].as_str().unwrap();
+                let ok = if let Some(rest) = v.strip_prefix("/controller/state.joint") {
+                    let (k, f) = rest.split_once('.').unwrap();
+                    let k: usize = k.parse().unwrap();
+                    (1..=joints).contains(&k) && fields.iter().any(|x| x == f)
+                } else if let Some(j) = v.strip_prefix("/metrics.ise[") {
+                    j.trim_end_matches(']').parse::<usize>().is_ok_and(|j| j < joints)
+                } else {
+                    v == "/controller/state.tip_error" || v.starts_with("/nn/state.")
+                };
+                assert!(ok, "{id}: {v}");
+            }
+        }
+    }
+
     #[test]
-    fn two_joints_get_the_shipped_layout_and_seven_a_panel_each() {
-        assert_eq!(layout(2, true), serde_json::from_str::<Value>(crate::log::LAYOUT_JSON).unwrap());
-        let l = layout(7, true);
+    fn the_papers_arm_gets_the_shipped_layout_and_any_other_a_panel_per_joint() {
+        let shipped = layout(2, true, true);
+        paths_exist(&shipped, 2);
+        // A two-joint arm outside the paper's family gets the generated layout (with the tip).
+        let two = layout(2, true, false);
+        assert!(two["configById"]["Plot!tip"].is_object() && two["configById"]["Plot!q2"].is_object());
+        paths_exist(&two, 2);
+        assert!(layout(3, false, false)["configById"].get("Plot!norms").is_none());
+        let l = layout(7, true, false);
+        paths_exist(&l, 7);
         let mut ids = Vec::new();
         leaves(&l["layout"], &mut ids);
         for k in 1..=7 {
@@ -108,7 +141,7 @@ mod tests {
             assert!(c.is_object(), "{id}");
             assert!(id.starts_with("3D") || id.starts_with("RosOut") || (c["foxglovePanelTitle"].is_string() && c["lichtblickPanelTitle"].is_string()), "{id}");
         }
-        assert_eq!(ids.len(), 2 + 7 + 4 + 1);
+        assert_eq!(ids.len(), 2 + 7 + 6 + 1);
         assert_eq!(l["configById"]["Plot!e"]["paths"].as_array().unwrap().len(), 7);
         assert_eq!(l["configById"]["3D!arm"]["topics"]["/robot_meshes"]["visible"], true);
     }

@@ -145,6 +145,8 @@ pub struct RunInfo<const N: usize> {
     pub duration: f64,
     /// Steps between logged samples (1 = every step).
     pub log_every: usize,
+    /// Whether the arm is of the paper's family (its log attaches the shipped layout).
+    pub paper_family: bool,
     /// The arm's mesh visuals, loaded, embedded once on `/robot_meshes`.
     pub meshes: Vec<crate::mesh::LinkMesh>,
     /// The URDF the viewer's URDF layer reads on `/robot_description`: the URDF itself, or,
@@ -219,7 +221,7 @@ impl<const N: usize> RunLogger<N> {
         // last message.
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
         // Two joints: the shipped file, byte for byte.
-        let layout = if N == 2 { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(N, info.has_nn)).unwrap_or_default() };
+        let layout = if info.paper_family { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(N, info.has_nn, false)).unwrap_or_default() };
         file.attach("armlab-layout.json", "application/json", 0.0, layout.as_bytes())?;
 
         let t0 = file.timestamp(0.0);

@@ -17,8 +17,9 @@
 //! [`ChainRapierPlant::with_config`]; with [`LimitMode::Near`] the plant hands a joint's limit
 //! to rapier only for the steps that start within the margin of it (see that variant).
 //!
-//! Not yet wired into the closed loop (whose `Plant` trait is two-joint today); the parity
-//! tests (`tests/chain_engine_parity.rs`) compare it with the recursive algorithms.
+//! The closed loop drives it through `chain_plants.rs` (the `Plant<N>` trait); the parity tests
+//! (`tests/chain_engine_parity.rs`, `tests/chain_closed_loop.rs`) compare it with the recursive
+//! algorithms and the analytic plant.
 
 use crate::chain::{Chain, ChainJointKind};
 use super::engine::{EngineConfig, LimitMode};
@@ -300,7 +301,8 @@ fn weld_locked(robot: &mut urdf_rs::Robot, chain: &Chain) {
                 j.origin.rpy = urdf_rs::Vec3([roll, pitch, yaw]);
             }
             urdf_rs::JointType::Prismatic => {
-                let p = V3::new(o.xyz[0], o.xyz[1], o.xyz[2]) + rot * (axis * *value);
+                // The URDF axis need not be unit length; the chain normalizes it, and so here.
+                let p = V3::new(o.xyz[0], o.xyz[1], o.xyz[2]) + rot * (Unit::new_normalize(axis).into_inner() * *value);
                 j.origin.xyz = urdf_rs::Vec3([p.x, p.y, p.z]);
             }
             _ => {}
