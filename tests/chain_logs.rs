@@ -342,3 +342,32 @@ fn a_missing_mesh_is_a_warning_and_the_run_completes() {
     assert!(report.warnings[0].contains("meshes/not_there.stl"), "{}", report.warnings[0]);
     assert!(!by_topic.contains_key("/robot_meshes"), "no mesh loaded, no mesh topic");
 }
+
+#[test]
+fn a_joint_at_its_position_limit_is_a_log_event() {
+    // three_link's joint 3 starts at its upper limit (3.1 rad) and the reference pulls it away
+    // (PID: SMC's torque on joint 3, M_33 k = 0.045 N m, is below the joint's dry friction of
+    // 0.1 N m, and the joint would stay at the limit all run).
+    let s = Scenario {
+        urdf: arm("three_link.urdf"),
+        controller: ControllerKind::Pid,
+        duration: 2.0,
+        initial: armlab::scenario::InitialState { q: Some(armlab::joints::PerJoint::each([0.0, 0.0, 3.1])), ..Default::default() },
+        ..Scenario::default()
+    };
+    let setup = Setup::<3>::from_scenario(&s).unwrap();
+    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let path = tmp("at_limit.mcap");
+    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: true, live: None }).unwrap();
+    assert!(out.report.ok());
+    assert!(out.tape.records[0].at_limit[2] && !out.tape.records[0].at_limit[0], "the first step is at joint 3's limit only");
+    let events: Vec<String> = read_validated(&path)
+        .unwrap()
+        .into_iter()
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| foxglove::messages::Log::decode(&m.data[..]).unwrap().message)
+        .collect();
+    assert!(events.iter().any(|e| e.starts_with("joint 'joint3' at its position limit")), "{events:?}");
+    assert!(events.iter().any(|e| e.starts_with("joint 'joint3' position limit left")), "{events:?}");
+    assert!(!events.iter().any(|e| e.contains("'joint1'") || e.contains("'joint2'")), "{events:?}");
+}
