@@ -59,3 +59,40 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
     assert!(!o.status.success() && err.contains("junk.mcap") && !err.contains("panicked"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Width and height of a PNG, from its IHDR chunk.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[1..4], b"PNG", "{}", path.display());
+    (u32::from_be_bytes(b[16..20].try_into().unwrap()), u32::from_be_bytes(b[20..24].try_into().unwrap()))
+}
+
+/// `armlab plot` of an n-joint log: a panel per joint, stacked up to three joints and in a
+/// two-column grid beyond (450 pixels per row), and the tip's error as its own figure; the trace
+/// read from the log has the arm's joint count and the tape's tip error.
+fn n_joint_figures<const N: usize>(arm: &str, size: (u32, u32)) {
+    let dir = std::env::temp_dir().join(format!("armlab-plots-{arm}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("run.mcap");
+    let s = Scenario { urdf: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/arms").join(format!("{arm}.urdf")), duration: 1.0, log_every: 1, ..Scenario::default() };
+    let out = run_n::<N>(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
+    let from_log = Trace::from_mcap(&log).unwrap();
+    assert_eq!(from_log.joints(), N);
+    let kin = load_arm(&s).unwrap().kinematics();
+    let from_tape = Trace::from_tape("smc", &out.tape, &kin);
+    assert_eq!(from_log.tip_error.len(), from_tape.tip_error.len());
+    for (a, b) in from_log.tip_error.iter().zip(&from_tape.tip_error) {
+        assert!((a - b).abs() < 1e-12, "tip error {a} in the log, {b} from the tape");
+    }
+    let files = write_figures(&[from_log], &dir.join("figures")).unwrap();
+    let names: Vec<String> = files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert!(names.contains(&"tip_error.png".to_string()), "{names:?}");
+    assert_eq!(png_size(&dir.join("figures/positions.png")), size);
+    assert_eq!(png_size(&dir.join("figures/tip_error.png")), (1400, 450));
+}
+
+#[test]
+fn three_joints_stack_and_seven_go_in_two_columns() {
+    n_joint_figures::<3>("three_link", (1400, 1350));
+    n_joint_figures::<7>("panda", (2000, 1800));
+}
