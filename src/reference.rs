@@ -265,6 +265,15 @@ pub enum Trajectory<const N: usize> {
 }
 
 impl<const N: usize> Trajectory<N> {
+    /// The centre each joint's reference swings about (rad or m): the paper's (pi/2, 0), or
+    /// the sines' `c`.
+    pub fn center(&self) -> SVector<f64, N> {
+        match self {
+            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
+            Trajectory::Sines { c, .. } => *c,
+        }
+    }
+
     /// The reference at time `t` (s).
     pub fn at(&self, t: f64) -> RefPoint<N> {
         match self {

@@ -229,10 +229,7 @@ impl<const N: usize> Setup<N> {
         } else {
             r.reference = Some(reference.clone());
         }
-        let center: SVector<f64, N> = match &trajectory {
-            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
-            Trajectory::Sines { c, .. } => *c,
-        };
+        let center = trajectory.center();
 
         // The initial state: the paper starts at rest at 0; any other arm at rest at the
         // reference's centres.
@@ -343,10 +340,7 @@ impl<const N: usize> Setup<N> {
             })
         };
         let (nom, g, dt) = (self.nominal.clone(), self.gains, s.dt);
-        let center = match &self.trajectory {
-            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
-            Trajectory::Sines { c, .. } => *c,
-        };
+        let center = self.trajectory.center();
         Ok(match s.controller {
             ControllerKind::Smc => Box::new(Smc::new(nom, g)),
             ControllerKind::Nnsmc => Box::new(NnSmc::frozen(nom, g, need()?)),

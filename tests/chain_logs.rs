@@ -237,7 +237,7 @@ fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
     let x = js.joints[0].position.unwrap();
     assert!(x.abs() > 1e-3, "the cart moved: {x}");
     let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
-    let cart = tf.transforms.iter().find(|t| t.child_frame_id == "cart").unwrap().translation.clone().unwrap();
+    let cart = tf.transforms.iter().find(|t| t.child_frame_id == "cart").unwrap().translation.unwrap();
     // Along the rail's x turned by yaw 0.3, 1 m up.
     assert!((cart.x - x * 0.3f64.cos()).abs() < 1e-12 && (cart.y - x * 0.3f64.sin()).abs() < 1e-12 && (cart.z - 1.0).abs() < 1e-12, "{cart:?} for x = {x}");
 }

@@ -425,13 +425,15 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         self.file.write_proto(self.joint_states, t, &js)?;
         self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, r.truth.q.as_slice()))?;
 
+        // The tip and the desired tip, once per sample: for the trail and for the error.
+        let (tip, tip_ref) = (self.info.kinematics.tip(r.truth.q.as_slice()), self.info.kinematics.tip(r.reference.q.as_slice()));
         if every(TIP_EVERY) {
             if self.trail.len() == TRAIL_POINTS {
                 self.trail.pop_front();
             }
-            self.trail.push_back(self.info.kinematics.tip(r.truth.q.as_slice()));
+            self.trail.push_back(tip);
             let trail: Vec<_> = self.trail.iter().copied().collect();
-            let update = scene::tip_update(stamp, &self.info.kinematics, r.reference.q.as_slice(), &trail);
+            let update = scene::tip_update(stamp, &self.info.kinematics, &tip_ref, &trail);
             self.file.write_proto(self.reference, t, &update)?;
         }
 
@@ -454,12 +456,11 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
             saturated: r.saturated[i],
             at_limit: r.at_limit[i],
         };
-        let kin = &self.info.kinematics;
         let msg = ControllerState::<N> {
             timestamp: Stamp::from(&stamp),
             controller: &self.info.controller,
             joints: std::array::from_fn(joint),
-            tip_error: (kin.tip(r.truth.q.as_slice()) - kin.tip(r.reference.q.as_slice())).norm(),
+            tip_error: (tip - tip_ref).norm(),
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 

@@ -117,10 +117,9 @@ pub fn reference_path<const N: usize>(t: Timestamp, kin: &Kinematics, reference:
     }
 }
 
-/// The desired tip now (a red sphere) and the actual tip's recent trail (a green line).
-pub fn tip_update(t: Timestamp, kin: &Kinematics, q_ref: &[f64], trail: &[nalgebra::Vector3<f64>]) -> SceneUpdate {
+/// The desired tip now `p` (a red sphere) and the actual tip's recent trail (a green line).
+pub fn tip_update(t: Timestamp, kin: &Kinematics, p: &nalgebra::Vector3<f64>, trail: &[nalgebra::Vector3<f64>]) -> SceneUpdate {
     let mut target = entity(t, &kin.base, "reference_tip");
-    let p = kin.tip(q_ref);
     target.spheres.push(SpherePrimitive {
         pose: Some(Pose {
             position: Some(foxglove::messages::Vector3 { x: p.x, y: p.y, z: p.z }),
