@@ -97,12 +97,13 @@ pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usiz
         })?;
         plant_us.push(t * 1e6 / steps as f64);
 
+        // As `armlab run` runs: the measures step by step, no tape kept.
         let mut c = ann.controller(Some(&net), &net)?;
-        let (t, _) = time(|| ann.run(c.as_mut(), &LogOptions::default()))?;
+        let (t, _) = time(|| ann.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }))?;
         loop_us.push(t * 1e6 / steps as f64);
 
         let mut c = ann.controller(Some(&net), &net)?;
-        let log = LogOptions { mcap: Some(log_path.clone()), force: true, ..Default::default() };
+        let log = LogOptions { mcap: Some(log_path.clone()), force: true, record_tape: false, live: None };
         let (t, _) = time(|| ann.run(c.as_mut(), &log))?;
         logged_us.push(t * 1e6 / steps as f64);
         run_s.push(t);

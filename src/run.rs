@@ -396,6 +396,7 @@ impl<const N: usize> Setup<N> {
             scenario_json: serde_json::to_string(s).unwrap_or_default(),
             t0_ns: DEFAULT_T0_NS,
             has_nn: controller.nn_state().is_some(),
+            nn_weights: controller.nn_state().map_or(0, |s| s.wj.len() + s.wk.len()),
             kinematics: self.arm.kinematics(),
             reference: self.trajectory,
             duration: s.duration,
@@ -417,7 +418,9 @@ impl<const N: usize> Setup<N> {
             warnings.extend(problems);
             let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
             if let Some(path) = &log.mcap {
-                sinks.push(Box::new(crate::log::McapSink::create(path, log.force)?));
+                // Compression and I/O on a thread of their own, beside the loop.
+                let file = crate::log::McapSink::create(path, log.force)?;
+                sinks.push(Box::new(crate::log::BackgroundSink::spawn(Box::new(file), path)?));
             }
             if let Some(live) = &log.live {
                 sinks.push(live.sink(controller.name())?);

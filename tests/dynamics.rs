@@ -12,7 +12,7 @@
 mod common;
 
 use armlab::chain::Chain;
-use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, rnea, ChainPlant, Data, Model};
+use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, mass_and_bias, rnea, ChainPlant, Data, Model};
 use armlab::model::ArmParams;
 use armlab::plant::{AnalyticPlant, JointState, Plant};
 use common::TestRng;
@@ -110,6 +110,30 @@ fn crba_equals_rnea_column_by_column() {
                 let err = (&col - m.column(i)).abs().max();
                 assert!(err <= 1e-12 * m.abs().max(), "{name}: column {i} differs by {err:e} at {q:?}");
             }
+        }
+    }
+}
+
+/// The one-pass `mass_and_bias` (joint transforms computed once) gives CRBA's and the bias's
+/// numbers bit for bit, from a workspace that last held another state (so that stale poses in
+/// it would show).
+#[test]
+fn mass_and_bias_equals_crba_and_bias_bit_for_bit() {
+    let mut rng = TestRng(31);
+    for (name, chain) in all_arms() {
+        let model = Model::from_chain(&chain);
+        let n = model.nv();
+        let (mut one, mut two) = (Data::new(&model), Data::new(&model));
+        for _ in 0..20 {
+            let (q, qd) = (random_q(&model, &mut rng), random_v(n, 2.0, &mut rng));
+            let m = crba(&model, &mut two, &q).clone();
+            let b = bias(&model, &mut two, &q, &qd).clone();
+            let (m1, b1) = mass_and_bias(&model, &mut one, &q, &qd);
+            assert!(m1.iter().zip(m.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "{name}: M differs at {q:?}");
+            assert!(b1.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "{name}: bias differs at {q:?}");
+            // Another state through `one` before the next comparison.
+            let other = random_q(&model, &mut rng);
+            gravity(&model, &mut one, &other);
         }
     }
 }

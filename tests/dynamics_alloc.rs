@@ -1,11 +1,11 @@
 //! The per-call path of `armlab::dynamics` allocates nothing at any DoF count: after `Data` and
-//! the plant are built, RNEA, CRBA, the bias, gravity, forward dynamics, the energies and the
+//! the plant are built, RNEA, CRBA, the bias, both at once, gravity, forward dynamics, the energies and the
 //! chain plant's RK4 step make zero allocations (counted by a global allocator), on the 2-, 3-,
 //! 6- and 7-DoF arms. Only this test's thread is counted (the harness's own threads allocate
 //! at their own times).
 
 use armlab::chain::Chain;
-use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, potential_energy, rnea, ChainPlant, Data, Model};
+use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, mass_and_bias, potential_energy, rnea, ChainPlant, Data, Model};
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 use std::hint::black_box;
@@ -28,6 +28,7 @@ fn the_algorithms_and_the_plant_step_do_not_allocate() {
             black_box(rnea(&model, &mut data, &q, &qd, &tau)[0]);
             black_box(crba(&model, &mut data, &q)[(0, 0)]);
             black_box(bias(&model, &mut data, &q, &qd)[0]);
+            black_box(mass_and_bias(&model, &mut data, &q, &qd).1[0]);
             black_box(gravity(&model, &mut data, &q)[0]);
             black_box(forward_dynamics(&model, &mut data, &q, &qd, &tau).map(|a| a[0]).unwrap_or(f64::NAN));
             black_box(kinetic_energy(&model, &mut data, &q, &qd) + potential_energy(&model, &mut data, &q));

@@ -122,28 +122,80 @@ impl AdaptiveConfig {
 }
 
 /// One projected Euler step of eq. 19 on `w` with rate `dw` and `bound`; returns whether the
-/// projection changed the update. In place, entry by entry.
+/// projection changed the update. In place, entry by entry, over the column-major storage; the
+/// norms and the inner product are summed in exactly nalgebra's order (`norm`, `dot`), so the
+/// weights are bit for bit what `w.norm()` and `w.dot(dw)` gave, at a fraction of the cost
+/// (their per-column views and generic iterators dominated the 7-DoF step).
 pub fn projected_step(w: &mut DMatrix<f64>, dw: &DMatrix<f64>, bound: f64, dt: f64) -> bool {
-    let norm = w.norm();
-    let inner = w.dot(dw);
+    let rows = w.nrows();
+    let norm = norm_squared(w.as_slice(), rows).sqrt();
+    let inner = dot(w.as_slice(), dw.as_slice(), rows);
     let projected = !(norm < bound || inner <= 0.0);
     let c = inner / (norm * norm);
-    for (we, de) in w.iter_mut().zip(dw.iter()) {
-        let step = if projected { de - *we * c } else { *de };
-        *we += step * dt;
+    let ws = w.as_mut_slice();
+    if projected {
+        for (we, de) in ws.iter_mut().zip(dw.as_slice()) {
+            *we += (de - *we * c) * dt;
+        }
+    } else {
+        for (we, de) in ws.iter_mut().zip(dw.as_slice()) {
+            *we += de * dt;
+        }
     }
     // Once inside (the bound included), never outside; and from outside (injected weights
     // larger than the bound), never further out: the Euler step along the tangent would
     // otherwise creep outward by a second-order term `dt^2 |dW|^2` every step, which with
     // large rates (a large S at the start) is not small.
     let was_within = norm <= bound * (1.0 + 1e-12);
-    let now = w.norm();
+    let now = norm_squared(w.as_slice(), rows).sqrt();
     if was_within && now > bound {
         *w *= bound / now;
     } else if !was_within && now > norm {
         *w *= norm / now;
     }
     projected
+}
+
+/// One column's products added onto `res` in nalgebra's `dotx` order: eight accumulators over
+/// the blocks of eight rows, folded in pairs (0+4, 1+5, 2+6, 3+7), then the rest one by one.
+/// With fewer than eight rows the folded accumulators are `+0.0`, and adding `+0.0` leaves any
+/// sum that is not `-0.0` unchanged; these sums start at `+0.0` and never reach `-0.0` (a sum of
+/// finite numbers that is exactly zero is `+0.0`), so the short case skips them.
+#[inline(always)]
+fn dot_column_onto(mut res: f64, a: &[f64], b: &[f64]) -> f64 {
+    let (mut ia, mut ib) = (a.chunks_exact(8), b.chunks_exact(8));
+    if a.len() >= 8 {
+        let mut acc = [0.0f64; 8];
+        for (ca, cb) in (&mut ia).zip(&mut ib) {
+            for k in 0..8 {
+                acc[k] += ca[k] * cb[k];
+            }
+        }
+        res += acc[0] + acc[4];
+        res += acc[1] + acc[5];
+        res += acc[2] + acc[6];
+        res += acc[3] + acc[7];
+    }
+    for (x, y) in ia.remainder().iter().zip(ib.remainder()) {
+        res += x * y;
+    }
+    res
+}
+
+/// `Matrix::dot` of two column-major matrices of `rows` rows: one running sum over the columns.
+fn dot(a: &[f64], b: &[f64], rows: usize) -> f64 {
+    if rows == 0 {
+        return 0.0;
+    }
+    a.chunks_exact(rows).zip(b.chunks_exact(rows)).fold(0.0, |res, (ca, cb)| dot_column_onto(res, ca, cb))
+}
+
+/// `Matrix::norm_squared`: each column's sum from zero, then added to the total.
+fn norm_squared(a: &[f64], rows: usize) -> f64 {
+    if rows == 0 {
+        return 0.0;
+    }
+    a.chunks_exact(rows).fold(0.0, |total, c| total + dot_column_onto(0.0, c, c))
 }
 
 /// The rates of eq. 17 before projection, for network `net`, input `x` and error signal
@@ -302,5 +354,55 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
 
     fn projecting(&self) -> Option<(bool, bool)> {
         Some(self.projecting)
+    }
+}
+
+#[cfg(test)]
+mod sums {
+    use super::*;
+    use crate::rng::{SeededRng, Stream};
+
+    /// The hand-written sums are nalgebra's, bit for bit, for every shape from 1 x 1 to 20 x 16
+    /// (fewer and more than eight rows, and multiples of eight), on values of mixed sign and
+    /// magnitude; and the projected step equals the one written with nalgebra's `norm`/`dot`.
+    #[test]
+    fn the_sums_are_nalgebras_bit_for_bit() {
+        let mut rng = SeededRng::new(7, Stream::Disturbance);
+        for rows in 1..=20 {
+            for cols in 1..=16 {
+                let a = DMatrix::<f64>::from_fn(rows, cols, |_, _| rng.symmetric(1.0) * 10f64.powf(rng.symmetric(3.0)));
+                let b = DMatrix::<f64>::from_fn(rows, cols, |_, _| rng.symmetric(1.0) * 10f64.powf(rng.symmetric(3.0)));
+                assert_eq!(norm_squared(a.as_slice(), rows).to_bits(), a.norm_squared().to_bits(), "{rows} x {cols}");
+                assert_eq!(dot(a.as_slice(), b.as_slice(), rows).to_bits(), a.dot(&b).to_bits(), "{rows} x {cols}");
+                // The step itself against the nalgebra-written one, inside and beyond the bound.
+                for bound in [0.5 * a.norm(), 2.0 * a.norm()] {
+                    let (mut mine, mut theirs) = (a.clone(), a.clone());
+                    let p = projected_step(&mut mine, &b, bound, 1e-3);
+                    let q = reference_step(&mut theirs, &b, bound, 1e-3);
+                    assert_eq!(p, q);
+                    assert!(mine.iter().zip(theirs.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "{rows} x {cols}");
+                }
+            }
+        }
+    }
+
+    /// The step as written before, with nalgebra's `norm`, `dot` and iterators.
+    fn reference_step(w: &mut DMatrix<f64>, dw: &DMatrix<f64>, bound: f64, dt: f64) -> bool {
+        let norm = w.norm();
+        let inner = w.dot(dw);
+        let projected = !(norm < bound || inner <= 0.0);
+        let c = inner / (norm * norm);
+        for (we, de) in w.iter_mut().zip(dw.iter()) {
+            let step = if projected { de - *we * c } else { *de };
+            *we += step * dt;
+        }
+        let was_within = norm <= bound * (1.0 + 1e-12);
+        let now = w.norm();
+        if was_within && now > bound {
+            *w *= bound / now;
+        } else if !was_within && now > norm {
+            *w *= norm / now;
+        }
+        projected
     }
 }

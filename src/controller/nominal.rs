@@ -31,6 +31,14 @@ pub struct ChainNominal {
     data: Data,
 }
 
+impl ChainNominal {
+    /// `M_n(q)` and `Vm_n q' + G_n` at one state, the joint transforms computed once for both.
+    fn mass_and_bias<const N: usize>(&mut self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let (m, b) = dynamics::mass_and_bias(&self.model, &mut self.data, q.as_slice(), qd.as_slice());
+        (SMatrix::from_fn(|r, k| m[(r, k)]), SVector::from_column_slice(b.as_slice()))
+    }
+}
+
 fn v2<const N: usize>(v: &SVector<f64, N>) -> Vector2<f64> {
     Vector2::new(v[0], v[1])
 }
@@ -119,9 +127,8 @@ impl<const N: usize> Nominal<N> {
     pub fn mass_and_f(&mut self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
         match self {
             Nominal::Paper(_) => (self.mass_matrix(q), self.f(q, qd)),
-            Nominal::Chain(_) => {
-                let m = self.mass_matrix(q);
-                let b = self.bias(q, qd);
+            Nominal::Chain(c) => {
+                let (m, b) = c.mass_and_bias(q, qd);
                 let f = match m.cholesky() {
                     Some(ch) => -ch.solve(&b),
                     None => -m.try_inverse().unwrap_or_else(SMatrix::zeros) * b,
@@ -143,9 +150,8 @@ impl<const N: usize> Nominal<N> {
     ) -> SVector<f64, N> {
         match self {
             Nominal::Paper(p) => from2(&p.measured_gap(&v2(q), &v2(qd), &v2(tau), &v2(qd_next), dt)),
-            Nominal::Chain(_) => {
-                let m = self.mass_matrix(q);
-                let b = self.bias(q, qd);
+            Nominal::Chain(c) => {
+                let (m, b) = c.mass_and_bias(q, qd);
                 // f_n + g_n u = M^-1 (u - bias).
                 let acc = match m.cholesky() {
                     Some(ch) => ch.solve(&(tau - b)),

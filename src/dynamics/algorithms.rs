@@ -30,13 +30,20 @@ fn check_len(model: &Model, what: &str, v: &[f64]) {
 /// when `with_gravity`.
 fn rnea_into(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>, with_gravity: bool) {
     check_len(model, "q", q);
+    for i in 0..model.nv() {
+        data.pose[i] = model.joint_pose(i, q[i]);
+    }
+    rnea_at_poses(model, data, qd, qdd, with_gravity);
+}
+
+/// [`rnea_into`] at the joint transforms already in `data.pose`.
+fn rnea_at_poses(model: &Model, data: &mut Data, qd: Option<&[f64]>, qdd: Option<&[f64]>, with_gravity: bool) {
     qd.inspect(|v| check_len(model, "qd", v));
     qdd.inspect(|v| check_len(model, "qdd", v));
     // Gravity enters as a fictitious upward acceleration of the base (Featherstone 5.3).
     let a0 = Motion { w: nalgebra::Vector3::zeros(), v: if with_gravity { -model.gravity } else { nalgebra::Vector3::zeros() } };
     for i in 0..model.nv() {
-        let x = model.joint_pose(i, q[i]);
-        data.pose[i] = x;
+        let x = data.pose[i];
         let s = model.subspace(i);
         let (vp, ap) = match model.parent[i] {
             Some(p) => (data.v[p], data.a[p]),
@@ -84,6 +91,23 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<
 /// `M_ij = S_j . (I^c_i S_i)` needs no transform per pair.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     forward_kinematics(model, data, q);
+    crba_at_world(model, data);
+    &data.mass
+}
+
+/// `M(q)` and the bias `Vm(q, q') q' + G(q)` at one state, the joint transforms computed once
+/// for both (what a controller's sliding law needs every step): the same numbers as [`crba`]
+/// and [`bias`] called one after the other.
+pub fn mass_and_bias<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> (&'d DMatrix<f64>, &'d DVector<f64>) {
+    forward_kinematics(model, data, q);
+    rnea_at_poses(model, data, Some(qd), None, true);
+    data.bias.copy_from(&data.tau);
+    crba_at_world(model, data);
+    (&data.mass, &data.bias)
+}
+
+/// CRBA at the body frames already in `data.world`.
+fn crba_at_world(model: &Model, data: &mut Data) {
     let n = model.nv();
     for i in 0..n {
         let w = &data.world[i];
@@ -111,15 +135,13 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
             data.mass[(j, i)] = hij;
         }
     }
-    &data.mass
 }
 
 /// Forward dynamics: `q'' = M(q)^-1 (tau - Vm(q, q') q' - G(q))`, by CRBA and a Cholesky
 /// factorisation (rad/s^2 or m/s^2).
 pub fn forward_dynamics<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<&'d DVector<f64>, NotPositiveDefinite> {
     check_len(model, "tau", tau);
-    bias(model, data, q, qd);
-    crba(model, data, q);
+    mass_and_bias(model, data, q, qd);
     let n = model.nv();
     for i in 0..n {
         data.qdd[i] = tau[i] - data.bias[i];

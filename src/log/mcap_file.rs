@@ -219,9 +219,11 @@ impl LogWriter {
         }
     }
 
-    /// An MCAP file at `path` (refused if it exists, unless `force`).
+    /// An MCAP file at `path` (refused if it exists, unless `force`), written on a thread of
+    /// its own ([`super::BackgroundSink`]).
     pub fn create(path: &Path, t0_ns: u64, force: bool) -> Result<Self> {
-        Ok(Self::new(vec![Box::new(McapSink::create(path, force)?)], t0_ns, path.to_path_buf()))
+        let sink = super::BackgroundSink::spawn(Box::new(McapSink::create(path, force)?), path)?;
+        Ok(Self::new(vec![Box::new(sink)], t0_ns, path.to_path_buf()))
     }
 
     /// What this log is called in errors.

@@ -2,6 +2,7 @@
 //! by topic, checked `finish`) over sinks: an MCAP file, and the live WebSocket server (feature
 //! `live`); [`RunLogger`] is the observer that writes a run.
 
+mod background;
 pub mod events;
 pub mod layout;
 #[cfg(feature = "live")]
@@ -12,6 +13,7 @@ mod run_log;
 pub mod scene;
 pub mod schema;
 
+pub use background::BackgroundSink;
 pub use mcap_file::{check_output_path, ChannelId, LogWriter, McapSink, Sink, DEFAULT_T0_NS};
 pub use run_log::{RunInfo, RunLogger, LAYOUT_JSON};
 

@@ -9,9 +9,10 @@
 //! applied torque), `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd,
 //! tau_nominal, tau_switching, zeta_hat, zeta_measured, disturbance, saturated), `/nn/state` for
 //! neural controllers (JSON: flat weights, norms, bounds, whether the projection acted since the
-//! previous message), `/metrics` (JSON: running ISE, then the final measures),
+//! previous message; 50 Hz up to 64 weights, 10 Hz for larger networks), `/metrics` (JSON:
+//! running ISE, then the final measures),
 //! `/reference_path` (`foxglove.SceneUpdate`: the desired tip path, once at t0), `/reference`
-//! (the desired tip and the actual tip's last 4 s), and `/log` (`foxglove.Log` events: run start
+//! (the desired tip and the actual tip's last 4 s, at 25 Hz), and `/log` (`foxglove.Log` events: run start
 //! and end, torque saturation and projection as episodes that begin and end (`events`),
 //! divergence, interruption). A `run_config` metadata record holds the resolved scenario, URDF
 //! hash, crate version and the clock's epoch; the URDF and the Foxglove layout are attached,
@@ -41,13 +42,18 @@ use std::path::Path;
 /// At least how many steps apart the running ISE is published (100 Hz at 1 ms); every channel
 /// is also at least `log_every` steps apart.
 const METRICS_EVERY: usize = 10;
-/// Same for `/nn/state`; its projection flags say whether the projection acted on any step
-/// since the previous message.
+/// Same for `/nn/state` of a network of up to [`NN_SMALL`] weights (the paper's has 35); its
+/// projection flags say whether the projection acted on any step since the previous message.
 const NN_EVERY: usize = 10;
-/// Same for the tip marker and trail (50 Hz at 1 ms).
-const TIP_EVERY: usize = 20;
-/// Points kept in the tip trail (4 s at 50 Hz).
-const TRAIL_POINTS: usize = 200;
+/// Same for a larger network (10 Hz at 1 ms): the 7-DoF arm's 330 weights are 7 kB of JSON a
+/// message, which at 50 Hz were 40% of the log's bytes and of the time it cost (BENCHMARKS.md).
+const NN_EVERY_LARGE: usize = 100;
+/// Weights up to which a network is logged at [`NN_EVERY`].
+const NN_SMALL: usize = 64;
+/// Same for the tip marker and trail (25 Hz at 1 ms: the whole trail is in each message).
+const TIP_EVERY: usize = 40;
+/// Points kept in the tip trail (4 s at 25 Hz).
+const TRAIL_POINTS: usize = 100;
 
 /// The shipped Foxglove layout, attached to every log.
 pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
@@ -138,6 +144,8 @@ pub struct RunInfo<const N: usize> {
     pub t0_ns: u64,
     /// Whether the controller has a network (then `/nn/state` is written).
     pub has_nn: bool,
+    /// How many weights it has (sets the rate of `/nn/state`).
+    pub nn_weights: usize,
     /// The arm's kinematics (for `/tf` and `/reference`).
     pub kinematics: Kinematics,
     /// The reference, and the run's length, for the desired tip path.
@@ -177,6 +185,8 @@ pub struct RunLogger<const N: usize> {
     ise: [f64; N],
     dt: f64,
     last_t: f64,
+    /// Steps between `/nn/state` messages (at least; see [`NN_EVERY`]).
+    nn_every: usize,
 }
 
 impl<const N: usize> RunLogger<N> {
@@ -250,7 +260,9 @@ impl<const N: usize> RunLogger<N> {
             ise: [0.0; N],
             dt,
             last_t: 0.0,
+            nn_every: 0,
         };
+        logger.nn_every = if logger.info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE };
         let msg = format!("{} on {} started", logger.info.controller, logger.info.urdf_path);
         logger.event(0.0, foxglove::messages::log::Level::Info, &msg)?;
         Ok(logger)
@@ -464,7 +476,7 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        let nn = if self.nn.is_some() && every(NN_EVERY) { controller.nn_state() } else { None };
+        let nn = if self.nn.is_some() && every(self.nn_every) { controller.nn_state() } else { None };
         if let (Some(ch), Some(mut state)) = (self.nn, nn) {
             state.wk_projecting = self.projected.0;
             state.wj_projecting = self.projected.1;
