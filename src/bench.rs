@@ -1,8 +1,8 @@
 //! Headline cost figures for a user's machine (`armlab bench`), with the targets of the
 //! project: medians over repeats (shared machines are noisy), ratios from the same run.
 //!
-//! - the plant step alone, and the closed-loop step (ANNSMC) without and with the MCAP log:
-//!   target closed-loop-with-log / plant <= 1.15;
+//! - the plant step alone (on the closed loop's own torques, replayed), and the closed-loop step
+//!   (ANNSMC) without and with the MCAP log: target closed-loop-with-log / plant <= 1.15;
 //! - a 20 s paper run end to end (ANNSMC, MCAP log): target <= 0.2 s (100x real time);
 //! - a sweep's throughput with 1 and 2 workers: target ratio >= 1.7;
 //! - the comparison as `cargo run --release` runs it (training, 30 runs, logs,
@@ -75,27 +75,33 @@ pub fn peak_rss_mb() -> Option<f64> {
 
 /// The per-step figures of one arm (`N` joints) under `s`: the plant step alone, the closed loop
 /// (ANNSMC with a random network) without and with the MCAP log, and the whole run with the
-/// log; `repeats` times each, medians.
+/// log; `repeats` times each, interleaved, medians.
+///
+/// The plant step alone replays the torques the closed loop applied (command after saturation,
+/// plus the disturbance), from the same initial state: the engine then moves through exactly
+/// the states it moves through in the closed loop (it is deterministic), so the ratio of the two
+/// is the cost of everything that is not the plant. (A made-up open-loop command would drive
+/// the arm elsewhere, e.g. onto its limits, where the engine's step costs something else.)
 pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
     let steps = s.steps();
     let ann = setup.with_controller(ControllerKind::Annsmc);
     let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
     let log_path = scratch.join("armlab-bench.mcap");
     let (mut plant_us, mut loop_us, mut logged_us, mut run_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let effort = setup.effort;
+    // The closed loop's own torques, once (a run that keeps its tape).
+    let mut c = ann.controller(Some(&net), &net)?;
+    let taped = ann.run(c.as_mut(), &LogOptions::default())?;
+    let torques: Vec<SVector<f64, N>> = taped.tape.records.iter().map(|r| r.tau + r.disturbance).collect();
     for _ in 0..repeats.max(1) {
         let mut plant = setup.plant()?;
         plant.set_state(&setup.initial);
-        // A smooth command within the efforts (a fifth and a thirtieth of them), not a constant.
         let (t, _) = time(|| {
-            for k in 0..steps {
-                let t = k as f64 * s.dt;
-                let tau = SVector::<f64, N>::from_fn(|i, _| effort[i] * if i % 2 == 0 { 0.2 * t.cos() } else { 0.03 * (2.0 * t).sin() });
-                plant.step(&tau);
+            for tau in &torques {
+                plant.step(tau);
             }
             Ok(())
         })?;
-        plant_us.push(t * 1e6 / steps as f64);
+        plant_us.push(t * 1e6 / torques.len().max(1) as f64);
 
         // As `armlab run` runs: the measures step by step, no tape kept.
         let mut c = ann.controller(Some(&net), &net)?;
@@ -110,7 +116,7 @@ pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usiz
     }
     std::fs::remove_file(&log_path).ok();
     Ok([
-        figure(&format!("plant step ({}, alone)", s.plant.as_str()), "us", plant_us),
+        figure(&format!("plant step ({}, the loop's torques replayed)", s.plant.as_str()), "us", plant_us),
         figure("closed-loop step, annsmc, no log", "us", loop_us),
         figure("closed-loop step, annsmc, MCAP log", "us", logged_us),
         figure(&format!("{} s run end to end (annsmc, MCAP log)", s.duration), "s", run_s),

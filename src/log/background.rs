@@ -139,10 +139,10 @@ impl BackgroundSink {
 
     fn send_now(&mut self, op: Op) -> Result<()> {
         self.check()?;
-        let sent = self.ops.as_ref().map(|tx| tx.send(op));
+        let sent = self.ops.as_ref().map(|tx| tx.send(op).is_ok());
         match sent {
-            Some(Ok(())) => Ok(()),
-            Some(Err(_)) => Err(self.stopped()),
+            Some(true) => Ok(()),
+            Some(false) => Err(self.stopped()),
             None => Err(log_err(&self.label, "write after finish")),
         }
     }
@@ -260,10 +260,8 @@ impl Sink for BackgroundSink {
             Err(_) => Err(self.stopped()),
         };
         drop(ops);
-        if let Some(t) = self.thread.take() {
-            if t.join().is_err() {
-                return Err(log_err(&self.label, "the log thread panicked"));
-            }
+        if self.thread.take().is_some_and(|t| t.join().is_err()) {
+            return Err(log_err(&self.label, "the log thread panicked"));
         }
         // An error already returned by a write is not returned twice.
         match r {
