@@ -141,3 +141,30 @@ fn from_outside_the_bound_large_rates_never_grow_the_norm() {
         assert!(w.norm() <= before.max(1.35) * (1.0 + 1e-12), "step {step}: |W| grew from {before} to {}", w.norm());
     }
 }
+
+/// `observe` reuses the control step's hidden layer only for the same input: adapting at
+/// another state than the one controlled (a caller may do so) gives the weights that the law
+/// gives at that state, computed from the rates of eq. 17 by `adaptation_rates` (which
+/// evaluates the hidden layer itself); at the same state, the reused layer gives them bit for bit.
+#[test]
+fn observe_reuses_the_hidden_layer_only_at_the_controlled_input() {
+    let dt = 0.001;
+    let net = Network::from_weights(DMatrix::from_fn(5, 5, |i, j| 0.1 * (i as f64) - 0.07 * (j as f64)), DMatrix::from_fn(5, 2, |i, j| 0.05 * (i + j) as f64)).unwrap();
+    let cfg = AdaptiveConfig::default();
+    // Close to the controlled state (S = e' + beta e = 5 (1e-3, -1e-3)): small rates, so the
+    // step stays inside the bounds and is the plain Euler step.
+    let r = RefPoint { q: Vector2::new(0.499, 0.401), qd: Vector2::new(0.2, -0.1), qdd: Vector2::zeros() };
+    let at = |q1: f64| Measurement { t: 0.0, q: Vector2::new(q1, 0.4), qd: Vector2::new(0.2, -0.1) };
+    for (controlled, adapted) in [(at(0.5), at(0.5)), (at(0.5), at(-0.9))] {
+        let mut c = Annsmc::new(nominal(), sliding(), cfg, net.clone(), dt);
+        let out = c.control(&controlled, &r);
+        let (_, dwk, dwj) = rates(&net, &cfg, &input(&adapted.q, &adapted.qd), &out.s);
+        assert!(out.s.norm() < 0.01 && (&net.wk + &dwk * dt).norm() < 1.35 && (&net.wj + &dwj * dt).norm() < 2.0, "precondition: inside the bounds");
+        c.observe(&adapted, &out.tau, &adapted);
+        // Inside the bounds: the plain Euler step, entry by entry, to the last bit.
+        let expect_wk = &net.wk + dwk * dt;
+        let expect_wj = &net.wj + dwj * dt;
+        assert!(c.network().wk.iter().zip(expect_wk.iter()).all(|(a, b)| a.to_bits() == b.to_bits()), "Wk, adapted at q1 = {}", adapted.q[0]);
+        assert!(c.network().wj.iter().zip(expect_wj.iter()).all(|(a, b)| a.to_bits() == b.to_bits()), "Wj, adapted at q1 = {}", adapted.q[0]);
+    }
+}

@@ -26,7 +26,7 @@
 //! - `annsmc-printed-bounds`: `s_err = S` with the printed bounds 1.35 and 2;
 //! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
-use super::nn::{input, Input, Network};
+use super::nn::{input, Hidden, Input, Network};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::error::{Error, Result};
 use crate::reference::RefPoint;
@@ -209,7 +209,20 @@ pub fn adaptation_rates<const N: usize>(
     dwk: &mut DMatrix<f64>,
     dwj: &mut DMatrix<f64>,
 ) -> SVector<f64, N> {
-    let h = net.hidden(x);
+    adaptation_rates_at(net, cfg, x, &net.hidden(x), s_err, dwk, dwj)
+}
+
+/// [`adaptation_rates`] with the hidden activations `h = sigma(Wj^T x_bar)` already computed
+/// (the control step computed them for the same input and weights).
+pub fn adaptation_rates_at<const N: usize>(
+    net: &Network<N>,
+    cfg: &AdaptiveConfig,
+    x: &Input<N>,
+    h: &Hidden,
+    s_err: &SVector<f64, N>,
+    dwk: &mut DMatrix<f64>,
+    dwj: &mut DMatrix<f64>,
+) -> SVector<f64, N> {
     let bp = cfg.b * cfg.p;
     // The diagonal product `(b p I) s_err`, summed as the 2 x 2 product did (the off-diagonal
     // zeros add nothing).
@@ -219,7 +232,7 @@ pub fn adaptation_rates<const N: usize>(
             dwk[(j, k)] = (h.h[j] * r[k]) * cfg.eta1;
         }
     }
-    let dh = net.back_to_hidden(&r, &h);
+    let dh = net.back_to_hidden(&r, h);
     for j in 0..h.len {
         for i in 0..Input::<N>::LEN {
             dwj[(i, j)] = (x.get(i) * dh.h[j]) * cfg.eta2;
@@ -247,6 +260,9 @@ pub struct Annsmc<const N: usize> {
     /// Workspaces of the rates (H x N and (2N+1) x H), allocated once.
     dwk: DMatrix<f64>,
     dwj: DMatrix<f64>,
+    /// The last control step's network input and hidden activations (the weights have not
+    /// moved since): `observe` at the same input reuses them instead of evaluating them again.
+    last_hidden: Option<(Input<N>, Hidden)>,
 }
 
 impl<const N: usize> Annsmc<N> {
@@ -299,6 +315,7 @@ impl<const N: usize> Annsmc<N> {
             signal,
             dwk: DMatrix::zeros(injected.wk.nrows(), injected.wk.ncols()),
             dwj: DMatrix::zeros(injected.wj.nrows(), injected.wj.ncols()),
+            last_hidden: None,
             net: injected.clone(),
             injected,
             bounds,
@@ -325,7 +342,9 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
     }
 
     fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
+        let x = input(&m.q, &m.qd);
+        let (zeta_hat, h) = self.net.forward(&x);
+        self.last_hidden = Some((x, h));
         let out = sliding_law(&mut self.nominal, &self.gains, m, r, &zeta_hat);
         self.last_err = match self.signal {
             ErrorSignal::Sliding => out.s,
@@ -336,7 +355,11 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
 
     fn observe(&mut self, prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {
         let x = input(&prev.q, &prev.qd);
-        adaptation_rates(&self.net, &self.cfg, &x, &self.last_err, &mut self.dwk, &mut self.dwj);
+        let h = match self.last_hidden.take() {
+            Some((at, h)) if at == x => h,
+            _ => self.net.hidden(&x),
+        };
+        adaptation_rates_at(&self.net, &self.cfg, &x, &h, &self.last_err, &mut self.dwk, &mut self.dwj);
         let pk = projected_step(&mut self.net.wk, &self.dwk, self.bounds.0, self.dt);
         let pj = projected_step(&mut self.net.wj, &self.dwj, self.bounds.1, self.dt);
         self.projecting = (pk, pj);
@@ -344,6 +367,7 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
 
     fn reset(&mut self) {
         self.net.clone_from(&self.injected);
+        self.last_hidden = None;
         self.last_err = SVector::zeros();
         self.projecting = (false, false);
     }
