@@ -447,8 +447,12 @@ impl<const N: usize> Setup<N> {
             Some(Error::Interrupted { .. }) => "interrupted",
             Some(_) => "failed",
         };
-        if let Some(l) = logger {
-            l.finish(Some(&metrics), failure.as_deref())?;
+        // A log that failed during the run fails again here: the first error is the cause.
+        if let Some(Err(e)) = logger.map(|l| l.finish(Some(&metrics), failure.as_deref())) {
+            return Err(match outcome.failure {
+                Some(first @ Error::Log { .. }) => first,
+                _ => e,
+            });
         }
         let report = RunReport {
             armlab_version: env!("CARGO_PKG_VERSION").to_string(),

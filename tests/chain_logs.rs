@@ -371,3 +371,39 @@ fn a_joint_at_its_position_limit_is_a_log_event() {
     assert!(events.iter().any(|e| e.starts_with("joint 'joint3' position limit left")), "{events:?}");
     assert!(!events.iter().any(|e| e.contains("'joint1'") || e.contains("'joint2'")), "{events:?}");
 }
+
+/// The rates of the heavy topics (issue 12): on three_link (a network of 7 x 7 + 7 x 3 = 70
+/// weights, above the 64 of the paper's rate), `/nn/state` every 100 steps, the tip marker and
+/// trail every 40, `/metrics` every 20 and the other samples every 20 at the default
+/// `log_every = 20`; at `log_every = 30` every period is the smallest multiple of 30 at or
+/// above those (120, 60 and 30), so each message still falls on a sample. The trail spans 4 s
+/// at its period: 100 points at 40 ms, 67 at 60 ms (4 / 0.06 = 66.7, rounded), counted on the
+/// last message of a 5 s run.
+#[test]
+fn heavy_topics_have_their_rates_at_any_log_every() {
+    for (log_every, nn_every, tip_every, trail) in [(20usize, 100usize, 40usize, 100usize), (30, 120, 60, 67)] {
+        let s = Scenario { urdf: arm("three_link.urdf"), controller: ControllerKind::Annsmc, duration: 5.0, log_every, ..Scenario::default() };
+        let setup = Setup::<3>::from_scenario(&s).unwrap();
+        let net = setup.untrained_network();
+        assert_eq!(net.wj.len() + net.wk.len(), 70);
+        let mut c = setup.controller(Some(&net), &net).unwrap();
+        let path = tmp(&format!("rates-{log_every}.mcap"));
+        let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
+        assert!(out.report.ok());
+        let msgs = read_validated(&path).unwrap();
+        let steps = |topic: &str| -> Vec<u64> {
+            msgs.iter().filter(|m| m.channel.topic == topic).map(|m| (m.log_time - armlab::log::DEFAULT_T0_NS) / 1_000_000).collect()
+        };
+        // 5000 steps: the messages are at every multiple of the period below 5000.
+        let expect = |p: usize| -> Vec<u64> { (0..5000).step_by(p).map(|k| k as u64).collect() };
+        assert_eq!(steps("/nn/state"), expect(nn_every), "log_every {log_every}");
+        assert_eq!(steps("/reference"), expect(tip_every), "log_every {log_every}");
+        assert_eq!(steps("/controller/state"), expect(log_every), "log_every {log_every}");
+        let running: Vec<u64> = steps("/metrics");
+        assert_eq!(&running[..running.len() - 1], &expect(log_every)[..], "log_every {log_every}: running ISE, then the final message");
+        let last = msgs.iter().rfind(|m| m.channel.topic == "/reference").unwrap();
+        let su = SceneUpdate::decode(&last.data[..]).unwrap();
+        let tr = su.entities.iter().find(|e| e.id == "tip_trail").unwrap();
+        assert_eq!(tr.lines[0].points.len(), trail, "log_every {log_every}");
+    }
+}

@@ -195,3 +195,78 @@ fn log_every_decimates_samples_not_measures() {
     assert_eq!(out.tape.records.len(), 1000);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The MCAP sink called directly, as a run's only sink (through the live-target hook).
+struct Inline(std::path::PathBuf);
+
+impl armlab::log::LiveTarget for Inline {
+    fn sink(&self, _: &str) -> armlab::Result<Box<dyn armlab::log::Sink>> {
+        Ok(Box::new(armlab::log::McapSink::create(&self.0, true)?))
+    }
+}
+
+/// The log's thread (`log::BackgroundSink`, the default) writes the file byte for byte as the
+/// MCAP sink called on the loop's thread does: the same run (ANNSMC, every step logged, so that
+/// many batches cross the threads; and the Panda, with its larger messages) both ways.
+#[test]
+fn the_log_thread_writes_the_same_bytes_as_the_inline_sink() {
+    let dir = std::env::temp_dir().join(format!("armlab-mcap-bytes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let arms = [("two_link", Scenario { duration: 1.0, log_every: 1, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() }), (
+        "panda",
+        Scenario { urdf: std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/arms/panda.urdf"), duration: 1.0, log_every: 1, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() },
+    )];
+    for (name, s) in arms {
+        let (threaded, inline) = (dir.join(format!("{name}-thread.mcap")), dir.join(format!("{name}-inline.mcap")));
+        for opts in [
+            LogOptions { mcap: Some(threaded.clone()), force: true, record_tape: false, live: None },
+            LogOptions { mcap: None, force: true, record_tape: false, live: Some(std::sync::Arc::new(Inline(inline.clone()))) },
+        ] {
+            let report = armlab::with_dof!(armlab::run::load_arm(&s).unwrap().dof(), N => {
+                let setup = Setup::<N>::from_scenario(&s).unwrap();
+                let net = setup.untrained_network();
+                let mut c = setup.controller(Some(&net), &net).unwrap();
+                setup.run(c.as_mut(), &opts).map(|o| o.report)
+            })
+            .unwrap();
+            assert!(report.ok(), "{name}");
+        }
+        let (a, b) = (std::fs::read(&threaded).unwrap(), std::fs::read(&inline).unwrap());
+        assert!(a.len() > 1 << 18, "{name}: {} bytes: precondition, several batches of 64 kB", a.len());
+        assert!(a == b, "{name}: {} bytes on the thread, {} inline", a.len(), b.len());
+    }
+}
+
+/// A sink that fails from its `at`-th message on, as a full disk does.
+struct FullAt(usize, std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+impl armlab::log::Sink for FullAt {
+    fn add_channel(&mut self, _: &str, _: &str, _: &str, _: &[u8], _: &str) -> armlab::Result<u16> {
+        Ok(0)
+    }
+    fn write(&mut self, _: u16, _: u32, _: u64, _: &[u8]) -> armlab::Result<()> {
+        let n = self.1.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        if n >= self.0 {
+            return Err(armlab::Error::Log { path: "full.mcap".into(), reason: format!("no space left at message {n}") });
+        }
+        Ok(())
+    }
+}
+
+struct FullTarget(usize);
+
+impl armlab::log::LiveTarget for FullTarget {
+    fn sink(&self, _: &str) -> armlab::Result<Box<dyn armlab::log::Sink>> {
+        Ok(Box::new(FullAt(self.0, Default::default())))
+    }
+}
+
+/// A log that fails during the run: the run stops there and its error is the first one (the
+/// cause), not the error of writing the end events to the same full log afterwards.
+#[test]
+fn a_log_failing_mid_run_reports_its_first_error() {
+    let s = Scenario { duration: 2.0, ..Scenario::default() };
+    let opts = LogOptions { mcap: None, force: true, record_tape: false, live: Some(std::sync::Arc::new(FullTarget(300))) };
+    let e = run(&s, &opts).unwrap_err().to_string();
+    assert!(e.contains("full.mcap") && e.contains("no space left at message 300"), "{e}");
+}

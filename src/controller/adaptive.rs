@@ -124,9 +124,10 @@ impl AdaptiveConfig {
 /// One projected Euler step of eq. 19 on `w` with rate `dw` and `bound`; returns whether the
 /// projection changed the update. In place, entry by entry, over the column-major storage; the
 /// norms and the inner product are summed in exactly nalgebra's order (`norm`, `dot`), so the
-/// weights are bit for bit what `w.norm()` and `w.dot(dw)` gave, at a fraction of the cost
-/// (their per-column views and generic iterators dominated the 7-DoF step).
+/// weights are bit for bit what `w.norm()` and `w.dot(dw)` gave (NaN payloads aside), at a
+/// fraction of the cost (their per-column views and generic iterators dominated the 7-DoF step).
 pub fn projected_step(w: &mut DMatrix<f64>, dw: &DMatrix<f64>, bound: f64, dt: f64) -> bool {
+    debug_assert_eq!(w.shape(), dw.shape(), "a weight matrix and its rate");
     let rows = w.nrows();
     let norm = norm_squared(w.as_slice(), rows).sqrt();
     let inner = dot(w.as_slice(), dw.as_slice(), rows);

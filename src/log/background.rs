@@ -7,13 +7,14 @@
 //!
 //! - **Same bytes.** Records reach the inner sink in the order they were written, on one
 //!   thread, so the file is byte for byte what the inner sink writes when called directly
-//!   (`tests/mcap_log.rs` compares the two).
+//!   (`tests/mcap_log.rs` compares the two files of one run).
 //! - **No allocation per record** once the batches have grown to their size: a fixed ring of
 //!   batches goes to the thread and comes back.
 //! - **Errors.** The first error of the inner sink (which names the file) is returned by the
-//!   next call on this side, so the run stops there. Later records are dropped, and `finish`
-//!   (or `Drop`) still finalizes the inner sink with what it has, then returns that first
-//!   error.
+//!   next call on this side, so the run stops there; later calls repeat its text. Later records
+//!   are dropped, and `finish` (or `Drop`) still finalizes the inner sink with what it has,
+//!   then returns that first error if no call returned it yet, else the finalization's own
+//!   result.
 
 use super::mcap_file::Sink;
 use crate::error::{Error, Result};
@@ -82,8 +83,8 @@ pub struct BackgroundSink {
     batch: Batch,
     free: Receiver<Batch>,
     failure: Arc<Failure>,
-    /// Whether the first error was already returned (later calls say so, without it).
-    reported: bool,
+    /// The first error's text, once it was returned (later calls repeat it).
+    reported: Option<String>,
     thread: Option<JoinHandle<()>>,
     label: PathBuf,
 }
@@ -101,21 +102,20 @@ impl BackgroundSink {
             .name("armlab-log".into())
             .spawn(move || serve(inner, ops_rx, free_tx, &shared))
             .map_err(|e| log_err(label, format!("cannot start the log thread: {e}")))?;
-        Ok(BackgroundSink { ops: Some(ops), batch: Batch::default(), free, failure, reported: false, thread: Some(thread), label: label.to_path_buf() })
+        Ok(BackgroundSink { ops: Some(ops), batch: Batch::default(), free, failure, reported: None, thread: Some(thread), label: label.to_path_buf() })
     }
 
-    /// The inner sink's first error, once; afterwards an error saying the log stopped.
+    /// The inner sink's first error, once; afterwards an error saying the log stopped at it.
     fn check(&mut self) -> Result<()> {
         if !self.failure.flag.load(Ordering::Acquire) {
             return Ok(());
         }
-        match self.failure.take() {
-            Some(e) if !self.reported => {
-                self.reported = true;
-                Err(e)
-            }
-            _ => Err(log_err(&self.label, "the log stopped at an earlier error")),
+        if let Some(first) = &self.reported {
+            return Err(log_err(&self.label, format!("the log stopped at an earlier error ({first})")));
         }
+        let e = self.failure.take().unwrap_or_else(|| log_err(&self.label, "the log thread stopped"));
+        self.reported = Some(e.to_string());
+        Err(e)
     }
 
     /// Hands the batch being filled over (if it holds anything), with an empty one from the
@@ -142,7 +142,12 @@ impl BackgroundSink {
         let sent = self.ops.as_ref().map(|tx| tx.send(op).is_ok());
         match sent {
             Some(true) => Ok(()),
-            Some(false) => Err(self.stopped()),
+            Some(false) => {
+                // The thread is gone (it panicked): later calls say so too.
+                let e = self.stopped();
+                self.failure.set(e);
+                self.check()
+            }
             None => Err(log_err(&self.label, "write after finish")),
         }
     }
@@ -263,11 +268,9 @@ impl Sink for BackgroundSink {
         if self.thread.take().is_some_and(|t| t.join().is_err()) {
             return Err(log_err(&self.label, "the log thread panicked"));
         }
-        // An error already returned by a write is not returned twice.
-        match r {
-            Err(_) if self.reported => Ok(()),
-            r => r,
-        }
+        // The first error, if no write returned it yet; else the finalization's own result (an
+        // error already returned is not returned twice, a new one is).
+        r
     }
 }
 
@@ -367,7 +370,7 @@ mod tests {
         assert!(at > 3, "reported after the record that failed, not before: {at}");
         // The next call says the log stopped; finish does not repeat the error, and finalizes.
         let again = s.write(ch, at + 1, 0, b"m").unwrap_err().to_string();
-        assert!(again.contains("bg.mcap") && again.contains("earlier error"), "{again}");
+        assert!(again.contains("bg.mcap") && again.contains("earlier error") && again.contains("disk full at record 3"), "{again}");
         s.finish().unwrap();
         let seen = seen.lock().unwrap();
         assert_eq!(seen.last().map(String::as_str), Some("finish"));

@@ -45,15 +45,24 @@ const METRICS_EVERY: usize = 10;
 /// Same for `/nn/state` of a network of up to [`NN_SMALL`] weights (the paper's has 35); its
 /// projection flags say whether the projection acted on any step since the previous message.
 const NN_EVERY: usize = 10;
-/// Same for a larger network (10 Hz at 1 ms): the 7-DoF arm's 330 weights are 7 kB of JSON a
-/// message, which at 50 Hz were 40% of the log's bytes and of the time it cost (BENCHMARKS.md).
+/// Same for a larger network (10 Hz at 1 ms and the default `log_every`): every arm beyond the
+/// paper's two joints (70 weights at 3 joints, 330 at 7: 7 kB of JSON a message, which at
+/// 50 Hz were 41% of the 7-DoF log's bytes; BENCHMARKS.md, "The log's cost").
 const NN_EVERY_LARGE: usize = 100;
 /// Weights up to which a network is logged at [`NN_EVERY`].
 const NN_SMALL: usize = 64;
-/// Same for the tip marker and trail (25 Hz at 1 ms: the whole trail is in each message).
+/// Same for the tip marker and trail (25 Hz at 1 ms and the default `log_every`: the whole
+/// trail is in each message).
 const TIP_EVERY: usize = 40;
-/// Points kept in the tip trail (4 s at 25 Hz).
-const TRAIL_POINTS: usize = 100;
+/// The tip trail's span (s).
+const TRAIL_S: f64 = 4.0;
+
+/// The steps between messages of a topic sent at least `n` steps apart, on logged samples
+/// only: the smallest multiple of `log_every` that is at least `n`.
+fn period(n: usize, log_every: usize) -> usize {
+    let le = log_every.max(1);
+    n.div_ceil(le).max(1) * le
+}
 
 /// The shipped Foxglove layout, attached to every log.
 pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
@@ -185,8 +194,13 @@ pub struct RunLogger<const N: usize> {
     ise: [f64; N],
     dt: f64,
     last_t: f64,
-    /// Steps between `/nn/state` messages (at least; see [`NN_EVERY`]).
+    /// Steps between messages of `/nn/state`, of the tip marker and trail, and of `/metrics`
+    /// (multiples of `log_every`, see [`period`]).
     nn_every: usize,
+    tip_every: usize,
+    metrics_every: usize,
+    /// Points kept in the tip trail ([`TRAIL_S`] at `tip_every`).
+    trail_points: usize,
 }
 
 impl<const N: usize> RunLogger<N> {
@@ -256,13 +270,21 @@ impl<const N: usize> RunLogger<N> {
             saturation: [Episodes::new(DEFAULT_HOLD_S); N],
             at_limit: [Episodes::new(DEFAULT_HOLD_S); N],
             projection: [Episodes::new(DEFAULT_HOLD_S); 2],
-            trail: std::collections::VecDeque::with_capacity(TRAIL_POINTS),
+            trail: std::collections::VecDeque::new(),
             ise: [0.0; N],
             dt,
             last_t: 0.0,
-            nn_every: 0,
+            nn_every: 1,
+            tip_every: 1,
+            metrics_every: 1,
+            trail_points: 1,
         };
-        logger.nn_every = if logger.info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE };
+        let le = logger.info.log_every;
+        logger.nn_every = period(if logger.info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE }, le);
+        logger.tip_every = period(TIP_EVERY, le);
+        logger.metrics_every = period(METRICS_EVERY, le);
+        logger.trail_points = ((TRAIL_S / (logger.tip_every as f64 * dt)).round() as usize).clamp(2, 10_000);
+        logger.trail.reserve(logger.trail_points);
         let msg = format!("{} on {} started", logger.info.controller, logger.info.urdf_path);
         logger.event(0.0, foxglove::messages::log::Level::Info, &msg)?;
         Ok(logger)
@@ -419,7 +441,6 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         if !r.step.is_multiple_of(log_every) {
             return Ok(());
         }
-        let every = |n: usize| r.step.is_multiple_of(n.max(log_every));
         let stamp = self.file.timestamp(t);
         let joints = (0..N)
             .map(|i| JointState {
@@ -439,8 +460,8 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
 
         // The tip and the desired tip, once per sample: for the trail and for the error.
         let (tip, tip_ref) = (self.info.kinematics.tip(r.truth.q.as_slice()), self.info.kinematics.tip(r.reference.q.as_slice()));
-        if every(TIP_EVERY) {
-            if self.trail.len() == TRAIL_POINTS {
+        if r.step.is_multiple_of(self.tip_every) {
+            if self.trail.len() >= self.trail_points {
                 self.trail.pop_front();
             }
             self.trail.push_back(tip);
@@ -476,7 +497,7 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        let nn = if self.nn.is_some() && every(self.nn_every) { controller.nn_state() } else { None };
+        let nn = if self.nn.is_some() && r.step.is_multiple_of(self.nn_every) { controller.nn_state() } else { None };
         if let (Some(ch), Some(mut state)) = (self.nn, nn) {
             state.wk_projecting = self.projected.0;
             state.wj_projecting = self.projected.1;
@@ -489,7 +510,7 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
             self.file.write_json(ch, t, &msg)?;
         }
 
-        if every(METRICS_EVERY) {
+        if r.step.is_multiple_of(self.metrics_every) {
             let msg = RunningMetrics {
                 timestamp: Stamp::from(&stamp),
                 r#final: false,
