@@ -1,12 +1,15 @@
-//! Where the log's cost goes (issue 12, BENCHMARKS.md): the same 20 s ANNSMC run (a random
-//! network, the default engine) with no log; with the log's messages built and handed to a sink
+//! Where the log's cost goes (issue 12, BENCHMARKS.md): the plant alone, stepped with the torques
+//! the closed loop applied (the same states); then the same 20 s ANNSMC run (a random network,
+//! the default engine) with no log; with the log's messages built and handed to a sink
 //! that discards them (the loop thread's own share: JSON, protobuf, kinematics); with the MCAP
 //! written on the loop's thread (encoding, zstd and I/O inline, as before issue 12); and with
 //! the MCAP on its own thread (the default, `log::BackgroundSink`). The variants alternate,
 //! `REPEATS` times; medians and minima of µs per step.
 //!
-//! `cargo run --release --example log_cost -- [URDF ...] [--repeats K]` (default: the paper's
-//! arm, three_link, ur5 and the Panda; 7 repeats).
+//! `cargo run --release --example log_cost -- [URDF ...] [--repeats K] [--duration S] [--only K]`
+//! (default: the paper's arm, three_link, ur5 and the Panda; 7 repeats of 20 s; `--only K` runs
+//! the plant replay and variant K alone (0 = no log ... 3 = MCAP on its own thread), e.g. under
+//! callgrind, whose counts do not depend on the machine's load).
 
 use armlab::controller::Network;
 use armlab::log::{LiveTarget, McapSink, Sink};
@@ -53,7 +56,7 @@ fn stats(mut v: Vec<f64>) -> String {
     format!("{:7.2} (min {:6.2})", v[v.len() / 2], v[0])
 }
 
-fn measure<const N: usize>(s: &Scenario, repeats: usize) -> armlab::Result<()> {
+fn measure<const N: usize>(s: &Scenario, repeats: usize, only: Option<usize>) -> armlab::Result<()> {
     let setup = Setup::<N>::from_scenario(s)?.with_controller(ControllerKind::Annsmc);
     let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
     let dir = std::env::temp_dir();
@@ -65,8 +68,23 @@ fn measure<const N: usize>(s: &Scenario, repeats: usize) -> armlab::Result<()> {
         ("MCAP on its own thread", LogOptions { record_tape: false, mcap: Some(background.clone()), force: true, live: None }),
     ];
     let mut us: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
+    let mut plant_us = Vec::new();
+    let mut c = setup.controller(Some(&net), &net)?;
+    let taped = setup.run(c.as_mut(), &LogOptions::default())?;
+    let torques: Vec<_> = taped.tape.records.iter().map(|r| r.tau + r.disturbance).collect();
     for _ in 0..repeats {
+        let mut plant = setup.plant()?;
+        plant.set_state(&setup.initial);
+        let t = Instant::now();
+        for tau in &torques {
+            plant.step(tau);
+        }
+        plant_us.push(t.elapsed().as_secs_f64() * 1e6 / torques.len() as f64);
         for (k, (_, opts)) in variants.iter().enumerate() {
+            if only.is_some_and(|o| o != k) {
+                us[k].push(f64::NAN);
+                continue;
+            }
             let mut c = setup.controller(Some(&net), &net)?;
             let t = Instant::now();
             setup.run(c.as_mut(), opts)?;
@@ -74,9 +92,14 @@ fn measure<const N: usize>(s: &Scenario, repeats: usize) -> armlab::Result<()> {
         }
     }
     let sizes = [&inline, &background].map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0));
-    println!("{} ({N} joints), µs per step, median (min) of {repeats}:", s.urdf.display());
-    for ((name, _), v) in variants.iter().zip(us) {
-        println!("  {name:28} {}", stats(v));
+    println!("{} ({N} joints), µs per step, median (min) of {repeats}; ratio of medians to the plant's:", s.urdf.display());
+    let plant = stats(plant_us.clone());
+    plant_us.sort_by(f64::total_cmp);
+    let p = plant_us[plant_us.len() / 2];
+    println!("  {:28} {plant}", "plant alone (torques replayed)");
+    for ((name, _), mut v) in variants.iter().zip(us) {
+        v.sort_by(f64::total_cmp);
+        println!("  {name:28} {}  {:.3}", stats(v.clone()), v[v.len() / 2] / p);
     }
     println!("  MCAP bytes: inline {}, own thread {} (the same file: {})", sizes[0], sizes[1], std::fs::read(&inline).ok() == std::fs::read(&background).ok());
     std::fs::remove_file(&inline).ok();
@@ -86,20 +109,24 @@ fn measure<const N: usize>(s: &Scenario, repeats: usize) -> armlab::Result<()> {
 
 fn main() -> armlab::Result<()> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
-    let mut repeats = 7;
-    if let Some(i) = args.iter().position(|a| a == "--repeats") {
-        repeats = args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or(repeats);
+    let mut flag = |name: &str| -> Option<String> {
+        let i = args.iter().position(|a| a == name)?;
+        let v = args.get(i + 1).cloned();
         args.drain(i..(i + 2).min(args.len()));
-    }
+        v
+    };
+    let repeats = flag("--repeats").and_then(|v| v.parse().ok()).unwrap_or(7usize);
+    let duration = flag("--duration").and_then(|v| v.parse().ok()).unwrap_or(20.0f64);
+    let only = flag("--only").and_then(|v| v.parse().ok());
     let arms: Vec<PathBuf> = if args.is_empty() {
         ["urdf/two_link.urdf", "urdf/arms/three_link.urdf", "urdf/arms/ur5.urdf", "urdf/arms/panda.urdf"].iter().map(PathBuf::from).collect()
     } else {
         args.iter().map(PathBuf::from).collect()
     };
     for urdf in arms {
-        let s = Scenario { urdf, controller: ControllerKind::Annsmc, weights: None, ..Scenario::default() };
+        let s = Scenario { urdf, controller: ControllerKind::Annsmc, weights: None, duration, ..Scenario::default() };
         let n = armlab::run::load_arm(&s)?.dof();
-        armlab::with_dof!(n, N => measure::<N>(&s, repeats))?;
+        armlab::with_dof!(n, N => measure::<N>(&s, repeats, only))?;
     }
     Ok(())
 }
