@@ -75,7 +75,8 @@ pub fn peak_rss_mb() -> Option<f64> {
 
 /// The per-step figures of one arm (`N` joints) under `s`: the plant step alone, the closed loop
 /// (ANNSMC with a random network) without and with the MCAP log, and the whole run with the
-/// log; `repeats` times each, interleaved, medians.
+/// log; `repeats` times each, interleaved, medians; per step of the steps each run took (a run
+/// that stops early is not divided by the steps it did not take).
 ///
 /// The plant step alone replays the torques the closed loop applied (command after saturation,
 /// plus the disturbance), from the same initial state: the engine then moves through exactly
@@ -83,7 +84,6 @@ pub fn peak_rss_mb() -> Option<f64> {
 /// is the cost of everything that is not the plant. (A made-up open-loop command would drive
 /// the arm elsewhere, e.g. onto its limits, where the engine's step costs something else.)
 pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
-    let steps = s.steps();
     let ann = setup.with_controller(ControllerKind::Annsmc);
     let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
     let log_path = scratch.join("armlab-bench.mcap");
@@ -105,13 +105,13 @@ pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usiz
 
         // As `armlab run` runs: the measures step by step, no tape kept.
         let mut c = ann.controller(Some(&net), &net)?;
-        let (t, _) = time(|| ann.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }))?;
-        loop_us.push(t * 1e6 / steps as f64);
+        let (t, out) = time(|| ann.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }))?;
+        loop_us.push(t * 1e6 / out.report.steps.max(1) as f64);
 
         let mut c = ann.controller(Some(&net), &net)?;
         let log = LogOptions { mcap: Some(log_path.clone()), force: true, record_tape: false, live: None };
-        let (t, _) = time(|| ann.run(c.as_mut(), &log))?;
-        logged_us.push(t * 1e6 / steps as f64);
+        let (t, out) = time(|| ann.run(c.as_mut(), &log))?;
+        logged_us.push(t * 1e6 / out.report.steps.max(1) as f64);
         run_s.push(t);
     }
     std::fs::remove_file(&log_path).ok();
