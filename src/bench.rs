@@ -134,7 +134,8 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     let ratio = logged.median / plant.median;
     let mut targets = vec![
         Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },
-        Target { what: format!("{} s run wall time (s)", s.duration), value: run20.median, limit: "<= 0.2".into(), met: run20.median <= 0.2 },
+        // 100x real time (0.2 s for the 20 s scenario).
+        Target { what: format!("{} s run wall time (s)", s.duration), value: run20.median, limit: format!("<= {}", s.duration / 100.0), met: run20.median <= s.duration / 100.0 },
     ];
     let mut figures = vec![plant, bare, logged, run20];
     if !paper_family {
