@@ -118,3 +118,45 @@ fn the_count_sees_an_allocation_per_step() {
     let (a, b) = (count(1000), count(2000));
     assert_eq!(b - a, 1000, "{a} allocations for 1000 steps, {b} for 2000");
 }
+
+/// With the MCAP log, the loop's thread still makes no allocation per step: a whole run (its
+/// set-up, the log's creation and its finish included) of 2 s and one of 4 s make the same
+/// number of allocations, for ANNSMC (whose `/nn/state` is logged) on the paper's arm,
+/// three_link and the Panda. The log's messages are built once and overwritten at each sample,
+/// and its batches circulate between the loop and the log's own thread (`log::BackgroundSink`),
+/// whose work (zstd, the file) is not counted here: it is another thread. Both runs have the
+/// same events (saturation at the start), whose texts are made when they happen.
+#[test]
+fn the_logged_loop_does_not_allocate_per_step() {
+    let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!("armlab-alloc-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for file in ["two_link.urdf", "arms/three_link.urdf", "arms/panda.urdf"] {
+        let count = |duration: f64| -> (usize, usize) {
+            let s = Scenario { controller: ControllerKind::Annsmc, plant: PlantKind::Analytic, urdf: urdf(file), duration, seed: 1, ..Scenario::default() };
+            let n = armlab::run::load_arm(&s).unwrap().dof();
+            let path = dir.join("run.mcap");
+            let opts = armlab::run::LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None };
+            let (report, allocs) = armlab::with_dof!(n, N => {
+                let setup = Setup::<N>::from_scenario(&s).unwrap();
+                // Initial weights per arm such that no event (saturation) comes after 2 s.
+                let std = if file.ends_with("panda.urdf") { 0.1 } else { 0.5 };
+                let net = Network::<N>::random(1, std, std, s.training.hidden_for(N));
+                let mut c = setup.controller(Some(&net), &setup.untrained_network()).unwrap();
+                Ok::<_, armlab::Error>(counting_alloc::counted(|| setup.run(c.as_mut(), &opts).unwrap().report))
+            })
+            .unwrap();
+            assert!(report.ok(), "{file}: {:?}", report.failure);
+            let events = armlab::log::read::read_validated(&path).unwrap().iter().filter(|m| m.channel.topic == "/log").count();
+            (allocs, events)
+        };
+        let ((a, ea), (b, eb)) = (count(2.0), count(4.0));
+        assert_eq!(ea, eb, "{file}: precondition, the same events in both runs (all in the first 2 s)");
+        // 2 s more are 100 more samples, 600 more messages: one allocation per message, per
+        // sample or per topic would show as 100 or more. What may differ is at the machine's
+        // timing: a wait on the channel to the log's thread (when it is 4 batches behind, or
+        // at the end) can make std's channel register the waiting thread, which may allocate.
+        assert!(a.abs_diff(b) <= 4, "{file}: {a} allocations in a logged run of 2 s, {b} in one of 4 s");
+        eprintln!("{file}: {a} and {b} allocations in logged runs of 2 and 4 s");
+    }
+}

@@ -377,6 +377,11 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
         Some(NnState::of(&self.net, Some((self.bounds, self.projecting))))
     }
 
+    fn nn_state_into(&self, out: &mut NnState) -> bool {
+        out.fill(&self.net, Some((self.bounds, self.projecting)));
+        true
+    }
+
     fn projecting(&self) -> Option<(bool, bool)> {
         Some(self.projecting)
     }

@@ -89,6 +89,17 @@ pub trait Controller<const N: usize> {
     fn nn_state(&self) -> Option<NnState> {
         None
     }
+    /// [`Controller::nn_state`] written into `out` (whose vectors keep their capacity); false,
+    /// and `out` untouched, for controllers without a network.
+    fn nn_state_into(&self, out: &mut NnState) -> bool {
+        match self.nn_state() {
+            Some(s) => {
+                *out = s;
+                true
+            }
+            None => false,
+        }
+    }
     /// Whether the projection changed this step's update of (Wk, Wj), for adaptive
     /// controllers: what the log checks every step (the whole [`NnState`] is taken only for
     /// the logged samples and the events).
@@ -120,17 +131,28 @@ pub struct NnState {
 impl NnState {
     /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
     pub fn of<const N: usize>(net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
-        let rows = |m: &nalgebra::DMatrix<f64>| m.row_iter().flat_map(|r| r.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>();
-        NnState {
-            wj: rows(&net.wj),
-            wk: rows(&net.wk),
-            wj_norm: net.wj.norm(),
-            wk_norm: net.wk.norm(),
-            wj_bound: adaptive.map(|a| a.0 .1),
-            wk_bound: adaptive.map(|a| a.0 .0),
-            wj_projecting: adaptive.is_some_and(|a| a.1 .1),
-            wk_projecting: adaptive.is_some_and(|a| a.1 .0),
-        }
+        let mut s = NnState { wj: Vec::new(), wk: Vec::new(), wj_norm: 0.0, wk_norm: 0.0, wj_bound: None, wk_bound: None, wj_projecting: false, wk_projecting: false };
+        s.fill(net, adaptive);
+        s
+    }
+
+    /// [`NnState::of`] written into `self`: the weight vectors keep their capacity (no
+    /// allocation once they have held the network: the log's per-sample path).
+    pub fn fill<const N: usize>(&mut self, net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) {
+        let rows = |m: &nalgebra::DMatrix<f64>, out: &mut Vec<f64>| {
+            out.clear();
+            for r in 0..m.nrows() {
+                out.extend((0..m.ncols()).map(|c| m[(r, c)]));
+            }
+        };
+        rows(&net.wj, &mut self.wj);
+        rows(&net.wk, &mut self.wk);
+        self.wj_norm = net.wj.norm();
+        self.wk_norm = net.wk.norm();
+        self.wj_bound = adaptive.map(|a| a.0 .1);
+        self.wk_bound = adaptive.map(|a| a.0 .0);
+        self.wj_projecting = adaptive.is_some_and(|a| a.1 .1);
+        self.wk_projecting = adaptive.is_some_and(|a| a.1 .0);
     }
 }
 

@@ -93,4 +93,9 @@ impl<const N: usize> Controller<N> for NnSmc<N> {
     fn nn_state(&self) -> Option<NnState> {
         Some(NnState::of(&self.net, None))
     }
+
+    fn nn_state_into(&self, out: &mut NnState) -> bool {
+        out.fill(&self.net, None);
+        true
+    }
 }

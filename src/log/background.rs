@@ -8,8 +8,9 @@
 //! - **Same bytes.** Records reach the inner sink in the order they were written, on one
 //!   thread, so the file is byte for byte what the inner sink writes when called directly
 //!   (`tests/mcap_log.rs` compares the two files of one run).
-//! - **No allocation per record** once the batches have grown to their size: a fixed ring of
-//!   batches goes to the thread and comes back.
+//! - **No allocation per record**: a fixed set of batches, made with room for
+//!   [`BATCH_BYTES`] and more when the sink starts, goes to the thread and comes back; the loop
+//!   waits for one when the thread holds them all.
 //! - **Errors.** The first error of the inner sink (which names the file) is returned by the
 //!   next call on this side, so the run stops there; later calls repeat its text. Later records
 //!   are dropped, and `finish` (or `Drop`) still finalizes the inner sink with what it has,
@@ -26,7 +27,9 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 /// Batches in flight at most; the loop waits when the thread is this far behind.
-const IN_FLIGHT: usize = 8;
+const IN_FLIGHT: usize = 4;
+/// The batches that exist: in flight, in the thread's hands, being filled, and one spare.
+const BATCHES: usize = IN_FLIGHT + 3;
 /// A batch is handed over once it holds this many bytes of messages (or before any other
 /// record, and at `finish`).
 pub const BATCH_BYTES: usize = 64 * 1024;
@@ -37,6 +40,14 @@ pub const BATCH_BYTES: usize = 64 * 1024;
 struct Batch {
     data: Vec<u8>,
     messages: Vec<(u16, u32, u64, usize)>,
+}
+
+impl Batch {
+    /// A batch that holds a full batch of messages without growing (twice the bytes, and the
+    /// count of 16-byte messages: the smallest the log writes are about 100 bytes).
+    fn with_room() -> Self {
+        Batch { data: Vec::with_capacity(2 * BATCH_BYTES), messages: Vec::with_capacity(BATCH_BYTES / 16) }
+    }
 }
 
 /// What the thread is asked to do, in order.
@@ -95,14 +106,17 @@ impl BackgroundSink {
     pub fn spawn(inner: Box<dyn Sink + Send>, label: &Path) -> Result<Self> {
         let (ops, ops_rx) = sync_channel::<Op>(IN_FLIGHT);
         // Room for every buffer that can exist: in flight, in the thread's hand, and free.
-        let (free_tx, free) = sync_channel::<Batch>(IN_FLIGHT + 2);
+        let (free_tx, free) = sync_channel::<Batch>(BATCHES);
+        for _ in 1..BATCHES {
+            let _ = free_tx.try_send(Batch::with_room());
+        }
         let failure = Arc::new(Failure::default());
         let shared = Arc::clone(&failure);
         let thread = std::thread::Builder::new()
             .name("armlab-log".into())
             .spawn(move || serve(inner, ops_rx, free_tx, &shared))
             .map_err(|e| log_err(label, format!("cannot start the log thread: {e}")))?;
-        Ok(BackgroundSink { ops: Some(ops), batch: Batch::default(), free, failure, reported: None, thread: Some(thread), label: label.to_path_buf() })
+        Ok(BackgroundSink { ops: Some(ops), batch: Batch::with_room(), free, failure, reported: None, thread: Some(thread), label: label.to_path_buf() })
     }
 
     /// The inner sink's first error, once; afterwards an error saying the log stopped at it.
@@ -119,16 +133,21 @@ impl BackgroundSink {
     }
 
     /// Hands the batch being filled over (if it holds anything), with an empty one from the
-    /// ring in its place.
+    /// ring in its place: waiting for the thread to give one back when it holds them all.
     fn flush(&mut self) -> Result<()> {
         if self.batch.messages.is_empty() {
             return Ok(());
         }
-        let mut next = self.free.try_recv().unwrap_or_default();
+        // On an error the batch stays here (dropping it would leave the ring one short).
+        self.check()?;
+        let full = std::mem::take(&mut self.batch);
+        let sent = self.send_now(Op::Write(full));
+        // The thread gone (its end of the ring dropped): a new batch, and the error above.
+        let mut next = self.free.try_recv().or_else(|_| self.free.recv()).unwrap_or_else(|_| Batch::with_room());
         next.data.clear();
         next.messages.clear();
-        let full = std::mem::replace(&mut self.batch, next);
-        self.send_now(Op::Write(full))
+        self.batch = next;
+        sent
     }
 
     /// Sends `op` after the messages written before it.

@@ -106,6 +106,8 @@ struct JointSignals {
 struct ControllerState<'a, const N: usize> {
     timestamp: Stamp,
     controller: &'a str,
+    /// `joint1` .. `jointN`, made once.
+    keys: &'a [String],
     joints: [JointSignals; N],
     tip_error: f64,
 }
@@ -117,7 +119,7 @@ impl<const N: usize> serde::Serialize for ControllerState<'_, N> {
         m.serialize_entry("timestamp", &self.timestamp)?;
         m.serialize_entry("controller", self.controller)?;
         for (i, j) in self.joints.iter().enumerate() {
-            m.serialize_entry(&schema::joint_key(i), j)?;
+            m.serialize_entry(&self.keys[i], j)?;
         }
         m.serialize_entry("tip_error", &self.tip_error)?;
         m.end()
@@ -129,7 +131,7 @@ struct NnMessage<'a> {
     timestamp: Stamp,
     controller: &'a str,
     #[serde(flatten)]
-    state: crate::controller::NnState,
+    state: &'a crate::controller::NnState,
 }
 
 #[derive(serde::Serialize)]
@@ -201,6 +203,13 @@ pub struct RunLogger<const N: usize> {
     metrics_every: usize,
     /// Points kept in the tip trail ([`TRAIL_S`] at `tip_every`).
     trail_points: usize,
+    /// The sampled messages, built once and overwritten at each sample (their strings and
+    /// vectors are kept: the per-sample path allocates nothing once the trail is full).
+    js: JointStates,
+    tf_msg: FrameTransforms,
+    tip_msg: SceneUpdate,
+    nn_msg: crate::controller::NnState,
+    keys: Vec<String>,
 }
 
 impl<const N: usize> RunLogger<N> {
@@ -278,13 +287,30 @@ impl<const N: usize> RunLogger<N> {
             tip_every: 1,
             metrics_every: 1,
             trail_points: 1,
+            js: JointStates { timestamp: Some(t0), joints: Vec::new() },
+            tf_msg: FrameTransforms { transforms: Vec::new() },
+            tip_msg: SceneUpdate { deletions: Vec::new(), entities: Vec::new() },
+            nn_msg: crate::controller::NnState { wj: Vec::new(), wk: Vec::new(), wj_norm: 0.0, wk_norm: 0.0, wj_bound: None, wk_bound: None, wj_projecting: false, wk_projecting: false },
+            keys: (0..N).map(schema::joint_key).collect(),
         };
+        logger.js.joints = logger
+            .info
+            .joint_names
+            .iter()
+            .map(|n| JointState { name: n.clone(), position: Some(0.0), velocity: Some(0.0), acceleration: None, effort: Some(0.0) })
+            .collect();
+        logger.tf_msg = scene::joint_transforms(t0, &logger.info.kinematics, logger.info.reference.center().as_slice());
+        logger.tip_msg = scene::tip_update(t0, &logger.info.kinematics, &nalgebra::Vector3::zeros(), &[]);
         let le = logger.info.log_every;
         logger.nn_every = period(if logger.info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE }, le);
         logger.tip_every = period(TIP_EVERY, le);
         logger.metrics_every = period(METRICS_EVERY, le);
         logger.trail_points = ((TRAIL_S / (logger.tip_every as f64 * dt)).round() as usize).clamp(2, 10_000);
         logger.trail.reserve(logger.trail_points);
+        let room = logger.trail_points;
+        if let Some(line) = logger.tip_msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
+            line.points.reserve(room);
+        }
         let msg = format!("{} on {} started", logger.info.controller, logger.info.urdf_path);
         logger.event(0.0, foxglove::messages::log::Level::Info, &msg)?;
         Ok(logger)
@@ -442,21 +468,15 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
             return Ok(());
         }
         let stamp = self.file.timestamp(t);
-        let joints = (0..N)
-            .map(|i| JointState {
-                name: self.info.joint_names[i].clone(),
-                position: Some(r.truth.q[i]),
-                velocity: Some(r.truth.qd[i]),
-                acceleration: None,
-                effort: Some(r.tau[i]),
-            })
-            .collect();
-        let js = JointStates {
-            timestamp: Some(stamp),
-            joints,
-        };
-        self.file.write_proto(self.joint_states, t, &js)?;
-        self.file.write_proto(self.tf, t, &scene::joint_transforms(stamp, &self.info.kinematics, r.truth.q.as_slice()))?;
+        self.js.timestamp = Some(stamp);
+        for (i, j) in self.js.joints.iter_mut().enumerate() {
+            j.position = Some(r.truth.q[i]);
+            j.velocity = Some(r.truth.qd[i]);
+            j.effort = Some(r.tau[i]);
+        }
+        self.file.write_proto(self.joint_states, t, &self.js)?;
+        scene::update_joint_transforms(&mut self.tf_msg, stamp, &self.info.kinematics, r.truth.q.as_slice());
+        self.file.write_proto(self.tf, t, &self.tf_msg)?;
 
         // The tip and the desired tip, once per sample: for the trail and for the error.
         let (tip, tip_ref) = (self.info.kinematics.tip(r.truth.q.as_slice()), self.info.kinematics.tip(r.reference.q.as_slice()));
@@ -465,9 +485,8 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
                 self.trail.pop_front();
             }
             self.trail.push_back(tip);
-            let trail: Vec<_> = self.trail.iter().copied().collect();
-            let update = scene::tip_update(stamp, &self.info.kinematics, &tip_ref, &trail);
-            self.file.write_proto(self.reference, t, &update)?;
+            scene::update_tip(&mut self.tip_msg, stamp, &tip_ref, self.trail.iter());
+            self.file.write_proto(self.reference, t, &self.tip_msg)?;
         }
 
         let joint = |i: usize| JointSignals {
@@ -492,20 +511,21 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         let msg = ControllerState::<N> {
             timestamp: Stamp::from(&stamp),
             controller: &self.info.controller,
+            keys: &self.keys,
             joints: std::array::from_fn(joint),
             tip_error: (tip - tip_ref).norm(),
         };
         self.file.write_json(self.controller_state, t, &msg)?;
 
-        let nn = if self.nn.is_some() && r.step.is_multiple_of(self.nn_every) { controller.nn_state() } else { None };
-        if let (Some(ch), Some(mut state)) = (self.nn, nn) {
-            state.wk_projecting = self.projected.0;
-            state.wj_projecting = self.projected.1;
+        let nn = self.nn.filter(|_| r.step.is_multiple_of(self.nn_every));
+        if let Some(ch) = nn.filter(|_| controller.nn_state_into(&mut self.nn_msg)) {
+            self.nn_msg.wk_projecting = self.projected.0;
+            self.nn_msg.wj_projecting = self.projected.1;
             self.projected = (false, false);
             let msg = NnMessage {
                 timestamp: Stamp::from(&stamp),
                 controller: &self.info.controller,
-                state,
+                state: &self.nn_msg,
             };
             self.file.write_json(ch, t, &msg)?;
         }

@@ -62,6 +62,18 @@ pub fn joint_transforms(t: Timestamp, kin: &Kinematics, q: &[f64]) -> FrameTrans
     }
 }
 
+/// [`joint_transforms`] written into `msg`, one built by it for the same arm: the frame ids
+/// stay, the stamps and poses are overwritten (no allocation: the log's per-sample path).
+pub fn update_joint_transforms(msg: &mut FrameTransforms, t: Timestamp, kin: &Kinematics, q: &[f64]) {
+    for (k, tr) in msg.transforms.iter_mut().enumerate().take(kin.joints.len()) {
+        let iso = kin.joint_transform(k, q);
+        let r = iso.rotation;
+        tr.timestamp = Some(t);
+        tr.translation = Some(Vector3 { x: iso.translation.x, y: iso.translation.y, z: iso.translation.z });
+        tr.rotation = Some(Quaternion { x: r.i, y: r.j, z: r.k, w: r.w });
+    }
+}
+
 fn point(v: &nalgebra::Vector3<f64>) -> Point3 {
     Point3 { x: v.x, y: v.y, z: v.z }
 }
@@ -133,6 +145,22 @@ pub fn tip_update(t: Timestamp, kin: &Kinematics, p: &nalgebra::Vector3<f64>, tr
     SceneUpdate {
         deletions: Vec::new(),
         entities: vec![target, tr],
+    }
+}
+
+/// [`tip_update`] written into `msg`, one built by it: the stamps, the desired tip and the
+/// trail's points are overwritten in place (the trail keeps its capacity: no allocation once it
+/// has held its longest).
+pub fn update_tip<'a>(msg: &mut SceneUpdate, t: Timestamp, p: &nalgebra::Vector3<f64>, trail: impl Iterator<Item = &'a nalgebra::Vector3<f64>>) {
+    for e in &mut msg.entities {
+        e.timestamp = Some(t);
+    }
+    if let Some(pose) = msg.entities.first_mut().and_then(|e| e.spheres.first_mut()).and_then(|s| s.pose.as_mut()) {
+        pose.position = Some(foxglove::messages::Vector3 { x: p.x, y: p.y, z: p.z });
+    }
+    if let Some(line) = msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
+        line.points.clear();
+        line.points.extend(trail.map(point));
     }
 }
 
