@@ -121,7 +121,7 @@ fn the_count_sees_an_allocation_per_step() {
 
 /// With the MCAP log, the loop's thread still makes no allocation per step: a whole run (its
 /// set-up, the log's creation and its finish included) of 2 s and one of 4 s make the same
-/// number of allocations, for ANNSMC (whose `/nn/state` is logged) on the paper's arm,
+/// number of allocations (within 2, after a first run), for ANNSMC (whose `/nn/state` is logged) on the paper's arm,
 /// three_link and the Panda. The log's messages are built once and overwritten at each sample,
 /// and its batches circulate between the loop and the log's own thread (`log::BackgroundSink`),
 /// whose work (zstd, the file) is not counted here: it is another thread. Both runs have the
@@ -150,13 +150,17 @@ fn the_logged_loop_does_not_allocate_per_step() {
             let events = armlab::log::read::read_validated(&path).unwrap().iter().filter(|m| m.channel.topic == "/log").count();
             (allocs, events)
         };
+        // A first run pays the one-off costs (std's channel makes a thread's waiting context
+        // the first time it waits); then 2 s against 4 s: 100 more samples.
+        count(1.0);
         let ((a, ea), (b, eb)) = (count(2.0), count(4.0));
         assert_eq!(ea, eb, "{file}: precondition, the same events in both runs (all in the first 2 s)");
-        // 2 s more are 100 more samples, 600 more messages: one allocation per message, per
-        // sample or per topic would show as 100 or more. What may differ is at the machine's
-        // timing: a wait on the channel to the log's thread (when it is 4 batches behind, or
-        // at the end) can make std's channel register the waiting thread, which may allocate.
-        assert!(a.abs_diff(b) <= 4, "{file}: {a} allocations in a logged run of 2 s, {b} in one of 4 s");
+        // 2 s more are 100 more samples: one allocation per sample shows as 100, per tip
+        // message (25 Hz) as 50, per `/nn/state` message as 100 on the paper's arm (50 Hz) and
+        // 20 beyond it (10 Hz), per batch handed to the log's thread (64 kB; about 2 a second on
+        // the paper's arm, more on the others) as 4 or more. What may still differ, at the
+        // machine's timing, is a wait on the channel to the log's thread: hence a tolerance of 2.
+        assert!(a.abs_diff(b) <= 2, "{file}: {a} allocations in a logged run of 2 s, {b} in one of 4 s");
         eprintln!("{file}: {a} and {b} allocations in logged runs of 2 and 4 s");
     }
 }

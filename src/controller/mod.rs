@@ -90,7 +90,10 @@ pub trait Controller<const N: usize> {
         None
     }
     /// [`Controller::nn_state`] written into `out` (whose vectors keep their capacity); false,
-    /// and `out` untouched, for controllers without a network.
+    /// and `out` untouched, for controllers without a network. The default goes through
+    /// `nn_state` and allocates: a controller with a network overrides it with
+    /// [`NnState::fill`] (ANNSMC and NNSMC do) to keep the log's sampled path free of
+    /// allocation.
     fn nn_state_into(&self, out: &mut NnState) -> bool {
         match self.nn_state() {
             Some(s) => {

@@ -9,8 +9,9 @@
 //!   thread, so the file is byte for byte what the inner sink writes when called directly
 //!   (`tests/mcap_log.rs` compares the two files of one run).
 //! - **No allocation per record**: a fixed set of batches, made with room for
-//!   [`BATCH_BYTES`] and more when the sink starts, goes to the thread and comes back; the loop
-//!   waits for one when the thread holds them all.
+//!   [`BATCH_BYTES`] and more when the sink starts, goes to the thread and comes back. The
+//!   queue's bound ([`IN_FLIGHT`]) is the back-pressure: the loop waits on it when the thread is
+//!   that far behind, and the ring then still holds at least two batches.
 //! - **Errors.** The first error of the inner sink (which names the file) is returned by the
 //!   next call on this side, so the run stops there; later calls repeat its text. Later records
 //!   are dropped, and `finish` (or `Drop`) still finalizes the inner sink with what it has,
@@ -27,8 +28,8 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 /// Batches in flight at most; the loop waits when the thread is this far behind.
-const IN_FLIGHT: usize = 4;
-/// The batches that exist: in flight, in the thread's hands, being filled, and one spare.
+pub const IN_FLIGHT: usize = 4;
+/// The batches that exist: in flight, in the thread's hands, and at least two in the ring.
 const BATCHES: usize = IN_FLIGHT + 3;
 /// A batch is handed over once it holds this many bytes of messages (or before any other
 /// record, and at `finish`).
@@ -133,12 +134,13 @@ impl BackgroundSink {
     }
 
     /// Hands the batch being filled over (if it holds anything), with an empty one from the
-    /// ring in its place: waiting for the thread to give one back when it holds them all.
+    /// ring in its place (the ring is not empty while the thread lives: see [`BATCHES`]).
     fn flush(&mut self) -> Result<()> {
         if self.batch.messages.is_empty() {
             return Ok(());
         }
-        // On an error the batch stays here (dropping it would leave the ring one short).
+        // On a known error the batch stays here. (One that the thread reports between this check
+        // and the send drops the batch; six are left, and the run stops at that error.)
         self.check()?;
         let full = std::mem::take(&mut self.batch);
         let sent = self.send_now(Op::Write(full));

@@ -65,6 +65,7 @@ pub fn joint_transforms(t: Timestamp, kin: &Kinematics, q: &[f64]) -> FrameTrans
 /// [`joint_transforms`] written into `msg`, one built by it for the same arm: the frame ids
 /// stay, the stamps and poses are overwritten (no allocation: the log's per-sample path).
 pub fn update_joint_transforms(msg: &mut FrameTransforms, t: Timestamp, kin: &Kinematics, q: &[f64]) {
+    debug_assert_eq!(msg.transforms.len(), kin.joints.len(), "a message built for this arm");
     for (k, tr) in msg.transforms.iter_mut().enumerate().take(kin.joints.len()) {
         let iso = kin.joint_transform(k, q);
         let r = iso.rotation;
