@@ -192,7 +192,6 @@ pub struct RunLogger<const N: usize> {
     /// Episodes of a joint at (or past) a position limit.
     at_limit: [Episodes; N],
     projection: [Episodes; 2],
-    trail: std::collections::VecDeque<nalgebra::Vector3<f64>>,
     ise: [f64; N],
     dt: f64,
     last_t: f64,
@@ -204,7 +203,8 @@ pub struct RunLogger<const N: usize> {
     /// Points kept in the tip trail ([`TRAIL_S`] at `tip_every`).
     trail_points: usize,
     /// The sampled messages, built once and overwritten at each sample (their strings and
-    /// vectors are kept: the per-sample path allocates nothing once the trail is full).
+    /// vectors are kept, and the tip trail lives in `tip_msg`: the per-sample path allocates
+    /// nothing).
     js: JointStates,
     tf_msg: FrameTransforms,
     tip_msg: SceneUpdate,
@@ -279,7 +279,6 @@ impl<const N: usize> RunLogger<N> {
             saturation: [Episodes::new(DEFAULT_HOLD_S); N],
             at_limit: [Episodes::new(DEFAULT_HOLD_S); N],
             projection: [Episodes::new(DEFAULT_HOLD_S); 2],
-            trail: std::collections::VecDeque::new(),
             ise: [0.0; N],
             dt,
             last_t: 0.0,
@@ -306,7 +305,7 @@ impl<const N: usize> RunLogger<N> {
         logger.tip_every = period(TIP_EVERY, le);
         logger.metrics_every = period(METRICS_EVERY, le);
         logger.trail_points = ((TRAIL_S / (logger.tip_every as f64 * dt)).round() as usize).clamp(2, 10_000);
-        logger.trail.reserve(logger.trail_points);
+        // The trail lives in its message, with room for all its points from the start.
         let room = logger.trail_points;
         if let Some(line) = logger.tip_msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
             line.points.reserve(room);
@@ -481,11 +480,7 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
         // The tip and the desired tip, once per sample: for the trail and for the error.
         let (tip, tip_ref) = (self.info.kinematics.tip(r.truth.q.as_slice()), self.info.kinematics.tip(r.reference.q.as_slice()));
         if r.step.is_multiple_of(self.tip_every) {
-            if self.trail.len() >= self.trail_points {
-                self.trail.pop_front();
-            }
-            self.trail.push_back(tip);
-            scene::update_tip(&mut self.tip_msg, stamp, &tip_ref, self.trail.iter());
+            scene::update_tip(&mut self.tip_msg, stamp, &tip_ref, &tip, self.trail_points);
             self.file.write_proto(self.reference, t, &self.tip_msg)?;
         }
 

@@ -149,10 +149,10 @@ pub fn tip_update(t: Timestamp, kin: &Kinematics, p: &nalgebra::Vector3<f64>, tr
     }
 }
 
-/// [`tip_update`] written into `msg`, one built by it: the stamps, the desired tip and the
-/// trail's points are overwritten in place (the trail keeps its capacity: no allocation once it
-/// has held its longest).
-pub fn update_tip<'a>(msg: &mut SceneUpdate, t: Timestamp, p: &nalgebra::Vector3<f64>, trail: impl Iterator<Item = &'a nalgebra::Vector3<f64>>) {
+/// [`tip_update`] written into `msg`, one built by it: the stamps and the desired tip `p` are
+/// overwritten, and the actual tip `tip` is added to the trail the message holds, which keeps
+/// its last `keep` points (no allocation once the trail has room for them).
+pub fn update_tip(msg: &mut SceneUpdate, t: Timestamp, p: &nalgebra::Vector3<f64>, tip: &nalgebra::Vector3<f64>, keep: usize) {
     for e in &mut msg.entities {
         e.timestamp = Some(t);
     }
@@ -160,8 +160,10 @@ pub fn update_tip<'a>(msg: &mut SceneUpdate, t: Timestamp, p: &nalgebra::Vector3
         pose.position = Some(foxglove::messages::Vector3 { x: p.x, y: p.y, z: p.z });
     }
     if let Some(line) = msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
-        line.points.clear();
-        line.points.extend(trail.map(point));
+        if line.points.len() >= keep.max(1) {
+            line.points.remove(0);
+        }
+        line.points.push(point(tip));
     }
 }
 
