@@ -113,7 +113,7 @@ pub trait Controller<const N: usize> {
 
 /// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot
 /// arrays of arrays), Frobenius norms, and the projection's bounds and activity.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct NnState {
     /// `Wj` row-major (inputs x hidden, 5 x 5 on two joints).
     pub wj: Vec<f64>,
@@ -134,7 +134,7 @@ pub struct NnState {
 impl NnState {
     /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
     pub fn of<const N: usize>(net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
-        let mut s = NnState { wj: Vec::new(), wk: Vec::new(), wj_norm: 0.0, wk_norm: 0.0, wj_bound: None, wk_bound: None, wj_projecting: false, wk_projecting: false };
+        let mut s = NnState::default();
         s.fill(net, adaptive);
         s
     }

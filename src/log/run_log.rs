@@ -265,7 +265,34 @@ impl<const N: usize> RunLogger<N> {
         file.write_proto(tf_static, 0.0, &scene::world_transform(t0, &info.kinematics))?;
         file.write_proto(reference_path, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
 
+        // The periods of the slower topics, and the sampled messages, built once.
+        let le = info.log_every;
+        let tip_every = period(TIP_EVERY, le);
+        let trail_points = ((TRAIL_S / (tip_every as f64 * dt)).round() as usize).clamp(2, 10_000);
+        let js = JointStates {
+            timestamp: Some(t0),
+            joints: info
+                .joint_names
+                .iter()
+                .map(|n| JointState { name: n.clone(), position: Some(0.0), velocity: Some(0.0), acceleration: None, effort: Some(0.0) })
+                .collect(),
+        };
+        let tf_msg = scene::joint_transforms(t0, &info.kinematics, info.reference.center().as_slice());
+        let mut tip_msg = scene::tip_update(t0, &info.kinematics, &nalgebra::Vector3::zeros(), &[]);
+        // The trail lives in its message, with room for all its points from the start.
+        if let Some(line) = tip_msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
+            line.points.reserve(trail_points);
+        }
         let mut logger = RunLogger {
+            nn_every: period(if info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE }, le),
+            tip_every,
+            metrics_every: period(METRICS_EVERY, le),
+            trail_points,
+            js,
+            tf_msg,
+            tip_msg,
+            nn_msg: crate::controller::NnState::default(),
+            keys: (0..N).map(schema::joint_key).collect(),
             file,
             info,
             joint_states,
@@ -282,34 +309,7 @@ impl<const N: usize> RunLogger<N> {
             ise: [0.0; N],
             dt,
             last_t: 0.0,
-            nn_every: 1,
-            tip_every: 1,
-            metrics_every: 1,
-            trail_points: 1,
-            js: JointStates { timestamp: Some(t0), joints: Vec::new() },
-            tf_msg: FrameTransforms { transforms: Vec::new() },
-            tip_msg: SceneUpdate { deletions: Vec::new(), entities: Vec::new() },
-            nn_msg: crate::controller::NnState { wj: Vec::new(), wk: Vec::new(), wj_norm: 0.0, wk_norm: 0.0, wj_bound: None, wk_bound: None, wj_projecting: false, wk_projecting: false },
-            keys: (0..N).map(schema::joint_key).collect(),
         };
-        logger.js.joints = logger
-            .info
-            .joint_names
-            .iter()
-            .map(|n| JointState { name: n.clone(), position: Some(0.0), velocity: Some(0.0), acceleration: None, effort: Some(0.0) })
-            .collect();
-        logger.tf_msg = scene::joint_transforms(t0, &logger.info.kinematics, logger.info.reference.center().as_slice());
-        logger.tip_msg = scene::tip_update(t0, &logger.info.kinematics, &nalgebra::Vector3::zeros(), &[]);
-        let le = logger.info.log_every;
-        logger.nn_every = period(if logger.info.nn_weights <= NN_SMALL { NN_EVERY } else { NN_EVERY_LARGE }, le);
-        logger.tip_every = period(TIP_EVERY, le);
-        logger.metrics_every = period(METRICS_EVERY, le);
-        logger.trail_points = ((TRAIL_S / (logger.tip_every as f64 * dt)).round() as usize).clamp(2, 10_000);
-        // The trail lives in its message, with room for all its points from the start.
-        let room = logger.trail_points;
-        if let Some(line) = logger.tip_msg.entities.get_mut(1).and_then(|e| e.lines.first_mut()) {
-            line.points.reserve(room);
-        }
         let msg = format!("{} on {} started", logger.info.controller, logger.info.urdf_path);
         logger.event(0.0, foxglove::messages::log::Level::Info, &msg)?;
         Ok(logger)
