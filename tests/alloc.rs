@@ -131,9 +131,11 @@ fn the_logged_loop_does_not_allocate_per_step() {
     let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
     let dir = std::env::temp_dir().join(format!("armlab-alloc-log-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for file in ["two_link.urdf", "arms/three_link.urdf", "arms/panda.urdf"] {
+    // The default sampling (every 20 steps), and every step (`--log-every 1`: each step's
+    // messages go through the same overwritten buffers, 2000 more samples in 2 s more).
+    for (file, log_every) in [("two_link.urdf", 20), ("arms/three_link.urdf", 20), ("arms/panda.urdf", 20), ("two_link.urdf", 1), ("arms/panda.urdf", 1)] {
         let count = |duration: f64| -> (usize, usize) {
-            let s = Scenario { controller: ControllerKind::Annsmc, plant: PlantKind::Analytic, urdf: urdf(file), duration, seed: 1, ..Scenario::default() };
+            let s = Scenario { controller: ControllerKind::Annsmc, plant: PlantKind::Analytic, urdf: urdf(file), duration, seed: 1, log_every, ..Scenario::default() };
             let n = armlab::run::load_arm(&s).unwrap().dof();
             let path = dir.join("run.mcap");
             let opts = armlab::run::LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None };
@@ -154,13 +156,13 @@ fn the_logged_loop_does_not_allocate_per_step() {
         // the first time it waits); then 2 s against 4 s: 100 more samples.
         count(1.0);
         let ((a, ea), (b, eb)) = (count(2.0), count(4.0));
-        assert_eq!(ea, eb, "{file}: precondition, the same events in both runs (all in the first 2 s)");
+        assert_eq!(ea, eb, "{file}, log_every {log_every}: precondition, the same events in both runs (all in the first 2 s)");
         // 2 s more are 100 more samples: one allocation per sample shows as 100, per tip
         // message (25 Hz) as 50, per `/nn/state` message as 100 on the paper's arm (50 Hz) and
         // 20 beyond it (10 Hz), per batch handed to the log's thread (64 kB; about 2 a second on
         // the paper's arm, more on the others) as 4 or more. What may still differ, at the
         // machine's timing, is a wait on the channel to the log's thread: hence a tolerance of 2.
-        assert!(a.abs_diff(b) <= 2, "{file}: {a} allocations in a logged run of 2 s, {b} in one of 4 s");
-        eprintln!("{file}: {a} and {b} allocations in logged runs of 2 and 4 s");
+        assert!(a.abs_diff(b) <= 2, "{file}, log_every {log_every}: {a} allocations in a logged run of 2 s, {b} in one of 4 s");
+        eprintln!("{file}, log_every {log_every}: {a} and {b} allocations in logged runs of 2 and 4 s");
     }
 }
