@@ -34,6 +34,7 @@ pub mod log;
 pub mod mesh;
 pub mod metrics;
 pub mod model;
+pub mod parity;
 pub mod plot;
 pub mod plant;
 pub mod reference;

@@ -99,6 +99,10 @@ enum Command {
     Rerun(RerunArgs),
     /// Measure the cost per step of the plant and the closed loop on this machine.
     Bench(BenchArgs),
+    /// Choose the engine's substeps for an arm by closed-loop parity: SMC on the analytic RK4
+    /// twin and on rapier at each candidate; the fewest substeps within the tolerance on every
+    /// joint (optionally written as a scenario file).
+    Parity(ParityArgs),
     /// Print the controlled chain of any URDF and its M(q), bias and G(q) at a state.
     Inspect(armlab::inspect::InspectArgs),
     /// Write the Foxglove layout for an arm (a plot per joint; the paper's layout for two
@@ -246,6 +250,29 @@ struct BenchArgs {
     /// Repeats per figure (the median is reported).
     #[arg(long, default_value_t = 11)]
     repeats: usize,
+}
+
+#[derive(Args, Debug)]
+struct ParityArgs {
+    /// The arm, seed, duration, nominal model, ... (`--controller` defaults to smc here, the
+    /// criterion of issue 12; `--plant` is ignored: both plants run).
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Seeds: parity must hold at each of SEED, SEED+1, ..., SEED+N-1 (`--seed`, default 1).
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Substep counts to try (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = armlab::parity::DEFAULT_SUBSTEPS)]
+    substeps: Vec<usize>,
+    /// Largest |ISE on the engine / ISE on the analytic plant - 1| on any joint (0.02 = 2%).
+    #[arg(long, default_value_t = armlab::parity::DEFAULT_TOLERANCE)]
+    tolerance: f64,
+    /// Write the scenario with the chosen engine here (TOML; `armlab run --scenario FILE`).
+    #[arg(long, value_name = "FILE")]
+    write: Option<PathBuf>,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Scenario overrides: every flag replaces the scenario file's (or the default's) value.
@@ -686,6 +713,77 @@ fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
     Ok(true)
 }
 
+fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
+    let mut s = a.scenario.resolve()?;
+    if a.scenario.controller.is_none() {
+        s.controller = ControllerKind::Smc;
+    }
+    let seeds: Vec<u64> = (0..a.seeds).map(|i| s.seed.saturating_add(i)).collect();
+    armlab::parity::validate(&s, &seeds, &a.substeps, a.tolerance)?;
+    if let Some(p) = &a.write {
+        armlab::log::check_output_path(p, a.force)?;
+    }
+    let b = bar(1, "parity");
+    b.set_message(format!("{} closed loops of {} s", (a.substeps.len() + 1) * seeds.len(), s.duration));
+    let study = armlab::parity::study(&s, &seeds, &a.substeps, a.tolerance)?;
+    b.finish_and_clear();
+    let fmt = |v: &[f64], f: &dyn Fn(f64) -> String| v.iter().map(|&x| f(x)).collect::<Vec<_>>().join(" ");
+    println!(
+        "armlab parity: {} ({} joints), {} seeds {:?}, {} s at dt = {} s; parity = each joint's ISE within {}% of the analytic plant's at every seed",
+        s.urdf.display(),
+        study.dof,
+        s.controller.as_str(),
+        study.seeds,
+        s.duration,
+        s.dt,
+        100.0 * a.tolerance
+    );
+    for (seed, ise) in study.seeds.iter().zip(&study.analytic_ise) {
+        println!("  analytic RK4 plant, seed {seed}: ISE per joint {} (rad^2 s)", fmt(ise, &|x| format!("{x:.4e}")));
+    }
+    println!("  analytic RK4 plant: {:.2} us/step", study.analytic_us_per_step);
+    println!("  {:>8}  {:>12}  {:<48}  {:<30}  {:>8}", "substeps", "worst |r-1|", "ISE ratio engine/analytic per joint (worst seed)", "open loop vs RK4", "us/step");
+    for c in &study.candidates {
+        let worst = c.worst(&study.analytic_ise);
+        let ratios = match &c.failure {
+            Some(f) => format!("stopped early: {f}"),
+            None => fmt(&c.ratios(&study.analytic_ise), &|x| format!("{x:.4}")),
+        };
+        let open = c.open_loop.map_or("(paper family: tests/parity.rs)".to_string(), |o| format!("{:.2e} rad (joint {}, over {:.2} s)", o.max_error, o.joint + 1, o.compared));
+        let mark = if worst <= a.tolerance { " " } else { "x" };
+        println!("  {:>8}  {:>11.2}%{mark}  {:<48}  {:<30}  {:>8.2}", c.substeps, 100.0 * worst, ratios, open, c.us_per_step);
+    }
+    println!("  (x: outside the tolerance; us/step are this machine's, noisy: read them as relative costs)");
+    match study.chosen() {
+        Some(c) => {
+            println!(
+                "  chosen: {} substep(s), worst {:.2}% (the default for this arm is {}); {}",
+                c.substeps,
+                100.0 * c.worst(&study.analytic_ise),
+                study.default_substeps(),
+                if study.paper_family { format!("scenario field solver_iterations = {}", c.substeps) } else { format!("scenario [engine] solver_iterations = {}", c.substeps) }
+            );
+            if let Some(p) = &a.write {
+                let text = armlab::parity::scenario_toml(&study, c)?;
+                std::fs::write(p, text).with_context(|| format!("{}: writing the scenario", p.display()))?;
+                println!("  wrote {}: `armlab run --scenario {}` runs on this engine", p.display(), p.display());
+            }
+            Ok(true)
+        }
+        None => {
+            let closest = study.closest().map_or(String::new(), |c| format!("; the closest is {} substep(s) at {:.2}%", c.substeps, 100.0 * c.worst(&study.analytic_ise)));
+            println!(
+                "  no candidate keeps parity within {}%{closest}. A gap that does not shrink with substeps is a model difference between the plants (e.g. rapier's exact Coulomb friction against RK4's tanh), not integration: see BENCHMARKS.md",
+                100.0 * a.tolerance
+            );
+            if let Some(p) = &a.write {
+                println!("  nothing written to {}", p.display());
+            }
+            Ok(false)
+        }
+    }
+}
+
 fn bar(len: usize, what: &str) -> indicatif::ProgressBar {
     let b = indicatif::ProgressBar::new(len as u64);
     b.set_style(
@@ -923,6 +1021,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a),
         Some(Command::Bench(a)) => cmd_bench(a),
+        Some(Command::Parity(a)) => cmd_parity(a),
         Some(Command::Layout(a)) => cmd_layout(a),
         Some(Command::Train(a)) => cmd_train(a),
         Some(Command::Compare(a)) => cmd_compare(a),

@@ -1,0 +1,236 @@
+//! Choosing the engine's configuration for an arm by closed-loop parity (issue 12,
+//! BENCHMARKS.md): the same closed loop (SMC by default, CONTROL.md eq. 13 with the scenario's
+//! nominal model, seed and disturbance) runs on the arm's analytic RK4 twin and on rapier at each
+//! candidate substep count; a configuration keeps parity when each joint's ISE on the engine is
+//! within `tolerance` of the analytic plant's. The fewest substeps that keep it are chosen: the
+//! cheapest engine whose closed loop is the model's. Beside each candidate: the open-loop error
+//! of the engine against RK4 under a fixed torque profile (`plant::engine_study`).
+//!
+//! This is how the shipped arms' default (`scenario::chain_engine_default`) was chosen, as a
+//! command for any arm: `armlab parity --urdf F [--write scenario.toml]`.
+
+use crate::error::{Error, Result};
+use crate::plant::engine::EngineConfig;
+use crate::plant::engine_study::{self, OpenLoop};
+use crate::plant::PlantKind;
+use crate::run::{LogOptions, RunReport};
+use crate::scenario::{chain_engine_default, Scenario};
+
+/// The candidate substep counts when none are given (those of BENCHMARKS.md).
+pub const DEFAULT_SUBSTEPS: [usize; 5] = [1, 2, 3, 4, 6];
+/// The parity tolerance of issue 12: each joint's ISE within 2% of the analytic plant's.
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
+/// Length of the open-loop comparison beside each candidate (s).
+pub const OPEN_LOOP_S: f64 = 2.0;
+
+/// One engine configuration, tried.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    /// Integration substeps per step (rapier's solver iterations).
+    pub substeps: usize,
+    /// The scenario it ran: the study's, with these substeps (at the study's first seed).
+    pub scenario: Scenario,
+    /// Per seed, each joint's ISE on the engine (rad^2 s); a seed's is empty if its run failed.
+    pub ise: Vec<Vec<f64>>,
+    /// Why a closed loop stopped early on the engine, if one did (the first such seed).
+    pub failure: Option<String>,
+    /// The open-loop error against RK4 (`None` on the paper's two-link family, whose own
+    /// plant is not the chain loader the study drives; `tests/parity.rs` bounds it).
+    pub open_loop: Option<OpenLoop>,
+    /// Wall time of the closed loop per step on this machine, median over the seeds (µs;
+    /// noisy, indicative).
+    pub us_per_step: f64,
+}
+
+/// `|ratio - 1|`, infinite when the ratio is not a number.
+fn deviation(r: f64) -> f64 {
+    if r.is_nan() { f64::INFINITY } else { (r - 1.0).abs() }
+}
+
+impl Candidate {
+    /// Per joint, the ratio ISE on the engine / ISE on the analytic plant farthest from 1 over
+    /// the seeds (`analytic` per seed as [`Study::analytic_ise`]); empty if a run failed.
+    pub fn ratios(&self, analytic: &[Vec<f64>]) -> Vec<f64> {
+        if self.failure.is_some() || self.ise.len() != analytic.len() {
+            return Vec::new();
+        }
+        let n = analytic.first().map_or(0, Vec::len);
+        (0..n)
+            .map(|j| {
+                let per_seed = self.ise.iter().zip(analytic).map(|(e, a)| e.get(j).copied().unwrap_or(f64::NAN) / a[j]);
+                per_seed.fold(1.0, |w, r| if deviation(r) > deviation(w) { r } else { w })
+            })
+            .collect()
+    }
+
+    /// The largest `|ratio - 1|` over the joints and seeds; infinite if a run failed.
+    pub fn worst(&self, analytic: &[Vec<f64>]) -> f64 {
+        let r = self.ratios(analytic);
+        if r.is_empty() {
+            return f64::INFINITY;
+        }
+        r.iter().map(|&x| deviation(x)).fold(0.0, f64::max)
+    }
+}
+
+/// The study of one arm.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The scenario every run shares (its plant and engine aside).
+    pub scenario: Scenario,
+    pub dof: usize,
+    /// Whether the arm is the paper's two-link family (its engine is set by
+    /// `solver_iterations`, not `engine`).
+    pub paper_family: bool,
+    /// The seeds run (each a closed loop on both plants).
+    pub seeds: Vec<u64>,
+    /// Per seed, each joint's ISE on the analytic RK4 plant.
+    pub analytic_ise: Vec<Vec<f64>>,
+    /// Wall time per step of the closed loop on the analytic plant (µs, median over seeds).
+    pub analytic_us_per_step: f64,
+    pub candidates: Vec<Candidate>,
+    pub tolerance: f64,
+}
+
+impl Study {
+    /// The fewest substeps that keep parity on every joint, if any does.
+    pub fn chosen(&self) -> Option<&Candidate> {
+        self.candidates.iter().filter(|c| c.worst(&self.analytic_ise) <= self.tolerance).min_by_key(|c| c.substeps)
+    }
+
+    /// The candidate closest to parity (what to report when none keeps it).
+    pub fn closest(&self) -> Option<&Candidate> {
+        self.candidates.iter().min_by(|a, b| a.worst(&self.analytic_ise).total_cmp(&b.worst(&self.analytic_ise)))
+    }
+
+    /// The substeps a run of this arm uses when its scenario sets none.
+    pub fn default_substeps(&self) -> usize {
+        if self.paper_family { Scenario::default().solver_iterations } else { chain_engine_default().solver_iterations }
+    }
+}
+
+/// The scenario `s` with its engine at `substeps`: `solver_iterations` on the paper's family,
+/// otherwise `engine` (the scenario's own, or the default, with only its substeps changed).
+pub fn with_substeps(s: &Scenario, paper_family: bool, substeps: usize) -> Scenario {
+    let mut c = s.clone();
+    c.plant = PlantKind::Rapier;
+    if paper_family {
+        c.solver_iterations = substeps;
+    } else {
+        let base = s.engine.clone().unwrap_or_else(chain_engine_default);
+        c.engine = Some(EngineConfig { solver_iterations: substeps, ..base });
+    }
+    c
+}
+
+fn closed_loop(s: &Scenario) -> Result<RunReport> {
+    crate::run::run(s, &LogOptions { record_tape: false, ..Default::default() })
+}
+
+fn us_per_step(r: &RunReport) -> f64 {
+    r.wall_s / r.steps.max(1) as f64 * 1e6
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// Checks the study's inputs: at least one seed; candidates given, each 1 to 64 substeps; a
+/// finite tolerance above 0; a controller that does not learn (parity measures the engine, not
+/// the learning).
+pub fn validate(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) -> Result<()> {
+    if seeds.is_empty() {
+        return Err(Error::param("seeds", 0, "need at least one seed"));
+    }
+    if substeps.is_empty() {
+        return Err(Error::param("substeps", "(none)", "give at least one substep count to try"));
+    }
+    if let Some(&k) = substeps.iter().find(|&&k| k == 0 || k > 64) {
+        return Err(Error::param("substeps", k, "each candidate must be 1 to 64 substeps"));
+    }
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(Error::param("tolerance", tolerance, "must be a finite fraction above 0 (0.02 = 2%)"));
+    }
+    if s.controller.needs_weights() {
+        return Err(Error::param(
+            "controller",
+            s.controller.as_str(),
+            "parity compares two plants under the same model-based law; a neural controller would measure its learning too (use smc, ctc, stsmc or pid)",
+        ));
+    }
+    Ok(())
+}
+
+/// Runs the study: per seed, the analytic plant, then the engine at each of `substeps`
+/// (sorted, without repeats). The analytic runs must complete (they are the reference); an
+/// engine run that stops early makes its candidate fail parity.
+pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) -> Result<Study> {
+    validate(s, seeds, substeps, tolerance)?;
+    s.validate()?;
+    let arm = crate::run::load_arm(s)?;
+    let (dof, paper_family) = (arm.dof(), arm.is_paper_family());
+    let mut analytic_ise = Vec::new();
+    let mut analytic_us = Vec::new();
+    for &seed in seeds {
+        let r = closed_loop(&Scenario { plant: PlantKind::Analytic, seed, ..s.clone() })?;
+        if let Some(f) = &r.failure {
+            return Err(Error::param("plant", "analytic", format!("the reference run on the analytic plant of {} (seed {seed}) stopped early: {f}", s.urdf.display())));
+        }
+        analytic_ise.push(r.metrics.ise.clone());
+        analytic_us.push(us_per_step(&r));
+    }
+    let mut ks = substeps.to_vec();
+    ks.sort_unstable();
+    ks.dedup();
+    let study_chain = engine_study::study_chain(&arm.chain);
+    let mut candidates = Vec::new();
+    for k in ks {
+        let scenario = with_substeps(&Scenario { seed: seeds[0], ..s.clone() }, paper_family, k);
+        let (mut ise, mut failure, mut us) = (Vec::new(), None, Vec::new());
+        for &seed in seeds {
+            let r = closed_loop(&Scenario { seed, ..scenario.clone() })?;
+            us.push(us_per_step(&r));
+            match &r.failure {
+                None => ise.push(r.metrics.ise.clone()),
+                Some(f) => {
+                    ise.push(Vec::new());
+                    failure.get_or_insert_with(|| format!("seed {seed}: {f}"));
+                }
+            }
+        }
+        let open_loop = match (&scenario.engine, paper_family) {
+            (Some(config), false) => Some(engine_study::open_loop(&arm.text, &study_chain, s.dt, config, OPEN_LOOP_S)?),
+            _ => None,
+        };
+        candidates.push(Candidate { substeps: k, ise, failure, open_loop, us_per_step: median(us), scenario });
+    }
+    Ok(Study {
+        scenario: Scenario { seed: seeds[0], ..s.clone() },
+        dof,
+        paper_family,
+        seeds: seeds.to_vec(),
+        analytic_ise,
+        analytic_us_per_step: median(analytic_us),
+        candidates,
+        tolerance,
+    })
+}
+
+/// The scenario file for a candidate: a comment naming the study, then the scenario as TOML
+/// (`armlab run --scenario F` runs it).
+pub fn scenario_toml(study: &Study, c: &Candidate) -> Result<String> {
+    let body = toml::to_string(&c.scenario).map_err(|e| Error::param("scenario", study.scenario.urdf.display(), format!("cannot be written as TOML: {e}")))?;
+    Ok(format!(
+        "# armlab parity: {} ({} joints), {} seeds {:?}, {} s at dt = {} s: {} substep(s), each joint's ISE within {:.2}% of the analytic plant's (worst {:.2}%)\n{body}",
+        study.scenario.urdf.display(),
+        study.dof,
+        study.scenario.controller.as_str(),
+        study.seeds,
+        study.scenario.duration,
+        study.scenario.dt,
+        c.substeps,
+        100.0 * study.tolerance,
+        100.0 * c.worst(&study.analytic_ise),
+    ))
+}
