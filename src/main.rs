@@ -771,15 +771,23 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
             Ok(true)
         }
         None => {
-            let closest = study.closest().map_or(String::new(), |c| format!("; the closest is {} substep(s) at {:.2}%", c.substeps, 100.0 * c.worst(&study.analytic_ise)));
-            println!(
-                "  no candidate keeps parity within {}%{closest}. A gap that does not shrink with substeps is a model difference between the plants (e.g. rapier's exact Coulomb friction against RK4's tanh), not integration: see BENCHMARKS.md",
-                100.0 * a.tolerance
-            );
             if let Some(p) = &a.write {
                 println!("  nothing written to {}", p.display());
             }
-            Ok(false)
+            let mut why = format!("no candidate keeps parity within {}%", 100.0 * a.tolerance);
+            let worst: Vec<(usize, f64)> = study.candidates.iter().map(|c| (c.substeps, c.worst(&study.analytic_ise))).collect();
+            if let Some(c) = study.closest() {
+                why += &format!(" (the closest: {} substep(s) at {:.2}%)", c.substeps, 100.0 * c.worst(&study.analytic_ise));
+            }
+            // Shrinking with the substeps: the engine's integration, which more substeps reduce;
+            // flat: a difference of the two plants' models, which no substep count removes.
+            let (first, last) = (worst.first().map_or(f64::NAN, |w| w.1), worst.last().map_or(f64::NAN, |w| w.1));
+            why += &if worst.len() > 1 && last < 0.75 * first {
+                format!("; the gap shrinks with the substeps (the engine's integration): try more (e.g. --substeps {},{})", 2 * worst.last().map_or(1, |w| w.0), 4 * worst.last().map_or(1, |w| w.0))
+            } else {
+                "; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models (e.g. rapier's exact Coulomb friction against RK4's tanh): see BENCHMARKS.md".to_string()
+            };
+            bail!(why)
         }
     }
 }
