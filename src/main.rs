@@ -258,14 +258,15 @@ struct ParityArgs {
     /// criterion of issue 12; `--plant` is ignored: both plants run).
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Seeds: parity must hold at each of SEED, SEED+1, ..., SEED+N-1 (`--seed`, default 1).
+    /// Seeds: parity must hold at each of SEED, SEED+1, ..., SEED+N-1 (`--seed`, default 1;
+    /// N from 1 to 1000).
     #[arg(long, default_value_t = 3)]
     seeds: u64,
     /// Substep counts to try (comma-separated).
     #[arg(long, value_delimiter = ',', default_values_t = armlab::parity::DEFAULT_SUBSTEPS)]
     substeps: Vec<usize>,
     /// Largest |ISE on the engine / ISE on the analytic plant - 1| on any joint (0.02 = 2%).
-    #[arg(long, default_value_t = armlab::parity::DEFAULT_TOLERANCE)]
+    #[arg(long, default_value_t = armlab::parity::DEFAULT_TOLERANCE, allow_negative_numbers = true)]
     tolerance: f64,
     /// Write the scenario with the chosen engine here (TOML; `armlab run --scenario FILE`).
     #[arg(long, value_name = "FILE")]
@@ -718,25 +719,31 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     if a.scenario.controller.is_none() {
         s.controller = ControllerKind::Smc;
     }
-    let seeds: Vec<u64> = (0..a.seeds).map(|i| s.seed.saturating_add(i)).collect();
+    let seeds = armlab::parity::seeds(s.seed, a.seeds)?;
     armlab::parity::validate(&s, &seeds, &a.substeps, a.tolerance)?;
     if let Some(p) = &a.write {
         armlab::log::check_output_path(p, a.force)?;
     }
+    if a.scenario.plant.is_some() {
+        eprintln!("armlab parity: --plant is ignored: the study runs both plants");
+    }
+    let mut distinct = a.substeps.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
     let b = bar(1, "parity");
-    b.set_message(format!("{} closed loops of {} s", (a.substeps.len() + 1) * seeds.len(), s.duration));
+    b.set_message(format!("{} closed loops of {} s", (distinct.len() + 1) * seeds.len(), s.duration));
     let study = armlab::parity::study(&s, &seeds, &a.substeps, a.tolerance)?;
     b.finish_and_clear();
     let fmt = |v: &[f64], f: &dyn Fn(f64) -> String| v.iter().map(|&x| f(x)).collect::<Vec<_>>().join(" ");
     println!(
-        "armlab parity: {} ({} joints), {} seeds {:?}, {} s at dt = {} s; parity = each joint's ISE within {}% of the analytic plant's at every seed",
+        "armlab parity: {} ({} joints), {}, seeds {:?}, {} s at dt = {} s; parity = each joint's ISE within {}% of the analytic plant's at every seed",
         s.urdf.display(),
         study.dof,
-        s.controller.as_str(),
+        s.controller.as_str().to_uppercase(),
         study.seeds,
         s.duration,
         s.dt,
-        100.0 * a.tolerance
+        armlab::parity::percent(a.tolerance)
     );
     for (seed, ise) in study.seeds.iter().zip(&study.analytic_ise) {
         println!("  analytic RK4 plant, seed {seed}: ISE per joint {} (rad^2 s)", fmt(ise, &|x| format!("{x:.4e}")));
@@ -757,10 +764,10 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     match study.chosen() {
         Some(c) => {
             println!(
-                "  chosen: {} substep(s), worst {:.2}% (the default for this arm is {}); {}",
+                "  chosen: {} substep(s), worst {:.2}% (this scenario runs {}); {}",
                 c.substeps,
                 100.0 * c.worst(&study.analytic_ise),
-                study.default_substeps(),
+                study.scenario_substeps(),
                 if study.paper_family { format!("scenario field solver_iterations = {}", c.substeps) } else { format!("scenario [engine] solver_iterations = {}", c.substeps) }
             );
             if let Some(p) = &a.write {
@@ -774,18 +781,33 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
             if let Some(p) = &a.write {
                 println!("  nothing written to {}", p.display());
             }
-            let mut why = format!("no candidate keeps parity within {}%", 100.0 * a.tolerance);
+            let mut why = format!("no candidate keeps parity within {}%", armlab::parity::percent(a.tolerance));
             let worst: Vec<(usize, f64)> = study.candidates.iter().map(|c| (c.substeps, c.worst(&study.analytic_ise))).collect();
             if let Some(c) = study.closest() {
                 why += &format!(" (the closest: {} substep(s) at {:.2}%)", c.substeps, 100.0 * c.worst(&study.analytic_ise));
             }
+            let (first, last) = (worst.first().map_or(f64::NAN, |w| w.1), worst.last().map_or(f64::NAN, |w| w.1));
+            let most = worst.last().map_or(1, |w| w.0);
+            let more = |k: usize| (k.min(armlab::parity::MAX_SUBSTEPS) > most).then(|| k.min(armlab::parity::MAX_SUBSTEPS));
+            let suggestion = match (more(2 * most), more(4 * most)) {
+                (Some(x), Some(y)) if x != y => format!(" (e.g. --substeps {x},{y})"),
+                (Some(x), _) | (_, Some(x)) => format!(" (e.g. --substeps {x})"),
+                _ => String::new(),
+            };
             // Shrinking with the substeps: the engine's integration, which more substeps reduce;
             // flat: a difference of the two plants' models, which no substep count removes.
-            let (first, last) = (worst.first().map_or(f64::NAN, |w| w.1), worst.last().map_or(f64::NAN, |w| w.1));
-            why += &if worst.len() > 1 && last < 0.75 * first {
-                format!("; the gap shrinks with the substeps (the engine's integration): try more (e.g. --substeps {},{})", 2 * worst.last().map_or(1, |w| w.0), 4 * worst.last().map_or(1, |w| w.0))
-            } else {
+            why += &if !last.is_finite() {
+                format!("; the engine's runs stopped early at {most} substep(s) (see the table): the closed loop does not hold on the engine at this dt; try more substeps{suggestion} or a smaller --dt")
+            } else if worst.len() < 2 {
+                let mut ks: Vec<usize> = [most, 2 * most, 4 * most].iter().map(|&k| k.min(armlab::parity::MAX_SUBSTEPS)).collect();
+                ks.dedup();
+                format!("; one candidate says nothing of the trend: try several (e.g. --substeps {})", ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","))
+            } else if first.is_finite() && last < 0.75 * first {
+                format!("; the gap shrinks with the substeps (the engine's integration): try more{suggestion}")
+            } else if first.is_finite() {
                 "; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models (e.g. rapier's exact Coulomb friction against RK4's tanh): see BENCHMARKS.md".to_string()
+            } else {
+                format!("; the engine's runs stopped early at {} substep(s) and the others miss the tolerance: try more substeps{suggestion}", worst[0].0)
             };
             bail!(why)
         }

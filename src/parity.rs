@@ -103,9 +103,13 @@ impl Study {
         self.candidates.iter().min_by(|a, b| a.worst(&self.analytic_ise).total_cmp(&b.worst(&self.analytic_ise)))
     }
 
-    /// The substeps a run of this arm uses when its scenario sets none.
-    pub fn default_substeps(&self) -> usize {
-        if self.paper_family { Scenario::default().solver_iterations } else { chain_engine_default().solver_iterations }
+    /// The substeps a run of the study's scenario uses (its own engine, or the default).
+    pub fn scenario_substeps(&self) -> usize {
+        if self.paper_family {
+            self.scenario.solver_iterations
+        } else {
+            self.scenario.engine.as_ref().map_or(chain_engine_default().solver_iterations, |e| e.solver_iterations)
+        }
     }
 }
 
@@ -136,18 +140,42 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
+/// The most substeps a candidate may have.
+pub const MAX_SUBSTEPS: usize = 64;
+/// The most seeds a study runs.
+pub const MAX_SEEDS: usize = 1000;
+
+/// A fraction as a percentage without float noise: 0.07 -> "7", 1e-7 -> "0.00001".
+pub fn percent(fraction: f64) -> String {
+    let t = format!("{:.6}", 100.0 * fraction);
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    if t.is_empty() || t == "-" { "0".to_string() } else { t.to_string() }
+}
+
+/// The seeds `first`, `first + 1`, ..., `count` of them; an error if there are none, more than
+/// [`MAX_SEEDS`], or they pass the largest seed.
+pub fn seeds(first: u64, count: u64) -> Result<Vec<u64>> {
+    if count == 0 || count > MAX_SEEDS as u64 {
+        return Err(Error::param("seeds", count, format!("must be 1 to {MAX_SEEDS}")));
+    }
+    if first.checked_add(count - 1).is_none() {
+        return Err(Error::param("seeds", count, format!("seeds from {first} on pass the largest seed, {}", u64::MAX)));
+    }
+    Ok((0..count).map(|i| first + i).collect())
+}
+
 /// Checks the study's inputs: at least one seed; candidates given, each 1 to 64 substeps; a
 /// finite tolerance above 0; a controller that does not learn (parity measures the engine, not
 /// the learning).
 pub fn validate(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) -> Result<()> {
-    if seeds.is_empty() {
-        return Err(Error::param("seeds", 0, "need at least one seed"));
+    if seeds.is_empty() || seeds.len() > MAX_SEEDS {
+        return Err(Error::param("seeds", seeds.len(), format!("must be 1 to {MAX_SEEDS}")));
     }
     if substeps.is_empty() {
         return Err(Error::param("substeps", "(none)", "give at least one substep count to try"));
     }
-    if let Some(&k) = substeps.iter().find(|&&k| k == 0 || k > 64) {
-        return Err(Error::param("substeps", k, "each candidate must be 1 to 64 substeps"));
+    if let Some(&k) = substeps.iter().find(|&&k| k == 0 || k > MAX_SUBSTEPS) {
+        return Err(Error::param("substeps", k, format!("each candidate must be 1 to {MAX_SUBSTEPS} substeps")));
     }
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(Error::param("tolerance", tolerance, "must be a finite fraction above 0 (0.02 = 2%)"));
@@ -175,7 +203,11 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     for &seed in seeds {
         let r = closed_loop(&Scenario { plant: PlantKind::Analytic, seed, ..s.clone() })?;
         if let Some(f) = &r.failure {
-            return Err(Error::param("plant", "analytic", format!("the reference run on the analytic plant of {} (seed {seed}) stopped early: {f}", s.urdf.display())));
+            return Err(Error::param(
+                "dt",
+                s.dt,
+                format!("the reference closed loop on the analytic RK4 plant of {} (seed {seed}) stopped early ({f}): parity needs a loop that holds on the model (a smaller --dt, or other gains)", s.urdf.display()),
+            ));
         }
         analytic_ise.push(r.metrics.ise.clone());
         analytic_us.push(us_per_step(&r));
@@ -222,15 +254,15 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
 pub fn scenario_toml(study: &Study, c: &Candidate) -> Result<String> {
     let body = toml::to_string(&c.scenario).map_err(|e| Error::param("scenario", study.scenario.urdf.display(), format!("cannot be written as TOML: {e}")))?;
     Ok(format!(
-        "# armlab parity: {} ({} joints), {} seeds {:?}, {} s at dt = {} s: {} substep(s), each joint's ISE within {:.2}% of the analytic plant's (worst {:.2}%)\n{body}",
+        "# armlab parity: {} ({} joints), {}, seeds {:?}, {} s at dt = {} s: {} substep(s), each joint's ISE within {}% of the analytic plant's (worst {:.2}%)\n{body}",
         study.scenario.urdf.display(),
         study.dof,
-        study.scenario.controller.as_str(),
+        study.scenario.controller.as_str().to_uppercase(),
         study.seeds,
         study.scenario.duration,
         study.scenario.dt,
         c.substeps,
-        100.0 * study.tolerance,
+        percent(study.tolerance),
         100.0 * c.worst(&study.analytic_ise),
     ))
 }

@@ -149,7 +149,12 @@ fn the_logged_loop_does_not_allocate_per_step() {
             })
             .unwrap();
             assert!(report.ok(), "{file}: {:?}", report.failure);
-            let events = armlab::log::read::read_validated(&path).unwrap().iter().filter(|m| m.channel.topic == "/log").count();
+            let messages = armlab::log::read::read_validated(&path).unwrap();
+            let events = messages.iter().filter(|m| m.channel.topic == "/log").count();
+            // Precondition: the log was sampled at `log_every` (one /joint_states per sample).
+            let samples = messages.iter().filter(|m| m.channel.topic == "/joint_states").count();
+            let steps = s.steps();
+            assert!(samples * log_every + log_every >= steps && samples * log_every <= steps + log_every, "{file}: {samples} samples in {steps} steps at log_every {log_every}");
             (allocs, events)
         };
         // A first run pays the one-off costs (std's channel makes a thread's waiting context

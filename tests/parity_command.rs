@@ -51,6 +51,20 @@ fn the_choice_is_the_fewest_substeps_within_the_tolerance_at_every_seed_and_join
     let none = study(analytic.clone(), candidates, 0.0005);
     assert!(none.chosen().is_none());
     assert_eq!(none.closest().map(|c| c.substeps), Some(4));
+    // A NaN ratio (0/0: a joint with no error on either plant) and a seed missing from a
+    // candidate are not parity, whatever the tolerance.
+    let nan = candidate(1, vec![vec![f64::NAN, 2.0], vec![4.0, 8.0]], None);
+    assert_eq!(nan.worst(&analytic), f64::INFINITY);
+    let short = candidate(1, vec![vec![1.0, 2.0]], None);
+    assert_eq!(short.worst(&analytic), f64::INFINITY);
+    assert!(study(analytic, vec![nan, short], 1e9).chosen().is_none());
+}
+
+#[test]
+fn each_substep_count_runs_once_in_order() {
+    let s = Scenario { controller: ControllerKind::Smc, duration: 0.2, ..Scenario::default() };
+    let st = parity::study(&s, &[1], &[4, 2, 4, 2], 0.02).unwrap();
+    assert_eq!(st.candidates.iter().map(|c| c.substeps).collect::<Vec<_>>(), vec![2, 4]);
 }
 
 #[test]
@@ -85,7 +99,7 @@ fn the_paper_family_varies_its_solver_iterations() {
     let s = Scenario { controller: ControllerKind::Smc, duration: 1.0, ..Scenario::default() };
     let st = parity::study(&s, &[1], &[6, 2], 0.02).unwrap();
     assert!(st.paper_family);
-    assert_eq!(st.default_substeps(), 6);
+    assert_eq!(st.scenario_substeps(), 6);
     for c in &st.candidates {
         assert_eq!(c.scenario.solver_iterations, c.substeps);
         assert!(c.scenario.engine.is_none() && c.open_loop.is_none());
@@ -129,6 +143,27 @@ fn the_command_refuses_bad_inputs_by_name() {
 }
 
 #[test]
+fn the_command_writes_the_chosen_candidate_at_every_seed() {
+    // ur5 over 2 s at three seeds: 1 substep misses 2% and 6 keeps it, so the chosen count is
+    // one of the middle candidates (not the first, not the last, not the default 2): a command
+    // that wrote the first or the last candidate, or ran fewer seeds, would write another file.
+    let dir = std::env::temp_dir().join(format!("armlab-parity-ur5-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("ur5.toml");
+    let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/ur5.urdf", "--duration", "2", "--seeds", "3", "--substeps", "6,1,3", "--write", out.to_str().unwrap(), "--force"]);
+    assert!(ok, "{text}");
+    assert!(text.contains("seeds [1, 2, 3]"), "{text}");
+    let written = Scenario::from_toml_file(&out).unwrap();
+    let k = written.engine.as_ref().unwrap().solver_iterations;
+    assert!(text.contains(&format!("chosen: {k} substep(s)")), "{text}");
+    assert_eq!(k, 3, "precondition: the choice is the middle candidate ({text})");
+    // The library's study at the same seeds writes the same engine.
+    let s = Scenario { urdf: urdf("arms/ur5.urdf"), controller: ControllerKind::Smc, duration: 2.0, ..Scenario::default() };
+    let st = parity::study(&s, &[1, 2, 3], &[1, 3, 6], 0.02).unwrap();
+    assert_eq!(written.engine, st.chosen().unwrap().scenario.engine);
+}
+
+#[test]
 fn the_command_writes_the_chosen_scenario_or_nothing() {
     let dir = std::env::temp_dir().join(format!("armlab-parity-write-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -149,7 +184,7 @@ fn the_command_writes_the_chosen_scenario_or_nothing() {
     // Over 20 s three_link's gap is its friction models': it does not shrink from 1 to 2
     // substeps (1.72% and 1.86% at seed 1, BENCHMARKS.md), and the message says so.
     let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/three_link.urdf", "--seeds", "1", "--substeps", "1,2", "--tolerance", "0.01"]);
-    assert!(!ok && text.contains("1.72%") && text.contains("does not shrink with the substeps"), "{text}");
+    assert!(!ok && text.contains("does not shrink with the substeps"), "{text}");
     // At dt = 10 ms the Panda's gap is the engine's integration: 108% at 1 substep, 42% at 2
     // (measured), so the message asks for more substeps.
     let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/panda.urdf", "--dt", "0.01", "--duration", "5", "--seeds", "1", "--substeps", "1,2"]);

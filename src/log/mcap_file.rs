@@ -25,10 +25,13 @@ use std::path::{Path, PathBuf};
 /// deterministic; recorded in each file's metadata.
 pub const DEFAULT_T0_NS: u64 = 1_672_531_200_000_000_000;
 
-/// Checks that `path` can be written as a new output file: its directory exists, and it does
-/// not exist yet unless `force`. The error names the path and what is wrong.
+/// Checks that `path` can be written as a new output file: it is not a directory, its directory
+/// exists, and it does not exist yet unless `force`. The error names the path and what is wrong.
 pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
     let refuse = |kind, msg: String| Err(Error::io(path, "creating output", std::io::Error::new(kind, msg)));
+    if path.is_dir() {
+        return refuse(std::io::ErrorKind::IsADirectory, "is a directory; give a file's path".into());
+    }
     if path.exists() && !force {
         return refuse(std::io::ErrorKind::AlreadyExists, "file exists (pass --force to overwrite)".into());
     }
