@@ -727,11 +727,8 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     if a.scenario.plant.is_some() {
         eprintln!("armlab parity: --plant is ignored: the study runs both plants");
     }
-    let mut distinct = a.substeps.clone();
-    distinct.sort_unstable();
-    distinct.dedup();
     let b = bar(1, "parity");
-    b.set_message(format!("{} closed loops of {} s", (distinct.len() + 1) * seeds.len(), s.duration));
+    b.set_message(format!("{} closed loops of {} s", (armlab::parity::distinct(&a.substeps).len() + 1) * seeds.len(), s.duration));
     let study = armlab::parity::study(&s, &seeds, &a.substeps, a.tolerance)?;
     b.finish_and_clear();
     let fmt = |v: &[f64], f: &dyn Fn(f64) -> String| v.iter().map(|&x| f(x)).collect::<Vec<_>>().join(" ");
@@ -781,35 +778,7 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
             if let Some(p) = &a.write {
                 println!("  nothing written to {}", p.display());
             }
-            let mut why = format!("no candidate keeps parity within {}%", armlab::parity::percent(a.tolerance));
-            let worst: Vec<(usize, f64)> = study.candidates.iter().map(|c| (c.substeps, c.worst(&study.analytic_ise))).collect();
-            if let Some(c) = study.closest() {
-                why += &format!(" (the closest: {} substep(s) at {:.2}%)", c.substeps, 100.0 * c.worst(&study.analytic_ise));
-            }
-            let (first, last) = (worst.first().map_or(f64::NAN, |w| w.1), worst.last().map_or(f64::NAN, |w| w.1));
-            let most = worst.last().map_or(1, |w| w.0);
-            let more = |k: usize| (k.min(armlab::parity::MAX_SUBSTEPS) > most).then(|| k.min(armlab::parity::MAX_SUBSTEPS));
-            let suggestion = match (more(2 * most), more(4 * most)) {
-                (Some(x), Some(y)) if x != y => format!(" (e.g. --substeps {x},{y})"),
-                (Some(x), _) | (_, Some(x)) => format!(" (e.g. --substeps {x})"),
-                _ => String::new(),
-            };
-            // Shrinking with the substeps: the engine's integration, which more substeps reduce;
-            // flat: a difference of the two plants' models, which no substep count removes.
-            why += &if !last.is_finite() {
-                format!("; the engine's runs stopped early at {most} substep(s) (see the table): the closed loop does not hold on the engine at this dt; try more substeps{suggestion} or a smaller --dt")
-            } else if worst.len() < 2 {
-                let mut ks: Vec<usize> = [most, 2 * most, 4 * most].iter().map(|&k| k.min(armlab::parity::MAX_SUBSTEPS)).collect();
-                ks.dedup();
-                format!("; one candidate says nothing of the trend: try several (e.g. --substeps {})", ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","))
-            } else if first.is_finite() && last < 0.75 * first {
-                format!("; the gap shrinks with the substeps (the engine's integration): try more{suggestion}")
-            } else if first.is_finite() {
-                "; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models (e.g. rapier's exact Coulomb friction against RK4's tanh): see BENCHMARKS.md".to_string()
-            } else {
-                format!("; the engine's runs stopped early at {} substep(s) and the others miss the tolerance: try more substeps{suggestion}", worst[0].0)
-            };
-            bail!(why)
+            bail!(study.why_no_parity())
         }
     }
 }

@@ -103,6 +103,39 @@ impl Study {
         self.candidates.iter().min_by(|a, b| a.worst(&self.analytic_ise).total_cmp(&b.worst(&self.analytic_ise)))
     }
 
+    /// Why no candidate keeps parity, and what to try: the closest candidate, and whether the
+    /// gap shrinks with the substeps (the engine's integration, which more substeps reduce) or
+    /// not (a difference of the two plants' models, which no substep count removes), or the
+    /// engine's runs stopped early, or one candidate cannot tell.
+    pub fn why_no_parity(&self) -> String {
+        let mut why = format!("no candidate keeps parity within {}%", percent(self.tolerance));
+        let worst: Vec<(usize, f64)> = self.candidates.iter().map(|c| (c.substeps, c.worst(&self.analytic_ise))).collect();
+        if let Some(c) = self.closest() {
+            why += &format!(" (the closest: {} substep(s) at {:.2}%)", c.substeps, 100.0 * c.worst(&self.analytic_ise));
+        }
+        let (first, last) = (worst.first().map_or(f64::NAN, |w| w.1), worst.last().map_or(f64::NAN, |w| w.1));
+        let most = worst.last().map_or(1, |w| w.0);
+        let more = |k: usize| (k.min(MAX_SUBSTEPS) > most).then(|| k.min(MAX_SUBSTEPS));
+        let suggestion = match (more(2 * most), more(4 * most)) {
+            (Some(x), Some(y)) if x != y => format!(" (e.g. --substeps {x},{y})"),
+            (Some(x), _) | (_, Some(x)) => format!(" (e.g. --substeps {x})"),
+            _ => String::new(),
+        };
+        why += &if !last.is_finite() {
+            format!("; the engine's runs stopped early at {most} substep(s) (see the table): the closed loop does not hold on the engine at this dt; try more substeps{suggestion} or a smaller --dt")
+        } else if worst.len() < 2 {
+            let ks = distinct(&[most, (2 * most).min(MAX_SUBSTEPS), (4 * most).min(MAX_SUBSTEPS)]);
+            format!("; one candidate says nothing of the trend: try several (e.g. --substeps {})", ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","))
+        } else if first.is_finite() && last < 0.75 * first {
+            format!("; the gap shrinks with the substeps (the engine's integration): try more{suggestion}")
+        } else if first.is_finite() {
+            "; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models (e.g. rapier's exact Coulomb friction against RK4's tanh): see BENCHMARKS.md".to_string()
+        } else {
+            format!("; the engine's runs stopped early at {} substep(s) and the others miss the tolerance: try more substeps{suggestion}", worst[0].0)
+        };
+        why
+    }
+
     /// The substeps a run of the study's scenario uses (its own engine, or the default).
     pub fn scenario_substeps(&self) -> usize {
         if self.paper_family {
@@ -138,6 +171,14 @@ fn us_per_step(r: &RunReport) -> f64 {
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// The candidate substep counts in the order the study runs them: sorted, each once.
+pub fn distinct(substeps: &[usize]) -> Vec<usize> {
+    let mut ks = substeps.to_vec();
+    ks.sort_unstable();
+    ks.dedup();
+    ks
 }
 
 /// The most substeps a candidate may have.
@@ -212,9 +253,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
         analytic_ise.push(r.metrics.ise.clone());
         analytic_us.push(us_per_step(&r));
     }
-    let mut ks = substeps.to_vec();
-    ks.sort_unstable();
-    ks.dedup();
+    let ks = distinct(substeps);
     let study_chain = engine_study::study_chain(&arm.chain);
     let mut candidates = Vec::new();
     for k in ks {
