@@ -373,10 +373,6 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
         self.projecting = (false, false);
     }
 
-    fn nn_state(&self) -> Option<NnState> {
-        Some(NnState::of(&self.net, Some((self.bounds, self.projecting))))
-    }
-
     fn nn_state_into(&self, out: &mut NnState) -> bool {
         out.fill(&self.net, Some((self.bounds, self.projecting)));
         true

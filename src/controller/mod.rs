@@ -85,23 +85,18 @@ pub trait Controller<const N: usize> {
     fn observe(&mut self, _prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {}
     /// Back to the state it had before the run.
     fn reset(&mut self) {}
-    /// The network's state, for controllers that have one (logged on `/nn/state`).
+    /// The network's state, for controllers that have one (logged on `/nn/state`): a new
+    /// snapshot through [`Controller::nn_state_into`].
     fn nn_state(&self) -> Option<NnState> {
-        None
+        let mut s = NnState::default();
+        self.nn_state_into(&mut s).then_some(s)
     }
-    /// [`Controller::nn_state`] written into `out` (whose vectors keep their capacity); false,
-    /// and `out` untouched, for controllers without a network. The default goes through
-    /// `nn_state` and allocates: a controller with a network overrides it with
-    /// [`NnState::fill`] (ANNSMC and NNSMC do) to keep the log's sampled path free of
-    /// allocation.
-    fn nn_state_into(&self, out: &mut NnState) -> bool {
-        match self.nn_state() {
-            Some(s) => {
-                *out = s;
-                true
-            }
-            None => false,
-        }
+    /// The network's state written into `out` (whose vectors keep their capacity, so the log's
+    /// sampled path allocates nothing), true; false, and `out` untouched, for controllers
+    /// without a network (the default). A controller with a network implements this one, with
+    /// [`NnState::fill`] (ANNSMC and NNSMC do).
+    fn nn_state_into(&self, _out: &mut NnState) -> bool {
+        false
     }
     /// Whether the projection changed this step's update of (Wk, Wj), for adaptive
     /// controllers: what the log checks every step (the whole [`NnState`] is taken only for
@@ -132,15 +127,9 @@ pub struct NnState {
 }
 
 impl NnState {
-    /// Snapshot of `net`, with `((MB, MB2), (projecting Wk, projecting Wj))` if adaptive.
-    pub fn of<const N: usize>(net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) -> Self {
-        let mut s = NnState::default();
-        s.fill(net, adaptive);
-        s
-    }
-
-    /// [`NnState::of`] written into `self`: the weight vectors keep their capacity (no
-    /// allocation once they have held the network: the log's per-sample path).
+    /// Snapshot of `net` into `self`, with `((MB, MB2), (projecting Wk, projecting Wj))` if
+    /// adaptive: the weight vectors keep their capacity (no allocation once they have held the
+    /// network: the log's per-sample path).
     pub fn fill<const N: usize>(&mut self, net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) {
         let rows = |m: &nalgebra::DMatrix<f64>, out: &mut Vec<f64>| {
             out.clear();

@@ -90,10 +90,6 @@ impl<const N: usize> Controller<N> for NnSmc<N> {
         self.net.clone_from(&self.initial);
     }
 
-    fn nn_state(&self) -> Option<NnState> {
-        Some(NnState::of(&self.net, None))
-    }
-
     fn nn_state_into(&self, out: &mut NnState) -> bool {
         out.fill(&self.net, None);
         true
