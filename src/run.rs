@@ -384,6 +384,7 @@ impl<const N: usize> Setup<N> {
     /// The provenance and layout facts a run's log needs.
     pub fn run_info(&self, controller: &dyn Controller<N>) -> RunInfo<N> {
         let s = &self.scenario;
+        let nn = controller.nn_state();
         RunInfo {
             meshes: Vec::new(),
             paper_family: self.arm.is_paper_family(),
@@ -395,8 +396,8 @@ impl<const N: usize> Setup<N> {
             urdf_hash: self.arm.hash(),
             scenario_json: serde_json::to_string(s).unwrap_or_default(),
             t0_ns: DEFAULT_T0_NS,
-            has_nn: controller.nn_state().is_some(),
-            nn_weights: controller.nn_state().map_or(0, |s| s.wj.len() + s.wk.len()),
+            has_nn: nn.is_some(),
+            nn_weights: nn.map_or(0, |s| s.wj.len() + s.wk.len()),
             kinematics: self.arm.kinematics(),
             reference: self.trajectory,
             duration: s.duration,
