@@ -273,7 +273,15 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
     );
     let (weights, training_wall_s) = weights?;
     if weights.file.provenance.partial {
-        return Err(Error::Interrupted { t: 0.0, step: 0 });
+        let (k, n) = (weights.file.provenance.loss_per_episode.len(), s.training.episodes);
+        let plain_done = plain_runs.iter().filter(|r| r.as_ref().is_ok_and(|(r, _)| r.status != "interrupted")).count();
+        let what = format!(
+            "the network's training completed ({k} of {n} episodes; the partial weights are in {}); {plain_done} of the {} runs without a network completed{}",
+            weights.path,
+            plain.len(),
+            if opts.logs { format!(", their logs are in {}", opts.out_dir.display()) } else { String::new() },
+        );
+        return Err(Error::InterruptedEarly { what });
     }
     let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
     let net = weights.file.network::<N>(&weights.path)?;
@@ -293,6 +301,10 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
         }
         runs.push(report);
         traces.extend(trace);
+    }
+    if runs.iter().all(|r| r.status == "interrupted") {
+        let logs = if opts.logs { format!(" (their logs, finalized, are in {})", opts.out_dir.display()) } else { String::new() };
+        return Err(Error::InterruptedEarly { what: format!("any of the {} runs completed{logs}", runs.len()) });
     }
     let figures = if opts.figures {
         progress("figures", 0, 1);

@@ -51,6 +51,12 @@ pub enum Error {
     #[error("interrupted at t = {t:.4} s (step {step})")]
     Interrupted { t: f64, step: usize },
 
+    /// Interrupted (SIGINT/SIGTERM) before any result of the work was complete (no training
+    /// episode, no run): no result file is written. The logs of the interrupted runs are
+    /// still finalized with what they hold.
+    #[error("interrupted before {what}")]
+    InterruptedEarly { what: String },
+
     /// The MCAP writer failed.
     #[error("{path}: MCAP log: {reason}")]
     Log { path: PathBuf, reason: String },

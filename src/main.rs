@@ -8,6 +8,9 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+mod cli;
+use cli::progress::Progress;
+
 /// Printing that never panics. std's `println!` panics when stdout is a closed pipe
 /// (`armlab merge ... | head -1`: "failed printing to stdout: Broken pipe", exit 101). The
 /// macros below shadow std's for this whole file: a write that fails turns that stream off for
@@ -426,7 +429,7 @@ enum Live {}
 
 #[cfg(not(feature = "live"))]
 impl Live {
-    fn stop(self, _timeout: std::time::Duration) {
+    fn stop(self, _timeout: std::time::Duration) -> bool {
         match self {}
     }
 }
@@ -647,7 +650,7 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         let path = metrics.as_ref().map_or_else(|| PathBuf::from("weights.json"), |m| m.with_extension("weights.json"));
         armlab::log::check_output_path(&path, force)?;
         eprintln!("{} needs network weights and none were given (--weights): training first", s.controller.as_str());
-        let w = train_with_bar(&s)?;
+        let w = train_with_bar("run", &s)?;
         w.save(&path, force)?;
         eprintln!("  weights: {}", path.display());
         s.weights = Some(path);
@@ -682,8 +685,11 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         armlab::interrupt::clear();
         match std::sync::Arc::try_unwrap(server) {
             Ok(server) => {
-                server.stop(std::time::Duration::from_secs(2));
-                eprintln!("live view stopped");
+                if server.stop(std::time::Duration::from_secs(2)) {
+                    eprintln!("live view stopped");
+                } else {
+                    eprintln!("live view: the server's tasks did not end within 2 s; leaving them to the exit");
+                }
             }
             Err(_) => eprintln!("live view: the server is still in use elsewhere; leaving it to the exit"),
         }
@@ -794,14 +800,13 @@ fn bar(len: usize, what: &str) -> indicatif::ProgressBar {
     b
 }
 
-fn train_with_bar(s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
-    let b = bar(s.training.episodes, "training");
-    let w = armlab::train::train(s, &s.training, &mut |_, loss| {
-        b.set_message(format!("loss {loss:.3}"));
-        b.inc(1);
-    })?;
-    b.finish_and_clear();
-    Ok(w)
+fn train_with_bar(command: &'static str, s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
+    let n = s.training.episodes;
+    let p = Progress::new(command, "training episode", "training", n);
+    p.start(&format!("{n} episodes of {} s on {}", s.duration, s.urdf.display()));
+    let w = armlab::train::train(s, &s.training, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
+    p.finish();
+    Ok(w?)
 }
 
 fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
@@ -820,7 +825,8 @@ fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
     }
     s.validate()?;
     armlab::log::check_output_path(&a.out, a.force)?;
-    let w = train_with_bar(&s)?;
+    // Interrupted before an episode completed, nothing is written, and the error says so.
+    let w = train_with_bar("train", &s).with_context(|| format!("{}: no weights written", a.out.display()))?;
     w.save(&a.out, a.force)?;
     if w.provenance.partial {
         println!("armlab train: INTERRUPTED after {} of {} episodes; the weights file is marked partial", w.provenance.loss_per_episode.len(), s.training.episodes);
@@ -853,16 +859,20 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     for p in [&report_md, &report_json] {
         armlab::log::check_output_path(p, a.force)?;
     }
-    let training = bar(s.training.episodes, "training");
-    let runs = bar(ControllerKind::ALL.len() * a.seeds as usize, "runs");
-    let progress = |phase: &str, done: usize, _total: usize| match phase {
-        "training" => training.set_position(done as u64),
-        "runs" => runs.set_position(done as u64),
-        _ => runs.set_message(if done == 0 { "drawing figures" } else { "" }),
+    let total = ControllerKind::ALL.len() * a.seeds as usize;
+    let training = Progress::new("compare", "training episode", "training", s.training.episodes);
+    let runs = Progress::new("compare", "run", "runs", total);
+    runs.start(&format!("{total} runs ({} controllers x {} seeds) of {} s on {}", ControllerKind::ALL.len(), a.seeds, s.duration, s.urdf.display()));
+    let progress = |phase: &str, done: usize, total: usize| match phase {
+        "training" => training.step(done, total, ""),
+        "runs" => runs.step(done, total, ""),
+        _ => runs.note(if done == 0 { "drawing figures" } else { "" }),
     };
-    let r = armlab::compare::compare(&s, &opts, &progress)?;
-    training.finish_and_clear();
-    runs.finish_and_clear();
+    // Interrupted before any run completed, no report is written, and the error says so.
+    let r = armlab::compare::compare(&s, &opts, &progress);
+    training.finish();
+    runs.finish();
+    let r = r.with_context(|| format!("{}: no report written", a.out.display()))?;
     let command: Vec<String> = std::env::args().collect();
     let command = if command.len() <= 1 { "cargo run --release".to_string() } else { format!("armlab {}", command[1..].join(" ")) };
     let md = armlab::compare::markdown(&r, &command);
@@ -897,13 +907,13 @@ fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
         force: a.force,
         base,
     };
-    let b = bar(0, "sweep");
+    let b = Progress::new("sweep", "run", "sweep", 0);
+    b.start(&format!("shard {}/{} of {} plant(s) x {} controller(s) x {} seed(s) of {} s, into {}", shard.k, shard.n, spec.urdfs.len(), spec.controllers.len(), a.seeds, spec.base.duration, a.out.display()));
     let start = std::time::Instant::now();
-    let r = armlab::sweep::run_shard(&spec, &|done, total| {
-        b.set_length(total as u64);
-        b.set_position(done as u64);
-    })?;
-    b.finish_and_clear();
+    // Interrupted before any run completed, no results file is written, and the error says so.
+    let r = armlab::sweep::run_shard(&spec, &|done, total| b.step(done, total, ""));
+    b.finish();
+    let r = r.with_context(|| format!("{}: no results written", a.out.display()))?;
     let failed = r.rows.iter().filter(|r| r.status != "ok").count();
     let s = &r.study;
     if r.action == Action::Skipped {
@@ -974,9 +984,10 @@ fn cmd_rerun(a: &RerunArgs) -> anyhow::Result<bool> {
         old.weights.file.save(&weights, true)?;
         let s = armlab::scenario::Scenario { weights: Some(weights), ..old.scenario.clone() };
         let opts = armlab::compare::CompareOptions { seeds: old.seeds.clone(), out_dir: a.out.clone(), logs: false, force: true, figures: false };
-        let b = bar(ControllerKind::ALL.len() * old.seeds.len(), "rerun");
-        let new = armlab::compare::compare(&s, &opts, &|phase, done, _| if phase == "runs" { b.set_position(done as u64) })?;
-        b.finish_and_clear();
+        let b = Progress::new("rerun", "run", "rerun", ControllerKind::ALL.len() * old.seeds.len());
+        let new = armlab::compare::compare(&s, &opts, &|phase, done, total| if phase == "runs" { b.step(done, total, "") });
+        b.finish();
+        let new = new?;
         let same = old.runs.iter().zip(&new.runs).filter(|(x, y)| same_numbers(x, y)).count();
         println!("armlab rerun: {} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {same} of {} identical to the report",
             old.runs.len(), old.scenario.urdf.display(), &old.urdf_sha256[..12], &old.weights.sha256[..12], old.seeds, old.runs.len());

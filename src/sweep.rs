@@ -290,6 +290,11 @@ pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
         Some(f) if shard_complete(&f.rows, &study, shard) => (f.rows, Action::Skipped, 0, 0),
         _ => {
             let r = sweep_rows(spec, &study, &arms, spec.force || ours, progress)?;
+            if r.rows.iter().all(|r| r.status == "interrupted") {
+                // Nothing to keep: an earlier file of this shard stays as it was.
+                let logs = if spec.logs { format!(" (their logs, finalized, are in {})", spec.out_dir.display()) } else { String::new() };
+                return Err(Error::InterruptedEarly { what: format!("any of the shard's {} runs completed{logs}", r.rows.len()) });
+            }
             let header = FileHeader { study: study.clone(), shard: header_shard, missing_shards: Vec::new() };
             write_csv(&csv, &header, &r.rows, true)?;
             (r.rows, if existed { Action::Replaced } else { Action::Ran }, r.trained, r.cached)

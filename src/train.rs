@@ -37,7 +37,9 @@ pub fn train_setup<const N: usize>(setup: &Setup<N>, cfg: &TrainingConfig, progr
         let out = setup.with_seed(seed).run(&mut ctl, &LogOptions::default())?;
         if out.report.status == "interrupted" {
             if episode == 0 {
-                return Err(Error::Interrupted { t: out.report.steps as f64 * s.dt, step: out.report.steps });
+                let t = out.report.steps as f64 * s.dt;
+                let what = format!("the first of {} training episodes completed (it stopped at t = {t:.3} s of {} s)", cfg.episodes, s.duration);
+                return Err(Error::InterruptedEarly { what });
             }
             // Keep the episodes that completed; the file says it is partial.
             break;

@@ -1,51 +1,26 @@
 //! Ctrl-C loses nothing: SIGINT sent to a real `armlab` child during run, compare, sweep and
-//! train; each exits 130, every open log reads back with CRC checks, and the results written
-//! are marked partial.
+//! train; each exits 130 and every open log reads back with CRC checks. Interrupted after some
+//! of its work completed, a command writes its results marked partial; interrupted before any
+//! of it completed (no training episode, no run), it writes no result file and says so.
+//!
+//! Every wait is on something the child does (a line on stderr, a message in its log), never
+//! on the clock: the moment of the SIGINT does not depend on how fast the machine is. The
+//! durations (100 s and 400 s of simulated time) only make sure the work is still running when
+//! the signal arrives, milliseconds after the line it waits for.
 
 mod common;
+use common::{mcap_has_message, wait_until, Watched};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("armlab-int-{}-{name}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
     std::fs::create_dir_all(&d).unwrap();
     d
 }
 
-fn spawn(args: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_armlab"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
-}
-
-/// Waits until `ready` holds (or 20 s), sends SIGINT, and waits (bounded) for the exit code.
-fn interrupt(mut child: Child, ready: impl Fn() -> bool) -> (i32, String) {
-    let start = Instant::now();
-    while !ready() && start.elapsed() < Duration::from_secs(20) {
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    std::thread::sleep(Duration::from_millis(300));
-    let st = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(st.success());
-    let deadline = Instant::now() + Duration::from_secs(30);
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            let mut err = String::new();
-            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
-            return (status.code().unwrap_or(-1), err);
-        }
-        if Instant::now() > deadline {
-            child.kill().ok();
-            panic!("child did not stop within 30 s of SIGINT");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
+fn spawn(args: &[&str]) -> Watched {
+    Watched::spawn(Path::new(env!("CARGO_MANIFEST_DIR")), args)
 }
 
 fn crc_read(path: &Path) -> Vec<mcap::Message<'static>> {
@@ -55,12 +30,35 @@ fn crc_read(path: &Path) -> Vec<mcap::Message<'static>> {
     msgs
 }
 
+/// Every MCAP in `dir` reads back finalized; returns how many there are.
+fn logs_read_back(dir: &Path) -> usize {
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "mcap") {
+            crc_read(&p);
+            n += 1;
+        }
+    }
+    n
+}
+
+/// Weights for `compare --weights`, trained quickly.
+fn quick_weights(d: &Path) -> PathBuf {
+    let w = d.join("w.json");
+    let (code, err) = spawn(&["train", "--duration", "1", "--out", w.to_str().unwrap()]).wait_exit();
+    assert_eq!(code, 0, "{err}");
+    w
+}
+
 #[test]
 fn sigint_during_run_finalizes_the_log_and_marks_metrics_partial() {
     let d = tmp("run");
     let (log, met) = (d.join("long.mcap"), d.join("long.json"));
     let child = spawn(&["run", "--duration", "400", "--out", log.to_str().unwrap(), "--metrics", met.to_str().unwrap()]);
-    let (code, err) = interrupt(child, || log.is_file());
+    // The run has stepped: its log already holds joint states in a chunk written whole.
+    wait_until("the run's log to hold /joint_states", || mcap_has_message(&log, "/joint_states"));
+    let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
     let msgs = crc_read(&log);
     assert!(msgs.iter().any(|m| m.channel.topic == "/joint_states"));
@@ -75,50 +73,93 @@ fn sigint_during_run_finalizes_the_log_and_marks_metrics_partial() {
 }
 
 #[test]
-fn sigint_during_compare_sweep_and_train_writes_partial_results() {
-    let d = tmp("multi");
-    // Weights for compare, trained quickly.
-    let w = d.join("w.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_armlab"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["train", "--duration", "1", "--out", w.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-
+fn sigint_during_compare_after_a_run_completed_writes_a_partial_report() {
+    let d = tmp("cmp-some");
+    let w = quick_weights(&d);
     let cmp = d.join("cmp");
-    let child = spawn(&["compare", "--weights", w.to_str().unwrap(), "--duration", "100", "--seeds", "2", "--no-figures", "--out", cmp.to_str().unwrap()]);
-    let (code, err) = interrupt(child, || cmp.join("smc-seed1.mcap").is_file());
+    let mut child = spawn(&["compare", "--weights", w.to_str().unwrap(), "--duration", "100", "--seeds", "2", "--no-figures", "--out", cmp.to_str().unwrap()]);
+    child.wait_for_line("armlab compare: run 1 of");
+    let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cmp.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["partial"], true);
-    assert!(v["runs"].as_array().unwrap().iter().any(|r| r["status"] == "interrupted"));
+    let runs = v["runs"].as_array().unwrap();
+    assert!(runs.iter().any(|r| r["status"] == "interrupted"), "no run interrupted");
+    assert!(runs.iter().any(|r| r["status"] == "ok"), "no run completed, though one said so before the SIGINT");
     assert!(std::fs::read_to_string(cmp.join("report.md")).unwrap().contains("PARTIAL RESULT"));
-    for e in std::fs::read_dir(&cmp).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "mcap") {
-            crc_read(&p);
-        }
-    }
+    assert!(logs_read_back(&cmp) >= 2);
+    std::fs::remove_dir_all(&d).ok();
+}
 
-    let sw = d.join("sweep");
-    let child = spawn(&["sweep", "--controllers", "smc", "--seeds", "6", "--duration", "100", "--out", sw.to_str().unwrap()]);
-    let (code, err) = interrupt(child, || sw.is_dir());
+#[test]
+fn sigint_during_compare_before_any_run_completed_writes_no_report() {
+    let d = tmp("cmp-none");
+    let w = quick_weights(&d);
+    let cmp = d.join("cmp");
+    let mut child = spawn(&["compare", "--weights", w.to_str().unwrap(), "--duration", "400", "--seeds", "2", "--no-figures", "--out", cmp.to_str().unwrap()]);
+    let n = armlab::scenario::ControllerKind::ALL.len() * 2;
+    child.wait_for_line(&format!("armlab compare: {n} runs"));
+    let (code, err) = child.interrupt();
+    assert_eq!(code, 130, "{err}");
+    assert!(err.contains(&format!("no report written: interrupted before any of the {n} runs completed")), "{err}");
+    for f in ["report.json", "report.md"] {
+        assert!(!cmp.join(f).exists(), "{f} written by a comparison with no completed run");
+    }
+    // The runs that had started have their logs finalized with what they hold.
+    logs_read_back(&cmp);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn sigint_during_sweep_writes_partial_rows_or_nothing() {
+    let d = tmp("sweep");
+    // After a run completed: a row for every run, the interrupted ones marked so.
+    let sw = d.join("some");
+    let mut child = spawn(&["sweep", "--controllers", "smc", "--seeds", "6", "--duration", "100", "--out", sw.to_str().unwrap()]);
+    child.wait_for_line("armlab sweep: run 1 of 6 done");
+    let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
     let csv = std::fs::read_to_string(sw.join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 8, "the study line, the header and a row for every run");
     assert!(csv.contains(",interrupted,"), "{csv}");
+    assert!(csv.contains(",ok,"), "{csv}");
     assert!(std::fs::read_to_string(sw.join("summary.md")).unwrap().contains("PARTIAL"));
 
+    // Before any run completed: no results file, and the error says so.
+    let sw = d.join("none");
+    let mut child = spawn(&["sweep", "--controllers", "smc", "--seeds", "6", "--duration", "400", "--out", sw.to_str().unwrap()]);
+    child.wait_for_line("armlab sweep: shard 1/1");
+    let (code, err) = child.interrupt();
+    assert_eq!(code, 130, "{err}");
+    assert!(err.contains("no results written: interrupted before any of the shard's 6 runs completed"), "{err}");
+    for f in ["runs.csv", "summary.md", "summary.json"] {
+        assert!(!sw.join(f).exists(), "{f} written by a sweep with no completed run");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn sigint_during_train_keeps_the_completed_episodes_or_writes_nothing() {
+    let d = tmp("train");
+    // After an episode completed: the weights of the episodes done, marked partial.
     let wp = d.join("partial.json");
-    let child = spawn(&["train", "--duration", "40", "--episodes", "50", "--out", wp.to_str().unwrap()]);
-    let start = Instant::now();
-    // Let at least one 40 s episode (about 0.4 s) complete.
-    let (code, err) = interrupt(child, || start.elapsed() > Duration::from_millis(1500));
+    let mut child = spawn(&["train", "--duration", "40", "--episodes", "50", "--out", wp.to_str().unwrap()]);
+    child.wait_for_line("armlab train: training episode 1 of 50 done");
+    let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&wp).unwrap()).unwrap();
     assert_eq!(v["provenance"]["partial"], true);
     let n = v["provenance"]["loss_per_episode"].as_array().unwrap().len();
     assert!((1..50).contains(&n), "{n} episodes");
+
+    // At once, before the first episode completed: no file, and the error says so.
+    let wn = d.join("none.json");
+    let mut child = spawn(&["train", "--duration", "400", "--episodes", "50", "--out", wn.to_str().unwrap()]);
+    child.wait_for_line("armlab train: 50 episodes of 400 s");
+    let (code, err) = child.interrupt();
+    assert_eq!(code, 130, "{err}");
+    let want = format!("{}: no weights written: interrupted before the first of 50 training episodes completed", wn.display());
+    assert!(err.contains(&want), "{err}");
+    assert!(!wn.exists(), "a weights file written with no completed episode");
     std::fs::remove_dir_all(&d).ok();
 }

@@ -271,13 +271,18 @@ mod live {
     struct Received {
         count: BTreeMap<String, usize>,
         payloads: BTreeMap<String, Vec<u8>>,
+        /// The `/log` texts, in order.
+        events: Vec<String>,
     }
 
-    fn subscribe_all(port: u16, until: Instant) -> Received {
+    /// Subscribes to every channel and reads until `enough` holds of what was received (or
+    /// `common::WAIT_CAP`: then the test's assertions say what was missing).
+    fn subscribe_all(port: u16, enough: impl Fn(&Received) -> bool) -> Received {
         let mut ws = common::ws_connect(port, Duration::from_millis(100));
         let mut topics: BTreeMap<u32, String> = BTreeMap::new();
         let mut got = Received::default();
-        while Instant::now() < until {
+        let until = Instant::now() + common::WAIT_CAP;
+        while Instant::now() < until && !enough(&got) {
             match ws.read() {
                 Ok(Message::Text(t)) => {
                     let v: serde_json::Value = serde_json::from_str(&t).unwrap();
@@ -298,6 +303,9 @@ mod live {
                     if let Some(topic) = topics.get(&id) {
                         *got.count.entry(topic.clone()).or_default() += 1;
                         got.payloads.insert(topic.clone(), b[13..].to_vec());
+                        if topic == "/log" {
+                            got.events.push(Log::decode(&b[13..]).map(|l| l.message).unwrap_or_default());
+                        }
                     }
                 }
                 Ok(_) => {}
@@ -318,87 +326,54 @@ mod live {
         let s = Scenario { duration: 2.5, log_every: 1, ..Scenario::default() };
         let target = server.clone() as Arc<dyn LiveTarget>;
         let started = Instant::now();
+        // A first client, there from the start, sees the run stream; once it has received
+        // 10 /tf messages (half a second of the run at 20 Hz) the one-off messages of t = 0
+        // are long gone, and the late client joins.
+        let early = std::thread::spawn(move || subscribe_all(port, |r| r.count.get("/tf").copied().unwrap_or(0) >= 10));
+        common::wait_until("the early client to connect", || server.clients() > 0);
         let runner = std::thread::spawn(move || run(&s, &LogOptions { live: Some(target), ..Default::default() }).unwrap());
-        // Join 0.8 s into the run: the one-off messages went out at t = 0.
-        std::thread::sleep(Duration::from_millis(800));
+        let first = early.join().unwrap();
+        assert!(first.count.get("/tf").copied().unwrap_or(0) >= 10, "the early client saw {:?}", first.count);
         let joined = started.elapsed();
-        let got = subscribe_all(port, Instant::now() + Duration::from_millis(2500));
+        // The late client reads until the run's end event.
+        let t = Instant::now();
+        let got = subscribe_all(port, |r| r.events.iter().any(|e| e == "run finished"));
+        let span = t.elapsed().as_secs_f64();
         runner.join().unwrap();
-        println!("joined after {joined:?}: {:?}", got.count);
+        println!("joined after {joined:?}, subscribed {span:.2} s: {:?}", got.count);
         let urdf = armlab::log::scene::decode_cdr_string(&got.payloads["/robot_description"]).expect("CDR string");
         assert!(urdf.contains("<robot") && urdf.contains("joint2"), "{urdf}");
         let tf = FrameTransforms::decode(&got.payloads["/tf_static"][..]).unwrap();
         assert_eq!((tf.transforms[0].parent_frame_id.as_str(), tf.transforms[0].child_frame_id.as_str()), ("world", "base_link"));
         assert!(got.count.contains_key("/reference_path"), "static scene not replayed: {:?}", got.count);
-        // Streaming topics at the display rate, not at the 1 kHz of the samples: the client saw
-        // at most the 1.7 s left of the run at 20 Hz (plus the last held-back message).
+        // Streaming topics at the display rate, not at the 1 kHz of the samples: at most 20 per
+        // second of wall time the client was subscribed (plus the last held-back message),
+        // however slow the machine; the samples alone would be 1000 per simulated second.
         let tf_count = got.count.get("/tf").copied().unwrap_or(0);
         assert!(tf_count >= 5, "{tf_count} /tf messages");
-        assert!(tf_count as f64 <= (2.5 * hz) + 2.0, "{tf_count} /tf messages: not throttled to {hz} Hz");
+        assert!(tf_count as f64 <= span * hz + 2.0, "{tf_count} /tf messages in {span:.2} s: not throttled to {hz} Hz");
         // Events are never throttled away: the run's end is there.
-        assert!(got.count.get("/log").copied().unwrap_or(0) >= 1, "{:?}", got.count);
+        assert!(got.events.iter().any(|e| e == "run finished"), "{:?}", got.events);
         let server = Arc::try_unwrap(server).ok().expect("no other owner");
-        server.stop(Duration::from_secs(5));
+        assert!(server.stop(common::WAIT_CAP));
     }
 
     #[test]
     fn one_sigint_ends_a_live_server_waiting_after_its_run() {
         let dir = tmp("live-sigint");
         let urdf = urdf_path("two_link.urdf");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_armlab"))
-            .current_dir(&dir)
-            .args(["run", "--urdf", urdf.to_str().unwrap(), "--controller", "smc", "--duration", "0.3", "--live", "--port", "0", "--rate", "0", "--no-log"])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // Read stderr until the server says it waits.
-        let mut stderr = child.stderr.take().unwrap();
-        let (tx, rx) = std::sync::mpsc::channel::<String>();
-        std::thread::spawn(move || {
-            let mut all = String::new();
-            let mut buf = [0u8; 256];
-            while let Ok(n) = std::io::Read::read(&mut stderr, &mut buf) {
-                if n == 0 {
-                    break;
-                }
-                all.push_str(&String::from_utf8_lossy(&buf[..n]));
-                let _ = tx.send(all.clone());
-            }
-        });
-        let start = Instant::now();
-        let mut text = String::new();
-        while !text.contains("stays up until Ctrl-C") {
-            match rx.recv_timeout(Duration::from_secs(30)) {
-                Ok(t) => text = t,
-                Err(_) => {
-                    child.kill().ok();
-                    panic!("the live run did not reach its wait: {text}");
-                }
-            }
-        }
-        // Still up a moment later: it waits.
+        let mut child = common::Watched::spawn(
+            &dir,
+            &["run", "--urdf", urdf.to_str().unwrap(), "--controller", "smc", "--duration", "0.3", "--live", "--port", "0", "--rate", "0", "--no-log"],
+        );
+        child.wait_for_line("stays up until Ctrl-C");
+        // Still up a moment later: it waits for the signal, not for a time. (A slower machine
+        // can only make this hold longer.)
         std::thread::sleep(Duration::from_millis(300));
-        assert!(child.try_wait().unwrap().is_none(), "exited before Ctrl-C");
-        let st = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-        assert!(st.success());
-        let sent = Instant::now();
-        let status = loop {
-            if let Some(status) = child.try_wait().unwrap() {
-                break status;
-            }
-            if sent.elapsed() > Duration::from_secs(10) {
-                child.kill().ok();
-                panic!("still up 10 s after one SIGINT");
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        };
-        while let Ok(t) = rx.recv_timeout(Duration::from_millis(500)) {
-            text = t;
-        }
-        println!("ended {:?} after the SIGINT ({:?} in all): {text}", sent.elapsed(), start.elapsed());
-        assert_eq!(status.code(), Some(0), "{text}");
+        assert!(child.child.try_wait().unwrap().is_none(), "exited before Ctrl-C");
+        let (code, text) = child.interrupt();
+        println!("after the SIGINT: {text}");
+        assert_eq!(code, 0, "{text}");
         assert!(text.contains("live view stopped"), "{text}");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -1,7 +1,9 @@
 //! The live view: a server on loopback, a WebSocket test client (foxglove.sdk.v1 subprotocol)
 //! that receives the advertised channels and at least one `/tf` message while a run is served;
-//! a second run on the same server starts a new session; the server shuts down within a bounded
-//! time. Loopback only, bounded in time.
+//! a second run on the same server starts a new session; the server's tasks end when it is
+//! stopped. Loopback only. Every wait is on what the client receives or the server reports,
+//! capped by `common::WAIT_CAP`; the one clock check is a lower bound (the pacing), which a
+//! slower machine can only exceed.
 #![cfg(feature = "live")]
 
 mod common;
@@ -10,6 +12,7 @@ use armlab::log::LiveTarget;
 use armlab::run::{run, LogOptions};
 use armlab::scenario::Scenario;
 use std::sync::Arc;
+use common::{wait_until, WAIT_CAP};
 use std::time::{Duration, Instant};
 use tungstenite::Message;
 
@@ -67,18 +70,18 @@ fn live_server_serves_channels_and_tf_then_stops() {
     let server = Arc::new(LiveServer::start_with_hz(0, 4.0, 200.0).unwrap());
     let port = server.port();
     assert!(port > 0);
-    let deadline = Instant::now() + Duration::from_secs(20);
+    // The client reads until it has seen what it needs (or the cap).
+    let deadline = Instant::now() + WAIT_CAP;
     let c = std::thread::spawn(move || client(port, deadline));
-    while server.clients() == 0 && Instant::now() < deadline {
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    assert_eq!(server.clients(), 1, "client did not connect");
+    wait_until("the client to connect", || server.clients() > 0);
+    assert_eq!(server.clients(), 1);
     let s = Scenario { duration: 1.0, ..Scenario::default() };
     let live = Some(server.clone() as Arc<dyn LiveTarget>);
     let t = Instant::now();
     let first = run(&s, &LogOptions { live: live.clone(), ..Default::default() }).unwrap();
     let paced = t.elapsed();
-    // Paced at 4x real time: a 1 s run takes about 0.25 s of wall time.
+    // Paced at 4x real time: a 1 s run takes at least 0.25 s of wall time (more on a slow
+    // machine, never less).
     assert!(paced >= Duration::from_millis(200), "not paced: {paced:?}");
     // A second run on the same server: a new session.
     let second = run(&s, &LogOptions { live, ..Default::default() }).unwrap();
@@ -91,9 +94,7 @@ fn live_server_serves_channels_and_tf_then_stops() {
     assert!(seen.tf_messages >= 1, "no /tf message received");
     assert!(seen.sessions.len() >= 2 && seen.sessions.windows(2).any(|w| w[0] != w[1]), "no new session: {:?}", seen.sessions);
     let server = Arc::try_unwrap(server).ok().expect("no other owner");
-    let t = Instant::now();
-    server.stop(Duration::from_secs(5));
-    assert!(t.elapsed() < Duration::from_secs(6));
+    assert!(server.stop(WAIT_CAP), "the server's tasks did not end within {WAIT_CAP:?} (the cap) of stop");
     // The port is free again.
     assert!(std::net::TcpListener::bind(("127.0.0.1", port)).is_ok(), "port {port} still bound after stop");
 }

@@ -156,17 +156,19 @@ impl LiveServer {
         })
     }
 
-    /// Stops the server and waits (at most `timeout`) for its tasks to end.
-    pub fn stop(mut self, timeout: Duration) {
-        if let Some(Ok(h)) = self.handle.take().map(Arc::try_unwrap) {
-            let done = std::sync::mpsc::channel::<()>();
-            let shutdown = h.stop();
-            std::thread::spawn(move || {
-                shutdown.wait_blocking();
-                let _ = done.0.send(());
-            });
-            let _ = done.1.recv_timeout(timeout);
-        }
+    /// Stops the server and waits (at most `timeout`) for its tasks to end. Returns whether
+    /// they ended within it (false too when another owner still holds the server's handle).
+    pub fn stop(mut self, timeout: Duration) -> bool {
+        let Some(Ok(h)) = self.handle.take().map(Arc::try_unwrap) else {
+            return false;
+        };
+        let done = std::sync::mpsc::channel::<()>();
+        let shutdown = h.stop();
+        std::thread::spawn(move || {
+            shutdown.wait_blocking();
+            let _ = done.0.send(());
+        });
+        done.1.recv_timeout(timeout).is_ok()
     }
 }
 

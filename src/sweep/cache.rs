@@ -64,7 +64,7 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
             Ok(()) => break true,
             Err(std::fs::TryLockError::WouldBlock) => {
                 if crate::interrupt::requested() {
-                    return Err(Error::Interrupted { t: 0.0, step: 0 });
+                    return Err(Error::InterruptedEarly { what: format!("the network for {} was trained (this shard was waiting for another's training)", arm.source) });
                 }
                 std::thread::sleep(std::time::Duration::from_millis(100));
             }
@@ -81,8 +81,8 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
     if w.provenance.partial {
         // Interrupted: weights of fewer episodes must not be cached as the study's.
         let n = w.provenance.loss_per_episode.len();
-        let why = format!("training stopped after {n} of {} episodes; partial weights are not cached", s.training.episodes);
-        return Err(Error::param("training", arm.source.as_str(), why));
+        let what = format!("the network for {} was trained ({n} of {} episodes; partial weights are not cached)", arm.source, s.training.episodes);
+        return Err(Error::InterruptedEarly { what });
     }
     w.check_disjoint(seeds, &path.display().to_string())?;
     // Write-then-rename so a concurrent reader on a shared disk never reads half a file.

@@ -54,3 +54,134 @@ pub fn ws_connect(port: u16, read_timeout: std::time::Duration) -> tungstenite::
     }
     ws
 }
+
+/// How long a test waits for something it needs before it gives up and says what it waited
+/// for. Generous (a loaded machine many times slower than a developer's still gets there); it
+/// is never the thing a test checks.
+pub const WAIT_CAP: std::time::Duration = std::time::Duration::from_secs(180);
+
+/// A child `armlab` process whose stderr is read on a thread of its own, so that a test waits
+/// on what the child says (a line on stderr) instead of on the clock.
+pub struct Watched {
+    pub child: std::process::Child,
+    lines: std::sync::mpsc::Receiver<String>,
+    reader: Option<std::thread::JoinHandle<()>>,
+    /// Everything read from stderr so far.
+    pub stderr: String,
+}
+
+impl Watched {
+    /// Spawns `armlab ARGS` in `dir` with stdin closed and stdout discarded.
+    pub fn spawn(dir: &std::path::Path, args: &[&str]) -> Watched {
+        use std::process::{Command, Stdio};
+        let mut child = Command::new(env!("CARGO_BIN_EXE_armlab"))
+            .current_dir(dir)
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn armlab");
+        let stderr = child.stderr.take().expect("piped stderr");
+        let (tx, lines) = std::sync::mpsc::channel();
+        let reader = std::thread::spawn(move || {
+            for line in std::io::BufRead::lines(std::io::BufReader::new(stderr)) {
+                let Ok(line) = line else { break };
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Watched { child, lines, reader: Some(reader), stderr: String::new() }
+    }
+
+    /// Waits until the child writes a line on stderr that contains `text`, and returns it.
+    /// Panics, saying what it waited for and what the child said, if the child exits first or
+    /// [`WAIT_CAP`] passes.
+    pub fn wait_for_line(&mut self, text: &str) -> String {
+        let start = std::time::Instant::now();
+        loop {
+            let left = WAIT_CAP.saturating_sub(start.elapsed());
+            match self.lines.recv_timeout(left) {
+                Ok(line) => {
+                    self.stderr.push_str(&line);
+                    self.stderr.push('\n');
+                    if line.contains(text) {
+                        return line;
+                    }
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    self.child.kill().ok();
+                    panic!("waited {WAIT_CAP:?} (the cap) for a stderr line containing {text:?}; it said:\n{}", self.stderr);
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                    let status = self.child.wait().ok();
+                    panic!("armlab ended ({status:?}) before a stderr line containing {text:?}; it said:\n{}", self.stderr);
+                }
+            }
+        }
+    }
+
+    /// Sends SIGINT.
+    pub fn sigint(&self) {
+        let st = std::process::Command::new("kill").args(["-INT", &self.child.id().to_string()]).status().expect("run kill");
+        assert!(st.success(), "kill -INT {} failed", self.child.id());
+    }
+
+    /// Waits for the child to exit (at most [`WAIT_CAP`], else it is killed and the test
+    /// fails saying so) and returns its exit code (-1 for a signal) and all of its stderr.
+    pub fn wait_exit(mut self) -> (i32, String) {
+        let start = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = self.child.try_wait().expect("try_wait") {
+                break status;
+            }
+            if start.elapsed() > WAIT_CAP {
+                self.child.kill().ok();
+                panic!("armlab did not exit within {WAIT_CAP:?} (the cap); it said:\n{}", self.stderr);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        // The child has exited: its stderr reaches EOF, and the reader ends once it is read.
+        if let Some(r) = self.reader.take() {
+            r.join().ok();
+        }
+        while let Ok(line) = self.lines.try_recv() {
+            self.stderr.push_str(&line);
+            self.stderr.push('\n');
+        }
+        (status.code().unwrap_or(-1), self.stderr)
+    }
+
+    /// Sends SIGINT and waits for the exit: [`Watched::sigint`] then [`Watched::wait_exit`].
+    pub fn interrupt(self) -> (i32, String) {
+        self.sigint();
+        self.wait_exit()
+    }
+}
+
+/// Polls `cond` until it holds; panics naming `what` if [`WAIT_CAP`] passes first.
+pub fn wait_until(what: &str, mut cond: impl FnMut() -> bool) {
+    let start = std::time::Instant::now();
+    while !cond() {
+        if start.elapsed() > WAIT_CAP {
+            panic!("waited {WAIT_CAP:?} (the cap) for {what}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// Whether the MCAP file at `path`, possibly still being written, already holds a message on
+/// `topic` in a chunk written whole (the stream is read up to the first incomplete record).
+pub fn mcap_has_message(path: &std::path::Path, topic: &str) -> bool {
+    let Ok(bytes) = std::fs::read(path) else { return false };
+    let Ok(stream) = mcap::MessageStream::new(&bytes) else { return false };
+    for m in stream {
+        match m {
+            Ok(m) if m.channel.topic == topic => return true,
+            Ok(_) => {}
+            Err(_) => return false,
+        }
+    }
+    false
+}

@@ -1,0 +1,3 @@
+//! The command line's own pieces (presentation, not experiments): the binary's modules.
+
+pub mod progress;
