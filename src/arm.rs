@@ -1,14 +1,15 @@
-//! The arm a run drives, read once from its URDF: the controlled chain (`chain`, any serial arm,
-//! 2 to 7 joints in a run) and, when the URDF is one of the paper's planar two-link family, its
-//! [`ArmDescription`] too (`urdf`). The family keeps the plants, closed-form nominal model and
-//! reference it has always had, so the paper's numbers do not move; every other arm runs on the
-//! chain's engine and recursive algorithms.
+//! The arm a run drives, read once from its URDF into the controlled chain (`chain`, any serial
+//! arm, 2 to 7 joints in a run), with the one validator of `chain`. Every arm, the paper's
+//! included, runs on that chain's engine and recursive algorithms. Whether the arm is of the
+//! paper's planar two-link family is a fact about the chain ([`crate::preset::paper_family`]),
+//! which offers the paper's preset; it never depends on which flags were given.
 
 use crate::chain::{Chain, ChainJointKind};
 use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::reference::JointRange;
-use crate::urdf::{hex, ArmDescription};
+use crate::preset::PaperFamily;
+use crate::urdf::hex;
 use nalgebra::Vector3;
 use rapier3d_urdf::urdf_rs;
 use sha2::{Digest, Sha256};
@@ -29,8 +30,8 @@ pub struct Arm {
     pub robot: urdf_rs::Robot,
     /// The controlled chain.
     pub chain: Chain,
-    /// The paper's description, when the URDF is of the paper's two-link family.
-    pub paper: Option<ArmDescription>,
+    /// Whether the arm is of the paper's two-link family (`Err`: what differs).
+    pub family: Result<PaperFamily, String>,
 }
 
 impl Arm {
@@ -40,7 +41,7 @@ impl Arm {
         let chain = Chain::from_file(path, tip, locks)?;
         let source = path.display().to_string();
         let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::UrdfParse { file: source.clone(), reason: e.to_string() })?;
-        let paper = if tip.is_none() && locks.is_empty() { ArmDescription::from_file(path).ok() } else { None };
+        let family = crate::preset::paper_family(&robot, &chain);
         let n = chain.dof();
         if !(MIN_JOINTS..=MAX_JOINTS).contains(&n) {
             return Err(Error::UrdfInvalid {
@@ -49,7 +50,7 @@ impl Arm {
                 reason: format!("{n} actuated joint(s): armlab runs arms of {MIN_JOINTS} to {MAX_JOINTS} joints"),
             });
         }
-        Ok(Arm { source, text, robot, chain, paper })
+        Ok(Arm { source, text, robot, chain, family })
     }
 
     /// Actuated joints.
@@ -59,7 +60,7 @@ impl Arm {
 
     /// Whether this is the paper's two-link family.
     pub fn is_paper_family(&self) -> bool {
-        self.paper.is_some()
+        self.family.is_ok()
     }
 
     /// Joint names, root to tip (the URDF's).
@@ -90,7 +91,7 @@ impl Arm {
     /// The log's kinematics: every URDF joint; the tracked tip is the paper arm's link-2 end on
     /// its family, the tip link's origin otherwise.
     pub fn kinematics(&self) -> Kinematics {
-        let offset = self.paper.as_ref().map_or(Vector3::zeros(), |p| Vector3::new(p.links[1].reach, 0.0, 0.0));
+        let offset = self.family.as_ref().map_or(Vector3::zeros(), |p| Vector3::new(p.tip_reach, 0.0, 0.0));
         Kinematics::new(&self.robot, &self.chain, offset)
     }
 }

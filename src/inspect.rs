@@ -5,16 +5,19 @@
 //! `G(q)` (eq. 1), as text or JSON (keys `joints`, `dof`, `tip`, `mass_matrix`, `bias`,
 //! `gravity`, `welded`, and more).
 //!
-//! `--nominal` picks the model whose numbers are shown: `urdf` (default) is the true URDF's
-//! rigid-body part without friction; a path is a nominal URDF, whose chain must match the true
-//! one (names, count, types); `paper` is the paper's closed form (src/model.rs), valid only for
-//! the paper's two-link family.
+//! Which model the numbers are of is printed with them. Without `--nominal` they are the true
+//! arm's: the URDF's rigid bodies, without friction. `--nominal` alone shows the model a run
+//! gives its controller under `--preset` (default `auto`), taken from the same function as the
+//! run's ([`crate::preset::nominal_for`]): on the paper's arm, the paper's closed form. With a
+//! value it is the model a run with that `--nominal` gives: `urdf`, `paper` (the paper's closed
+//! form, src/model.rs, its two-link family only) or a nominal URDF path, whose chain must match
+//! the true one (names, count, types).
 
 use crate::chain::{Chain, ChainJointKind};
 use crate::dynamics::{bias, crba, gravity, Data, Model};
 use crate::error::{Error, Result};
-use crate::model::ArmParams;
-use crate::urdf::ArmDescription;
+use crate::preset::Preset;
+use crate::scenario::NominalSpec;
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -29,10 +32,14 @@ pub struct InspectArgs {
     /// joints).
     #[arg(long)]
     pub tip: Option<String>,
-    /// The model whose M, bias and G are shown: `urdf` (the URDF's rigid-body part, no
-    /// friction), `paper` (the paper's closed form, two-link family only) or a nominal URDF path.
-    #[arg(long, default_value = "urdf")]
-    pub nominal: String,
+    /// Show the controller's nominal model instead of the true arm's: alone, the one a run
+    /// gives it (under --preset); or `paper` (the paper's closed form, two-link family only),
+    /// `urdf` (the URDF's rigid bodies, no friction) or a nominal URDF path, as `run --nominal`.
+    #[arg(long, num_args = 0..=1, default_missing_value = "auto", value_name = "paper|urdf|PATH")]
+    pub nominal: Option<String>,
+    /// The preset whose nominal model `--nominal` alone shows (as `run --preset`).
+    #[arg(long, value_enum, default_value_t = Preset::Auto)]
+    pub preset: Preset,
     /// Joint positions, comma-separated, one per joint (rad or m; default all zero).
     #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
@@ -51,8 +58,11 @@ pub struct InspectArgs {
 #[derive(Debug, Clone)]
 pub struct Inspection {
     pub chain: Chain,
-    /// What the numbers come from: "urdf", "paper" or the nominal URDF's path.
+    /// What the numbers come from: "true" (the true arm's rigid bodies), or the controller's
+    /// nominal model as resolved: "urdf", "paper" or the nominal URDF's path.
     pub nominal: String,
+    /// The preset a run would use (what `--nominal` alone resolves with).
+    pub preset: Preset,
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
     pub mass_matrix: DMatrix<f64>,
@@ -104,20 +114,22 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
             state_notices.push(format!("q of joint '{}' = {v} is outside its limits [{lo}, {hi}]", j.name));
         }
     }
-    let (mass_matrix, bias_v, gravity_v) = match args.nominal.as_str() {
-        "urdf" => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
-        "paper" => {
-            let arm = ArmDescription::from_file(&args.urdf).map_err(|e| {
-                Error::param("nominal", "paper", format!("the paper's closed form holds only for the paper's two-link family, and {e}"))
-            })?;
-            if names != arm.joint_names() {
-                return Err(Error::param(
-                    "nominal",
-                    "paper",
-                    format!("the paper's closed form is of the chain {:?}, the chain to tip '{}' is {names:?}", arm.joint_names(), chain.tip),
-                ));
+    let text = std::fs::read_to_string(&args.urdf).map_err(|e| Error::io(&args.urdf, "reading URDF", e))?;
+    let robot = rapier3d_urdf::urdf_rs::read_from_string(&text)
+        .map_err(|e| Error::UrdfParse { file: args.urdf.display().to_string(), reason: e.to_string() })?;
+    let family = crate::preset::paper_family(&robot, &chain);
+    let preset = crate::preset::choose(args.preset, &family, &chain.source)?.preset;
+    let spec = match &args.nominal {
+        None => None,
+        Some(word) => Some(crate::preset::nominal_for(&NominalSpec::parse(word), preset)),
+    };
+    let (mass_matrix, bias_v, gravity_v) = match &spec {
+        None | Some(NominalSpec::Urdf) => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
+        Some(NominalSpec::Params(p)) => {
+            if let Err(why) = &family {
+                return Err(Error::param("nominal", "paper", format!("the paper's closed form holds only for the paper's two-link family, and {} is not one: {why}", chain.source)));
             }
-            let p = ArmParams::paper();
+            let p = *p;
             let (q2, qd2) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
             let m = p.mass_matrix(&q2);
             (
@@ -126,13 +138,21 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
                 DVector::from_column_slice(p.gravity(&q2).as_slice()),
             )
         }
-        path => {
+        Some(NominalSpec::Path(path)) => {
             let nominal = Chain::from_file(path, args.tip.as_deref(), &locks)?;
             chain.check_nominal(&nominal)?;
             terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
         }
+        Some(NominalSpec::Auto) => return Err(Error::param("nominal", "auto", "unresolved (an armlab bug)")),
     };
-    Ok(Inspection { chain, nominal: args.nominal.clone(), q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
+    let nominal = match &spec {
+        None => "true".to_string(),
+        Some(NominalSpec::Params(_)) => "paper".to_string(),
+        Some(NominalSpec::Urdf) => "urdf".to_string(),
+        Some(NominalSpec::Path(p)) => p.display().to_string(),
+        Some(NominalSpec::Auto) => "auto".to_string(),
+    };
+    Ok(Inspection { chain, nominal, preset, q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
 }
 
 fn terms(model: &Model, q: &[f64], qd: &[f64]) -> (DMatrix<f64>, DVector<f64>, DVector<f64>) {
@@ -207,11 +227,12 @@ pub fn to_text(ins: &Inspection) -> String {
         let _ = writeln!(s, "notice: {n}");
     }
     let what = match ins.nominal.as_str() {
-        "urdf" => "the URDF's rigid-body part, without friction".to_string(),
-        "paper" => "the paper's closed form (src/model.rs)".to_string(),
-        p => format!("the nominal URDF {p}, without friction"),
+        "true" => "the true arm's: the URDF's rigid bodies, without friction (what the controller is given: --nominal)".to_string(),
+        "urdf" => format!("the controller's nominal model (preset {}): the URDF's rigid bodies, without friction", ins.preset.as_str()),
+        "paper" => format!("the controller's nominal model (preset {}): the paper's closed form with its printed parameters (src/model.rs)", ins.preset.as_str()),
+        p => format!("the controller's nominal model (preset {}): the nominal URDF {p}, without friction", ins.preset.as_str()),
     };
-    let _ = writeln!(s, "nominal model: {what}");
+    let _ = writeln!(s, "model: {what}");
     let _ = writeln!(s, "M(q) =");
     for r in 0..ins.mass_matrix.nrows() {
         let row: Vec<f64> = ins.mass_matrix.row(r).iter().copied().collect();
@@ -260,6 +281,7 @@ pub fn to_json(ins: &Inspection) -> String {
         "locked": c.locked.iter().map(|(n, v)| json!({"joint": n, "value": v})).collect::<Vec<_>>(),
         "notices": c.notices.iter().chain(&ins.state_notices).collect::<Vec<_>>(),
         "nominal": ins.nominal,
+        "preset": ins.preset.as_str(),
         "q": ins.q,
         "qd": ins.qd,
         "mass_matrix": rows,

@@ -36,6 +36,7 @@ pub mod metrics;
 pub mod model;
 pub mod parity;
 pub mod plot;
+pub mod preset;
 pub mod plant;
 pub mod reference;
 pub mod rng;

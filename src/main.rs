@@ -288,6 +288,12 @@ struct ScenarioArgs {
     /// URDF of the true arm (`sweep` takes several: `--urdf A B C`; `--urdfs` is an alias).
     #[arg(long, visible_alias = "urdfs", num_args = 1.., value_name = "URDF")]
     urdf: Vec<PathBuf>,
+    /// The named defaults for what the scenario leaves out: `paper` (the paper's setup: its
+    /// closed-form model, reference, q0 = 0, 1 N m disturbance, 6-iteration engine; its two-link
+    /// family only), `urdf` (any arm's own defaults), or `auto` (default: paper on the paper's
+    /// family, urdf otherwise; the choice is printed).
+    #[arg(long, value_enum)]
+    preset: Option<armlab::preset::Preset>,
     /// Controller.
     #[arg(long, value_enum)]
     controller: Option<ControllerKind>,
@@ -561,6 +567,9 @@ impl ScenarioArgs {
         if let Some(v) = &self.stsmc_l {
             s.stsmc.l = per_joint("stsmc-l", v)?;
         }
+        if let Some(v) = self.preset {
+            s.preset = v;
+        }
         if let Some(v) = &self.nominal {
             s.nominal = armlab::scenario::NominalSpec::parse(v);
         }
@@ -605,6 +614,9 @@ impl ScenarioArgs {
 
 fn print_report(r: &RunReport) {
     println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", r.controller, r.urdf, r.plant, r.seed, r.duration_s, r.dt_s, r.steps);
+    for line in armlab::preset::describe(&r.scenario, &r.preset_why).lines() {
+        println!("  {line}");
+    }
     let m = &r.metrics;
     let joints = m.ise.len();
     let header: String = (1..=joints).map(|j| format!(" {:>12}", format!("joint {j}"))).collect();
@@ -771,7 +783,7 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
                 c.substeps,
                 100.0 * c.worst(&study.analytic_ise),
                 study.scenario_substeps(),
-                if study.paper_family { format!("scenario field solver_iterations = {}", c.substeps) } else { format!("scenario [engine] solver_iterations = {}", c.substeps) }
+                format!("scenario [engine] solver_iterations = {}", c.substeps)
             );
             if let Some(p) = &a.write {
                 let text = armlab::parity::scenario_toml(&study, c)?;

@@ -14,7 +14,8 @@ use crate::plant::engine::EngineConfig;
 use crate::plant::engine_study::{self, OpenLoop};
 use crate::plant::PlantKind;
 use crate::run::{LogOptions, RunReport};
-use crate::scenario::{chain_engine_default, Scenario};
+use crate::preset::Preset;
+use crate::scenario::Scenario;
 
 /// The candidate substep counts when none are given (those of BENCHMARKS.md).
 pub const DEFAULT_SUBSTEPS: [usize; 5] = [1, 2, 3, 4, 6];
@@ -79,9 +80,9 @@ pub struct Study {
     /// The scenario every run shares (its plant and engine aside).
     pub scenario: Scenario,
     pub dof: usize,
-    /// Whether the arm is the paper's two-link family (its engine is set by
-    /// `solver_iterations`, not `engine`).
-    pub paper_family: bool,
+    /// The preset the runs use (it gives the engine configuration the candidates start from
+    /// when the scenario names none).
+    pub preset: Preset,
     /// The seeds run (each a closed loop on both plants).
     pub seeds: Vec<u64>,
     /// Per seed, each joint's ISE on the analytic RK4 plant.
@@ -136,27 +137,21 @@ impl Study {
         why
     }
 
-    /// The substeps a run of the study's scenario uses (its own engine, or the default).
+    /// The substeps a run of the study's scenario uses (its own engine, or its preset's).
     pub fn scenario_substeps(&self) -> usize {
-        if self.paper_family {
-            self.scenario.solver_iterations
-        } else {
-            self.scenario.engine.as_ref().map_or(chain_engine_default().solver_iterations, |e| e.solver_iterations)
-        }
+        self.scenario.engine.as_ref().map_or(self.preset.engine().solver_iterations, |e| e.solver_iterations)
     }
 }
 
-/// The scenario `s` with its engine at `substeps`: `solver_iterations` on the paper's family,
-/// otherwise `engine` (the scenario's own, or the default, with only its substeps changed).
-pub fn with_substeps(s: &Scenario, paper_family: bool, substeps: usize) -> Scenario {
+/// The scenario `s` with its engine at `substeps`: the scenario's own engine, or the one of
+/// `preset`, with only its substeps changed; `preset` is recorded, so the scenario runs as
+/// the study's did.
+pub fn with_substeps(s: &Scenario, preset: Preset, substeps: usize) -> Scenario {
     let mut c = s.clone();
     c.plant = PlantKind::Rapier;
-    if paper_family {
-        c.solver_iterations = substeps;
-    } else {
-        let base = s.engine.clone().unwrap_or_else(chain_engine_default);
-        c.engine = Some(EngineConfig { solver_iterations: substeps, ..base });
-    }
+    c.preset = preset;
+    let base = s.engine.clone().unwrap_or_else(|| preset.engine());
+    c.engine = Some(EngineConfig { solver_iterations: substeps, ..base });
     c
 }
 
@@ -238,7 +233,8 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     validate(s, seeds, substeps, tolerance)?;
     s.validate()?;
     let arm = crate::run::load_arm(s)?;
-    let (dof, paper_family) = (arm.dof(), arm.is_paper_family());
+    let dof = arm.dof();
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source)?.preset;
     let mut analytic_ise = Vec::new();
     let mut analytic_us = Vec::new();
     for &seed in seeds {
@@ -257,7 +253,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     let study_chain = engine_study::study_chain(&arm.chain);
     let mut candidates = Vec::new();
     for k in ks {
-        let scenario = with_substeps(&Scenario { seed: seeds[0], ..s.clone() }, paper_family, k);
+        let scenario = with_substeps(&Scenario { seed: seeds[0], ..s.clone() }, preset, k);
         let (mut ise, mut failure, mut us) = (Vec::new(), None, Vec::new());
         for &seed in seeds {
             let r = closed_loop(&Scenario { seed, ..scenario.clone() })?;
@@ -270,16 +266,16 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
                 }
             }
         }
-        let open_loop = match (&scenario.engine, paper_family) {
-            (Some(config), false) => Some(engine_study::open_loop(&arm.text, &study_chain, s.dt, config, OPEN_LOOP_S)?),
-            _ => None,
+        let open_loop = match &scenario.engine {
+            Some(config) => Some(engine_study::open_loop(&arm.text, &study_chain, s.dt, config, OPEN_LOOP_S)?),
+            None => None,
         };
         candidates.push(Candidate { substeps: k, ise, failure, open_loop, us_per_step: median(us), scenario });
     }
     Ok(Study {
         scenario: Scenario { seed: seeds[0], ..s.clone() },
         dof,
-        paper_family,
+        preset,
         seeds: seeds.to_vec(),
         analytic_ise,
         analytic_us_per_step: median(analytic_us),

@@ -18,6 +18,7 @@ use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
 use crate::metrics::Metrics;
 use crate::plant::{JointState, Plant};
 use crate::reference::{PaperReference, Reference, Sines, Trajectory};
+use crate::preset::Preset;
 use crate::scenario::{ControllerKind, NominalSpec, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
 use crate::weights::{untrained_network, WeightsFile};
@@ -104,6 +105,9 @@ pub struct RunReport {
     /// Things the user should know about this run (e.g. weights trained on another arm).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// Why the run's preset is the one `scenario.preset` records (e.g. chosen by `auto`).
+    #[serde(default)]
+    pub preset_why: String,
     /// Wall-clock time of the loop (s); the only non-deterministic field.
     pub wall_s: f64,
 }
@@ -144,6 +148,8 @@ pub struct RunOutput<const N: usize> {
 #[derive(Debug, Clone)]
 pub struct Setup<const N: usize> {
     pub scenario: Scenario,
+    /// Why the scenario's preset is the one it is (see [`crate::preset::choose`]).
+    pub preset_why: String,
     pub arm: Arm,
     pub nominal: Nominal<N>,
     pub gains: Sliding<N>,
@@ -172,19 +178,20 @@ impl<const N: usize> Setup<N> {
         let names = arm.joint_names();
         let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
 
+        // The preset: a fact of the scenario (or, for `auto`, of the arm), never of the flags.
+        let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
+        let paper = choice.preset == Preset::Paper;
+        r.preset = choice.preset;
+
         // What the controller believes.
-        r.nominal = match &s.nominal {
-            NominalSpec::Auto if arm.is_paper_family() => NominalSpec::Params(crate::model::ArmParams::paper()),
-            NominalSpec::Auto => NominalSpec::Urdf,
-            other => other.clone(),
-        };
+        r.nominal = crate::preset::nominal_for(&s.nominal, choice.preset);
         let nominal = match &r.nominal {
             NominalSpec::Params(p) => {
-                if !arm.is_paper_family() {
+                if let Err(why) = &arm.family {
                     return Err(Error::param(
                         "nominal",
                         "paper",
-                        format!("the paper's closed form is valid only for its planar two-link family; {} is not one (use --nominal urdf or a URDF path)", arm.source),
+                        format!("the paper's closed form is valid only for its planar two-link family, and {} is not one: {why} (use --nominal urdf or a URDF path)", arm.source),
                     ));
                 }
                 Nominal::paper(*p)?
@@ -202,14 +209,14 @@ impl<const N: usize> Setup<N> {
         // amplitude and frequency alone keep the paper's form), on any other arm per-joint
         // sines inside the limits.
         let reference = match &s.reference {
-            None if arm.is_paper_family() => Reference::Paper(PaperReference::default()),
+            None if paper => Reference::Paper(PaperReference::default()),
             None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
-            Some(Reference::Sines(sines)) if arm.is_paper_family() && sines.is_paper_form() => {
+            Some(Reference::Sines(sines)) if paper && sines.is_paper_form() => {
                 let p = PaperReference::default();
                 let one = |v: &Option<PerJoint>, d: f64| v.as_ref().map_or(d, |x| x.get(0));
                 Reference::Paper(PaperReference { amplitude: one(&sines.amplitude, p.amplitude), omega: one(&sines.omega, p.omega), ..p })
             }
-            Some(Reference::Sines(sines)) if arm.is_paper_family() => Reference::Sines(sines.or(&Sines::paper())),
+            Some(Reference::Sines(sines)) if paper => Reference::Sines(sines.or(&Sines::paper())),
             Some(Reference::Sines(sines)) => Reference::Sines(sines.or(&Sines::default()).defaults_for(&arm.joint_ranges())),
             Some(other) => other.clone(),
         };
@@ -235,7 +242,7 @@ impl<const N: usize> Setup<N> {
         // reference's centres.
         let q0 = match &s.initial.q {
             Some(q) => q.vector::<N>("initial.q")?,
-            None if arm.is_paper_family() => SVector::zeros(),
+            None if paper => SVector::zeros(),
             None => center,
         };
         let qd0 = s.initial.qd.vector::<N>("initial.qd")?;
@@ -265,7 +272,7 @@ impl<const N: usize> Setup<N> {
         // The disturbance: the paper's 1 N m on its family, M_ii(c) x 1 rad/s^2 otherwise.
         r.disturbance = Some(match &s.disturbance {
             Some(d) => d.clone(),
-            None if arm.is_paper_family() => PerJoint::all(1.0),
+            None if paper => PerJoint::all(1.0),
             None => {
                 let model = Model::from_chain(&arm.chain);
                 let mut data = crate::dynamics::Data::new(&model);
@@ -274,11 +281,10 @@ impl<const N: usize> Setup<N> {
             }
         });
         let disturbance = r.disturbance.as_ref().map_or(Ok(SVector::zeros()), |d| d.vector::<N>("disturbance"))?;
-        if !arm.is_paper_family() {
-            r.engine = Some(s.engine.clone().unwrap_or_else(crate::scenario::chain_engine_default));
-        }
+        r.engine = Some(s.engine.clone().unwrap_or_else(|| choice.preset.engine()));
         let effort = SVector::from_column_slice(&arm.effort());
         Ok(Setup {
+            preset_why: choice.why,
             disturbance,
             scenario: r,
             limits: array(&limits),
@@ -291,18 +297,17 @@ impl<const N: usize> Setup<N> {
         })
     }
 
-    /// The plant the scenario names: the paper family's own two-link plants (bit for bit what
-    /// they always were), or the chain's engine or analytic twin.
+    /// The plant the scenario names, for every arm the same: the chain's engine or its
+    /// analytic twin, with the resolved engine configuration.
     pub fn plant(&self) -> Result<Box<dyn Plant<N>>> {
         let s = &self.scenario;
-        if let Some(desc) = &self.arm.paper {
-            let two = s.plant.build(desc, s.dt, s.solver_iterations)?;
-            // `N` is 2 here (the family has two joints): the box has the type asked for.
-            let any: Box<dyn std::any::Any> = Box::new(two);
-            return any.downcast::<Box<dyn Plant<N>>>().map(|b| *b).map_err(|_| Error::param("joints", N, "the paper's family has 2 joints"));
-        }
-        let engine = s.engine.clone().unwrap_or_else(crate::scenario::chain_engine_default);
+        let engine = s.engine.clone().unwrap_or_else(|| s.preset.engine());
         crate::plant::build_chain_plant::<N>(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
+    }
+
+    /// The preset this run uses, why, and every value it set (for the run's header).
+    pub fn preset_summary(&self) -> String {
+        crate::preset::describe(&self.scenario, &self.preset_why)
     }
 
     /// The loop's settings.
@@ -387,7 +392,7 @@ impl<const N: usize> Setup<N> {
         let nn = controller.nn_state();
         RunInfo {
             meshes: Vec::new(),
-            paper_family: self.arm.is_paper_family(),
+            paper_family: self.scenario.preset == Preset::Paper,
             viewer_urdf: self.viewer_urdf(),
             controller: controller.name().to_string(),
             joint_names: self.arm.joint_names(),
@@ -471,6 +476,7 @@ impl<const N: usize> Setup<N> {
             weights_sha256: None,
             scenario: s.clone(),
             warnings,
+            preset_why: self.preset_why.clone(),
             wall_s,
         };
         Ok(RunOutput { report, tape: outcome.tape })

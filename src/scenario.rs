@@ -235,6 +235,11 @@ impl Default for InitialState {
 pub struct Scenario {
     /// The true arm.
     pub urdf: PathBuf,
+    /// The named set of defaults for what this scenario leaves out ([`crate::preset`]):
+    /// `paper` (the paper's setup, its two-link family only), `urdf` (any arm's own), or
+    /// `auto` (`paper` on the family, `urdf` otherwise). A resolved scenario records the one
+    /// used, never `auto`.
+    pub preset: crate::preset::Preset,
     /// Which engine simulates it.
     pub plant: PlantKind,
     /// Which controller drives it.
@@ -280,11 +285,10 @@ pub struct Scenario {
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
     pub max_velocity: f64,
-    /// rapier solver iterations (= integration substeps) per step of the paper family's
-    /// two-link engine.
-    pub solver_iterations: usize,
-    /// The engine's configuration for any other arm (absent: [`chain_engine_default`], chosen
-    /// by closed-loop parity, see BENCHMARKS.md).
+    /// The engine's configuration, every field honoured on every arm (absent: the preset's:
+    /// 6 solver iterations with limits always on for `paper`, [`chain_engine_default`] for
+    /// `urdf`, chosen by closed-loop parity, see BENCHMARKS.md). A resolved scenario always
+    /// records it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub engine: Option<crate::plant::engine::EngineConfig>,
     /// Steps between logged samples in the MCAP (20 = 50 Hz at dt = 1 ms; 1 = every step).
@@ -308,6 +312,7 @@ impl Default for Scenario {
     fn default() -> Self {
         Scenario {
             urdf: PathBuf::from("urdf/two_link.urdf"),
+            preset: crate::preset::Preset::Auto,
             plant: PlantKind::Rapier,
             controller: ControllerKind::Smc,
             gains: SlidingGains::default(),
@@ -324,7 +329,6 @@ impl Default for Scenario {
             package_paths: Vec::new(),
             settle_band: 0.02,
             max_velocity: 100.0,
-            solver_iterations: crate::plant::DEFAULT_SOLVER_ITERATIONS,
             engine: None,
             log_every: 20,
             weights: None,
@@ -397,9 +401,6 @@ impl Scenario {
         pos("max_velocity", self.max_velocity)?;
         if self.log_every == 0 {
             return Err(Error::param("log_every", self.log_every, "must be at least 1 (1 = log every step)"));
-        }
-        if self.solver_iterations == 0 || self.solver_iterations > 1000 {
-            return Err(Error::param("solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
         }
         if let Some(q) = &self.initial.q {
             q.check("initial.q", f64::is_finite, "must be finite")?;

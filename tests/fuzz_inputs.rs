@@ -122,7 +122,7 @@ fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
 }
 
 const KEYS: [&str; 16] = [
-    "dt", "duration", "seed", "disturbance", "settle_band", "max_velocity", "solver_iterations", "log_every", "controller", "plant",
+    "dt", "duration", "seed", "disturbance", "settle_band", "max_velocity", "engine.solver_iterations", "log_every", "controller", "plant",
     "gains.beta", "gains.delta", "gains.k", "initial.q", "training.episodes", "bogus",
 ];
 const VALUES: [&str; 14] = ["-1.0", "0.0", "0.001", "1e9", "20.0", "\"smc\"", "\"pid\"", "[1.0]", "[1.0, 2.0]", "true", "nan", "inf", "3", "-7"];

@@ -1,5 +1,7 @@
 //! `armlab inspect` (issue 11, item 7): the JSON keys and what they hold, the nominal option
-//! (`urdf`, a nominal URDF, `paper`), and its errors, through the library and the binary.
+//! (none: the true arm's rigid bodies; `urdf`, a nominal URDF, `paper`), and its errors,
+//! through the library and the binary. That `--nominal` alone is the run's model is in
+//! presets.rs.
 
 use armlab::inspect::{inspect, run, InspectArgs};
 use armlab::model::ArmParams;
@@ -12,7 +14,7 @@ fn path(rel: &str) -> PathBuf {
 }
 
 fn args(urdf: &str) -> InspectArgs {
-    InspectArgs { urdf: path(urdf), nominal: "urdf".into(), ..Default::default() }
+    InspectArgs { urdf: path(urdf), ..Default::default() }
 }
 
 #[test]
@@ -49,16 +51,16 @@ fn json_has_the_issues_keys() {
 fn nominal_paper_and_urdf_agree_on_the_papers_arm() {
     let base = InspectArgs { q: Some("0.3,-0.5".into()), qd: Some("1,2".into()), ..args("urdf/two_link.urdf") };
     let u = inspect(&base).unwrap();
-    let p = inspect(&InspectArgs { nominal: "paper".into(), ..base.clone() }).unwrap();
+    let p = inspect(&InspectArgs { nominal: Some("paper".into()), ..base.clone() }).unwrap();
     assert!((&u.mass_matrix - &p.mass_matrix).abs().max() < 1e-12);
     assert!((&u.bias - &p.bias).abs().max() < 1e-12);
     let truth = ArmParams::paper().gravity(&Vector2::new(0.3, -0.5));
     assert!((u.gravity[0] - truth[0]).abs() < 1e-12 && (u.gravity[1] - truth[1]).abs() < 1e-12);
     // `paper` is refused outside the paper's family.
-    let e = inspect(&InspectArgs { nominal: "paper".into(), ..args("urdf/arms/three_link.urdf") }).unwrap_err();
+    let e = inspect(&InspectArgs { nominal: Some("paper".into()), ..args("urdf/arms/three_link.urdf") }).unwrap_err();
     assert!(e.to_string().contains("paper's two-link family"), "{e}");
     // ... and for a shorter chain of the paper's arm.
-    let e = inspect(&InspectArgs { nominal: "paper".into(), tip: Some("link1".into()), ..args("urdf/two_link.urdf") }).unwrap_err();
+    let e = inspect(&InspectArgs { nominal: Some("paper".into()), tip: Some("link1".into()), ..args("urdf/two_link.urdf") }).unwrap_err();
     assert!(e.to_string().contains("link1"), "{e}");
 }
 
@@ -68,12 +70,12 @@ fn a_nominal_urdf_must_have_the_same_chain() {
     let truth = inspect(&InspectArgs { q: Some("0.3,0.2,-0.4".into()), ..args("urdf/arms/three_link_payload.urdf") }).unwrap();
     let believed = inspect(&InspectArgs {
         q: Some("0.3,0.2,-0.4".into()),
-        nominal: path("urdf/arms/three_link.urdf").display().to_string(),
+        nominal: Some(path("urdf/arms/three_link.urdf").display().to_string()),
         ..args("urdf/arms/three_link_payload.urdf")
     })
     .unwrap();
     assert!(believed.mass_matrix[(0, 0)] < truth.mass_matrix[(0, 0)] - 0.1);
-    let e = inspect(&InspectArgs { nominal: path("urdf/arms/ur5.urdf").display().to_string(), ..args("urdf/arms/three_link.urdf") }).unwrap_err();
+    let e = inspect(&InspectArgs { nominal: Some(path("urdf/arms/ur5.urdf").display().to_string()), ..args("urdf/arms/three_link.urdf") }).unwrap_err();
     assert!(matches!(e, armlab::Error::Chain(armlab::chain::ChainError::NominalMismatch { .. })), "{e}");
 }
 

@@ -19,7 +19,7 @@ fn candidate(substeps: usize, ise: Vec<Vec<f64>>, failure: Option<&str>) -> Cand
 }
 
 fn study(analytic: Vec<Vec<f64>>, candidates: Vec<Candidate>, tolerance: f64) -> Study {
-    Study { scenario: Scenario::default(), dof: 2, paper_family: false, seeds: vec![1, 2], analytic_ise: analytic, analytic_us_per_step: 1.0, candidates, tolerance }
+    Study { scenario: Scenario::default(), dof: 2, preset: armlab::preset::Preset::Urdf, seeds: vec![1, 2], analytic_ise: analytic, analytic_us_per_step: 1.0, candidates, tolerance }
 }
 
 #[test]
@@ -95,14 +95,18 @@ fn the_written_scenario_reruns_the_chosen_candidate_bit_for_bit() {
 }
 
 #[test]
-fn the_paper_family_varies_its_solver_iterations() {
+fn the_papers_preset_varies_its_engines_solver_iterations() {
     let s = Scenario { controller: ControllerKind::Smc, duration: 1.0, ..Scenario::default() };
     let st = parity::study(&s, &[1], &[6, 2], 0.02).unwrap();
-    assert!(st.paper_family);
+    assert_eq!(st.preset, armlab::preset::Preset::Paper);
     assert_eq!(st.scenario_substeps(), 6);
     for c in &st.candidates {
-        assert_eq!(c.scenario.solver_iterations, c.substeps);
-        assert!(c.scenario.engine.is_none() && c.open_loop.is_none());
+        // One engine field for every arm: the paper's preset's engine (limits always), its
+        // substeps varied, recorded with the preset.
+        let e = c.scenario.engine.as_ref().unwrap();
+        assert_eq!((e.solver_iterations, e.limits), (c.substeps, armlab::plant::engine::LimitMode::Always));
+        assert_eq!(c.scenario.preset, armlab::preset::Preset::Paper);
+        assert!(c.open_loop.is_some());
     }
     // At 6 substeps it is the default run of the paper's arm, bit for bit.
     let plain = armlab::run::run(&s, &LogOptions::default()).unwrap();

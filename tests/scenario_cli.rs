@@ -31,7 +31,8 @@ fn bad_scenarios_name_field_and_value() {
         ("[gains]\nbeta = [5.0, -1.0]", "gains.beta[1]"),
         ("[gains]\ndelta = 0.0", "gains.delta"),
         ("[gains]\nk = [-1.0, 1.0]", "gains.k[0]"),
-        ("solver_iterations = 0", "solver_iterations"),
+        ("[engine]\nsolver_iterations = 0", "engine.solver_iterations"),
+        ("[engine]\nsolver_iterations = 1001", "engine.solver_iterations"),
     ];
     for (text, needle) in cases {
         let e = Scenario::from_toml_str(text, "bad.toml").unwrap_err();

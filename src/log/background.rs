@@ -256,6 +256,15 @@ impl Sink for BackgroundSink {
         if self.ops.is_none() {
             return Err(log_err(&self.label, "write after finish"));
         }
+        // A batch never grows past the room it was made with: which of the ring's buffers is in
+        // hand is a matter of the log thread's timing, so a buffer that grew on its first fill
+        // would make the loop's allocations depend on how busy the machine is. A message that
+        // would not fit goes into the next batch (one larger than a whole batch, at the start
+        // of a run, grows the buffer in hand once).
+        let full = self.batch.data.len() + data.len() > self.batch.data.capacity() || self.batch.messages.len() == self.batch.messages.capacity();
+        if full && !self.batch.messages.is_empty() {
+            self.flush()?;
+        }
         self.batch.data.extend_from_slice(data);
         self.batch.messages.push((channel, sequence, log_time, self.batch.data.len()));
         if self.batch.data.len() >= BATCH_BYTES {

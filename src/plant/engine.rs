@@ -70,8 +70,8 @@ impl EngineConfig {
     /// Checks the values: at least one solver and one PGS iteration, a finite margin >= 0.
     pub fn validate(&self) -> crate::error::Result<()> {
         use crate::error::Error;
-        if self.solver_iterations == 0 {
-            return Err(Error::param("engine.solver_iterations", self.solver_iterations, "must be at least 1"));
+        if self.solver_iterations == 0 || self.solver_iterations > 1000 {
+            return Err(Error::param("engine.solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
         }
         if self.pgs_iterations == 0 {
             return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, "must be at least 1"));
