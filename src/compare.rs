@@ -383,7 +383,7 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
         }
         let m = mean_difference[j];
         let sd = (per_seed[j].iter().map(|d| (d - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-        let half = crate::sweep::t975(n - 1) * sd / (n as f64).sqrt();
+        let half = crate::stats::t975(n - 1) * sd / (n as f64).sqrt();
         [m - half, m + half]
     }).collect();
     PairedDifference {

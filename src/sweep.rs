@@ -23,7 +23,7 @@ pub use cache::{cached_weights, training_key, weights, Source};
 pub use file::{csv_header, read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
 pub use merge::{merge, shard_files, Merged};
 pub use study::{Plant, Study};
-pub use summary::{summarise, t975, Cell, MetricSummary, Summary};
+pub use summary::{summarise, Cell, MetricSummary, Summary};
 
 use crate::error::{Error, Result};
 use crate::arm::Arm;

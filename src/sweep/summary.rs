@@ -27,20 +27,6 @@ pub struct Cell {
     pub metrics: BTreeMap<String, MetricSummary>,
 }
 
-/// Two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
-pub fn t975(df: usize) -> f64 {
-    const T: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110,
-        2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::NAN,
-        d if d <= 30 => T[d - 1],
-        d if d <= 60 => 2.0 + 1.2 / d as f64,
-        _ => 1.96,
-    }
-}
-
 /// The summary of rows, per plant x controller in first-seen order; failed runs are counted,
 /// not averaged.
 pub fn summarise(rows: &[Row]) -> Vec<Cell> {
@@ -69,7 +55,7 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
                         }
                         let mean = v.iter().sum::<f64>() / n as f64;
                         let sd = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { 0.0 };
-                        let half = if n > 1 { t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
+                        let half = if n > 1 { crate::stats::t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
                         s.mean[j] = mean;
                         s.std[j] = sd;
                         s.ci95[j] = [mean - half, mean + half];
