@@ -21,6 +21,9 @@
 
 /// Mean of `values`, summed in slice order; NaN when empty.
 pub fn mean(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
     values.iter().sum::<f64>() / values.len() as f64
 }
 
