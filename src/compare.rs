@@ -17,6 +17,7 @@
 use crate::controller::Network;
 use crate::error::{Error, Result};
 use crate::metrics;
+use crate::stats;
 use crate::run::{LogOptions, RunReport, Setup};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::train::{train_setup, WeightsFile};
@@ -57,19 +58,21 @@ pub struct Stat {
 }
 
 impl Stat {
+    /// The statistics of per-run values (`values[run][joint]`), joint by joint.
     fn of(values: &[Vec<f64>], joints: usize) -> Self {
-        let n = values.len().max(1) as f64;
-        let mut mean = vec![0.0; joints];
-        let mut std = vec![0.0; joints];
-        for j in 0..joints {
-            mean[j] = values.iter().map(|v| v[j]).sum::<f64>() / n;
-            std[j] = if values.len() > 1 {
-                (values.iter().map(|v| (v[j] - mean[j]).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                0.0
-            };
-        }
-        Stat { mean, std }
+        let columns: Vec<Vec<f64>> = (0..joints).map(|j| values.iter().map(|v| v[j]).collect()).collect();
+        Stat { mean: columns.iter().map(|c| Self::mean(c)).collect(), std: columns.iter().map(|c| Self::std(c)).collect() }
+    }
+
+    /// Known bug, left as it is (issue #19, a separate item): with no completed run the mean
+    /// shows 0 (it is the empty sum, -0.0, over n = 1, as it always was) instead of "no value".
+    fn mean(column: &[f64]) -> f64 {
+        if column.is_empty() { -0.0 } else { stats::mean(column) }
+    }
+
+    /// One run has no spread to estimate: the tables show 0 for it.
+    fn std(column: &[f64]) -> f64 {
+        if column.len() > 1 { stats::sample_sd(column) } else { 0.0 }
     }
 }
 
@@ -373,29 +376,21 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
             _ => None,
         })
         .collect();
-    let n = pairs.len();
-    let mean = |f: &dyn Fn(&SeedPair) -> f64| if n > 0 { pairs.iter().map(f).sum::<f64>() / n as f64 } else { f64::NAN };
-    let per_seed: Vec<Vec<f64>> = (0..joints).map(|j| pairs.iter().map(|p| p.1[j] - p.2[j]).collect::<Vec<f64>>()).collect();
-    let mean_difference: Vec<f64> = (0..joints).map(|j| mean(&|p| p.1[j] - p.2[j])).collect();
-    let ci95: Vec<[f64; 2]> = (0..joints).map(|j| {
-        if n < 2 {
-            return [f64::NAN, f64::NAN];
-        }
-        let m = mean_difference[j];
-        let sd = (per_seed[j].iter().map(|d| (d - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-        let half = crate::stats::t975(n - 1) * sd / (n as f64).sqrt();
-        [m - half, m + half]
-    }).collect();
+    // Per joint, the values of A and of B over the seeds where both completed, in seed order.
+    let column = |j: usize, side: fn(&SeedPair) -> &Vec<f64>| pairs.iter().map(|p| side(p)[j]).collect::<Vec<f64>>();
+    let a_values: Vec<Vec<f64>> = (0..joints).map(|j| column(j, |p| &p.1)).collect();
+    let b_values: Vec<Vec<f64>> = (0..joints).map(|j| column(j, |p| &p.2)).collect();
+    let d: Vec<stats::Paired> = a_values.iter().zip(&b_values).map(|(x, y)| stats::paired(x, y)).collect();
     PairedDifference {
         a: a.as_str().into(),
         b: b.as_str().into(),
         measure: measure.into(),
         seeds: pairs.iter().map(|p| p.0).collect(),
-        per_seed,
-        mean_a: (0..joints).map(|j| mean(&|p| p.1[j])).collect(),
-        mean_b: (0..joints).map(|j| mean(&|p| p.2[j])).collect(),
-        mean_difference,
-        ci95,
+        mean_a: a_values.iter().map(|v| stats::mean(v)).collect(),
+        mean_b: b_values.iter().map(|v| stats::mean(v)).collect(),
+        mean_difference: d.iter().map(|d| d.mean).collect(),
+        ci95: d.iter().map(|d| d.ci95).collect(),
+        per_seed: d.into_iter().map(|d| d.differences).collect(),
         failed,
         never_settled,
     }
