@@ -4,6 +4,7 @@
 
 use super::{Row, Shard, Study, METRICS};
 use crate::error::{Error, Result};
+use crate::stats;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -51,11 +52,12 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
                     for j in 0..joints {
                         let v: Vec<f64> = ok.iter().map(|r| r.values[k][j]).collect();
                         if n == 0 {
-                            continue;
+                            continue; // No completed run: NaN (null in summary.json), not 0.
                         }
-                        let mean = v.iter().sum::<f64>() / n as f64;
-                        let sd = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { 0.0 };
-                        let half = if n > 1 { crate::stats::t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
+                        let mean = stats::mean(&v);
+                        // One run: shown with spread 0 and a zero-width interval (compare's
+                        // paired interval is NaN there instead).
+                        let (sd, half) = if n > 1 { (stats::sample_sd(&v), stats::ci95_half_width(&v)) } else { (0.0, 0.0) };
                         s.mean[j] = mean;
                         s.std[j] = sd;
                         s.ci95[j] = [mean - half, mean + half];
