@@ -4,7 +4,8 @@
 //! written whole and renamed into place, so a reader never sees half a file. (Bookkeeping; no
 //! paper equation.)
 
-use super::{Shard, Study};
+use super::shard::Shard;
+use super::study::Study;
 use crate::error::{Error, Result};
 use crate::run::RunReport;
 use std::path::Path;
@@ -222,4 +223,13 @@ pub fn read_csv(path: &Path) -> Result<ResultsFile> {
         .map(|(i, l)| Row::from_csv(l, &format!("{}:{}", path.display(), i + 1), joints))
         .collect::<Result<_>>()?;
     Ok(ResultsFile { header, rows })
+}
+
+/// The file name of a shard's results.
+pub fn csv_name(shard: Shard) -> String {
+    if shard.n == 1 {
+        "runs.csv".into()
+    } else {
+        format!("runs-shard-{}-of-{}.csv", shard.k, shard.n)
+    }
 }

@@ -5,7 +5,9 @@
 //! missing runs or interrupted runs (a task stopped by its time limit). (Bookkeeping; no paper
 //! equation.)
 
-use super::{read_csv, Row, Shard, Study};
+use super::file::{csv_name, read_csv, Row};
+use super::shard::Shard;
+use super::study::Study;
 use crate::error::{Error, Result};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -141,7 +143,7 @@ pub fn merge(inputs: &[PathBuf], allow_partial: bool) -> Result<Merged> {
     let mut missing_shards: Vec<Shard> = (1..=n).filter(|k| !shards.contains_key(k)).map(|k| Shard { k, n }).collect();
     if !allow_partial && !missing_shards.is_empty() {
         let ks: Vec<String> = missing_shards.iter().map(|s| format!("{}/{}", s.k, s.n)).collect();
-        let names: Vec<String> = missing_shards.iter().map(|&s| super::csv_name(s)).collect();
+        let names: Vec<String> = missing_shards.iter().map(|&s| csv_name(s)).collect();
         let idx: Vec<String> = missing_shards.iter().map(|s| (s.k - 1).to_string()).collect();
         return Err(Error::param(
             "merge",

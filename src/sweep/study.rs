@@ -5,13 +5,22 @@
 //! fingerprint, so that shards of different studies are never merged. (Bookkeeping; no paper
 //! equation.)
 
-use super::Item;
 use crate::error::{Error, Result};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::arm::Arm;
 use crate::urdf::hex;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
+
+/// One work item.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Item {
+    pub index: usize,
+    pub urdf: PathBuf,
+    pub urdf_sha256: String,
+    pub controller: ControllerKind,
+    pub seed: u64,
+}
 
 /// One plant of a study: the SHA-256 of its URDF text and the path it was read from.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

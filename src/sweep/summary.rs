@@ -2,7 +2,9 @@
 //! and Student-t 95% interval of the mean of every measure (CONTROL.md's measures), with failed
 //! runs counted, not averaged; and, for a partial merge, which shards are missing.
 
-use super::{Row, Shard, Study, METRICS};
+use super::file::{Row, METRICS};
+use super::shard::Shard;
+use super::study::Study;
 use crate::error::{Error, Result};
 use crate::stats;
 use std::collections::BTreeMap;
