@@ -2,8 +2,11 @@
 //! and Student-t 95% interval of the mean of every measure (CONTROL.md's measures), with failed
 //! runs counted, not averaged; and, for a partial merge, which shards are missing.
 
-use super::{Row, Shard, Study, METRICS};
+use super::file::{Row, METRICS};
+use super::shard::Shard;
+use super::study::Study;
 use crate::error::{Error, Result};
+use crate::stats;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -25,20 +28,6 @@ pub struct Cell {
     pub runs: usize,
     pub failed: usize,
     pub metrics: BTreeMap<String, MetricSummary>,
-}
-
-/// Two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
-pub fn t975(df: usize) -> f64 {
-    const T: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110,
-        2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::NAN,
-        d if d <= 30 => T[d - 1],
-        d if d <= 60 => 2.0 + 1.2 / d as f64,
-        _ => 1.96,
-    }
 }
 
 /// The summary of rows, per plant x controller in first-seen order; failed runs are counted,
@@ -65,11 +54,12 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
                     for j in 0..joints {
                         let v: Vec<f64> = ok.iter().map(|r| r.values[k][j]).collect();
                         if n == 0 {
-                            continue;
+                            continue; // No completed run: NaN (null in summary.json), not 0.
                         }
-                        let mean = v.iter().sum::<f64>() / n as f64;
-                        let sd = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { 0.0 };
-                        let half = if n > 1 { t975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
+                        let mean = stats::mean(&v);
+                        // One run: shown with spread 0 and a zero-width interval (compare's
+                        // paired interval is NaN there instead).
+                        let (sd, half) = if n > 1 { (stats::sample_sd(&v), stats::ci95_half_width(&v)) } else { (0.0, 0.0) };
                         s.mean[j] = mean;
                         s.std[j] = sd;
                         s.ci95[j] = [mean - half, mean + half];
