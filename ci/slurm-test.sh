@@ -6,7 +6,8 @@
 # the merged runs.csv, summary.json and summary.md are byte-identical to the unsharded sweep's
 # (run with the plants in the other order under another locale); a resubmitted task keeps its
 # complete shard and a second merge succeeds; a missing shard makes the merge job fail naming it,
-# with a PARTIAL summary of the rest. Fails with the reason, never skips. Needs root.
+# with a PARTIAL summary of the rest; and docs/sweeps.md's Slurm commands as written (step 6).
+# Fails with the reason, never skips. Needs root.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -31,13 +32,14 @@ export SHARDS=4 SEEDS=3 OUT=$W/study ARMLAB=$TARGET/release/armlab
 export URDFS="urdf/two_link.urdf urdf/two_link_high_friction.urdf"
 export SWEEP_ARGS="--controllers smc annsmc --duration 2"
 
-# wait_gone JOB...: until squeue no longer lists the jobs (150 s at most).
+# wait_gone JOB...: until squeue no longer lists the jobs (WAIT_S seconds at most, default 150).
 wait_gone() {
-  for _ in $(seq 300); do
+  local cap=${WAIT_S:-150}
+  for _ in $(seq $((2 * cap))); do
     [ -z "$(squeue -h -j "$(IFS=,; echo "$*")" 2>/dev/null)" ] && return 0
     sleep 0.5
   done
-  squeue; fail "jobs $* still queued or running after 150 s"
+  squeue; fail "jobs $* still queued or running after $cap s"
 }
 # state JOB: the JobState of every task of JOB, one a line (scontrol keeps ended jobs 300 s).
 state() { scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
@@ -91,5 +93,33 @@ grep -q "missing 1 of 4 shards: 3/4" "$W"/slurm-merge3-*.out || fail "the merge 
 grep -q "PARTIAL" "$OUT/partial/summary.md" || fail "no PARTIAL summary"
 say "shard 3/4 removed: merge job FAILED with: $(grep -o 'missing 1 of 4 shards[^(]*' "$W"/slurm-merge3-*.out); $OUT/partial/summary.md says: $(grep -o 'PARTIAL.*' "$OUT/partial/summary.md" | head -n 1)"
 mv "$W/runs-shard-3-of-4.csv" "$OUT/"
+
+# 6. The Slurm commands of docs/sweeps.md, as a user types them (tests/docs_commands.rs skips
+# them and checks that each is a line here): from the checkout, with the scripts' defaults (8
+# shards, SEEDS 100, every urdf/*.urdf, runs/study) except the runs' length, 2 s instead of 20 s
+# through the scripts' own SWEEP_ARGS (the test's "shorter --duration"). Nothing of steps 1-5 is
+# in the environment. The study goes to runs/study of the checkout, which must not exist yet
+# (it is removed afterwards, with the jobs' output files in the checkout).
+[ ! -e "$ROOT/runs/study" ] || fail "$ROOT/runs/study exists: step 6 runs the documented Slurm commands, which write there; move it away"
+t6=$(date +%s)
+(
+  unset SHARDS SEEDS URDFS OUT ARMLAB
+  export SWEEP_ARGS="--duration 2"
+  cargo build --release
+  jid=$(sbatch --parsable examples/slurm/study.sbatch)             # 8 tasks: --array=0-7
+  sbatch --dependency=afterany:$jid examples/slurm/merge.sbatch    # -> runs/study/merged/
+  echo "$jid" >"$W/docs-jid"
+) || fail "the documented Slurm commands (docs/sweeps.md)"
+djid=$(cat "$W/docs-jid")
+dmid=$(squeue -h -o '%i %j' | awk '$2 == "armlab-merge" { print $1 }' | head -n 1)
+[ -n "$dmid" ] || fail "the documented merge job is not queued"
+WAIT_S=900 wait_gone "$djid" "$dmid"   # 2400 runs of 2 s and 6 trainings, 2 tasks at a time
+[ "$(state "$djid" | grep -c '^COMPLETED$')" = 8 ] || fail "documented array: not every task completed: $(state "$djid" | sort | uniq -c | tr -s ' ')"
+[ "$(state "$dmid")" = COMPLETED ] || fail "the documented merge job did not complete: $(cat "$ROOT"/slurm-armlab-merge-"$dmid".out)"
+for f in runs.csv summary.json summary.md; do
+  [ -s "$ROOT/runs/study/merged/$f" ] || fail "the documented merge wrote no runs/study/merged/$f"
+done
+say "docs/sweeps.md's Slurm commands as written: 8 tasks and the merge COMPLETED, runs/study/merged/ has $(($(wc -l <"$ROOT/runs/study/merged/runs.csv") - 2)) runs, in $(($(date +%s) - t6)) s (the build included)"
+rm -rf "$ROOT/runs/study" "$ROOT"/slurm-armlab-study-"$djid"_*.out "$ROOT"/slurm-armlab-merge-"$dmid".out
 
 say "ok in $(($(date +%s) - t0)) s"
