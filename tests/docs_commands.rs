@@ -263,7 +263,9 @@ fn plan(c: &DocCommand, examples: &Path, used_shorter: &mut [bool], used_skipped
         }));
     }
     let words: Vec<&str> = c.text.split(' ').collect();
-    if words.iter().any(|w| matches!(*w, "sbatch" | "srun" | "squeue" | "scancel" | "salloc") || w.starts_with("$(sbatch")) {
+    // A word as the shell would start it: `jid=$(sbatch` starts sbatch.
+    let starts = |w: &&str| w.rsplit(|ch| "($=`;|&".contains(ch)).next().map(|w| matches!(w, "sbatch" | "srun" | "squeue" | "scancel" | "salloc")).unwrap_or(false);
+    if words.iter().any(starts) {
         return Err("needs Slurm: add it to SKIPPED (Skip::Slurm) and run it in ci/slurm-test.sh".into());
     }
     let mut note = None;
