@@ -75,7 +75,7 @@ fn configs() -> Vec<EngineConfig> {
         it(2, near),
         it(1, LimitMode::Always),
         it(1, near),
-        EngineConfig { solver_iterations: 1, stabilization_iterations: 0, ccd_substeps: 0, limits: near, ..EngineConfig::default() },
+        EngineConfig { solver_iterations: 1, stabilization_iterations: 0, limits: near, ..EngineConfig::default() },
     ]
 }
 
@@ -139,9 +139,8 @@ fn arm(args: &[String]) {
     let chain = engine_study::study_chain(&Chain::from_urdf_str(&text, &file, None, &[]).expect("a chain"));
     let mut config = EngineConfig { solver_iterations: iterations, limits, ..EngineConfig::default() };
     if mode == "lean" {
-        // No unbiased pass, no CCD.
+        // No unbiased pass (CCD is always at rapier's default of 1: no colliders).
         config.stabilization_iterations = 0;
-        config.ccd_substeps = 0;
     }
     let cost = engine_study::step_cost(&text, &chain, 1e-3, &config, steps, 5).expect("the study");
     println!("{file}, {}: median {:.2} us/step (min {:.2}, max {:.2})", config.label(), cost.median_us, cost.min_us, cost.max_us);

@@ -195,7 +195,12 @@ impl CompareReport {
     }
 }
 
-/// Progress callbacks: `(phase, done, total)`.
+/// Where an interrupted command's run logs are, for its message (empty without logs).
+pub(crate) fn logs_note(logs: bool, dir: &std::path::Path) -> String {
+    if logs { format!(" (the runs' logs, finalized with what they hold, are in {})", dir.display()) } else { String::new() }
+}
+
+/// Progress callbacks: `(phase, done, total)`; `done` counts completed runs or episodes.
 pub type Progress<'a> = &'a (dyn Fn(&str, usize, usize) + Sync);
 
 /// Runs the comparison on scenario `s` (its `controller` field is ignored; `weights`, when set,
@@ -244,8 +249,11 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
             record_tape: traced && opts.figures,
         };
         let out = sc.run(ctl.as_mut(), &log)?;
-        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        progress("runs", n, jobs.len());
+        // Progress counts completed runs only (an interrupted one is not done).
+        if out.report.status != "interrupted" {
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress("runs", n, jobs.len());
+        }
         let trace = traced.then(|| crate::plot::Trace::from_tape(c.as_str(), &out.tape, &kin));
         Ok((out.report, trace))
     };
@@ -282,7 +290,7 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
             "the network's training completed ({k} of {n} episodes; the partial weights are in {}); {plain_done} of the {} runs without a network completed{}",
             weights.path,
             plain.len(),
-            if opts.logs { format!(", their logs are in {}", opts.out_dir.display()) } else { String::new() },
+            logs_note(opts.logs, &opts.out_dir),
         );
         return Err(Error::InterruptedEarly { what });
     }
@@ -305,8 +313,8 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
         runs.push(report);
         traces.extend(trace);
     }
-    if runs.iter().all(|r| r.status == "interrupted") {
-        let logs = if opts.logs { format!(" (their logs, finalized, are in {})", opts.out_dir.display()) } else { String::new() };
+    if crate::interrupt::requested() && runs.iter().all(|r| r.status == "interrupted") {
+        let logs = logs_note(opts.logs, &opts.out_dir);
         return Err(Error::InterruptedEarly { what: format!("any of the {} runs completed{logs}", runs.len()) });
     }
     let figures = if opts.figures {

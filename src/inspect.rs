@@ -119,10 +119,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
         .map_err(|e| Error::UrdfParse { file: args.urdf.display().to_string(), reason: e.to_string() })?;
     let family = crate::preset::paper_family(&robot, &chain);
     let preset = crate::preset::choose(args.preset, &family, &chain.source)?.preset;
-    let spec = match &args.nominal {
-        None => None,
-        Some(word) => Some(crate::preset::nominal_for(&NominalSpec::parse(word), preset)),
-    };
+    let spec = args.nominal.as_ref().map(|word| crate::preset::nominal_for(&NominalSpec::parse(word), preset));
     let (mass_matrix, bias_v, gravity_v) = match &spec {
         None | Some(NominalSpec::Urdf) => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
         Some(NominalSpec::Params(p)) => {

@@ -25,7 +25,7 @@ pub fn install_handler() {
             let msg = if WAITING.load(Ordering::SeqCst) {
                 "\narmlab: stopping the live view"
             } else {
-                "\narmlab: interrupted: finishing the open logs and writing partial results (again to quit at once)"
+                "\narmlab: interrupted: finishing the open logs; what has completed is written, marked partial (again to quit at once)"
             };
             let _ = writeln!(std::io::stderr(), "{msg}");
         });

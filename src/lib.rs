@@ -4,21 +4,76 @@
 //! honest plant: the controller knows only the paper's nominal model, while the arm it drives
 //! is a rapier3d multibody loaded from a URDF, with joint friction and random disturbances.
 //!
-//! The pipeline, in five lines:
-//! 1. [`urdf`]: URDF file -> validated [`urdf::ArmDescription`] (what the true arm is).
-//! 2. [`plant`]: the description -> a [`plant::Plant`] (rapier engine, or analytic RK4 twin).
-//! 3. [`controller`]: measurements + [`reference`] + the nominal [`model`] -> torque (eq. 13).
-//! 4. [`sim`]: measure -> control -> saturate -> disturb -> step -> record, into a [`sim::Tape`],
-//!    watched by the MCAP [`log`]ger.
-//! 5. [`metrics`]: pure functions of the tape (ISE, settling, chattering, ...).
+//! ## The public API
+//!
+//! The stable surface is small: [`Experiment`] (a builder over a [`Scenario`]) runs an arm and
+//! returns a [`RunResult`] (the measures, the resolved scenario, the tape as arrays of one row
+//! per step and one column per joint); a controller of your own implements [`Control`]. No type
+//! of it has a joint-count parameter. [`Preset`], [`ControllerKind`], [`PlantKind`] and
+//! [`Error`] complete it.
+//!
+//! ```
+//! use armlab::{ControllerKind, Experiment};
+//! # fn main() -> armlab::Result<()> {
+//! // The paper's arm, under the paper's setup (the preset `auto` chooses it and says why).
+//! let r = Experiment::new("urdf/two_link.urdf").controller(ControllerKind::Smc).seed(1).duration(2.0).run()?;
+//! assert!(r.ok());
+//! println!("ISE per joint: {:?} (preset {:?})", r.metrics().ise, r.scenario().preset);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! A test of your own that asserts a tracking bound on your arm, with a controller of your own:
+//! here a plain PD law on the 3-joint example arm. Without gravity compensation a PD sags by
+//! about `G(q) / kp` (on this arm, at these gains, up to 0.15 rad on joint 3 after the first
+//! 2 s), so the requirement asserted is a loose 0.25 rad:
+//!
+//! ```
+//! use armlab::{Control, Experiment, Target};
+//!
+//! struct Pd { kp: f64, kd: f64 }
+//! impl Control for Pd {
+//!     fn control(&mut self, _t: f64, q: &[f64], qd: &[f64], r: &Target, tau: &mut [f64]) {
+//!         for i in 0..q.len() {
+//!             tau[i] = -self.kp * (q[i] - r.q[i]) - self.kd * (qd[i] - r.qd[i]);
+//!         }
+//!     }
+//! }
+//!
+//! # fn main() -> armlab::Result<()> {
+//! let r = Experiment::new("urdf/arms/three_link.urdf").custom(Pd { kp: 400.0, kd: 40.0 }).duration(4.0).run()?;
+//! assert!(r.ok(), "{:?}", r.report.failure);
+//! let worst = r.max_abs_error_after(2.0);
+//! assert_eq!(worst.len(), 3);
+//! assert!(worst.iter().all(|e| *e < 0.25), "tracking error after 2 s: {worst:?} rad");
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! ## The pipeline, inside
+//!
+//! Every arm, the paper's included, takes one path:
+//! 1. [`chain`]: URDF file -> the controlled chain, validated once ([`arm::Arm`] holds it).
+//! 2. [`preset`]: the scenario's named defaults (the paper's setup on its arm, or the URDF's own).
+//! 3. [`plant`]: the chain -> a [`plant::Plant`] (the rapier engine, or its analytic RK4 twin).
+//! 4. [`controller`]: measurements + [`reference`] + the nominal model -> torque (eq. 13).
+//! 5. [`sim`]: measure -> control -> saturate -> disturb -> step -> record, into a
+//!    [`sim::Tape`], watched by the MCAP [`log`]ger; [`metrics`]: pure functions of the tape.
 //!
 //! [`scenario::Scenario`] describes a run completely; [`run::run`] executes one.
 //!
 //! ## Sign conventions
-//! z up, gravity (0, 0, -9.81); links extend along +x of their frame; joint axes `0 -1 0`, so
-//! positive q lifts the arm. q1 is measured from the horizontal, q2 relative to link 1.
-//! `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
+//! z up, gravity (0, 0, -9.81); on the paper's arm links extend along +x of their frame and the
+//! joint axes are `0 -1 0`, so positive q lifts the arm; q1 is measured from the horizontal, q2
+//! relative to link 1. `e = q - q_d`, `S = e' + beta e`. Torques in N m, angles in rad, time in s.
+//!
+//! ## Internals: unstable
+//!
+//! The modules below are public so that the command line, the tests, the examples and the
+//! benchmarks can use them. They are not the stable surface: their items may change in any
+//! release. Build on [`Experiment`], [`RunResult`] and [`Control`].
 
+pub mod api;
 pub mod arm;
 pub mod bench;
 pub mod chain;
@@ -49,4 +104,8 @@ pub mod train;
 pub mod urdf;
 pub mod weights;
 
+pub use api::{Control, Experiment, RunResult, Target};
 pub use error::{Error, Result};
+pub use plant::PlantKind;
+pub use preset::Preset;
+pub use scenario::{ControllerKind, Scenario};

@@ -697,11 +697,8 @@ fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         armlab::interrupt::clear();
         match std::sync::Arc::try_unwrap(server) {
             Ok(server) => {
-                if server.stop(std::time::Duration::from_secs(2)) {
-                    eprintln!("live view stopped");
-                } else {
-                    eprintln!("live view: the server's tasks did not end within 2 s; leaving them to the exit");
-                }
+                let ended = server.stop(std::time::Duration::from_secs(10));
+                eprintln!("live view stopped{}", if ended { "" } else { " (its tasks did not end within 10 s; the exit ends them)" });
             }
             Err(_) => eprintln!("live view: the server is still in use elsewhere; leaving it to the exit"),
         }
@@ -802,14 +799,7 @@ fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
 }
 
 fn bar(len: usize, what: &str) -> indicatif::ProgressBar {
-    let b = indicatif::ProgressBar::new(len as u64);
-    b.set_style(
-        indicatif::ProgressStyle::with_template("{prefix:>9} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    b.set_prefix(what.to_string());
-    b
+    cli::progress::bar(len, what)
 }
 
 fn train_with_bar(command: &'static str, s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
@@ -870,6 +860,11 @@ fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     let report_json = a.out.join("report.json");
     for p in [&report_md, &report_json] {
         armlab::log::check_output_path(p, a.force)?;
+        // Forced, the report is replaced: the old one goes now, so that an interrupted
+        // comparison never leaves it beside the new logs, looking current.
+        if a.force && p.is_file() {
+            std::fs::remove_file(p).with_context(|| format!("{}: removing the old report", p.display()))?;
+        }
     }
     let total = ControllerKind::ALL.len() * a.seeds as usize;
     let training = Progress::new("compare", "training episode", "training", s.training.episodes);

@@ -123,7 +123,10 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
                 let arm = arms[&item.urdf];
                 let weights = if item.controller.needs_weights() { nets.get(&item.urdf) } else { None };
                 let report = crate::with_dof!(arm.dof(), N => sweep_run::<N>(&s, arm, weights, &log))?;
-                progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
+                // Progress counts completed runs only (an interrupted one is not done).
+                if report.status != "interrupted" {
+                    progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
+                }
                 Ok(Row::from_report(item.index, &report))
             })
             .collect::<Result<Vec<Row>>>()?;
@@ -228,10 +231,21 @@ pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
     let (rows, action, trained, cached) = match existing {
         Some(f) if shard_complete(&f.rows, &study, shard) => (f.rows, Action::Skipped, 0, 0),
         _ => {
+            if spec.force {
+                // Forced, the shard's files are replaced: the old ones go now, so that an
+                // interrupted sweep never leaves them beside the new logs, looking current.
+                let mut old = vec![csv.clone()];
+                if whole {
+                    old.extend(["summary.json", "summary.md"].map(|n| spec.out_dir.join(n)));
+                }
+                for p in old.iter().filter(|p| p.is_file()) {
+                    std::fs::remove_file(p).map_err(|e| Error::io(p, "removing the old results", e))?;
+                }
+            }
             let r = sweep_rows(spec, &study, &arms, spec.force || ours, progress)?;
-            if r.rows.iter().all(|r| r.status == "interrupted") {
+            if crate::interrupt::requested() && !r.rows.is_empty() && r.rows.iter().all(|r| r.status == "interrupted") {
                 // Nothing to keep: an earlier file of this shard stays as it was.
-                let logs = if spec.logs { format!(" (their logs, finalized, are in {})", spec.out_dir.display()) } else { String::new() };
+                let logs = crate::compare::logs_note(spec.logs, &spec.out_dir);
                 return Err(Error::InterruptedEarly { what: format!("any of the shard's {} runs completed{logs}", r.rows.len()) });
             }
             let header = FileHeader { study: study.clone(), shard: header_shard, missing_shards: Vec::new() };

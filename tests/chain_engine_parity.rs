@@ -146,7 +146,7 @@ fn config(iterations: usize, limits: LimitMode) -> EngineConfig {
 
 /// The lean configuration: one substep, limits near, no unbiased pass, no CCD.
 fn lean() -> EngineConfig {
-    EngineConfig { solver_iterations: 1, stabilization_iterations: 0, ccd_substeps: 0, limits: NEAR, ..EngineConfig::default() }
+    EngineConfig { solver_iterations: 1, stabilization_iterations: 0, limits: NEAR, ..EngineConfig::default() }
 }
 
 /// The shipped arm as the study reads it (the URDF text as shipped; the study zeroes the dry

@@ -3,6 +3,10 @@
 //! without a panic. (The URDF-level errors, a loop, an unknown or tied tip, a moving link without
 //! inertia, are in `chain.rs`.)
 
+mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
+
 use armlab::joints::PerJoint;
 use armlab::reference::{Reference, Sines};
 use armlab::run::Setup;
@@ -83,7 +87,7 @@ fn a_network_of_another_arm_is_refused_by_its_shape() {
 }
 
 fn armlab(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_armlab")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_armlab")).args(args).output_capped();
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 

@@ -2,6 +2,10 @@
 //! kept as its alias, and arms of different joint counts in one study: the CSV has a column per
 //! joint of the largest arm, a smaller arm's rows leave the rest empty, and the file reads back.
 
+mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -18,8 +22,7 @@ fn sweep(flag: &str, out: &Path) -> String {
         .arg(&three)
         .args(["--controllers", "smc", "pid", "--seeds", "2", "--duration", "0.5", "--jobs", "1", "--force", "--out"])
         .arg(out)
-        .output()
-        .unwrap();
+        .output_capped();
     assert!(o.status.success(), "{flag}: {}", String::from_utf8_lossy(&o.stderr));
     std::fs::read_to_string(out.join("runs.csv")).unwrap()
 }

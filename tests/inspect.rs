@@ -3,6 +3,10 @@
 //! through the library and the binary. That `--nominal` alone is the run's model is in
 //! presets.rs.
 
+mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
+
 use armlab::inspect::{inspect, run, InspectArgs};
 use armlab::model::ArmParams;
 use nalgebra::Vector2;
@@ -93,15 +97,15 @@ fn bad_state_and_lock_values_are_named() {
 fn the_cli_prints_json_and_refuses_bad_input() {
     let exe = env!("CARGO_BIN_EXE_armlab");
     let ur5 = path("urdf/arms/ur5.urdf");
-    let out = Command::new(exe).args(["inspect", "--urdf"]).arg(&ur5).args(["--q", "-0.5,-1.2,1.0,0,0.3,0", "--json"]).output().unwrap();
+    let out = Command::new(exe).args(["inspect", "--urdf"]).arg(&ur5).args(["--q", "-0.5,-1.2,1.0,0,0.3,0", "--json"]).output_capped();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["dof"], 6);
     assert_eq!(v["q"][0], -0.5);
-    let text = Command::new(exe).args(["inspect", "--urdf"]).arg(&ur5).output().unwrap();
+    let text = Command::new(exe).args(["inspect", "--urdf"]).arg(&ur5).output_capped();
     let s = String::from_utf8_lossy(&text.stdout);
     assert!(s.contains("shoulder_pan_joint") && s.contains("M(q) =") && s.contains("welded links (3)"), "{s}");
-    let bad = Command::new(exe).args(["inspect", "--urdf"]).arg(path("urdf/arms/panda_hand.urdf")).output().unwrap();
+    let bad = Command::new(exe).args(["inspect", "--urdf"]).arg(path("urdf/arms/panda_hand.urdf")).output_capped();
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("ambiguous tip") && err.contains("panda_leftfinger"), "{err}");

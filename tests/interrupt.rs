@@ -88,6 +88,7 @@ fn sigint_during_compare_after_a_run_completed_writes_a_partial_report() {
     assert!(runs.iter().any(|r| r["status"] == "ok"), "no run completed, though one said so before the SIGINT");
     assert!(std::fs::read_to_string(cmp.join("report.md")).unwrap().contains("PARTIAL RESULT"));
     assert!(logs_read_back(&cmp) >= 2);
+    assert!(err.contains("what has completed is written, marked partial"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -96,7 +97,13 @@ fn sigint_during_compare_before_any_run_completed_writes_no_report() {
     let d = tmp("cmp-none");
     let w = quick_weights(&d);
     let cmp = d.join("cmp");
-    let mut child = spawn(&["compare", "--weights", w.to_str().unwrap(), "--duration", "400", "--seeds", "2", "--no-figures", "--out", cmp.to_str().unwrap()]);
+    // An earlier comparison's report, which --force replaces: it must not survive beside the
+    // new logs, looking current.
+    std::fs::create_dir_all(&cmp).unwrap();
+    for f in ["report.json", "report.md"] {
+        std::fs::write(cmp.join(f), "an earlier comparison's report").unwrap();
+    }
+    let mut child = spawn(&["compare", "--weights", w.to_str().unwrap(), "--duration", "400", "--seeds", "2", "--no-figures", "--force", "--out", cmp.to_str().unwrap()]);
     let n = armlab::scenario::ControllerKind::ALL.len() * 2;
     child.wait_for_line(&format!("armlab compare: {n} runs"));
     let (code, err) = child.interrupt();
@@ -106,7 +113,17 @@ fn sigint_during_compare_before_any_run_completed_writes_no_report() {
         assert!(!cmp.join(f).exists(), "{f} written by a comparison with no completed run");
     }
     // The runs that had started have their logs finalized with what they hold.
-    logs_read_back(&cmp);
+    assert!(logs_read_back(&cmp) >= 1);
+
+    // Without --weights it trains first: interrupted before the first episode completed,
+    // nothing is written either, and the error names the training.
+    let cmp = d.join("cmp-train");
+    let mut child = spawn(&["compare", "--duration", "400", "--seeds", "2", "--no-figures", "--out", cmp.to_str().unwrap()]);
+    child.wait_for_line(&format!("armlab compare: {n} runs"));
+    let (code, err) = child.interrupt();
+    assert_eq!(code, 130, "{err}");
+    assert!(err.contains("no report written: interrupted before the first of"), "{err}");
+    assert!(!cmp.join("report.json").exists() && !cmp.join("weights.json").exists());
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -127,7 +144,7 @@ fn sigint_during_sweep_writes_partial_rows_or_nothing() {
 
     // Before any run completed: no results file, and the error says so.
     let sw = d.join("none");
-    let mut child = spawn(&["sweep", "--controllers", "smc", "--seeds", "6", "--duration", "400", "--out", sw.to_str().unwrap()]);
+    let mut child = spawn(&["sweep", "--controllers", "smc", "--seeds", "6", "--duration", "400", "--logs", "--out", sw.to_str().unwrap()]);
     child.wait_for_line("armlab sweep: shard 1/1");
     let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
@@ -135,6 +152,16 @@ fn sigint_during_sweep_writes_partial_rows_or_nothing() {
     for f in ["runs.csv", "summary.md", "summary.json"] {
         assert!(!sw.join(f).exists(), "{f} written by a sweep with no completed run");
     }
+    assert!(logs_read_back(&sw) >= 1, "the interrupted runs' logs are finalized");
+
+    // A sweep with a neural controller trains first: interrupted there, nothing is written.
+    let sw = d.join("training");
+    let mut child = spawn(&["sweep", "--controllers", "annsmc", "--seeds", "2", "--duration", "400", "--out", sw.to_str().unwrap()]);
+    child.wait_for_line("armlab sweep: shard 1/1");
+    let (code, err) = child.interrupt();
+    assert_eq!(code, 130, "{err}");
+    assert!(err.contains("no results written: interrupted before the first of"), "{err}");
+    assert!(!sw.join("runs.csv").exists());
     std::fs::remove_dir_all(&d).ok();
 }
 

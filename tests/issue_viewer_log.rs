@@ -11,6 +11,8 @@
 //! logged sample; one Ctrl-C did not end a finished live run.
 
 mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
 use armlab::controller::Network;
 use armlab::log::events::DEFAULT_HOLD_S;
 use armlab::run::{build_controller, run, run_with, LogOptions};
@@ -165,7 +167,7 @@ fn every_layout_panel_has_a_title_both_viewers_read() {
 }
 
 fn armlab(dir: &Path, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(dir).args(args).stdin(Stdio::null()).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(dir).args(args).stdin(Stdio::null()).output_capped()
 }
 
 #[test]
@@ -273,6 +275,8 @@ mod live {
         payloads: BTreeMap<String, Vec<u8>>,
         /// The `/log` texts, in order.
         events: Vec<String>,
+        /// Read until `common::WAIT_CAP` without `enough`.
+        capped: bool,
     }
 
     /// Subscribes to every channel and reads until `enough` holds of what was received (or
@@ -313,6 +317,7 @@ mod live {
                 Err(_) => break,
             }
         }
+        got.capped = !enough(&got);
         let _ = ws.close(None);
         got
     }
@@ -323,7 +328,9 @@ mod live {
         let hz = 20.0;
         let server = Arc::new(LiveServer::start_with_hz(0, 1.0, hz).unwrap());
         let port = server.port();
-        let s = Scenario { duration: 2.5, log_every: 1, ..Scenario::default() };
+        // 4 s: after the early client's 10th /tf (0.5 s in), 3.5 s of wall time for the late
+        // one to join and subscribe before the run ends.
+        let s = Scenario { duration: 4.0, log_every: 1, ..Scenario::default() };
         let target = server.clone() as Arc<dyn LiveTarget>;
         let started = Instant::now();
         // A first client, there from the start, sees the run stream; once it has received
@@ -333,6 +340,7 @@ mod live {
         common::wait_until("the early client to connect", || server.clients() > 0);
         let runner = std::thread::spawn(move || run(&s, &LogOptions { live: Some(target), ..Default::default() }).unwrap());
         let first = early.join().unwrap();
+        assert!(!first.capped, "the early client saw no 10 /tf within the cap: {:?}", first.count);
         assert!(first.count.get("/tf").copied().unwrap_or(0) >= 10, "the early client saw {:?}", first.count);
         let joined = started.elapsed();
         // The late client reads until the run's end event.
@@ -341,6 +349,7 @@ mod live {
         let span = t.elapsed().as_secs_f64();
         runner.join().unwrap();
         println!("joined after {joined:?}, subscribed {span:.2} s: {:?}", got.count);
+        assert!(!got.capped, "the late client saw no end of the run within the cap: {:?}", got.events);
         let urdf = armlab::log::scene::decode_cdr_string(&got.payloads["/robot_description"]).expect("CDR string");
         assert!(urdf.contains("<robot") && urdf.contains("joint2"), "{urdf}");
         let tf = FrameTransforms::decode(&got.payloads["/tf_static"][..]).unwrap();
@@ -356,6 +365,7 @@ mod live {
         assert!(got.events.iter().any(|e| e == "run finished"), "{:?}", got.events);
         let server = Arc::try_unwrap(server).ok().expect("no other owner");
         assert!(server.stop(common::WAIT_CAP));
+        assert!(std::net::TcpListener::bind(("127.0.0.1", port)).is_ok(), "port {port} still bound after stop");
     }
 
     #[test]

@@ -21,6 +21,10 @@ struct Seen {
     advertised: Vec<String>,
     tf_messages: usize,
     sessions: Vec<String>,
+    /// Whether the latest session's run has ended ("run finished" on /log).
+    last_finished: bool,
+    /// The client read until its deadline without seeing the second run's end.
+    capped: bool,
 }
 
 fn client(port: u16, deadline: Instant) -> Seen {
@@ -31,12 +35,21 @@ fn client(port: u16, deadline: Instant) -> Seen {
             Ok(Message::Text(t)) => {
                 let v: serde_json::Value = serde_json::from_str(&t).unwrap();
                 match v["op"].as_str() {
-                    Some("serverInfo") => seen.sessions.push(v["sessionId"].as_str().unwrap_or("").to_string()),
+                    Some("serverInfo") => {
+                        seen.sessions.push(v["sessionId"].as_str().unwrap_or("").to_string());
+                        seen.last_finished = false;
+                    }
                     Some("advertise") => {
                         for ch in v["channels"].as_array().unwrap() {
                             let topic = ch["topic"].as_str().unwrap().to_string();
-                            if topic == "/tf" {
-                                let sub = serde_json::json!({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": ch["id"]}]});
+                            // Subscriptions 1 (/tf) and 2 (/log, for the run's end).
+                            let id = match topic.as_str() {
+                                "/tf" => Some(1),
+                                "/log" => Some(2),
+                                _ => None,
+                            };
+                            if let Some(id) = id {
+                                let sub = serde_json::json!({"op": "subscribe", "subscriptions": [{"id": id, "channelId": ch["id"]}]});
                                 ws.send(Message::Text(sub.to_string().into())).unwrap();
                             }
                             seen.advertised.push(topic);
@@ -47,27 +60,36 @@ fn client(port: u16, deadline: Instant) -> Seen {
             }
             Ok(Message::Binary(b)) => {
                 // opcode 1 = message data: u32 subscription id, u64 timestamp, payload.
-                if b.first() == Some(&1) && u32::from_le_bytes(b[1..5].try_into().unwrap()) == 1 {
-                    seen.tf_messages += 1;
+                match (b.first(), u32::from_le_bytes(b[1..5].try_into().unwrap())) {
+                    (Some(1), 1) => seen.tf_messages += 1,
+                    (Some(1), 2) => {
+                        let log = <foxglove::messages::Log as foxglove::Decode>::decode(&b[13..]).unwrap();
+                        seen.last_finished |= log.message == "run finished";
+                    }
+                    _ => {}
                 }
             }
             Ok(_) => {}
             Err(tungstenite::Error::Io(e)) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
             Err(_) => break,
         }
-        if seen.tf_messages >= 5 && seen.sessions.len() >= 3 {
-            break;
+        // Connected (a session), then the two runs' sessions, the second one ended.
+        if seen.tf_messages >= 1 && seen.sessions.len() >= 3 && seen.last_finished {
+            let _ = ws.close(None);
+            return seen;
         }
     }
+    seen.capped = true;
     let _ = ws.close(None);
     seen
 }
 
 #[test]
 fn live_server_serves_channels_and_tf_then_stops() {
-    // 200 Hz: every logged sample at 4x real time (50 Hz x 4), as before the display-rate
-    // throttle; the throttle itself is tested in issue_viewer_log.rs.
-    let server = Arc::new(LiveServer::start_with_hz(0, 4.0, 200.0).unwrap());
+    // At real time, 50 Hz: every logged sample, as before the display-rate throttle (which is
+    // tested in issue_viewer_log.rs). Each 1 s run lasts at least 1 s of wall time, time enough
+    // for the client to subscribe on each run's advertisement.
+    let server = Arc::new(LiveServer::start_with_hz(0, 1.0, 50.0).unwrap());
     let port = server.port();
     assert!(port > 0);
     // The client reads until it has seen what it needs (or the cap).
@@ -80,14 +102,15 @@ fn live_server_serves_channels_and_tf_then_stops() {
     let t = Instant::now();
     let first = run(&s, &LogOptions { live: live.clone(), ..Default::default() }).unwrap();
     let paced = t.elapsed();
-    // Paced at 4x real time: a 1 s run takes at least 0.25 s of wall time (more on a slow
+    // Paced at real time: a 1 s run takes at least about 1 s of wall time (more on a slow
     // machine, never less).
-    assert!(paced >= Duration::from_millis(200), "not paced: {paced:?}");
+    assert!(paced >= Duration::from_millis(900), "not paced: {paced:?}");
     // A second run on the same server: a new session.
     let second = run(&s, &LogOptions { live, ..Default::default() }).unwrap();
     assert_eq!(first.metrics, second.metrics);
     let seen = c.join().unwrap();
     println!("client saw {} channels, {} /tf messages, sessions {:?}", seen.advertised.len(), seen.tf_messages, seen.sessions);
+    assert!(!seen.capped, "the client did not see the second run end within {WAIT_CAP:?} (the cap): {seen:?}");
     for topic in ["/tf", "/tf_static", "/joint_states", "/controller/state", "/robot_description", "/metrics", "/reference", "/reference_path", "/log"] {
         assert!(seen.advertised.iter().any(|t| t == topic), "{topic} not advertised: {:?}", seen.advertised);
     }

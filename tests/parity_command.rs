@@ -3,6 +3,10 @@
 //! (the scenario it writes reruns the chosen one bit for bit), the paper family's knob, and the
 //! command line's bad inputs.
 
+mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
+
 use armlab::parity::{self, Candidate, Study};
 use armlab::plant::PlantKind;
 use armlab::run::LogOptions;
@@ -114,7 +118,7 @@ fn the_papers_preset_varies_its_engines_solver_iterations() {
 }
 
 fn armlab(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_armlab")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_armlab")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output_capped();
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(!text.contains("panicked"), "{args:?}: {text}");
     (out.status.success(), text)

@@ -2,6 +2,8 @@
 //! the one taken from the run's tape, and `armlab plot` writes decodable PNG and SVG figures.
 
 mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
 use armlab::plot::{write_figures, Trace};
 use armlab::run::{load_arm, run_n, LogOptions};
 use armlab::scenario::Scenario;
@@ -50,11 +52,11 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
 
     // The CLI on the same log, and a clear error on a file that is not a run log.
     let exe = env!("CARGO_BIN_EXE_armlab");
-    let o = Command::new(exe).args(["plot", log.to_str().unwrap(), "--out", dir.join("cli").to_str().unwrap()]).output().unwrap();
+    let o = Command::new(exe).args(["plot", log.to_str().unwrap(), "--out", dir.join("cli").to_str().unwrap()]).output_capped();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(dir.join("cli/positions.png").is_file() && dir.join("cli/errors.svg").is_file());
     std::fs::write(dir.join("junk.mcap"), b"not an mcap").unwrap();
-    let o = Command::new(exe).args(["plot", dir.join("junk.mcap").to_str().unwrap(), "--out", dir.join("x").to_str().unwrap()]).output().unwrap();
+    let o = Command::new(exe).args(["plot", dir.join("junk.mcap").to_str().unwrap(), "--out", dir.join("x").to_str().unwrap()]).output_capped();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("junk.mcap") && !err.contains("panicked"), "{err}");
     std::fs::remove_dir_all(&dir).ok();

@@ -13,6 +13,8 @@
 //! controller, on every shipped arm.
 
 mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
 use armlab::joints::PerJoint;
 use armlab::plant::engine::EngineConfig;
 use armlab::preset::Preset;
@@ -93,7 +95,7 @@ fn the_cli_tip_flag_is_a_no_op_on_the_papers_arm() {
         let out = dir.join(name);
         let mut args = vec!["run", "--controller", "smc", "--duration", "2", "--no-log", "--force", "--metrics", out.to_str().unwrap()];
         args.extend_from_slice(extra);
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).output().unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(env!("CARGO_MANIFEST_DIR")).args(&args).output_capped();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.contains("preset paper (chosen because"), "the header names the preset and why: {text}");

@@ -4,6 +4,8 @@
 //! thread count; `armlab rerun` reproduces a report from the report alone.
 
 mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
 use armlab::controller::{ControlOutput, Controller, Measurement};
 use armlab::reference::RefPoint;
 use armlab::run::{run, run_with, LogOptions};
@@ -111,8 +113,7 @@ fn rerun_reproduces_a_run_report() {
     let o = Command::new(exe)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["run", "--duration", "2", "--seed", "5", "--no-log", "--metrics", m.to_str().unwrap()])
-        .output()
-        .unwrap();
+        .output_capped();
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
     for key in ["armlab_version", "urdf_sha256", "seed", "scenario"] {
@@ -121,8 +122,7 @@ fn rerun_reproduces_a_run_report() {
     let o = Command::new(exe)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["rerun", m.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()])
-        .output()
-        .unwrap();
+        .output_capped();
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && out.contains("identical to the report"), "{out} {}", String::from_utf8_lossy(&o.stderr));
     std::fs::remove_dir_all(&dir).ok();

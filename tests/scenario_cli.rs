@@ -3,6 +3,8 @@
 //! panic on bad input, and writes the metrics JSON with the documented keys.
 
 mod common;
+#[allow(unused_imports)]
+use common::CappedOutput;
 use armlab::scenario::Scenario;
 use armlab::Error;
 use std::process::Command;
@@ -57,8 +59,7 @@ fn armlab(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_armlab"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
+        .output_capped()
 }
 
 #[test]

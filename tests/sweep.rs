@@ -207,6 +207,22 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     std::fs::remove_dir_all(&other).ok();
 }
 
+/// A shard that owns no run (more shards than runs, as a Slurm array may have) completes with
+/// its empty results file, and merge takes it: an empty shard is not an interrupted one.
+#[test]
+fn a_shard_with_no_runs_writes_its_empty_file() {
+    let dir = tmp("empty");
+    let mut files = Vec::new();
+    for k in 1..=4 {
+        let r = run_shard(&smc_spec(&dir, Shard { k, n: 4 }, vec![1]), &|_, _| {}).unwrap();
+        assert_eq!(r.rows.len(), if k == 4 { 0 } else { 1 }, "shard {k}/4 of 3 runs");
+        assert!(r.csv.is_file(), "{}", r.csv.display());
+        files.push(r.csv);
+    }
+    assert_eq!(merge(&files, false).unwrap().rows.len(), 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn rerunning_a_shard_is_idempotent() {
     let dir = tmp("rerun");

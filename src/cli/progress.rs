@@ -4,6 +4,18 @@
 //! instead: `armlab train: episode 3 of 50 done, loss 0.1234`. Those lines are also what a
 //! script (or a test) can wait on. Presentation only: nothing here changes a run.
 
+/// The command line's one bar style: `prefix [=====>    ] pos/len message (elapsed)`.
+pub fn bar(len: usize, prefix: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>9} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(prefix.to_string());
+    bar
+}
+
 /// One progress display for `armlab <command>`, counting `what` ("episode", "run", ...).
 pub struct Progress {
     bar: indicatif::ProgressBar,
@@ -14,14 +26,7 @@ pub struct Progress {
 impl Progress {
     /// A display of `len` steps (0 when not known yet) named `prefix` on the bar.
     pub fn new(command: &'static str, what: &'static str, prefix: &str, len: usize) -> Self {
-        let bar = indicatif::ProgressBar::new(len as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{prefix:>9} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(prefix.to_string());
-        Progress { bar, command, what }
+        Progress { bar: bar(len, prefix), command, what }
     }
 
     /// Whether the steps are printed as lines (stderr is not a terminal).

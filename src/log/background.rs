@@ -12,6 +12,9 @@
 //!   [`BATCH_BYTES`] and more when the sink starts, goes to the thread and comes back. The
 //!   queue's bound ([`IN_FLIGHT`]) is the back-pressure: the loop waits on it when the thread is
 //!   that far behind, and the ring then still holds at least two batches.
+//! - **Waits that allocate nothing**: the loop and the thread meet only on [`Queue`]s made when
+//!   the sink starts (not std's channels, which allocate when an end first waits), so the
+//!   loop's allocations do not depend on whether the thread happened to be behind.
 //! - **Errors.** The first error of the inner sink (which names the file) is returned by the
 //!   next call on this side, so the run stops there; later calls repeat its text. Later records
 //!   are dropped, and `finish` (or `Drop`) still finalizes the inner sink with what it has,
@@ -23,7 +26,7 @@ use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use super::queue::Queue;
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
@@ -59,12 +62,17 @@ enum Op {
         schema_encoding: String,
         schema_data: Vec<u8>,
         message_encoding: String,
-        reply: SyncSender<Result<u16>>,
     },
     Write(Batch),
     Metadata { name: String, entries: BTreeMap<String, String> },
     Attach { name: String, media_type: String, log_time: u64, data: Vec<u8> },
-    Finish { reply: SyncSender<Result<()>> },
+    Finish,
+}
+
+/// The thread's answers to `AddChannel` and `Finish`, one at a time.
+enum Reply {
+    Channel(Result<u16>),
+    Finished(Result<()>),
 }
 
 /// The thread's state shared with the loop's side: whether a record failed, and the error.
@@ -90,10 +98,11 @@ impl Failure {
 
 /// A sink on a thread of its own.
 pub struct BackgroundSink {
-    ops: Option<SyncSender<Op>>,
+    ops: Option<Arc<Queue<Op>>>,
     /// The batch being filled, and the ring of empty ones coming back.
     batch: Batch,
-    free: Receiver<Batch>,
+    free: Arc<Queue<Batch>>,
+    replies: Arc<Queue<Reply>>,
     failure: Arc<Failure>,
     /// The first error's text, once it was returned (later calls repeat it).
     reported: Option<String>,
@@ -105,19 +114,24 @@ impl BackgroundSink {
     /// Starts `inner` on a thread named `armlab-log`; `label` names the log in this side's own
     /// errors (a thread that could not start or stopped).
     pub fn spawn(inner: Box<dyn Sink + Send>, label: &Path) -> Result<Self> {
-        let (ops, ops_rx) = sync_channel::<Op>(IN_FLIGHT);
+        let ops = Arc::new(Queue::new(IN_FLIGHT));
         // Room for every buffer that can exist: in flight, in the thread's hand, and free.
-        let (free_tx, free) = sync_channel::<Batch>(BATCHES);
+        let free = Arc::new(Queue::new(BATCHES));
         for _ in 1..BATCHES {
-            let _ = free_tx.try_send(Batch::with_room());
+            let _ = free.try_send(Batch::with_room());
         }
+        let replies = Arc::new(Queue::new(1));
         let failure = Arc::new(Failure::default());
-        let shared = Arc::clone(&failure);
+        let (o, f, r, shared) = (Arc::clone(&ops), Arc::clone(&free), Arc::clone(&replies), Arc::clone(&failure));
         let thread = std::thread::Builder::new()
             .name("armlab-log".into())
-            .spawn(move || serve(inner, ops_rx, free_tx, &shared))
+            .spawn(move || {
+                // However the thread ends (a panic included), the loop's side stops waiting.
+                let _closes = CloseOnDrop(&o, &f, &r);
+                serve(inner, &o, &f, &r, &shared)
+            })
             .map_err(|e| log_err(label, format!("cannot start the log thread: {e}")))?;
-        Ok(BackgroundSink { ops: Some(ops), batch: Batch::with_room(), free, failure, reported: None, thread: Some(thread), label: label.to_path_buf() })
+        Ok(BackgroundSink { ops: Some(ops), batch: Batch::with_room(), free, replies, failure, reported: None, thread: Some(thread), label: label.to_path_buf() })
     }
 
     /// The inner sink's first error, once; afterwards an error saying the log stopped at it.
@@ -145,7 +159,7 @@ impl BackgroundSink {
         let full = std::mem::take(&mut self.batch);
         let sent = self.send_now(Op::Write(full));
         // The thread gone (its end of the ring dropped): a new batch, and the error above.
-        let mut next = self.free.try_recv().or_else(|_| self.free.recv()).unwrap_or_else(|_| Batch::with_room());
+        let mut next = self.free.try_recv().or_else(|| self.free.recv()).unwrap_or_else(Batch::with_room);
         next.data.clear();
         next.messages.clear();
         self.batch = next;
@@ -185,7 +199,18 @@ fn log_err(path: &Path, reason: impl Into<String>) -> Error {
 
 /// The thread: applies the records in order until `Finish` (or until the loop's side is
 /// dropped), then finalizes the inner sink.
-fn serve(mut inner: Box<dyn Sink + Send>, ops: Receiver<Op>, free: SyncSender<Batch>, failure: &Failure) {
+/// Closes the loop's queues from the thread when it ends.
+struct CloseOnDrop<'a>(&'a Queue<Op>, &'a Queue<Batch>, &'a Queue<Reply>);
+
+impl Drop for CloseOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.close();
+        self.1.close();
+        self.2.close();
+    }
+}
+
+fn serve(mut inner: Box<dyn Sink + Send>, ops: &Queue<Op>, free: &Queue<Batch>, replies: &Queue<Reply>, failure: &Failure) {
     let mut failed = false;
     let record = |r: Result<()>, failed: &mut bool| {
         if let Err(e) = r {
@@ -193,11 +218,11 @@ fn serve(mut inner: Box<dyn Sink + Send>, ops: Receiver<Op>, free: SyncSender<Ba
             failure.set(e);
         }
     };
-    for op in ops.iter() {
+    while let Some(op) = ops.recv() {
         match op {
-            Op::AddChannel { topic, schema_name, schema_encoding, schema_data, message_encoding, reply } => {
+            Op::AddChannel { topic, schema_name, schema_encoding, schema_data, message_encoding } => {
                 let r = inner.add_channel(&topic, &schema_name, &schema_encoding, &schema_data, &message_encoding);
-                let _ = reply.send(r);
+                let _ = replies.send(Reply::Channel(r));
             }
             Op::Write(batch) => {
                 let mut start = 0;
@@ -221,14 +246,14 @@ fn serve(mut inner: Box<dyn Sink + Send>, ops: Receiver<Op>, free: SyncSender<Ba
                     record(inner.attach(&name, &media_type, log_time, &data), &mut failed);
                 }
             }
-            Op::Finish { reply } => {
+            Op::Finish => {
                 // Finalized with what it has, even after a failed record; the first error wins.
                 let finished = inner.finish();
                 let r = match failure.take() {
                     Some(e) => Err(e),
                     None => finished,
                 };
-                let _ = reply.send(r);
+                let _ = replies.send(Reply::Finished(r));
                 return;
             }
         }
@@ -239,16 +264,17 @@ fn serve(mut inner: Box<dyn Sink + Send>, ops: Receiver<Op>, free: SyncSender<Ba
 
 impl Sink for BackgroundSink {
     fn add_channel(&mut self, topic: &str, schema_name: &str, schema_encoding: &str, schema_data: &[u8], message_encoding: &str) -> Result<u16> {
-        let (reply, answer) = sync_channel(1);
         self.send(Op::AddChannel {
             topic: topic.into(),
             schema_name: schema_name.into(),
             schema_encoding: schema_encoding.into(),
             schema_data: schema_data.to_vec(),
             message_encoding: message_encoding.into(),
-            reply,
         })?;
-        answer.recv().map_err(|_| self.stopped())?
+        match self.replies.recv() {
+            Some(Reply::Channel(r)) => r,
+            _ => Err(self.stopped()),
+        }
     }
 
     fn write(&mut self, channel: u16, sequence: u32, log_time: u64, data: &[u8]) -> Result<()> {
@@ -289,12 +315,14 @@ impl Sink for BackgroundSink {
         if !self.batch.messages.is_empty() {
             let _ = ops.send(Op::Write(std::mem::take(&mut self.batch)));
         }
-        let (reply, answer) = sync_channel(1);
-        let r = match ops.send(Op::Finish { reply }) {
-            Ok(()) => answer.recv().unwrap_or_else(|_| Err(self.stopped())),
+        let r = match ops.send(Op::Finish) {
+            Ok(()) => match self.replies.recv() {
+                Some(Reply::Finished(r)) => r,
+                _ => Err(self.stopped()),
+            },
             Err(_) => Err(self.stopped()),
         };
-        drop(ops);
+        ops.close();
         if self.thread.take().is_some_and(|t| t.join().is_err()) {
             return Err(log_err(&self.label, "the log thread panicked"));
         }

@@ -3,6 +3,7 @@
 //! `live`); [`RunLogger`] is the observer that writes a run.
 
 mod background;
+mod queue;
 pub mod events;
 pub mod layout;
 #[cfg(feature = "live")]

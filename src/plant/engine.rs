@@ -48,16 +48,13 @@ pub struct EngineConfig {
     pub pgs_iterations: usize,
     /// `num_internal_stabilization_iterations`: unbiased constraint sweeps per substep.
     pub stabilization_iterations: usize,
-    /// `max_ccd_substeps`; 0 turns CCD off (armlab builds no colliders, so there is nothing to
-    /// sweep either way).
-    pub ccd_substeps: usize,
     /// How the joint limits reach rapier.
     pub limits: LimitMode,
 }
 
 impl Default for EngineConfig {
     fn default() -> Self {
-        EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, ccd_substeps: 1, limits: LimitMode::Always }
+        EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, limits: LimitMode::Always }
     }
 }
 
@@ -97,9 +94,6 @@ impl EngineConfig {
         }
         if self.stabilization_iterations != 1 {
             s += &format!(", {} stab", self.stabilization_iterations);
-        }
-        if self.ccd_substeps != 1 {
-            s += &format!(", ccd {}", self.ccd_substeps);
         }
         s
     }
@@ -177,7 +171,9 @@ pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &Engi
     world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
     world.integration_parameters.num_internal_pgs_iterations = config.pgs_iterations.max(1);
     world.integration_parameters.num_internal_stabilization_iterations = config.stabilization_iterations;
-    world.integration_parameters.max_ccd_substeps = config.ccd_substeps;
+    // CCD has nothing to sweep (no colliders): rapier's default of 1, not a setting (a field
+    // that changes no trajectory is refused, not recorded).
+    world.integration_parameters.max_ccd_substeps = 1;
     let handles = urdf_robot.insert_using_multibody_joints(
         &mut world.bodies,
         &mut world.colliders,

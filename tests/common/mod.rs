@@ -150,13 +150,62 @@ impl Watched {
             self.stderr.push_str(&line);
             self.stderr.push('\n');
         }
-        (status.code().unwrap_or(-1), self.stderr)
+        (status.code().unwrap_or(-1), std::mem::take(&mut self.stderr))
     }
 
     /// Sends SIGINT and waits for the exit: [`Watched::sigint`] then [`Watched::wait_exit`].
     pub fn interrupt(self) -> (i32, String) {
         self.sigint();
         self.wait_exit()
+    }
+}
+
+impl Drop for Watched {
+    /// A test that fails before the child exits leaves no process running: it is killed and
+    /// reaped.
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            self.child.kill().ok();
+            self.child.wait().ok();
+        }
+    }
+}
+
+/// `Command::output`, capped: the child's exit is waited for at most [`WAIT_CAP`]; past it the
+/// child is killed and the test fails saying so (a hung child never hangs the suite).
+pub trait CappedOutput {
+    fn output_capped(&mut self) -> std::process::Output;
+}
+
+impl CappedOutput for std::process::Command {
+    fn output_capped(&mut self) -> std::process::Output {
+        use std::io::Read;
+        use std::process::Stdio;
+        let mut child = self.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
+        let (mut out, mut err) = (child.stdout.take().expect("stdout"), child.stderr.take().expect("stderr"));
+        let out = std::thread::spawn(move || {
+            let mut b = Vec::new();
+            out.read_to_end(&mut b).ok();
+            b
+        });
+        let err = std::thread::spawn(move || {
+            let mut b = Vec::new();
+            err.read_to_end(&mut b).ok();
+            b
+        });
+        let start = std::time::Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().expect("try_wait") {
+                break s;
+            }
+            if start.elapsed() > WAIT_CAP {
+                child.kill().ok();
+                child.wait().ok();
+                panic!("{self:?} did not exit within {WAIT_CAP:?} (the cap)");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        };
+        std::process::Output { status, stdout: out.join().unwrap_or_default(), stderr: err.join().unwrap_or_default() }
     }
 }
 

@@ -1,0 +1,248 @@
+//! The small public surface: run an arm from code and look at what it did. [`Experiment`] is a
+//! builder over a [`Scenario`]; [`Experiment::run`] returns a [`RunResult`] with the measures,
+//! the resolved scenario and the tape as plain arrays, whatever the arm's joint count. A user's
+//! own controller implements one trait, [`Control`], on slices. No type here has a joint-count
+//! parameter. (The loop inside is the crate's, the same as the command line's: CONTROL.md
+//! section 2, measure -> control -> saturate -> disturb -> step -> record.)
+
+use crate::controller::{ControlOutput, Controller, Measurement};
+use crate::error::Result;
+use crate::metrics::Metrics;
+use crate::plant::PlantKind;
+use crate::preset::Preset;
+use crate::reference::RefPoint;
+use crate::run::{LogOptions, RunReport, Setup};
+use crate::scenario::{ControllerKind, Scenario};
+use nalgebra::{DMatrix, SVector};
+use std::path::{Path, PathBuf};
+
+/// The reference at one instant, per joint (rad or m, and their derivatives).
+#[derive(Debug, Clone, Copy)]
+pub struct Target<'a> {
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+    pub qdd: &'a [f64],
+}
+
+/// A feedback controller written by the user. It is called once per step with the measured
+/// state and the reference, and writes the joint torques (N m, or N for a prismatic joint) into
+/// `tau`, one per joint, root to tip. The loop then saturates them at the URDF's effort limits
+/// and adds the disturbance, as for every built-in controller.
+pub trait Control {
+    /// The command at time `t` (s) for the measured `q`, `qd`.
+    fn control(&mut self, t: f64, q: &[f64], qd: &[f64], reference: &Target, tau: &mut [f64]);
+    /// Back to the state before a run (called once at its start).
+    fn reset(&mut self) {}
+    /// Name for the report and the log.
+    fn name(&self) -> &str {
+        "custom"
+    }
+}
+
+/// A run to set up, then [`Experiment::run`].
+#[derive(Default)]
+pub struct Experiment {
+    scenario: Scenario,
+    custom: Option<Box<dyn Control>>,
+    log: Option<PathBuf>,
+}
+
+impl Experiment {
+    /// An experiment on the arm of `urdf`, with every other setting at its default (SMC, the
+    /// preset `auto`: the paper's setup on the paper's arm, the URDF's own defaults otherwise).
+    pub fn new(urdf: impl AsRef<Path>) -> Self {
+        Experiment { scenario: Scenario { urdf: urdf.as_ref().to_path_buf(), ..Scenario::default() }, ..Default::default() }
+    }
+
+    /// An experiment from a whole scenario (e.g. [`Scenario::from_toml_file`]).
+    pub fn from_scenario(scenario: Scenario) -> Self {
+        Experiment { scenario, ..Default::default() }
+    }
+
+    /// One of armlab's controllers.
+    pub fn controller(mut self, kind: ControllerKind) -> Self {
+        self.scenario.controller = kind;
+        self.custom = None;
+        self
+    }
+
+    /// The user's own controller instead of a built-in one.
+    pub fn custom(mut self, controller: impl Control + 'static) -> Self {
+        self.custom = Some(Box::new(controller));
+        self
+    }
+
+    /// Seed of the run's random streams (disturbance, measurement noise).
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.scenario.seed = seed;
+        self
+    }
+
+    /// Run length (s).
+    pub fn duration(mut self, seconds: f64) -> Self {
+        self.scenario.duration = seconds;
+        self
+    }
+
+    /// The named defaults for what is left unset.
+    pub fn preset(mut self, preset: Preset) -> Self {
+        self.scenario.preset = preset;
+        self
+    }
+
+    /// The rapier engine (the default) or the analytic twin of the same URDF.
+    pub fn plant(mut self, plant: PlantKind) -> Self {
+        self.scenario.plant = plant;
+        self
+    }
+
+    /// The chain's tip link.
+    pub fn tip(mut self, link: &str) -> Self {
+        self.scenario.tip = Some(link.to_string());
+        self
+    }
+
+    /// A trained network for the neural controllers (without one they are trained first, in
+    /// memory: no file is written).
+    pub fn weights(mut self, path: impl AsRef<Path>) -> Self {
+        self.scenario.weights = Some(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Also write the run's MCAP log (for Foxglove) to `path`, replacing a file there.
+    pub fn log(mut self, path: impl AsRef<Path>) -> Self {
+        self.log = Some(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// The scenario as set so far (not yet resolved for the arm).
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Runs it. A run that stops early (divergence, an interruption) is a result, with
+    /// [`RunResult::ok`] false and the failure in its report; bad settings are an error.
+    pub fn run(self) -> Result<RunResult> {
+        let Experiment { scenario, mut custom, log } = self;
+        let arm = crate::run::load_arm(&scenario)?;
+        let names = arm.joint_names();
+        let opts = LogOptions { mcap: log, force: true, live: None, record_tape: true };
+        let user: Option<&mut dyn Control> = match custom.as_mut() {
+            Some(c) => Some(c.as_mut()),
+            None => None,
+        };
+        // Bound to a name so that the borrow of `custom` ends before it is dropped.
+        #[allow(clippy::let_and_return)]
+        let result = crate::with_dof!(arm.dof(), N => run_dof::<N>(&scenario, arm, user, &opts).map(|(r, tape)| RunResult::new(r, tape, names)));
+        result
+    }
+}
+
+fn run_dof<const N: usize>(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>, log: &LogOptions) -> Result<(RunReport, crate::sim::Tape<N>)> {
+    let out = match custom {
+        Some(user) => {
+            let setup = Setup::<N>::new(s, arm)?;
+            let mut c = Custom::<N> { user, out: ControlOutput::default() };
+            setup.run(&mut c, log)?
+        }
+        None if s.controller.needs_weights() && s.weights.is_none() => {
+            let setup = Setup::<N>::new(s, arm)?;
+            let file = crate::train::train_setup(&setup, &s.training, &mut |_, _| {})?;
+            let net = file.network::<N>("the network trained for this run")?;
+            let mut c = setup.controller(Some(&net), &file.initial_network::<N>())?;
+            let mut out = setup.run(c.as_mut(), log)?;
+            out.report.weights_sha256 = Some(file.hash());
+            out
+        }
+        None => crate::run::run_n::<N>(s, log)?,
+    };
+    Ok((out.report, out.tape))
+}
+
+/// The user's controller behind the crate's controller trait.
+struct Custom<'a, const N: usize> {
+    user: &'a mut dyn Control,
+    out: ControlOutput<N>,
+}
+
+impl<const N: usize> Controller<N> for Custom<'_, N> {
+    fn name(&self) -> &str {
+        self.user.name()
+    }
+
+    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
+        let target = Target { q: r.q.as_slice(), qd: r.qd.as_slice(), qdd: r.qdd.as_slice() };
+        let mut tau = SVector::<f64, N>::zeros();
+        self.user.control(m.t, m.q.as_slice(), m.qd.as_slice(), &target, tau.as_mut_slice());
+        let (e, de) = (m.q - r.q, m.qd - r.qd);
+        // The user's law is one term: all of it is "nominal", none of it switching.
+        self.out = ControlOutput { tau, e, de, tau_nominal: tau, ..ControlOutput::default() };
+        self.out
+    }
+
+    fn reset(&mut self) {
+        self.user.reset();
+    }
+}
+
+/// What a run did: its measures, the resolved scenario (every default filled in: rerunning it
+/// gives the same numbers), its report, and the tape. Each tape array has one row per step and
+/// one column per joint, root to tip, in [`RunResult::joint_names`]' order.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub report: RunReport,
+    pub joint_names: Vec<String>,
+    /// Time of each step (s).
+    pub t: Vec<f64>,
+    /// True joint positions and velocities (rad, rad/s; m, m/s).
+    pub q: DMatrix<f64>,
+    pub qd: DMatrix<f64>,
+    /// The reference and its velocity.
+    pub q_ref: DMatrix<f64>,
+    pub qd_ref: DMatrix<f64>,
+    /// The applied torque, after saturation, without the disturbance (N m or N).
+    pub tau: DMatrix<f64>,
+    /// The tracking error `e = q - q_d` the controller saw (measured q).
+    pub e: DMatrix<f64>,
+}
+
+impl RunResult {
+    fn new<const N: usize>(report: RunReport, tape: crate::sim::Tape<N>, joint_names: Vec<String>) -> Self {
+        let rows = tape.records.len();
+        let take = |f: &dyn Fn(&crate::sim::StepRecord<N>) -> SVector<f64, N>| DMatrix::from_fn(rows, N, |i, j| f(&tape.records[i])[j]);
+        RunResult {
+            t: tape.records.iter().map(|r| r.t).collect(),
+            q: take(&|r| r.truth.q),
+            qd: take(&|r| r.truth.qd),
+            q_ref: take(&|r| r.reference.q),
+            qd_ref: take(&|r| r.reference.qd),
+            tau: take(&|r| r.tau),
+            e: take(&|r| r.out.e),
+            report,
+            joint_names,
+        }
+    }
+
+    /// Whether the run completed.
+    pub fn ok(&self) -> bool {
+        self.report.ok()
+    }
+
+    /// The measures (ISE, settling, chattering, ...; one value per joint each).
+    pub fn metrics(&self) -> &Metrics {
+        &self.report.metrics
+    }
+
+    /// The resolved scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.report.scenario
+    }
+
+    /// The largest |q - q_d| of each joint over the steps at or after `t0` (s), from the true
+    /// state: a tracking bound to assert.
+    pub fn max_abs_error_after(&self, t0: f64) -> Vec<f64> {
+        (0..self.q.ncols())
+            .map(|j| (0..self.q.nrows()).filter(|&i| self.t[i] >= t0).map(|i| (self.q[(i, j)] - self.q_ref[(i, j)]).abs()).fold(0.0, f64::max))
+            .collect()
+    }
+}

@@ -1,0 +1,83 @@
+//! One engine configuration for every arm (issue 19): each `[engine]` field changes the plant's
+//! trajectory, on the paper's arm and on a chain, in a situation where it can (a joint driven
+//! into its limit, joints held by dry friction), or it is refused. A field recorded and then
+//! ignored would be a setting that lies.
+//!
+//! What each field can change: `solver_iterations` is rapier's substep count, so it changes
+//! every step. `pgs_iterations` and `stabilization_iterations` are constraint sweeps: they act
+//! only while a limit pushes back, so they are tested where one does. `limits` decides whether
+//! the limit constraint exists: `off` lets a joint pass its limit; `near` is the same motion as
+//! `always` by design (a cost setting, tested bit for bit in chain_engine_parity.rs), so here
+//! only `off` must differ. `ccd_substeps` was a field and is refused now (no colliders).
+
+mod common;
+use armlab::chain::Chain;
+use armlab::plant::engine::{EngineConfig, LimitMode};
+use armlab::plant::ChainRapierPlant;
+use common::urdf_path;
+
+fn arm(name: &str) -> (String, Chain) {
+    let p = urdf_path(name);
+    (std::fs::read_to_string(&p).unwrap(), Chain::from_file(&p, None, &[]).unwrap())
+}
+
+/// The joint positions over 1.5 s of a constant torque `tau` from `q0` at rest.
+fn path(name: &str, c: &EngineConfig, q0: &[f64], tau: &[f64]) -> Vec<f64> {
+    let (text, chain) = arm(name);
+    let mut e = ChainRapierPlant::with_config(&text, &chain, 1e-3, c).unwrap();
+    let n = q0.len();
+    e.set_state(q0, &vec![0.0; n]);
+    let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+    let mut out = Vec::new();
+    for _ in 0..1500 {
+        e.step(tau);
+        e.state(&mut q, &mut qd);
+        out.extend_from_slice(&q);
+    }
+    out
+}
+
+fn differs(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// The situations: on the paper's arm (continuous joints: no limit to hit), joint 2 driven at
+/// 60 N m; on the three-link chain, joint 3 driven into its upper limit (3.1 rad) at 20 N m.
+fn cases() -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
+    vec![("two_link.urdf", vec![0.0, 0.0], vec![0.0, 60.0]), ("arms/three_link.urdf", vec![0.0, 0.0, 2.0], vec![0.0, 0.0, 20.0])]
+}
+
+#[test]
+fn each_engine_field_changes_the_trajectory_where_it_can() {
+    let base = EngineConfig::default();
+    // (field, variant, changes the paper arm's path, changes the chain's path)
+    let variants: Vec<(&str, EngineConfig, bool)> = vec![
+        ("solver_iterations 3", EngineConfig { solver_iterations: 3, ..base.clone() }, true),
+        ("pgs_iterations 8", EngineConfig { pgs_iterations: 8, ..base.clone() }, false),
+        ("stabilization_iterations 8", EngineConfig { stabilization_iterations: 8, ..base.clone() }, false),
+        ("limits off", EngineConfig { limits: LimitMode::Off, ..base.clone() }, false),
+    ];
+    for (what, c, on_paper) in &variants {
+        let d: Vec<f64> = cases().into_iter().map(|(name, q0, tau)| differs(&path(name, &base, &q0, &tau), &path(name, c, &q0, &tau))).collect();
+        println!("{what}: largest difference from the default over 1.5 s: paper arm {:.3e} rad, three_link {:.3e} rad", d[0], d[1]);
+        // Every field acts on the chain at its limit (measured: 6.0e-3, 1.1e-3, 5.2e-5 and
+        // 90.5 rad); a difference of 1e-6 rad is far above rapier's f32 noise on a repeat,
+        // which is exactly 0 (same inputs, same bits).
+        assert!(d[1] > 1e-6, "{what} changes nothing on three_link driven into its limit");
+        // On the paper's arm only the substeps can act: it has no limit, and rapier's dry
+        // friction (a joint motor) is solved exactly in one sweep. That the other three are
+        // accepted there although they change nothing is a known gap (issue 19, item 3).
+        if *on_paper {
+            assert!(d[0] > 1e-6, "{what} changes nothing on the paper's arm");
+        } else {
+            assert_eq!(d[0], 0.0, "{what}: the paper's arm has no constraint for it to act on, yet its path changed");
+        }
+    }
+}
+
+#[test]
+fn ccd_is_not_a_setting() {
+    // No colliders, so CCD has nothing to sweep; the field is refused, not recorded.
+    let e = armlab::scenario::Scenario::from_toml_str("[engine]\nccd_substeps = 0\n", "ccd.toml").unwrap_err().to_string();
+    assert!(e.contains("ccd_substeps"), "{e}");
+}
