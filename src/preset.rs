@@ -20,39 +20,9 @@
 //! same arm and the same experiment.
 
 use crate::chain::{Chain, ChainJointKind};
-use crate::plant::engine::EngineConfig;
 use rapier3d_urdf::urdf_rs;
 
-/// A named set of defaults (`preset = "..."` in a scenario, `--preset` on the command line).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Preset {
-    /// `paper` on the paper's two-link family, `urdf` on any other arm.
-    #[default]
-    Auto,
-    /// The paper's setup (two-link family only).
-    Paper,
-    /// The URDF's own defaults (any arm).
-    Urdf,
-}
-
-impl Preset {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Preset::Auto => "auto",
-            Preset::Paper => "paper",
-            Preset::Urdf => "urdf",
-        }
-    }
-
-    /// The engine configuration this preset gives when the scenario names none.
-    pub fn engine(self) -> EngineConfig {
-        match self {
-            Preset::Paper => EngineConfig::default(),
-            Preset::Auto | Preset::Urdf => crate::scenario::chain_engine_default(),
-        }
-    }
-}
+pub use crate::scenario::Preset;
 
 /// Facts about an arm of the paper's family that the paper's setup uses.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -89,6 +89,37 @@ pub fn chain_engine_default() -> crate::plant::engine::EngineConfig {
 /// Substeps of [`chain_engine_default`].
 pub const CHAIN_SOLVER_ITERATIONS: usize = 2;
 
+/// A named set of defaults for what a scenario leaves out (see [`crate::preset`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// `paper` on the paper's two-link family, `urdf` on any other arm.
+    #[default]
+    Auto,
+    /// The paper's setup (two-link family only).
+    Paper,
+    /// The URDF's own defaults (any arm).
+    Urdf,
+}
+
+impl Preset {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Preset::Auto => "auto",
+            Preset::Paper => "paper",
+            Preset::Urdf => "urdf",
+        }
+    }
+
+    /// The engine configuration this preset gives when the scenario names none.
+    pub fn engine(self) -> crate::plant::engine::EngineConfig {
+        match self {
+            Preset::Paper => crate::plant::engine::EngineConfig::default(),
+            Preset::Auto | Preset::Urdf => chain_engine_default(),
+        }
+    }
+}
+
 /// What the controller believes the arm is (`--nominal`).
 #[derive(Debug, Clone, PartialEq)]
 pub enum NominalSpec {
@@ -239,7 +270,7 @@ pub struct Scenario {
     /// `paper` (the paper's setup, its two-link family only), `urdf` (any arm's own), or
     /// `auto` (`paper` on the family, `urdf` otherwise). A resolved scenario records the one
     /// used, never `auto`.
-    pub preset: crate::preset::Preset,
+    pub preset: Preset,
     /// Which engine simulates it.
     pub plant: PlantKind,
     /// Which controller drives it.
@@ -312,7 +343,7 @@ impl Default for Scenario {
     fn default() -> Self {
         Scenario {
             urdf: PathBuf::from("urdf/two_link.urdf"),
-            preset: crate::preset::Preset::Auto,
+            preset: Preset::Auto,
             plant: PlantKind::Rapier,
             controller: ControllerKind::Smc,
             gains: SlidingGains::default(),
