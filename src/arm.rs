@@ -9,7 +9,6 @@ use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::reference::JointRange;
 use crate::preset::PaperFamily;
-use crate::urdf::hex;
 use nalgebra::Vector3;
 use rapier3d_urdf::urdf_rs;
 use sha2::{Digest, Sha256};
@@ -94,4 +93,10 @@ impl Arm {
         let offset = self.family.as_ref().map_or(Vector3::zeros(), |p| Vector3::new(p.tip_reach, 0.0, 0.0));
         Kinematics::new(&self.robot, &self.chain, offset)
     }
+}
+
+/// Lower-case hex of a byte string (the SHA-256 digests that identify arms, weights and
+/// studies).
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -276,10 +276,7 @@ impl ArmDescription {
     }
 }
 
-/// Lower-case hex of a byte string.
-pub fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
+pub use crate::arm::hex;
 
 type Invalid<'a> = dyn Fn(String, String) -> Error + 'a;
 

@@ -7,7 +7,7 @@ use crate::arm::Arm;
 use crate::controller::nn::{Input, Network};
 use crate::error::{Error, Result};
 use crate::scenario::TrainingConfig;
-use crate::urdf::hex;
+use crate::arm::hex;
 use sha2::{Digest, Sha256};
 use std::path::Path;
 

@@ -99,7 +99,7 @@ fn shuffled_plants_give_the_same_work_list_and_rows() {
     let mut want: Vec<(String, String)> = a
         .urdfs
         .iter()
-        .map(|p| (armlab::urdf::hex(&Sha256::digest(std::fs::read(p).unwrap())), p.display().to_string()))
+        .map(|p| (Sha256::digest(std::fs::read(p).unwrap()).iter().map(|b| format!("{b:02x}")).collect::<String>(), p.display().to_string()))
         .collect();
     want.sort();
     let got: Vec<(String, String)> = sa.plants.iter().map(|p| (p.sha256.clone(), p.urdf.clone())).collect();

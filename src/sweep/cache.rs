@@ -9,7 +9,7 @@ use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::train::{train, WeightsFile};
-use crate::urdf::hex;
+use crate::arm::hex;
 use sha2::{Digest, Sha256};
 use std::path::Path;
 

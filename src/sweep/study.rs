@@ -8,7 +8,7 @@
 use crate::error::{Error, Result};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::arm::Arm;
-use crate::urdf::hex;
+use crate::arm::hex;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
