@@ -441,7 +441,7 @@ fn joint_motion(j: &urdf_rs::Joint, value: f64, cx: &Ctx) -> ChainResult<Pose> {
     })
 }
 
-/// Every number in the URDF is finite.
+/// Every number in the URDF is finite (inertials, joints, and visual and collision geometry).
 fn check_values(robot: &urdf_rs::Robot, cx: &Ctx) -> ChainResult<()> {
     let bad = |elem: String, what: &str, v: &[f64]| -> ChainResult<()> {
         match v.iter().find(|x| !x.is_finite()) {
@@ -456,6 +456,18 @@ fn check_values(robot: &urdf_rs::Robot, cx: &Ctx) -> ChainResult<()> {
         bad(e(), "mass", &[i.mass.value])?;
         let t = &i.inertia;
         bad(e(), "inertia", &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz])?;
+        // The geometry too: the log draws the visuals, and the paper's family takes link 2's
+        // reach from them.
+        for v in &l.visual {
+            let e = format!("link '{}' <visual>", l.name);
+            bad(e.clone(), "origin", &[v.origin.xyz.0, v.origin.rpy.0].concat())?;
+            bad(e, "geometry", &geometry_numbers(&v.geometry))?;
+        }
+        for c in &l.collision {
+            let e = format!("link '{}' <collision>", l.name);
+            bad(e.clone(), "origin", &[c.origin.xyz.0, c.origin.rpy.0].concat())?;
+            bad(e, "geometry", &geometry_numbers(&c.geometry))?;
+        }
     }
     for j in &robot.joints {
         let e = format!("joint '{}'", j.name);
@@ -469,3 +481,13 @@ fn check_values(robot: &urdf_rs::Robot, cx: &Ctx) -> ChainResult<()> {
     Ok(())
 }
 
+/// The numbers of a geometry element (a mesh's scale, if it has one).
+fn geometry_numbers(g: &urdf_rs::Geometry) -> Vec<f64> {
+    use urdf_rs::Geometry::*;
+    match g {
+        Box { size } => size.0.to_vec(),
+        Cylinder { radius, length } | Capsule { radius, length } => vec![*radius, *length],
+        Sphere { radius } => vec![*radius],
+        Mesh { scale, .. } => scale.as_ref().map(|s| s.0.to_vec()).unwrap_or_default(),
+    }
+}
