@@ -75,6 +75,9 @@ impl ChainRapierPlant {
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
         let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
         weld_locked(&mut robot, chain);
+        if let Some((element, what, x)) = super::engine::beyond_f32(&robot) {
+            return Err(engine_err(format!("{element}: {what} {x:e} is beyond the engine's f32 range (|x| <= {:e})", f32::MAX)));
+        }
         let engine = super::engine::load_with(&robot, std::path::Path::new("."), dt, config);
         let mut found = Vec::with_capacity(chain.dof());
         for j in &chain.joints {

@@ -146,6 +146,33 @@ pub fn inertias_in_link_frames(robot: &mut urdf_rs::Robot) {
     }
 }
 
+/// The first number the engine reads from `robot` that f32 cannot hold (rapier works in f32,
+/// the chain in f64): the element, what it is and its value. The engine reads the inertials,
+/// the joints' origins, axes and limits, and the damping and friction the plant writes; a
+/// finite f64 beyond `f32::MAX` would become an infinity inside rapier.
+pub fn beyond_f32(robot: &urdf_rs::Robot) -> Option<(String, &'static str, f64)> {
+    let over = |v: &[f64]| v.iter().copied().find(|x| (*x as f32).is_infinite());
+    for l in &robot.links {
+        let i = &l.inertial;
+        let t = &i.inertia;
+        let e = || format!("link '{}' <inertial>", l.name);
+        for (what, v) in [("origin", [i.origin.xyz.0, i.origin.rpy.0].concat()), ("mass", vec![i.mass.value]), ("inertia", vec![t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz])] {
+            if let Some(x) = over(&v) {
+                return Some((e(), what, x));
+            }
+        }
+    }
+    for j in &robot.joints {
+        let d = j.dynamics.as_ref().map_or([0.0, 0.0], |d| [d.damping, d.friction]);
+        for (what, v) in [("<origin>", [j.origin.xyz.0, j.origin.rpy.0].concat()), ("<axis>", j.axis.xyz.0.to_vec()), ("<limit>", vec![j.limit.lower, j.limit.upper]), ("<dynamics>", d.to_vec())] {
+            if let Some(x) = over(&v) {
+                return Some((format!("joint '{}'", j.name), what, x));
+            }
+        }
+    }
+    None
+}
+
 /// Loads `robot` into a new world stepping at `dt` (s) with `solver_iterations` (rapier
 /// integrates once per iteration) and the rest of [`EngineConfig::default`]. `mesh_dir` is
 /// where the loader would look for meshes (it builds no colliders, so it reads none).
