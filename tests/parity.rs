@@ -1,37 +1,51 @@
-//! Parity of the rapier plant with the analytic model (PLANT.md "Checks the plant must pass"),
-//! on the frictionless, noiseless uniform arm (`two_link_ideal.urdf`): the engine's joint-space
-//! inertia against M(q); a 2 s open-loop torque profile against RK4; closed-loop SMC on both.
+//! Parity of the engine plant with the paper's closed form (PLANT.md "Checks the plant must
+//! pass"), on the frictionless, noiseless uniform arm (`two_link_ideal.urdf`) read into its
+//! chain and built as the paper's preset builds it (`EngineConfig::default()`): the engine's
+//! joint-space inertia against the closed form's M(q); a 2 s open-loop torque profile against
+//! RK4 of the closed form (`common::ClosedForm`, independent of rapier and of the chain's
+//! recursive algorithms); closed-loop SMC on the engine and on the analytic chain plant.
 
 mod common;
 use armlab::controller::{Nominal, SlidingGains, Smc};
 use armlab::model::ArmParams;
-use armlab::plant::{AnalyticPlant, JointState, Plant, RapierPlant};
+use armlab::plant::{JointState, Plant};
 use armlab::joints::PerJoint;
 use armlab::run::{LogOptions, Setup};
 use armlab::scenario::Scenario;
 use armlab::plant::PlantKind;
-use common::{arm, urdf_path, TestRng};
-use nalgebra::Vector2;
+use common::{arm, urdf_path, ClosedForm, Engine2, TestRng};
+use nalgebra::{Matrix2, Vector2};
+
+/// The ideal arm, its engine at `dt`, and its closed-form twin (the paper's parameters, which
+/// the URDF states: checked here).
+fn ideal(dt: f64) -> (Engine2, ClosedForm) {
+    let arm = arm("two_link_ideal.urdf");
+    let read = common::closed_form_params(&arm);
+    assert!(common::params_close(&read, &ArmParams { l2: 1.0, ..ArmParams::paper() }), "URDF parameters are the paper's: {read:?}");
+    assert!(arm.chain.joints.iter().all(|j| j.damping == 0.0 && j.friction == 0.0), "the ideal arm is frictionless");
+    (Engine2::new(&arm.text, &arm.chain, dt), ClosedForm::new(ArmParams::paper(), [0.0; 2], [0.0; 2], dt))
+}
 
 #[test]
 fn engine_mass_matrix_matches_model() {
-    let arm = arm("two_link_ideal.urdf");
-    let model = arm.params();
-    assert_eq!(model, ArmParams { l2: 1.0, ..ArmParams::paper() }, "URDF parameters are the paper's");
-    let mut plant = RapierPlant::new(&arm, 1e-3).unwrap();
+    let (Engine2(mut engine, _), twin) = ideal(1e-3);
+    let model = twin.params;
     let mut rng = TestRng(3);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let q = Vector2::new(rng.range(-3.1, 3.1), rng.range(-3.1, 3.1));
-        plant.set_state(&JointState { q, qd: Vector2::zeros() });
-        let read = plant.state().q;
+        engine.set_state(q.as_slice(), &[0.0; 2]);
+        let (mut read, mut qd) = (Vector2::zeros(), Vector2::zeros());
+        engine.state(read.as_mut_slice(), qd.as_mut_slice());
         assert!((read - q).norm() < 1e-5, "set_state/state round trip: {read:?} vs {q:?}");
-        let m_engine = plant.mass_matrix().expect("engine mass matrix");
+        let m = engine.mass_matrix().expect("engine mass matrix");
+        let m_engine = Matrix2::from_fn(|r, c| m[(r, c)]);
         let m_model = model.mass_matrix(&q);
         let rel = (m_engine - m_model).abs().max() / m_model.abs().max();
         worst = worst.max(rel);
     }
     println!("mass matrix: worst relative difference over 200 configurations {worst:.2e}");
+    // Measured 3.46e-6 on the chain's engine (as on the two-link engine plant it replaced).
     assert!(worst < 1e-4, "engine M differs from the model by {worst:.2e} (relative)");
 }
 
@@ -53,10 +67,8 @@ fn open_loop_profile_matches_analytic_for_two_seconds() {
 }
 
 fn open_loop_case(name: &str, profile: Profile) {
-    let arm = arm("two_link_ideal.urdf");
     let dt = 1e-3;
-    let mut engine = RapierPlant::new(&arm, dt).unwrap();
-    let mut rk4 = AnalyticPlant::new(&arm, dt);
+    let (mut engine, mut rk4) = ideal(dt);
     let start = JointState::default();
     engine.set_state(&start);
     rk4.set_state(&start);
@@ -72,14 +84,15 @@ fn open_loop_case(name: &str, profile: Profile) {
     }
     println!("open loop 2 s at dt = 1 ms, {name}: max angle difference {worst:.2e} rad (arm moved up to {travel:.2} rad)");
     assert!(travel > 0.5, "the profile must actually move the arm");
+    // Measured 3.39e-3 (sinusoidal) and 3.60e-3 rad (free fall) on the chain's engine at the
+    // preset's 6 solver iterations, the same as on the two-link engine plant it replaced.
     assert!(worst <= 5e-3, "engine and RK4 differ by {worst:.2e} rad");
 }
 
 #[test]
 fn gravity_direction_and_sign_convention() {
     // Released horizontal (q = 0), the arm falls: q1 decreases (positive q is up).
-    let arm = arm("two_link_ideal.urdf");
-    let mut engine = RapierPlant::new(&arm, 1e-3).unwrap();
+    let (mut engine, twin) = ideal(1e-3);
     engine.set_state(&JointState::default());
     for _ in 0..100 {
         engine.step(&Vector2::zeros());
@@ -87,14 +100,16 @@ fn gravity_direction_and_sign_convention() {
     let s = engine.state();
     assert!(s.q[0] < -0.01 && s.qd[0] < 0.0, "arm must fall under gravity: {s:?}");
     // Holding it with the model's gravity torque keeps it still.
-    let mut engine = RapierPlant::new(&arm, 1e-3).unwrap();
+    let (mut engine, _) = ideal(1e-3);
     let q = Vector2::new(0.4, -0.7);
     engine.set_state(&JointState { q, qd: Vector2::zeros() });
-    let g = arm.params().gravity(&q);
+    let g = twin.params.gravity(&q);
     for _ in 0..500 {
         engine.step(&g);
     }
     let drift = (engine.state().q - q).abs().max();
+    println!("gravity compensation by the closed form's G: drift {drift:.2e} rad in 0.5 s");
+    // Measured 1.19e-8 rad (f32 round-off: the closed form's G is the engine's gravity).
     assert!(drift < 2e-3, "gravity compensation drifted {drift:.2e} rad in 0.5 s");
 }
 
@@ -116,6 +131,7 @@ fn closed_loop_smc_agrees_on_both_plants() {
         .fold(0.0, f64::max);
     let (ma, mb) = (&results[0].report.metrics, &results[1].report.metrics);
     println!("closed loop SMC 20 s: max angle difference {worst:.2e} rad; ISE rapier {:?} analytic {:?}", ma.ise, mb.ise);
+    // Measured 9.93e-5 rad; the ISE differ by 0.03% (joint 1) and 0.2% (joint 2).
     assert!(worst < 2e-3, "closed-loop trajectories differ by {worst:.2e} rad");
     for j in 0..2 {
         assert!((ma.ise[j] - mb.ise[j]).abs() <= 0.05 * mb.ise[j].max(1e-4), "ISE differs on joint {}", j + 1);

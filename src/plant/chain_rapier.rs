@@ -246,6 +246,18 @@ impl ChainRapierPlant {
         self.misses = misses;
     }
 
+    /// The engine's per-DoF viscous damping, in chain order (N m s/rad or N s/m): what the
+    /// URDF's `<dynamics damping>` became in rapier (diagnostics, never for a controller).
+    pub fn engine_damping(&self) -> Vec<f64> {
+        self.multibody().map_or_else(Vec::new, |mb| self.joints.iter().map(|j| mb.damping()[j.dof] as f64).collect())
+    }
+
+    /// The engine's per-DoF dry friction, in chain order (N m or N): what the URDF's
+    /// `<dynamics friction>` became in rapier (diagnostics, never for a controller).
+    pub fn engine_friction(&self) -> Vec<f64> {
+        self.multibody().map_or_else(Vec::new, |mb| self.joints.iter().map(|j| mb.frictions()[j.dof] as f64).collect())
+    }
+
     /// The engine's joint-space inertia at the current configuration (chain order).
     pub fn mass_matrix(&mut self) -> Option<DMatrix<f64>> {
         let world = &mut self.world;

@@ -1,7 +1,14 @@
-//! Shared helpers for the integration tests: arms from the shipped URDFs and from text.
+//! Shared helpers for the integration tests: arms from the shipped URDFs and from text, the
+//! engine as the paper's preset builds it, and the paper's closed form integrated by RK4 (an
+//! independent twin of the chain's recursive algorithms and of rapier).
 #![allow(dead_code)]
 
-use armlab::urdf::ArmDescription;
+use armlab::arm::Arm;
+use armlab::chain::Chain;
+use armlab::model::{ArmParams, GRAVITY};
+use armlab::plant::engine::EngineConfig;
+use armlab::plant::{ChainRapierPlant, JointState, Plant};
+use nalgebra::Vector2;
 use std::path::PathBuf;
 
 /// Path of a shipped URDF.
@@ -9,9 +16,143 @@ pub fn urdf_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf").join(name)
 }
 
-/// A shipped arm.
-pub fn arm(name: &str) -> ArmDescription {
-    ArmDescription::from_file(urdf_path(name)).expect("shipped URDF loads")
+/// A shipped arm, read as every run reads it (its chain, default tip, and the family check).
+pub fn arm(name: &str) -> Arm {
+    Arm::load(&urdf_path(name), None, &[]).expect("shipped URDF loads")
+}
+
+/// An arm from URDF text: written to a file of its own (named `label`) and loaded as a run
+/// loads it. Returns the arm and the file (remove its directory when done).
+pub fn arm_from_text(text: &str, label: &str) -> (Arm, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("armlab-text-{}-{label}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(label);
+    std::fs::write(&path, text).unwrap();
+    (Arm::load(&path, None, &[]).unwrap_or_else(|e| panic!("{label}: {e}")), path)
+}
+
+/// The chain of URDF text (default tip, no locks); panics naming `label` if refused.
+pub fn chain_of(text: &str, label: &str) -> Chain {
+    Chain::from_urdf_str(text, label, None, &[]).unwrap_or_else(|e| panic!("{label}: {e}"))
+}
+
+/// The engine of a chain as the paper's preset builds it ([`EngineConfig::default`]).
+pub fn engine(text: &str, chain: &Chain, dt: f64) -> ChainRapierPlant {
+    ChainRapierPlant::with_config(text, chain, dt, &EngineConfig::default()).expect("the engine builds")
+}
+
+/// The engine of a two-joint chain behind the [`Plant`] trait, as a run drives it.
+pub struct Engine2(pub ChainRapierPlant, pub f64);
+
+impl Engine2 {
+    pub fn new(text: &str, chain: &Chain, dt: f64) -> Self {
+        assert_eq!(chain.dof(), 2);
+        Engine2(engine(text, chain, dt), dt)
+    }
+}
+
+impl Plant<2> for Engine2 {
+    fn dt(&self) -> f64 {
+        self.1
+    }
+    fn state(&self) -> JointState<2> {
+        let mut s = JointState::<2>::default();
+        self.0.state(s.q.as_mut_slice(), s.qd.as_mut_slice());
+        s
+    }
+    fn set_state(&mut self, s: &JointState<2>) {
+        self.0.set_state(s.q.as_slice(), s.qd.as_slice())
+    }
+    fn step(&mut self, tau: &Vector2<f64>) {
+        self.0.step(tau.as_slice())
+    }
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+}
+
+/// The closed form's parameters (src/model.rs) of an arm of the paper's family, read off its
+/// chain: link masses, centres of mass along x, inertias about y (the joint axis), joint 2's
+/// distance along link 1, and link 2's reach (the family check's). Panics off the family.
+pub fn closed_form_params(arm: &Arm) -> ArmParams {
+    let family = arm.family.as_ref().unwrap_or_else(|why| panic!("{}: not of the paper's family: {why}", arm.source));
+    let [j1, j2] = &arm.chain.joints[..] else { unreachable!("the family has two joints") };
+    ArmParams {
+        m1: j1.body.mass,
+        m2: j2.body.mass,
+        l1: j2.origin.pos.x,
+        l2: family.tip_reach,
+        lc1: j1.body.com.x,
+        lc2: j2.body.com.x,
+        i1: j1.body.inertia[(1, 1)],
+        i2: j2.body.inertia[(1, 1)],
+        g: GRAVITY,
+    }
+}
+
+/// Whether two sets of closed-form parameters agree to 1e-12 (relative): the chain's inertias
+/// come out of a weld's parallel-axis sums, a few ulps off the URDF's decimal.
+pub fn params_close(a: &ArmParams, b: &ArmParams) -> bool {
+    let (x, y) = ([a.m1, a.m2, a.l1, a.l2, a.lc1, a.lc2, a.i1, a.i2, a.g], [b.m1, b.m2, b.l1, b.l2, b.lc1, b.lc2, b.i1, b.i2, b.g]);
+    x.iter().zip(&y).all(|(u, v)| (u - v).abs() <= 1e-12 * u.abs().max(v.abs()).max(1.0))
+}
+
+/// Velocity scale of [`ClosedForm`]'s regularised dry friction (rad/s), as in the chain's
+/// analytic plant (`armlab::dynamics::DRY_FRICTION_V0`; `tests/dynamics.rs` checks they agree).
+pub const COULOMB_V0: f64 = 1e-3;
+
+/// Classic RK4 of the paper's closed form (eq. 1, `ArmParams` of src/model.rs) with viscous
+/// damping `F q'` and regularised dry friction `fc tanh(q'/v0)`: the two-link twin that shares
+/// no code with the chain's recursive algorithms (CRBA, RNEA) nor with rapier.
+#[derive(Debug, Clone)]
+pub struct ClosedForm {
+    pub params: ArmParams,
+    pub damping: Vector2<f64>,
+    pub friction: Vector2<f64>,
+    pub dt: f64,
+    pub state: JointState<2>,
+}
+
+impl ClosedForm {
+    pub fn new(params: ArmParams, damping: [f64; 2], friction: [f64; 2], dt: f64) -> Self {
+        ClosedForm { params, damping: damping.into(), friction: friction.into(), dt, state: JointState::default() }
+    }
+
+    fn accel(&self, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
+        let fric = self.damping.component_mul(qd) + self.friction.component_mul(&qd.map(|v| (v / COULOMB_V0).tanh()));
+        self.params.forward_dynamics(q, qd, &(tau - fric)).unwrap_or_else(|| Vector2::repeat(f64::NAN))
+    }
+}
+
+impl Plant<2> for ClosedForm {
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    fn state(&self) -> JointState<2> {
+        self.state
+    }
+    fn set_state(&mut self, s: &JointState<2>) {
+        self.state = *s;
+    }
+    fn step(&mut self, tau: &Vector2<f64>) {
+        let h = self.dt;
+        let JointState::<2> { q, qd } = self.state;
+        let k1q = qd;
+        let k1v = self.accel(&q, &qd, tau);
+        let k2q = qd + k1v * (h / 2.0);
+        let k2v = self.accel(&(q + k1q * (h / 2.0)), &k2q, tau);
+        let k3q = qd + k2v * (h / 2.0);
+        let k3v = self.accel(&(q + k2q * (h / 2.0)), &k3q, tau);
+        let k4q = qd + k3v * h;
+        let k4v = self.accel(&(q + k3q * h), &k4q, tau);
+        self.state = JointState::<2> {
+            q: q + (k1q + 2.0 * k2q + 2.0 * k3q + k4q) * (h / 6.0),
+            qd: qd + (k1v + 2.0 * k2v + 2.0 * k3v + k4v) * (h / 6.0),
+        };
+    }
+    fn name(&self) -> &'static str {
+        "closed form"
+    }
 }
 
 /// The paper's arm URDF text.
