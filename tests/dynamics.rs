@@ -7,14 +7,15 @@
 //!   terms `bias - G`, so the check fails if either algorithm is wrong;
 //! - frictionless free motion keeps its energy on the analytic chain plant (RK4);
 //! - the paper's closed form (src/model.rs) reproduced on the paper's arm to 1e-12;
-//! - forward dynamics inverts RNEA; the chain plant matches the two-joint analytic plant.
+//! - forward dynamics inverts RNEA; the chain plant matches RK4 of the paper's closed form with
+//!   the same friction (`common::ClosedForm`).
 
 mod common;
 
 use armlab::chain::Chain;
 use armlab::dynamics::{bias, crba, forward_dynamics, gravity, kinetic_energy, mass_and_bias, rnea, ChainPlant, Data, Model};
 use armlab::model::ArmParams;
-use armlab::plant::{AnalyticPlant, JointState, Plant};
+use armlab::plant::{JointState, Plant};
 use common::TestRng;
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::path::PathBuf;
@@ -303,14 +304,15 @@ fn reproduces_the_papers_closed_form_to_1e_12() {
     }
 }
 
-/// The chain plant on the paper's arm (with its friction) against the two-joint analytic plant,
-/// which integrates the closed form with the same friction model.
+/// The chain plant on the paper's arm (with its friction) against RK4 of the paper's closed
+/// form with the same friction model (`common::ClosedForm`: src/model.rs, no recursive
+/// algorithm), its parameters, damping and friction written here from the URDF's comment.
 #[test]
-fn chain_plant_matches_the_two_joint_analytic_plant() {
+fn chain_plant_matches_the_closed_form_twin() {
+    assert_eq!(common::COULOMB_V0, armlab::dynamics::DRY_FRICTION_V0, "the twin regularises dry friction as the chain plant does");
     let file = root().join("urdf/two_link.urdf");
-    let arm = armlab::urdf::ArmDescription::from_file(&file).unwrap();
     let chain = Chain::from_file(&file, None, &[]).unwrap();
-    let mut twin = AnalyticPlant::new(&arm, 1e-3);
+    let mut twin = common::ClosedForm::new(ArmParams::paper(), [0.5; 2], [0.3; 2], 1e-3);
     let mut plant = ChainPlant::new(Model::from_chain(&chain), 1e-3);
     let (q0, qd0) = (Vector2::new(0.4, -0.7), Vector2::new(0.5, 1.0));
     twin.set_state(&JointState { q: q0, qd: qd0 });
@@ -324,6 +326,6 @@ fn chain_plant_matches_the_two_joint_analytic_plant() {
     let s = twin.state();
     let dq = (plant.q()[0] - s.q[0]).abs().max((plant.q()[1] - s.q[1]).abs());
     let dv = (plant.qd()[0] - s.qd[0]).abs().max((plant.qd()[1] - s.qd[1]).abs());
+    println!("chain plant vs closed-form twin after 2 s: |dq| = {dq:.1e} rad, |dqd| = {dv:.1e} rad/s");
     assert!(dq <= 1e-9 && dv <= 1e-8, "after 2 s: |dq| = {dq:e} rad, |dqd| = {dv:e} rad/s");
 }
-
