@@ -8,11 +8,11 @@
 mod common;
 use armlab::controller::{Nominal, Smc};
 use armlab::model::ArmParams;
-use armlab::plant::{JointState, Plant, PlantKind};
+use armlab::plant::engine::EngineConfig;
+use armlab::plant::{build_chain_plant, JointState, Plant, PlantKind};
 use armlab::reference::{PaperReference, Trajectory};
 use armlab::scenario::Scenario;
 use armlab::sim::{simulate, LoopConfig, NoObserver};
-use armlab::urdf::ArmDescription;
 use nalgebra::Vector2;
 
 /// A plant that records the torque it is given each step.
@@ -43,10 +43,12 @@ impl Plant<2> for Recording {
 #[test]
 fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
     let text = common::paper_text().replace("effort=\"100\"", "effort=\"3\"");
-    let arm = ArmDescription::from_urdf_str(&text, "low_effort.urdf").unwrap();
-    assert_eq!(arm.effort(), [3.0, 3.0]);
+    let chain = common::chain_of(&text, "low_effort.urdf");
+    let effort: Vec<f64> = chain.joints.iter().map(|j| j.effort).collect();
+    assert_eq!(effort, [3.0, 3.0]);
     let s = Scenario { duration: 0.5, ..Scenario::default() };
-    let mut plant = Recording { inner: PlantKind::Analytic.build(&arm, s.dt, 1).unwrap(), received: Vec::new() };
+    let inner = build_chain_plant::<2>(PlantKind::Analytic, &text, &chain, s.dt, &EngineConfig::default()).unwrap();
+    let mut plant = Recording { inner, received: Vec::new() };
     // The paper's nominal model, reference and gains; a 1 N m disturbance on both joints.
     let nominal = Nominal::paper(ArmParams::paper()).unwrap();
     let mut smc = Smc::new(nominal.clone(), s.gains.resolve::<2>().unwrap());
@@ -57,7 +59,7 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
         noise: s.measurement_noise,
         initial: JointState::default(),
         reference: Trajectory::Paper(PaperReference::default()),
-        effort: Vector2::from(arm.effort()),
+        effort: Vector2::from_column_slice(&effort),
         // The paper arm's joints are continuous: no position limits.
         limits: [None, None],
         max_velocity: s.max_velocity,
