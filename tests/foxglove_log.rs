@@ -11,7 +11,7 @@ use armlab::controller::Network;
 use armlab::log::scene::decode_cdr_string;
 use armlab::run::{build_controller, run_with, LogOptions};
 use armlab::scenario::{ControllerKind, Scenario};
-use armlab::urdf::ArmDescription;
+use armlab::model::ArmParams;
 use common::urdf_path;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
 use foxglove::Decode;
@@ -51,15 +51,24 @@ fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOu
 
 #[test]
 fn every_channel_decodes_and_is_consistent() {
-    for urdf in ["two_link.urdf", "two_link_long2.urdf"] {
-        check(urdf);
+    // The planar kinematics of each arm, from its URDF by hand (only the lengths enter it): the
+    // paper's rods of 1 m, and link 2 of 1.3 m on the long variant.
+    let long2 = ArmParams { l2: 1.3, ..ArmParams::paper() };
+    for (urdf, params) in [("two_link.urdf", ArmParams::paper()), ("two_link_long2.urdf", long2)] {
+        check(urdf, params);
     }
 }
 
-fn check(urdf: &str) {
+fn check(urdf: &str, params: ArmParams) {
     let (path, out, s) = logged_run(urdf, urdf);
-    let arm = ArmDescription::from_file(&s.urdf).unwrap();
-    let params = arm.params();
+    let arm = armlab::arm::Arm::load(&s.urdf, None, &[]).unwrap();
+    let p = common::closed_form_params(&arm);
+    assert!((p.l1 - params.l1).abs() < 1e-12 && (p.l2 - params.l2).abs() < 1e-12, "{urdf}: the chain's lengths {p:?}");
+    // The joints' child links, and joint 1's origin in the base (the shoulder), by hand.
+    let children: Vec<&str> = arm.chain.joints.iter().map(|j| j.body.link.as_str()).collect();
+    assert_eq!(children, ["link1", "link2"]);
+    let shoulder = nalgebra::Vector3::new(0.0, 0.15, 2.2);
+    assert_eq!(arm.chain.joints[0].origin.pos, shoulder, "{urdf}");
     let msgs = read_all(&path);
     let mut by_topic: BTreeMap<String, Vec<&mcap::Message>> = BTreeMap::new();
     for m in &msgs {
@@ -100,8 +109,8 @@ fn check(urdf: &str) {
                 "cdr" => {
                     let text = decode_cdr_string(&m.data).expect("CDR string");
                     assert_eq!(text, arm.text, "/robot_description is the URDF that was run");
-                    let back = ArmDescription::from_urdf_str(&text, "logged").unwrap();
-                    assert_eq!(back.params(), params);
+                    let back = armlab::chain::Chain::from_urdf_str(&text, &arm.chain.source, None, &[]).unwrap();
+                    assert_eq!(back.joints, arm.chain.joints, "the logged URDF reads into the same chain");
                     assert_eq!(m.log_time, armlab::log::DEFAULT_T0_NS);
                 }
                 _ => match name {
@@ -124,23 +133,22 @@ fn check(urdf: &str) {
                             let k = ((m.log_time - armlab::log::DEFAULT_T0_NS) as f64 / 1e6).round() as usize;
                             let q = out.tape.records[k].truth.q;
                             let base_to_tip = iso(&tfs[0]) * iso(&tfs[1]) * nalgebra::Point3::new(params.l2, 0.0, 0.0);
-                            let shoulder = nalgebra::Vector3::from(arm.joints[0].origin_xyz);
                             let (x, z) = params.tip(&Vector2::new(q[0], q[1]));
                             let rel = base_to_tip.coords - shoulder;
                             assert!((rel.x - x).abs() < 1e-9 && (rel.z - z).abs() < 1e-9, "tip from /tf {rel:?} vs model ({x}, {z})");
-                            assert_eq!(tfs[0].parent_frame_id, arm.base_link);
+                            assert_eq!(tfs[0].parent_frame_id, "base_link");
                         }
                     }
                     "foxglove.JointStates" => {
                         let js = JointStates::decode(&m.data[..]).unwrap();
                         assert_eq!(js.timestamp.unwrap().total_nanos(), m.log_time);
-                        assert_eq!(js.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>(), arm.joint_names());
+                        assert_eq!(js.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>(), ["joint1", "joint2"]);
                     }
                     "foxglove.SceneUpdate" => {
                         let su = SceneUpdate::decode(&m.data[..]).unwrap();
                         for e in &su.entities {
                             assert_eq!(e.timestamp.unwrap().total_nanos(), m.log_time);
-                            assert_eq!(e.frame_id, arm.base_link);
+                            assert_eq!(e.frame_id, "base_link");
                         }
                     }
                     "foxglove.Log" => {
@@ -155,8 +163,8 @@ fn check(urdf: &str) {
     }
     assert!(last_tf.is_some());
     assert_eq!(world, Some(Isometry3::identity()), "static world -> base at t0");
-    for j in &arm.joints {
-        assert!(child_frames.contains(&j.child), "{} missing from /tf", j.child);
+    for child in children {
+        assert!(child_frames.contains(child), "{child} missing from /tf");
     }
     // The log's events include start and end.
     let events: Vec<String> = by_topic["/log"].iter().map(|m| Log::decode(&m.data[..]).unwrap().message).collect();
