@@ -61,7 +61,7 @@ fn engine_mass_matrix_equals_crba_on_the_shipped_arms() {
         let (text, chain) = arm(file);
         let model = Model::from_chain(&chain);
         let mut data = Data::new(&model);
-        let mut engine = ChainRapierPlant::new(&text, &chain, 1e-3, 6).unwrap();
+        let mut engine = ChainRapierPlant::with_config(&text, &chain, 1e-3, &EngineConfig::default()).unwrap();
         let n = chain.dof();
         let mut worst: f64 = 0.0;
         for _ in 0..50 {
@@ -88,7 +88,7 @@ fn open_loop_engine_follows_the_recursive_algorithms() {
     for file in ARMS {
         let (text, chain) = arm(file);
         let n = chain.dof();
-        let mut engine = ChainRapierPlant::new(&text, &chain, dt, 6).unwrap();
+        let mut engine = ChainRapierPlant::with_config(&text, &chain, dt, &EngineConfig::default()).unwrap();
         let mut rk4 = ChainPlant::new(Model::from_chain(&chain), dt);
         // Mid-range start, at rest, then torques that give each joint an acceleration of about
         // 0.5 rad/s^2 on top of gravity (scaled by its diagonal inertia, not its effort: a
