@@ -1,18 +1,22 @@
 //! Property tests over the two text loaders a user feeds (the URDF and the scenario): over a
 //! few thousand mutated inputs each, the loaders return a value or a named error and never
-//! panic; an accepted URDF builds an engine that steps. (`fuzz/` has a cargo-fuzz target for
-//! longer campaigns.)
+//! panic. The URDF goes through the one loader every run uses (the chain); every description
+//! it accepts builds the engine as the paper's preset does (`EngineConfig::default()`), or is
+//! refused by it with a named error, and steps with a finite state. (`fuzz/` has a cargo-fuzz
+//! target for longer campaigns.)
 
 mod common;
-use armlab::plant::{JointState, Plant, RapierPlant};
+use armlab::chain::{Chain, ChainError};
+use armlab::plant::engine::EngineConfig;
+use armlab::plant::ChainRapierPlant;
 use armlab::scenario::Scenario;
-use armlab::urdf::ArmDescription;
 use armlab::Error;
-use nalgebra::Vector2;
 use proptest::prelude::*;
 
+/// The paper's arm, two variants, and a three-joint arm with limits (outside the family: the
+/// chain takes any serial arm).
 fn shipped() -> Vec<String> {
-    ["two_link.urdf", "two_link_payload.urdf", "two_link_long2.urdf"]
+    ["two_link.urdf", "two_link_payload.urdf", "two_link_long2.urdf", "arms/three_link.urdf"]
         .iter()
         .map(|f| std::fs::read_to_string(common::urdf_path(f)).unwrap())
         .collect()
@@ -90,23 +94,35 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
 
     #[test]
-    fn urdf_loader_never_panics(which in 0usize..3, muts in prop::collection::vec(mutation(), 1..4)) {
+    fn urdf_loader_never_panics(which in 0usize..4, muts in prop::collection::vec(mutation(), 1..4)) {
         let mut text = shipped()[which].clone();
         for m in &muts {
             text = apply(&text, m);
         }
-        match ArmDescription::from_urdf_str(&text, "fuzz.urdf") {
-            Ok(arm) => {
-                // Accepted: finite, positive, planar; the engine builds and steps.
-                let mut p = RapierPlant::new(&arm, 1e-3).expect("a validated arm builds");
-                p.set_state(&JointState::default());
-                for _ in 0..5 {
-                    p.step(&Vector2::new(1.0, -1.0));
+        match Chain::from_urdf_str(&text, "fuzz.urdf", None, &[]) {
+            Ok(chain) => {
+                // Accepted: the engine builds (or says why not) and steps to a finite state.
+                match ChainRapierPlant::with_config(&text, &chain, 1e-3, &EngineConfig::default()) {
+                    Ok(mut p) => {
+                        let n = chain.dof();
+                        let tau: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+                        for _ in 0..5 {
+                            p.step(&tau);
+                        }
+                        let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+                        p.state(&mut q, &mut qd);
+                        prop_assert!(q.iter().chain(&qd).all(|x| x.is_finite()), "engine state not finite after 5 steps: q {q:?} qd {qd:?} for {text}");
+                    }
+                    Err(e) => {
+                        prop_assert!(matches!(e, Error::Engine { .. }), "unexpected kind {e:?}");
+                        prop_assert!(e.to_string().starts_with("fuzz.urdf"), "error does not name the file: {e}");
+                    }
                 }
             }
             Err(e) => {
-                prop_assert!(matches!(e, Error::UrdfParse { .. } | Error::UrdfInvalid { .. }), "unexpected kind {e:?}");
-                prop_assert!(e.to_string().starts_with("fuzz.urdf"), "error does not name the file: {e}");
+                let named = matches!(e, ChainError::Parse { .. } | ChainError::Invalid { .. } | ChainError::Roots { .. } | ChainError::Loop { .. } | ChainError::MultipleParents { .. } | ChainError::AmbiguousTip { .. } | ChainError::NoActuatedJoints { .. } | ChainError::MovingLinkWithoutInertia { .. });
+                prop_assert!(named, "unexpected kind {e:?}");
+                prop_assert!(e.to_string().starts_with("fuzz.urdf: "), "error does not name the file: {e}");
             }
         }
     }
