@@ -7,20 +7,21 @@
 use armlab::controller::nn::{input, Network};
 use armlab::controller::Measurement;
 use armlab::log::{LogWriter, RunLogger, DEFAULT_T0_NS};
-use armlab::plant::{JointState, PlantKind};
+use armlab::arm::Arm;
+use armlab::plant::engine::EngineConfig;
+use armlab::plant::{build_chain_plant, JointState, PlantKind};
 use armlab::reference::PaperReference;
 use armlab::run::{build_controller, LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario, TrainingConfig};
 use armlab::sim::{Observer, StepRecord};
 use armlab::sweep::{run_sweep, Shard, SweepSpec};
-use armlab::urdf::ArmDescription;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use nalgebra::Vector2;
 use std::hint::black_box;
 use std::time::Duration;
 
-fn arm() -> ArmDescription {
-    ArmDescription::from_file("urdf/two_link.urdf").unwrap()
+fn arm() -> Arm {
+    Arm::load("urdf/two_link.urdf".as_ref(), None, &[]).unwrap()
 }
 
 fn net() -> Network<2> {
@@ -34,7 +35,8 @@ fn setup(s: &Scenario) -> Setup<2> {
 
 fn plant_step(c: &mut Criterion) {
     let arm = arm();
-    let mut p = PlantKind::Rapier.build(&arm, 1e-3, armlab::plant::DEFAULT_SOLVER_ITERATIONS).unwrap();
+    // The paper's engine, as its preset builds it.
+    let mut p = build_chain_plant::<2>(PlantKind::Rapier, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
     p.set_state(&JointState::default());
     let mut k = 0.0f64;
     c.bench_function("plant step (rapier)", |b| {
@@ -43,7 +45,7 @@ fn plant_step(c: &mut Criterion) {
             p.step(black_box(&Vector2::new(20.0 * k.cos(), 3.0 * (2.0 * k).sin())));
         })
     });
-    let mut a = PlantKind::Analytic.build(&arm, 1e-3, 1).unwrap();
+    let mut a = build_chain_plant::<2>(PlantKind::Analytic, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
     a.set_state(&JointState::default());
     c.bench_function("plant step (analytic RK4)", |b| b.iter(|| a.step(black_box(&Vector2::new(20.0, 3.0)))));
 }
