@@ -5,7 +5,7 @@
 //! is a rapier3d multibody loaded from a URDF, with joint friction and random disturbances.
 //!
 //! The pipeline, in five lines:
-//! 1. [`urdf`]: URDF file -> validated [`urdf::ArmDescription`] (what the true arm is).
+//! 1. [`arm`]: URDF file -> [`arm::Arm`], read once into its [`chain`] (what the true arm is).
 //! 2. [`plant`]: the description -> a [`plant::Plant`] (rapier engine, or analytic RK4 twin).
 //! 3. [`controller`]: measurements + [`reference`] + the nominal [`model`] -> torque (eq. 13).
 //! 4. [`sim`]: measure -> control -> saturate -> disturb -> step -> record, into a [`sim::Tape`],
@@ -46,7 +46,6 @@ pub mod sim;
 pub mod stats;
 pub mod sweep;
 pub mod train;
-pub mod urdf;
 pub mod weights;
 
 pub use error::{Error, Result};

@@ -4,7 +4,8 @@
 //! [`ArmParams`] says what an arm is (masses, lengths, centres of mass, inertias); the functions
 //! below are plain algorithms over `(params, q, qd)`, with no hidden state. The controllers use
 //! them with [`ArmParams::paper`], the *nominal* model the paper's controller knows (CONTROL.md
-//! section 2); the analytic plant uses them with the true arm's parameters read from its URDF.
+//! section 2). The plants are the chain's (`plant`); this closed form is the paper preset's
+//! nominal model, and the tests' independent check of the chain's recursive algorithms.
 //!
 //! For uniform rods (`lc = l/2`, `I = m l^2/12`, `l1 = l2 = l`) these reduce to the paper's
 //! printed entries, with one **READING (typo)**: the paper prints `M11 = m2 l^2/3 + 4 m2 l^2/3 +

@@ -1,9 +1,8 @@
 //! The per-step path of armlab's own code does not allocate: with the analytic plant, every
 //! controller, and no log, a run of 2000 steps makes exactly as many allocations as a run of
 //! 1000 (the tape is preallocated once). This holds on the paper's arm (its closed-form nominal
-//! model and two-link analytic plant) and on any serial chain: the 3-joint `three_link` arm and
-//! the 7-joint Panda, on the chain's analytic plant (RK4 of CRBA + RNEA) with the URDF-derived
-//! nominal model. rapier's own step allocates internally (its multibody LU factorisation),
+//! model) and on any serial chain (the 3-joint `three_link` arm and the 7-joint Panda, with the
+//! URDF-derived nominal model), every arm on the chain's analytic plant (RK4 of CRBA + RNEA). rapier's own step allocates internally (its multibody LU factorisation),
 //! which is outside this test.
 
 use armlab::controller::{ControlOutput, Controller, Measurement, Network};
@@ -79,7 +78,7 @@ static COUNTING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 fn per_step_path_does_not_allocate() {
     let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
     // The paper's arm: closed-form nominal model (`auto` resolves to the paper's parameters),
-    // its own two-link analytic plant.
+    // on its chain's analytic plant.
     let two = check::<2>("two_link.urdf", NominalSpec::Auto);
     eprintln!("set-up allocations: two_link {two:?}");
     // Serial chains of 3 and 7 joints: the chain's analytic plant, the URDF's nominal model.

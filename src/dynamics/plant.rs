@@ -1,10 +1,10 @@
 //! The analytic plant of any chain (issue 11, item 4): classic RK4 of the forward dynamics
 //! `M(q) q'' = tau - Vm(q, q') q' - G(q) - F q' - fc tanh(q'/v0)` with the URDF's viscous
 //! damping `F` and a regularised dry friction `fc tanh(q'/v0)`, `v0` = [`DRY_FRICTION_V0`]
-//! (1e-3 rad/s or m/s, the same regularisation as the two-joint analytic plant). It is the
-//! engine's independent twin for parity tests and fast sweeps. It stands alone: the two-joint
-//! [`crate::plant::Plant`] trait is not implemented here (wiring it in comes with the n-joint
-//! controllers). Torques are held constant over a step; the step allocates nothing.
+//! (1e-3 rad/s or m/s). It is the
+//! engine's independent twin for parity tests and fast sweeps. It does not implement
+//! [`crate::plant::Plant`] itself: `plant/chain_plants.rs` wraps it for a run's joint count.
+//! Torques are held constant over a step; the step allocates nothing.
 // RK4 stages index several per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
 

@@ -1,7 +1,7 @@
 //! The true plant of any serial chain (issue 11, first step): the rapier3d multibody that
 //! rapier3d-urdf builds from the whole URDF, driven and read through the joints of a
-//! [`Chain`], in the chain's order. The same recipe as the two-link [`super::RapierPlant`]
-//! (PLANT.md), loaded by the same `engine::load`: no colliders, a fixed root, mass properties
+//! [`Chain`], in the chain's order; every arm's engine, the paper's included. The recipe of
+//! PLANT.md, loaded by `engine::load_with`: no colliders, a fixed root, mass properties
 //! merged before the first step; then the URDF's damping and dry friction written over rapier's
 //! defaults, and a joint effort applied as
 //! equal and opposite body torques (revolute) or forces (prismatic) along the joint's world

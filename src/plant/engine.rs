@@ -1,11 +1,11 @@
-//! The rapier set-up both engine plants share (PLANT.md): a URDF into a rapier3d multibody with
+//! The rapier set-up of the engine plant (PLANT.md): a URDF into a rapier3d multibody with
 //! no colliders (the arm touches nothing, so no broad or narrow phase work), a fixed root,
 //! bodies that never sleep, gravity (0, 0, -g), `dt` and the solver iterations; each link's
 //! inertia rotated into its link frame first ([`inertias_in_link_frames`]); and the mass
 //! properties merged into the bodies, so that the engine's M is right before any step
 //! (rapier-urdf leaves them in `additional_mass_properties` until a step merges them).
-//! [`super::RapierPlant`] (the paper's two joints) and [`super::ChainRapierPlant`] (any chain)
-//! index the result by their joints. [`EngineConfig`] is the engine's configuration per arm
+//! [`super::ChainRapierPlant`] indexes the result by its chain's joints (every arm, the paper's
+//! included). [`EngineConfig`] is the engine's configuration per arm
 //! (issue 12): rapier's substeps and inner iterations, CCD, and how joint limits are handed to
 //! rapier; its default is the configuration every run used before it existed.
 
@@ -36,7 +36,12 @@ pub enum LimitMode {
 }
 
 /// The engine's configuration (issue 12). `Default` is the configuration armlab used before
-/// this type existed: 6 solver iterations, rapier's inner iterations and CCD, limits always on.
+/// this type existed, and the paper's preset's: 6 solver iterations, rapier's inner iterations
+/// and CCD, limits always on. Why 6: rapier integrates once per solver iteration, so the
+/// open-loop error against RK4 falls with the iterations; on the paper's ideal arm over 2 s
+/// at dt = 1 ms (the larger of `tests/parity.rs`'s two torque profiles) it is 2.2e-2 rad at 1,
+/// 5.5e-3 at 4 (rapier's default), 3.6e-3 at 6 and 2.8e-3 at 8, so six keeps that test's
+/// bound of 5e-3 rad with margin at ~75% of the cost of eight (each iteration is a substep).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EngineConfig {

@@ -1,31 +1,26 @@
 //! The true plant: the arm the controller drives, which it knows nothing about.
 //!
-//! Two implementations of one small trait: [`RapierPlant`], the physics engine loaded from a URDF
-//! (the honest plant of every run), and [`AnalyticPlant`], RK4 integration of the same arm's
-//! rigid-body model (eq. 1 with the URDF's own parameters and friction), for parity tests and fast
-//! controller tests. Neither imports a controller. Both apply what they are given as joint torques
-//! held constant over one step (zero-order hold); saturation and disturbance are the loop's job.
-//! For any serial chain (issue 11) the same pair exists: [`ChainRapierPlant`] (the engine) and
-//! [`crate::dynamics::ChainPlant`] (RK4 of CRBA + RNEA forward dynamics), both behind the same
-//! trait for the chain's joint count `N` (`chain_plants.rs`).
+//! Every arm, the paper's included, is read once into its chain ([`crate::chain::Chain`]) and
+//! has the same pair of implementations of one small trait, for the chain's joint count `N`
+//! (`chain_plants.rs`, built by [`build_chain_plant`]): [`ChainRapierPlant`], the rapier3d
+//! multibody loaded from the URDF (the honest plant of every run, configured by
+//! [`engine::EngineConfig`]), and [`crate::dynamics::ChainPlant`], RK4 of the same chain's
+//! rigid-body model (CRBA + RNEA forward dynamics with the URDF's damping and regularised dry
+//! friction), for parity tests and fast controller tests. Neither imports a controller. Both
+//! apply what they are given as joint torques held constant over one step (zero-order hold);
+//! saturation and disturbance are the loop's job.
 //!
 //! The joint count is a const generic: a run is monomorphized for its arm's `N` (2 to 7, see
 //! `run::dispatch`), so every per-step quantity is a stack `SVector<f64, N>` and the two-link
 //! arm's types are exactly the nalgebra `Vector2`/`Matrix2` they always were.
 
-mod analytic;
 mod chain_plants;
 mod chain_rapier;
 pub mod engine;
 pub mod engine_study;
-mod rapier;
 
-pub use analytic::AnalyticPlant;
 pub use chain_rapier::ChainRapierPlant;
-pub use rapier::{RapierPlant, DEFAULT_SOLVER_ITERATIONS};
 
-use crate::error::{Error, Result};
-use crate::urdf::ArmDescription;
 use nalgebra::SVector;
 
 pub use chain_plants::build_chain_plant;
@@ -69,20 +64,6 @@ pub enum PlantKind {
 }
 
 impl PlantKind {
-    /// Builds the plant for an arm at step `dt` (s); `solver_iterations` applies to rapier.
-    pub fn build(self, arm: &ArmDescription, dt: f64, solver_iterations: usize) -> Result<Box<dyn Plant<2>>> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::param("dt", dt, "must be a positive number of seconds"));
-        }
-        if solver_iterations == 0 {
-            return Err(Error::param("solver_iterations", solver_iterations, "must be at least 1"));
-        }
-        Ok(match self {
-            PlantKind::Rapier => Box::new(RapierPlant::new(arm, dt)?.with_solver_iterations(solver_iterations)),
-            PlantKind::Analytic => Box::new(AnalyticPlant::new(arm, dt)),
-        })
-    }
-
     /// The name used in logs and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
