@@ -101,7 +101,6 @@ pub mod sim;
 pub mod stats;
 pub mod sweep;
 pub mod train;
-pub mod urdf;
 pub mod weights;
 
 pub use api::{Control, Experiment, RunResult, Target};

@@ -365,7 +365,7 @@ mod live {
         assert!(got.events.iter().any(|e| e == "run finished"), "{:?}", got.events);
         let server = Arc::try_unwrap(server).ok().expect("no other owner");
         assert!(server.stop(common::WAIT_CAP));
-        assert!(std::net::TcpListener::bind(("127.0.0.1", port)).is_ok(), "port {port} still bound after stop");
+        common::wait_until(&format!("port {port} to be free after stop"), || std::net::TcpListener::bind(("127.0.0.1", port)).is_ok());
     }
 
     #[test]

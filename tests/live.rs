@@ -118,6 +118,7 @@ fn live_server_serves_channels_and_tf_then_stops() {
     assert!(seen.sessions.len() >= 2 && seen.sessions.windows(2).any(|w| w[0] != w[1]), "no new session: {:?}", seen.sessions);
     let server = Arc::try_unwrap(server).ok().expect("no other owner");
     assert!(server.stop(WAIT_CAP), "the server's tasks did not end within {WAIT_CAP:?} (the cap) of stop");
-    // The port is free again.
-    assert!(std::net::TcpListener::bind(("127.0.0.1", port)).is_ok(), "port {port} still bound after stop");
+    // The port is free again (the runtime drops the listener just after its tasks end: wait
+    // for it, capped, rather than assume it is done at once).
+    wait_until(&format!("port {port} to be free after stop"), || std::net::TcpListener::bind(("127.0.0.1", port)).is_ok());
 }

@@ -1,7 +1,7 @@
 //! The true plant of any serial chain (issue 11, first step): the rapier3d multibody that
 //! rapier3d-urdf builds from the whole URDF, driven and read through the joints of a
-//! [`Chain`], in the chain's order. The same recipe as the two-link [`super::RapierPlant`]
-//! (PLANT.md), loaded by the same `engine::load`: no colliders, a fixed root, mass properties
+//! [`Chain`], in the chain's order; every arm's engine, the paper's included. The recipe of
+//! PLANT.md, loaded by `engine::load_with`: no colliders, a fixed root, mass properties
 //! merged before the first step; then the URDF's damping and dry friction written over rapier's
 //! defaults, and a joint effort applied as
 //! equal and opposite body torques (revolute) or forces (prismatic) along the joint's world
@@ -75,6 +75,9 @@ impl ChainRapierPlant {
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
         let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
         weld_locked(&mut robot, chain);
+        if let Some((element, what, x)) = super::engine::beyond_f32(&robot) {
+            return Err(engine_err(format!("{element}: {what} {x:e} is beyond the engine's f32 range (|x| <= {:e})", f32::MAX)));
+        }
         let engine = super::engine::load_with(&robot, std::path::Path::new("."), dt, config);
         let mut found = Vec::with_capacity(chain.dof());
         for j in &chain.joints {
@@ -241,6 +244,18 @@ impl ChainRapierPlant {
         let misses = self.misses;
         self.gate_limits();
         self.misses = misses;
+    }
+
+    /// The engine's per-DoF viscous damping, in chain order (N m s/rad or N s/m): what the
+    /// URDF's `<dynamics damping>` became in rapier (diagnostics, never for a controller).
+    pub fn engine_damping(&self) -> Vec<f64> {
+        self.multibody().map_or_else(Vec::new, |mb| self.joints.iter().map(|j| mb.damping()[j.dof] as f64).collect())
+    }
+
+    /// The engine's per-DoF dry friction, in chain order (N m or N): what the URDF's
+    /// `<dynamics friction>` became in rapier (diagnostics, never for a controller).
+    pub fn engine_friction(&self) -> Vec<f64> {
+        self.multibody().map_or_else(Vec::new, |mb| self.joints.iter().map(|j| mb.frictions()[j.dof] as f64).collect())
     }
 
     /// The engine's joint-space inertia at the current configuration (chain order).

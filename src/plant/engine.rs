@@ -1,11 +1,11 @@
-//! The rapier set-up both engine plants share (PLANT.md): a URDF into a rapier3d multibody with
+//! The rapier set-up of the engine plant (PLANT.md): a URDF into a rapier3d multibody with
 //! no colliders (the arm touches nothing, so no broad or narrow phase work), a fixed root,
 //! bodies that never sleep, gravity (0, 0, -g), `dt` and the solver iterations; each link's
 //! inertia rotated into its link frame first ([`inertias_in_link_frames`]); and the mass
 //! properties merged into the bodies, so that the engine's M is right before any step
 //! (rapier-urdf leaves them in `additional_mass_properties` until a step merges them).
-//! [`super::RapierPlant`] (the paper's two joints) and [`super::ChainRapierPlant`] (any chain)
-//! index the result by their joints. [`EngineConfig`] is the engine's configuration per arm
+//! [`super::ChainRapierPlant`] indexes the result by its chain's joints (every arm, the paper's
+//! included). [`EngineConfig`] is the engine's configuration per arm
 //! (issue 12): rapier's substeps and inner iterations, CCD, and how joint limits are handed to
 //! rapier; its default is the configuration every run used before it existed.
 
@@ -36,7 +36,12 @@ pub enum LimitMode {
 }
 
 /// The engine's configuration (issue 12). `Default` is the configuration armlab used before
-/// this type existed: 6 solver iterations, rapier's inner iterations and CCD, limits always on.
+/// this type existed, and the paper's preset's: 6 solver iterations, rapier's inner iterations
+/// and CCD, limits always on. Why 6: rapier integrates once per solver iteration, so the
+/// open-loop error against RK4 falls with the iterations; on the paper's ideal arm over 2 s
+/// at dt = 1 ms (the larger of `tests/parity.rs`'s two torque profiles) it is 2.2e-2 rad at 1,
+/// 5.5e-3 at 4 (rapier's default), 3.6e-3 at 6 and 2.8e-3 at 8, so six keeps that test's
+/// bound of 5e-3 rad with margin at ~75% of the cost of eight (each iteration is a substep).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EngineConfig {
@@ -138,6 +143,33 @@ pub fn inertias_in_link_frames(robot: &mut urdf_rs::Robot) {
         inertial.inertia = urdf_rs::Inertia { ixx: t[(0, 0)], ixy: t[(0, 1)], ixz: t[(0, 2)], iyy: t[(1, 1)], iyz: t[(1, 2)], izz: t[(2, 2)] };
         inertial.origin.rpy = urdf_rs::Vec3([0.0, 0.0, 0.0]);
     }
+}
+
+/// The first number the engine reads from `robot` that f32 cannot hold (rapier works in f32,
+/// the chain in f64): the element, what it is and its value. The engine reads the inertials,
+/// the joints' origins, axes and limits, and the damping and friction the plant writes; a
+/// finite f64 beyond `f32::MAX` would become an infinity inside rapier.
+pub fn beyond_f32(robot: &urdf_rs::Robot) -> Option<(String, &'static str, f64)> {
+    let over = |v: &[f64]| v.iter().copied().find(|x| (*x as f32).is_infinite());
+    for l in &robot.links {
+        let i = &l.inertial;
+        let t = &i.inertia;
+        let e = || format!("link '{}' <inertial>", l.name);
+        for (what, v) in [("origin", [i.origin.xyz.0, i.origin.rpy.0].concat()), ("mass", vec![i.mass.value]), ("inertia", vec![t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz])] {
+            if let Some(x) = over(&v) {
+                return Some((e(), what, x));
+            }
+        }
+    }
+    for j in &robot.joints {
+        let d = j.dynamics.as_ref().map_or([0.0, 0.0], |d| [d.damping, d.friction]);
+        for (what, v) in [("<origin>", [j.origin.xyz.0, j.origin.rpy.0].concat()), ("<axis>", j.axis.xyz.0.to_vec()), ("<limit>", vec![j.limit.lower, j.limit.upper]), ("<dynamics>", d.to_vec())] {
+            if let Some(x) = over(&v) {
+                return Some((format!("joint '{}'", j.name), what, x));
+            }
+        }
+    }
+    None
 }
 
 /// Loads `robot` into a new world stepping at `dt` (s) with `solver_iterations` (rapier
