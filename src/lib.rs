@@ -56,7 +56,7 @@
 //! 1. [`chain`]: URDF file -> the controlled chain, validated once ([`arm::Arm`] holds it).
 //! 2. [`preset`]: the scenario's named defaults (the paper's setup on its arm, or the URDF's own).
 //! 3. [`plant`]: the chain -> a [`plant::Plant`] (the rapier engine, or its analytic RK4 twin).
-//! 4. [`controller`]: measurements + [`reference`] + the nominal model -> torque (eq. 13).
+//! 4. [`controller`]: measurements + [`mod@reference`] + the nominal model -> torque (eq. 13).
 //! 5. [`sim`]: measure -> control -> saturate -> disturb -> step -> record, into a
 //!    [`sim::Tape`], watched by the MCAP [`log`]ger; [`metrics`]: pure functions of the tape.
 //!

@@ -4,7 +4,7 @@
 //! measures, finalize the log. A run that fails part way (divergence, a log write error) still
 //! returns its report, with the failure stated and the log finalized with every step up to it.
 //!
-//! The joint count is a const generic (`N`, see `plant`): [`with_dof!`] turns the arm's count,
+//! The joint count is a const generic (`N`, see `plant`): [`crate::with_dof!`] turns the arm's count,
 //! known once its URDF is read, into one of the monomorphized runs (2 to 7 joints).
 
 use crate::arm::Arm;
