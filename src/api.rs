@@ -13,7 +13,7 @@ use crate::preset::Preset;
 use crate::reference::RefPoint;
 use crate::run::{LogOptions, RunReport, Setup};
 use crate::scenario::{ControllerKind, Scenario};
-use nalgebra::{DMatrix, SVector};
+use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 
 /// The reference at one instant, per joint (rad or m, and their derivatives).
@@ -131,53 +131,53 @@ impl Experiment {
             Some(c) => Some(c.as_mut()),
             None => None,
         };
-        // Bound to a name so that the borrow of `custom` ends before it is dropped.
-        #[allow(clippy::let_and_return)]
-        let result = crate::with_dof!(arm.dof(), N => run_dof::<N>(&scenario, arm, user, &opts).map(|(r, tape)| RunResult::new(r, tape, names)));
-        result
+        let (report, tape) = run_arm(&scenario, arm, user, &opts)?;
+        Ok(RunResult::new(report, tape, names))
     }
 }
 
-fn run_dof<const N: usize>(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>, log: &LogOptions) -> Result<(RunReport, crate::sim::Tape<N>)> {
+fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>, log: &LogOptions) -> Result<(RunReport, crate::sim::Tape)> {
     let out = match custom {
         Some(user) => {
-            let setup = Setup::<N>::new(s, arm)?;
-            let mut c = Custom::<N> { user, out: ControlOutput::default() };
+            let setup = Setup::new(s, arm)?;
+            let mut c = Custom { user };
             setup.run(&mut c, log)?
         }
         None if s.controller.needs_weights() && s.weights.is_none() => {
-            let setup = Setup::<N>::new(s, arm)?;
+            let setup = Setup::new(s, arm)?;
+            let n = setup.dof();
             let file = crate::train::train_setup(&setup, &s.training, &mut |_, _| {})?;
-            let net = file.network::<N>("the network trained for this run")?;
-            let mut c = setup.controller(Some(&net), &file.initial_network::<N>())?;
+            let net = file.network("the network trained for this run", n)?;
+            let mut c = setup.controller(Some(&net), &file.initial_network(n)?)?;
             let mut out = setup.run(c.as_mut(), log)?;
             out.report.weights_sha256 = Some(file.hash());
             out
         }
-        None => crate::run::run_n::<N>(s, log)?,
+        None => crate::run::run_full(s, log)?,
     };
     Ok((out.report, out.tape))
 }
 
 /// The user's controller behind the crate's controller trait.
-struct Custom<'a, const N: usize> {
+struct Custom<'a> {
     user: &'a mut dyn Control,
-    out: ControlOutput<N>,
 }
 
-impl<const N: usize> Controller<N> for Custom<'_, N> {
+impl Controller for Custom<'_> {
     fn name(&self) -> &str {
         self.user.name()
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
         let target = Target { q: r.q.as_slice(), qd: r.qd.as_slice(), qdd: r.qdd.as_slice() };
-        let mut tau = SVector::<f64, N>::zeros();
-        self.user.control(m.t, m.q.as_slice(), m.qd.as_slice(), &target, tau.as_mut_slice());
-        let (e, de) = (m.q - r.q, m.qd - r.qd);
+        out.tau.fill(0.0);
+        self.user.control(m.t, m.q.as_slice(), m.qd.as_slice(), &target, out.tau.as_mut_slice());
         // The user's law is one term: all of it is "nominal", none of it switching.
-        self.out = ControlOutput { tau, e, de, tau_nominal: tau, ..ControlOutput::default() };
-        self.out
+        for i in 0..m.q.len() {
+            out.e[i] = m.q[i] - r.q[i];
+            out.de[i] = m.qd[i] - r.qd[i];
+            out.tau_nominal[i] = out.tau[i];
+        }
     }
 
     fn reset(&mut self) {
@@ -207,17 +207,20 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    fn new<const N: usize>(report: RunReport, tape: crate::sim::Tape<N>, joint_names: Vec<String>) -> Self {
-        let rows = tape.records.len();
-        let take = |f: &dyn Fn(&crate::sim::StepRecord<N>) -> SVector<f64, N>| DMatrix::from_fn(rows, N, |i, j| f(&tape.records[i])[j]);
+    fn new(report: RunReport, tape: crate::sim::Tape, joint_names: Vec<String>) -> Self {
+        let (rows, n) = (tape.len(), tape.dof());
+        let take = |name: &str| {
+            let cols: Vec<Vec<f64>> = (0..n).map(|j| tape.series(name, j).unwrap_or_default()).collect();
+            DMatrix::from_fn(rows, n, |i, j| cols[j][i])
+        };
         RunResult {
-            t: tape.records.iter().map(|r| r.t).collect(),
-            q: take(&|r| r.truth.q),
-            qd: take(&|r| r.truth.qd),
-            q_ref: take(&|r| r.reference.q),
-            qd_ref: take(&|r| r.reference.qd),
-            tau: take(&|r| r.tau),
-            e: take(&|r| r.out.e),
+            t: tape.times(),
+            q: take("q"),
+            qd: take("qd"),
+            q_ref: take("q_ref"),
+            qd_ref: take("qd_ref"),
+            tau: take("tau"),
+            e: take("e"),
             report,
             joint_names,
         }

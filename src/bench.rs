@@ -16,7 +16,7 @@ use crate::error::Result;
 use crate::run::{LogOptions, Setup};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sweep::{run_sweep, Shard, SweepSpec};
-use nalgebra::SVector;
+use nalgebra::DVector;
 use std::path::Path;
 use std::time::Instant;
 
@@ -73,7 +73,7 @@ pub fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-/// The per-step figures of one arm (`N` joints) under `s`: the plant step alone, the closed loop
+/// The per-step figures of one arm under `s`: the plant step alone, the closed loop
 /// (ANNSMC with a random network) without and with the MCAP log, and the whole run with the
 /// log; `repeats` times each, interleaved, medians; per step of the steps each run took (a run
 /// that stops early is not divided by the steps it did not take).
@@ -83,15 +83,16 @@ pub fn peak_rss_mb() -> Option<f64> {
 /// the states it moves through in the closed loop (it is deterministic), so the ratio of the two
 /// is the cost of everything that is not the plant. (A made-up open-loop command would drive
 /// the arm elsewhere, e.g. onto its limits, where the engine's step costs something else.)
-pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
+pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
     let ann = setup.with_controller(ControllerKind::Annsmc);
-    let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
+    let n = setup.dof();
+    let net = Network::random(n, 1, 0.5, 0.5, s.training.hidden_for(n))?;
     let log_path = scratch.join("armlab-bench.mcap");
     let (mut plant_us, mut loop_us, mut logged_us, mut run_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     // The closed loop's own torques, once (a run that keeps its tape).
     let mut c = ann.controller(Some(&net), &net)?;
     let taped = ann.run(c.as_mut(), &LogOptions::default())?;
-    let torques: Vec<SVector<f64, N>> = taped.tape.records.iter().map(|r| r.tau + r.disturbance).collect();
+    let torques: Vec<DVector<f64>> = taped.tape.records().map(|r| &r.tau + &r.disturbance).collect();
     for _ in 0..repeats.max(1) {
         let mut plant = setup.plant()?;
         plant.set_state(&setup.initial);
@@ -129,8 +130,7 @@ pub fn arm_figures<const N: usize>(s: &Scenario, setup: &Setup<N>, repeats: usiz
 pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchReport> {
     let arm = crate::run::load_arm(s)?;
     let paper_family = arm.is_paper_family();
-    let n = arm.dof();
-    let [plant, bare, logged, run20] = crate::with_dof!(n, N => arm_figures::<N>(s, &Setup::<N>::new(s, arm)?, repeats, scratch))?;
+    let [plant, bare, logged, run20] = arm_figures(s, &Setup::new(s, arm)?, repeats, scratch)?;
     let ratio = logged.median / plant.median;
     let mut targets = vec![
         Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },

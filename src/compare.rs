@@ -222,11 +222,10 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
         std::fs::create_dir_all(&opts.out_dir).map_err(|e| Error::io(&opts.out_dir, "creating output directory", e))?;
     }
     let arm = crate::run::load_arm(s)?;
-    let n = arm.dof();
-    crate::with_dof!(n, N => compare_setup(&Setup::<N>::new(s, arm)?, s, opts, progress, start))
+    compare_setup(&Setup::new(s, arm)?, s, opts, progress, start)
 }
 
-fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareOptions, progress: Progress, start: Instant) -> Result<CompareReport> {
+fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: Progress, start: Instant) -> Result<CompareReport> {
     let jobs: Vec<(ControllerKind, u64)> =
         ControllerKind::ALL.iter().flat_map(|&c| opts.seeds.iter().map(move |&k| (c, k))).collect();
     for &(c, seed) in &jobs {
@@ -237,7 +236,7 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
     let done = std::sync::atomic::AtomicUsize::new(0);
     let first_seed = opts.seeds[0];
     let kin = setup.arm.kinematics();
-    let one = |c: ControllerKind, seed: u64, net: Option<&Network<N>>, initial: &Network<N>| -> Result<(RunReport, Option<crate::plot::Trace>)> {
+    let one = |c: ControllerKind, seed: u64, net: Option<&Network>, initial: &Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
         let sc = setup.with_controller(c).with_seed(seed);
         let mut ctl = sc.controller(net, initial)?;
         // Only the figures' seed of the paper's controllers needs its steps kept.
@@ -260,13 +259,14 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
 
     // The controllers without a network run while it trains.
     let (plain, neural): (Vec<usize>, Vec<usize>) = (0..jobs.len()).partition(|&i| !jobs[i].0.needs_weights());
-    let untrained = setup.untrained_network();
+    let untrained = setup.untrained_network()?;
+    let n = setup.dof();
     let t_train = Instant::now();
     let (weights, plain_runs) = rayon::join(
         || -> Result<(WeightsRef, f64)> {
             let w = match &s.weights {
                 Some(path) => {
-                    let (file, _) = WeightsFile::load::<N>(path)?;
+                    let (file, _) = WeightsFile::load(path, n)?;
                     file.check_disjoint(&opts.seeds, &path.display().to_string())?;
                     WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file }
                 }
@@ -295,8 +295,8 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
         return Err(Error::InterruptedEarly { what });
     }
     let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
-    let net = weights.file.network::<N>(&weights.path)?;
-    let initial = weights.file.initial_network::<N>();
+    let net = weights.file.network(&weights.path, n)?;
+    let initial = weights.file.initial_network(n)?;
     let neural_runs: Vec<_> = neural.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, Some(&net), &initial)).collect();
 
     let mut slots: Vec<Option<RunResult>> = (0..jobs.len()).map(|_| None).collect();
@@ -328,7 +328,7 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
 
     let summary: Vec<ControllerSummary> = ControllerKind::ALL
         .iter()
-        .map(|c| summarise(c.as_str(), N, runs.iter().filter(|r| r.controller == c.as_str())))
+        .map(|c| summarise(c.as_str(), n, runs.iter().filter(|r| r.controller == c.as_str())))
         .collect();
     let find = |c: ControllerKind| summary.iter().find(|x| x.controller == c.as_str());
     let (nn, ann) = match (find(ControllerKind::Nnsmc), find(ControllerKind::Annsmc)) {
@@ -336,13 +336,13 @@ fn compare_setup<const N: usize>(setup: &Setup<N>, s: &Scenario, opts: &CompareO
         _ => return Err(Error::param("controllers", "?", "comparison lost a controller")),
     };
     // Defined only when both settled in every completed run on that joint.
-    let improvement: Vec<Option<f64>> = (0..N).map(|j| {
+    let improvement: Vec<Option<f64>> = (0..n).map(|j| {
         (ann.never_settled[j] == 0 && nn.never_settled[j] == 0)
             .then(|| metrics::improvement(ann.settle_s.mean[j], nn.settle_s.mean[j]))
             .flatten()
     }).collect();
-    let ise_reduction: Vec<f64> = (0..N).map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]).collect();
-    let claims = claims(&runs, &opts.seeds, N);
+    let ise_reduction: Vec<f64> = (0..n).map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]).collect();
+    let claims = claims(&runs, &opts.seeds, n);
     Ok(CompareReport {
         armlab_version: env!("CARGO_PKG_VERSION").into(),
         urdf_sha256: setup.arm.hash(),

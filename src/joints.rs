@@ -4,7 +4,7 @@
 //! A run resolves each to exactly the arm's count (`for_joints`) and records that in its report.
 
 use crate::error::{Error, Result};
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// One value for all joints (`5.0`) or one per joint (`[5.0, 4.0, ...]`). A list of one value
 /// means the same as the number (every joint), and is written back as it was written.
@@ -53,10 +53,10 @@ impl PerJoint {
         }
     }
 
-    /// The values as a vector of `N` joints (see [`PerJoint::for_joints`]).
-    pub fn vector<const N: usize>(&self, field: &str) -> Result<SVector<f64, N>> {
-        let v = self.for_joints(N, field)?;
-        Ok(SVector::from_column_slice(&v.0))
+    /// The values as a vector of `n` joints (see [`PerJoint::for_joints`]).
+    pub fn vector(&self, n: usize, field: &str) -> Result<DVector<f64>> {
+        let v = self.for_joints(n, field)?;
+        Ok(DVector::from_column_slice(&v.0))
     }
 
     /// Checks every value with `ok`; the error names `field[i]` and says `reason`.
@@ -105,7 +105,7 @@ mod tests {
     #[test]
     fn one_value_broadcasts_and_a_wrong_count_is_named() {
         assert_eq!(PerJoint::all(5.0).for_joints(3, "gains.beta").unwrap().values(), &[5.0, 5.0, 5.0]);
-        assert_eq!(PerJoint::each([1.0, 2.0]).vector::<2>("x").unwrap(), nalgebra::Vector2::new(1.0, 2.0));
+        assert_eq!(PerJoint::each([1.0, 2.0]).vector(2, "x").unwrap().as_slice(), &[1.0, 2.0]);
         let e = PerJoint::each([1.0, 2.0]).for_joints(7, "gains.beta").unwrap_err().to_string();
         assert!(e.contains("gains.beta") && e.contains("2 values") && e.contains("7 joints"), "{e}");
     }

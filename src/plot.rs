@@ -82,10 +82,10 @@ impl Trace {
     }
 
     /// From a recorded tape; `kin` gives the tip's position.
-    pub fn from_tape<const N: usize>(controller: &str, tape: &Tape<N>, kin: &Kinematics) -> Self {
-        let stride = tape.records.len().div_ceil(MAX_POINTS).max(1);
-        let mut tr = Trace::new(controller, N);
-        for r in tape.records.iter().step_by(stride) {
+    pub fn from_tape(controller: &str, tape: &Tape, kin: &Kinematics) -> Self {
+        let stride = tape.len().div_ceil(MAX_POINTS).max(1);
+        let mut tr = Trace::new(controller, tape.dof());
+        for r in tape.records().step_by(stride) {
             let e = r.error();
             let tip = (kin.tip(r.truth.q.as_slice()) - kin.tip(r.reference.q.as_slice())).norm();
             tr.push(r.t, tip, |j| [r.truth.q[j], r.reference.q[j], e[j], r.tau[j], r.out.zeta_hat[j], r.zeta_measured[j]]);

@@ -8,24 +8,25 @@
 //!   [`Sines::defaults_for`]).
 //!
 //! A scenario holds the written form ([`Reference`], per-joint values as [`PerJoint`]); a run
-//! resolves it to the arm's joint count `N` ([`Trajectory`]).
+//! resolves it for the arm's joints ([`Trajectory`]).
 
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
-use nalgebra::{SVector, Vector2};
+use nalgebra::DVector;
 use std::f64::consts::PI;
 
 /// Desired position (rad), velocity (rad/s) and acceleration (rad/s^2) at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RefPoint<const N: usize> {
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
-    pub qdd: SVector<f64, N>,
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RefPoint {
+    pub q: DVector<f64>,
+    pub qd: DVector<f64>,
+    pub qdd: DVector<f64>,
 }
 
-impl<const N: usize> Default for RefPoint<N> {
-    fn default() -> Self {
-        RefPoint { q: SVector::zeros(), qd: SVector::zeros(), qdd: SVector::zeros() }
+impl RefPoint {
+    /// All zero, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        RefPoint { q: DVector::zeros(n), qd: DVector::zeros(n), qdd: DVector::zeros(n) }
     }
 }
 
@@ -48,15 +49,20 @@ impl Default for PaperReference {
 }
 
 impl PaperReference {
-    /// The reference at time `t` (s).
-    pub fn at(&self, t: f64) -> RefPoint<2> {
+    /// The reference at time `t` (s), written into `r` (two joints).
+    pub fn at_into(&self, t: f64, r: &mut RefPoint) {
         let (a, w) = (self.amplitude, self.omega);
         let (s, c) = (w * t).sin_cos();
-        RefPoint {
-            q: Vector2::new(self.offset1 - a * c, a * s),
-            qd: Vector2::new(a * w * s, a * w * c),
-            qdd: Vector2::new(a * w * w * c, -a * w * w * s),
-        }
+        (r.q[0], r.q[1]) = (self.offset1 - a * c, a * s);
+        (r.qd[0], r.qd[1]) = (a * w * s, a * w * c);
+        (r.qdd[0], r.qdd[1]) = (a * w * w * c, -a * w * w * s);
+    }
+
+    /// The reference at time `t` (s).
+    pub fn at(&self, t: f64) -> RefPoint {
+        let mut r = RefPoint::zeros(2);
+        self.at_into(t, &mut r);
+        r
     }
 }
 
@@ -231,78 +237,89 @@ impl Reference {
         }
     }
 
-    /// The trajectory for an arm of `N` joints (the sines' defaults already filled).
-    pub fn trajectory<const N: usize>(&self) -> Result<Trajectory<N>> {
+    /// The trajectory for an arm of `n` joints (the sines' defaults already filled).
+    pub fn trajectory(&self, n: usize) -> Result<Trajectory> {
         match self {
-            Reference::Paper(p) if N == 2 => Ok(Trajectory::Paper(*p)),
+            Reference::Paper(p) if n == 2 => Ok(Trajectory::Paper(*p)),
             Reference::Paper(_) => Err(Error::param(
                 "reference",
                 "the paper's form (offset1, amplitude, omega)",
-                format!("is the two-link arm's; an arm of {N} joints takes per-joint sines (center, amplitude, omega, phase)"),
+                format!("is the two-link arm's; an arm of {n} joints takes per-joint sines (center, amplitude, omega, phase)"),
             )),
             Reference::Sines(s) => {
-                let need = |v: &Option<PerJoint>, f: &str| -> Result<SVector<f64, N>> {
-                    v.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved for the arm"))?.vector::<N>(f)
+                let need = |v: &Option<PerJoint>, f: &str| -> Result<DVector<f64>> {
+                    v.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved for the arm"))?.vector(n, f)
                 };
                 Ok(Trajectory::Sines {
                     c: need(&s.center, "reference.center")?,
                     a: need(&s.amplitude, "reference.amplitude")?,
-                    w: s.omega.as_ref().unwrap_or(&PerJoint::all(DEFAULT_OMEGA)).vector::<N>("reference.omega")?,
-                    phi: s.phase.as_ref().unwrap_or(&PerJoint::all(0.0)).vector::<N>("reference.phase")?,
+                    w: s.omega.as_ref().unwrap_or(&PerJoint::all(DEFAULT_OMEGA)).vector(n, "reference.omega")?,
+                    phi: s.phase.as_ref().unwrap_or(&PerJoint::all(0.0)).vector(n, "reference.phase")?,
                 })
             }
         }
     }
 }
 
-/// A reference resolved for an arm of `N` joints.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Trajectory<const N: usize> {
-    /// The paper's task (`N` = 2).
+/// A reference resolved for an arm's joints.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Trajectory {
+    /// The paper's task (two joints).
     Paper(PaperReference),
     /// Per-joint sines.
-    Sines { c: SVector<f64, N>, a: SVector<f64, N>, w: SVector<f64, N>, phi: SVector<f64, N> },
+    Sines { c: DVector<f64>, a: DVector<f64>, w: DVector<f64>, phi: DVector<f64> },
 }
 
-impl<const N: usize> Trajectory<N> {
-    /// The centre each joint's reference swings about (rad or m): the paper's (pi/2, 0), or
-    /// the sines' `c`.
-    pub fn center(&self) -> SVector<f64, N> {
+impl Trajectory {
+    /// Its joint count.
+    pub fn dof(&self) -> usize {
         match self {
-            Trajectory::Paper(p) => SVector::from_fn(|i, _| if i == 0 { p.offset1 } else { 0.0 }),
-            Trajectory::Sines { c, .. } => *c,
+            Trajectory::Paper(_) => 2,
+            Trajectory::Sines { c, .. } => c.len(),
         }
     }
 
-    /// The reference at time `t` (s).
-    pub fn at(&self, t: f64) -> RefPoint<N> {
+    /// The centre each joint's reference swings about (rad or m): the paper's (pi/2, 0), or
+    /// the sines' `c`.
+    pub fn center(&self) -> DVector<f64> {
         match self {
-            Trajectory::Paper(p) => {
-                let r = p.at(t);
-                let copy = |v: &Vector2<f64>| SVector::<f64, N>::from_fn(|i, _| v[i]);
-                RefPoint { q: copy(&r.q), qd: copy(&r.qd), qdd: copy(&r.qdd) }
-            }
+            Trajectory::Paper(p) => DVector::from_column_slice(&[p.offset1, 0.0]),
+            Trajectory::Sines { c, .. } => c.clone(),
+        }
+    }
+
+    /// The reference at time `t` (s), written into `r` (of [`Trajectory::dof`] joints).
+    pub fn at_into(&self, t: f64, r: &mut RefPoint) {
+        match self {
+            Trajectory::Paper(p) => p.at_into(t, r),
             Trajectory::Sines { c, a, w, phi } => {
-                let mut r = RefPoint::default();
-                for i in 0..N {
+                for i in 0..c.len() {
                     let (s, co) = (w[i] * t + phi[i]).sin_cos();
                     r.q[i] = c[i] + a[i] * s;
                     r.qd[i] = a[i] * w[i] * co;
                     r.qdd[i] = -a[i] * w[i] * w[i] * s;
                 }
-                r
             }
         }
+    }
+
+    /// The reference at time `t` (s).
+    pub fn at(&self, t: f64) -> RefPoint {
+        let mut r = RefPoint::zeros(self.dof());
+        self.at_into(t, &mut r);
+        r
     }
 
     /// The first time in `[0, duration]` (on the grid of `dt`) at which joint `i` leaves its
     /// limits `[lo, hi]` is an error naming the joint and the time. `names` are the joints'.
     pub fn check_limits(&self, limits: &[Option<(f64, f64)>], names: &[&str], duration: f64, dt: f64) -> Result<()> {
         let steps = (duration / dt).round() as usize;
+        let mut r = RefPoint::zeros(self.dof());
         for k in 0..=steps {
             let t = k as f64 * dt;
-            let q = self.at(t).q;
-            for i in 0..N {
+            self.at_into(t, &mut r);
+            let q = &r.q;
+            for i in 0..q.len() {
                 if let Some(Some((lo, hi))) = limits.get(i)
                     && !(q[i] >= *lo && q[i] <= *hi)
                 {
@@ -324,12 +341,12 @@ mod tests {
 
     #[test]
     fn the_papers_sines_equal_its_closed_form() {
-        let paper = Trajectory::<2>::Paper(PaperReference::default());
-        let sines = Reference::Sines(Sines::paper()).trajectory::<2>().unwrap();
+        let paper = Trajectory::Paper(PaperReference::default());
+        let sines = Reference::Sines(Sines::paper()).trajectory(2).unwrap();
         for k in 0..200 {
             let t = k as f64 * 0.1;
             let (a, b) = (paper.at(t), sines.at(t));
-            assert!((a.q - b.q).abs().max() < 1e-12 && (a.qd - b.qd).abs().max() < 1e-12 && (a.qdd - b.qdd).abs().max() < 1e-12, "t = {t}");
+            assert!((&a.q - &b.q).amax() < 1e-12 && (&a.qd - &b.qd).amax() < 1e-12 && (&a.qdd - &b.qdd).amax() < 1e-12, "t = {t}");
         }
     }
 
@@ -364,12 +381,8 @@ mod tests {
 
     #[test]
     fn a_reference_that_leaves_a_limit_names_the_joint_and_the_time() {
-        let tr = Trajectory::<2>::Sines {
-            c: Vector2::new(0.0, 0.0),
-            a: Vector2::new(0.1, 1.0),
-            w: Vector2::new(1.0, 1.0),
-            phi: Vector2::zeros(),
-        };
+        let v = |a: f64, b: f64| DVector::from_column_slice(&[a, b]);
+        let tr = Trajectory::Sines { c: v(0.0, 0.0), a: v(0.1, 1.0), w: v(1.0, 1.0), phi: v(0.0, 0.0) };
         // Joint b: sin t > 0.5 first at t = pi/6 = 0.5236 s.
         let e = tr.check_limits(&[Some((-1.0, 1.0)), Some((-0.5, 0.5))], &["a", "b"], 2.0, 0.001).unwrap_err().to_string();
         assert!(e.contains("'b'") && e.contains("t = 0.524"), "{e}");

@@ -1,11 +1,11 @@
 //! One run from a [`Scenario`]: load the arm ([`Arm`]), resolve the scenario for its joint count
-//! ([`Setup`]: the nominal model, gains, reference and initial state, typed for `N` joints),
+//! ([`Setup`]: the nominal model, gains, reference and initial state, sized for its joints),
 //! build the plant and the controller, run the loop with the logger watching, compute the
 //! measures, finalize the log. A run that fails part way (divergence, a log write error) still
 //! returns its report, with the failure stated and the log finalized with every step up to it.
 //!
-//! The joint count is a const generic (`N`, see `plant`): [`crate::with_dof!`] turns the arm's count,
-//! known once its URDF is read, into one of the monomorphized runs (2 to 7 joints).
+//! The joint count is a run-time value, known once the URDF is read: one joint or many, the
+//! same code (every per-joint vector is sized once per run).
 
 use crate::arm::Arm;
 use crate::chain::Chain;
@@ -22,26 +22,9 @@ use crate::preset::Preset;
 use crate::scenario::{ControllerKind, NominalSpec, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
 use crate::weights::{untrained_network, WeightsFile};
-use nalgebra::SVector;
+use nalgebra::DVector;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// Runs `$body` with the const `$N` equal to the joint count `$n` (2 to 7); any other count is
-/// an error naming it.
-#[macro_export]
-macro_rules! with_dof {
-    ($n:expr, $N:ident => $body:expr) => {
-        match $n {
-            2 => { const $N: usize = 2; $body }
-            3 => { const $N: usize = 3; $body }
-            4 => { const $N: usize = 4; $body }
-            5 => { const $N: usize = 5; $body }
-            6 => { const $N: usize = 6; $body }
-            7 => { const $N: usize = 7; $body }
-            n => Err($crate::error::Error::param("joints", n, "armlab runs arms of 2 to 7 actuated joints")),
-        }
-    };
-}
 
 /// Where a run writes its log, and whether it keeps its tape.
 #[derive(Clone)]
@@ -137,43 +120,37 @@ impl RunReport {
 
 /// A run's report and its tape.
 #[derive(Debug)]
-pub struct RunOutput<const N: usize> {
+pub struct RunOutput {
     pub report: RunReport,
-    pub tape: Tape<N>,
+    pub tape: Tape,
 }
 
-/// A scenario resolved for an arm of `N` joints: everything a run needs, typed. `scenario` is
+/// A scenario resolved for an arm: everything a run needs, typed and sized for its joints. `scenario` is
 /// the resolved form (every per-joint value explicit, the arm's defaults filled in), which the
 /// report records so that a rerun does not depend on the defaults of a later armlab.
 #[derive(Debug, Clone)]
-pub struct Setup<const N: usize> {
+pub struct Setup {
     pub scenario: Scenario,
     /// Why the scenario's preset is the one it is (see [`crate::preset::choose`]).
     pub preset_why: String,
     pub arm: Arm,
-    pub nominal: Nominal<N>,
-    pub gains: Sliding<N>,
-    pub trajectory: Trajectory<N>,
-    pub initial: JointState<N>,
-    pub effort: SVector<f64, N>,
-    pub limits: [Option<(f64, f64)>; N],
+    pub nominal: Nominal,
+    pub gains: Sliding,
+    pub trajectory: Trajectory,
+    pub initial: JointState,
+    pub effort: DVector<f64>,
+    pub limits: Vec<Option<(f64, f64)>>,
     /// Disturbance amplitude per joint (N m or N).
-    pub disturbance: SVector<f64, N>,
+    pub disturbance: DVector<f64>,
 }
 
-fn array<const N: usize, T: Copy + Default>(v: &[T]) -> [T; N] {
-    std::array::from_fn(|i| v.get(i).copied().unwrap_or_default())
-}
-
-impl<const N: usize> Setup<N> {
-    /// Resolves `s` for `arm` (which must have `N` joints). Errors name the field: a per-joint
-    /// value of the wrong count, the paper's model or reference on another arm, a nominal URDF
-    /// whose chain differs, a reference or an initial position outside the limits.
+impl Setup {
+    /// Resolves `s` for `arm`. Errors name the field: a per-joint value of the wrong count, the
+    /// paper's model or reference on another arm, a nominal URDF whose chain differs, a
+    /// reference or an initial position outside the limits.
     pub fn new(s: &Scenario, arm: Arm) -> Result<Self> {
         s.validate()?;
-        if arm.dof() != N {
-            return Err(Error::param("joints", arm.dof(), format!("the run was built for {N} joints")));
-        }
+        let n = arm.dof();
         let mut r = s.clone();
         let names = arm.joint_names();
         let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
@@ -194,13 +171,13 @@ impl<const N: usize> Setup<N> {
                         format!("the paper's closed form is valid only for its planar two-link family, and {} is not one: {why} (use --nominal urdf or a URDF path)", arm.source),
                     ));
                 }
-                Nominal::paper(*p)?
+                Nominal::paper(*p, n)?
             }
-            NominalSpec::Urdf => Nominal::chain(Model::from_chain(&arm.chain.without_friction()))?,
+            NominalSpec::Urdf => Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?,
             NominalSpec::Path(p) => {
                 let nominal_chain = Chain::from_file(p, s.tip.as_deref(), &s.locks)?;
                 arm.chain.check_nominal(&nominal_chain)?;
-                Nominal::chain(Model::from_chain(&nominal_chain.without_friction()))?
+                Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?
             }
             NominalSpec::Auto => unreachable_auto()?,
         };
@@ -220,12 +197,12 @@ impl<const N: usize> Setup<N> {
             Some(Reference::Sines(sines)) => Reference::Sines(sines.or(&Sines::default()).defaults_for(&arm.joint_ranges())),
             Some(other) => other.clone(),
         };
-        let trajectory = reference.trajectory::<N>()?;
+        let trajectory = reference.trajectory(n)?;
         let limits = arm.limits();
         trajectory.check_limits(&limits, &name_refs, s.duration, s.dt)?;
         if let Reference::Sines(sn) = &reference {
             // Record every per-joint value explicitly.
-            let full = |v: &PerJoint, f: &str| v.for_joints(N, f);
+            let full = |v: &PerJoint, f: &str| v.for_joints(n, f);
             let get = |v: &Option<PerJoint>, d: f64| v.clone().unwrap_or(PerJoint::all(d));
             r.reference = Some(Reference::Sines(Sines {
                 center: Some(full(&get(&sn.center, 0.0), "reference.center")?),
@@ -241,11 +218,11 @@ impl<const N: usize> Setup<N> {
         // The initial state: the paper starts at rest at 0; any other arm at rest at the
         // reference's centres.
         let q0 = match &s.initial.q {
-            Some(q) => q.vector::<N>("initial.q")?,
-            None if paper => SVector::zeros(),
-            None => center,
+            Some(q) => q.vector(n, "initial.q")?,
+            None if paper => DVector::zeros(n),
+            None => center.clone(),
         };
-        let qd0 = s.initial.qd.vector::<N>("initial.qd")?;
+        let qd0 = s.initial.qd.vector(n, "initial.qd")?;
         for (i, lim) in limits.iter().enumerate() {
             if let Some((lo, hi)) = lim
                 && !(q0[i] >= *lo && q0[i] <= *hi)
@@ -257,17 +234,17 @@ impl<const N: usize> Setup<N> {
         r.initial.qd = PerJoint::each(qd0.as_slice().to_vec());
 
         // Per-joint gains, explicit; the PID's placed on the nominal inertia at the centre.
-        let gains = s.gains.resolve::<N>()?;
-        r.gains.beta = s.gains.beta.for_joints(N, "gains.beta")?;
-        r.gains.k = s.gains.k.for_joints(N, "gains.k")?;
-        r.ctc.omega = s.ctc.omega.for_joints(N, "ctc.omega")?;
-        r.stsmc.l = s.stsmc.l.for_joints(N, "stsmc.l")?;
+        let gains = s.gains.resolve(n)?;
+        r.gains.beta = s.gains.beta.for_joints(n, "gains.beta")?;
+        r.gains.k = s.gains.k.for_joints(n, "gains.k")?;
+        r.ctc.omega = s.ctc.omega.for_joints(n, "ctc.omega")?;
+        r.stsmc.l = s.stsmc.l.for_joints(n, "stsmc.l")?;
         let mut nominal_for_pid = nominal.clone();
         let pid = s.pid.resolve(&mut nominal_for_pid, &center);
         r.pid = crate::controller::PidGains {
-            kp: pid.kp.map(|v| v.for_joints(N, "pid.kp")).transpose()?,
-            ki: pid.ki.map(|v| v.for_joints(N, "pid.ki")).transpose()?,
-            kd: pid.kd.map(|v| v.for_joints(N, "pid.kd")).transpose()?,
+            kp: pid.kp.map(|v| v.for_joints(n, "pid.kp")).transpose()?,
+            ki: pid.ki.map(|v| v.for_joints(n, "pid.ki")).transpose()?,
+            kd: pid.kd.map(|v| v.for_joints(n, "pid.kd")).transpose()?,
         };
         // The disturbance: the paper's 1 N m on its family, M_ii(c) x 1 rad/s^2 otherwise.
         r.disturbance = Some(match &s.disturbance {
@@ -277,17 +254,17 @@ impl<const N: usize> Setup<N> {
                 let model = Model::from_chain(&arm.chain);
                 let mut data = crate::dynamics::Data::new(&model);
                 let m = crate::dynamics::crba(&model, &mut data, center.as_slice());
-                PerJoint::each((0..N).map(|i| m[(i, i)] * DEFAULT_DISTURBANCE_ACCEL).collect::<Vec<_>>())
+                PerJoint::each((0..n).map(|i| m[(i, i)] * DEFAULT_DISTURBANCE_ACCEL).collect::<Vec<_>>())
             }
         });
-        let disturbance = r.disturbance.as_ref().map_or(Ok(SVector::zeros()), |d| d.vector::<N>("disturbance"))?;
+        let disturbance = r.disturbance.as_ref().map_or(Ok(DVector::zeros(n)), |d| d.vector(n, "disturbance"))?;
         r.engine = Some(s.engine.clone().unwrap_or_else(|| choice.preset.engine()));
-        let effort = SVector::from_column_slice(&arm.effort());
+        let effort = DVector::from_column_slice(&arm.effort());
         Ok(Setup {
             preset_why: choice.why,
             disturbance,
             scenario: r,
-            limits: array(&limits),
+            limits,
             arm,
             nominal,
             gains,
@@ -299,10 +276,10 @@ impl<const N: usize> Setup<N> {
 
     /// The plant the scenario names, for every arm the same: the chain's engine or its
     /// analytic twin, with the resolved engine configuration.
-    pub fn plant(&self) -> Result<Box<dyn Plant<N>>> {
+    pub fn plant(&self) -> Result<Box<dyn Plant>> {
         let s = &self.scenario;
         let engine = s.engine.clone().unwrap_or_else(|| s.preset.engine());
-        crate::plant::build_chain_plant::<N>(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
+        crate::plant::build_chain_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
     }
 
     /// The preset this run uses, why, and every value it set (for the run's header).
@@ -311,17 +288,17 @@ impl<const N: usize> Setup<N> {
     }
 
     /// The loop's settings.
-    pub fn loop_config(&self, record_tape: bool) -> LoopConfig<N> {
+    pub fn loop_config(&self, record_tape: bool) -> LoopConfig {
         let s = &self.scenario;
         LoopConfig {
             steps: s.steps(),
             seed: s.seed,
-            disturbance: self.disturbance,
+            disturbance: self.disturbance.clone(),
             noise: s.measurement_noise,
-            initial: self.initial,
-            reference: self.trajectory,
-            effort: self.effort,
-            limits: self.limits,
+            initial: self.initial.clone(),
+            reference: self.trajectory.clone(),
+            effort: self.effort.clone(),
+            limits: self.limits.clone(),
             max_velocity: s.max_velocity,
             nominal: self.nominal.clone(),
             settle_band: s.settle_band,
@@ -330,21 +307,31 @@ impl<const N: usize> Setup<N> {
     }
 
     /// The network before any training episode (what `annsmc-untrained` starts from).
-    pub fn untrained_network(&self) -> Network<N> {
-        untrained_network::<N>(&self.scenario.training)
+    pub fn untrained_network(&self) -> Result<Network> {
+        untrained_network(self.dof(), &self.scenario.training)
+    }
+
+    /// The arm's joint count.
+    pub fn dof(&self) -> usize {
+        self.effort.len()
     }
 
     /// Builds the controller the scenario names; the neural ones need `weights`.
     /// `annsmc-untrained` starts from `initial` (a loaded weights file's initial network, from
     /// its provenance, or [`Setup::untrained_network`]).
-    pub fn controller(&self, weights: Option<&Network<N>>, initial: &Network<N>) -> Result<Box<dyn Controller<N>>> {
+    pub fn controller(&self, weights: Option<&Network>, initial: &Network) -> Result<Box<dyn Controller>> {
         let s = &self.scenario;
         let need = || {
             weights.cloned().ok_or_else(|| {
                 Error::param("weights", "none", format!("controller {} needs network weights (train them first)", s.controller.as_str()))
             })
         };
-        let (nom, g, dt) = (self.nominal.clone(), self.gains, s.dt);
+        let (nom, g, dt) = (self.nominal.clone(), self.gains.clone(), s.dt);
+        if let Some(w) = weights
+            && w.dof() != self.dof()
+        {
+            return Err(Error::param("weights", format!("a network of {} outputs", w.dof()), format!("does not fit an arm of {} joints", self.dof())));
+        }
         let center = self.trajectory.center();
         Ok(match s.controller {
             ControllerKind::Smc => Box::new(Smc::new(nom, g)),
@@ -387,7 +374,7 @@ impl<const N: usize> Setup<N> {
     }
 
     /// The provenance and layout facts a run's log needs.
-    pub fn run_info(&self, controller: &dyn Controller<N>) -> RunInfo<N> {
+    pub fn run_info(&self, controller: &dyn Controller) -> RunInfo {
         let s = &self.scenario;
         let nn = controller.nn_state();
         RunInfo {
@@ -404,7 +391,7 @@ impl<const N: usize> Setup<N> {
             has_nn: nn.is_some(),
             nn_weights: nn.map_or(0, |s| s.wj.len() + s.wk.len()),
             kinematics: self.arm.kinematics(),
-            reference: self.trajectory,
+            reference: self.trajectory.clone(),
             duration: s.duration,
             log_every: s.log_every,
         }
@@ -412,7 +399,7 @@ impl<const N: usize> Setup<N> {
 
     /// Runs the closed loop with `controller` (the scenario's `controller` field is then only a
     /// label when it differs).
-    pub fn run(&self, controller: &mut dyn Controller<N>, log: &LogOptions) -> Result<RunOutput<N>> {
+    pub fn run(&self, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
         let s = &self.scenario;
         let mut plant = self.plant()?;
         let cfg = self.loop_config(log.record_tape);
@@ -440,7 +427,7 @@ impl<const N: usize> Setup<N> {
 
         let start = Instant::now();
         let outcome = match logger.as_mut() {
-            Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer<N>),
+            Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer),
             None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
         };
         let wall_s = start.elapsed().as_secs_f64();
@@ -488,14 +475,14 @@ impl<const N: usize> Setup<N> {
     }
 
     /// The same setup with another seed (training episodes, seed sweeps).
-    pub fn with_seed(&self, seed: u64) -> Setup<N> {
+    pub fn with_seed(&self, seed: u64) -> Setup {
         let mut s = self.clone();
         s.scenario.seed = seed;
         s
     }
 
     /// The same setup with another controller.
-    pub fn with_controller(&self, c: ControllerKind) -> Setup<N> {
+    pub fn with_controller(&self, c: ControllerKind) -> Setup {
         let mut s = self.clone();
         s.scenario.controller = c;
         s
@@ -510,18 +497,18 @@ fn unreachable_auto<T>() -> Result<T> {
     Err(Error::param("nominal", "auto", "was not resolved"))
 }
 
-impl<const N: usize> Setup<N> {
-    /// Loads the scenario's arm and resolves the scenario for it (it must have `N` joints).
+impl Setup {
+    /// Loads the scenario's arm and resolves the scenario for it.
     pub fn from_scenario(s: &Scenario) -> Result<Self> {
         Setup::new(s, load_arm(s)?)
     }
 }
 
-/// The controller scenario `s` names, for its arm of `N` joints, with `weights` for the
-/// neural ones (`annsmc-untrained` starts from the untrained network of `s.training`).
-pub fn build_controller<const N: usize>(s: &Scenario, weights: Option<&Network<N>>) -> Result<Box<dyn Controller<N>>> {
-    let setup = Setup::<N>::from_scenario(s)?;
-    setup.controller(weights, &setup.untrained_network())
+/// The controller scenario `s` names, with `weights` for the neural ones (`annsmc-untrained`
+/// starts from the untrained network of `s.training`).
+pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<dyn Controller>> {
+    let setup = Setup::from_scenario(s)?;
+    setup.controller(weights, &setup.untrained_network()?)
 }
 
 /// Loads the scenario's arm (its URDF, tip and locks).
@@ -529,19 +516,18 @@ pub fn load_arm(s: &Scenario) -> Result<Arm> {
     Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)
 }
 
-/// Runs a scenario with its controller on an arm of `N` joints, keeping the tape; neural
-/// controllers load `s.weights` (a warning in the report says so when they were trained on
-/// another arm).
-pub fn run_n<const N: usize>(s: &Scenario, log: &LogOptions) -> Result<RunOutput<N>> {
-    let setup = Setup::<N>::new(s, load_arm(s)?)?;
+/// Runs a scenario with its controller, keeping the tape; neural controllers load `s.weights`
+/// (a warning in the report says so when they were trained on another arm).
+pub fn run_full(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
+    let setup = Setup::new(s, load_arm(s)?)?;
     let (net, warning, hash, initial) = match (&s.weights, s.controller.needs_weights()) {
         (Some(path), true) => {
-            let (file, net) = WeightsFile::load::<N>(path)?;
+            let (file, net) = WeightsFile::load(path, setup.dof())?;
             file.check_disjoint(&[s.seed], &path.display().to_string())?;
-            let initial = file.initial_network::<N>();
+            let initial = file.initial_network(setup.dof())?;
             (Some(net), file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()), initial)
         }
-        _ => (None, None, None, setup.untrained_network()),
+        _ => (None, None, None, setup.untrained_network()?),
     };
     let mut c = setup.controller(net.as_ref(), &initial)?;
     let mut out = setup.run(c.as_mut(), log)?;
@@ -550,13 +536,12 @@ pub fn run_n<const N: usize>(s: &Scenario, log: &LogOptions) -> Result<RunOutput
     Ok(out)
 }
 
-/// Runs a scenario on whatever arm its URDF describes (2 to 7 joints) and returns the report.
+/// Runs a scenario on whatever arm its URDF describes and returns the report.
 pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunReport> {
-    let n = load_arm(s)?.dof();
-    with_dof!(n, N => run_n::<N>(s, log).map(|o| o.report))
+    run_full(s, log).map(|o| o.report)
 }
 
-/// Runs a scenario with any controller of `N` joints.
-pub fn run_with<const N: usize>(s: &Scenario, controller: &mut dyn Controller<N>, log: &LogOptions) -> Result<RunOutput<N>> {
-    Setup::<N>::new(s, load_arm(s)?)?.run(controller, log)
+/// Runs a scenario with any controller.
+pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
+    Setup::new(s, load_arm(s)?)?.run(controller, log)
 }

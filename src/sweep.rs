@@ -72,11 +72,11 @@ struct Rows {
     cached: usize,
 }
 
-/// One run of a sweep on an arm of `N` joints.
-fn sweep_run<const N: usize>(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOptions) -> Result<crate::run::RunReport> {
-    let setup = Setup::<N>::new(s, arm.clone())?;
-    let net = weights.map(|w| w.network::<N>(&arm.source)).transpose()?;
-    let mut c = setup.controller(net.as_ref(), &setup.untrained_network())?;
+/// One run of a sweep.
+fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOptions) -> Result<crate::run::RunReport> {
+    let setup = Setup::new(s, arm.clone())?;
+    let net = weights.map(|w| w.network(&arm.source, setup.dof())).transpose()?;
+    let mut c = setup.controller(net.as_ref(), &setup.untrained_network()?)?;
     Ok(setup.run(c.as_mut(), log)?.report)
 }
 
@@ -122,7 +122,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
                 };
                 let arm = arms[&item.urdf];
                 let weights = if item.controller.needs_weights() { nets.get(&item.urdf) } else { None };
-                let report = crate::with_dof!(arm.dof(), N => sweep_run::<N>(&s, arm, weights, &log))?;
+                let report = sweep_run(&s, arm, weights, &log)?;
                 // Progress counts completed runs only (an interrupted one is not done).
                 if report.status != "interrupted" {
                     progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());

@@ -19,17 +19,16 @@ pub use crate::weights::{untrained_network, Provenance, WeightsFile, WEIGHTS_FOR
 pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
     cfg.validate()?;
     let arm = run::load_arm(s)?;
-    let n = arm.dof();
-    crate::with_dof!(n, N => train_setup(&Setup::<N>::new(s, arm)?, cfg, progress))
+    train_setup(&Setup::new(s, arm)?, cfg, progress)
 }
 
 /// The offline stage on a resolved setup.
-pub fn train_setup<const N: usize>(setup: &Setup<N>, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
+pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
     cfg.validate()?;
     let s = &setup.scenario;
     // The one definition of the initial weights, which `annsmc-untrained` also uses.
-    let net = untrained_network::<N>(cfg);
-    let mut ctl = crate::controller::NnSmc::learning(setup.nominal.clone(), setup.gains, net, cfg.learning_rate, s.dt);
+    let net = untrained_network(setup.dof(), cfg)?;
+    let mut ctl = crate::controller::NnSmc::learning(setup.nominal.clone(), setup.gains.clone(), net, cfg.learning_rate, s.dt);
     let mut seeds = Vec::with_capacity(cfg.episodes);
     let mut losses = Vec::with_capacity(cfg.episodes);
     for episode in 0..cfg.episodes {
@@ -46,7 +45,7 @@ pub fn train_setup<const N: usize>(setup: &Setup<N>, cfg: &TrainingConfig, progr
         }
         if let Some(f) = &out.report.failure {
             return Err(Error::Diverged {
-                t: out.tape.records.last().map_or(0.0, |r| r.t),
+                t: out.tape.last().map_or(0.0, |r| r.t),
                 step: out.report.steps,
                 what: format!("training episode {episode} (seed {seed}): {f}"),
             });

@@ -4,17 +4,17 @@
 //! imports the other for it.
 
 use crate::arm::Arm;
-use crate::controller::nn::{Input, Network};
+use crate::controller::nn::{input_len, Network};
 use crate::error::{Error, Result};
 use crate::scenario::TrainingConfig;
 use crate::arm::hex;
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
-/// The network before any training episode under `t`, for an arm of `N` joints (what
+/// The network before any training episode under `t`, for an arm of `n` joints (what
 /// `annsmc-untrained` starts from).
-pub fn untrained_network<const N: usize>(t: &TrainingConfig) -> Network<N> {
-    Network::random(t.init_seed, t.init_std_wj, t.init_std_wk, t.hidden_for(N))
+pub fn untrained_network(n: usize, t: &TrainingConfig) -> Result<Network> {
+    Network::random(n, t.init_seed, t.init_std_wj, t.init_std_wk, t.hidden_for(n))
 }
 
 /// Format tag and version of weights files.
@@ -57,8 +57,8 @@ pub struct WeightsFile {
 
 impl WeightsFile {
     /// Wraps a trained network.
-    pub fn new<const N: usize>(net: &Network<N>, provenance: Provenance) -> Self {
-        let mut inputs: Vec<String> = (1..=N).flat_map(|i| [format!("q{i}"), format!("q{i}_dot")]).collect();
+    pub fn new(net: &Network, provenance: Provenance) -> Self {
+        let mut inputs: Vec<String> = (1..=net.dof()).flat_map(|i| [format!("q{i}"), format!("q{i}_dot")]).collect();
         inputs.push("bias".into());
         WeightsFile {
             format: WEIGHTS_FORMAT.into(),
@@ -71,9 +71,9 @@ impl WeightsFile {
         }
     }
 
-    /// The network, after checking format, version, shapes and finiteness; `file` names the
-    /// source in errors.
-    pub fn network<const N: usize>(&self, file: &str) -> Result<Network<N>> {
+    /// The network for an arm of `n` joints, after checking format, version, shapes and
+    /// finiteness; `file` names the source in errors.
+    pub fn network(&self, file: &str, n: usize) -> Result<Network> {
         let bad = |reason: String| Error::Weights {
             file: file.to_string(),
             reason,
@@ -97,32 +97,34 @@ impl WeightsFile {
         if self.hidden == 0 || self.hidden > crate::controller::nn::MAX_HIDDEN {
             return Err(bad(format!("hidden = {} is outside 1..={}", self.hidden, crate::controller::nn::MAX_HIDDEN)));
         }
-        if self.wj.len() != Input::<N>::LEN {
+        if self.wj.len() != input_len(n) {
             return Err(bad(format!(
-                "the network takes {} inputs ({} joints), this arm has {N} joints ({} inputs)",
+                "the network takes {} inputs ({} joints), this arm has {n} joints ({} inputs)",
                 self.wj.len(),
                 self.wj.len().saturating_sub(1) / 2,
-                Input::<N>::LEN
+                input_len(n)
             )));
         }
-        let wj = shape("wj", &self.wj, Input::<N>::LEN, self.hidden)?;
-        let wk = shape("wk", &self.wk, self.hidden, N)?;
+        let wj = shape("wj", &self.wj, input_len(n), self.hidden)?;
+        let wk = shape("wk", &self.wk, self.hidden, n)?;
         Network::from_weights(
-            nalgebra::DMatrix::from_row_slice(Input::<N>::LEN, self.hidden, &wj),
-            nalgebra::DMatrix::from_row_slice(self.hidden, N, &wk),
+            n,
+            nalgebra::DMatrix::from_row_slice(input_len(n), self.hidden, &wj),
+            nalgebra::DMatrix::from_row_slice(self.hidden, n, &wk),
         )
         .map_err(|e| bad(e.to_string()))
     }
 
-    /// Reads a weights file (any problem is an [`Error::Weights`] or [`Error::Io`] naming it).
-    pub fn load<const N: usize>(path: &Path) -> Result<(Self, Network<N>)> {
+    /// Reads a weights file for an arm of `n` joints (any problem is an [`Error::Weights`] or
+    /// [`Error::Io`] naming it).
+    pub fn load(path: &Path, n: usize) -> Result<(Self, Network)> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading weights", e))?;
         let file = path.display().to_string();
         let w: WeightsFile = serde_json::from_str(&text).map_err(|e| Error::Weights {
             file: file.clone(),
             reason: format!("not a valid weights JSON: {e}"),
         })?;
-        let net = w.network(&file)?;
+        let net = w.network(&file, n)?;
         Ok((w, net))
     }
 
@@ -142,8 +144,9 @@ impl WeightsFile {
     }
 
     /// The network these weights were trained from (before any episode), from the provenance.
-    pub fn initial_network<const N: usize>(&self) -> Network<N> {
+    pub fn initial_network(&self, n: usize) -> Result<Network> {
         Network::random(
+            n,
             self.provenance.training.init_seed,
             self.provenance.training.init_std_wj,
             self.provenance.training.init_std_wk,

@@ -30,7 +30,7 @@ use super::nn::{input, Hidden, Input, Network};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::error::{Error, Result};
 use crate::reference::RefPoint;
-use nalgebra::{DMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
 /// What the adaptation law is driven by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -56,7 +56,7 @@ pub enum BoundRule {
 
 impl BoundRule {
     /// The bounds `(on |Wk|, on |Wj|)` this rule sets for `injected` under `cfg`.
-    pub fn bounds<const N: usize>(self, cfg: &AdaptiveConfig, injected: &Network<N>) -> (f64, f64) {
+    pub fn bounds(self, cfg: &AdaptiveConfig, injected: &Network) -> (f64, f64) {
         match self {
             BoundRule::FromInjected { scale } => (cfg.mb.max(scale * injected.wk.norm()), cfg.mb2.max(scale * injected.wj.norm())),
             BoundRule::Printed => (cfg.mb, cfg.mb2),
@@ -200,98 +200,99 @@ fn norm_squared(a: &[f64], rows: usize) -> f64 {
 }
 
 /// The rates of eq. 17 before projection, for network `net`, input `x` and error signal
-/// `s_err`, written into `dwk` (H x N) and `dwj` ((2N+1) x H); returns `r = -B^T P s_err`
-/// (`B^T P = b p I`).
-pub fn adaptation_rates<const N: usize>(
-    net: &Network<N>,
-    cfg: &AdaptiveConfig,
-    x: &Input<N>,
-    s_err: &SVector<f64, N>,
-    dwk: &mut DMatrix<f64>,
-    dwj: &mut DMatrix<f64>,
-) -> SVector<f64, N> {
-    adaptation_rates_at(net, cfg, x, &net.hidden(x), s_err, dwk, dwj)
+/// `s_err`, written into `dwk` (H x N) and `dwj` ((2N+1) x H), and `r = -B^T P s_err`
+/// (`B^T P = b p I`) into `r`.
+pub fn adaptation_rates(net: &Network, cfg: &AdaptiveConfig, x: &Input, s_err: &DVector<f64>, dwk: &mut DMatrix<f64>, dwj: &mut DMatrix<f64>, r: &mut DVector<f64>) {
+    adaptation_rates_at(net, cfg, x, &net.hidden(x), s_err, dwk, dwj, r)
 }
 
 /// [`adaptation_rates`] with the hidden activations `h = sigma(Wj^T x_bar)` already computed
 /// (the control step computed them for the same input and weights).
-pub fn adaptation_rates_at<const N: usize>(
-    net: &Network<N>,
+#[allow(clippy::too_many_arguments)]
+pub fn adaptation_rates_at(
+    net: &Network,
     cfg: &AdaptiveConfig,
-    x: &Input<N>,
+    x: &Input,
     h: &Hidden,
-    s_err: &SVector<f64, N>,
+    s_err: &DVector<f64>,
     dwk: &mut DMatrix<f64>,
     dwj: &mut DMatrix<f64>,
-) -> SVector<f64, N> {
+    r: &mut DVector<f64>,
+) {
     let bp = cfg.b * cfg.p;
     // The diagonal product `(b p I) s_err`, summed as the 2 x 2 product did (the off-diagonal
     // zeros add nothing).
-    let r = SVector::<f64, N>::from_fn(|k, _| -(s_err[k] * bp));
-    for k in 0..N {
+    for k in 0..r.len() {
+        r[k] = -(s_err[k] * bp);
+    }
+    for k in 0..r.len() {
         for j in 0..h.len {
             dwk[(j, k)] = (h.h[j] * r[k]) * cfg.eta1;
         }
     }
-    let dh = net.back_to_hidden(&r, h);
+    let dh = net.back_to_hidden(r, h);
     for j in 0..h.len {
-        for i in 0..Input::<N>::LEN {
+        for i in 0..x.len() {
             dwj[(i, j)] = (x.get(i) * dh.h[j]) * cfg.eta2;
         }
     }
-    r
 }
 
 /// ANNSMC: NNSMC plus online Lyapunov adaptation with projection.
 #[derive(Debug, Clone)]
-pub struct Annsmc<const N: usize> {
+pub struct Annsmc {
     name: &'static str,
-    nominal: Nominal<N>,
-    gains: Sliding<N>,
+    nominal: Nominal,
+    gains: Sliding,
     cfg: AdaptiveConfig,
     signal: ErrorSignal,
-    injected: Network<N>,
-    net: Network<N>,
+    injected: Network,
+    net: Network,
     /// Bounds on |Wk| and |Wj| in force.
     bounds: (f64, f64),
     dt: f64,
     /// The error signal of the last control step, used by `observe`.
-    last_err: SVector<f64, N>,
+    last_err: DVector<f64>,
+    /// The network's output (zeta_hat) and `r` of the rates, of the arm's size.
+    zeta_hat: DVector<f64>,
+    r: DVector<f64>,
     projecting: (bool, bool),
     /// Workspaces of the rates (H x N and (2N+1) x H), allocated once.
     dwk: DMatrix<f64>,
     dwj: DMatrix<f64>,
-    /// The last control step's network input and hidden activations (the weights have not
-    /// moved since): `observe` at the same input reuses them instead of evaluating them again.
-    last_hidden: Option<(Input<N>, Hidden)>,
+    /// The last control step's network input (q, q') and hidden activations (the weights have
+    /// not moved since): `observe` at the same input reuses them instead of evaluating them again.
+    last_q: DVector<f64>,
+    last_qd: DVector<f64>,
+    last_hidden: Option<Hidden>,
 }
 
-impl<const N: usize> Annsmc<N> {
+impl Annsmc {
     /// The default reading (`annsmc`): `s_err = S`, bounds from the injected weights.
-    pub fn new(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
+    pub fn new(nominal: Nominal, gains: Sliding, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
         Self::build("annsmc", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
     }
 
     /// `annsmc-untrained`: starts from `initial` (the weights before training) under the bound
     /// values that `annsmc` computes from `trained`.
-    pub fn untrained(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, trained: &Network<N>, initial: Network<N>, dt: f64) -> Self {
+    pub fn untrained(nominal: Nominal, gains: Sliding, cfg: AdaptiveConfig, trained: &Network, initial: Network, dt: f64) -> Self {
         let (wk, wj) = DEFAULT_BOUND_RULE.bounds(&cfg, trained);
         Self::build("annsmc-untrained", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Given { wk, wj }, initial, dt)
     }
 
     /// `annsmc-printed-bounds`: `s_err = S` with the printed `MB = 1.35`, `MB2 = 2`.
-    pub fn printed_bounds(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
+    pub fn printed_bounds(nominal: Nominal, gains: Sliding, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
         Self::build("annsmc-printed-bounds", nominal, gains, cfg, ErrorSignal::Sliding, BoundRule::Printed, injected, dt)
     }
 
     /// `annsmc-wk-only`: the default reading with `eta2 = 0`.
-    pub fn wk_only(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
+    pub fn wk_only(nominal: Nominal, gains: Sliding, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
         let cfg = AdaptiveConfig { eta2: 0.0, ..cfg };
         Self::build("annsmc-wk-only", nominal, gains, cfg, ErrorSignal::Sliding, DEFAULT_BOUND_RULE, injected, dt)
     }
 
     /// The printed equations (`annsmc-literal`): `s_err = e'`, `MB = 1.35`, `MB2 = 2`.
-    pub fn literal(nominal: Nominal<N>, gains: Sliding<N>, cfg: AdaptiveConfig, injected: Network<N>, dt: f64) -> Self {
+    pub fn literal(nominal: Nominal, gains: Sliding, cfg: AdaptiveConfig, injected: Network, dt: f64) -> Self {
         Self::build("annsmc-literal", nominal, gains, cfg, ErrorSignal::VelocityError, BoundRule::Printed, injected, dt)
     }
 
@@ -299,16 +300,21 @@ impl<const N: usize> Annsmc<N> {
     #[allow(clippy::too_many_arguments)]
     pub fn build(
         name: &'static str,
-        nominal: Nominal<N>,
-        gains: Sliding<N>,
+        nominal: Nominal,
+        gains: Sliding,
         cfg: AdaptiveConfig,
         signal: ErrorSignal,
         rule: BoundRule,
-        injected: Network<N>,
+        injected: Network,
         dt: f64,
     ) -> Self {
         let bounds = rule.bounds(&cfg, &injected);
+        let n = nominal.dof();
         Annsmc {
+            zeta_hat: DVector::zeros(n),
+            r: DVector::zeros(n),
+            last_q: DVector::zeros(n),
+            last_qd: DVector::zeros(n),
             name,
             nominal,
             gains,
@@ -321,13 +327,13 @@ impl<const N: usize> Annsmc<N> {
             injected,
             bounds,
             dt,
-            last_err: SVector::zeros(),
+            last_err: DVector::zeros(n),
             projecting: (false, false),
         }
     }
 
     /// The current weights.
-    pub fn network(&self) -> &Network<N> {
+    pub fn network(&self) -> &Network {
         &self.net
     }
 
@@ -337,30 +343,30 @@ impl<const N: usize> Annsmc<N> {
     }
 }
 
-impl<const N: usize> Controller<N> for Annsmc<N> {
+impl Controller for Annsmc {
     fn name(&self) -> &str {
         self.name
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let x = input(&m.q, &m.qd);
-        let (zeta_hat, h) = self.net.forward(&x);
-        self.last_hidden = Some((x, h));
-        let out = sliding_law(&mut self.nominal, &self.gains, m, r, &zeta_hat);
-        self.last_err = match self.signal {
-            ErrorSignal::Sliding => out.s,
-            ErrorSignal::VelocityError => out.de,
-        };
-        out
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
+        let h = self.net.forward_into(&input(&m.q, &m.qd), &mut self.zeta_hat);
+        self.last_q.copy_from(&m.q);
+        self.last_qd.copy_from(&m.qd);
+        self.last_hidden = Some(h);
+        sliding_law(&mut self.nominal, &self.gains, m, r, &self.zeta_hat, out);
+        self.last_err.copy_from(match self.signal {
+            ErrorSignal::Sliding => &out.s,
+            ErrorSignal::VelocityError => &out.de,
+        });
     }
 
-    fn observe(&mut self, prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {
+    fn observe(&mut self, prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {
         let x = input(&prev.q, &prev.qd);
         let h = match self.last_hidden.take() {
-            Some((at, h)) if at == x => h,
+            Some(h) if self.last_q == prev.q && self.last_qd == prev.qd => h,
             _ => self.net.hidden(&x),
         };
-        adaptation_rates_at(&self.net, &self.cfg, &x, &h, &self.last_err, &mut self.dwk, &mut self.dwj);
+        adaptation_rates_at(&self.net, &self.cfg, &x, &h, &self.last_err, &mut self.dwk, &mut self.dwj, &mut self.r);
         let pk = projected_step(&mut self.net.wk, &self.dwk, self.bounds.0, self.dt);
         let pj = projected_step(&mut self.net.wj, &self.dwj, self.bounds.1, self.dt);
         self.projecting = (pk, pj);
@@ -369,7 +375,7 @@ impl<const N: usize> Controller<N> for Annsmc<N> {
     fn reset(&mut self) {
         self.net.clone_from(&self.injected);
         self.last_hidden = None;
-        self.last_err = SVector::zeros();
+        self.last_err.fill(0.0);
         self.projecting = (false, false);
     }
 

@@ -7,7 +7,7 @@ use super::{ControlOutput, Controller, Measurement, Nominal};
 use crate::error::Result;
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// The closed-loop bandwidth per joint (rad/s).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -34,51 +34,58 @@ impl CtcGains {
     }
 
     /// `(Kp, Kd)` per joint.
-    pub fn kp_kd<const N: usize>(&self) -> Result<(SVector<f64, N>, SVector<f64, N>)> {
+    pub fn kp_kd(&self, n: usize) -> Result<(DVector<f64>, DVector<f64>)> {
         self.validate()?;
-        let w = self.omega.vector::<N>("ctc.omega")?;
+        let w = self.omega.vector(n, "ctc.omega")?;
         Ok((w.component_mul(&w), w * 2.0))
     }
 }
 
 /// Computed-torque control on the nominal model.
 #[derive(Debug, Clone)]
-pub struct Ctc<const N: usize> {
-    nominal: Nominal<N>,
-    kp: SVector<f64, N>,
-    kd: SVector<f64, N>,
+pub struct Ctc {
+    nominal: Nominal,
+    kp: DVector<f64>,
+    kd: DVector<f64>,
+    /// `v`, then `M_n v`, of the arm's size.
+    v: DVector<f64>,
+    mv: DVector<f64>,
 }
 
-impl<const N: usize> Ctc<N> {
+impl Ctc {
     /// A CTC using `nominal` as its model of the arm.
-    pub fn new(nominal: Nominal<N>, gains: &CtcGains) -> Result<Self> {
-        let (kp, kd) = gains.kp_kd::<N>()?;
-        Ok(Ctc { nominal, kp, kd })
+    pub fn new(nominal: Nominal, gains: &CtcGains) -> Result<Self> {
+        let n = nominal.dof();
+        let (kp, kd) = gains.kp_kd(n)?;
+        Ok(Ctc { nominal, kp, kd, v: DVector::zeros(n), mv: DVector::zeros(n) })
     }
 }
 
-impl<const N: usize> Controller<N> for Ctc<N> {
+impl Controller for Ctc {
     fn name(&self) -> &str {
         "ctc"
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let e = m.q - r.q;
-        let de = m.qd - r.qd;
-        let v = r.qdd - self.kd.component_mul(&de) - self.kp.component_mul(&e);
-        let mn = self.nominal.mass_matrix(&m.q);
-        let bias = self.nominal.bias(&m.q, &m.qd);
-        let feedforward = mn * r.qdd + bias;
-        let tau = mn * v + bias;
-        ControlOutput {
-            tau,
-            e,
-            de,
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
+        for i in 0..m.q.len() {
+            let e = m.q[i] - r.q[i];
+            let de = m.qd[i] - r.qd[i];
+            out.e[i] = e;
+            out.de[i] = de;
+            self.v[i] = r.qdd[i] - self.kd[i] * de - self.kp[i] * e;
             // No sliding surface; logged as the PD's own error combination Kd e' + Kp e over Kd.
-            s: de + e.component_mul(&self.kp).component_div(&self.kd),
-            tau_nominal: feedforward,
-            tau_switching: tau - feedforward,
-            zeta_hat: SVector::zeros(),
+            out.s[i] = de + e * self.kp[i] / self.kd[i];
+            out.zeta_hat[i] = 0.0;
+        }
+        // Feedforward `M_n q_d'' + bias` and the command `M_n v + bias`.
+        let mn = self.nominal.mass_matrix(&m.q);
+        super::mat_vec(mn, &r.qdd, &mut out.tau_nominal);
+        super::mat_vec(mn, &self.v, &mut self.mv);
+        let bias = self.nominal.bias(&m.q, &m.qd);
+        for i in 0..m.q.len() {
+            out.tau_nominal[i] += bias[i];
+            out.tau[i] = self.mv[i] + bias[i];
+            out.tau_switching[i] = out.tau[i] - out.tau_nominal[i];
         }
     }
 }

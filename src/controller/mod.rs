@@ -29,60 +29,70 @@ pub use stsmc::{Stsmc, StsmcGains};
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::{DMatrix, DVector};
 
 /// What the controller is given each step: measured (possibly noisy) joint state at time `t`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement<const N: usize> {
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Measurement {
     /// Time (s).
     pub t: f64,
     /// Measured joint positions (rad, or m).
-    pub q: SVector<f64, N>,
+    pub q: DVector<f64>,
     /// Measured joint velocities (rad/s, or m/s).
-    pub qd: SVector<f64, N>,
+    pub qd: DVector<f64>,
 }
 
-impl<const N: usize> Default for Measurement<N> {
-    fn default() -> Self {
-        Measurement { t: 0.0, q: SVector::zeros(), qd: SVector::zeros() }
+impl Measurement {
+    /// At rest at zero at `t` = 0, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        Measurement { t: 0.0, q: DVector::zeros(n), qd: DVector::zeros(n) }
     }
 }
 
-/// A controller's command and the internal signals worth logging.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlOutput<const N: usize> {
+/// A controller's command and the internal signals worth logging. The loop hands the same one
+/// to every step (sized once for the arm): a controller writes at least `tau`; the others are
+/// logged as it leaves them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ControlOutput {
     /// Commanded joint torque before saturation (N m).
-    pub tau: SVector<f64, N>,
+    pub tau: DVector<f64>,
     /// Tracking error `e = q - q_d` (rad).
-    pub e: SVector<f64, N>,
+    pub e: DVector<f64>,
     /// Its derivative `e' = q' - q_d'` (rad/s).
-    pub de: SVector<f64, N>,
+    pub de: DVector<f64>,
     /// Sliding variable `S = e' + beta e` (rad/s).
-    pub s: SVector<f64, N>,
+    pub s: DVector<f64>,
     /// The equivalent-control part of `tau` (N m).
-    pub tau_nominal: SVector<f64, N>,
+    pub tau_nominal: DVector<f64>,
     /// The switching part of `tau`, `-M_n k sat(S/delta)` (N m).
-    pub tau_switching: SVector<f64, N>,
+    pub tau_switching: DVector<f64>,
     /// The estimate of the unknown dynamics used (rad/s^2); zero for SMC.
-    pub zeta_hat: SVector<f64, N>,
+    pub zeta_hat: DVector<f64>,
 }
 
-impl<const N: usize> Default for ControlOutput<N> {
-    fn default() -> Self {
-        let z = SVector::zeros();
-        ControlOutput { tau: z, e: z, de: z, s: z, tau_nominal: z, tau_switching: z, zeta_hat: z }
+impl ControlOutput {
+    /// All zero, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        let z = DVector::zeros(n);
+        ControlOutput { tau: z.clone(), e: z.clone(), de: z.clone(), s: z.clone(), tau_nominal: z.clone(), tau_switching: z.clone(), zeta_hat: z }
+    }
+
+    /// Its joint count.
+    pub fn dof(&self) -> usize {
+        self.tau.len()
     }
 }
 
-/// A feedback controller for an arm of `N` joints.
-pub trait Controller<const N: usize> {
+/// A feedback controller for a serial arm (of the joint count it was built for).
+pub trait Controller {
     /// Name for tables and logs.
     fn name(&self) -> &str;
-    /// The command for this step.
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N>;
+    /// This step's command, written into `out` (sized for the arm; it holds what this
+    /// controller wrote at the previous step).
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput);
     /// Told after each step: the torque that was actually applied (after saturation, without the
     /// unknown disturbance) and the next measurement. Learning controllers adapt here.
-    fn observe(&mut self, _prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {}
+    fn observe(&mut self, _prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {}
     /// Back to the state it had before the run.
     fn reset(&mut self) {}
     /// The network's state, for controllers that have one (logged on `/nn/state`): a new
@@ -130,7 +140,7 @@ impl NnState {
     /// Snapshot of `net` into `self`, with `((MB, MB2), (projecting Wk, projecting Wj))` if
     /// adaptive: the weight vectors keep their capacity (no allocation once they have held the
     /// network: the log's per-sample path).
-    pub fn fill<const N: usize>(&mut self, net: &Network<N>, adaptive: Option<((f64, f64), (bool, bool))>) {
+    pub fn fill(&mut self, net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) {
         let rows = |m: &nalgebra::DMatrix<f64>, out: &mut Vec<f64>| {
             out.clear();
             for r in 0..m.nrows() {
@@ -176,19 +186,19 @@ impl SlidingGains {
         self.k.check("gains.k", |k| k.is_finite() && k >= 0.0, "switching gain must be >= 0")
     }
 
-    /// The gains for `N` joints.
-    pub fn resolve<const N: usize>(&self) -> Result<Sliding<N>> {
+    /// The gains for `n` joints.
+    pub fn resolve(&self, n: usize) -> Result<Sliding> {
         self.validate()?;
-        Ok(Sliding { beta: self.beta.vector::<N>("gains.beta")?, delta: self.delta, k: self.k.vector::<N>("gains.k")? })
+        Ok(Sliding { beta: self.beta.vector(n, "gains.beta")?, delta: self.delta, k: self.k.vector(n, "gains.k")? })
     }
 }
 
-/// [`SlidingGains`] resolved for `N` joints.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sliding<const N: usize> {
-    pub beta: SVector<f64, N>,
+/// [`SlidingGains`] resolved for an arm's joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sliding {
+    pub beta: DVector<f64>,
     pub delta: f64,
-    pub k: SVector<f64, N>,
+    pub k: DVector<f64>,
 }
 
 /// The boundary-layer saturation of eq. 11, per component: `S/delta` inside, `sgn(S)` outside.
@@ -196,29 +206,36 @@ pub fn sat(s: f64, delta: f64) -> f64 {
     (s / delta).clamp(-1.0, 1.0)
 }
 
-/// Eq. 13 with a given estimate `zeta_hat` of the unknown dynamics (acceleration units).
-pub fn sliding_law<const N: usize>(
-    nominal: &mut Nominal<N>,
-    gains: &Sliding<N>,
-    m: &Measurement<N>,
-    r: &RefPoint<N>,
-    zeta_hat: &SVector<f64, N>,
-) -> ControlOutput<N> {
-    let beta = gains.beta;
-    let e = m.q - r.q;
-    let de = m.qd - r.qd;
-    let s = de + beta.component_mul(&e);
-    let (mn, fn_) = nominal.mass_and_f(&m.q, &m.qd);
-    let switching = SVector::<f64, N>::from_fn(|i, _| gains.k[i] * sat(s[i], gains.delta));
-    let tau_nominal = mn * (-(fn_ + zeta_hat) + r.qdd - beta.component_mul(&de));
-    let tau_switching = mn * (-switching);
-    ControlOutput {
-        tau: tau_nominal + tau_switching,
-        e,
-        de,
-        s,
-        tau_nominal,
-        tau_switching,
-        zeta_hat: *zeta_hat,
+/// `out = m v`, summed over the columns in order (nalgebra's `gemv`, as a fixed-size product
+/// sums), into a vector of the right size: no allocation.
+pub(crate) fn mat_vec(m: &DMatrix<f64>, v: &DVector<f64>, out: &mut DVector<f64>) {
+    out.gemv(1.0, m, v, 0.0);
+}
+
+/// Eq. 13 with a given estimate `zeta_hat` of the unknown dynamics (acceleration units),
+/// written into `out`. Each entry is computed in the order the fixed-size vector expressions
+/// `M_n (-(f_n + zeta_hat) + q_d'' - beta e')` and `M_n (-k sat(S/delta))` compute it.
+pub fn sliding_law(nominal: &mut Nominal, gains: &Sliding, m: &Measurement, r: &RefPoint, zeta_hat: &DVector<f64>, out: &mut ControlOutput) {
+    let n = m.q.len();
+    for i in 0..n {
+        let e = m.q[i] - r.q[i];
+        let de = m.qd[i] - r.qd[i];
+        out.e[i] = e;
+        out.de[i] = de;
+        out.s[i] = de + gains.beta[i] * e;
     }
+    let (mn, fn_) = nominal.mass_and_f(&m.q, &m.qd);
+    // `tau` holds the vector each product multiplies until it is the sum of the two.
+    for i in 0..n {
+        out.tau[i] = -(fn_[i] + zeta_hat[i]) + r.qdd[i] - gains.beta[i] * out.de[i];
+    }
+    mat_vec(mn, &out.tau, &mut out.tau_nominal);
+    for i in 0..n {
+        out.tau[i] = -(gains.k[i] * sat(out.s[i], gains.delta));
+    }
+    mat_vec(mn, &out.tau, &mut out.tau_switching);
+    for i in 0..n {
+        out.tau[i] = out.tau_nominal[i] + out.tau_switching[i];
+    }
+    out.zeta_hat.copy_from(zeta_hat);
 }

@@ -1,5 +1,5 @@
 //! The network of section 3.2: `y = Wk^T sigma(Wj^T x_bar)`, a sigmoid hidden layer and a linear
-//! output of `N` (the estimates zeta_hat_i of eq. 12). It knows nothing of control: forward
+//! output of `N`, the arm's joint count (the estimates zeta_hat_i of eq. 12). It knows nothing of control: forward
 //! pass, backpropagation of a squared error, seeded initialisation.
 //!
 //! **READING:** the input is `x_bar = [q1, q1', q2, q2', ..., qN, qN', 1]`, the state plus a bias
@@ -7,17 +7,29 @@
 //! paper's arm has H = 5 (a square `Wj`); any arm defaults to H = 2N + 1, the same rule: one
 //! hidden unit per input (see [`default_hidden`]).
 //!
-//! The weights are `DMatrix` (H is a run-time setting); the passes below write their
-//! intermediate vectors into stack buffers of at most [`MAX_HIDDEN`] units and sum in the order
-//! nalgebra's fixed-size products do, so the two-link network keeps the bits it had as 5 x 5
-//! and 5 x 2 static matrices, and no pass allocates.
+//! The weights are `DMatrix` (N and H are run-time values); the passes below write their
+//! intermediate vectors into stack buffers of at most [`MAX_HIDDEN`] units (and the output into
+//! a vector the caller sized) and sum in the order nalgebra's fixed-size products do, so the
+//! two-link network keeps the bits it had as 5 x 5 and 5 x 2 static matrices, and no pass
+//! allocates.
 
 use crate::error::{Error, Result};
 use crate::rng::{SeededRng, Stream};
-use nalgebra::{DMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
 /// The largest hidden layer armlab accepts (the stack buffers' size).
 pub const MAX_HIDDEN: usize = 64;
+
+/// Refuses a hidden width outside 1..=[`MAX_HIDDEN`], or no joints, naming the value.
+pub fn check_hidden(n: usize, hidden: usize) -> Result<()> {
+    if n == 0 {
+        return Err(Error::param("network", n, "joints: a network needs at least one output"));
+    }
+    if hidden == 0 || hidden > MAX_HIDDEN {
+        return Err(Error::param("training.hidden", hidden, format!("hidden units must be 1 to {MAX_HIDDEN}")));
+    }
+    Ok(())
+}
 
 /// The default hidden width for `n` joints: one unit per input, `2n + 1` (5 on two joints, the
 /// paper's).
@@ -27,18 +39,30 @@ pub fn default_hidden(n: usize) -> usize {
 
 /// The network's input `x_bar = [q1, q1', ..., qN, qN', 1]`, read without copying.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Input<const N: usize> {
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
+pub struct Input<'a> {
+    pub q: &'a DVector<f64>,
+    pub qd: &'a DVector<f64>,
 }
 
-impl<const N: usize> Input<N> {
+/// The number of inputs of a network for `n` joints, bias included.
+pub const fn input_len(n: usize) -> usize {
+    2 * n + 1
+}
+
+impl Input<'_> {
     /// The number of inputs, bias included.
-    pub const LEN: usize = 2 * N + 1;
+    pub fn len(&self) -> usize {
+        input_len(self.q.len())
+    }
+
+    /// Never empty (the bias input is always there).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
 
     /// Input `i` (0-based).
     pub fn get(&self, i: usize) -> f64 {
-        if i == 2 * N {
+        if i == 2 * self.q.len() {
             1.0
         } else if i.is_multiple_of(2) {
             self.q[i / 2]
@@ -49,8 +73,8 @@ impl<const N: usize> Input<N> {
 }
 
 /// `x_bar` of a state.
-pub fn input<const N: usize>(q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Input<N> {
-    Input { q: *q, qd: *qd }
+pub fn input<'a>(q: &'a DVector<f64>, qd: &'a DVector<f64>) -> Input<'a> {
+    Input { q, qd }
 }
 
 /// The hidden activations (the first `len` entries are in use).
@@ -68,7 +92,7 @@ impl Hidden {
 
 /// The two weight matrices: the network's whole adaptive state.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Network<const N: usize> {
+pub struct Network {
     /// Input-to-hidden weights ((2N+1) x H).
     pub wj: DMatrix<f64>,
     /// Hidden-to-output weights (H x N).
@@ -87,27 +111,35 @@ pub fn sigmoid(s: f64) -> f64 {
     1.0 / (1.0 + (-s).exp())
 }
 
-impl<const N: usize> Network<N> {
-    /// Seeded initialisation of `hidden` units: `Wj ~ N(0, sj^2)`, `Wk ~ N(0, sk^2)`
-    /// (CONTROL.md: 0.5 and 0.1), drawn column by column.
-    pub fn random(seed: u64, sj: f64, sk: f64, hidden: usize) -> Self {
+impl Network {
+    /// Seeded initialisation for `n` joints and `hidden` units (at most [`MAX_HIDDEN`]; more
+    /// are refused with the value named): `Wj ~ N(0, sj^2)`, `Wk ~ N(0, sk^2)` (CONTROL.md: 0.5
+    /// and 0.1), drawn column by column.
+    pub fn random(n: usize, seed: u64, sj: f64, sk: f64, hidden: usize) -> Result<Self> {
+        check_hidden(n, hidden)?;
         let mut rng = SeededRng::new(seed, Stream::Network);
-        let wj = DMatrix::from_fn(Input::<N>::LEN, hidden, |_, _| sj * rng.normal());
-        let wk = DMatrix::from_fn(hidden, N, |_, _| sk * rng.normal());
-        Network { wj, wk }
+        let wj = DMatrix::from_fn(input_len(n), hidden, |_, _| sj * rng.normal());
+        let wk = DMatrix::from_fn(hidden, n, |_, _| sk * rng.normal());
+        Ok(Network { wj, wk })
     }
 
-    /// A network of given weights; the error names what is wrong with their shapes.
-    pub fn from_weights(wj: DMatrix<f64>, wk: DMatrix<f64>) -> Result<Self> {
+    /// A network of given weights for `n` joints; the error names what is wrong with their
+    /// shapes.
+    pub fn from_weights(n: usize, wj: DMatrix<f64>, wk: DMatrix<f64>) -> Result<Self> {
         let h = wj.ncols();
-        if wj.nrows() != Input::<N>::LEN || wk.nrows() != h || wk.ncols() != N || h == 0 || h > MAX_HIDDEN {
+        if n == 0 || wj.nrows() != input_len(n) || wk.nrows() != h || wk.ncols() != n || h == 0 || h > MAX_HIDDEN {
             return Err(Error::param(
                 "network",
                 format!("Wj {}x{}, Wk {}x{}", wj.nrows(), wj.ncols(), wk.nrows(), wk.ncols()),
-                format!("an arm of {N} joints needs Wj {}xH and Wk Hx{N} with 1 <= H <= {MAX_HIDDEN}", Input::<N>::LEN),
+                format!("an arm of {n} joints needs Wj {}xH and Wk Hx{n} with 1 <= H <= {MAX_HIDDEN}", input_len(n)),
             ));
         }
         Ok(Network { wj, wk })
+    }
+
+    /// The joint count it estimates for (its outputs).
+    pub fn dof(&self) -> usize {
+        self.wk.ncols()
     }
 
     /// Hidden units.
@@ -116,11 +148,11 @@ impl<const N: usize> Network<N> {
     }
 
     /// Hidden activations `h = sigma(Wj^T x_bar)`.
-    pub fn hidden(&self, x: &Input<N>) -> Hidden {
+    pub fn hidden(&self, x: &Input) -> Hidden {
         let mut out = Hidden { h: [0.0; MAX_HIDDEN], len: self.hidden_len() };
         for j in 0..out.len {
             let mut acc = x.get(0) * self.wj[(0, j)];
-            for i in 1..Input::<N>::LEN {
+            for i in 1..x.len() {
                 acc += x.get(i) * self.wj[(i, j)];
             }
             out.h[j] = sigmoid(acc);
@@ -128,24 +160,24 @@ impl<const N: usize> Network<N> {
         out
     }
 
-    /// `Wk^T h`.
-    fn output(&self, h: &Hidden) -> SVector<f64, N> {
-        SVector::from_fn(|k, _| {
+    /// `Wk^T h`, into `y` (of [`Network::dof`] entries).
+    fn output(&self, h: &Hidden, y: &mut DVector<f64>) {
+        for k in 0..self.dof() {
             let mut acc = h.h[0] * self.wk[(0, k)];
             for j in 1..h.len {
                 acc += h.h[j] * self.wk[(j, k)];
             }
-            acc
-        })
+            y[k] = acc;
+        }
     }
 
     /// `Wk v` for a vector `v` of outputs, times `h (1 - h)` (the backward pass through the
     /// output layer and the sigmoid).
-    pub fn back_to_hidden(&self, v: &SVector<f64, N>, h: &Hidden) -> Hidden {
+    pub fn back_to_hidden(&self, v: &DVector<f64>, h: &Hidden) -> Hidden {
         let mut out = Hidden { h: [0.0; MAX_HIDDEN], len: h.len };
         for j in 0..h.len {
             let mut acc = v[0] * self.wk[(j, 0)];
-            for k in 1..N {
+            for k in 1..self.dof() {
                 acc += v[k] * self.wk[(j, k)];
             }
             let hj = h.h[j];
@@ -154,41 +186,58 @@ impl<const N: usize> Network<N> {
         out
     }
 
-    /// The output `Wk^T h` and the hidden activations it came from.
-    pub fn forward(&self, x: &Input<N>) -> (SVector<f64, N>, Hidden) {
+    /// The output `Wk^T h`, written into `y` (of [`Network::dof`] entries), and the hidden
+    /// activations it came from.
+    pub fn forward_into(&self, x: &Input, y: &mut DVector<f64>) -> Hidden {
         let h = self.hidden(x);
-        (self.output(&h), h)
+        self.output(&h, y);
+        h
+    }
+
+    /// The output `Wk^T h` (a new vector) and the hidden activations it came from.
+    pub fn forward(&self, x: &Input) -> (DVector<f64>, Hidden) {
+        let mut y = DVector::zeros(self.dof());
+        let h = self.forward_into(x, &mut y);
+        (y, h)
     }
 
     /// Backpropagation of `L = |y(x) - target|^2`: returns `L` and its gradients.
-    pub fn gradients(&self, x: &Input<N>, target: &SVector<f64, N>) -> (f64, Gradients) {
+    pub fn gradients(&self, x: &Input, target: &DVector<f64>) -> (f64, Gradients) {
         let (y, h) = self.forward(x);
         let err = y - target;
-        let dy = 2.0 * err; // dL/dy
-        let wk = DMatrix::from_fn(h.len, N, |j, k| h.h[j] * dy[k]);
+        let dy = 2.0 * &err; // dL/dy
+        let wk = DMatrix::from_fn(h.len, self.dof(), |j, k| h.h[j] * dy[k]);
         let dh = self.back_to_hidden(&dy, &h);
-        let wj = DMatrix::from_fn(Input::<N>::LEN, h.len, |i, j| x.get(i) * dh.h[j]);
+        let wj = DMatrix::from_fn(x.len(), h.len, |i, j| x.get(i) * dh.h[j]);
         (err.norm_squared(), Gradients { wj, wk })
     }
 
-    /// One SGD step of rate `lr` on `|y(x) - target|^2`; returns the loss before the step.
-    /// In place: the gradients are applied entry by entry, nothing is allocated.
-    pub fn sgd_step(&mut self, x: &Input<N>, target: &SVector<f64, N>, lr: f64) -> f64 {
-        let (y, h) = self.forward(x);
-        let err = y - target;
-        let dy = 2.0 * err;
-        let dh = self.back_to_hidden(&dy, &h);
+    /// One SGD step of rate `lr` on `|y(x) - target|^2`, with `work` (of [`Network::dof`]
+    /// entries) as scratch; returns the loss before the step. In place: the gradients are
+    /// applied entry by entry, nothing is allocated.
+    pub fn sgd_step(&mut self, x: &Input, target: &DVector<f64>, lr: f64, work: &mut DVector<f64>) -> f64 {
+        let h = self.forward_into(x, work);
+        // work = dy = 2 (y - target); the loss is |y - target|^2, summed as `norm_squared`.
+        for k in 0..work.len() {
+            work[k] -= target[k];
+        }
+        let loss = work.norm_squared();
+        for k in 0..work.len() {
+            work[k] *= 2.0;
+        }
+        let dy = &*work;
+        let dh = self.back_to_hidden(dy, &h);
         for j in 0..h.len {
-            for i in 0..Input::<N>::LEN {
+            for i in 0..x.len() {
                 self.wj[(i, j)] -= (x.get(i) * dh.h[j]) * lr;
             }
         }
-        for k in 0..N {
+        for k in 0..self.dof() {
             for j in 0..h.len {
                 self.wk[(j, k)] -= (h.h[j] * dy[k]) * lr;
             }
         }
-        err.norm_squared()
+        loss
     }
 
     /// Whether every weight is finite.

@@ -6,38 +6,44 @@
 use super::nn::{input, Network};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// Sliding mode control with a neural estimate of the unknown dynamics.
 #[derive(Debug, Clone)]
-pub struct NnSmc<const N: usize> {
-    nominal: Nominal<N>,
-    gains: Sliding<N>,
+pub struct NnSmc {
+    nominal: Nominal,
+    gains: Sliding,
     /// The weights as injected (restored by `reset`).
-    initial: Network<N>,
+    initial: Network,
     /// The weights in use.
-    net: Network<N>,
+    net: Network,
     /// SGD learning rate; `None` = frozen (NNSMC proper).
     learning_rate: Option<f64>,
     dt: f64,
     /// Sum of per-step losses and their count since the last `take_loss`.
     loss_sum: f64,
     loss_n: usize,
+    /// The network's output (zeta_hat) and the SGD step's scratch, of the arm's size.
+    zeta_hat: DVector<f64>,
+    work: DVector<f64>,
 }
 
-impl<const N: usize> NnSmc<N> {
+impl NnSmc {
     /// NNSMC with frozen weights.
-    pub fn frozen(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>) -> Self {
+    pub fn frozen(nominal: Nominal, gains: Sliding, net: Network) -> Self {
         Self::new(nominal, gains, net, None, 0.0)
     }
 
     /// The training controller: NNSMC whose weights follow SGD at `lr`, for a loop of step `dt`.
-    pub fn learning(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>, lr: f64, dt: f64) -> Self {
+    pub fn learning(nominal: Nominal, gains: Sliding, net: Network, lr: f64, dt: f64) -> Self {
         Self::new(nominal, gains, net, Some(lr), dt)
     }
 
-    fn new(nominal: Nominal<N>, gains: Sliding<N>, net: Network<N>, learning_rate: Option<f64>, dt: f64) -> Self {
+    fn new(nominal: Nominal, gains: Sliding, net: Network, learning_rate: Option<f64>, dt: f64) -> Self {
+        let n = nominal.dof();
         NnSmc {
+            zeta_hat: DVector::zeros(n),
+            work: DVector::zeros(n),
             nominal,
             gains,
             initial: net.clone(),
@@ -50,7 +56,7 @@ impl<const N: usize> NnSmc<N> {
     }
 
     /// The current weights.
-    pub fn network(&self) -> &Network<N> {
+    pub fn network(&self) -> &Network {
         &self.net
     }
 
@@ -68,20 +74,20 @@ impl<const N: usize> NnSmc<N> {
     }
 }
 
-impl<const N: usize> Controller<N> for NnSmc<N> {
+impl Controller for NnSmc {
     fn name(&self) -> &str {
         "nnsmc"
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let (zeta_hat, _) = self.net.forward(&input(&m.q, &m.qd));
-        sliding_law(&mut self.nominal, &self.gains, m, r, &zeta_hat)
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
+        self.net.forward_into(&input(&m.q, &m.qd), &mut self.zeta_hat);
+        sliding_law(&mut self.nominal, &self.gains, m, r, &self.zeta_hat, out);
     }
 
-    fn observe(&mut self, prev: &Measurement<N>, applied: &SVector<f64, N>, next: &Measurement<N>) {
+    fn observe(&mut self, prev: &Measurement, applied: &DVector<f64>, next: &Measurement) {
         if let Some(lr) = self.learning_rate {
             let zeta = self.nominal.measured_gap(&prev.q, &prev.qd, applied, &next.qd, self.dt);
-            self.loss_sum += self.net.sgd_step(&input(&prev.q, &prev.qd), &zeta, lr);
+            self.loss_sum += self.net.sgd_step(&input(&prev.q, &prev.qd), zeta, lr, &mut self.work);
             self.loss_n += 1;
         }
     }

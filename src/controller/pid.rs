@@ -16,7 +16,7 @@ use super::{ControlOutput, Controller, Measurement, Nominal};
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// PID gains per joint (N m/rad, N m/(rad s), N m s/rad); absent gains are placed by
 /// [`PidGains::resolve`].
@@ -43,9 +43,9 @@ impl PidGains {
 
     /// The gains with absent ones placed on the nominal `M_n,ii(q_center)` at
     /// [`PID_DEFAULT_OMEGA`].
-    pub fn resolve<const N: usize>(&self, nominal: &mut Nominal<N>, q_center: &SVector<f64, N>) -> PidGains {
+    pub fn resolve(&self, nominal: &mut Nominal, q_center: &DVector<f64>) -> PidGains {
         let m = nominal.mass_matrix(q_center);
-        let diag: Vec<f64> = (0..N).map(|i| m[(i, i)]).collect();
+        let diag: Vec<f64> = (0..m.nrows()).map(|i| m[(i, i)]).collect();
         let placed = Self::pole_placement(&diag, PID_DEFAULT_OMEGA);
         PidGains {
             kp: self.kp.clone().or(placed.kp),
@@ -65,10 +65,10 @@ impl PidGains {
     }
 
     /// `(Kp, Ki, Kd)` for `N` joints; every gain must be given or resolved.
-    pub fn vectors<const N: usize>(&self) -> Result<[SVector<f64, N>; 3]> {
+    pub fn vectors(&self, n: usize) -> Result<[DVector<f64>; 3]> {
         self.validate()?;
-        let get = |g: &Option<PerJoint>, f: &str| -> Result<SVector<f64, N>> {
-            g.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved (PidGains::resolve)"))?.vector::<N>(f)
+        let get = |g: &Option<PerJoint>, f: &str| -> Result<DVector<f64>> {
+            g.as_ref().ok_or_else(|| Error::param(f, "none", "was not resolved (PidGains::resolve)"))?.vector(n, f)
         };
         Ok([get(&self.kp, "pid.kp")?, get(&self.ki, "pid.ki")?, get(&self.kd, "pid.kd")?])
     }
@@ -76,61 +76,60 @@ impl PidGains {
 
 /// PID with gravity compensation and conditional-integration anti-windup.
 #[derive(Debug, Clone)]
-pub struct Pid<const N: usize> {
-    nominal: Nominal<N>,
-    kp: SVector<f64, N>,
-    ki: SVector<f64, N>,
-    kd: SVector<f64, N>,
+pub struct Pid {
+    nominal: Nominal,
+    kp: DVector<f64>,
+    ki: DVector<f64>,
+    kd: DVector<f64>,
     dt: f64,
     /// `int(e) dt` per joint (rad s).
-    integral: SVector<f64, N>,
+    integral: DVector<f64>,
     /// The last command and error, for `observe`.
-    last_cmd: SVector<f64, N>,
-    last_e: SVector<f64, N>,
+    last_cmd: DVector<f64>,
+    last_e: DVector<f64>,
 }
 
-impl<const N: usize> Pid<N> {
+impl Pid {
     /// A PID for a loop of step `dt`, compensating gravity with `nominal`; absent gains are
     /// placed at the nominal inertia at `q_center` (see [`PidGains::resolve`]).
-    pub fn new(mut nominal: Nominal<N>, gains: &PidGains, q_center: &SVector<f64, N>, dt: f64) -> Result<Self> {
-        let [kp, ki, kd] = gains.resolve(&mut nominal, q_center).vectors::<N>()?;
-        let z = SVector::zeros();
-        Ok(Pid { nominal, kp, ki, kd, dt, integral: z, last_cmd: z, last_e: z })
+    pub fn new(mut nominal: Nominal, gains: &PidGains, q_center: &DVector<f64>, dt: f64) -> Result<Self> {
+        let n = nominal.dof();
+        let [kp, ki, kd] = gains.resolve(&mut nominal, q_center).vectors(n)?;
+        let z = DVector::zeros(n);
+        Ok(Pid { nominal, kp, ki, kd, dt, integral: z.clone(), last_cmd: z.clone(), last_e: z })
     }
 
     /// The integral of the error so far (rad s).
-    pub fn integral(&self) -> SVector<f64, N> {
-        self.integral
+    pub fn integral(&self) -> &DVector<f64> {
+        &self.integral
     }
 }
 
-impl<const N: usize> Controller<N> for Pid<N> {
+impl Controller for Pid {
     fn name(&self) -> &str {
         "pid"
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let e = m.q - r.q;
-        let de = m.qd - r.qd;
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
         let g = self.nominal.gravity(&m.q);
-        let (kp, ki, kd) = (self.kp, self.ki, self.kd);
-        let feedback = -(kp.component_mul(&e) + ki.component_mul(&self.integral) + kd.component_mul(&de));
-        let tau = g + feedback;
-        self.last_cmd = tau;
-        self.last_e = e;
-        ControlOutput {
-            tau,
-            e,
-            de,
-            s: de + e * PID_DEFAULT_OMEGA,
-            tau_nominal: g,
-            tau_switching: feedback,
-            zeta_hat: SVector::zeros(),
+        for i in 0..m.q.len() {
+            let e = m.q[i] - r.q[i];
+            let de = m.qd[i] - r.qd[i];
+            let feedback = -(self.kp[i] * e + self.ki[i] * self.integral[i] + self.kd[i] * de);
+            out.tau[i] = g[i] + feedback;
+            out.e[i] = e;
+            out.de[i] = de;
+            out.s[i] = de + e * PID_DEFAULT_OMEGA;
+            out.tau_nominal[i] = g[i];
+            out.tau_switching[i] = feedback;
+            out.zeta_hat[i] = 0.0;
         }
+        self.last_cmd.copy_from(&out.tau);
+        self.last_e.copy_from(&out.e);
     }
 
-    fn observe(&mut self, _prev: &Measurement<N>, applied: &SVector<f64, N>, _next: &Measurement<N>) {
-        for j in 0..N {
+    fn observe(&mut self, _prev: &Measurement, applied: &DVector<f64>, _next: &Measurement) {
+        for j in 0..applied.len() {
             let clipped = (applied[j] - self.last_cmd[j]).abs() > 1e-12 * (1.0 + self.last_cmd[j].abs());
             if !clipped {
                 self.integral[j] += self.last_e[j] * self.dt;
@@ -139,8 +138,8 @@ impl<const N: usize> Controller<N> for Pid<N> {
     }
 
     fn reset(&mut self) {
-        self.integral = SVector::zeros();
-        self.last_cmd = SVector::zeros();
-        self.last_e = SVector::zeros();
+        self.integral.fill(0.0);
+        self.last_cmd.fill(0.0);
+        self.last_e.fill(0.0);
     }
 }

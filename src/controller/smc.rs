@@ -3,28 +3,31 @@
 
 use super::{sliding_law, ControlOutput, Controller, Measurement, Nominal, Sliding};
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// SMC with the nominal model and no estimate of the unknown dynamics.
 #[derive(Debug, Clone)]
-pub struct Smc<const N: usize> {
-    nominal: Nominal<N>,
-    gains: Sliding<N>,
+pub struct Smc {
+    nominal: Nominal,
+    gains: Sliding,
+    /// `zeta_hat = 0`, of the arm's size.
+    zero: DVector<f64>,
 }
 
-impl<const N: usize> Smc<N> {
+impl Smc {
     /// An SMC using `nominal` as its model of the arm.
-    pub fn new(nominal: Nominal<N>, gains: Sliding<N>) -> Self {
-        Smc { nominal, gains }
+    pub fn new(nominal: Nominal, gains: Sliding) -> Self {
+        let zero = DVector::zeros(nominal.dof());
+        Smc { nominal, gains, zero }
     }
 }
 
-impl<const N: usize> Controller<N> for Smc<N> {
+impl Controller for Smc {
     fn name(&self) -> &str {
         "smc"
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        sliding_law(&mut self.nominal, &self.gains, m, r, &SVector::zeros())
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
+        sliding_law(&mut self.nominal, &self.gains, m, r, &self.zero, out);
     }
 }

@@ -14,7 +14,7 @@ use super::{ControlOutput, Controller, Measurement, Nominal, Sliding};
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// Super-twisting gains, from the perturbation-rate bound `L`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -51,9 +51,9 @@ impl StsmcGains {
     }
 
     /// `(k1, k2)` per joint.
-    pub fn k1_k2<const N: usize>(&self) -> Result<(SVector<f64, N>, SVector<f64, N>)> {
+    pub fn k1_k2(&self, n: usize) -> Result<(DVector<f64>, DVector<f64>)> {
         self.validate()?;
-        let l = self.l.vector::<N>("stsmc.l")?;
+        let l = self.l.vector(n, "stsmc.l")?;
         Ok((l.map(|l| self.c1 * l.sqrt()), l * self.c2))
     }
 }
@@ -70,55 +70,69 @@ fn sign(x: f64) -> f64 {
 
 /// Super-twisting SMC with the nominal model.
 #[derive(Debug, Clone)]
-pub struct Stsmc<const N: usize> {
-    nominal: Nominal<N>,
-    beta: SVector<f64, N>,
-    k1: SVector<f64, N>,
-    k2: SVector<f64, N>,
+pub struct Stsmc {
+    nominal: Nominal,
+    beta: DVector<f64>,
+    k1: DVector<f64>,
+    k2: DVector<f64>,
     dt: f64,
     /// The integral term `v` (rad/s^2).
-    v: SVector<f64, N>,
-    last_s: SVector<f64, N>,
+    v: DVector<f64>,
+    last_s: DVector<f64>,
+    /// The vectors the two products multiply, of the arm's size.
+    a: DVector<f64>,
+    b: DVector<f64>,
 }
 
-impl<const N: usize> Stsmc<N> {
+impl Stsmc {
     /// A super-twisting SMC on surface slopes `gains.beta`, for a loop of step `dt`.
-    pub fn new(nominal: Nominal<N>, gains: &Sliding<N>, st: &StsmcGains, dt: f64) -> Result<Self> {
-        let (k1, k2) = st.k1_k2::<N>()?;
-        Ok(Stsmc { nominal, beta: gains.beta, k1, k2, dt, v: SVector::zeros(), last_s: SVector::zeros() })
+    pub fn new(nominal: Nominal, gains: &Sliding, st: &StsmcGains, dt: f64) -> Result<Self> {
+        let n = nominal.dof();
+        let (k1, k2) = st.k1_k2(n)?;
+        let z = DVector::zeros(n);
+        Ok(Stsmc { nominal, beta: gains.beta.clone(), k1, k2, dt, v: z.clone(), last_s: z.clone(), a: z.clone(), b: z })
     }
 
     /// The integral term `v` (rad/s^2).
-    pub fn v(&self) -> SVector<f64, N> {
-        self.v
+    pub fn v(&self) -> &DVector<f64> {
+        &self.v
     }
 }
 
-impl<const N: usize> Controller<N> for Stsmc<N> {
+impl Controller for Stsmc {
     fn name(&self) -> &str {
         "stsmc"
     }
 
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
-        let e = m.q - r.q;
-        let de = m.qd - r.qd;
-        let s = de + self.beta.component_mul(&e);
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
         let (mn, fn_) = self.nominal.mass_and_f(&m.q, &m.qd);
-        let twisting = SVector::<f64, N>::from_fn(|i, _| -self.k1[i] * s[i].abs().sqrt() * sign(s[i]) + self.v[i]);
-        let tau_nominal = mn * (-fn_ + r.qdd - self.beta.component_mul(&de));
-        let tau_switching = mn * twisting;
-        self.last_s = s;
-        ControlOutput { tau: tau_nominal + tau_switching, e, de, s, tau_nominal, tau_switching, zeta_hat: SVector::zeros() }
+        for i in 0..m.q.len() {
+            let e = m.q[i] - r.q[i];
+            let de = m.qd[i] - r.qd[i];
+            let s = de + self.beta[i] * e;
+            out.e[i] = e;
+            out.de[i] = de;
+            out.s[i] = s;
+            out.zeta_hat[i] = 0.0;
+            self.a[i] = -fn_[i] + r.qdd[i] - self.beta[i] * de;
+            self.b[i] = -self.k1[i] * s.abs().sqrt() * sign(s) + self.v[i];
+        }
+        super::mat_vec(mn, &self.a, &mut out.tau_nominal);
+        super::mat_vec(mn, &self.b, &mut out.tau_switching);
+        for i in 0..m.q.len() {
+            out.tau[i] = out.tau_nominal[i] + out.tau_switching[i];
+        }
+        self.last_s.copy_from(&out.s);
     }
 
-    fn observe(&mut self, _prev: &Measurement<N>, _applied: &SVector<f64, N>, _next: &Measurement<N>) {
-        for j in 0..N {
+    fn observe(&mut self, _prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {
+        for j in 0..self.v.len() {
             self.v[j] -= self.k2[j] * sign(self.last_s[j]) * self.dt;
         }
     }
 
     fn reset(&mut self) {
-        self.v = SVector::zeros();
-        self.last_s = SVector::zeros();
+        self.v.fill(0.0);
+        self.last_s.fill(0.0);
     }
 }

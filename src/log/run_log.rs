@@ -81,7 +81,7 @@ impl From<&foxglove::messages::Timestamp> for Stamp {
 }
 
 /// One joint's signals on `/controller/state` (fields: `schema::CONTROLLER_JOINT_FIELDS`).
-#[derive(serde::Serialize, Clone, Copy)]
+#[derive(serde::Serialize, Clone, Copy, Default)]
 struct JointSignals {
     q: f64,
     qd: f64,
@@ -103,19 +103,19 @@ struct JointSignals {
 }
 
 /// `/controller/state`: `joint1` ... `jointN` and the tip's Cartesian error.
-struct ControllerState<'a, const N: usize> {
+struct ControllerState<'a> {
     timestamp: Stamp,
     controller: &'a str,
     /// `joint1` .. `jointN`, made once.
     keys: &'a [String],
-    joints: [JointSignals; N],
+    joints: &'a [JointSignals],
     tip_error: f64,
 }
 
-impl<const N: usize> serde::Serialize for ControllerState<'_, N> {
+impl serde::Serialize for ControllerState<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
-        let mut m = s.serialize_map(Some(N + 3))?;
+        let mut m = s.serialize_map(Some(self.joints.len() + 3))?;
         m.serialize_entry("timestamp", &self.timestamp)?;
         m.serialize_entry("controller", self.controller)?;
         for (i, j) in self.joints.iter().enumerate() {
@@ -143,7 +143,7 @@ struct RunningMetrics<'a> {
 
 /// Provenance written into the log's metadata.
 #[derive(Debug, Clone)]
-pub struct RunInfo<const N: usize> {
+pub struct RunInfo {
     pub controller: String,
     /// The chain's joint names (the URDF's), root to tip.
     pub joint_names: Vec<String>,
@@ -160,7 +160,7 @@ pub struct RunInfo<const N: usize> {
     /// The arm's kinematics (for `/tf` and `/reference`).
     pub kinematics: Kinematics,
     /// The reference, and the run's length, for the desired tip path.
-    pub reference: Trajectory<N>,
+    pub reference: Trajectory,
     pub duration: f64,
     /// Steps between logged samples (1 = every step).
     pub log_every: usize,
@@ -175,9 +175,11 @@ pub struct RunInfo<const N: usize> {
 }
 
 /// Writes a run to an MCAP file as it happens.
-pub struct RunLogger<const N: usize> {
+pub struct RunLogger {
     file: LogWriter,
-    info: RunInfo<N>,
+    info: RunInfo,
+    /// The joint count.
+    n: usize,
     joint_states: ChannelId,
     controller_state: ChannelId,
     metrics: ChannelId,
@@ -188,11 +190,13 @@ pub struct RunLogger<const N: usize> {
     /// Projection activity since the last `/nn/state` message (Wk, Wj).
     projected: (bool, bool),
     /// Episodes of torque saturation per joint, and of projection per matrix (Wk, Wj).
-    saturation: [Episodes; N],
+    saturation: Vec<Episodes>,
     /// Episodes of a joint at (or past) a position limit.
-    at_limit: [Episodes; N],
+    at_limit: Vec<Episodes>,
     projection: [Episodes; 2],
-    ise: [f64; N],
+    ise: Vec<f64>,
+    /// The per-joint signals of `/controller/state`, overwritten at each sample.
+    signals: Vec<JointSignals>,
     dt: f64,
     last_t: f64,
     /// Steps between messages of `/nn/state`, of the tip marker and trail, and of `/metrics`
@@ -212,13 +216,14 @@ pub struct RunLogger<const N: usize> {
     keys: Vec<String>,
 }
 
-impl<const N: usize> RunLogger<N> {
+impl RunLogger {
     /// Starts a run's log on `file` (an MCAP, a live server, or both) with its header records.
-    pub fn create(mut file: LogWriter, info: RunInfo<N>, dt: f64) -> Result<Self> {
+    pub fn create(mut file: LogWriter, info: RunInfo, dt: f64) -> Result<Self> {
+        let n = info.joint_names.len();
         let joint_states = file.add_proto_channel::<JointStates>("/joint_states")?;
         let controller_state =
-            file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state(N))?;
-        let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics(N))?;
+            file.add_json_channel("/controller/state", "armlab.ControllerState", &schema::controller_state(n))?;
+        let metrics = file.add_json_channel("/metrics", "armlab.Metrics", &schema::metrics(n))?;
         let tf_static = file.add_proto_channel::<FrameTransforms>("/tf_static")?;
         let tf = file.add_proto_channel::<FrameTransforms>("/tf")?;
         let reference_path = file.add_proto_channel::<SceneUpdate>("/reference_path")?;
@@ -254,7 +259,7 @@ impl<const N: usize> RunLogger<N> {
         // last message.
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
         // Two joints: the shipped file, byte for byte.
-        let layout = if info.paper_family { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(N, info.has_nn, false)).unwrap_or_default() };
+        let layout = if info.paper_family { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(n, info.has_nn, false)).unwrap_or_default() };
         file.attach("armlab-layout.json", "application/json", 0.0, layout.as_bytes())?;
 
         let t0 = file.timestamp(0.0);
@@ -292,7 +297,8 @@ impl<const N: usize> RunLogger<N> {
             tf_msg,
             tip_msg,
             nn_msg: crate::controller::NnState::default(),
-            keys: (0..N).map(schema::joint_key).collect(),
+            keys: (0..n).map(schema::joint_key).collect(),
+            n,
             file,
             info,
             joint_states,
@@ -303,10 +309,11 @@ impl<const N: usize> RunLogger<N> {
             reference,
             events,
             projected: (false, false),
-            saturation: [Episodes::new(DEFAULT_HOLD_S); N],
-            at_limit: [Episodes::new(DEFAULT_HOLD_S); N],
+            saturation: vec![Episodes::new(DEFAULT_HOLD_S); n],
+            at_limit: vec![Episodes::new(DEFAULT_HOLD_S); n],
             projection: [Episodes::new(DEFAULT_HOLD_S); 2],
-            ise: [0.0; N],
+            ise: vec![0.0; n],
+            signals: vec![JointSignals::default(); n],
             dt,
             last_t: 0.0,
         };
@@ -333,7 +340,7 @@ impl<const N: usize> RunLogger<N> {
         use foxglove::messages::log::Level;
         // Episodes still open: on at the last step, or ended less than the hold before it.
         let last = self.last_t;
-        for j in 0..N {
+        for j in 0..self.n {
             if let Some(c) = self.saturation[j].close() {
                 let msg = saturation_message(j, c, None, on_at(c, last, self.dt));
                 self.event(last, Level::Info, &msg)?;
@@ -422,23 +429,23 @@ fn projection_message(k: usize, c: Change, norms: Option<(f64, f64)>, at_end: bo
     }
 }
 
-impl<const N: usize> Observer<N> for RunLogger<N> {
+impl Observer for RunLogger {
     /// Only the logged samples carry the measured gap.
     fn wants_gap(&self, step: usize) -> bool {
         step.is_multiple_of(self.info.log_every)
     }
 
-    fn on_step(&mut self, r: &StepRecord<N>, controller: &dyn Controller<N>) -> Result<()> {
+    fn on_step(&mut self, r: &StepRecord, controller: &dyn Controller) -> Result<()> {
         use foxglove::messages::log::Level;
         let t = r.t;
         self.last_t = t;
-        let e = r.error();
-        for i in 0..N {
-            self.ise[i] += e[i] * e[i] * self.dt;
+        for i in 0..self.n {
+            let e = r.error_of(i);
+            self.ise[i] += e * e * self.dt;
         }
 
         // Events are checked every step, as episodes; samples are written every `log_every` steps.
-        for j in 0..N {
+        for j in 0..self.n {
             if let Some(c) = self.saturation[j].update(t, r.saturated[j]) {
                 let msg = saturation_message(j, c, Some((r.out.tau[j], r.tau[j])), false);
                 let level = if c == Change::Began { Level::Warning } else { Level::Info };
@@ -490,7 +497,7 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
             q_measured: r.measured.q[i],
             q_ref: r.reference.q[i],
             qd_ref: r.reference.qd[i],
-            e: e[i],
+            e: r.error_of(i),
             de: r.out.de[i],
             s: r.out.s[i],
             tau: r.tau[i],
@@ -503,11 +510,14 @@ impl<const N: usize> Observer<N> for RunLogger<N> {
             saturated: r.saturated[i],
             at_limit: r.at_limit[i],
         };
-        let msg = ControllerState::<N> {
+        for (i, sig) in self.signals.iter_mut().enumerate() {
+            *sig = joint(i);
+        }
+        let msg = ControllerState {
             timestamp: Stamp::from(&stamp),
             controller: &self.info.controller,
             keys: &self.keys,
-            joints: std::array::from_fn(joint),
+            joints: &self.signals,
             tip_error: (tip - tip_ref).norm(),
         };
         self.file.write_json(self.controller_state, t, &msg)?;

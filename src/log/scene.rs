@@ -112,7 +112,7 @@ fn entity(t: Timestamp, frame: &str, id: &str) -> SceneEntity {
 
 /// The desired tip path over `duration` s (at most one period of the reference), in the base
 /// frame, as a red line.
-pub fn reference_path<const N: usize>(t: Timestamp, kin: &Kinematics, reference: &Trajectory<N>, duration: f64) -> SceneUpdate {
+pub fn reference_path(t: Timestamp, kin: &Kinematics, reference: &Trajectory, duration: f64) -> SceneUpdate {
     let omega = match reference {
         Trajectory::Paper(p) => p.omega.abs(),
         // The slowest joint's period (the path repeats only at the common period, if any).

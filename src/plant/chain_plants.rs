@@ -1,37 +1,40 @@
-//! The two plants of any serial chain behind the [`Plant`] trait of its joint count `N`: the
-//! engine ([`ChainRapierPlant`]) and its analytic RK4 twin ([`ChainPlant`], CRBA + RNEA forward
+//! The two plants of any serial chain behind the [`Plant`] trait: the engine
+//! ([`ChainRapierPlant`]) and its analytic RK4 twin ([`ChainPlant`], CRBA + RNEA forward
 //! dynamics with the URDF's damping and regularised dry friction). Both work on slices in the
-//! chain's joint order; this file only moves values between those slices and `SVector<f64, N>`
-//! on the stack, so the per-step path allocates nothing.
+//! chain's joint order; this file only moves values between those slices and the loop's
+//! vectors (sized once per run), so the per-step path allocates nothing.
 
 use super::{ChainRapierPlant, JointState, Plant, PlantKind};
 use crate::chain::Chain;
 use crate::dynamics::{ChainPlant, Model};
 use crate::error::{Error, Result};
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 /// The engine behind the trait, with its step.
-struct EnginePlant<const N: usize> {
+struct EnginePlant {
     engine: ChainRapierPlant,
     dt: f64,
+    dof: usize,
 }
 
-impl<const N: usize> Plant<N> for EnginePlant<N> {
+impl Plant for EnginePlant {
+    fn dof(&self) -> usize {
+        self.dof
+    }
+
     fn dt(&self) -> f64 {
         self.dt
     }
 
-    fn state(&self) -> JointState<N> {
-        let mut s = JointState::<N>::default();
+    fn state_into(&self, s: &mut JointState) {
         self.engine.state(s.q.as_mut_slice(), s.qd.as_mut_slice());
-        s
     }
 
-    fn set_state(&mut self, s: &JointState<N>) {
+    fn set_state(&mut self, s: &JointState) {
         self.engine.set_state(s.q.as_slice(), s.qd.as_slice());
     }
 
-    fn step(&mut self, tau: &SVector<f64, N>) {
+    fn step(&mut self, tau: &DVector<f64>) {
         self.engine.step(tau.as_slice());
     }
 
@@ -42,30 +45,33 @@ impl<const N: usize> Plant<N> for EnginePlant<N> {
 
 /// The analytic twin behind the trait. A step whose mass matrix is not positive definite leaves
 /// the state non-finite, which the loop reports as a divergence.
-struct AnalyticChain<const N: usize> {
+struct AnalyticChain {
     plant: ChainPlant,
+    /// NaNs of the joint count, the state of a failed step.
+    nan: Vec<f64>,
 }
 
-impl<const N: usize> Plant<N> for AnalyticChain<N> {
+impl Plant for AnalyticChain {
+    fn dof(&self) -> usize {
+        self.nan.len()
+    }
+
     fn dt(&self) -> f64 {
         self.plant.dt()
     }
 
-    fn state(&self) -> JointState<N> {
-        JointState {
-            q: SVector::from_column_slice(self.plant.q().as_slice()),
-            qd: SVector::from_column_slice(self.plant.qd().as_slice()),
-        }
+    fn state_into(&self, s: &mut JointState) {
+        s.q.copy_from(self.plant.q());
+        s.qd.copy_from(self.plant.qd());
     }
 
-    fn set_state(&mut self, s: &JointState<N>) {
+    fn set_state(&mut self, s: &JointState) {
         self.plant.set_state(s.q.as_slice(), s.qd.as_slice());
     }
 
-    fn step(&mut self, tau: &SVector<f64, N>) {
+    fn step(&mut self, tau: &DVector<f64>) {
         if self.plant.step(tau.as_slice()).is_err() {
-            let nan = [f64::NAN; N];
-            self.plant.set_state(&nan, &nan);
+            self.plant.set_state(&self.nan, &self.nan);
         }
     }
 
@@ -75,23 +81,21 @@ impl<const N: usize> Plant<N> for AnalyticChain<N> {
 }
 
 /// Builds the plant of `kind` for `chain` (read from `urdf_text`) at step `dt` (s) with the
-/// engine's configuration `engine`. The chain must have `N` joints.
-pub fn build_chain_plant<const N: usize>(
+/// engine's configuration `engine`.
+pub fn build_chain_plant(
     kind: PlantKind,
     urdf_text: &str,
     chain: &Chain,
     dt: f64,
     engine: &super::engine::EngineConfig,
-) -> Result<Box<dyn Plant<N>>> {
+) -> Result<Box<dyn Plant>> {
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Error::param("dt", dt, "must be a positive number of seconds"));
     }
     engine.validate()?;
-    if chain.dof() != N {
-        return Err(Error::param("dof", chain.dof(), format!("the plant was asked for {N} joints")));
-    }
+    let dof = chain.dof();
     Ok(match kind {
-        PlantKind::Rapier => Box::new(EnginePlant::<N> { engine: ChainRapierPlant::with_config(urdf_text, chain, dt, engine)?, dt }),
-        PlantKind::Analytic => Box::new(AnalyticChain::<N> { plant: ChainPlant::new(Model::from_chain(chain), dt) }),
+        PlantKind::Rapier => Box::new(EnginePlant { engine: ChainRapierPlant::with_config(urdf_text, chain, dt, engine)?, dt, dof }),
+        PlantKind::Analytic => Box::new(AnalyticChain { plant: ChainPlant::new(Model::from_chain(chain), dt), nan: vec![f64::NAN; dof] }),
     })
 }

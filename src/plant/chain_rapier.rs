@@ -17,7 +17,7 @@
 //! [`ChainRapierPlant::with_config`]; with [`LimitMode::Near`] the plant hands a joint's limit
 //! to rapier only for the steps that start within the margin of it (see that variant).
 //!
-//! The closed loop drives it through `chain_plants.rs` (the `Plant<N>` trait); the parity tests
+//! The closed loop drives it through `chain_plants.rs` (the `Plant` trait); the parity tests
 //! (`tests/chain_engine_parity.rs`, `tests/chain_closed_loop.rs`) compare it with the recursive
 //! algorithms and the analytic plant.
 

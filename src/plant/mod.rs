@@ -10,9 +10,9 @@
 //! apply what they are given as joint torques held constant over one step (zero-order hold);
 //! saturation and disturbance are the loop's job.
 //!
-//! The joint count is a const generic: a run is monomorphized for its arm's `N` (2 to 7, see
-//! `run::dispatch`), so every per-step quantity is a stack `SVector<f64, N>` and the two-link
-//! arm's types are exactly the nalgebra `Vector2`/`Matrix2` they always were.
+//! The joint count is a run-time value (any serial chain, one joint or many): the per-step
+//! quantities are `DVector`s sized once per run, and the trait's methods write into them
+//! (the Pinocchio Model/Data pattern), so a step allocates nothing.
 
 mod chain_plants;
 mod chain_rapier;
@@ -21,33 +21,47 @@ pub mod engine_study;
 
 pub use chain_rapier::ChainRapierPlant;
 
-use nalgebra::SVector;
+use nalgebra::DVector;
 
 pub use chain_plants::build_chain_plant;
 
 /// Joint positions (rad, or m for a prismatic joint) and velocities (rad/s, m/s).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointState<const N: usize> {
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct JointState {
+    pub q: DVector<f64>,
+    pub qd: DVector<f64>,
 }
 
-impl<const N: usize> Default for JointState<N> {
-    fn default() -> Self {
-        JointState { q: SVector::zeros(), qd: SVector::zeros() }
+impl JointState {
+    /// At rest at zero, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        JointState { q: DVector::zeros(n), qd: DVector::zeros(n) }
+    }
+
+    /// The joint count.
+    pub fn dof(&self) -> usize {
+        self.q.len()
     }
 }
 
-/// A simulated arm of `N` joints.
-pub trait Plant<const N: usize> {
+/// A simulated serial arm.
+pub trait Plant {
+    /// Its joint count.
+    fn dof(&self) -> usize;
     /// Integration step (s).
     fn dt(&self) -> f64;
-    /// The current true joint state.
-    fn state(&self) -> JointState<N>;
+    /// The current true joint state, written into `s` (of [`Plant::dof`] joints).
+    fn state_into(&self, s: &mut JointState);
+    /// The current true joint state (a new one; the loop uses [`Plant::state_into`]).
+    fn state(&self) -> JointState {
+        let mut s = JointState::zeros(self.dof());
+        self.state_into(&mut s);
+        s
+    }
     /// Places the arm at a state (the initial condition of a run).
-    fn set_state(&mut self, s: &JointState<N>);
+    fn set_state(&mut self, s: &JointState);
     /// Advances one step of `dt` with joint torques `tau` (N m, or N) held constant.
-    fn step(&mut self, tau: &SVector<f64, N>);
+    fn step(&mut self, tau: &DVector<f64>);
     /// Short name for logs ("rapier", "analytic").
     fn name(&self) -> &'static str;
 }

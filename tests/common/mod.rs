@@ -8,7 +8,7 @@ use armlab::chain::Chain;
 use armlab::model::{ArmParams, GRAVITY};
 use armlab::plant::engine::EngineConfig;
 use armlab::plant::{ChainRapierPlant, JointState, Plant};
-use nalgebra::Vector2;
+use nalgebra::{DVector, Vector2};
 use std::path::PathBuf;
 
 /// Path of a shipped URDF.
@@ -51,19 +51,20 @@ impl Engine2 {
     }
 }
 
-impl Plant<2> for Engine2 {
+impl Plant for Engine2 {
+    fn dof(&self) -> usize {
+        2
+    }
     fn dt(&self) -> f64 {
         self.1
     }
-    fn state(&self) -> JointState<2> {
-        let mut s = JointState::<2>::default();
+    fn state_into(&self, s: &mut JointState) {
         self.0.state(s.q.as_mut_slice(), s.qd.as_mut_slice());
-        s
     }
-    fn set_state(&mut self, s: &JointState<2>) {
+    fn set_state(&mut self, s: &JointState) {
         self.0.set_state(s.q.as_slice(), s.qd.as_slice())
     }
-    fn step(&mut self, tau: &Vector2<f64>) {
+    fn step(&mut self, tau: &DVector<f64>) {
         self.0.step(tau.as_slice())
     }
     fn name(&self) -> &'static str {
@@ -110,12 +111,14 @@ pub struct ClosedForm {
     pub damping: Vector2<f64>,
     pub friction: Vector2<f64>,
     pub dt: f64,
-    pub state: JointState<2>,
+    /// Positions and velocities.
+    pub q: Vector2<f64>,
+    pub qd: Vector2<f64>,
 }
 
 impl ClosedForm {
     pub fn new(params: ArmParams, damping: [f64; 2], friction: [f64; 2], dt: f64) -> Self {
-        ClosedForm { params, damping: damping.into(), friction: friction.into(), dt, state: JointState::default() }
+        ClosedForm { params, damping: damping.into(), friction: friction.into(), dt, q: Vector2::zeros(), qd: Vector2::zeros() }
     }
 
     fn accel(&self, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
@@ -124,19 +127,25 @@ impl ClosedForm {
     }
 }
 
-impl Plant<2> for ClosedForm {
+impl Plant for ClosedForm {
+    fn dof(&self) -> usize {
+        2
+    }
     fn dt(&self) -> f64 {
         self.dt
     }
-    fn state(&self) -> JointState<2> {
-        self.state
+    fn state_into(&self, s: &mut JointState) {
+        s.q.copy_from(&self.q);
+        s.qd.copy_from(&self.qd);
     }
-    fn set_state(&mut self, s: &JointState<2>) {
-        self.state = *s;
+    fn set_state(&mut self, s: &JointState) {
+        self.q = Vector2::new(s.q[0], s.q[1]);
+        self.qd = Vector2::new(s.qd[0], s.qd[1]);
     }
-    fn step(&mut self, tau: &Vector2<f64>) {
+    fn step(&mut self, tau: &DVector<f64>) {
         let h = self.dt;
-        let JointState::<2> { q, qd } = self.state;
+        let tau = &Vector2::new(tau[0], tau[1]);
+        let (q, qd) = (self.q, self.qd);
         let k1q = qd;
         let k1v = self.accel(&q, &qd, tau);
         let k2q = qd + k1v * (h / 2.0);
@@ -145,10 +154,8 @@ impl Plant<2> for ClosedForm {
         let k3v = self.accel(&(q + k2q * (h / 2.0)), &k3q, tau);
         let k4q = qd + k3v * h;
         let k4v = self.accel(&(q + k3q * h), &k4q, tau);
-        self.state = JointState::<2> {
-            q: q + (k1q + 2.0 * k2q + 2.0 * k3q + k4q) * (h / 6.0),
-            qd: qd + (k1v + 2.0 * k2v + 2.0 * k3v + k4v) * (h / 6.0),
-        };
+        self.q = q + (k1q + 2.0 * k2q + 2.0 * k3q + k4q) * (h / 6.0);
+        self.qd = qd + (k1v + 2.0 * k2v + 2.0 * k3v + k4v) * (h / 6.0);
     }
     fn name(&self) -> &'static str {
         "closed form"
