@@ -5,7 +5,7 @@
 //! `armlab bench` prints the headline figures and the targets' ratios from one run.
 
 use armlab::controller::nn::{input, Network};
-use armlab::controller::Measurement;
+use armlab::controller::{ControlOutput, Measurement};
 use armlab::log::{LogWriter, RunLogger, DEFAULT_T0_NS};
 use armlab::arm::Arm;
 use armlab::plant::engine::EngineConfig;
@@ -16,7 +16,7 @@ use armlab::scenario::{ControllerKind, Scenario, TrainingConfig};
 use armlab::sim::{Observer, StepRecord};
 use armlab::sweep::{run_sweep, Shard, SweepSpec};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use nalgebra::Vector2;
+use nalgebra::DVector;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -24,44 +24,52 @@ fn arm() -> Arm {
     Arm::load("urdf/two_link.urdf".as_ref(), None, &[]).unwrap()
 }
 
-fn net() -> Network<2> {
-    Network::random(1, 0.5, 0.5, TrainingConfig::default().hidden_for(2))
+fn net() -> Network {
+    Network::random(2, 1, 0.5, 0.5, TrainingConfig::default().hidden_for(2)).unwrap()
+}
+
+fn v2(a: f64, b: f64) -> DVector<f64> {
+    DVector::from_column_slice(&[a, b])
 }
 
 /// The paper arm's scenario `s`, resolved.
-fn setup(s: &Scenario) -> Setup<2> {
+fn setup(s: &Scenario) -> Setup {
     Setup::from_scenario(s).unwrap()
 }
 
 fn plant_step(c: &mut Criterion) {
     let arm = arm();
     // The paper's engine, as its preset builds it.
-    let mut p = build_chain_plant::<2>(PlantKind::Rapier, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
-    p.set_state(&JointState::default());
+    let mut p = build_chain_plant(PlantKind::Rapier, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
+    p.set_state(&JointState::zeros(2));
     let mut k = 0.0f64;
+    let mut tau = v2(0.0, 0.0);
     c.bench_function("plant step (rapier)", |b| {
         b.iter(|| {
             k += 1e-3;
-            p.step(black_box(&Vector2::new(20.0 * k.cos(), 3.0 * (2.0 * k).sin())));
+            (tau[0], tau[1]) = (20.0 * k.cos(), 3.0 * (2.0 * k).sin());
+            p.step(black_box(&tau));
         })
     });
-    let mut a = build_chain_plant::<2>(PlantKind::Analytic, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
-    a.set_state(&JointState::default());
-    c.bench_function("plant step (analytic RK4)", |b| b.iter(|| a.step(black_box(&Vector2::new(20.0, 3.0)))));
+    let mut a = build_chain_plant(PlantKind::Analytic, &arm.text, &arm.chain, 1e-3, &EngineConfig::default()).unwrap();
+    a.set_state(&JointState::zeros(2));
+    let tau = v2(20.0, 3.0);
+    c.bench_function("plant step (analytic RK4)", |b| b.iter(|| a.step(black_box(&tau))));
 }
 
 fn controller_step(c: &mut Criterion) {
     let r = PaperReference::default().at(1.0);
-    let m = Measurement { t: 1.0, q: r.q + Vector2::new(0.01, -0.02), qd: r.qd };
-    let next = Measurement { t: 1.001, ..m };
+    let m = Measurement { t: 1.0, q: &r.q + v2(0.01, -0.02), qd: r.qd.clone() };
+    let next = Measurement { t: 1.001, ..m.clone() };
+    let mut out = ControlOutput::zeros(2);
     for kind in ControllerKind::ALL {
         let s = Scenario { controller: kind, ..Scenario::default() };
-        let mut ctl = build_controller::<2>(&s, Some(&net())).unwrap();
+        let mut ctl = build_controller(&s, Some(&net())).unwrap();
         c.bench_function(&format!("controller step ({})", kind.as_str()), |b| {
             b.iter(|| {
-                let out = ctl.control(black_box(&m), black_box(&r));
+                ctl.control(black_box(&m), black_box(&r), &mut out);
                 ctl.observe(&m, &out.tau, &next);
-                out.tau
+                out.tau[0]
             })
         });
     }
@@ -69,10 +77,13 @@ fn controller_step(c: &mut Criterion) {
 
 fn network(c: &mut Criterion) {
     let mut n = net();
-    let x = input(&Vector2::new(0.3, 0.2), &Vector2::new(-0.1, 0.4));
-    let t = Vector2::new(1.0, -2.0);
-    c.bench_function("nn forward", |b| b.iter(|| n.forward(black_box(&x))));
-    c.bench_function("nn backprop + sgd step", |b| b.iter(|| n.sgd_step(black_box(&x), &t, 1e-6)));
+    let (q, qd) = (v2(0.3, 0.2), v2(-0.1, 0.4));
+    let x = input(&q, &qd);
+    let t = v2(1.0, -2.0);
+    let mut y = v2(0.0, 0.0);
+    c.bench_function("nn forward", |b| b.iter(|| n.forward_into(black_box(&x), &mut y)));
+    let mut work = v2(0.0, 0.0);
+    c.bench_function("nn backprop + sgd step", |b| b.iter(|| n.sgd_step(black_box(&x), &t, 1e-6, &mut work)));
 }
 
 fn logging(c: &mut Criterion) {
@@ -80,7 +91,7 @@ fn logging(c: &mut Criterion) {
     std::fs::create_dir_all(&dir).unwrap();
     for log_every in [1usize, 20] {
         let s = Scenario { controller: ControllerKind::Annsmc, log_every, ..Scenario::default() };
-        let ctl = build_controller::<2>(&s, Some(&net())).unwrap();
+        let ctl = build_controller(&s, Some(&net())).unwrap();
         let info = setup(&s).run_info(ctl.as_ref());
         let writer = LogWriter::create(&dir.join(format!("log{log_every}.mcap")), DEFAULT_T0_NS, true).unwrap();
         let mut logger = RunLogger::create(writer, info, s.dt).unwrap();
@@ -88,14 +99,14 @@ fn logging(c: &mut Criterion) {
         // flags, disturbances, gaps), replayed in a cycle with a running step counter.
         let tape = {
             let short = Scenario { duration: 1.0, ..s.clone() };
-            let mut c = build_controller::<2>(&short, Some(&net())).unwrap();
+            let mut c = build_controller(&short, Some(&net())).unwrap();
             setup(&short).run(c.as_mut(), &LogOptions::default()).unwrap().tape
         };
-        let records: Vec<StepRecord<2>> = tape.records;
         let mut k = 0usize;
+        let mut rec = StepRecord::zeros(2);
         c.bench_function(&format!("logging per step (annsmc, log_every {log_every})"), |b| {
             b.iter(|| {
-                let mut rec = records[k % records.len()];
+                tape.read_into(k % tape.len(), &mut rec);
                 rec.step = k;
                 rec.t = k as f64 * 1e-3;
                 k += 1;
@@ -117,7 +128,7 @@ fn closed_loop(c: &mut Criterion) {
     for (name, log) in [("annsmc 2 s, no log", None), ("annsmc 2 s, MCAP log", Some(dir.join("loop.mcap")))] {
         g.bench_function(name, |b| {
             b.iter_batched(
-                || build_controller::<2>(&s, Some(&net())).unwrap(),
+                || build_controller(&s, Some(&net())).unwrap(),
                 |mut ctl| short.run(ctl.as_mut(), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps,
                 BatchSize::LargeInput,
             )
@@ -128,7 +139,7 @@ fn closed_loop(c: &mut Criterion) {
     let full = setup(&paper);
     g.bench_function("paper run 20 s end to end (annsmc, MCAP log)", |b| {
         b.iter_batched(
-            || build_controller::<2>(&paper, Some(&net())).unwrap(),
+            || build_controller(&paper, Some(&net())).unwrap(),
             |mut ctl| full.run(ctl.as_mut(), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps,
             BatchSize::LargeInput,
         )

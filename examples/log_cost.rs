@@ -56,9 +56,10 @@ fn stats(mut v: Vec<f64>) -> String {
     format!("{:7.2} (min {:6.2})", v[v.len() / 2], v[0])
 }
 
-fn measure<const N: usize>(s: &Scenario, repeats: usize, only: Option<usize>) -> armlab::Result<()> {
-    let setup = Setup::<N>::from_scenario(s)?.with_controller(ControllerKind::Annsmc);
-    let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
+fn measure(s: &Scenario, repeats: usize, only: Option<usize>) -> armlab::Result<()> {
+    let setup = Setup::from_scenario(s)?.with_controller(ControllerKind::Annsmc);
+    let n = setup.dof();
+    let net = Network::random(n, 1, 0.5, 0.5, s.training.hidden_for(n))?;
     let dir = std::env::temp_dir();
     let (inline, background) = (dir.join("armlab-log-cost-inline.mcap"), dir.join("armlab-log-cost-bg.mcap"));
     let variants: [(&str, LogOptions); 4] = [
@@ -71,7 +72,7 @@ fn measure<const N: usize>(s: &Scenario, repeats: usize, only: Option<usize>) ->
     let mut plant_us = Vec::new();
     let mut c = setup.controller(Some(&net), &net)?;
     let taped = setup.run(c.as_mut(), &LogOptions::default())?;
-    let torques: Vec<_> = taped.tape.records.iter().map(|r| r.tau + r.disturbance).collect();
+    let torques: Vec<_> = taped.tape.records().map(|r| &r.tau + &r.disturbance).collect();
     for _ in 0..repeats {
         let mut plant = setup.plant()?;
         plant.set_state(&setup.initial);
@@ -92,7 +93,7 @@ fn measure<const N: usize>(s: &Scenario, repeats: usize, only: Option<usize>) ->
         }
     }
     let sizes = [&inline, &background].map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0));
-    println!("{} ({N} joints), µs per step, median (min) of {repeats}; ratio of medians to the plant's:", s.urdf.display());
+    println!("{} ({n} joints), µs per step, median (min) of {repeats}; ratio of medians to the plant's:", s.urdf.display());
     let plant = stats(plant_us.clone());
     plant_us.sort_by(f64::total_cmp);
     let p = plant_us[plant_us.len() / 2];
@@ -125,8 +126,7 @@ fn main() -> armlab::Result<()> {
     };
     for urdf in arms {
         let s = Scenario { urdf, controller: ControllerKind::Annsmc, weights: None, duration, ..Scenario::default() };
-        let n = armlab::run::load_arm(&s)?.dof();
-        armlab::with_dof!(n, N => measure::<N>(&s, repeats, only))?;
+        measure(&s, repeats, only)?;
     }
     Ok(())
 }

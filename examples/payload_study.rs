@@ -175,7 +175,7 @@ fn main() -> anyhow::Result<()> {
         let base = Scenario { urdf: case.urdf.into(), log_every: 10, seed: 1, ..Scenario::default() };
         if !weights.contains_key(case.urdf) {
             eprintln!("training on {}", case.urdf);
-            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network::<2>("trained")?);
+            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network("trained", 2)?);
         }
         let mut s = Scenario { controller: case.controller, seed: case.seed, ..base };
         s.adaptive.eta2 = case.eta2;
@@ -189,10 +189,10 @@ fn main() -> anyhow::Result<()> {
             s.urdf = out.join(format!("{stem}.urdf"));
             std::fs::write(&s.urdf, lifted)?;
         }
-        let setup = Setup::<2>::from_scenario(&s)?;
+        let setup = Setup::from_scenario(&s)?;
         let arm = &setup.arm;
         let path = out.join(format!("{stem}-{}-eta2-{}-seed{}.mcap", case.controller.as_str(), case.eta2, case.seed));
-        let mut c = setup.controller(weights.get(case.urdf), &setup.untrained_network())?;
+        let mut c = setup.controller(weights.get(case.urdf), &setup.untrained_network()?)?;
         let report = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
         let f = analyse(&path)?;
         eprintln!("{}: {} (RMS late from the run {:?})", path.display(), report.status, report.metrics.rms_late);

@@ -1,5 +1,5 @@
 //! The arm a run drives, read once from its URDF into the controlled chain (`chain`, any serial
-//! arm, 2 to 7 joints in a run), with the one validator of `chain`. Every arm, the paper's
+//! arm, any joint count), with the one validator of `chain`. Every arm, the paper's
 //! included, runs on that chain's engine and recursive algorithms. Whether the arm is of the
 //! paper's planar two-link family is a fact about the chain ([`crate::preset::paper_family`]),
 //! which offers the paper's preset; it never depends on which flags were given.
@@ -13,10 +13,6 @@ use nalgebra::Vector3;
 use rapier3d_urdf::urdf_rs;
 use sha2::{Digest, Sha256};
 use std::path::Path;
-
-/// The joint counts a run supports.
-pub const MIN_JOINTS: usize = 2;
-pub const MAX_JOINTS: usize = 7;
 
 /// A loaded arm.
 #[derive(Debug, Clone)]
@@ -41,14 +37,6 @@ impl Arm {
         let source = path.display().to_string();
         let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::UrdfParse { file: source.clone(), reason: e.to_string() })?;
         let family = crate::preset::paper_family(&robot, &chain);
-        let n = chain.dof();
-        if !(MIN_JOINTS..=MAX_JOINTS).contains(&n) {
-            return Err(Error::UrdfInvalid {
-                file: source,
-                element: format!("chain to tip '{}'", chain.tip),
-                reason: format!("{n} actuated joint(s): armlab runs arms of {MIN_JOINTS} to {MAX_JOINTS} joints"),
-            });
-        }
         Ok(Arm { source, text, robot, chain, family })
     }
 

@@ -76,7 +76,7 @@ macro_rules! eprint {
 }
 
 #[derive(Parser)]
-#[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of any serial arm (2 to 7 joints; the paper's two-link arm by default) on a rapier3d plant loaded from URDF")]
+#[command(name = "armlab", version, about = "A testbed for robot-arm control research: SMC and neural SMC of any serial arm (any joint count; the paper's two-link arm by default) on a rapier3d plant loaded from URDF")]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,

@@ -8,10 +8,15 @@
 
 use armlab::controller::adaptive::{adaptation_rates, AdaptiveConfig};
 use armlab::controller::nn::{input, Input};
-use armlab::controller::{Annsmc, Controller, Measurement, Network, Nominal, Sliding, SlidingGains};
+use armlab::controller::{Annsmc, ControlOutput, Controller, Measurement, Network, Nominal, Sliding, SlidingGains};
 use armlab::model::ArmParams;
 use armlab::reference::RefPoint;
-use nalgebra::{DMatrix, Vector2};
+use nalgebra::{DMatrix, DVector};
+
+/// A two-joint vector.
+fn v2(a: f64, b: f64) -> DVector<f64> {
+    DVector::from_column_slice(&[a, b])
+}
 
 /// The paper arm's shapes: `Wj` 5 x 5 (inputs x hidden), `Wk` 5 x 2 (hidden x outputs).
 fn wj_zeros() -> DMatrix<f64> {
@@ -22,33 +27,35 @@ fn wk_from_fn(f: impl FnMut(usize, usize) -> f64) -> DMatrix<f64> {
     DMatrix::from_fn(5, 2, f)
 }
 
-fn hand_net() -> Network<2> {
-    Network::from_weights(wj_zeros(), wk_from_fn(|_, c| if c == 0 { 1.0 } else { 0.0 })).unwrap()
+fn hand_net() -> Network {
+    Network::from_weights(2, wj_zeros(), wk_from_fn(|_, c| if c == 0 { 1.0 } else { 0.0 })).unwrap()
 }
 
 /// The rates of eq. 17 into fresh matrices: `(r, dWk, dWj)`.
-fn rates(net: &Network<2>, cfg: &AdaptiveConfig, x: &Input<2>, s_err: &Vector2<f64>) -> (Vector2<f64>, DMatrix<f64>, DMatrix<f64>) {
+fn rates(net: &Network, cfg: &AdaptiveConfig, x: &Input, s_err: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>, DMatrix<f64>) {
     let mut dwk = DMatrix::zeros(net.wk.nrows(), net.wk.ncols());
     let mut dwj = DMatrix::zeros(net.wj.nrows(), net.wj.ncols());
-    let r = adaptation_rates(net, cfg, x, s_err, &mut dwk, &mut dwj);
+    let mut r = DVector::zeros(net.dof());
+    adaptation_rates(net, cfg, x, s_err, &mut dwk, &mut dwj, &mut r);
     (r, dwk, dwj)
 }
 
-fn nominal() -> Nominal<2> {
-    Nominal::paper(ArmParams::paper()).unwrap()
+fn nominal() -> Nominal {
+    Nominal::paper(ArmParams::paper(), 2).unwrap()
 }
 
-fn sliding() -> Sliding<2> {
-    SlidingGains::default().resolve::<2>().unwrap()
+fn sliding() -> Sliding {
+    SlidingGains::default().resolve(2).unwrap()
 }
 
 #[test]
 fn rates_have_the_hand_computed_sign_and_value() {
     let cfg = AdaptiveConfig::default();
     assert_eq!((cfg.eta1, cfg.eta2, cfg.p, cfg.b), (6.0, 1.5, -50.0, 1.0));
-    let x = input(&Vector2::new(1.0, 2.0), &Vector2::new(0.0, -1.0)); // (q1, q1', q2, q2', 1) = (1, 0, 2, -1, 1)
-    let (r, dwk, dwj) = rates(&hand_net(), &cfg, &x, &Vector2::new(0.1, -0.2));
-    assert!((r - Vector2::new(5.0, -10.0)).norm() < 1e-12, "r = {r}");
+    let (xq, xqd) = (v2(1.0, 2.0), v2(0.0, -1.0));
+    let x = input(&xq, &xqd); // (q1, q1', q2, q2', 1) = (1, 0, 2, -1, 1)
+    let (r, dwk, dwj) = rates(&hand_net(), &cfg, &x, &v2(0.1, -0.2));
+    assert!((&r - v2(5.0, -10.0)).norm() < 1e-12, "r = {r}");
     for i in 0..5 {
         assert!((dwk[(i, 0)] - 15.0).abs() < 1e-12 && (dwk[(i, 1)] + 30.0).abs() < 1e-12, "dWk row {i}: {}", dwk.row(i));
     }
@@ -59,7 +66,7 @@ fn rates_have_the_hand_computed_sign_and_value() {
         }
     }
     // eta2 = 0 (the wk-only ablation) stops the hidden layer, not the output layer.
-    let (_, dwk0, dwj0) = rates(&hand_net(), &AdaptiveConfig { eta2: 0.0, ..cfg }, &x, &Vector2::new(0.1, -0.2));
+    let (_, dwk0, dwj0) = rates(&hand_net(), &AdaptiveConfig { eta2: 0.0, ..cfg }, &x, &v2(0.1, -0.2));
     assert_eq!(dwk0, dwk);
     assert_eq!(dwj0, wj_zeros());
 }
@@ -69,20 +76,22 @@ fn one_adaptive_step_moves_the_estimate_against_the_sliding_error() {
     // S > 0 on joint 1 (ahead of the reference): the law raises zeta_hat_1, which lowers the
     // commanded acceleration (tau = M_n(-(f_n + zeta_hat) ...)): the sign that reduces S.
     let dt = 0.001;
-    let big = Network::from_weights(DMatrix::from_element(5, 5, 0.01), DMatrix::from_element(5, 2, 0.01)).unwrap();
+    let big = Network::from_weights(2, DMatrix::from_element(5, 5, 0.01), DMatrix::from_element(5, 2, 0.01)).unwrap();
     let mut c = Annsmc::new(nominal(), sliding(), AdaptiveConfig::default(), big, dt);
     // x = (1, 0, 2, 0, 1); e' = 0 and beta = 5: S = 5 e. e = (0.02, -0.04) gives S = (0.1, -0.2).
-    let m = Measurement { t: 0.0, q: Vector2::new(1.0, 2.0), qd: Vector2::zeros() };
-    let r = RefPoint { q: Vector2::new(0.98, 2.04), qd: Vector2::zeros(), qdd: Vector2::zeros() };
-    let before = c.control(&m, &r);
-    assert!((before.s - Vector2::new(0.1, -0.2)).norm() < 1e-12);
+    let m = Measurement { t: 0.0, q: v2(1.0, 2.0), qd: DVector::zeros(2) };
+    let r = RefPoint { q: v2(0.98, 2.04), qd: DVector::zeros(2), qdd: DVector::zeros(2) };
+    let mut before = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut before);
+    assert!((&before.s - v2(0.1, -0.2)).norm() < 1e-12);
     let w0 = c.network().clone();
     let (_, dwk, dwj) = rates(&w0, &AdaptiveConfig::default(), &input(&m.q, &m.qd), &before.s);
     c.observe(&m, &before.tau, &m);
     // Inside the bounds (|Wk| = 0.032 < 1.35, |Wj| = 0.05 < 2), the step is the plain Euler step.
     assert!((&c.network().wk - (&w0.wk + dwk * dt)).norm() < 1e-15);
     assert!((&c.network().wj - (&w0.wj + dwj * dt)).norm() < 1e-15);
-    let after = c.control(&m, &r);
+    let mut after = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut after);
     assert!(after.zeta_hat[0] > before.zeta_hat[0] && after.zeta_hat[1] < before.zeta_hat[1], "{} -> {}", before.zeta_hat, after.zeta_hat);
 }
 
@@ -90,29 +99,30 @@ fn one_adaptive_step_moves_the_estimate_against_the_sliding_error() {
 fn ablations_are_built_as_specified() {
     let (p, g) = (nominal(), sliding());
     let cfg = AdaptiveConfig::default();
-    let trained = Network::<2>::random(7, 3.0, 2.0, 5);
-    let initial = Network::<2>::random(8, 0.5, 0.1, 5);
+    let trained = Network::random(2, 7, 3.0, 2.0, 5).unwrap();
+    let initial = Network::random(2, 8, 0.5, 0.1, 5).unwrap();
     // annsmc's bounds: max(1.35, 1.5 |Wk0|), max(2, 1.5 |Wj0|) of the trained weights.
     let want = (1.35f64.max(1.5 * trained.wk.norm()), 2.0f64.max(1.5 * trained.wj.norm()));
     assert!(want.0 > 1.35 && want.1 > 2.0, "the example's weights are larger than the printed bounds");
-    let ann = Annsmc::new(p.clone(), g, cfg, trained.clone(), 1e-3);
+    let ann = Annsmc::new(p.clone(), g.clone(), cfg, trained.clone(), 1e-3);
     assert_eq!(ann.bounds(), want);
     // untrained: the initial weights, under the trained run's bound values (not recomputed).
-    let un = Annsmc::untrained(p.clone(), g, cfg, &trained, initial.clone(), 1e-3);
+    let un = Annsmc::untrained(p.clone(), g.clone(), cfg, &trained, initial.clone(), 1e-3);
     assert_eq!(un.name(), "annsmc-untrained");
     assert_eq!(*un.network(), initial);
     assert_eq!(un.bounds(), want);
     assert!(un.bounds() != (1.35f64.max(1.5 * initial.wk.norm()), 2.0f64.max(1.5 * initial.wj.norm())));
     // printed bounds: 1.35 and 2 with the trained weights.
-    let pb = Annsmc::printed_bounds(p.clone(), g, cfg, trained.clone(), 1e-3);
+    let pb = Annsmc::printed_bounds(p.clone(), g.clone(), cfg, trained.clone(), 1e-3);
     assert_eq!((pb.name(), pb.bounds(), pb.network()), ("annsmc-printed-bounds", (1.35, 2.0), &trained));
     // wk only: Wj never moves.
     let mut wk = Annsmc::wk_only(p, g, cfg, trained.clone(), 1e-3);
     assert_eq!(wk.bounds(), want);
-    let m = Measurement { t: 0.0, q: Vector2::new(0.3, 0.2), qd: Vector2::new(0.1, -0.4) };
-    let r = RefPoint { q: Vector2::new(0.5, 0.0), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    let m = Measurement { t: 0.0, q: v2(0.3, 0.2), qd: v2(0.1, -0.4) };
+    let r = RefPoint { q: v2(0.5, 0.0), qd: DVector::zeros(2), qdd: DVector::zeros(2) };
+    let mut out = ControlOutput::zeros(2);
     for _ in 0..100 {
-        let out = wk.control(&m, &r);
+        wk.control(&m, &r, &mut out);
         wk.observe(&m, &out.tau, &m);
     }
     assert_eq!(wk.network().wj, trained.wj);
@@ -149,15 +159,16 @@ fn from_outside_the_bound_large_rates_never_grow_the_norm() {
 #[test]
 fn observe_reuses_the_hidden_layer_only_at_the_controlled_input() {
     let dt = 0.001;
-    let net = Network::from_weights(DMatrix::from_fn(5, 5, |i, j| 0.1 * (i as f64) - 0.07 * (j as f64)), DMatrix::from_fn(5, 2, |i, j| 0.05 * (i + j) as f64)).unwrap();
+    let net = Network::from_weights(2, DMatrix::from_fn(5, 5, |i, j| 0.1 * (i as f64) - 0.07 * (j as f64)), DMatrix::from_fn(5, 2, |i, j| 0.05 * (i + j) as f64)).unwrap();
     let cfg = AdaptiveConfig::default();
     // Close to the controlled state (S = e' + beta e = 5 (1e-3, -1e-3)): small rates, so the
     // step stays inside the bounds and is the plain Euler step.
-    let r = RefPoint { q: Vector2::new(0.499, 0.401), qd: Vector2::new(0.2, -0.1), qdd: Vector2::zeros() };
-    let at = |q1: f64| Measurement { t: 0.0, q: Vector2::new(q1, 0.4), qd: Vector2::new(0.2, -0.1) };
+    let r = RefPoint { q: v2(0.499, 0.401), qd: v2(0.2, -0.1), qdd: DVector::zeros(2) };
+    let at = |q1: f64| Measurement { t: 0.0, q: v2(q1, 0.4), qd: v2(0.2, -0.1) };
     for (controlled, adapted) in [(at(0.5), at(0.5)), (at(0.5), at(-0.9))] {
         let mut c = Annsmc::new(nominal(), sliding(), cfg, net.clone(), dt);
-        let out = c.control(&controlled, &r);
+        let mut out = ControlOutput::zeros(2);
+        c.control(&controlled, &r, &mut out);
         let (_, dwk, dwj) = rates(&net, &cfg, &input(&adapted.q, &adapted.qd), &out.s);
         assert!(out.s.norm() < 0.01 && (&net.wk + &dwk * dt).norm() < 1.35 && (&net.wj + &dwj * dt).norm() < 2.0, "precondition: inside the bounds");
         c.observe(&adapted, &out.tau, &adapted);

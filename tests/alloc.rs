@@ -25,44 +25,55 @@ fn urdf(name: &str) -> PathBuf {
 /// the allocations of the copies the loop makes of its inputs once per run: the measures'
 /// per-joint buffers (an accumulator and its `Metrics`), its own copy of the nominal model,
 /// and the network a neural controller restores on `reset`.
-fn allocations<const N: usize>(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: usize) -> (usize, usize) {
+fn allocations(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: usize) -> (usize, usize) {
     let s = Scenario { controller: kind, plant: PlantKind::Analytic, urdf: urdf(file), nominal, seed: 1, ..Scenario::default() };
-    let setup = Setup::<N>::from_scenario(&s).unwrap();
+    let setup = Setup::from_scenario(&s).unwrap();
+    let n = setup.dof();
     // The paper's closed form on its arm, the chain's recursive algorithms on the others.
     assert_eq!(setup.nominal.paper_params().is_some(), setup.arm.is_paper_family(), "{file}");
     let mut plant = setup.plant().unwrap();
     assert_eq!(plant.name(), "analytic");
-    let net = Network::<N>::random(1, 0.5, 0.5, s.training.hidden_for(N));
-    let mut c = setup.controller(Some(&net), &setup.untrained_network()).unwrap();
+    let net = Network::random(n, 1, 0.5, 0.5, s.training.hidden_for(n)).unwrap();
+    let mut c = setup.controller(Some(&net), &setup.untrained_network().unwrap()).unwrap();
     let mut cfg = setup.loop_config(true);
     cfg.steps = steps;
-    let (out, n) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
+    let (out, allocs) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
     assert!(out.failure.is_none(), "{file} {}: {:?}", kind.as_str(), out.failure);
-    assert_eq!(out.tape.records.len(), steps);
+    assert_eq!(out.tape.len(), steps);
 
+    // The per-joint inputs of the accumulator are made outside the count (the loop makes its own
+    // once, counted above; only the accumulator and its `Metrics` are counted here).
+    let (zeros, unsaturated) = (vec![0.0; n], vec![false; n]);
     let (_, measures) = counting_alloc::counted(|| {
-        let mut acc = Accumulator::new(N, s.dt, steps, s.settle_band, DEFAULT_TAIL_S);
-        acc.push(&[0.0; N], &[0.0; N], &[false; N]);
+        let mut acc = Accumulator::new(n, s.dt, steps, s.settle_band, DEFAULT_TAIL_S);
+        acc.push(&zeros, &zeros, &unsaturated);
         acc.finish()
     });
     let (_, nominal_copy) = counting_alloc::counted(|| cfg.nominal.clone());
     let (_, network_copy) = counting_alloc::counted(|| net.clone());
     let copies = measures + nominal_copy + if kind.needs_weights() { network_copy } else { 0 };
-    (n, copies)
+    (allocs, copies)
 }
 
+/// The loop's own allocations, once per run whatever its length and joint count (counted by
+/// hand in `sim::simulate`): this step's record (truth q, q'; measured q, q'; reference q, q',
+/// q''; the controller's seven output vectors; applied torque, saturated and at-limit flags,
+/// disturbance, measured gap: 19), the next state and its measurement (4), the plant's input
+/// and the measures' error (2), and the tape's one buffer (1).
+const WORKSPACES: usize = 26;
+
 /// Every controller on one arm: runs of 1, 1000 and 2000 steps make the same number of
-/// allocations, and the loop's set-up makes at most 2 beyond the copies of its inputs (the
-/// tape, preallocated once, is one). Returns the set-up counts per controller.
-fn check<const N: usize>(file: &str, nominal: NominalSpec) -> Vec<(&'static str, usize)> {
+/// allocations, and the loop's set-up makes at most [`WORKSPACES`] beyond the copies of its
+/// inputs. Returns the set-up counts per controller.
+fn check(file: &str, nominal: NominalSpec) -> Vec<(&'static str, usize)> {
     let mut setups = Vec::new();
     for kind in ControllerKind::ALL {
-        let (one, _) = allocations::<N>(file, nominal.clone(), kind, 1);
-        let (a, copies) = allocations::<N>(file, nominal.clone(), kind, 1000);
-        let (b, _) = allocations::<N>(file, nominal.clone(), kind, 2000);
+        let (one, _) = allocations(file, nominal.clone(), kind, 1);
+        let (a, copies) = allocations(file, nominal.clone(), kind, 1000);
+        let (b, _) = allocations(file, nominal.clone(), kind, 2000);
         assert_eq!(a, b, "{file} {}: {a} allocations for 1000 steps, {b} for 2000", kind.as_str());
         assert_eq!(one, a, "{file} {}: {one} allocations for 1 step, {a} for 1000", kind.as_str());
-        assert!(a <= 2 + copies, "{file} {}: {a} allocations in the loop's set-up, {copies} of them copies of its inputs", kind.as_str());
+        assert!(a <= WORKSPACES + copies, "{file} {}: {a} allocations in the loop's set-up, {copies} of them copies of its inputs", kind.as_str());
         setups.push((kind.as_str(), a));
     }
     setups
@@ -79,24 +90,24 @@ fn per_step_path_does_not_allocate() {
     let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
     // The paper's arm: closed-form nominal model (`auto` resolves to the paper's parameters),
     // on its chain's analytic plant.
-    let two = check::<2>("two_link.urdf", NominalSpec::Auto);
+    let two = check("two_link.urdf", NominalSpec::Auto);
     eprintln!("set-up allocations: two_link {two:?}");
     // Serial chains of 3 and 7 joints: the chain's analytic plant, the URDF's nominal model.
-    let three = check::<3>("arms/three_link.urdf", NominalSpec::Urdf);
-    let panda = check::<7>("arms/panda.urdf", NominalSpec::Urdf);
+    let three = check("arms/three_link.urdf", NominalSpec::Urdf);
+    let panda = check("arms/panda.urdf", NominalSpec::Urdf);
     eprintln!("set-up allocations: three_link {three:?}, panda {panda:?}");
 }
 
 /// A controller that allocates once per step, wrapped around another.
-struct Allocating<const N: usize>(Box<dyn Controller<N>>);
+struct Allocating(Box<dyn Controller>);
 
-impl<const N: usize> Controller<N> for Allocating<N> {
+impl Controller for Allocating {
     fn name(&self) -> &str {
         "allocating"
     }
-    fn control(&mut self, m: &Measurement<N>, r: &RefPoint<N>) -> ControlOutput<N> {
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
         std::hint::black_box(vec![0u8; 8]);
-        self.0.control(m, r)
+        self.0.control(m, r, out)
     }
 }
 
@@ -106,10 +117,10 @@ fn the_count_sees_an_allocation_per_step() {
     // 1000 more allocations in 2000 steps than in 1000 (so the equality above can fail).
     let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
     let s = Scenario { plant: PlantKind::Analytic, ..Scenario::default() };
-    let setup = Setup::<2>::from_scenario(&s).unwrap();
+    let setup = Setup::from_scenario(&s).unwrap();
     let count = |steps: usize| {
         let mut plant = setup.plant().unwrap();
-        let mut c = Allocating(setup.controller(None, &setup.untrained_network()).unwrap());
+        let mut c = Allocating(setup.controller(None, &setup.untrained_network().unwrap()).unwrap());
         let mut cfg = setup.loop_config(true);
         cfg.steps = steps;
         counting_alloc::counted(|| simulate(plant.as_mut(), &mut c, &cfg, &mut NoObserver).steps).1
@@ -138,15 +149,13 @@ fn the_logged_loop_does_not_allocate_per_step() {
             let n = armlab::run::load_arm(&s).unwrap().dof();
             let path = dir.join("run.mcap");
             let opts = armlab::run::LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None };
-            let (report, allocs) = armlab::with_dof!(n, N => {
-                let setup = Setup::<N>::from_scenario(&s).unwrap();
-                // Initial weights per arm such that no event (saturation) comes after 2 s.
-                let std = if file.ends_with("panda.urdf") { 0.1 } else { 0.5 };
-                let net = Network::<N>::random(1, std, std, s.training.hidden_for(N));
-                let mut c = setup.controller(Some(&net), &setup.untrained_network()).unwrap();
-                Ok::<_, armlab::Error>(counting_alloc::counted(|| setup.run(c.as_mut(), &opts).unwrap().report))
-            })
-            .unwrap();
+            let setup = Setup::from_scenario(&s).unwrap();
+            assert_eq!(setup.dof(), n, "{file}");
+            // Initial weights per arm such that no event (saturation) comes after 2 s.
+            let std = if file.ends_with("panda.urdf") { 0.1 } else { 0.5 };
+            let net = Network::random(n, 1, std, std, s.training.hidden_for(n)).unwrap();
+            let mut c = setup.controller(Some(&net), &setup.untrained_network().unwrap()).unwrap();
+            let (report, allocs) = counting_alloc::counted(|| setup.run(c.as_mut(), &opts).unwrap().report);
             assert!(report.ok(), "{file}: {:?}", report.failure);
             let messages = armlab::log::read::read_validated(&path).unwrap();
             let events = messages.iter().filter(|m| m.channel.topic == "/log").count();

@@ -7,19 +7,29 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
-use armlab::controller::{Controller, Measurement, Nominal, Pid, PidGains, Stsmc, StsmcGains};
+use armlab::controller::{ControlOutput, Controller, Measurement, Nominal, Pid, PidGains, Stsmc, StsmcGains};
 use armlab::joints::PerJoint;
 use armlab::model::ArmParams;
 use armlab::plant::PlantKind;
 use armlab::reference::{PaperReference, RefPoint};
-use armlab::run::{run_n, LogOptions, Setup};
+use armlab::run::{run_full, LogOptions, Setup};
 use armlab::scenario::{ControllerKind, InitialState, Scenario};
-use nalgebra::Vector2;
+use nalgebra::{DVector, Vector2};
 use std::f64::consts::PI;
 
 /// The paper's nominal model as a controller's.
-fn paper_nominal() -> Nominal<2> {
-    Nominal::paper(ArmParams::paper()).unwrap()
+fn paper_nominal() -> Nominal {
+    Nominal::paper(ArmParams::paper(), 2).unwrap()
+}
+
+/// A two-entry vector of the new API.
+fn dv(a: f64, b: f64) -> DVector<f64> {
+    DVector::from_column_slice(&[a, b])
+}
+
+/// A two-entry DVector as the closed form's `Vector2`.
+fn v2(d: &DVector<f64>) -> Vector2<f64> {
+    Vector2::new(d[0], d[1])
 }
 
 /// A per-joint gain as the two values it resolves to on the paper arm.
@@ -44,10 +54,10 @@ fn ctc_error_follows_the_critically_damped_closed_form_on_an_exact_model() {
         ..Scenario::default()
     };
     assert_eq!(s.ctc.omega.for_joints(2, "ctc.omega").unwrap().values(), &[10.0, 10.0]);
-    let out = run_n::<2>(&s, &LogOptions::default()).unwrap();
+    let out = run_full(&s, &LogOptions::default()).unwrap();
     let w = 10.0;
     let mut worst = 0.0f64;
-    for r in &out.tape.records {
+    for r in out.tape.records() {
         assert!(!r.saturated[0] && !r.saturated[1], "t = {}: saturated", r.t);
         for j in 0..2 {
             let want = e0[j] * (1.0 + w * r.t) * (-w * r.t).exp();
@@ -58,7 +68,7 @@ fn ctc_error_follows_the_critically_damped_closed_form_on_an_exact_model() {
     // The zero-order hold at dt = 1 ms (w dt = 0.01) perturbs the closed form by ~1% of e0.
     assert!(worst < 1e-3, "CTC error departs from the closed form by {worst} rad");
     // And it is not trivially small: at t = 0.1 s the closed form is 0.05 * 2 / e = 0.0368.
-    let at = &out.tape.records[100];
+    let at = &out.tape.get(100);
     assert!((at.error()[0] - 0.05 * 2.0 * (-1.0f64).exp()).abs() < 1e-3, "e1(0.1) = {}", at.error()[0]);
 }
 
@@ -69,10 +79,10 @@ fn pid_default_gains_are_the_stated_pole_placement() {
     // nominal inertia at the reference's centre q_c = (pi/2, 0) (M_n depends on q2 only).
     assert_eq!(PidGains::default(), PidGains { kp: None, ki: None, kd: None });
     let m = [8.0 / 3.0, 1.0 / 3.0];
-    let placed = PidGains::default().resolve(&mut paper_nominal(), &Vector2::new(PI / 2.0, 0.0));
+    let placed = PidGains::default().resolve(&mut paper_nominal(), &dv(PI / 2.0, 0.0));
     // And a run of the paper scenario records the same placement in its resolved scenario.
     let s = Scenario { controller: ControllerKind::Pid, ..Scenario::default() };
-    let recorded = Setup::<2>::from_scenario(&s).unwrap().scenario.pid;
+    let recorded = Setup::from_scenario(&s).unwrap().scenario.pid;
     for g in [&placed, &recorded] {
         let (kp, ki, kd) = (two(&g.kp), two(&g.ki), two(&g.kd));
         for j in 0..2 {
@@ -87,59 +97,64 @@ fn pid_default_gains_are_the_stated_pole_placement() {
 fn pid_torque_formula_and_conditional_integration() {
     let p = ArmParams::paper();
     let gains = PidGains { kp: Some(PerJoint::each([10.0, 20.0])), ki: Some(PerJoint::each([100.0, 200.0])), kd: Some(PerJoint::each([1.0, 2.0])) };
-    let mut c = Pid::new(Nominal::paper(p).unwrap(), &gains, &Vector2::new(PI / 2.0, 0.0), 0.01).unwrap();
+    let mut c = Pid::new(Nominal::paper(p, 2).unwrap(), &gains, &dv(PI / 2.0, 0.0), 0.01).unwrap();
     // q = 0 (arm horizontal), q' = (0.5, 0); reference (-0.1, 0.2) at rest: e = (0.1, -0.2), e' = (0.5, 0).
-    let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::new(0.5, 0.0) };
-    let r = RefPoint { q: Vector2::new(-0.1, 0.2), qd: Vector2::zeros(), qdd: Vector2::zeros() };
+    let m = Measurement { t: 0.0, q: DVector::zeros(2), qd: dv(0.5, 0.0) };
+    let r = RefPoint { q: dv(-0.1, 0.2), qd: DVector::zeros(2), qdd: DVector::zeros(2) };
     // G_n(0) = ((m1 lc1 + m2 l1) g + m2 lc2 g, m2 lc2 g) = (2 * 9.81, 0.5 * 9.81).
     let g = [2.0 * 9.81, 0.5 * 9.81];
-    let out = c.control(&m, &r);
+    let mut out = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut out);
     assert!((out.tau[0] - (g[0] - 10.0 * 0.1 - 1.0 * 0.5)).abs() < 1e-12, "{}", out.tau[0]);
     assert!((out.tau[1] - (g[1] + 20.0 * 0.2)).abs() < 1e-12, "{}", out.tau[1]);
     // Three unclipped steps: int(e) = 3 * 0.01 * e = (0.003, -0.006).
     for _ in 0..3 {
-        let out = c.control(&m, &r);
+        let mut out = ControlOutput::zeros(2);
+        c.control(&m, &r, &mut out);
         c.observe(&m, &out.tau, &m);
     }
-    assert!((c.integral() - Vector2::new(0.003, -0.006)).norm() < 1e-15, "{}", c.integral());
-    let out = c.control(&m, &r);
+    assert!((c.integral() - dv(0.003, -0.006)).norm() < 1e-15, "{}", c.integral());
+    let mut out = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut out);
     assert!((out.tau[0] - (g[0] - 1.0 - 0.5 - 100.0 * 0.003)).abs() < 1e-12);
     assert!((out.tau[1] - (g[1] + 4.0 + 200.0 * 0.006)).abs() < 1e-12);
     // Joint 1 clipped (applied less than commanded): its integral is frozen, joint 2's is not.
-    let applied = Vector2::new(out.tau[0] - 5.0, out.tau[1]);
+    let applied = dv(out.tau[0] - 5.0, out.tau[1]);
     c.observe(&m, &applied, &m);
-    assert!((c.integral() - Vector2::new(0.003, -0.008)).norm() < 1e-15, "{}", c.integral());
+    assert!((c.integral() - dv(0.003, -0.008)).norm() < 1e-15, "{}", c.integral());
     c.reset();
-    assert_eq!(c.integral(), Vector2::zeros());
+    assert_eq!(c.integral(), &DVector::<f64>::zeros(2));
 }
 
 #[test]
 fn stsmc_gains_and_switching_term() {
     // Default L = 10: k1 = 1.5 sqrt(10) = 4.743416, k2 = 11.
     let st = StsmcGains::default();
-    let (k1, k2) = st.k1_k2::<2>().unwrap();
+    let (k1, k2) = st.k1_k2(2).unwrap();
     assert!((k1[0] - 4.743416490252569).abs() < 1e-12 && (k2[1] - 11.0).abs() < 1e-12);
     let p = ArmParams::paper();
-    let gains = armlab::controller::SlidingGains::default().resolve::<2>().unwrap();
+    let gains = armlab::controller::SlidingGains::default().resolve(2).unwrap();
     let dt = 0.001;
-    let mut c = Stsmc::new(Nominal::paper(p).unwrap(), &gains, &st, dt).unwrap();
+    let mut c = Stsmc::new(Nominal::paper(p, 2).unwrap(), &gains, &st, dt).unwrap();
     // q = (0, 0), q' = 0; reference (-0.008, 0.018) at rest: e = (0.008, -0.018), e' = 0,
     // S = 5 e = (0.04, -0.09), |S|^(1/2) = (0.2, 0.3).
-    let m = Measurement { t: 0.0, q: Vector2::zeros(), qd: Vector2::zeros() };
-    let r = RefPoint { q: Vector2::new(-0.008, 0.018), qd: Vector2::zeros(), qdd: Vector2::zeros() };
-    let out = c.control(&m, &r);
-    assert!((out.s - Vector2::new(0.04, -0.09)).norm() < 1e-12);
-    let mn = p.mass_matrix(&m.q);
+    let m = Measurement { t: 0.0, q: DVector::zeros(2), qd: DVector::zeros(2) };
+    let r = RefPoint { q: dv(-0.008, 0.018), qd: DVector::zeros(2), qdd: DVector::zeros(2) };
+    let mut out = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut out);
+    assert!((v2(&out.s) - Vector2::new(0.04, -0.09)).norm() < 1e-12);
+    let mn = p.mass_matrix(&v2(&m.q));
     let want = mn * Vector2::new(-k1[0] * 0.2, k1[1] * 0.3);
-    assert!((out.tau_switching - want).norm() < 1e-12, "{} vs {}", out.tau_switching, want);
+    assert!((v2(&out.tau_switching) - want).norm() < 1e-12, "{} vs {}", out.tau_switching, want);
     // Equivalent control: M_n (-f_n) = G_n at rest (beta e' = 0, q''_d = 0).
-    assert!((out.tau_nominal - p.gravity(&m.q)).norm() < 1e-9);
+    assert!((v2(&out.tau_nominal) - p.gravity(&v2(&m.q))).norm() < 1e-9);
     // v' = -k2 sign(S): after one step v = (-11 dt, +11 dt).
     c.observe(&m, &out.tau, &m);
-    assert!((c.v() - Vector2::new(-11.0 * dt, 11.0 * dt)).norm() < 1e-15, "{}", c.v());
-    let out2 = c.control(&m, &r);
+    assert!((v2(c.v()) - Vector2::new(-11.0 * dt, 11.0 * dt)).norm() < 1e-15, "{}", c.v());
+    let mut out2 = ControlOutput::zeros(2);
+    c.control(&m, &r, &mut out2);
     let want2 = mn * Vector2::new(-k1[0] * 0.2 - 11.0 * dt, k1[1] * 0.3 + 11.0 * dt);
-    assert!((out2.tau_switching - want2).norm() < 1e-12);
+    assert!((v2(&out2.tau_switching) - want2).norm() < 1e-12);
 }
 
 #[test]
@@ -151,7 +166,7 @@ fn baseline_gains_are_in_the_scenario_toml() {
     assert_eq!(s.ctc.omega, PerJoint::each([3.0, 4.0]));
     assert_eq!(s.stsmc.l, PerJoint::each([5.0, 6.0]));
     // The absent PID gains are then placed (Ki = 125 m_i), the given one kept.
-    let resolved = Setup::<2>::from_scenario(&s).unwrap().scenario.pid;
+    let resolved = Setup::from_scenario(&s).unwrap().scenario.pid;
     assert_eq!(two(&resolved.kp), vec![1.0, 2.0]);
     let ki = two(&resolved.ki);
     assert!((ki[0] - 125.0 * 8.0 / 3.0).abs() < 1e-9 && (ki[1] - 125.0 / 3.0).abs() < 1e-9, "ki {ki:?}");

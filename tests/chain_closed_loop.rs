@@ -25,13 +25,14 @@ fn arm(name: &str) -> PathBuf {
 }
 
 /// A run's metrics (panics with the failure if it did not complete).
-fn run<const N: usize>(s: &Scenario) -> armlab::metrics::Metrics {
-    let setup = Setup::<N>::from_scenario(s).unwrap();
+fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
+    let setup = Setup::from_scenario(s).unwrap();
+    assert_eq!(setup.dof(), n, "{}: joints", s.urdf.display());
     let net = s.controller.needs_weights().then(|| {
         let w = armlab::train::train_setup(&setup, &s.training, &mut |_, _| {}).unwrap();
-        w.network::<N>("trained").unwrap()
+        w.network("trained", n).unwrap()
     });
-    let mut c = setup.controller(net.as_ref(), &setup.untrained_network()).unwrap();
+    let mut c = setup.controller(net.as_ref(), &setup.untrained_network().unwrap()).unwrap();
     let out = setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
     assert!(out.report.ok(), "{}: {:?}", s.urdf.display(), out.report.failure);
     out.report.metrics
@@ -42,10 +43,10 @@ fn scenario(name: &str, c: ControllerKind) -> Scenario {
 }
 
 /// SMC's ISE on the engine against the analytic plant's, joint by joint.
-fn parity<const N: usize>(s: Scenario) {
-    let engine = run::<N>(&s);
-    let analytic = run::<N>(&Scenario { plant: PlantKind::Analytic, ..s.clone() });
-    for j in 0..N {
+fn parity(n: usize, s: Scenario) {
+    let engine = run(n, &s);
+    let analytic = run(n, &Scenario { plant: PlantKind::Analytic, ..s.clone() });
+    for j in 0..n {
         let ratio = engine.ise[j] / analytic.ise[j];
         assert!((ratio - 1.0).abs() <= 0.02, "{} joint {}: ISE engine {:.4e} / analytic {:.4e} = {ratio:.4}", s.urdf.display(), j + 1, engine.ise[j], analytic.ise[j]);
     }
@@ -55,27 +56,27 @@ fn parity<const N: usize>(s: Scenario) {
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_three_link() {
     // Measured 1.86% on joint 3: the floor of the dry-friction models (rapier's exact Coulomb,
     // the RK4's tanh), which stays at 1.82% at 6 substeps.
-    parity::<3>(scenario("three_link", ControllerKind::Smc));
+    parity(3, scenario("three_link", ControllerKind::Smc));
 }
 
 #[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_ur5() {
-    parity::<6>(scenario("ur5", ControllerKind::Smc));
+    parity(6, scenario("ur5", ControllerKind::Smc));
 }
 
 #[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_on_the_payload_arms() {
     // Measured 1.18%, 0.91% and 1.61% (BENCHMARKS.md).
-    parity::<3>(scenario("three_link_payload", ControllerKind::Smc));
-    parity::<6>(scenario("ur5_payload", ControllerKind::Smc));
-    parity::<7>(scenario("panda_payload", ControllerKind::Smc));
+    parity(3, scenario("three_link_payload", ControllerKind::Smc));
+    parity(6, scenario("ur5_payload", ControllerKind::Smc));
+    parity(7, scenario("panda_payload", ControllerKind::Smc));
 }
 
 #[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_panda_and_its_welded_hand() {
-    parity::<7>(scenario("panda", ControllerKind::Smc));
+    parity(7, scenario("panda", ControllerKind::Smc));
     // The gripper's fingers are welded at 0 (payload) in the engine as in the model.
-    parity::<7>(Scenario { tip: Some("panda_hand_tcp".into()), ..scenario("panda_hand", ControllerKind::Smc) });
+    parity(7, Scenario { tip: Some("panda_hand_tcp".into()), ..scenario("panda_hand", ControllerKind::Smc) });
 }
 
 const TAIL_BOUND: f64 = 0.05;
@@ -98,20 +99,20 @@ fn three_link_tracking_bounds() {
     // SMC misses the bound on joint 3 with its defaults: the joint's dry friction (0.1 N m)
     // and damping over its small inertia ask for more than the switching gain k = 1.5 rad/s^2
     // and the nominal model (no friction) give; the network learns it.
-    bounds(&run::<3>(&scenario("three_link", ControllerKind::Smc)), "three_link smc", &[2]);
-    bounds(&run::<3>(&scenario("three_link", ControllerKind::Annsmc)), "three_link annsmc", &[]);
+    bounds(&run(3, &scenario("three_link", ControllerKind::Smc)), "three_link smc", &[2]);
+    bounds(&run(3, &scenario("three_link", ControllerKind::Annsmc)), "three_link annsmc", &[]);
 }
 
 #[test]
 fn ur5_tracking_bounds() {
-    bounds(&run::<6>(&scenario("ur5", ControllerKind::Smc)), "ur5 smc", &[]);
-    bounds(&run::<6>(&scenario("ur5", ControllerKind::Annsmc)), "ur5 annsmc", &[]);
+    bounds(&run(6, &scenario("ur5", ControllerKind::Smc)), "ur5 smc", &[]);
+    bounds(&run(6, &scenario("ur5", ControllerKind::Annsmc)), "ur5 annsmc", &[]);
 }
 
 #[test]
 fn panda_tracking_bounds() {
-    let smc = run::<7>(&scenario("panda", ControllerKind::Smc));
-    let annsmc = run::<7>(&scenario("panda", ControllerKind::Annsmc));
+    let smc = run(7, &scenario("panda", ControllerKind::Smc));
+    let annsmc = run(7, &scenario("panda", ControllerKind::Annsmc));
     bounds(&smc, "panda smc", &[]);
     bounds(&annsmc, "panda annsmc", &[]);
     // The bounds alone do not tell the two apart here; the adaptation does its work: ANNSMC's
@@ -122,8 +123,8 @@ fn panda_tracking_bounds() {
     // With the hand, SMC misses the bound on joint 3 (measured |e| 0.103 rad over the last 5 s):
     // the hand's inertia, far out, enlarges the default disturbance (M_ii(c) x 1 rad/s^2) and
     // couples it onto joint 3 through M^-1 beyond what k = 1.5 rad/s^2 rejects; ANNSMC meets it.
-    bounds(&run::<7>(&hand), "panda_hand smc", &[2]);
-    bounds(&run::<7>(&Scenario { controller: ControllerKind::Annsmc, ..hand }), "panda_hand annsmc", &[]);
+    bounds(&run(7, &hand), "panda_hand smc", &[2]);
+    bounds(&run(7, &Scenario { controller: ControllerKind::Annsmc, ..hand }), "panda_hand annsmc", &[]);
 }
 
 fn payload(name: &str, c: ControllerKind) -> Scenario {
@@ -134,10 +135,10 @@ fn payload(name: &str, c: ControllerKind) -> Scenario {
 fn an_unknown_payload_defeats_smc_and_annsmc_learns_it() {
     // SMC fails the bound on these joints (measured |e| up to 1.44, 1.87 and 2.03 rad); ANNSMC
     // meets it on every joint.
-    bounds(&run::<3>(&payload("three_link", ControllerKind::Smc)), "three_link_payload smc", &[0, 1, 2]);
-    bounds(&run::<3>(&payload("three_link", ControllerKind::Annsmc)), "three_link_payload annsmc", &[]);
-    bounds(&run::<6>(&payload("ur5", ControllerKind::Smc)), "ur5_payload smc", &[0, 1, 2, 3, 4, 5]);
-    bounds(&run::<6>(&payload("ur5", ControllerKind::Annsmc)), "ur5_payload annsmc", &[]);
-    bounds(&run::<7>(&payload("panda", ControllerKind::Smc)), "panda_payload smc", &[0, 1, 2, 3, 4, 5, 6]);
-    bounds(&run::<7>(&payload("panda", ControllerKind::Annsmc)), "panda_payload annsmc", &[]);
+    bounds(&run(3, &payload("three_link", ControllerKind::Smc)), "three_link_payload smc", &[0, 1, 2]);
+    bounds(&run(3, &payload("three_link", ControllerKind::Annsmc)), "three_link_payload annsmc", &[]);
+    bounds(&run(6, &payload("ur5", ControllerKind::Smc)), "ur5_payload smc", &[0, 1, 2, 3, 4, 5]);
+    bounds(&run(6, &payload("ur5", ControllerKind::Annsmc)), "ur5_payload annsmc", &[]);
+    bounds(&run(7, &payload("panda", ControllerKind::Smc)), "panda_payload smc", &[0, 1, 2, 3, 4, 5, 6]);
+    bounds(&run(7, &payload("panda", ControllerKind::Annsmc)), "panda_payload annsmc", &[]);
 }

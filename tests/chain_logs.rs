@@ -29,11 +29,11 @@ fn tmp(name: &str) -> PathBuf {
 
 /// Writes a 2 s SMC run of `urdf` (with `tip` and `locks`) and returns the log's messages by
 /// topic, and the run's report.
-fn log_of<const N: usize>(urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
-    log_locked::<N>(urdf, tip, &[], name)
+fn log_of(n: usize, urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+    log_locked(n, urdf, tip, &[], name)
 }
 
-fn log_locked<const N: usize>(urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+fn log_locked(n: usize, urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
     let s = Scenario {
         urdf: urdf.to_path_buf(),
         tip: tip.map(String::from),
@@ -42,8 +42,9 @@ fn log_locked<const N: usize>(urdf: &Path, tip: Option<&str>, locks: &[(&str, f6
         duration: 2.0,
         ..Scenario::default()
     };
-    let setup = Setup::<N>::from_scenario(&s).unwrap();
-    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let setup = Setup::from_scenario(&s).unwrap();
+    assert_eq!(setup.dof(), n, "{name}: joints");
+    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let path = tmp(&format!("{name}.mcap"));
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
     assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
@@ -108,9 +109,9 @@ fn check_every_transform(rel: &str, by_topic: &BTreeMap<String, Vec<mcap::Messag
 }
 
 /// Everything a viewer needs of an n-joint arm's log.
-fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
+fn check_arm(n: usize, rel: &str, tip: Option<&str>, tip_link: &str) {
     let urdf = arm(rel);
-    let (by_topic, report) = log_of::<N>(&urdf, tip, &rel.replace('/', "_"));
+    let (by_topic, report) = log_of(n, &urdf, tip, &rel.replace('/', "_"));
     check_every_transform(rel, &by_topic, &urdf_joints(&urdf), &[]);
     // One clock: log time = publish time = the message's own stamp, for the joint states.
     for m in &by_topic["/joint_states"] {
@@ -128,7 +129,7 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
     // /joint_states: the chain's joints, by their URDF names, all movable.
     let js = JointStates::decode(&by_topic["/joint_states"][0].data[..]).unwrap();
     let names: Vec<&str> = js.joints.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names.len(), N, "{rel}: {names:?}");
+    assert_eq!(names.len(), n, "{rel}: {names:?}");
     assert!(names.iter().all(|n| movable.contains(n)), "{rel}: {names:?} not all movable URDF joints");
 
     // /tf: one transform per URDF joint, parent -> child as the URDF says; every link appears.
@@ -155,14 +156,14 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
 
     // /controller/state: joint1..jointN with every field, and the tip's error.
     let v: serde_json::Value = serde_json::from_slice(&by_topic["/controller/state"].last().unwrap().data).unwrap();
-    for j in 1..=N {
+    for j in 1..=n {
         let o = v[format!("joint{j}")].as_object().unwrap_or_else(|| panic!("{rel}: no joint{j}"));
         for f in armlab::log::schema::CONTROLLER_JOINT_FIELDS {
             assert!(o[*f].as_f64().is_some_and(f64::is_finite), "{rel}: joint{j}.{f}");
         }
         assert!(o["at_limit"].is_boolean() && o["saturated"].is_boolean());
     }
-    assert!(v.get(format!("joint{}", N + 1)).is_none());
+    assert!(v.get(format!("joint{}", n + 1)).is_none());
     assert!(v["tip_error"].as_f64().is_some_and(|e| e.is_finite() && e >= 0.0), "{rel}: tip_error {:?}", v["tip_error"]);
 
     // Schemas: one type per field (a viewer rejects unions).
@@ -175,27 +176,27 @@ fn check_arm<const N: usize>(rel: &str, tip: Option<&str>, tip_link: &str) {
             assert!(!text.contains("\"type\":["), "{}: union type in {text}", ch.topic);
         }
     }
-    assert_eq!(report.metrics.ise.len(), N);
+    assert_eq!(report.metrics.ise.len(), n);
 }
 
 #[test]
 fn the_three_link_logs_have_what_a_viewer_needs() {
-    check_arm::<3>("three_link.urdf", None, "link3");
-    check_arm::<3>("three_link_payload.urdf", None, "payload");
-    check_arm::<3>("mesh_arm/urdf/mesh_arm.urdf", None, "link3");
+    check_arm(3, "three_link.urdf", None, "link3");
+    check_arm(3, "three_link_payload.urdf", None, "payload");
+    check_arm(3, "mesh_arm/urdf/mesh_arm.urdf", None, "link3");
 }
 
 #[test]
 fn the_ur5_logs_have_what_a_viewer_needs() {
-    check_arm::<6>("ur5.urdf", None, "tool0");
-    check_arm::<6>("ur5_payload.urdf", None, "payload");
+    check_arm(6, "ur5.urdf", None, "tool0");
+    check_arm(6, "ur5_payload.urdf", None, "payload");
 }
 
 #[test]
 fn the_panda_logs_with_and_without_the_welded_hand_have_what_a_viewer_needs() {
-    check_arm::<7>("panda.urdf", None, "panda_link8");
-    check_arm::<7>("panda_payload.urdf", None, "payload");
-    check_arm::<7>("panda_hand.urdf", Some("panda_hand_tcp"), "panda_hand_tcp");
+    check_arm(7, "panda.urdf", None, "panda_link8");
+    check_arm(7, "panda_payload.urdf", None, "payload");
+    check_arm(7, "panda_hand.urdf", Some("panda_hand_tcp"), "panda_hand_tcp");
 }
 
 #[test]
@@ -204,7 +205,7 @@ fn locked_fingers_are_drawn_at_their_lock_value() {
     // by 0.03 m along their axes (0 at the default lock would fail here).
     let urdf = arm("panda_hand.urdf");
     let locks = [("panda_finger_joint1", 0.03), ("panda_finger_joint2", 0.03)];
-    let (by_topic, report) = log_locked::<7>(&urdf, Some("panda_hand_tcp"), &locks, "panda_hand_locked");
+    let (by_topic, report) = log_locked(7, &urdf, Some("panda_hand_tcp"), &locks, "panda_hand_locked");
     assert!(report.ok());
     check_every_transform("panda_hand (locked)", &by_topic, &urdf_joints(&urdf), &locks);
     let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
@@ -230,7 +231,7 @@ fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
 </robot>"#,
     )
     .unwrap();
-    let (by_topic, report) = log_of::<2>(&urdf, None, "cart_pole");
+    let (by_topic, report) = log_of(2, &urdf, None, "cart_pole");
     assert!(report.ok(), "{:?}", report.failure);
     check_every_transform("cart_pole", &by_topic, &urdf_joints(&urdf), &[]);
     let js = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
@@ -244,7 +245,7 @@ fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
 
 #[test]
 fn an_n_joint_log_attaches_its_own_layout() {
-    let (_, _) = log_of::<3>(&arm("three_link.urdf"), None, "layout_three");
+    let (_, _) = log_of(3, &arm("three_link.urdf"), None, "layout_three");
     let bytes = std::fs::read(tmp("layout_three.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     let index = summary.attachment_indexes.iter().find(|a| a.name == "armlab-layout.json").unwrap();
@@ -273,7 +274,7 @@ fn source_triangles(path: &Path) -> usize {
 #[test]
 fn a_mesh_arms_log_carries_every_mesh_once_and_the_viewer_urdf_needs_no_file() {
     let urdf = arm("mesh_arm/urdf/mesh_arm.urdf");
-    let (by_topic, report) = log_of::<3>(&urdf, None, "mesh_arm");
+    let (by_topic, report) = log_of(3, &urdf, None, "mesh_arm");
     assert!(report.warnings.is_empty(), "{:?}", report.warnings);
     let meshes = &by_topic["/robot_meshes"];
     assert_eq!(meshes.len(), 1, "the meshes are sent once");
@@ -336,7 +337,7 @@ fn a_missing_mesh_is_a_warning_and_the_run_completes() {
     assert!(text.contains("not_there.stl"));
     let urdf = dir.join("three_link_missing_mesh.urdf");
     std::fs::write(&urdf, text).unwrap();
-    let (by_topic, report) = log_of::<3>(&urdf, None, "missing_mesh");
+    let (by_topic, report) = log_of(3, &urdf, None, "missing_mesh");
     assert!(report.ok());
     assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
     assert!(report.warnings[0].contains("meshes/not_there.stl"), "{}", report.warnings[0]);
@@ -355,12 +356,14 @@ fn a_joint_at_its_position_limit_is_a_log_event() {
         initial: armlab::scenario::InitialState { q: Some(armlab::joints::PerJoint::each([0.0, 0.0, 3.1])), ..Default::default() },
         ..Scenario::default()
     };
-    let setup = Setup::<3>::from_scenario(&s).unwrap();
-    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let setup = Setup::from_scenario(&s).unwrap();
+    assert_eq!(setup.dof(), 3);
+    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let path = tmp("at_limit.mcap");
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: true, live: None }).unwrap();
     assert!(out.report.ok());
-    assert!(out.tape.records[0].at_limit[2] && !out.tape.records[0].at_limit[0], "the first step is at joint 3's limit only");
+    let first = out.tape.get(0);
+    assert!(first.at_limit[2] && !first.at_limit[0], "the first step is at joint 3's limit only");
     let events: Vec<String> = read_validated(&path)
         .unwrap()
         .into_iter()
@@ -383,8 +386,9 @@ fn a_joint_at_its_position_limit_is_a_log_event() {
 fn heavy_topics_have_their_rates_at_any_log_every() {
     for (log_every, nn_every, tip_every, trail) in [(20usize, 100usize, 40usize, 100usize), (30, 120, 60, 67)] {
         let s = Scenario { urdf: arm("three_link.urdf"), controller: ControllerKind::Annsmc, duration: 5.0, log_every, ..Scenario::default() };
-        let setup = Setup::<3>::from_scenario(&s).unwrap();
-        let net = setup.untrained_network();
+        let setup = Setup::from_scenario(&s).unwrap();
+        assert_eq!(setup.dof(), 3);
+        let net = setup.untrained_network().unwrap();
         assert_eq!(net.wj.len() + net.wk.len(), 70);
         let mut c = setup.controller(Some(&net), &net).unwrap();
         let path = tmp(&format!("rates-{log_every}.mcap"));

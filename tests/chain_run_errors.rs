@@ -23,7 +23,7 @@ fn three_link() -> Scenario {
 }
 
 fn error(s: &Scenario) -> String {
-    match Setup::<3>::from_scenario(s) {
+    match Setup::from_scenario(s) {
         Ok(_) => panic!("accepted: {s:?}"),
         Err(e) => e.to_string(),
     }
@@ -57,7 +57,7 @@ fn a_nominal_urdf_whose_chain_differs_names_both_files() {
     assert!(e.contains("ur5.urdf") && e.contains("three_link.urdf") && e.contains("6 actuated joint(s)"), "{e}");
     // The other way round: the two-link paper arm against three_link's chain (3 joints).
     let two = Scenario { urdf: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")), nominal: NominalSpec::Path(arm("three_link")), ..Scenario::default() };
-    let e = Setup::<2>::from_scenario(&two).unwrap_err().to_string();
+    let e = Setup::from_scenario(&two).unwrap_err().to_string();
     assert!(e.contains("three_link.urdf") && e.contains("3 actuated joint(s)") && e.contains("has 2"), "{e}");
 }
 
@@ -78,11 +78,11 @@ fn a_per_joint_value_of_the_wrong_count_is_named() {
 
 #[test]
 fn a_network_of_another_arm_is_refused_by_its_shape() {
-    let w2 = armlab::weights::WeightsFile::new(&armlab::controller::Network::<2>::random(1, 0.5, 0.1, 5), serde_json::from_value(serde_json::json!({
+    let w2 = armlab::weights::WeightsFile::new(&armlab::controller::Network::random(2, 1, 0.5, 0.1, 5).unwrap(), serde_json::from_value(serde_json::json!({
         "urdf": "two_link.urdf", "urdf_sha256": "x", "plant": "rapier", "armlab_version": "0", "training": armlab::scenario::TrainingConfig::default(),
         "episode_seeds": [], "loss_per_episode": [], "dt": 0.001, "duration": 20.0, "disturbance": 1.0
     })).unwrap());
-    let e = w2.network::<3>("w.json").unwrap_err().to_string();
+    let e = w2.network("w.json", 3).unwrap_err().to_string();
     assert!(e.contains("w.json") && e.contains("5 inputs") && e.contains("3 joints"), "{e}");
 }
 
@@ -108,7 +108,7 @@ fn a_bad_lock_is_named_by_the_command_line() {
 }
 
 #[test]
-fn an_arm_of_one_joint_is_refused_with_the_supported_range() {
+fn an_arm_of_one_joint_runs_and_its_paper_preset_is_refused() {
     let dir = std::env::temp_dir().join(format!("armlab-one-joint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("pendulum.urdf");
@@ -118,6 +118,15 @@ fn an_arm_of_one_joint_is_refused_with_the_supported_range() {
 <joint name="swing" type="continuous"><parent link="base"/><child link="bob"/><axis xyz="0 -1 0"/><limit effort="10" velocity="10"/></joint></robot>"#,
     )
     .unwrap();
-    let (code, err) = armlab(&["run", "--urdf", p.to_str().unwrap(), "--no-log", "--duration", "0.01"]);
-    assert!(code != 0 && code != 101 && err.contains("pendulum.urdf") && err.contains("2 to 7"), "exit {code}: {err}");
+    // Any joint count runs (the old monomorphized runs refused it: "2 to 7 joints").
+    let metrics = dir.join("m.json");
+    let (code, err) = armlab(&["run", "--urdf", p.to_str().unwrap(), "--no-log", "--duration", "0.5", "--metrics", metrics.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&metrics).unwrap()).unwrap();
+    assert_eq!(m["status"], "ok");
+    assert_eq!(m["ise"].as_array().map(Vec::len), Some(1), "one joint's measures: {m}");
+    // The paper's preset is its two-link family's: asked for here, it is refused, saying why.
+    let (code, err) = armlab(&["run", "--urdf", p.to_str().unwrap(), "--no-log", "--duration", "0.01", "--preset", "paper"]);
+    assert!(code != 0 && code != 101 && err.contains("pendulum.urdf") && err.contains("1 joints and 2 links"), "exit {code}: {err}");
+    std::fs::remove_dir_all(&dir).ok();
 }

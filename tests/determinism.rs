@@ -5,11 +5,11 @@
 //! checked against hand computations in `metrics.rs`.)
 
 mod common;
-use armlab::run::{run_n, LogOptions, RunOutput};
+use armlab::run::{run_full, LogOptions, RunOutput};
 use armlab::scenario::{MeasurementNoise, Scenario};
 
-fn go(s: &Scenario) -> RunOutput<2> {
-    run_n::<2>(s, &LogOptions::default()).unwrap()
+fn go(s: &Scenario) -> RunOutput {
+    run_full(s, &LogOptions::default()).unwrap()
 }
 
 fn short(seed: u64) -> Scenario {
@@ -37,13 +37,14 @@ fn same_seed_same_bits() {
 #[test]
 fn different_seed_different_noise() {
     let (a, b) = (go(&short(1)), go(&short(2)));
-    let differ = a.tape.records.iter().zip(&b.tape.records).filter(|(x, y)| x.disturbance != y.disturbance).count();
-    assert!(differ > a.tape.records.len() * 99 / 100, "disturbances barely differ between seeds");
-    let noise_differs = a.tape.records.iter().zip(&b.tape.records).any(|(x, y)| x.measured.q != y.measured.q);
+    let (ra, rb): (Vec<_>, Vec<_>) = (a.tape.records().collect(), b.tape.records().collect());
+    let differ = ra.iter().zip(&rb).filter(|(x, y)| x.disturbance != y.disturbance).count();
+    assert!(differ > ra.len() * 99 / 100, "disturbances barely differ between seeds");
+    let noise_differs = ra.iter().zip(&rb).any(|(x, y)| x.measured.q != y.measured.q);
     assert!(noise_differs);
     assert_ne!(a.report.metrics.ise, b.report.metrics.ise);
     // The disturbance is uniform in [-1, 1] N m with mean ~0 and the right spread.
-    let d: Vec<f64> = a.tape.records.iter().flat_map(|r| [r.disturbance[0], r.disturbance[1]]).collect();
+    let d: Vec<f64> = ra.iter().flat_map(|r| [r.disturbance[0], r.disturbance[1]]).collect();
     let mean = d.iter().sum::<f64>() / d.len() as f64;
     let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64;
     assert!(d.iter().all(|x| x.abs() <= 1.0));
@@ -55,11 +56,11 @@ fn different_seed_different_noise() {
 fn measurement_noise_does_not_change_the_disturbance() {
     let noisy = go(&short(5));
     let clean = go(&Scenario { measurement_noise: MeasurementNoise::default(), ..short(5) });
-    for (x, y) in noisy.tape.records.iter().zip(&clean.tape.records) {
+    for (x, y) in noisy.tape.records().zip(clean.tape.records()) {
         assert_eq!(x.disturbance, y.disturbance);
     }
-    assert!(clean.tape.records.iter().all(|r| r.measured.q == r.truth.q && r.measured.qd == r.truth.qd));
-    assert!(noisy.tape.records.iter().skip(1).any(|r| r.measured.q != r.truth.q));
+    assert!(clean.tape.records().all(|r| r.measured.q == r.truth.q && r.measured.qd == r.truth.qd));
+    assert!(noisy.tape.records().skip(1).any(|r| r.measured.q != r.truth.q));
 }
 
 #[test]
@@ -68,13 +69,13 @@ fn streamed_measures_equal_the_tapes() {
     // also for the neural controllers.
     for controller in [armlab::scenario::ControllerKind::Smc, armlab::scenario::ControllerKind::Annsmc] {
         let s = Scenario { controller, ..short(11) };
-        let net = armlab::controller::Network::<2>::random(3, 0.5, 0.5, s.training.hidden_for(2));
+        let net = armlab::controller::Network::random(2, 3, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
         let mut a = armlab::run::build_controller(&s, Some(&net)).unwrap();
         let mut b = armlab::run::build_controller(&s, Some(&net)).unwrap();
-        let kept = armlab::run::run_with::<2>(&s, a.as_mut(), &LogOptions::default()).unwrap();
-        let streamed = armlab::run::run_with::<2>(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
-        assert!(streamed.tape.records.is_empty());
-        assert_eq!(streamed.report.steps, kept.tape.records.len());
+        let kept = armlab::run::run_with(&s, a.as_mut(), &LogOptions::default()).unwrap();
+        let streamed = armlab::run::run_with(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        assert!(streamed.tape.is_empty());
+        assert_eq!(streamed.report.steps, kept.tape.len());
         assert_eq!(streamed.report.metrics, kept.report.metrics);
     }
 }

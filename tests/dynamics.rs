@@ -315,12 +315,12 @@ fn chain_plant_matches_the_closed_form_twin() {
     let mut twin = common::ClosedForm::new(ArmParams::paper(), [0.5; 2], [0.3; 2], 1e-3);
     let mut plant = ChainPlant::new(Model::from_chain(&chain), 1e-3);
     let (q0, qd0) = (Vector2::new(0.4, -0.7), Vector2::new(0.5, 1.0));
-    twin.set_state(&JointState { q: q0, qd: qd0 });
+    twin.set_state(&JointState { q: DVector::from_column_slice(q0.as_slice()), qd: DVector::from_column_slice(qd0.as_slice()) });
     plant.set_state(q0.as_slice(), qd0.as_slice());
     for k in 0..2000 {
         let t = k as f64 * 1e-3;
         let tau = Vector2::new(15.0 * (2.0 * t).sin(), 4.0 * (3.0 * t).cos());
-        twin.step(&tau);
+        twin.step(&DVector::from_column_slice(tau.as_slice()));
         plant.step(tau.as_slice()).unwrap();
     }
     let s = twin.state();

@@ -38,14 +38,14 @@ fn iso(t: &foxglove::messages::FrameTransform) -> Isometry3<f64> {
 }
 
 /// A 2 s ANNSMC run on a variant (so that /nn/state exists), logged.
-fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOutput<2>, Scenario) {
+fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOutput, Scenario) {
     let dir = std::env::temp_dir().join(format!("armlab-fox-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("run.mcap");
     let s = Scenario { urdf: urdf_path(urdf), duration: 2.0, controller: ControllerKind::Annsmc, ..Scenario::default() };
-    let net = Network::<2>::random(2, 0.5, 0.5, s.training.hidden_for(2));
+    let net = Network::random(2, 2, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
     let mut c = build_controller(&s, Some(&net)).unwrap();
-    let out = run_with::<2>(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let out = run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, out, s)
 }
 
@@ -131,7 +131,7 @@ fn check(urdf: &str, params: ArmParams) {
                             let (_, tfs) = last_tf.as_ref().unwrap();
                             // FK through /tf vs the planar model at the logged q.
                             let k = ((m.log_time - armlab::log::DEFAULT_T0_NS) as f64 / 1e6).round() as usize;
-                            let q = out.tape.records[k].truth.q;
+                            let q = out.tape.get(k).truth.q;
                             let base_to_tip = iso(&tfs[0]) * iso(&tfs[1]) * nalgebra::Point3::new(params.l2, 0.0, 0.0);
                             let (x, z) = params.tip(&Vector2::new(q[0], q[1]));
                             let rel = base_to_tip.coords - shoulder;

@@ -9,7 +9,12 @@ mod common;
 use armlab::model::ArmParams;
 use armlab::plant::{JointState, Plant};
 use common::{arm, paper_text, ClosedForm, Engine2};
-use nalgebra::Vector2;
+use nalgebra::{DVector, Vector2};
+
+/// A two-entry vector of the new API.
+fn dv(a: f64, b: f64) -> DVector<f64> {
+    DVector::from_column_slice(&[a, b])
+}
 
 /// A shipped arm's engine at `dt`.
 fn engine_of(file: &str, dt: f64) -> Engine2 {
@@ -36,10 +41,10 @@ fn engine_vectors_hold_the_urdf_values() {
     }
 }
 
-fn hanging() -> JointState<2> {
+fn hanging() -> JointState {
     JointState {
-        q: Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0),
-        qd: Vector2::new(2.0, -3.0),
+        q: dv(-std::f64::consts::FRAC_PI_2, 0.0),
+        qd: dv(2.0, -3.0),
     }
 }
 
@@ -55,13 +60,13 @@ fn viscous_damping_acts_as_in_the_model() {
     // The paper's arm is the paper's uniform rods (tests/urdf_loading.rs checks its parameters).
     let mut model = ClosedForm::new(ArmParams::paper(), [2.0; 2], [0.0; 2], dt);
     let mut free = ClosedForm::new(ArmParams::paper(), [0.0; 2], [0.0; 2], dt);
-    for p in [&mut engine as &mut dyn Plant<2>, &mut model, &mut free] {
+    for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
         p.set_state(&hanging());
     }
     let (mut vs_model, mut vs_free): (f64, f64) = (0.0, 0.0);
     for _ in 0..1000 {
-        for p in [&mut engine as &mut dyn Plant<2>, &mut model, &mut free] {
-            p.step(&Vector2::zeros());
+        for p in [&mut engine as &mut dyn Plant, &mut model, &mut free] {
+            p.step(&DVector::zeros(2));
         }
         vs_model = vs_model.max((engine.state().q - model.state().q).abs().max());
         vs_free = vs_free.max((engine.state().q - free.state().q).abs().max());
@@ -79,16 +84,17 @@ fn no_default_damping_leaks_in() {
     let ideal = arm("two_link_ideal.urdf");
     let p = ArmParams { l2: 1.0, ..ArmParams::paper() };
     assert!(common::params_close(&common::closed_form_params(&ideal), &p), "the ideal arm is the paper's rods");
-    let energy = |s: &JointState<2>| {
-        0.5 * (s.qd.transpose() * p.mass_matrix(&s.q) * s.qd)[0]
+    let energy = |s: &JointState| {
+        let (q, qd) = (Vector2::new(s.q[0], s.q[1]), Vector2::new(s.qd[0], s.qd[1]));
+        0.5 * (qd.transpose() * p.mass_matrix(&q) * qd)[0]
             + p.g * (p.m1 * p.lc1 * s.q[0].sin() + p.m2 * (p.l1 * s.q[0].sin() + p.lc2 * (s.q[0] + s.q[1]).sin()))
     };
     let mut engine = Engine2::new(&ideal.text, &ideal.chain, 1e-3);
-    let start = JointState { q: Vector2::new(-1.2, 0.3), qd: Vector2::new(1.0, 0.0) };
+    let start = JointState { q: dv(-1.2, 0.3), qd: dv(1.0, 0.0) };
     engine.set_state(&start);
     let e0 = energy(&engine.state());
     for _ in 0..1000 {
-        engine.step(&Vector2::zeros());
+        engine.step(&DVector::zeros(2));
     }
     let loss = e0 - energy(&engine.state());
     // Damping 0.1 on both joints would dissipate about 0.1 * integral(qd^2) ~ 0.1 J or more here.
@@ -102,10 +108,10 @@ fn dry_friction_holds_a_torque_below_its_level() {
     // Hanging at rest (no gravity torque), a 1.0 N m torque on joint 2: held by 1.5 N m of dry
     // friction, free to move without it.
     let still = JointState {
-        q: Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0),
-        qd: Vector2::zeros(),
+        q: dv(-std::f64::consts::FRAC_PI_2, 0.0),
+        qd: DVector::zeros(2),
     };
-    let tau = Vector2::new(0.0, 1.0);
+    let tau = dv(0.0, 1.0);
     let mut held = engine_of("two_link_high_friction.urdf", 1e-3);
     let mut free = engine_of("two_link_ideal.urdf", 1e-3);
     held.set_state(&still);
@@ -114,8 +120,8 @@ fn dry_friction_holds_a_torque_below_its_level() {
         held.step(&tau);
         free.step(&tau);
     }
-    let moved_held = (held.state().q - still.q).abs().max();
-    let moved_free = (free.state().q - still.q).abs().max();
+    let moved_held = (held.state().q - &still.q).abs().max();
+    let moved_free = (free.state().q - &still.q).abs().max();
     println!("0.5 s of 1 N m: moved {moved_held:.2e} rad with 1.5 N m dry friction, {moved_free:.2e} rad without");
     // Measured 3.57e-4 rad held, 0.536 rad free.
     assert!(moved_held < 1e-3, "dry friction did not hold: moved {moved_held:.2e} rad");

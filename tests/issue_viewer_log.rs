@@ -34,9 +34,9 @@ fn tmp(name: &str) -> PathBuf {
 fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Scenario) {
     let path = tmp(name).join("run.mcap");
     let s = Scenario { duration, controller, ..Scenario::default() };
-    let net = Network::<2>::random(3, 0.5, 1.0, s.training.hidden_for(2));
+    let net = Network::random(2, 3, 0.5, 1.0, s.training.hidden_for(2)).unwrap();
     let mut c = build_controller(&s, Some(&net)).unwrap();
-    run_with::<2>(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, s)
 }
 
@@ -234,9 +234,9 @@ fn torque_saturation_is_reported_as_episodes() {
     let path = dir.join("run.mcap");
     let duration = 5.0;
     let s = Scenario { duration, controller: ControllerKind::Smc, urdf, ..Scenario::default() };
-    let setup = armlab::run::Setup::<2>::from_scenario(&s).unwrap();
+    let setup = armlab::run::Setup::from_scenario(&s).unwrap();
     assert!(setup.arm.is_paper_family(), "precondition: still the paper's family");
-    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     assert!(out.report.metrics.saturated_fraction[0] > 0.5, "precondition: {:?}", out.report.metrics.saturated_fraction);
     let events: Vec<(i32, String)> = messages(&path)

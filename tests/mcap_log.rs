@@ -3,7 +3,7 @@
 //! the messages, and the logged values are the tape's. Logging observes only.
 
 mod common;
-use armlab::run::{run, run_n, LogOptions, Setup};
+use armlab::run::{run, run_full, LogOptions, Setup};
 use armlab::scenario::Scenario;
 use foxglove::Decode;
 use std::collections::BTreeMap;
@@ -22,8 +22,9 @@ fn log_reads_back_and_decodes() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("run.mcap");
     let s = Scenario { duration: 2.0, log_every: 1, ..Scenario::default() };
-    let out = run_n::<2>(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
-    let steps = out.tape.records.len();
+    let out = run_full(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let records: Vec<_> = out.tape.records().collect();
+    let steps = records.len();
     assert_eq!(steps, 2000);
 
     let msgs = read_all(&path);
@@ -59,7 +60,7 @@ fn log_reads_back_and_decodes() {
         let ts = js.timestamp.expect("timestamp set");
         assert_eq!(ts.total_nanos(), m.log_time, "one clock");
         assert_eq!(m.log_time, t0 + (k as f64 * 1e-3 * 1e9).round() as u64);
-        let rec = &out.tape.records[k];
+        let rec = &records[k];
         assert_eq!(js.joints.len(), 2);
         assert_eq!(js.joints[0].name, "joint1");
         assert_eq!(js.joints[1].position, Some(rec.truth.q[1]));
@@ -69,7 +70,7 @@ fn log_reads_back_and_decodes() {
         let v: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON decodes");
         assert_eq!(stamp_ns(&v), m.log_time);
         assert_eq!(v["controller"], "smc");
-        let rec = &out.tape.records[k];
+        let rec = &records[k];
         assert_eq!(v["joint1"]["e"].as_f64().unwrap(), rec.error()[0]);
         assert_eq!(v["joint2"]["s"].as_f64().unwrap(), rec.out.s[1]);
         for j in ["joint1", "joint2"] {
@@ -81,7 +82,7 @@ fn log_reads_back_and_decodes() {
         assert!(v.get("joint3").is_none(), "two joints only");
         // The tip's Cartesian error, by hand for two unit links in their plane: the distance
         // between (cos q1 + cos(q1 + q2), sin q1 + sin(q1 + q2)) at q and at q_ref.
-        let tip = |q: &nalgebra::Vector2<f64>| nalgebra::Vector2::new(q[0].cos() + (q[0] + q[1]).cos(), q[0].sin() + (q[0] + q[1]).sin());
+        let tip = |q: &nalgebra::DVector<f64>| nalgebra::Vector2::new(q[0].cos() + (q[0] + q[1]).cos(), q[0].sin() + (q[0] + q[1]).sin());
         let want = (tip(&rec.truth.q) - tip(&rec.reference.q)).norm();
         let got = v["tip_error"].as_f64().expect("tip_error is a number");
         assert!((got - want).abs() < 1e-9, "step {k}: tip_error {got} vs {want} by hand");
@@ -103,7 +104,7 @@ fn log_reads_back_and_decodes() {
     assert_eq!(meta.metadata["urdf_sha256"], out.report.urdf_sha256);
     let scenario: Scenario = serde_json::from_str(&meta.metadata["scenario"]).unwrap();
     assert_eq!(scenario, out.report.scenario, "the metadata holds the scenario of the report");
-    assert_eq!(scenario, Setup::<2>::from_scenario(&s).unwrap().scenario, "the metadata holds the resolved scenario");
+    assert_eq!(scenario, Setup::from_scenario(&s).unwrap().scenario, "the metadata holds the resolved scenario");
     assert_eq!((scenario.duration, scenario.log_every, scenario.seed), (s.duration, s.log_every, s.seed));
     let att = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
     assert!(std::str::from_utf8(&att.data).unwrap().contains("<robot"));
@@ -118,9 +119,9 @@ fn logging_observes_only() {
     let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let s = Scenario { duration: 2.0, seed: 9, controller: armlab::scenario::ControllerKind::Annsmc, log_every: 1, ..Scenario::default() };
-    let net = armlab::controller::Network::<2>::random(4, 0.5, 0.1, 5);
-    let nominal = armlab::controller::Nominal::paper(armlab::model::ArmParams::paper()).unwrap();
-    let mut a = armlab::controller::Annsmc::new(nominal, s.gains.resolve::<2>().unwrap(), s.adaptive, net.clone(), s.dt);
+    let net = armlab::controller::Network::random(2, 4, 0.5, 0.1, 5).unwrap();
+    let nominal = armlab::controller::Nominal::paper(armlab::model::ArmParams::paper(), 2).unwrap();
+    let mut a = armlab::controller::Annsmc::new(nominal, s.gains.resolve(2).unwrap(), s.adaptive, net.clone(), s.dt);
     let mut b = a.clone();
     let with = armlab::run::run_with(&s, &mut a, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
     let without = armlab::run::run_with(&s, &mut b, &LogOptions::default()).unwrap();
@@ -150,8 +151,8 @@ fn neural_controller_logs_nn_state() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("ann.mcap");
     let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
-    let net = armlab::controller::Network::<2>::random(4, 0.5, 0.1, 5);
-    let mut c = armlab::run::build_controller::<2>(&s, Some(&net)).unwrap();
+    let net = armlab::controller::Network::random(2, 4, 0.5, 0.1, 5).unwrap();
+    let mut c = armlab::run::build_controller(&s, Some(&net)).unwrap();
     let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&path);
     let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
@@ -174,8 +175,9 @@ fn neural_controller_logs_nn_state() {
     // zeta_hat on /controller/state is the network's output.
     let cs: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/controller/state").collect();
     let v: serde_json::Value = serde_json::from_slice(&cs[0].data).unwrap();
-    assert_eq!(v["joint1"]["zeta_hat"].as_f64().unwrap(), out.tape.records[0].out.zeta_hat[0]);
-    assert!(out.tape.records[0].out.zeta_hat[0] != 0.0);
+    let first_rec = out.tape.get(0);
+    assert_eq!(v["joint1"]["zeta_hat"].as_f64().unwrap(), first_rec.out.zeta_hat[0]);
+    assert!(first_rec.out.zeta_hat[0] != 0.0);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -184,7 +186,7 @@ fn log_every_decimates_samples_not_measures() {
     let dir = std::env::temp_dir().join(format!("armlab-every-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let s = Scenario { duration: 1.0, log_every: 25, ..Scenario::default() };
-    let out = run_n::<2>(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
+    let out = run_full(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&dir.join("d.mcap"));
     let js: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/joint_states").collect();
     assert_eq!(js.len(), 40, "1000 steps / 25");
@@ -192,7 +194,7 @@ fn log_every_decimates_samples_not_measures() {
     // The final ISE on /metrics is over every step, as in the report.
     let last: serde_json::Value = serde_json::from_slice(&msgs.iter().rfind(|m| m.channel.topic == "/metrics").unwrap().data).unwrap();
     assert_eq!(last["summary"]["ise"][0].as_f64().unwrap(), out.report.metrics.ise[0]);
-    assert_eq!(out.tape.records.len(), 1000);
+    assert_eq!(out.tape.len(), 1000);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -222,12 +224,12 @@ fn the_log_thread_writes_the_same_bytes_as_the_inline_sink() {
             LogOptions { mcap: Some(threaded.clone()), force: true, record_tape: false, live: None },
             LogOptions { mcap: None, force: true, record_tape: false, live: Some(std::sync::Arc::new(Inline(inline.clone()))) },
         ] {
-            let report = armlab::with_dof!(armlab::run::load_arm(&s).unwrap().dof(), N => {
-                let setup = Setup::<N>::from_scenario(&s).unwrap();
-                let net = setup.untrained_network();
+            let report = {
+                let setup = Setup::from_scenario(&s).unwrap();
+                let net = setup.untrained_network().unwrap();
                 let mut c = setup.controller(Some(&net), &net).unwrap();
                 setup.run(c.as_mut(), &opts).map(|o| o.report)
-            })
+            }
             .unwrap();
             assert!(report.ok(), "{name}");
         }

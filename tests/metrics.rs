@@ -4,34 +4,28 @@
 //! window; the clipped fraction.
 
 use armlab::metrics::Metrics;
-use armlab::plant::JointState;
 use armlab::sim::{StepRecord, Tape};
-use nalgebra::Vector2;
+use nalgebra::DVector;
 
 /// The measures of a tape (settling band `band`, tail `tail_s`).
-fn compute(tape: &Tape<2>, band: f64, tail_s: f64) -> Metrics {
+fn compute(tape: &Tape, band: f64, tail_s: f64) -> Metrics {
     tape.metrics(band, tail_s)
 }
 
 /// A tape whose true error is `e[k]` (reference at 0), applied torque `tau[k]`, clipped flags
 /// `sat[k]`.
-fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape<2> {
-    let records = (0..e.len())
-        .map(|k| StepRecord {
-            step: k,
-            t: k as f64 * dt,
-            truth: JointState { q: Vector2::from(e[k]), qd: Vector2::zeros() },
-            tau: Vector2::from(tau.get(k).copied().unwrap_or([0.0; 2])),
-            saturated: sat.get(k).copied().unwrap_or([false; 2]),
-            measured: Default::default(),
-            reference: Default::default(),
-            out: Default::default(),
-            at_limit: [false; 2],
-            disturbance: Vector2::zeros(),
-            zeta_measured: Vector2::zeros(),
-        })
-        .collect();
-    Tape { dt, records }
+fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape {
+    let mut tape = Tape::new(dt, 2, e.len());
+    for k in 0..e.len() {
+        let mut rec = StepRecord::zeros(2);
+        rec.step = k;
+        rec.t = k as f64 * dt;
+        rec.truth.q = DVector::from_column_slice(&e[k]);
+        rec.tau = DVector::from_column_slice(&tau.get(k).copied().unwrap_or([0.0; 2]));
+        rec.saturated = sat.get(k).copied().unwrap_or([false; 2]).to_vec();
+        tape.push(&rec);
+    }
+    tape
 }
 
 fn close(a: f64, b: f64) -> bool {

@@ -7,9 +7,14 @@ use armlab::joints::PerJoint;
 use armlab::train::{Provenance, TrainingConfig, WeightsFile};
 use armlab::Error;
 use common::TestRng;
-use nalgebra::Vector2;
+use nalgebra::DVector;
 
-fn loss(net: &Network<2>, x: &armlab::controller::nn::Input<2>, t: &Vector2<f64>) -> f64 {
+/// A two-joint vector.
+fn v2(a: f64, b: f64) -> DVector<f64> {
+    DVector::from_column_slice(&[a, b])
+}
+
+fn loss(net: &Network, x: &armlab::controller::nn::Input, t: &DVector<f64>) -> f64 {
     (net.forward(x).0 - t).norm_squared()
 }
 
@@ -17,9 +22,11 @@ fn loss(net: &Network<2>, x: &armlab::controller::nn::Input<2>, t: &Vector2<f64>
 fn backprop_matches_central_finite_differences() {
     let mut rng = TestRng(23);
     for case in 0..20 {
-        let net = Network::<2>::random(case, 0.5, 0.8, 5);
-        let x = input(&Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)), &Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)));
-        let t = Vector2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+        let net = Network::random(2, case, 0.5, 0.8, 5).unwrap();
+        let xq = v2(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let xqd = v2(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let x = input(&xq, &xqd);
+        let t = v2(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
         let (l, g) = net.gradients(&x, &t);
         assert!((l - loss(&net, &x, &t)).abs() < 1e-12);
         let h = 1e-6;
@@ -45,18 +52,20 @@ fn backprop_matches_central_finite_differences() {
 #[test]
 fn sgd_fits_a_smooth_function() {
     // A function of the state the network can represent: SGD drives the loss down by 10x.
-    let mut net = Network::<2>::random(1, 0.5, 0.1, 5);
-    let target = |q: &Vector2<f64>| Vector2::new(3.0 * q[0].cos(), -2.0 * (q[0] + q[1]).sin());
+    let mut net = Network::random(2, 1, 0.5, 0.1, 5).unwrap();
+    let target = |q: &DVector<f64>| v2(3.0 * q[0].cos(), -2.0 * (q[0] + q[1]).sin());
     let mut rng = TestRng(5);
-    let sample = |rng: &mut TestRng| Vector2::new(rng.range(0.0, 3.0), rng.range(-1.0, 1.0));
-    let eval = |net: &Network<2>| {
+    let sample = |rng: &mut TestRng| v2(rng.range(0.0, 3.0), rng.range(-1.0, 1.0));
+    let zero = DVector::zeros(2);
+    let eval = |net: &Network| {
         let mut r = TestRng(99);
-        (0..500).map(|_| { let q = sample(&mut r); loss(net, &input(&q, &Vector2::zeros()), &target(&q)) }).sum::<f64>() / 500.0
+        (0..500).map(|_| { let q = sample(&mut r); loss(net, &input(&q, &zero), &target(&q)) }).sum::<f64>() / 500.0
     };
     let before = eval(&net);
+    let mut work = DVector::zeros(2);
     for _ in 0..200_000 {
         let q = sample(&mut rng);
-        net.sgd_step(&input(&q, &Vector2::zeros()), &target(&q), 0.01);
+        net.sgd_step(&input(&q, &zero), &target(&q), 0.01, &mut work);
     }
     let after = eval(&net);
     println!("SGD fit: loss {before:.3} -> {after:.4}");
@@ -77,7 +86,7 @@ fn sample_file() -> WeightsFile {
         disturbance: PerJoint::all(1.0),
         partial: false,
     };
-    WeightsFile::new(&Network::<2>::random(3, 0.5, 0.1, 5), p)
+    WeightsFile::new(&Network::random(2, 3, 0.5, 0.1, 5).unwrap(), p)
 }
 
 #[test]
@@ -87,9 +96,9 @@ fn weights_file_round_trips() {
     let path = dir.join("w.json");
     let w = sample_file();
     w.save(&path, false).unwrap();
-    let (back, net) = WeightsFile::load::<2>(&path).unwrap();
+    let (back, net) = WeightsFile::load(&path, 2).unwrap();
     assert_eq!(back, w);
-    assert_eq!(net, Network::<2>::random(3, 0.5, 0.1, 5), "weights survive the file bit for bit");
+    assert_eq!(net, Network::random(2, 3, 0.5, 0.1, 5).unwrap(), "weights survive the file bit for bit");
     assert!(w.save(&path, false).is_err(), "refuses to overwrite without force");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -98,7 +107,7 @@ fn weights_file_round_trips() {
 fn bad_weights_files_are_named_errors() {
     let dir = std::env::temp_dir().join(format!("armlab-wbad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let missing = WeightsFile::load::<2>(&dir.join("none.json")).unwrap_err();
+    let missing = WeightsFile::load(&dir.join("none.json"), 2).unwrap_err();
     assert!(matches!(missing, Error::Io { .. }) && missing.to_string().contains("none.json"));
 
     let write = |name: &str, text: &str| {
@@ -115,14 +124,14 @@ fn bad_weights_files_are_named_errors() {
         ("version.json", { let mut v = good.clone(); v["version"] = 99.into(); v.to_string() }, "version 99"),
     ];
     for (name, text, needle) in cases {
-        let e = WeightsFile::load::<2>(&write(name, &text)).unwrap_err();
+        let e = WeightsFile::load(&write(name, &text), 2).unwrap_err();
         assert!(matches!(e, Error::Weights { .. }), "{name}: {e:?}");
         assert!(e.to_string().contains(name) && e.to_string().contains(needle), "{name}: {e}");
     }
     // NaN cannot be written as JSON; a file holding a non-finite weight in memory is refused.
     let mut w = sample_file();
     w.wj[0][0] = f64::NAN;
-    let e = w.network::<2>("nan.json").unwrap_err();
+    let e = w.network("nan.json", 2).unwrap_err();
     assert!(e.to_string().contains("non-finite"), "{e}");
     // Weights trained on another arm: a warning that names both.
     let arm = armlab::arm::Arm::load(&common::urdf_path("two_link.urdf"), None, &[]).unwrap();

@@ -19,13 +19,13 @@ use common::{urdf_path, TestRng};
 use nalgebra::DMatrix;
 
 /// Mean |NN(x_k) - zeta_k|^2 of `net` over the measured gaps of a run of `driver` (NNSMC).
-fn fit_loss(net: &Network<2>, driver: &Network<2>, s: &Scenario) -> f64 {
+fn fit_loss(net: &Network, driver: &Network, s: &Scenario) -> f64 {
     let sc = Scenario { controller: ControllerKind::Nnsmc, ..s.clone() };
-    let setup = Setup::<2>::from_scenario(&sc).unwrap();
-    let mut c = setup.controller(Some(driver), &setup.untrained_network()).unwrap();
+    let setup = Setup::from_scenario(&sc).unwrap();
+    let mut c = setup.controller(Some(driver), &setup.untrained_network().unwrap()).unwrap();
     let out = setup.run(c.as_mut(), &LogOptions::default()).unwrap();
-    let recs = &out.tape.records;
-    recs.iter().map(|r| (net.forward(&input(&r.measured.q, &r.measured.qd)).0 - r.zeta_measured).norm_squared()).sum::<f64>()
+    let recs: Vec<_> = out.tape.records().collect();
+    recs.iter().map(|r| (net.forward(&input(&r.measured.q, &r.measured.qd)).0 - &r.zeta_measured).norm_squared()).sum::<f64>()
         / recs.len() as f64
 }
 
@@ -41,16 +41,16 @@ fn training_improves_the_held_out_fit_of_the_model_gap() {
     let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
     println!("loss per episode {:?}", w.provenance.loss_per_episode);
     assert_eq!(w.provenance.loss_per_episode.len(), 5);
-    let init = w.initial_network::<2>();
+    let init = w.initial_network(2).unwrap();
     // Training starts from exactly the weights the file's provenance gives back (what
     // `annsmc-untrained` runs): with a step too small to change any weight, one episode
     // returns them unchanged.
     let still = Scenario { duration: 0.2, ..s.clone() };
     let cfg = armlab::train::TrainingConfig { episodes: 1, learning_rate: 1e-300, ..s.training };
     let w0 = train(&still, &cfg, &mut |_, _| {}).unwrap();
-    assert_eq!(w0.network::<2>("w0").unwrap(), w0.initial_network::<2>(), "training starts from the provenance's initial weights");
-    assert_eq!(w0.initial_network::<2>(), init, "the same initial weights for the same init seed");
-    let trained = w.network::<2>("trained").unwrap();
+    assert_eq!(w0.network("w0", 2).unwrap(), w0.initial_network(2).unwrap(), "training starts from the provenance's initial weights");
+    assert_eq!(w0.initial_network(2).unwrap(), init, "the same initial weights for the same init seed");
+    let trained = w.network("trained", 2).unwrap();
     let held_out = Scenario { seed: 7, disturbance: Some(PerJoint::all(0.0)), ..s.clone() };
     let (before, after) = (fit_loss(&init, &trained, &held_out), fit_loss(&trained, &trained, &held_out));
     println!("held-out fit without disturbance: initial weights {before:.3}, trained {after:.3}");
@@ -185,21 +185,21 @@ fn annsmc_meets_tracking_bounds_on_every_urdf_and_literal_completes() {
 }
 
 /// Runs `sc` with `c`, without a tape.
-fn run_with(sc: &Scenario, c: &mut dyn armlab::controller::Controller<2>) -> armlab::run::RunOutput<2> {
-    armlab::run::run_with::<2>(sc, c, &LogOptions { record_tape: false, ..Default::default() }).unwrap()
+fn run_with(sc: &Scenario, c: &mut dyn armlab::controller::Controller) -> armlab::run::RunOutput {
+    armlab::run::run_with(sc, c, &LogOptions { record_tape: false, ..Default::default() }).unwrap()
 }
 
 fn check_variant(ex: &Expect) -> String {
     let s = Scenario { urdf: urdf_path(ex.file), ..Scenario::default() };
     let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
-    let net = w.network::<2>("trained").unwrap();
+    let net = w.network("trained", 2).unwrap();
     let mut line = format!("{}:", ex.file);
     for &seed in ex.seeds {
         let mut sc = Scenario { controller: ControllerKind::Annsmc, seed, ..s.clone() };
         if let Some(eta2) = ex.eta2 {
             sc.adaptive.eta2 = eta2;
         }
-        let mut c = armlab::run::build_controller::<2>(&sc, Some(&net)).unwrap();
+        let mut c = armlab::run::build_controller(&sc, Some(&net)).unwrap();
         let out = run_with(&sc, c.as_mut());
         assert!(out.report.failure.is_none(), "{} seed {seed}: annsmc failed: {:?}", ex.file, out.report.failure);
         let m = &out.report.metrics;
@@ -213,7 +213,7 @@ fn check_variant(ex: &Expect) -> String {
     // reported, not bounded; they must run to completion.
     let lit = Scenario { controller: ControllerKind::AnnsmcLiteral, seed: 1, adaptive: armlab::controller::AdaptiveConfig::default(), ..s.clone() };
     assert_eq!(lit.adaptive.eta2, 1.5);
-    let mut c = armlab::run::build_controller::<2>(&lit, Some(&net)).unwrap();
+    let mut c = armlab::run::build_controller(&lit, Some(&net)).unwrap();
     let lout = run_with(&lit, c.as_mut());
     assert!(lout.report.failure.is_none(), "{}: annsmc-literal failed: {:?}", ex.file, lout.report.failure);
     assert_eq!(lout.report.steps, 20_000);

@@ -14,7 +14,12 @@ use armlab::run::{LogOptions, Setup};
 use armlab::scenario::Scenario;
 use armlab::plant::PlantKind;
 use common::{arm, urdf_path, ClosedForm, Engine2, TestRng};
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{DVector, Matrix2, Vector2};
+
+/// A closed-form `Vector2` as a vector of the new API.
+fn dv(v: &Vector2<f64>) -> DVector<f64> {
+    DVector::from_column_slice(v.as_slice())
+}
 
 /// The ideal arm, its engine at `dt`, and its closed-form twin (the paper's parameters, which
 /// the URDF states: checked here).
@@ -69,17 +74,17 @@ fn open_loop_profile_matches_analytic_for_two_seconds() {
 fn open_loop_case(name: &str, profile: Profile) {
     let dt = 1e-3;
     let (mut engine, mut rk4) = ideal(dt);
-    let start = JointState::default();
+    let start = JointState::zeros(2);
     engine.set_state(&start);
     rk4.set_state(&start);
     let mut worst: f64 = 0.0;
     let mut travel: f64 = 0.0;
     for k in 0..2000 {
-        let tau = profile(k as f64 * dt);
+        let tau = dv(&profile(k as f64 * dt));
         engine.step(&tau);
         rk4.step(&tau);
         let (a, b) = (engine.state(), rk4.state());
-        worst = worst.max((a.q - b.q).abs().max());
+        worst = worst.max((&a.q - &b.q).abs().max());
         travel = travel.max(b.q.abs().max());
     }
     println!("open loop 2 s at dt = 1 ms, {name}: max angle difference {worst:.2e} rad (arm moved up to {travel:.2} rad)");
@@ -93,21 +98,21 @@ fn open_loop_case(name: &str, profile: Profile) {
 fn gravity_direction_and_sign_convention() {
     // Released horizontal (q = 0), the arm falls: q1 decreases (positive q is up).
     let (mut engine, twin) = ideal(1e-3);
-    engine.set_state(&JointState::default());
+    engine.set_state(&JointState::zeros(2));
     for _ in 0..100 {
-        engine.step(&Vector2::zeros());
+        engine.step(&DVector::zeros(2));
     }
     let s = engine.state();
     assert!(s.q[0] < -0.01 && s.qd[0] < 0.0, "arm must fall under gravity: {s:?}");
     // Holding it with the model's gravity torque keeps it still.
     let (mut engine, _) = ideal(1e-3);
     let q = Vector2::new(0.4, -0.7);
-    engine.set_state(&JointState { q, qd: Vector2::zeros() });
-    let g = twin.params.gravity(&q);
+    engine.set_state(&JointState { q: dv(&q), qd: DVector::zeros(2) });
+    let g = dv(&twin.params.gravity(&q));
     for _ in 0..500 {
         engine.step(&g);
     }
-    let drift = (engine.state().q - q).abs().max();
+    let drift = (engine.state().q - dv(&q)).abs().max();
     println!("gravity compensation by the closed form's G: drift {drift:.2e} rad in 0.5 s");
     // Measured 1.19e-8 rad (f32 round-off: the closed form's G is the engine's gravity).
     assert!(drift < 2e-3, "gravity compensation drifted {drift:.2e} rad in 0.5 s");
@@ -119,13 +124,12 @@ fn closed_loop_smc_agrees_on_both_plants() {
     let mut results = Vec::new();
     for kind in [PlantKind::Rapier, PlantKind::Analytic] {
         s.plant = kind;
-        let setup = Setup::<2>::from_scenario(&s).unwrap();
-        let mut c = Smc::new(Nominal::paper(ArmParams::paper()).unwrap(), SlidingGains::default().resolve::<2>().unwrap());
+        let setup = Setup::from_scenario(&s).unwrap();
+        let mut c = Smc::new(Nominal::paper(ArmParams::paper(), 2).unwrap(), SlidingGains::default().resolve(2).unwrap());
         results.push(setup.run(&mut c, &LogOptions::default()).unwrap());
     }
-    let (a, b) = (&results[0].tape.records, &results[1].tape.records);
+    let (a, b) = (results[0].tape.records(), results[1].tape.records());
     let worst = a
-        .iter()
         .zip(b)
         .map(|(x, y)| (x.truth.q - y.truth.q).abs().max())
         .fold(0.0, f64::max);

@@ -5,7 +5,7 @@ mod common;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::plot::{write_figures, Trace};
-use armlab::run::{load_arm, run_n, LogOptions};
+use armlab::run::{load_arm, run_full, LogOptions};
 use armlab::scenario::Scenario;
 use std::process::Command;
 
@@ -15,7 +15,7 @@ fn trace_from_log_equals_trace_from_tape_and_figures_render() {
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("smc.mcap");
     let s = Scenario { duration: 4.0, log_every: 1, ..Scenario::default() };
-    let out = run_n::<2>(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
+    let out = run_full(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
     let from_log = Trace::from_mcap(&log).unwrap();
     let from_tape = Trace::from_tape("smc", &out.tape, &load_arm(&s).unwrap().kinematics());
     assert_eq!(from_log.controller, "smc");
@@ -72,14 +72,14 @@ fn png_size(path: &std::path::Path) -> (u32, u32) {
 /// `armlab plot` of an n-joint log: a panel per joint, stacked up to three joints and in a
 /// two-column grid beyond (450 pixels per row), and the tip's error as its own figure; the trace
 /// read from the log has the arm's joint count and the tape's tip error.
-fn n_joint_figures<const N: usize>(arm: &str, size: (u32, u32)) {
+fn n_joint_figures(n: usize, arm: &str, size: (u32, u32)) {
     let dir = std::env::temp_dir().join(format!("armlab-plots-{arm}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("run.mcap");
     let s = Scenario { urdf: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/arms").join(format!("{arm}.urdf")), duration: 1.0, log_every: 1, ..Scenario::default() };
-    let out = run_n::<N>(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
+    let out = run_full(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
     let from_log = Trace::from_mcap(&log).unwrap();
-    assert_eq!(from_log.joints(), N);
+    assert_eq!(from_log.joints(), n);
     let kin = load_arm(&s).unwrap().kinematics();
     let from_tape = Trace::from_tape("smc", &out.tape, &kin);
     assert_eq!(from_log.tip_error.len(), from_tape.tip_error.len());
@@ -95,6 +95,6 @@ fn n_joint_figures<const N: usize>(arm: &str, size: (u32, u32)) {
 
 #[test]
 fn three_joints_stack_and_seven_go_in_two_columns() {
-    n_joint_figures::<3>("three_link", (1400, 1350));
-    n_joint_figures::<7>("panda", (2000, 1800));
+    n_joint_figures(3, "three_link", (1400, 1350));
+    n_joint_figures(7, "panda", (2000, 1800));
 }

@@ -116,9 +116,12 @@ fn the_cli_tip_flag_is_a_no_op_on_the_papers_arm() {
 fn the_papers_preset_on_another_arm_is_refused_with_the_reason() {
     let e = run(&Scenario { preset: Preset::Paper, ..quick("arms/three_link.urdf", ControllerKind::Smc) }, &LogOptions::default()).unwrap_err().to_string();
     assert!(e.contains("preset") && e.contains("paper") && e.contains("3 joints and 4 links"), "{e}");
-    // A two-link arm whose chain is cut at link 1 is not the family either.
-    let e = armlab::arm::Arm::load(&urdf_path("two_link.urdf"), Some("link1"), &[]).unwrap_err().to_string();
-    assert!(e.contains("1 actuated joint"), "{e}");
+    // A two-link arm whose chain is cut at link 1 is not the family either: it runs as a
+    // one-joint arm, and the paper's preset on it is refused with the reason.
+    let cut = Scenario { tip: Some("link1".into()), ..quick("two_link.urdf", ControllerKind::Smc) };
+    let e = run(&Scenario { preset: Preset::Paper, ..cut.clone() }, &LogOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("preset") && e.contains("1 joint(s), not 2"), "{e}");
+    assert!(run(&cut, &LogOptions::default()).unwrap().ok());
 }
 
 /// `inspect --nominal` (no value) shows the model `run` gives the controller: on every shipped
@@ -149,14 +152,12 @@ fn inspect_nominal_is_the_model_run_uses_on_every_shipped_arm() {
         let csv = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
         let args = InspectArgs { urdf: urdf_path(urdf), tip: tip.map(String::from), nominal: Some("auto".into()), q: Some(csv(&q)), qd: Some(csv(&qd)), ..Default::default() };
         let ins = inspect(&args).unwrap();
-        let (m, b, g) = armlab::with_dof!(n, N => {
-            let setup = Setup::<N>::new(&s, arm.clone()).unwrap();
-            let mut nominal = setup.nominal.clone();
-            let (qv, qdv) = (nalgebra::SVector::<f64, N>::from_column_slice(&q), nalgebra::SVector::<f64, N>::from_column_slice(&qd));
-            let m = nominal.mass_matrix(&qv);
-            Ok::<_, armlab::Error>((m.as_slice().to_vec(), nominal.bias(&qv, &qdv).as_slice().to_vec(), nominal.gravity(&qv).as_slice().to_vec()))
-        })
-        .unwrap();
+        let setup = Setup::new(&s, arm.clone()).unwrap();
+        assert_eq!(setup.dof(), n, "{urdf}");
+        let mut nominal = setup.nominal.clone();
+        let (qv, qdv) = (nalgebra::DVector::from_column_slice(&q), nalgebra::DVector::from_column_slice(&qd));
+        let m = nominal.mass_matrix(&qv).as_slice().to_vec();
+        let (b, g) = (nominal.bias(&qv, &qdv).as_slice().to_vec(), nominal.gravity(&qv).as_slice().to_vec());
         let close = |x: &[f64], y: &[f64]| x.len() == y.len() && x.iter().zip(y).all(|(a, b)| (a - b).abs() <= 1e-12 * (1.0 + a.abs()));
         assert!(close(ins.mass_matrix.as_slice(), &m), "{urdf}: M {:?} vs the run's {m:?}", ins.mass_matrix);
         assert!(close(ins.bias.as_slice(), &b), "{urdf}: bias");

@@ -52,21 +52,20 @@ fn divergence_stops_with_when_and_where_and_keeps_the_log() {
 }
 
 struct NanController;
-impl Controller<2> for NanController {
+impl Controller for NanController {
     fn name(&self) -> &str {
         "nan"
     }
-    fn control(&mut self, m: &Measurement<2>, _r: &RefPoint<2>) -> ControlOutput<2> {
-        let mut out = ControlOutput::default();
+    fn control(&mut self, m: &Measurement, _r: &RefPoint, out: &mut ControlOutput) {
+        *out = ControlOutput::zeros(m.q.len());
         out.tau[0] = if m.t > 0.5 { f64::NAN } else { 1.0 };
-        out
     }
 }
 
 #[test]
 fn non_finite_command_is_a_named_divergence() {
     let s = Scenario { duration: 2.0, ..Scenario::default() };
-    let out = run_with::<2>(&s, &mut NanController, &LogOptions::default()).unwrap();
+    let out = run_with(&s, &mut NanController, &LogOptions::default()).unwrap();
     assert_eq!(out.report.status, "diverged");
     let f = out.report.failure.unwrap();
     assert!(f.contains("non-finite torque") && f.contains("t = 0.501"), "{f}");

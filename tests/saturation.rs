@@ -13,26 +13,29 @@ use armlab::plant::{build_chain_plant, JointState, Plant, PlantKind};
 use armlab::reference::{PaperReference, Trajectory};
 use armlab::scenario::Scenario;
 use armlab::sim::{simulate, LoopConfig, NoObserver};
-use nalgebra::Vector2;
+use nalgebra::DVector;
 
 /// A plant that records the torque it is given each step.
 struct Recording {
-    inner: Box<dyn Plant<2>>,
-    received: Vec<Vector2<f64>>,
+    inner: Box<dyn Plant>,
+    received: Vec<DVector<f64>>,
 }
 
-impl Plant<2> for Recording {
+impl Plant for Recording {
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
     fn dt(&self) -> f64 {
         self.inner.dt()
     }
-    fn state(&self) -> JointState<2> {
-        self.inner.state()
+    fn state_into(&self, s: &mut JointState) {
+        self.inner.state_into(s)
     }
-    fn set_state(&mut self, s: &JointState<2>) {
+    fn set_state(&mut self, s: &JointState) {
         self.inner.set_state(s)
     }
-    fn step(&mut self, tau: &Vector2<f64>) {
-        self.received.push(*tau);
+    fn step(&mut self, tau: &DVector<f64>) {
+        self.received.push(tau.clone());
         self.inner.step(tau)
     }
     fn name(&self) -> &'static str {
@@ -47,21 +50,21 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
     let effort: Vec<f64> = chain.joints.iter().map(|j| j.effort).collect();
     assert_eq!(effort, [3.0, 3.0]);
     let s = Scenario { duration: 0.5, ..Scenario::default() };
-    let inner = build_chain_plant::<2>(PlantKind::Analytic, &text, &chain, s.dt, &EngineConfig::default()).unwrap();
+    let inner = build_chain_plant(PlantKind::Analytic, &text, &chain, s.dt, &EngineConfig::default()).unwrap();
     let mut plant = Recording { inner, received: Vec::new() };
     // The paper's nominal model, reference and gains; a 1 N m disturbance on both joints.
-    let nominal = Nominal::paper(ArmParams::paper()).unwrap();
-    let mut smc = Smc::new(nominal.clone(), s.gains.resolve::<2>().unwrap());
+    let nominal = Nominal::paper(ArmParams::paper(), 2).unwrap();
+    let mut smc = Smc::new(nominal.clone(), s.gains.resolve(2).unwrap());
     let cfg = LoopConfig {
         steps: s.steps(),
         seed: 3,
-        disturbance: Vector2::new(1.0, 1.0),
+        disturbance: DVector::from_column_slice(&[1.0, 1.0]),
         noise: s.measurement_noise,
-        initial: JointState::default(),
+        initial: JointState::zeros(2),
         reference: Trajectory::Paper(PaperReference::default()),
-        effort: Vector2::from_column_slice(&effort),
+        effort: DVector::from_column_slice(&effort),
         // The paper arm's joints are continuous: no position limits.
-        limits: [None, None],
+        limits: vec![None, None],
         max_velocity: s.max_velocity,
         nominal,
         settle_band: s.settle_band,
@@ -69,7 +72,7 @@ fn saturation_clips_then_the_disturbance_is_added_and_it_is_counted() {
     };
     let out = simulate(&mut plant, &mut smc, &cfg, &mut NoObserver);
     assert!(out.failure.is_none(), "{:?}", out.failure);
-    let recs = &out.tape.records;
+    let recs: Vec<_> = out.tape.records().collect();
     assert_eq!(recs.len(), 500);
     assert_eq!(plant.received.len(), 500);
     let mut clipped = [0usize; 2];
@@ -111,8 +114,8 @@ fn the_urdf_effort_limit_reaches_the_loop_through_run() {
     assert_eq!(arm.effort(), vec![3.0, 3.0]);
     assert!(arm.is_paper_family(), "still the paper's family: the paper's nominal model and reference");
     let s = Scenario { urdf: path.clone(), duration: 1.0, ..Scenario::default() };
-    let setup = armlab::run::Setup::<2>::new(&s, arm).unwrap();
-    let mut c = setup.controller(None, &setup.untrained_network()).unwrap();
+    let setup = armlab::run::Setup::new(&s, arm).unwrap();
+    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let out = setup.run(c.as_mut(), &armlab::run::LogOptions::default()).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     let m = &out.report.metrics;

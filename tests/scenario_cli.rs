@@ -50,7 +50,7 @@ fn bad_scenarios_name_field_and_value() {
     let one = Scenario::from_toml_str("[gains]\nbeta = [5.0]", "dim.toml").unwrap();
     assert_eq!(one.gains.beta.for_joints(2, "gains.beta").unwrap().values(), [5.0, 5.0]);
     let three = Scenario::from_toml_str("[gains]\nbeta = [5.0, 4.0, 3.0]", "dim.toml").unwrap();
-    let e = armlab::run::Setup::<2>::from_scenario(&three).unwrap_err();
+    let e = armlab::run::Setup::from_scenario(&three).unwrap_err();
     assert!(matches!(e, Error::InvalidParameter { .. }), "{e:?}");
     assert!(e.to_string().contains("gains.beta") && e.to_string().contains("3 values") && e.to_string().contains("2 joints"), "{e}");
 }

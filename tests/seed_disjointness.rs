@@ -27,7 +27,7 @@ fn weights_trained_on(seeds: Vec<u64>) -> WeightsFile {
         disturbance: armlab::joints::PerJoint::all(1.0),
         partial: false,
     };
-    WeightsFile::new(&Network::<2>::random(3, 0.5, 0.1, TrainingConfig::default().hidden_for(2)), p)
+    WeightsFile::new(&Network::random(2, 3, 0.5, 0.1, TrainingConfig::default().hidden_for(2)).unwrap(), p)
 }
 
 fn dir(name: &str) -> std::path::PathBuf {

@@ -200,7 +200,7 @@ fn a_tie_for_the_tip_is_refused_and_a_named_tip_is_not_the_family() {
     let t = paper_text_with(r#"<parent link="link1"/>"#, r#"<parent link="base_link"/>"#);
     let e = refuse("branching.urdf", &t, &["ambiguous tip", "link1", "link2", "--tip"]);
     assert!(matches!(e, ChainError::AmbiguousTip { .. }), "{e:?}");
-    // Named, it is a one-joint chain: not the family, and no run (armlab runs 2 to 7 joints).
+    // Named, it is a one-joint chain: not the family (it runs as any one-joint arm does).
     let chain = Chain::from_urdf_str(&t, "branching.urdf", Some("link2"), &[]).unwrap();
     assert_eq!(chain.joint_names(), ["joint2"]);
     let why = paper_family(&urdf_rs::read_from_string(&t).unwrap(), &chain).unwrap_err();
@@ -261,31 +261,32 @@ fn bad_values_are_refused() {
 /// `paper_family` naming what differs (every `needles` entry); then a run with
 /// `preset = "paper"` is refused with that reason, and with `auto` the arm runs 20 ms of SMC on
 /// the URDF's own defaults.
-fn not_the_family<const N: usize>(label: &str, text: &str, needles: &[&str]) {
+fn not_the_family(n: usize, label: &str, text: &str, needles: &[&str]) {
     let chain = Chain::from_urdf_str(text, label, None, &[]).unwrap_or_else(|e| panic!("{label}: a valid arm was refused: {e}"));
-    assert_eq!(chain.dof(), N, "{label}: {:?}", chain.joint_names());
+    assert_eq!(chain.dof(), n, "{label}: {:?}", chain.joint_names());
     let why = paper_family(&urdf_rs::read_from_string(text).unwrap(), &chain).expect_err(label);
-    for n in needles {
-        assert!(why.contains(n), "{label}: the family check lacks {n:?}: {why}");
+    for needle in needles {
+        assert!(why.contains(needle), "{label}: the family check lacks {needle:?}: {why}");
     }
     let (arm, path) = common::arm_from_text(text, label);
     assert_eq!(arm.family.as_ref().unwrap_err(), &why, "{label}: a run decides as paper_family does");
     let s = Scenario { urdf: path.clone(), controller: ControllerKind::Smc, duration: 0.02, ..Scenario::default() };
-    let e = Setup::<N>::new(&Scenario { preset: Preset::Paper, ..s.clone() }, arm.clone()).err().unwrap_or_else(|| panic!("{label}: preset = \"paper\" was accepted"));
+    let e = Setup::new(&Scenario { preset: Preset::Paper, ..s.clone() }, arm.clone()).err().unwrap_or_else(|| panic!("{label}: preset = \"paper\" was accepted"));
     let msg = e.to_string();
     assert!(matches!(e, Error::InvalidParameter { .. }), "{label}: {e:?}");
     assert!(msg.contains("preset") && msg.contains(label) && msg.contains(&why), "{label}: {msg}");
-    let setup = Setup::<N>::new(&s, arm).unwrap_or_else(|e| panic!("{label}: auto: {e}"));
+    let setup = Setup::new(&s, arm).unwrap_or_else(|e| panic!("{label}: auto: {e}"));
+    assert_eq!(setup.dof(), n, "{label}");
     assert_eq!(setup.scenario.preset, Preset::Urdf, "{label}");
     assert!(setup.preset_why.contains(&why), "{label}: {}", setup.preset_why);
-    let out = armlab::run::run_n::<N>(&s, &LogOptions::default()).unwrap_or_else(|e| panic!("{label}: run: {e}"));
+    let out = armlab::run::run_full(&s, &LogOptions::default()).unwrap_or_else(|e| panic!("{label}: run: {e}"));
     assert_eq!(out.report.steps, 20, "{label}");
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
 }
 
 #[test]
 fn other_joints_are_not_the_family() {
-    not_the_family::<3>("three_joints.urdf", &paper_text().replace("</robot>", THIRD_LINK), &["3 joints and 4 links"]);
+    not_the_family(3, "three_joints.urdf", &paper_text().replace("</robot>", THIRD_LINK), &["3 joints and 4 links"]);
     let prismatic = paper_text_with(r#"name="joint2" type="continuous""#, r#"name="joint2" type="prismatic""#).replacen(
         r#"<limit effort="100" velocity="30"/>
     <dynamics damping="0.5" friction="0.3"/>
@@ -297,11 +298,11 @@ fn other_joints_are_not_the_family() {
 </robot>"#,
         1,
     );
-    not_the_family::<2>("prismatic.urdf", &prismatic, &["joint 'joint2' is not revolute"]);
+    not_the_family(2, "prismatic.urdf", &prismatic, &["joint 'joint2' is not revolute"]);
 }
 
 #[test]
-fn a_fixed_elbow_is_a_one_joint_chain_and_no_run() {
+fn a_fixed_elbow_is_a_one_joint_chain_outside_the_family() {
     // Joint 2 fixed: link 2 is welded into link 1, a chain of one joint.
     let t = paper_text_with(r#"name="joint2" type="continuous""#, r#"name="joint2" type="fixed""#);
     let chain = Chain::from_urdf_str(&t, "fixed.urdf", None, &[]).unwrap();
@@ -313,17 +314,20 @@ fn a_fixed_elbow_is_a_one_joint_chain_and_no_run() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("fixed.urdf");
     std::fs::write(&path, &t).unwrap();
-    let e = Arm::load(&path, None, &[]).unwrap_err().to_string();
+    // It loads as a one-joint arm (any joint count runs), outside the paper's family.
+    let arm = Arm::load(&path, None, &[]).unwrap();
     std::fs::remove_dir_all(&dir).ok();
-    assert!(e.contains("fixed.urdf") && e.contains("1 actuated joint(s)"), "{e}");
+    assert_eq!(arm.dof(), 1);
+    assert!(arm.family.as_ref().is_err_and(|why| why.contains("1 joint(s), not 2")), "{:?}", arm.family.as_ref().err());
 }
 
 #[test]
 fn other_geometry_is_not_the_family() {
-    not_the_family::<2>("zero_length.urdf", &paper_text_with(r#"<origin xyz="1.0 0.06 0""#, r#"<origin xyz="0 0.06 0""#), &["joint 'joint2'", "not on link 1's +x axis", "x = 0"]);
-    not_the_family::<2>("off_plane.urdf", &paper_text_with(r#"<origin xyz="1.0 0.06 0""#, r#"<origin xyz="1.0 0.06 0.3""#), &["joint 'joint2'", "not on link 1's +x axis", "z = 0.3"]);
-    not_the_family::<2>("axis.urdf", &paper_text_with(r#"<axis xyz="0 -1 0"/>"#, r#"<axis xyz="0 0 1"/>"#), &["joint 'joint1'", "axis", "not 0 -1 0"]);
-    not_the_family::<2>(
+    not_the_family(2, "zero_length.urdf", &paper_text_with(r#"<origin xyz="1.0 0.06 0""#, r#"<origin xyz="0 0.06 0""#), &["joint 'joint2'", "not on link 1's +x axis", "x = 0"]);
+    not_the_family(2, "off_plane.urdf", &paper_text_with(r#"<origin xyz="1.0 0.06 0""#, r#"<origin xyz="1.0 0.06 0.3""#), &["joint 'joint2'", "not on link 1's +x axis", "z = 0.3"]);
+    not_the_family(2, "axis.urdf", &paper_text_with(r#"<axis xyz="0 -1 0"/>"#, r#"<axis xyz="0 0 1"/>"#), &["joint 'joint1'", "axis", "not 0 -1 0"]);
+    not_the_family(
+        2,
         "rotated.urdf",
         &paper_text_with(r#"<origin xyz="1.0 0.06 0" rpy="0 0 0"/>"#, r#"<origin xyz="1.0 0.06 0" rpy="0.3 0 0"/>"#),
         &["joint 'joint2'", "rotated frame"],
