@@ -21,7 +21,7 @@
 //! `cargo run --release --example payload_study` writes `runs/payload-study/` (logs, `study.md`)
 //! and the figures `docs/figures/payload/*.png`.
 
-use armlab::compare::sig;
+use armlab::stats::sig;
 use armlab::controller::nn::sigmoid;
 use armlab::plot::{write_figures, write_signal_figure, Trace};
 use armlab::run::{LogOptions, Setup};

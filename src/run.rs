@@ -57,9 +57,15 @@ impl std::fmt::Debug for LogOptions {
     }
 }
 
+/// The `kind` of a run's report (the metrics JSON): what `armlab rerun` reads to know it.
+pub const RUN_REPORT_KIND: &str = "armlab-run-report";
+
 /// The outcome of one run, as written to the metrics JSON.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunReport {
+    /// What this file is: [`RUN_REPORT_KIND`].
+    #[serde(default)]
+    pub kind: String,
     /// The armlab that produced it.
     #[serde(default)]
     pub armlab_version: String,
@@ -448,6 +454,7 @@ impl Setup {
             });
         }
         let report = RunReport {
+            kind: RUN_REPORT_KIND.to_string(),
             armlab_version: env!("CARGO_PKG_VERSION").to_string(),
             controller: controller.name().to_string(),
             urdf: self.arm.source.clone(),

@@ -71,7 +71,13 @@ impl TrainingConfig {
         Ok(())
     }
 
-    /// The hidden width for an arm of `n` joints.
+    /// The training seeds of `armlab train --seed S`: initial weights from `S`, episodes from
+    /// `(1 + S) x 10^6`, always disjoint from evaluation seeds (below 10^6).
+    pub fn seeded(self, seed: u64) -> Self {
+        TrainingConfig { init_seed: seed, seed_base: 1_000_000u64.saturating_mul(seed.saturating_add(1)), ..self }
+    }
+
+    /// Hidden units for `n` joints: the configured width, or the default `2n + 1`.
     pub fn hidden_for(&self, n: usize) -> usize {
         self.hidden.unwrap_or_else(|| crate::controller::nn::default_hidden(n))
     }

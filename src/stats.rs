@@ -90,6 +90,19 @@ pub fn paired(a: &[f64], b: &[f64]) -> Paired {
     Paired { mean: mean(&differences), ci95: ci95(&differences), differences }
 }
 
+/// Four significant digits, scientific when small or large.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e4).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;

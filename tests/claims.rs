@@ -10,6 +10,7 @@ use armlab::scenario::{ControllerKind as K, Scenario};
 
 fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool) -> RunReport {
     RunReport {
+        kind: armlab::run::RUN_REPORT_KIND.into(),
         preset_why: String::new(),
         armlab_version: "test".into(),
         controller: c.as_str().into(),

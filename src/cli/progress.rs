@@ -37,7 +37,7 @@ impl Progress {
     /// A line that says what starts (printed in plain mode only; the bar shows it otherwise).
     pub fn start(&self, text: &str) {
         if self.plain() {
-            crate::out::stderr(format_args!("armlab {}: {text}", self.command), true);
+            crate::cli::out::stderr(format_args!("armlab {}: {text}", self.command), true);
         }
     }
 
@@ -50,7 +50,7 @@ impl Progress {
         }
         if self.plain() {
             let sep = if note.is_empty() { "" } else { ", " };
-            crate::out::stderr(format_args!("armlab {}: {} {done} of {total} done{sep}{note}", self.command, self.what), true);
+            crate::cli::out::stderr(format_args!("armlab {}: {} {done} of {total} done{sep}{note}", self.command, self.what), true);
         }
     }
 

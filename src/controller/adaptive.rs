@@ -26,7 +26,7 @@
 //! - `annsmc-printed-bounds`: `s_err = S` with the printed bounds 1.35 and 2;
 //! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
-use super::nn::{input, Hidden, Input, Network};
+use super::nn::{Hidden, Input, Network};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::error::{Error, Result};
 use crate::reference::RefPoint;
@@ -225,15 +225,19 @@ pub fn adaptation_rates_at(
     for k in 0..r.len() {
         r[k] = -(s_err[k] * bp);
     }
-    for k in 0..r.len() {
-        for j in 0..h.len {
-            dwk[(j, k)] = (h.h[j] * r[k]) * cfg.eta1;
+    // Column by column over the column-major storage (what `dwk[(j, k)]` and `dwj[(i, j)]`
+    // index), the same products.
+    let rows = dwk.nrows();
+    for (col, rk) in dwk.as_mut_slice().chunks_exact_mut(rows).zip(r.iter()) {
+        for (d, hj) in col.iter_mut().zip(h.as_slice()) {
+            *d = (hj * rk) * cfg.eta1;
         }
     }
     let dh = net.back_to_hidden(r, h);
-    for j in 0..h.len {
-        for i in 0..x.len() {
-            dwj[(i, j)] = (x.get(i) * dh.h[j]) * cfg.eta2;
+    let rows = dwj.nrows();
+    for (col, dhj) in dwj.as_mut_slice().chunks_exact_mut(rows).zip(dh.as_slice()) {
+        for (d, xi) in col.iter_mut().zip(x.as_slice()) {
+            *d = (xi * dhj) * cfg.eta2;
         }
     }
 }
@@ -253,9 +257,11 @@ pub struct Annsmc {
     dt: f64,
     /// The error signal of the last control step, used by `observe`.
     last_err: DVector<f64>,
-    /// The network's output (zeta_hat) and `r` of the rates, of the arm's size.
+    /// The network's output (zeta_hat) and `r` of the rates, of the arm's size, and the
+    /// network's input buffer.
     zeta_hat: DVector<f64>,
     r: DVector<f64>,
+    x: Vec<f64>,
     projecting: (bool, bool),
     /// Workspaces of the rates (H x N and (2N+1) x H), allocated once.
     dwk: DMatrix<f64>,
@@ -313,6 +319,7 @@ impl Annsmc {
         Annsmc {
             zeta_hat: DVector::zeros(n),
             r: DVector::zeros(n),
+            x: Vec::with_capacity(crate::controller::nn::input_len(n)),
             last_q: DVector::zeros(n),
             last_qd: DVector::zeros(n),
             name,
@@ -349,7 +356,7 @@ impl Controller for Annsmc {
     }
 
     fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
-        let h = self.net.forward_into(&input(&m.q, &m.qd), &mut self.zeta_hat);
+        let h = self.net.forward_into(&Input::in_buffer(&m.q, &m.qd, &mut self.x), &mut self.zeta_hat);
         self.last_q.copy_from(&m.q);
         self.last_qd.copy_from(&m.qd);
         self.last_hidden = Some(h);
@@ -361,7 +368,7 @@ impl Controller for Annsmc {
     }
 
     fn observe(&mut self, prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {
-        let x = input(&prev.q, &prev.qd);
+        let x = Input::in_buffer(&prev.q, &prev.qd, &mut self.x);
         let h = match self.last_hidden.take() {
             Some(h) if self.last_q == prev.q && self.last_qd == prev.qd => h,
             _ => self.net.hidden(&x),

@@ -37,11 +37,11 @@ pub fn default_hidden(n: usize) -> usize {
     2 * n + 1
 }
 
-/// The network's input `x_bar = [q1, q1', ..., qN, qN', 1]`, read without copying.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The network's input `x_bar = [q1, q1', ..., qN, qN', 1]`, flat (owned, or in a buffer the
+/// caller keeps: [`Input::in_buffer`], which allocates nothing once the buffer has its size).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Input<'a> {
-    pub q: &'a DVector<f64>,
-    pub qd: &'a DVector<f64>,
+    x: std::borrow::Cow<'a, [f64]>,
 }
 
 /// The number of inputs of a network for `n` joints, bias included.
@@ -49,10 +49,25 @@ pub const fn input_len(n: usize) -> usize {
     2 * n + 1
 }
 
-impl Input<'_> {
+fn fill_input(q: &DVector<f64>, qd: &DVector<f64>, out: &mut Vec<f64>) {
+    out.clear();
+    for (a, b) in q.iter().zip(qd.iter()) {
+        out.push(*a);
+        out.push(*b);
+    }
+    out.push(1.0);
+}
+
+impl<'a> Input<'a> {
+    /// `x_bar` of a state, written into `buf` (cleared first).
+    pub fn in_buffer(q: &DVector<f64>, qd: &DVector<f64>, buf: &'a mut Vec<f64>) -> Self {
+        fill_input(q, qd, buf);
+        Input { x: std::borrow::Cow::Borrowed(buf.as_slice()) }
+    }
+
     /// The number of inputs, bias included.
     pub fn len(&self) -> usize {
-        input_len(self.q.len())
+        self.x.len()
     }
 
     /// Never empty (the bias input is always there).
@@ -62,19 +77,20 @@ impl Input<'_> {
 
     /// Input `i` (0-based).
     pub fn get(&self, i: usize) -> f64 {
-        if i == 2 * self.q.len() {
-            1.0
-        } else if i.is_multiple_of(2) {
-            self.q[i / 2]
-        } else {
-            self.qd[i / 2]
-        }
+        self.x[i]
+    }
+
+    /// All of them, in order.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.x
     }
 }
 
-/// `x_bar` of a state.
-pub fn input<'a>(q: &'a DVector<f64>, qd: &'a DVector<f64>) -> Input<'a> {
-    Input { q, qd }
+/// `x_bar` of a state (a new vector; the controllers use [`Input::in_buffer`]).
+pub fn input(q: &DVector<f64>, qd: &DVector<f64>) -> Input<'static> {
+    let mut v = Vec::with_capacity(input_len(q.len()));
+    fill_input(q, qd, &mut v);
+    Input { x: std::borrow::Cow::Owned(v) }
 }
 
 /// The hidden activations (the first `len` entries are in use).
@@ -147,27 +163,30 @@ impl Network {
         self.wj.ncols()
     }
 
-    /// Hidden activations `h = sigma(Wj^T x_bar)`.
+    /// Hidden activations `h = sigma(Wj^T x_bar)`: each column of `Wj` (contiguous) against
+    /// `x_bar`, summed in order.
     pub fn hidden(&self, x: &Input) -> Hidden {
         let mut out = Hidden { h: [0.0; MAX_HIDDEN], len: self.hidden_len() };
-        for j in 0..out.len {
-            let mut acc = x.get(0) * self.wj[(0, j)];
-            for i in 1..x.len() {
-                acc += x.get(i) * self.wj[(i, j)];
+        let xs = x.as_slice();
+        for (hj, col) in out.h.iter_mut().zip(self.wj.as_slice().chunks_exact(self.wj.nrows())) {
+            let mut acc = xs[0] * col[0];
+            for (xi, wi) in xs[1..].iter().zip(&col[1..]) {
+                acc += xi * wi;
             }
-            out.h[j] = sigmoid(acc);
+            *hj = sigmoid(acc);
         }
         out
     }
 
-    /// `Wk^T h`, into `y` (of [`Network::dof`] entries).
+    /// `Wk^T h`, into `y` (of [`Network::dof`] entries): each column of `Wk` against `h`.
     fn output(&self, h: &Hidden, y: &mut DVector<f64>) {
-        for k in 0..self.dof() {
-            let mut acc = h.h[0] * self.wk[(0, k)];
-            for j in 1..h.len {
-                acc += h.h[j] * self.wk[(j, k)];
+        let hs = h.as_slice();
+        for (yk, col) in y.iter_mut().zip(self.wk.as_slice().chunks_exact(self.wk.nrows())) {
+            let mut acc = hs[0] * col[0];
+            for (hj, wj) in hs[1..].iter().zip(&col[1..]) {
+                acc += hj * wj;
             }
-            y[k] = acc;
+            *yk = acc;
         }
     }
 
@@ -227,14 +246,16 @@ impl Network {
         }
         let dy = &*work;
         let dh = self.back_to_hidden(dy, &h);
-        for j in 0..h.len {
-            for i in 0..x.len() {
-                self.wj[(i, j)] -= (x.get(i) * dh.h[j]) * lr;
+        let rows = self.wj.nrows();
+        for (col, dhj) in self.wj.as_mut_slice().chunks_exact_mut(rows).zip(dh.as_slice()) {
+            for (w, xi) in col.iter_mut().zip(x.as_slice()) {
+                *w -= (xi * dhj) * lr;
             }
         }
-        for k in 0..self.dof() {
-            for j in 0..h.len {
-                self.wk[(j, k)] -= (h.h[j] * dy[k]) * lr;
+        let rows = self.wk.nrows();
+        for (col, dyk) in self.wk.as_mut_slice().chunks_exact_mut(rows).zip(dy.iter()) {
+            for (w, hj) in col.iter_mut().zip(h.as_slice()) {
+                *w -= (hj * dyk) * lr;
             }
         }
         loss

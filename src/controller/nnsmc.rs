@@ -3,7 +3,7 @@
 //! trainer (section 6): after every step one SGD step on `|NN(x_k) - zeta_k|^2`, where `zeta_k`
 //! is the measured gap of the step (`Nominal::measured_gap`), never the engine's internals.
 
-use super::nn::{input, Network};
+use super::nn::{Input, Network};
 use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
 use crate::reference::RefPoint;
 use nalgebra::DVector;
@@ -26,6 +26,8 @@ pub struct NnSmc {
     /// The network's output (zeta_hat) and the SGD step's scratch, of the arm's size.
     zeta_hat: DVector<f64>,
     work: DVector<f64>,
+    /// The network's input buffer.
+    x: Vec<f64>,
 }
 
 impl NnSmc {
@@ -44,6 +46,7 @@ impl NnSmc {
         NnSmc {
             zeta_hat: DVector::zeros(n),
             work: DVector::zeros(n),
+            x: Vec::with_capacity(super::nn::input_len(n)),
             nominal,
             gains,
             initial: net.clone(),
@@ -80,14 +83,14 @@ impl Controller for NnSmc {
     }
 
     fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
-        self.net.forward_into(&input(&m.q, &m.qd), &mut self.zeta_hat);
+        self.net.forward_into(&Input::in_buffer(&m.q, &m.qd, &mut self.x), &mut self.zeta_hat);
         sliding_law(&mut self.nominal, &self.gains, m, r, &self.zeta_hat, out);
     }
 
     fn observe(&mut self, prev: &Measurement, applied: &DVector<f64>, next: &Measurement) {
         if let Some(lr) = self.learning_rate {
             let zeta = self.nominal.measured_gap(&prev.q, &prev.qd, applied, &next.qd, self.dt);
-            self.loss_sum += self.net.sgd_step(&input(&prev.q, &prev.qd), zeta, lr, &mut self.work);
+            self.loss_sum += self.net.sgd_step(&Input::in_buffer(&prev.q, &prev.qd, &mut self.x), zeta, lr, &mut self.work);
             self.loss_n += 1;
         }
     }

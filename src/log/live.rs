@@ -172,6 +172,25 @@ impl LiveServer {
     }
 }
 
+/// After a finished run: keeps its live view up until the user interrupts (Ctrl-C), then stops
+/// the server (waiting at most 10 s for its tasks); returns what happened, to tell the user.
+/// Ending the finished run's view is the normal way out, not an interruption: the handler is
+/// told so, and the flag it sets is cleared once seen.
+pub fn hold_until_interrupted(server: Arc<LiveServer>) -> String {
+    crate::interrupt::set_waiting(true);
+    while !crate::interrupt::requested() {
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    crate::interrupt::clear();
+    match Arc::try_unwrap(server) {
+        Ok(server) => {
+            let ended = server.stop(Duration::from_secs(10));
+            format!("live view stopped{}", if ended { "" } else { " (its tasks did not end within 10 s; the exit ends them)" })
+        }
+        Err(_) => "live view: the server is still in use elsewhere; leaving it to the exit".to_string(),
+    }
+}
+
 /// How a channel of the live sink is sent.
 enum Flow {
     /// Sent once and replayed to late subscribers.

@@ -125,7 +125,7 @@ impl Summary {
         }
         md += "| plant | controller | runs | failed | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|\n";
         let fmt = |s: &MetricSummary, j: usize| {
-            format!("{} ± {} [{}, {}]", crate::compare::sig(s.mean[j]), crate::compare::sig(s.std[j]), crate::compare::sig(s.ci95[j][0]), crate::compare::sig(s.ci95[j][1]))
+            format!("{} ± {} [{}, {}]", crate::stats::sig(s.mean[j]), crate::stats::sig(s.std[j]), crate::stats::sig(s.ci95[j][0]), crate::stats::sig(s.ci95[j][1]))
         };
         for c in &self.cells {
             let m = |k: &str| c.metrics.get(k).map(|s| (0..s.mean.len()).map(|j| fmt(s, j)).collect::<Vec<_>>().join(" / ")).unwrap_or_default();

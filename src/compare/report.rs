@@ -1,0 +1,199 @@
+//! A comparison's report: the markdown tables (the paper's Table 1 beside the measured one, the
+//! baselines, the ablations, the claims with their intervals) and the two report files,
+//! `report.md` and `report.json`, which say their kind ([`COMPARE_REPORT_KIND`]).
+
+use super::{Claim, CompareReport, ControllerSummary, PairedDifference, Stat, COMPARE_REPORT_KIND, PAPER_TABLE1};
+use crate::error::{Error, Result};
+use crate::scenario::ControllerKind;
+use crate::stats::sig;
+use std::path::{Path, PathBuf};
+
+/// The first 12 characters of a hash (all of it when shorter).
+fn short(hash: &str) -> &str {
+    hash.get(..12).unwrap_or(hash)
+}
+
+/// The report files of a comparison into `dir`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFiles {
+    pub md: PathBuf,
+    pub json: PathBuf,
+}
+
+impl ReportFiles {
+    /// Checks that both can be written (not there, unless `force`); with `force`, removes the
+    /// old ones at once, so that an interrupted comparison never leaves them beside the new
+    /// logs, looking current.
+    pub fn prepare(dir: &Path, force: bool) -> Result<Self> {
+        let files = ReportFiles { md: dir.join("report.md"), json: dir.join("report.json") };
+        for p in [&files.md, &files.json] {
+            crate::log::check_output_path(p, force)?;
+            if force && p.is_file() {
+                std::fs::remove_file(p).map_err(|e| Error::io(p, "removing the old report", e))?;
+            }
+        }
+        Ok(files)
+    }
+}
+
+/// Writes `r` as markdown (headed by `command`) and JSON into `files`; returns the markdown.
+pub fn write_reports(r: &CompareReport, files: &ReportFiles, command: &str) -> Result<String> {
+    debug_assert_eq!(r.kind, COMPARE_REPORT_KIND);
+    let md = markdown(r, command);
+    std::fs::write(&files.md, &md).map_err(|e| Error::io(&files.md, "writing report", e))?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| Error::param("report", files.json.display(), e.to_string()))?;
+    std::fs::write(&files.json, json + "\n").map_err(|e| Error::io(&files.json, "writing report", e))?;
+    Ok(md)
+}
+
+fn pm(s: &Stat, j: usize) -> String {
+    format!("{} ± {}", sig(s.mean[j]), sig(s.std[j]))
+}
+
+/// A settling cell: mean ± sd, or `> T` when some completed run never settled.
+fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
+    match c.never_settled[j] {
+        0 => pm(&c.settle_s, j),
+        k => format!("> {} ({k} of {} never)", sig(duration), c.runs - c.failed),
+    }
+}
+
+fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_columns: bool) {
+    let duration = r.scenario.duration;
+    let n = r.summary.first().map_or(2, |c| c.ise.mean.len());
+    let per_joint = |name: &str, unit: &str| (1..=n).map(|j| format!(" {name} e{j}{unit} |")).collect::<String>();
+    *md += "| controller |";
+    *md += &per_joint("ISE", "");
+    if paper_columns {
+        *md += &per_joint("paper", "");
+    }
+    *md += &per_joint("settling", " (s)");
+    *md += " RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|";
+    let columns = n * (2 + paper_columns as usize) + 6;
+    *md += &"---|".repeat(columns);
+    *md += "\n";
+    let joined = |s: &Stat| s.mean.iter().map(|v| sig(*v)).collect::<Vec<_>>().join(" / ");
+    for k in kinds {
+        let Some(c) = r.get(*k) else { continue };
+        *md += &format!("| {} |", c.controller);
+        for j in 0..n {
+            *md += &format!(" {} |", pm(&c.ise, j));
+        }
+        if paper_columns {
+            let paper = PAPER_TABLE1.iter().find(|(name, _)| *name == c.controller);
+            for j in 0..n {
+                *md += &format!(" {} |", paper.and_then(|(_, v)| v.get(j)).map_or("—".into(), |v| sig(*v)));
+            }
+        }
+        for j in 0..n {
+            *md += &format!(" {} |", settle_cell(c, j, duration));
+        }
+        *md += &format!(
+            " {} | {} | {} | {} | {} | {} of {} |\n",
+            joined(&c.rms_late),
+            joined(&c.max_abs_e_tail),
+            joined(&c.tv_per_s),
+            joined(&c.max_abs_tau),
+            joined(&c.saturated_fraction),
+            c.failed,
+            c.runs
+        );
+    }
+    *md += "\n";
+}
+
+/// The numbers of a claim as one line: per joint, mean A vs mean B, the mean paired
+/// difference and its 95% interval.
+fn claim_numbers(c: &Claim) -> String {
+    let Ok(d) = serde_json::from_value::<PairedDifference>(c.numbers.clone()) else {
+        return String::new();
+    };
+    let mut parts = Vec::new();
+    for j in 0..d.joints() {
+        let unsettled = d.never_settled[0][j] + d.never_settled[1][j];
+        if unsettled > 0 {
+            parts.push(format!("joint {}: not defined ({unsettled} run(s) never settled)", j + 1));
+            continue;
+        }
+        let ratio = if d.measure == "settle_s" {
+            format!("improvement {:.2}%", 100.0 * (d.mean_b[j] - d.mean_a[j]) / d.mean_b[j])
+        } else {
+            format!("ratio {}", sig(d.mean_a[j] / d.mean_b[j]))
+        };
+        parts.push(format!(
+            "joint {}: {} vs {} ({ratio}), difference {} [95% CI {}, {}]",
+            j + 1,
+            sig(d.mean_a[j]),
+            sig(d.mean_b[j]),
+            sig(d.mean_difference[j]),
+            sig(d.ci95[j][0]),
+            sig(d.ci95[j][1])
+        ));
+    }
+    if c.group == "ablations" {
+        for j in 0..d.joints() {
+            parts.push(format!("joint {} per seed [{}]", j + 1, d.per_seed[j].iter().map(|v| sig(*v)).collect::<Vec<_>>().join(", ")));
+        }
+    }
+    let failed = if d.failed != [0, 0] { format!("; failed runs: {} {}, {} {}", d.a, d.failed[0], d.b, d.failed[1]) } else { String::new() };
+    format!("{} over seeds {:?}: {}{failed}", d.measure, d.seeds, parts.join("; "))
+}
+
+/// The report as Markdown: the three tables (the paper's Table 1 beside the first), then the
+/// claims with the numbers they were decided on.
+pub fn markdown(r: &CompareReport, command: &str) -> String {
+    let mut md = String::new();
+    let s = &r.scenario;
+    md += "# armlab comparison\n\n";
+    md += &format!("Command: `{command}`  \narmlab {}; URDF `{}` (sha256 `{}`); plant {}; {} s at dt = {} s; disturbance uniform ±{} N m; seeds {:?}.  \n",
+        r.armlab_version, s.urdf.display(), short(&r.urdf_sha256), s.plant.as_str(), s.duration, s.dt,
+        s.disturbance.as_ref().map_or("?".into(), |d| d.values().iter().map(|v| if *v == v.round() { format!("{v}") } else { sig(*v) }).collect::<Vec<_>>().join(" / ")), r.seeds);
+    md += &format!("Weights: `{}` (sha256 `{}`), {} on {} episodes (seeds {:?}), loss per episode {:?}.  \nWall time: {:.2} s ({:.2} s training, while the controllers without a network ran).\n\n",
+        r.weights.path, short(&r.weights.sha256), if r.weights.trained_here { "trained here" } else { "loaded" },
+        r.weights.file.provenance.training.episodes, r.weights.file.provenance.episode_seeds,
+        r.weights.file.provenance.loss_per_episode.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
+        r.wall_s, r.training_wall_s);
+    for w in &r.warnings {
+        md += &format!("**Warning:** {w}\n\n");
+    }
+    if r.partial {
+        let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
+        md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
+    }
+    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2 / ...). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
+    md += "## 1. The paper's controllers, next to its Table 1\n\n";
+    // The paper's Table 1 columns only beside the paper's own arm and model.
+    let paper_arm = matches!(s.nominal, crate::scenario::NominalSpec::Params(_));
+    table(&mut md, r, &ControllerKind::PAPER, paper_arm);
+    md += "## 2. Baselines (not in the paper; same nominal model and measurements)\n\n";
+    table(&mut md, r, &ControllerKind::BASELINES, false);
+    md += "## 3. Ablations of ANNSMC\n\n";
+    let mut ablation = vec![ControllerKind::Annsmc];
+    ablation.extend(ControllerKind::ABLATIONS);
+    table(&mut md, r, &ablation, false);
+    let pct = |v: Option<f64>| v.map_or("not defined (a run never settled, or NNSMC settled at once)".into(), |v| format!("{:.2}%", 100.0 * v));
+    let joints = |v: Vec<String>| v.iter().enumerate().map(|(j, x)| format!("joint {} {x}", j + 1)).collect::<Vec<_>>().join(", ");
+    md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): {}.  \n",
+        joints(r.annsmc_vs_nnsmc_settling_improvement.iter().map(|v| pct(*v)).collect()));
+    md += &format!("ISE reduction of ANNSMC over NNSMC: {}.\n\n",
+        joints(r.annsmc_vs_nnsmc_ise_reduction.iter().map(|v| format!("{:.2}%", 100.0 * v)).collect()));
+    let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
+    if !pngs.is_empty() {
+        md += &format!("## Figures (the paper's controllers, seed {})\n\n", r.seeds[0]);
+        for f in pngs {
+            let name = Path::new(f).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            md += &format!("![{name}](figures/{name})\n");
+        }
+        md += "\n";
+    }
+    md += "## Claims on this run\n\n";
+    md += "A claim \"A < B\" is ticked when no run of A or B failed and, on each joint, the Student-t 95% interval of the per-seed paired difference A - B lies below zero; a settling claim also needs every run of both to have settled.\n\n";
+    for (group, title) in [("paper", "The paper's claims"), ("baselines", "ANNSMC against each baseline"), ("ablations", "Which ingredient of ANNSMC does the work")] {
+        md += &format!("### {title}\n\n");
+        for c in r.claims.iter().filter(|c| c.group == group) {
+            md += &format!("- [{}] {}  \n  {}\n", if c.holds { "x" } else { " " }, c.claim, claim_numbers(c));
+        }
+        md += "\n";
+    }
+    md
+}

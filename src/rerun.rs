@@ -1,0 +1,107 @@
+//! `armlab rerun`: a saved report (a run's metrics JSON or a comparison's `report.json`) run
+//! again from the resolved scenario it records, and whether every number comes out the same.
+//! The file says what it is (its `kind` field, [`RUN_REPORT_KIND`] or [`COMPARE_REPORT_KIND`]);
+//! nothing is guessed from its other fields.
+
+use crate::compare::{compare, CompareOptions, CompareReport, COMPARE_REPORT_KIND};
+use crate::error::{Error, Result};
+use crate::run::{run, LogOptions, RunReport, RUN_REPORT_KIND};
+use crate::scenario::Scenario;
+use std::path::Path;
+
+/// What a rerun found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rerun {
+    /// One line saying what was rerun and how it compares.
+    pub summary: String,
+    /// Runs whose status, steps and measures are identical to the report's, of `total`.
+    pub identical: usize,
+    pub total: usize,
+    /// The armlab that made the report, when it is not this one.
+    pub other_version: Option<String>,
+}
+
+impl Rerun {
+    /// Whether every run reproduced.
+    pub fn reproduced(&self) -> bool {
+        self.identical == self.total
+    }
+}
+
+/// The first 12 characters of a hash (all of it when shorter), for messages.
+fn short(hash: &str) -> &str {
+    hash.get(..12).unwrap_or(hash)
+}
+
+/// Whether two runs give the same numbers (status, steps, every measure).
+pub fn same_numbers(a: &RunReport, b: &RunReport) -> bool {
+    a.status == b.status && a.steps == b.steps && a.metrics == b.metrics
+}
+
+/// Reruns the report at `path`; a comparison writes its weights (carried whole in the report)
+/// into `out`. `progress(done, total)` after each run of a comparison.
+pub fn rerun(path: &Path, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rerun> {
+    let bad = |reason: String| Error::param("report", path.display(), reason);
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading report", e))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("is not JSON: {e}")))?;
+    let kind = v.get("kind").and_then(|k| k.as_str()).unwrap_or_default().to_string();
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, "creating output directory", e))?;
+    match kind.as_str() {
+        COMPARE_REPORT_KIND => {
+            let old: CompareReport = serde_json::from_value(v).map_err(|e| bad(format!("is not a readable comparison report: {e}")))?;
+            rerun_compare(&old, out, progress)
+        }
+        RUN_REPORT_KIND => {
+            let old: RunReport = serde_json::from_value(v).map_err(|e| bad(format!("is not a readable run report: {e}")))?;
+            rerun_run(&old, path)
+        }
+        "" => Err(bad(format!(
+            "has no `kind` field: it is not an armlab report, or one made before reports said their kind ({RUN_REPORT_KIND} or {COMPARE_REPORT_KIND}); run its command again with this armlab"
+        ))),
+        other => Err(bad(format!("is of kind '{other}': armlab reruns {RUN_REPORT_KIND} and {COMPARE_REPORT_KIND} files"))),
+    }
+}
+
+fn version_note(made_by: &str) -> Option<String> {
+    (made_by != env!("CARGO_PKG_VERSION")).then(|| made_by.to_string())
+}
+
+fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rerun> {
+    // The report carries its weights file whole: rerun with exactly those weights.
+    let weights = out.join("weights.json");
+    old.weights.file.save(&weights, true)?;
+    let s = Scenario { weights: Some(weights), ..old.scenario.clone() };
+    let opts = CompareOptions { seeds: old.seeds.clone(), out_dir: out.to_path_buf(), logs: false, force: true, figures: false };
+    let new = compare(&s, &opts, &|phase, done, total| {
+        if phase == "runs" {
+            progress(done, total)
+        }
+    })?;
+    let identical = old.runs.iter().zip(&new.runs).filter(|(x, y)| same_numbers(x, y)).count();
+    let total = old.runs.len().max(new.runs.len());
+    let summary = format!(
+        "{} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {identical} of {total} identical to the report",
+        old.runs.len(),
+        old.scenario.urdf.display(),
+        short(&old.urdf_sha256),
+        short(&old.weights.sha256),
+        old.seeds
+    );
+    Ok(Rerun { summary, identical, total, other_version: version_note(&old.armlab_version) })
+}
+
+fn rerun_run(old: &RunReport, path: &Path) -> Result<Rerun> {
+    let new = run(&old.scenario, &LogOptions { record_tape: false, ..Default::default() })?;
+    if let (Some(want), Some(got)) = (&old.weights_sha256, &new.weights_sha256)
+        && want != got
+    {
+        return Err(Error::param(
+            "weights",
+            old.scenario.weights.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+            format!("has changed since the report {} (sha256 {} now, {} then)", path.display(), short(got), short(want)),
+        ));
+    }
+    let same = same_numbers(old, &new);
+    let summary = format!("{} seed {} on {}: {}", old.controller, old.seed, old.urdf, if same { "identical to the report" } else { "DIFFERS from the report" });
+    Ok(Rerun { summary, identical: usize::from(same), total: 1, other_version: version_note(&old.armlab_version) })
+}

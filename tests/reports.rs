@@ -1,0 +1,95 @@
+//! Report files say what they are, and the command line's defaults put files where a user
+//! expects them: `rerun` reads a report's `kind` (it guesses nothing from other fields), refuses
+//! a file without one by name, does not panic on short hashes; `run` of a neural controller
+//! without weights writes the network it trains beside its log, not into the working directory.
+
+mod common;
+
+use common::CappedOutput;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armlab-reports-{}-{name}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs armlab in `cwd`; exit code, stdout, stderr.
+fn armlab(cwd: &Path, args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_armlab")).current_dir(cwd).args(args).output_capped();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+fn paper_urdf() -> String {
+    common::urdf_path("two_link.urdf").display().to_string()
+}
+
+#[test]
+fn a_run_report_says_its_kind_and_one_without_it_is_refused_by_name() {
+    let dir = tmp("kind");
+    let m = dir.join("m.json");
+    let (code, _, err) = armlab(&dir, &["run", "--urdf", &paper_urdf(), "--duration", "0.5", "--no-log", "--metrics", m.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    assert_eq!(v["kind"], "armlab-run-report");
+    let (code, out, err) = armlab(&dir, &["rerun", m.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()]);
+    assert!(code == 0 && out.contains("identical to the report"), "exit {code}: {out} {err}");
+
+    // Without its kind (as written before reports said it), or of another kind: refused, named.
+    let old = dir.join("old.json");
+    v.as_object_mut().unwrap().remove("kind");
+    std::fs::write(&old, v.to_string()).unwrap();
+    let (code, _, err) = armlab(&dir, &["rerun", old.to_str().unwrap(), "--out", dir.join("re2").to_str().unwrap()]);
+    assert!(code == 2 && err.contains("old.json") && err.contains("no `kind` field") && !err.contains("panicked"), "exit {code}: {err}");
+    v["kind"] = "armlab-sweep-summary".into();
+    std::fs::write(&old, v.to_string()).unwrap();
+    let (code, _, err) = armlab(&dir, &["rerun", old.to_str().unwrap(), "--out", dir.join("re3").to_str().unwrap()]);
+    assert!(code == 2 && err.contains("old.json") && err.contains("'armlab-sweep-summary'"), "exit {code}: {err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_comparison_report_reruns_with_short_hashes_without_panicking() {
+    let dir = tmp("compare");
+    let out = dir.join("cmp");
+    let (code, _, err) = armlab(&dir, &["compare", "--urdf", &paper_urdf(), "--duration", "0.3", "--seeds", "1", "--no-logs", "--no-figures", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let report = out.join("report.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(v["kind"], "armlab-compare-report");
+    // Hashes shorter than the 12 characters the messages show (armlab 0.1.0 at 37eaf59
+    // panicked here, exit 101).
+    v["urdf_sha256"] = "abc12".into();
+    v["weights"]["sha256"] = "ff".into();
+    std::fs::write(&report, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let (code, stdout, err) = armlab(&dir, &["rerun", report.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()]);
+    assert!(code == 0 && stdout.contains("sha256 abc12") && stdout.contains("10 of 10 identical"), "exit {code}: {stdout} {err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_neural_run_without_weights_trains_them_beside_its_log() {
+    let dir = tmp("weights");
+    let args = ["run", "--urdf", &paper_urdf(), "--controller", "annsmc", "--duration", "0.3"];
+    let (code, _, err) = armlab(&dir, &args);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("runs/annsmc-seed1.mcap").is_file(), "{err}");
+    assert!(dir.join("runs/annsmc-seed1.weights.json").is_file(), "{err}");
+    assert!(!dir.join("weights.json").exists(), "a network written into the working directory");
+    assert!(err.contains("runs/annsmc-seed1.weights.json"), "{err}");
+    // A second run refuses to overwrite them, naming the log; with --force it replaces both.
+    let (code, _, err) = armlab(&dir, &args);
+    assert!(code == 2 && err.contains("annsmc-seed1.mcap") && err.contains("--force"), "exit {code}: {err}");
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    let (code, _, err) = armlab(&dir, &forced);
+    assert_eq!(code, 0, "{err}");
+    // With --metrics, beside the metrics file.
+    let m = dir.join("m.json");
+    let (code, _, err) = armlab(&dir, &["run", "--urdf", &paper_urdf(), "--controller", "nnsmc", "--duration", "0.3", "--no-log", "--metrics", m.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("m.weights.json").is_file(), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
