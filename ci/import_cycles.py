@@ -1,0 +1,90 @@
+import re,os,sys,itertools
+root='/work/main/src'
+mods={}
+for dp,dn,fn in os.walk(root):
+    for f in fn:
+        if not f.endswith('.rs'): continue
+        p=os.path.join(dp,f); rel=os.path.relpath(p,root)[:-3]
+        parts=rel.split('/')
+        if parts[-1]=='mod': parts=parts[:-1]
+        if parts==['lib'] or parts==['main']: parts=[] if parts==['lib'] else ['<bin>']
+        mods['::'.join(parts)]=p
+def resolve(path, cur):
+    # path like crate::a::b::Item or super::x
+    segs=path.split('::')
+    if segs[0]=='crate' or segs[0]=='armlab': base=[]; segs=segs[1:]
+    elif segs[0]=='super':
+        base=cur.split('::')[:-1] if cur else []
+        segs=segs[1:]
+        while segs and segs[0]=='super': base=base[:-1]; segs=segs[1:]
+    elif segs[0]=='self': base=cur.split('::') if cur else []; segs=segs[1:]
+    else: return None
+    best=None
+    for k in range(len(segs),-1,-1):
+        cand='::'.join(base+segs[:k])
+        if cand in mods: best=cand; break
+    return best
+edges=set()
+for m,p in mods.items():
+    if m=='<bin>' or m.startswith('<bin>'): continue
+    txt=open(p).read()
+    txt=re.sub(r'//[^\n]*','',txt)
+    # strip test modules
+    cut=txt.find('#[cfg(test)]')
+    if cut>=0: txt=txt[:cut]
+    for mt in re.finditer(r'(?<!pub\()\b((?:crate|super|self)(?:::(?:super|[A-Za-z_][A-Za-z0-9_]*))*)(?=::)(::\{([^;]*?)\})?',txt):
+        base=mt.group(1)
+        targets=[base]
+        if mt.group(3):
+            for item in re.split(r',',mt.group(3)):
+                item=item.strip().split(' as ')[0].strip()
+                if item and item!='self': targets.append(base+'::'+item.split('::{')[0])
+        for t in targets:
+            r=resolve(t,m)
+            if r is not None and r!=m: edges.add((m,r))
+cyc=[(a,b) for (a,b) in edges if (b,a) in edges and a<b]
+for a,b in sorted(cyc): print('mutual:',a,'<->',b)
+print(len(mods),'modules',len(edges),'import edges',len(cyc),'mutual pairs')
+# relative uses of child modules: `use child::...` / `pub use child::...` / `child::Item` paths
+for m,p in mods.items():
+    if m.startswith('<bin>'): continue
+    txt=re.sub(r'//[^\n]*','',open(p).read())
+    cut=txt.find('#[cfg(test)]')
+    if cut>=0: txt=txt[:cut]
+    children=[k for k in mods if k.startswith(m+'::' if m else '') and k.count('::')==(m.count('::')+1 if m else 0) and k!=m]
+    for c in children:
+        name=c.split('::')[-1]
+        if re.search(r'(?<![:\w])'+name+r'::',txt): edges.add((m,c))
+# SCCs
+import collections
+g=collections.defaultdict(set)
+for a,b in edges: g[a].add(b)
+index={};low={};st=[];on=set();sccs=[];i=[0]
+import sys
+sys.setrecursionlimit(10000)
+def sc(v):
+    index[v]=low[v]=i[0];i[0]+=1;st.append(v);on.add(v)
+    for w in g[v]:
+        if w not in index: sc(w);low[v]=min(low[v],low[w])
+        elif w in on: low[v]=min(low[v],index[w])
+    if low[v]==index[v]:
+        comp=[]
+        while True:
+            w=st.pop();on.discard(w);comp.append(w)
+            if w==v: break
+        if len(comp)>1: sccs.append(comp)
+for v in list(mods):
+    if v not in index and not v.startswith('<bin>'): sc(v)
+print('with relative child paths:',len(edges),'edges; cycles (strongly connected groups):')
+for c in sccs: print('  ',sorted(c))
+cyc=[(a,b) for (a,b) in edges if (b,a) in edges and a<b]
+print('mutual pairs now:')
+for a,b in sorted(cyc): print('   ',repr(a),'<->',repr(b))
+print('edges into the crate root:', sorted(a for a,b in edges if b==''))
+print('edges out of error:', sorted(b for a,b in edges if a=='error'))
+for m in ['chain','compare','controller','mesh','sweep::file']:
+    txt=re.sub(r'//[^\n]*','',open(mods[m]).read())
+    cut=txt.find('#[cfg(test)]')
+    if cut>=0: txt=txt[:cut]
+    for mt in re.finditer(r'(?<!pub\()\b((?:crate|super|self)(?:::(?:super|[A-Za-z_][A-Za-z0-9_]*))*)(?=::)(::\{([^;]*?)\})?',txt):
+        if resolve(mt.group(1),m)=='' : print(m, mt.group(0)[:80])
