@@ -139,7 +139,7 @@ impl Study {
 
     /// The substeps a run of the study's scenario uses (its own engine, or its preset's).
     pub fn scenario_substeps(&self) -> usize {
-        self.scenario.engine.as_ref().map_or(self.preset.engine().solver_iterations, |e| e.solver_iterations)
+        Scenario { preset: self.preset, ..self.scenario.clone() }.engine_config().solver_iterations
     }
 }
 
@@ -150,8 +150,8 @@ pub fn with_substeps(s: &Scenario, preset: Preset, substeps: usize) -> Scenario 
     let mut c = s.clone();
     c.plant = PlantKind::Rapier;
     c.preset = preset;
-    let base = s.engine.clone().unwrap_or_else(|| preset.engine());
-    c.engine = Some(EngineConfig { solver_iterations: substeps, ..base });
+    let base = Scenario { preset, ..s.clone() }.engine_config();
+    c.engine = Some(EngineConfig { solver_iterations: substeps, ..base }.into());
     c
 }
 
@@ -267,7 +267,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
             }
         }
         let open_loop = match &scenario.engine {
-            Some(config) => Some(engine_study::open_loop(&arm.text, &study_chain, s.dt, config, OPEN_LOOP_S)?),
+            Some(_) => Some(engine_study::open_loop(&arm.text, &study_chain, s.dt, &scenario.engine_config(), OPEN_LOOP_S)?),
             None => None,
         };
         candidates.push(Candidate { substeps: k, ise, failure, open_loop, us_per_step: median(us), scenario });

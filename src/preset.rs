@@ -173,7 +173,7 @@ pub fn describe(s: &crate::scenario::Scenario, why: &str) -> String {
         ),
         None => "-".to_string(),
     };
-    let engine = s.engine.clone().unwrap_or_else(|| s.preset.engine());
+    let engine = s.engine_config();
     [
         format!("preset {} ({why})", s.preset.as_str()),
         format!("  nominal model: {nominal}"),

@@ -264,7 +264,13 @@ impl Setup {
             }
         });
         let disturbance = r.disturbance.as_ref().map_or(Ok(DVector::zeros(n)), |d| d.vector(n, "disturbance"))?;
-        r.engine = Some(s.engine.clone().unwrap_or_else(|| choice.preset.engine()));
+        // The engine, field by field over the preset's; a changed field that cannot act on this
+        // arm is refused, never recorded and ignored.
+        let base = choice.preset.engine();
+        if let Some(spec) = &s.engine {
+            spec.check_applies(&base, limits.iter().any(Option::is_some), &arm.source)?;
+        }
+        r.engine = Some(s.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base)).into());
         let effort = DVector::from_column_slice(&arm.effort());
         Ok(Setup {
             preset_why: choice.why,
@@ -284,7 +290,7 @@ impl Setup {
     /// analytic twin, with the resolved engine configuration.
     pub fn plant(&self) -> Result<Box<dyn Plant>> {
         let s = &self.scenario;
-        let engine = s.engine.clone().unwrap_or_else(|| s.preset.engine());
+        let engine = s.engine_config();
         crate::plant::build_chain_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
     }
 

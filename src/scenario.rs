@@ -322,12 +322,12 @@ pub struct Scenario {
     pub settle_band: f64,
     /// A run whose joint speed exceeds this (rad/s) is declared diverged.
     pub max_velocity: f64,
-    /// The engine's configuration, every field honoured on every arm (absent: the preset's:
-    /// 6 solver iterations with limits always on for `paper`, [`chain_engine_default`] for
-    /// `urdf`, chosen by closed-loop parity, see BENCHMARKS.md). A resolved scenario always
-    /// records it.
+    /// The engine's configuration, every field honoured on every arm or refused: each field
+    /// absent takes the preset's (6 solver iterations with limits always on for `paper`,
+    /// [`chain_engine_default`] for `urdf`, chosen by closed-loop parity, see BENCHMARKS.md). A
+    /// resolved scenario records every field ([`Scenario::engine_config`]).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub engine: Option<crate::plant::engine::EngineConfig>,
+    pub engine: Option<crate::plant::engine::EngineSpec>,
     /// Steps between logged samples in the MCAP (20 = 50 Hz at dt = 1 ms; 1 = every step).
     /// Measures are always computed on every step.
     pub log_every: usize,
@@ -463,6 +463,12 @@ impl Scenario {
         self.pid.validate()?;
         self.stsmc.validate()?;
         self.gains.validate()
+    }
+
+    /// The engine this scenario runs: its `[engine]` fields over its preset's engine.
+    pub fn engine_config(&self) -> crate::plant::engine::EngineConfig {
+        let base = self.preset.engine();
+        self.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base))
     }
 
     fn validate_params(p: &ArmParams) -> Result<()> {

@@ -65,8 +65,8 @@ fn each_engine_field_changes_the_trajectory_where_it_can() {
         // which is exactly 0 (same inputs, same bits).
         assert!(d[1] > 1e-6, "{what} changes nothing on three_link driven into its limit");
         // On the paper's arm only the substeps can act: it has no limit, and rapier's dry
-        // friction (a joint motor) is solved exactly in one sweep. That the other three are
-        // accepted there although they change nothing is a known gap (issue 19, item 3).
+        // friction (a joint motor) is solved exactly in one sweep. So a scenario that changes
+        // one of the other three there is refused (below).
         if *on_paper {
             assert!(d[0] > 1e-6, "{what} changes nothing on the paper's arm");
         } else {
@@ -80,4 +80,48 @@ fn ccd_is_not_a_setting() {
     // No colliders, so CCD has nothing to sweep; the field is refused, not recorded.
     let e = armlab::scenario::Scenario::from_toml_str("[engine]\nccd_substeps = 0\n", "ccd.toml").unwrap_err().to_string();
     assert!(e.contains("ccd_substeps"), "{e}");
+}
+
+fn scenario(urdf: &str, engine: &str) -> armlab::Result<armlab::Scenario> {
+    let text = format!("urdf = {:?}\nduration = 0.5\ncontroller = \"smc\"\n[engine]\n{engine}\n", urdf_path(urdf).display().to_string());
+    armlab::Scenario::from_toml_str(&text, "engine.toml")
+}
+
+fn go(s: &armlab::Scenario) -> armlab::Result<armlab::run::RunReport> {
+    armlab::run::run(s, &armlab::run::LogOptions { record_tape: false, ..Default::default() })
+}
+
+#[test]
+fn a_field_that_cannot_act_on_the_arm_is_refused_and_the_default_written_out_is_not() {
+    // The paper's arm has no position limit: a changed limit mode or constraint sweep count
+    // would be recorded and change nothing.
+    for field in ["pgs_iterations = 8", "stabilization_iterations = 8", "limits = \"off\""] {
+        let e = go(&scenario("two_link.urdf", field).unwrap()).unwrap_err().to_string();
+        let name = field.split(' ').next().unwrap();
+        assert!(e.contains(&format!("engine.{name}")) && e.contains("two_link.urdf") && e.contains("position limit"), "{field}: {e}");
+    }
+    // The preset's own values written out are the default, not a change: same numbers.
+    let plain = go(&scenario("two_link.urdf", "").unwrap()).unwrap();
+    let written = go(&scenario("two_link.urdf", "pgs_iterations = 1\nstabilization_iterations = 1\nlimits = \"always\"").unwrap()).unwrap();
+    assert_eq!(plain.metrics, written.metrics);
+    // The substeps act on every arm, and so are accepted on it.
+    let three = go(&scenario("two_link.urdf", "solver_iterations = 3").unwrap()).unwrap();
+    assert_ne!(three.metrics.ise, plain.metrics.ise);
+    // On an arm with limits every field can act, and is accepted.
+    for field in ["pgs_iterations = 8", "stabilization_iterations = 8", "limits = \"off\""] {
+        assert!(go(&scenario("arms/three_link.urdf", field).unwrap()).unwrap().ok(), "{field}");
+    }
+}
+
+#[test]
+fn a_partial_engine_table_keeps_the_presets_other_fields() {
+    // three_link takes the `urdf` preset, whose engine has its own substeps and limit mode;
+    // giving only the substeps keeps the preset's limit mode and sweeps (the resolved
+    // scenario records them), not the paper preset's (`limits = always`).
+    let preset = armlab::scenario::chain_engine_default();
+    assert_ne!(preset.limits, LimitMode::Always, "precondition: the urdf preset's limits differ from the paper's");
+    let r = go(&scenario("arms/three_link.urdf", "solver_iterations = 3").unwrap()).unwrap();
+    let e = r.scenario.engine_config();
+    assert_eq!(e, EngineConfig { solver_iterations: 3, ..preset.clone() });
+    assert_eq!(r.scenario.engine.as_ref().and_then(|e| e.limits), Some(preset.limits), "recorded whole");
 }

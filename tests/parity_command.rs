@@ -79,7 +79,7 @@ fn the_written_scenario_reruns_the_chosen_candidate_bit_for_bit() {
     assert_eq!(st.analytic_ise.len(), 2);
     for c in &st.candidates {
         assert_eq!(c.ise.len(), 2, "one ISE vector per seed");
-        assert_eq!(c.scenario.engine.as_ref().map(|e| e.solver_iterations), Some(c.substeps));
+        assert_eq!(c.scenario.engine.as_ref().and_then(|e| e.solver_iterations), Some(c.substeps));
         assert!(c.open_loop.is_some_and(|o| o.max_error > 0.0 && o.compared > 0.0));
         let text = parity::scenario_toml(&st, c).unwrap();
         assert!(text.starts_with("# armlab parity: "), "{text}");
@@ -107,7 +107,7 @@ fn the_papers_preset_varies_its_engines_solver_iterations() {
     for c in &st.candidates {
         // One engine field for every arm: the paper's preset's engine (limits always), its
         // substeps varied, recorded with the preset.
-        let e = c.scenario.engine.as_ref().unwrap();
+        let e = c.scenario.engine_config();
         assert_eq!((e.solver_iterations, e.limits), (c.substeps, armlab::plant::engine::LimitMode::Always));
         assert_eq!(c.scenario.preset, armlab::preset::Preset::Paper);
         assert!(c.open_loop.is_some());
@@ -162,7 +162,7 @@ fn the_command_writes_the_chosen_candidate_at_every_seed() {
     assert!(ok, "{text}");
     assert!(text.contains("seeds [1, 2, 3]"), "{text}");
     let written = Scenario::from_toml_file(&out).unwrap();
-    let k = written.engine.as_ref().unwrap().solver_iterations;
+    let k = written.engine_config().solver_iterations;
     assert!(text.contains(&format!("chosen: {k} substep(s)")), "{text}");
     assert_eq!(k, 3, "precondition: the choice is the middle candidate ({text})");
     // The library's study at the same seeds writes the same engine.
@@ -182,7 +182,7 @@ fn the_command_writes_the_chosen_scenario_or_nothing() {
     assert!(ok, "{text}");
     let chosen = text.lines().find(|l| l.contains("chosen:")).unwrap_or_else(|| panic!("{text}"));
     let s = Scenario::from_toml_file(&out).unwrap();
-    let k = s.engine.as_ref().unwrap().solver_iterations;
+    let k = s.engine_config().solver_iterations;
     assert!(chosen.contains(&format!("chosen: {k} substep(s)")), "{chosen} / file has {k}");
     // No candidate within a tolerance nothing meets: exit 1, and nothing written.
     let none = dir.join("none.toml");

@@ -63,7 +63,7 @@ fn no_op_flags_change_no_number_on_the_papers_arm() {
             nominal: NominalSpec::Params(armlab::model::ArmParams::paper()),
             reference: Some(Reference::Paper(PaperReference::default())),
             disturbance: Some(PerJoint::all(1.0)),
-            engine: Some(EngineConfig::default()),
+            engine: Some(EngineConfig::default().into()),
             ..base.clone()
         };
         assert_same_numbers(&a, &go(&explicit), "the paper's defaults written out");

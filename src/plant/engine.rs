@@ -104,6 +104,78 @@ impl EngineConfig {
     }
 }
 
+/// A scenario's `[engine]` table as written: each field absent or given. A run resolves it
+/// field by field over its preset's engine ([`EngineSpec::over`]), so that `[engine]
+/// solver_iterations = 3` on an arm of the `urdf` preset keeps that preset's limit mode, and
+/// records the whole resolved configuration.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineSpec {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver_iterations: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pgs_iterations: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stabilization_iterations: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitMode>,
+}
+
+impl From<EngineConfig> for EngineSpec {
+    fn from(c: EngineConfig) -> Self {
+        EngineSpec {
+            solver_iterations: Some(c.solver_iterations),
+            pgs_iterations: Some(c.pgs_iterations),
+            stabilization_iterations: Some(c.stabilization_iterations),
+            limits: Some(c.limits),
+        }
+    }
+}
+
+impl EngineSpec {
+    /// The given fields over `base` (a preset's engine).
+    pub fn over(&self, base: &EngineConfig) -> EngineConfig {
+        EngineConfig {
+            solver_iterations: self.solver_iterations.unwrap_or(base.solver_iterations),
+            pgs_iterations: self.pgs_iterations.unwrap_or(base.pgs_iterations),
+            stabilization_iterations: self.stabilization_iterations.unwrap_or(base.stabilization_iterations),
+            limits: self.limits.unwrap_or(base.limits),
+        }
+    }
+
+    /// Checks the given values (as [`EngineConfig::validate`] does, over any base).
+    pub fn validate(&self) -> crate::error::Result<()> {
+        self.over(&EngineConfig::default()).validate()
+    }
+
+    /// An error naming each given field that differs from `base` but cannot act on an arm
+    /// without position limits: the limit mode and the constraint sweeps (`pgs_iterations`,
+    /// `stabilization_iterations`) act only on a limit's constraint (rapier's dry friction, a
+    /// joint motor, is solved exactly in one sweep: `tests/engine_fields.rs`). A value equal to
+    /// `base`'s is the default written out, and is accepted.
+    pub fn check_applies(&self, base: &EngineConfig, has_limits: bool, source: &str) -> crate::error::Result<()> {
+        if has_limits {
+            return Ok(());
+        }
+        let moot: Vec<String> = [
+            ("engine.pgs_iterations", self.pgs_iterations.filter(|v| *v != base.pgs_iterations).map(|v| v.to_string())),
+            ("engine.stabilization_iterations", self.stabilization_iterations.filter(|v| *v != base.stabilization_iterations).map(|v| v.to_string())),
+            ("engine.limits", self.limits.filter(|v| *v != base.limits).map(|v| format!("{v:?}").to_lowercase())),
+        ]
+        .into_iter()
+        .filter_map(|(f, v)| v.map(|v| format!("{f} = {v}")))
+        .collect();
+        match moot.first() {
+            None => Ok(()),
+            Some(_) => Err(crate::error::Error::param(
+                "engine",
+                moot.join(", "),
+                format!("cannot change anything on {source}: none of its joints has a position limit, and these act only on a limit's constraint (remove them, or give an arm with limits)"),
+            )),
+        }
+    }
+}
+
 /// A loaded engine: the world, and per URDF joint the handles the loader made for it.
 pub struct Engine {
     pub world: PhysicsWorld,
