@@ -1,5 +1,10 @@
+#!/usr/bin/env python3
+"""The module import graph of src/ and its cycles: an edge A -> B when A names B by a crate::, super::
+or self:: path, or names its child module B by a relative path (`use child::X`, `pub use child::X`).
+A module that imports a module importing it is a cycle; so is a parent whose child imports it."""
 import re,os,sys,itertools
-root='/work/main/src'
+import pathlib
+root=str(pathlib.Path(__file__).resolve().parent.parent / 'src')
 mods={}
 for dp,dn,fn in os.walk(root):
     for f in fn:
