@@ -47,9 +47,6 @@ for m,p in mods.items():
         for t in targets:
             r=resolve(t,m)
             if r is not None and r!=m: edges.add((m,r))
-cyc=[(a,b) for (a,b) in edges if (b,a) in edges and a<b]
-for a,b in sorted(cyc): print('mutual:',a,'<->',b)
-print(len(mods),'modules',len(edges),'import edges',len(cyc),'mutual pairs')
 # relative uses of child modules: `use child::...` / `pub use child::...` / `child::Item` paths
 for m,p in mods.items():
     if m.startswith('<bin>'): continue
@@ -80,16 +77,8 @@ def sc(v):
         if len(comp)>1: sccs.append(comp)
 for v in list(mods):
     if v not in index and not v.startswith('<bin>'): sc(v)
-print('with relative child paths:',len(edges),'edges; cycles (strongly connected groups):')
-for c in sccs: print('  ',sorted(c))
 cyc=[(a,b) for (a,b) in edges if (b,a) in edges and a<b]
-print('mutual pairs now:')
-for a,b in sorted(cyc): print('   ',repr(a),'<->',repr(b))
-print('edges into the crate root:', sorted(a for a,b in edges if b==''))
-print('edges out of error:', sorted(b for a,b in edges if a=='error'))
-for m in ['chain','compare','controller','mesh','sweep::file']:
-    txt=re.sub(r'//[^\n]*','',open(mods[m]).read())
-    cut=txt.find('#[cfg(test)]')
-    if cut>=0: txt=txt[:cut]
-    for mt in re.finditer(r'(?<!pub\()\b((?:crate|super|self)(?:::(?:super|[A-Za-z_][A-Za-z0-9_]*))*)(?=::)(::\{([^;]*?)\})?',txt):
-        if resolve(mt.group(1),m)=='' : print(m, mt.group(0)[:80])
+print(len(mods), 'modules,', len(edges), 'import edges,', len(sccs), 'cycles (strongly connected groups),', len(cyc), 'mutual pairs')
+for c in sccs: print('  cycle:', sorted(c))
+for a,b in sorted(cyc): print('  mutual:', repr(a), '<->', repr(b))
+sys.exit(1 if sccs else 0)
