@@ -27,7 +27,8 @@
 //! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
 use super::nn::{Hidden, Input, Network};
-use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
+use super::law::{sliding_law, ControlOutput, Controller, Measurement, NnState, Sliding};
+use super::nominal::Nominal;
 use crate::error::{Error, Result};
 use crate::reference::RefPoint;
 use nalgebra::{DMatrix, DVector};

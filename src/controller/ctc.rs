@@ -3,7 +3,8 @@
 //! dynamics with a PD outer loop. With an exact model the error obeys `e'' + Kd e' + Kp e = 0`
 //! per joint; `Kp = w^2`, `Kd = 2 w` makes that critically damped at bandwidth `w`.
 
-use super::{ControlOutput, Controller, Measurement, Nominal};
+use super::law::{mat_vec, ControlOutput, Controller, Measurement};
+use super::nominal::Nominal;
 use crate::error::Result;
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
@@ -79,8 +80,8 @@ impl Controller for Ctc {
         }
         // Feedforward `M_n q_d'' + bias` and the command `M_n v + bias`.
         let mn = self.nominal.mass_matrix(&m.q);
-        super::mat_vec(mn, &r.qdd, &mut out.tau_nominal);
-        super::mat_vec(mn, &self.v, &mut self.mv);
+        mat_vec(mn, &r.qdd, &mut out.tau_nominal);
+        mat_vec(mn, &self.v, &mut self.mv);
         let bias = self.nominal.bias(&m.q, &m.qd);
         for i in 0..m.q.len() {
             out.tau_nominal[i] += bias[i];

@@ -4,7 +4,8 @@
 //! is the measured gap of the step (`Nominal::measured_gap`), never the engine's internals.
 
 use super::nn::{Input, Network};
-use super::{sliding_law, ControlOutput, Controller, Measurement, NnState, Nominal, Sliding};
+use super::law::{sliding_law, ControlOutput, Controller, Measurement, NnState, Sliding};
+use super::nominal::Nominal;
 use crate::reference::RefPoint;
 use nalgebra::DVector;
 

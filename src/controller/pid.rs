@@ -12,7 +12,8 @@
 //! `Kd = 3 m w`, `Ki = m w^3`; `w` = 5 rad/s (the sliding surface's beta). A run fills them in
 //! (`PidGains::resolve`) and records them in its scenario.
 
-use super::{ControlOutput, Controller, Measurement, Nominal};
+use super::law::{ControlOutput, Controller, Measurement};
+use super::nominal::Nominal;
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;

@@ -1,7 +1,8 @@
 //! Conventional sliding mode control (eq. 10, written in the form of eq. 13 with
 //! `zeta_hat = 0`): the nominal model's equivalent control plus a boundary-layer switching term.
 
-use super::{sliding_law, ControlOutput, Controller, Measurement, Nominal, Sliding};
+use super::law::{sliding_law, ControlOutput, Controller, Measurement, Sliding};
+use super::nominal::Nominal;
 use crate::reference::RefPoint;
 use nalgebra::DVector;
 

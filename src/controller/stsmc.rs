@@ -10,7 +10,8 @@
 //! (Levant's, or the Lyapunov conditions of Moreno & Osorio 2012) ask for a larger k1 for the
 //! same k2. `v` is an integrator: it converges to `-zeta`.
 
-use super::{ControlOutput, Controller, Measurement, Nominal, Sliding};
+use super::law::{mat_vec, ControlOutput, Controller, Measurement, Sliding};
+use super::nominal::Nominal;
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::reference::RefPoint;
@@ -117,8 +118,8 @@ impl Controller for Stsmc {
             self.a[i] = -fn_[i] + r.qdd[i] - self.beta[i] * de;
             self.b[i] = -self.k1[i] * s.abs().sqrt() * sign(s) + self.v[i];
         }
-        super::mat_vec(mn, &self.a, &mut out.tau_nominal);
-        super::mat_vec(mn, &self.b, &mut out.tau_switching);
+        mat_vec(mn, &self.a, &mut out.tau_nominal);
+        mat_vec(mn, &self.b, &mut out.tau_switching);
         for i in 0..m.q.len() {
             out.tau[i] = out.tau_nominal[i] + out.tau_switching[i];
         }

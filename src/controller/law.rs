@@ -1,0 +1,219 @@
+//! The controllers' shared vocabulary: what a controller is given ([`Measurement`]) and writes
+//! ([`ControlOutput`]), the [`Controller`] trait, the network snapshot it logs ([`NnState`]), and
+//! the sliding-mode law of eq. 13 ([`sliding_law`]) with its gains ([`SlidingGains`]).
+
+use super::nn::Network;
+use super::nominal::Nominal;
+use crate::error::{Error, Result};
+use crate::joints::PerJoint;
+use crate::reference::RefPoint;
+use nalgebra::{DMatrix, DVector};
+
+/// What the controller is given each step: measured (possibly noisy) joint state at time `t`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Measurement {
+    /// Time (s).
+    pub t: f64,
+    /// Measured joint positions (rad, or m).
+    pub q: DVector<f64>,
+    /// Measured joint velocities (rad/s, or m/s).
+    pub qd: DVector<f64>,
+}
+
+impl Measurement {
+    /// At rest at zero at `t` = 0, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        Measurement { t: 0.0, q: DVector::zeros(n), qd: DVector::zeros(n) }
+    }
+}
+
+/// A controller's command and the internal signals worth logging. The loop hands the same one
+/// to every step (sized once for the arm): a controller writes at least `tau`; the others are
+/// logged as it leaves them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Commanded joint torque before saturation (N m).
+    pub tau: DVector<f64>,
+    /// Tracking error `e = q - q_d` (rad).
+    pub e: DVector<f64>,
+    /// Its derivative `e' = q' - q_d'` (rad/s).
+    pub de: DVector<f64>,
+    /// Sliding variable `S = e' + beta e` (rad/s).
+    pub s: DVector<f64>,
+    /// The equivalent-control part of `tau` (N m).
+    pub tau_nominal: DVector<f64>,
+    /// The switching part of `tau`, `-M_n k sat(S/delta)` (N m).
+    pub tau_switching: DVector<f64>,
+    /// The estimate of the unknown dynamics used (rad/s^2); zero for SMC.
+    pub zeta_hat: DVector<f64>,
+}
+
+impl ControlOutput {
+    /// All zero, for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        let z = DVector::zeros(n);
+        ControlOutput { tau: z.clone(), e: z.clone(), de: z.clone(), s: z.clone(), tau_nominal: z.clone(), tau_switching: z.clone(), zeta_hat: z }
+    }
+
+    /// Its joint count.
+    pub fn dof(&self) -> usize {
+        self.tau.len()
+    }
+}
+
+/// A feedback controller for a serial arm (of the joint count it was built for).
+pub trait Controller {
+    /// Name for tables and logs.
+    fn name(&self) -> &str;
+    /// This step's command, written into `out` (sized for the arm; it holds what this
+    /// controller wrote at the previous step).
+    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput);
+    /// Told after each step: the torque that was actually applied (after saturation, without the
+    /// unknown disturbance) and the next measurement. Learning controllers adapt here.
+    fn observe(&mut self, _prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {}
+    /// Back to the state it had before the run.
+    fn reset(&mut self) {}
+    /// The network's state, for controllers that have one (logged on `/nn/state`): a new
+    /// snapshot through [`Controller::nn_state_into`].
+    fn nn_state(&self) -> Option<NnState> {
+        let mut s = NnState::default();
+        self.nn_state_into(&mut s).then_some(s)
+    }
+    /// The network's state written into `out` (whose vectors keep their capacity, so the log's
+    /// sampled path allocates nothing), true; false, and `out` untouched, for controllers
+    /// without a network (the default). A controller with a network implements this one, with
+    /// [`NnState::fill`] (ANNSMC and NNSMC do).
+    fn nn_state_into(&self, _out: &mut NnState) -> bool {
+        false
+    }
+    /// Whether the projection changed this step's update of (Wk, Wj), for adaptive
+    /// controllers: what the log checks every step (the whole [`NnState`] is taken only for
+    /// the logged samples and the events).
+    fn projecting(&self) -> Option<(bool, bool)> {
+        None
+    }
+}
+
+/// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot
+/// arrays of arrays), Frobenius norms, and the projection's bounds and activity.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct NnState {
+    /// `Wj` row-major (inputs x hidden, 5 x 5 on two joints).
+    pub wj: Vec<f64>,
+    /// `Wk` row-major (hidden x outputs, 5 x 2 on two joints).
+    pub wk: Vec<f64>,
+    pub wj_norm: f64,
+    pub wk_norm: f64,
+    /// Projection bounds (MB2 on |Wj|, MB on |Wk|); absent for frozen networks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wj_bound: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wk_bound: Option<f64>,
+    /// Whether the projection modified this step's update.
+    pub wj_projecting: bool,
+    pub wk_projecting: bool,
+}
+
+impl NnState {
+    /// Snapshot of `net` into `self`, with `((MB, MB2), (projecting Wk, projecting Wj))` if
+    /// adaptive: the weight vectors keep their capacity (no allocation once they have held the
+    /// network: the log's per-sample path).
+    pub fn fill(&mut self, net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) {
+        let rows = |m: &nalgebra::DMatrix<f64>, out: &mut Vec<f64>| {
+            out.clear();
+            for r in 0..m.nrows() {
+                out.extend((0..m.ncols()).map(|c| m[(r, c)]));
+            }
+        };
+        rows(&net.wj, &mut self.wj);
+        rows(&net.wk, &mut self.wk);
+        self.wj_norm = net.wj.norm();
+        self.wk_norm = net.wk.norm();
+        self.wj_bound = adaptive.map(|a| a.0 .1);
+        self.wk_bound = adaptive.map(|a| a.0 .0);
+        self.wj_projecting = adaptive.is_some_and(|a| a.1 .1);
+        self.wk_projecting = adaptive.is_some_and(|a| a.1 .0);
+    }
+}
+
+/// Gains of the sliding surface and switching term (CONTROL.md section 4).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlidingGains {
+    /// Surface slope per joint, `S = e' + beta e` (1/s). READING: the paper gives none; 5.
+    pub beta: PerJoint,
+    /// Boundary-layer thickness of sat(S/delta) (rad/s). READING: the paper gives none; 0.05.
+    pub delta: f64,
+    /// Switching gain per joint (rad/s^2), k1 = k2 = 1.5 in the paper.
+    pub k: PerJoint,
+}
+
+impl Default for SlidingGains {
+    fn default() -> Self {
+        SlidingGains { beta: PerJoint::all(5.0), delta: 0.05, k: PerJoint::all(1.5) }
+    }
+}
+
+impl SlidingGains {
+    /// Checks signs: beta > 0 (a Hurwitz surface, eq. 6), delta > 0, k >= 0, all finite.
+    pub fn validate(&self) -> Result<()> {
+        self.beta.check("gains.beta", |b| b.is_finite() && b > 0.0, "must be > 0 (eq. 6 needs a Hurwitz surface)")?;
+        if !(self.delta.is_finite() && self.delta > 0.0) {
+            return Err(Error::param("gains.delta", self.delta, "boundary layer must be > 0"));
+        }
+        self.k.check("gains.k", |k| k.is_finite() && k >= 0.0, "switching gain must be >= 0")
+    }
+
+    /// The gains for `n` joints.
+    pub fn resolve(&self, n: usize) -> Result<Sliding> {
+        self.validate()?;
+        Ok(Sliding { beta: self.beta.vector(n, "gains.beta")?, delta: self.delta, k: self.k.vector(n, "gains.k")? })
+    }
+}
+
+/// [`SlidingGains`] resolved for an arm's joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sliding {
+    pub beta: DVector<f64>,
+    pub delta: f64,
+    pub k: DVector<f64>,
+}
+
+/// The boundary-layer saturation of eq. 11, per component: `S/delta` inside, `sgn(S)` outside.
+pub fn sat(s: f64, delta: f64) -> f64 {
+    (s / delta).clamp(-1.0, 1.0)
+}
+
+/// `out = m v`, summed over the columns in order (nalgebra's `gemv`, as a fixed-size product
+/// sums), into a vector of the right size: no allocation.
+pub(crate) fn mat_vec(m: &DMatrix<f64>, v: &DVector<f64>, out: &mut DVector<f64>) {
+    out.gemv(1.0, m, v, 0.0);
+}
+
+/// Eq. 13 with a given estimate `zeta_hat` of the unknown dynamics (acceleration units),
+/// written into `out`. Each entry is computed in the order the fixed-size vector expressions
+/// `M_n (-(f_n + zeta_hat) + q_d'' - beta e')` and `M_n (-k sat(S/delta))` compute it.
+pub fn sliding_law(nominal: &mut Nominal, gains: &Sliding, m: &Measurement, r: &RefPoint, zeta_hat: &DVector<f64>, out: &mut ControlOutput) {
+    let n = m.q.len();
+    for i in 0..n {
+        let e = m.q[i] - r.q[i];
+        let de = m.qd[i] - r.qd[i];
+        out.e[i] = e;
+        out.de[i] = de;
+        out.s[i] = de + gains.beta[i] * e;
+    }
+    let (mn, fn_) = nominal.mass_and_f(&m.q, &m.qd);
+    // `tau` holds the vector each product multiplies until it is the sum of the two.
+    for i in 0..n {
+        out.tau[i] = -(fn_[i] + zeta_hat[i]) + r.qdd[i] - gains.beta[i] * out.de[i];
+    }
+    mat_vec(mn, &out.tau, &mut out.tau_nominal);
+    for i in 0..n {
+        out.tau[i] = -(gains.k[i] * sat(out.s[i], gains.delta));
+    }
+    mat_vec(mn, &out.tau, &mut out.tau_switching);
+    for i in 0..n {
+        out.tau[i] = out.tau_nominal[i] + out.tau_switching[i];
+    }
+    out.zeta_hat.copy_from(zeta_hat);
+}
