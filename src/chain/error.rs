@@ -2,6 +2,9 @@
 //! file, and which link, joint or value is wrong and why. Nothing in the chain module panics on
 //! user input; every refusal is one of these values.
 
+/// Result of the chain module.
+pub type ChainResult<T> = std::result::Result<T, ChainError>;
+
 /// Everything that can be wrong with a URDF, a tip or a lock when building the controlled chain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChainError {

@@ -2,7 +2,8 @@
 //! joint per link, no cycle, one root; and the tip of the controlled chain (the named link, or
 //! the leaf reached through the most movable joints, a tie being an error).
 
-use super::{is_movable, ChainError, ChainResult, Ctx};
+use super::error::{ChainError, ChainResult};
+use super::urdf::{is_movable, Ctx};
 use rapier3d_urdf::urdf_rs;
 use std::collections::{HashMap, HashSet};
 

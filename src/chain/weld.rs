@@ -2,7 +2,10 @@
 //! mass is the mass-weighted mean, and each link's inertia is rotated into the body's axes
 //! (`R I R^T`) and then shifted by the parallel-axis theorem.
 
-use super::{Body, ChainResult, Ctx, Pose, TOL};
+use super::error::ChainResult;
+use super::pose::Pose;
+use super::types::Body;
+use super::urdf::{Ctx, TOL};
 use nalgebra::{Matrix3, Vector3};
 use rapier3d_urdf::urdf_rs;
 

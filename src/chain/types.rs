@@ -1,0 +1,169 @@
+//! The controlled chain as data: [`Chain`], its actuated joints ([`ChainJoint`], of a
+//! [`ChainJointKind`]), the rigid bodies they move ([`Body`]) and the links welded to them
+//! ([`WeldedLink`]), with the queries on a chain. Reading one from a URDF is `read`'s job.
+
+use super::error::{ChainError, ChainResult};
+use super::pose::Pose;
+use nalgebra::{Matrix3, Vector3};
+
+/// An actuated joint's type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ChainJointKind {
+    /// Rotation within `[lower, upper]` rad.
+    Revolute { lower: f64, upper: f64 },
+    /// Unlimited rotation.
+    Continuous,
+    /// Translation along the axis within `[lower, upper]` m.
+    Prismatic { lower: f64, upper: f64 },
+}
+
+impl ChainJointKind {
+    /// The URDF's name of the type.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ChainJointKind::Revolute { .. } => "revolute",
+            ChainJointKind::Continuous => "continuous",
+            ChainJointKind::Prismatic { .. } => "prismatic",
+        }
+    }
+
+    /// Position limits (rad or m), `None` for a continuous joint.
+    pub fn limits(self) -> Option<(f64, f64)> {
+        match self {
+            ChainJointKind::Revolute { lower, upper } | ChainJointKind::Prismatic { lower, upper } => Some((lower, upper)),
+            ChainJointKind::Continuous => None,
+        }
+    }
+
+    /// True for a translation.
+    pub fn is_prismatic(self) -> bool {
+        matches!(self, ChainJointKind::Prismatic { .. })
+    }
+}
+
+/// A rigid body: one link, or a link with the links welded to it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// The link whose frame is the body frame.
+    pub link: String,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the body frame (m); zero for a massless body.
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass, in body-frame axes (kg m^2).
+    pub inertia: Matrix3<f64>,
+}
+
+/// One actuated joint of the chain and the body it moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainJoint {
+    pub name: String,
+    pub kind: ChainJointKind,
+    /// The joint frame in the previous body's frame (the base for the first joint): the URDF
+    /// origin, with the fixed joints between the two bodies folded in.
+    pub origin: Pose,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+    /// `<limit effort>`: N m (revolute) or N (prismatic).
+    pub effort: f64,
+    /// `<limit velocity>`: rad/s or m/s.
+    pub velocity: f64,
+    /// `<dynamics damping>`: N m s/rad or N s/m.
+    pub damping: f64,
+    /// `<dynamics friction>` (dry): N m or N.
+    pub friction: f64,
+    /// The body this joint moves; its frame is the joint's child link frame.
+    pub body: Body,
+}
+
+/// A link welded to a moving body or to the base.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeldedLink {
+    pub link: String,
+    /// Index of the joint whose body holds it; `None` for the fixed base.
+    pub body: Option<usize>,
+    /// The link frame in that body's frame (the locked joint values applied).
+    pub pose: Pose,
+}
+
+/// The controlled chain of a URDF.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// Where it came from (a path, or a label for text).
+    pub source: String,
+    /// The robot's name attribute.
+    pub robot_name: String,
+    /// The root link (the fixed base frame; gravity is (0, 0, -9.81) in it).
+    pub root: String,
+    /// The tip link.
+    pub tip: String,
+    /// The fixed base: the root with the links welded to it.
+    pub base: Body,
+    /// Actuated joints, root to tip.
+    pub joints: Vec<ChainJoint>,
+    /// Every link welded to a body or the base, in tree order.
+    pub welded: Vec<WeldedLink>,
+    /// Movable joints welded off the chain, with the value (rad or m) they are welded at.
+    pub locked: Vec<(String, f64)>,
+    /// One-line notices: what was ignored, where a default was clamped, missing mesh files.
+    pub notices: Vec<String>,
+}
+
+impl Chain {
+
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Actuated joint names, root to tip.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// Names of the welded links.
+    pub fn welded_names(&self) -> Vec<&str> {
+        self.welded.iter().map(|w| w.link.as_str()).collect()
+    }
+
+    /// Where a link is: the body that holds it (`None` for the fixed base) and the link frame in
+    /// that body's frame. `None` for an unknown link.
+    pub fn link_frame(&self, link: &str) -> Option<(Option<usize>, Pose)> {
+        if link == self.root {
+            return Some((None, Pose::IDENTITY));
+        }
+        if let Some(k) = self.joints.iter().position(|j| j.body.link == link) {
+            return Some((Some(k), Pose::IDENTITY));
+        }
+        self.welded.iter().find(|w| w.link == link).map(|w| (w.body, w.pose))
+    }
+
+    /// The same chain without damping and dry friction: the rigid-body part a controller may
+    /// know (`--nominal urdf`).
+    pub fn without_friction(&self) -> Chain {
+        let mut c = self.clone();
+        for j in &mut c.joints {
+            j.damping = 0.0;
+            j.friction = 0.0;
+        }
+        c
+    }
+
+    /// Checks that `nominal` has this chain's joints: the same count, names and types, in
+    /// order. Its masses, lengths and friction may differ (that is what a nominal model is for).
+    pub fn check_nominal(&self, nominal: &Chain) -> ChainResult<()> {
+        let mismatch = |reason: String| ChainError::NominalMismatch { nominal: nominal.source.clone(), truth: self.source.clone(), reason };
+        if nominal.dof() != self.dof() {
+            return Err(mismatch(format!("{} actuated joint(s), the true arm has {}", nominal.dof(), self.dof())));
+        }
+        for (i, (a, b)) in self.joints.iter().zip(&nominal.joints).enumerate() {
+            if a.name != b.name {
+                return Err(mismatch(format!("joint {} is '{}', the true arm's is '{}'", i + 1, b.name, a.name)));
+            }
+            if a.kind.as_str() != b.kind.as_str() {
+                return Err(mismatch(format!("joint '{}' is {}, the true arm's is {}", a.name, b.kind.as_str(), a.kind.as_str())));
+            }
+        }
+        Ok(())
+    }
+}
