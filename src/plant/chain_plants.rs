@@ -4,7 +4,8 @@
 //! chain's joint order; this file only moves values between those slices and the loop's
 //! vectors (sized once per run), so the per-step path allocates nothing.
 
-use super::{ChainRapierPlant, JointState, Plant, PlantKind};
+use super::chain_rapier::ChainRapierPlant;
+use super::interface::{JointState, Plant, PlantKind};
 use crate::chain::Chain;
 use crate::dynamics::{ChainPlant, Model};
 use crate::error::{Error, Result};
