@@ -6,7 +6,7 @@
 //! (the URDF specification); other schemes (`http://`, ...) are refused, since armlab fetches
 //! nothing at run time.
 
-use super::MeshProblem;
+use super::problem::MeshProblem;
 use std::path::{Path, PathBuf};
 
 /// How deep below a search folder a package may sit (ROS searches the tree; a bound keeps a

@@ -3,7 +3,7 @@
 //! triangle a normal, three vertices (f32 x, y, z each) and a u16 attribute. STL shares no
 //! vertices, so a mesh of T triangles is 84 + 50 T bytes.
 
-use super::TriMesh;
+use super::load::TriMesh;
 
 /// The header armlab writes (80 bytes; must not start with `solid`, which marks ASCII STL).
 const HEADER: &[u8; 80] = b"armlab binary STL                                                               ";
