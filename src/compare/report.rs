@@ -2,7 +2,7 @@
 //! baselines, the ablations, the claims with their intervals) and the two report files,
 //! `report.md` and `report.json`, which say their kind ([`COMPARE_REPORT_KIND`]).
 
-use super::{Claim, CompareReport, ControllerSummary, PairedDifference, Stat, COMPARE_REPORT_KIND, PAPER_TABLE1};
+use super::types::{Claim, CompareReport, ControllerSummary, PairedDifference, Stat, COMPARE_REPORT_KIND, PAPER_TABLE1};
 use crate::error::{Error, Result};
 use crate::scenario::ControllerKind;
 use crate::stats::sig;

@@ -1,0 +1,174 @@
+//! What a comparison reports, as data: the per-controller summaries ([`ControllerSummary`] of
+//! [`Stat`]s), the paired differences ([`PairedDifference`]) the claims ([`Claim`]) are decided
+//! on, the network's provenance ([`WeightsRef`]), the whole [`CompareReport`] and its file's
+//! kind ([`COMPARE_REPORT_KIND`]), and the paper's own numbers it is set against.
+
+use crate::run::RunReport;
+use crate::scenario::{ControllerKind, Scenario};
+use crate::stats;
+use crate::train::WeightsFile;
+
+/// The paper's Table 1 (its own MATLAB run): ISE e1, e2 for NNSMC, ANNSMC, SMC.
+pub const PAPER_TABLE1: [(&str, [f64; 2]); 3] = [("nnsmc", [6.1398, 80.2373]), ("annsmc", [2.8940, 47.241]), ("smc", [9.6930, 108.6011])];
+/// The paper's claimed convergence-speed improvement of ANNSMC over NNSMC (joint 1, joint 2).
+pub const PAPER_IMPROVEMENT: [f64; 2] = [0.4113, 0.4015];
+
+/// Mean and sample standard deviation per joint.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Stat {
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
+}
+
+impl Stat {
+    /// The statistics of per-run values (`values[run][joint]`), joint by joint.
+    pub(super) fn of(values: &[Vec<f64>], joints: usize) -> Self {
+        let columns: Vec<Vec<f64>> = (0..joints).map(|j| values.iter().map(|v| v[j]).collect()).collect();
+        Stat { mean: columns.iter().map(|c| Self::mean(c)).collect(), std: columns.iter().map(|c| Self::std(c)).collect() }
+    }
+
+    /// Known bug, left as it is (issue #19, a separate item): with no completed run the mean
+    /// shows 0 (it is the empty sum, -0.0, over n = 1, as it always was) instead of "no value".
+    fn mean(column: &[f64]) -> f64 {
+        if column.is_empty() { -0.0 } else { stats::mean(column) }
+    }
+
+    /// One run has no spread to estimate: the tables show 0 for it.
+    fn std(column: &[f64]) -> f64 {
+        if column.len() > 1 { stats::sample_sd(column) } else { 0.0 }
+    }
+}
+
+/// One controller's measures over the seeds.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ControllerSummary {
+    pub controller: String,
+    pub runs: usize,
+    pub failed: usize,
+    /// Completed runs whose error did not end inside the settling band, per joint: their
+    /// settling time never happened (shown as `> T`; the settling statistics then cover no
+    /// meaningful value).
+    #[serde(default)]
+    pub never_settled: Vec<usize>,
+    pub ise: Stat,
+    pub settle_s: Stat,
+    pub rms_late: Stat,
+    pub max_abs_e_tail: Stat,
+    pub tv_per_s: Stat,
+    pub max_abs_tau: Stat,
+    pub saturated_fraction: Stat,
+}
+
+/// Where the network came from.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WeightsRef {
+    pub path: String,
+    pub sha256: String,
+    /// Whether `compare` trained them in this invocation.
+    pub trained_here: bool,
+    pub file: WeightsFile,
+}
+
+/// A claim, decided on this run's numbers.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Claim {
+    /// "paper", "baselines" or "ablations".
+    #[serde(default)]
+    pub group: String,
+    pub claim: String,
+    pub holds: bool,
+    /// The numbers it was decided on (see [`PairedDifference`]).
+    #[serde(default)]
+    pub numbers: serde_json::Value,
+}
+
+/// Per-seed paired differences `A - B` of a measure, per joint, over the seeds where both ran.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PairedDifference {
+    pub a: String,
+    pub b: String,
+    pub measure: String,
+    pub seeds: Vec<u64>,
+    /// Per joint, per seed (in `seeds` order).
+    pub per_seed: Vec<Vec<f64>>,
+    pub mean_a: Vec<f64>,
+    pub mean_b: Vec<f64>,
+    pub mean_difference: Vec<f64>,
+    /// Student-t 95% interval of the mean difference, `[low, high]` per joint (NaN with one
+    /// seed).
+    pub ci95: Vec<[f64; 2]>,
+    /// Failed runs of A and of B.
+    pub failed: [usize; 2],
+    /// Completed runs that never settled, of A and of B, per joint (settling only).
+    pub never_settled: [Vec<usize>; 2],
+}
+
+impl PairedDifference {
+    /// Joints.
+    pub fn joints(&self) -> usize {
+        self.mean_a.len()
+    }
+
+    /// Whether A is below B on joint `j` with the margin: the interval's upper end below zero,
+    /// no failed run, and (for settling) every run settled.
+    pub fn a_below(&self, j: usize) -> bool {
+        self.failed == [0, 0] && self.never_settled[0][j] == 0 && self.never_settled[1][j] == 0 && self.ci95[j][1] < 0.0
+    }
+
+    /// Whether A is below B on every joint.
+    pub fn a_below_everywhere(&self) -> bool {
+        self.joints() > 0 && (0..self.joints()).all(|j| self.a_below(j))
+    }
+}
+
+/// Everything `compare` found, with what is needed to reproduce it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CompareReport {
+    /// What this file is: [`COMPARE_REPORT_KIND`].
+    #[serde(default)]
+    pub kind: String,
+    pub armlab_version: String,
+    pub urdf_sha256: String,
+    pub scenario: Scenario,
+    pub seeds: Vec<u64>,
+    pub weights: WeightsRef,
+    pub summary: Vec<ControllerSummary>,
+    /// `(settle_nnsmc - settle_annsmc) / settle_nnsmc` of the mean settling times, per joint.
+    pub annsmc_vs_nnsmc_settling_improvement: Vec<Option<f64>>,
+    /// `1 - ISE_annsmc / ISE_nnsmc` of the mean ISEs, per joint.
+    pub annsmc_vs_nnsmc_ise_reduction: Vec<f64>,
+    pub claims: Vec<Claim>,
+    /// E.g. weights trained on another arm.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+    /// True when some runs did not complete (interrupted, diverged): the summary covers the
+    /// completed ones only.
+    #[serde(default)]
+    pub partial: bool,
+    #[serde(serialize_with = "runs_json")]
+    pub runs: Vec<RunReport>,
+    /// Figure files written (PNG and SVG).
+    #[serde(default)]
+    pub figures: Vec<String>,
+    pub training_wall_s: f64,
+    pub wall_s: f64,
+}
+
+impl CompareReport {
+    /// The summary of one controller.
+    pub fn get(&self, c: ControllerKind) -> Option<&ControllerSummary> {
+        self.summary.iter().find(|s| s.controller == c.as_str())
+    }
+}
+
+/// The `kind` of a comparison's `report.json`: what `armlab rerun` reads to know it.
+pub const COMPARE_REPORT_KIND: &str = "armlab-compare-report";
+
+fn runs_json<S: serde::Serializer>(runs: &[RunReport], s: S) -> std::result::Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(runs.len()))?;
+    for r in runs {
+        seq.serialize_element(&r.to_json())?;
+    }
+    seq.end()
+}
