@@ -21,7 +21,7 @@
 //!   then returns that first error if no call returned it yet, else the finalization's own
 //!   result.
 
-use super::mcap_file::Sink;
+use super::sink::Sink;
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -8,10 +8,13 @@
 
 use serde_json::{json, Value};
 
+/// The shipped Foxglove layout, attached to every log.
+pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
+
 /// The layout for an arm of `joints` joints (`nn`: the controller has a network; `paper`: the
 /// arm is of the paper's family, whose layout is the shipped file).
 pub fn layout(joints: usize, nn: bool, paper: bool) -> Value {
-    let shipped: Value = serde_json::from_str(super::LAYOUT_JSON).unwrap_or(Value::Null);
+    let shipped: Value = serde_json::from_str(LAYOUT_JSON).unwrap_or(Value::Null);
     if paper || shipped.is_null() {
         return shipped;
     }

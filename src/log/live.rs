@@ -20,7 +20,7 @@
 //!   logged sample, not since the previous message sent. `/log` events and the latched topics are never held back. The run itself, its
 //!   measures and its file are not affected.
 
-use super::mcap_file::Sink;
+use super::sink::Sink;
 use crate::error::{Error, Result};
 use foxglove::websocket::{Capability, ChannelView, Client, ServerListener};
 use foxglove::{ChannelBuilder, ChannelId, Context, PartialMetadata, RawChannel, Schema, WebSocketServer, WebSocketServerHandle};
@@ -32,7 +32,7 @@ use std::time::{Duration, Instant};
 /// The loopback address the server binds to.
 pub const HOST: &str = "127.0.0.1";
 
-pub use super::LIVE_DEFAULT_HZ as DEFAULT_HZ;
+pub use super::live_target::LIVE_DEFAULT_HZ as DEFAULT_HZ;
 
 /// The current run's latched messages by channel: the channel, the message, its log time.
 type Latched = Arc<Mutex<HashMap<ChannelId, (Arc<RawChannel>, Vec<u8>, u64)>>>;
@@ -237,7 +237,7 @@ impl Sink for LiveSink {
             .context(&self.ctx)
             .build_raw()
             .map_err(|e| live_err(format!("{topic}: {e}")))?;
-        let flow = if super::LATCHED_TOPICS.contains(&topic) {
+        let flow = if super::live_target::LATCHED_TOPICS.contains(&topic) {
             Flow::Latched
         } else if topic == "/log" {
             Flow::Every
@@ -328,7 +328,7 @@ impl Drop for LiveSink {
     }
 }
 
-impl super::LiveTarget for LiveServer {
+impl super::live_target::LiveTarget for LiveServer {
     fn sink(&self, run_name: &str) -> Result<Box<dyn Sink>> {
         Ok(Box::new(LiveServer::sink(self, run_name)?))
     }

@@ -14,6 +14,8 @@
 //! indexed at time 0, and a viewer that takes the timeline's start from the chunk index
 //! (Lichtblick, Foxglove) would start it in 1970 (LOGGING.md, "What a real viewer needs").
 
+use super::background::BackgroundSink;
+use super::sink::Sink;
 use crate::error::{Error, Result};
 use foxglove::Encode;
 use std::collections::BTreeMap;
@@ -55,26 +57,6 @@ pub fn check_output_path(path: &Path, force: bool) -> Result<()> {
 /// Handle to a registered channel (the same for every sink of a writer).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ChannelId(usize);
-
-/// Where log records go: an MCAP file, a live Foxglove WebSocket server, or both.
-pub trait Sink {
-    /// Registers a channel and its schema; returns the sink's own channel id.
-    fn add_channel(&mut self, topic: &str, schema_name: &str, schema_encoding: &str, schema_data: &[u8], message_encoding: &str) -> Result<u16>;
-    /// Writes one message; `log_time` is the one clock (ns).
-    fn write(&mut self, channel: u16, sequence: u32, log_time: u64, data: &[u8]) -> Result<()>;
-    /// A metadata record (files only).
-    fn metadata(&mut self, _name: &str, _entries: &BTreeMap<String, String>) -> Result<()> {
-        Ok(())
-    }
-    /// An attachment (files only).
-    fn attach(&mut self, _name: &str, _media_type: &str, _log_time: u64, _data: &[u8]) -> Result<()> {
-        Ok(())
-    }
-    /// Finalizes; called once.
-    fn finish(&mut self) -> Result<()> {
-        Ok(())
-    }
-}
 
 /// A record written at `finish`, after the last message (see the module note).
 enum Deferred {
@@ -225,7 +207,7 @@ impl LogWriter {
     /// An MCAP file at `path` (refused if it exists, unless `force`), written on a thread of
     /// its own ([`super::BackgroundSink`]).
     pub fn create(path: &Path, t0_ns: u64, force: bool) -> Result<Self> {
-        let sink = super::BackgroundSink::spawn(Box::new(McapSink::create(path, force)?), path)?;
+        let sink = BackgroundSink::spawn(Box::new(McapSink::create(path, force)?), path)?;
         Ok(Self::new(vec![Box::new(sink)], t0_ns, path.to_path_buf()))
     }
 

@@ -25,6 +25,7 @@
 
 use super::mcap_file::{ChannelId, LogWriter};
 use super::events::{Change, Episodes, DEFAULT_HOLD_S};
+use super::layout::LAYOUT_JSON;
 use super::scene;
 use super::schema;
 use crate::kinematics::Kinematics;
@@ -63,9 +64,6 @@ fn period(n: usize, log_every: usize) -> usize {
     let le = log_every.max(1);
     n.div_ceil(le).max(1) * le
 }
-
-/// The shipped Foxglove layout, attached to every log.
-pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
 
 /// `{sec, nsec}` timestamp (LOGGING.md: never a u64 in JSON).
 #[derive(serde::Serialize)]
@@ -370,7 +368,7 @@ impl RunLogger {
         });
         // Absent rather than null: a viewer rejects a schema with a union type.
         if let Some(m) = metrics {
-            msg["summary"] = serde_json::to_value(m).map_err(|e| crate::Error::Log { path: self.file.label().to_path_buf(), reason: e.to_string() })?;
+            msg["summary"] = serde_json::to_value(m).map_err(|e| crate::error::Error::Log { path: self.file.label().to_path_buf(), reason: e.to_string() })?;
         }
         self.file.write_json(self.metrics, self.last_t, &msg)?;
         self.file.finish()
