@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """The module import graph of src/ and its cycles: an edge A -> B when A names B by a crate::, super::
 or self:: path, or names its child module B by a relative path (`use child::X`, `pub use child::X`).
-A module that imports a module importing it is a cycle; so is a parent whose child imports it."""
+A path names the deepest module it reaches, its last segment included (`use crate::stats;` names
+stats, not the crate root); a group `x::{a, b}` names what each of its items reaches. The library
+only: main.rs and src/cli/ (the binary's modules) are left out. A module that imports a module
+importing it is a cycle; so is a parent whose child imports it. tests/import_cycles.rs checks the same."""
 import re,os,sys,itertools
 import pathlib
 root=str(pathlib.Path(__file__).resolve().parent.parent / 'src')
@@ -10,6 +13,7 @@ for dp,dn,fn in os.walk(root):
     for f in fn:
         if not f.endswith('.rs'): continue
         p=os.path.join(dp,f); rel=os.path.relpath(p,root)[:-3]
+        if rel=='main' or rel.startswith('cli/') or rel=='cli': continue
         parts=rel.split('/')
         if parts[-1]=='mod': parts=parts[:-1]
         if parts==['lib'] or parts==['main']: parts=[] if parts==['lib'] else ['<bin>']
@@ -37,13 +41,16 @@ for m,p in mods.items():
     # strip test modules
     cut=txt.find('#[cfg(test)]')
     if cut>=0: txt=txt[:cut]
-    for mt in re.finditer(r'(?<!pub\()\b((?:crate|super|self)(?:::(?:super|[A-Za-z_][A-Za-z0-9_]*))*)(?=::)(::\{([^;]*?)\})?',txt):
+    for mt in re.finditer(r'(?<!pub\()\b((?:crate|super|self)(?:::(?:super|[A-Za-z_][A-Za-z0-9_]*))*)(::\{([^;]*?)\}|::)?',txt):
         base=mt.group(1)
+        if mt.group(2) is None and '::' not in base: continue  # a bare `crate`, `super` or `self`
         targets=[base]
-        if mt.group(3):
+        if mt.group(3) is not None:
+            targets=[]
             for item in re.split(r',',mt.group(3)):
                 item=item.strip().split(' as ')[0].strip()
-                if item and item!='self': targets.append(base+'::'+item.split('::{')[0])
+                if item=='self': targets.append(base)
+                elif item: targets.append(base+'::'+item.split('::{')[0])
         for t in targets:
             r=resolve(t,m)
             if r is not None and r!=m: edges.add((m,r))
