@@ -293,11 +293,14 @@ impl Trajectory {
         match self {
             Trajectory::Paper(p) => p.at_into(t, r),
             Trajectory::Sines { c, a, w, phi } => {
-                for i in 0..c.len() {
+                let n = c.len();
+                let (a, w, phi) = (&a.as_slice()[..n], &w.as_slice()[..n], &phi.as_slice()[..n]);
+                let (q, qd, qdd) = (&mut r.q.as_mut_slice()[..n], &mut r.qd.as_mut_slice()[..n], &mut r.qdd.as_mut_slice()[..n]);
+                for (i, ci) in c.iter().enumerate() {
                     let (s, co) = (w[i] * t + phi[i]).sin_cos();
-                    r.q[i] = c[i] + a[i] * s;
-                    r.qd[i] = a[i] * w[i] * co;
-                    r.qdd[i] = -a[i] * w[i] * w[i] * s;
+                    q[i] = ci + a[i] * s;
+                    qd[i] = a[i] * w[i] * co;
+                    qdd[i] = -a[i] * w[i] * w[i] * s;
                 }
             }
         }

@@ -195,25 +195,40 @@ pub(crate) fn mat_vec(m: &DMatrix<f64>, v: &DVector<f64>, out: &mut DVector<f64>
 /// `M_n (-(f_n + zeta_hat) + q_d'' - beta e')` and `M_n (-k sat(S/delta))` compute it.
 pub fn sliding_law(nominal: &mut Nominal, gains: &Sliding, m: &Measurement, r: &RefPoint, zeta_hat: &DVector<f64>, out: &mut ControlOutput) {
     let n = m.q.len();
-    for i in 0..n {
-        let e = m.q[i] - r.q[i];
-        let de = m.qd[i] - r.qd[i];
-        out.e[i] = e;
-        out.de[i] = de;
-        out.s[i] = de + gains.beta[i] * e;
+    // Every vector has the arm's n entries (the slices below, checked once here, let the
+    // loops run without a bounds check per entry).
+    let (q, qd, rq, rqd, rqdd) = (m.q.as_slice(), &m.qd.as_slice()[..n], &r.q.as_slice()[..n], &r.qd.as_slice()[..n], &r.qdd.as_slice()[..n]);
+    let (beta, k, zeta) = (&gains.beta.as_slice()[..n], &gains.k.as_slice()[..n], &zeta_hat.as_slice()[..n]);
+    {
+        let (e, de, sv) = (&mut out.e.as_mut_slice()[..n], &mut out.de.as_mut_slice()[..n], &mut out.s.as_mut_slice()[..n]);
+        for i in 0..n {
+            e[i] = q[i] - rq[i];
+            de[i] = qd[i] - rqd[i];
+            sv[i] = de[i] + beta[i] * e[i];
+        }
     }
     let (mn, fn_) = nominal.mass_and_f(&m.q, &m.qd);
+    let fn_ = &fn_.as_slice()[..n];
     // `tau` holds the vector each product multiplies until it is the sum of the two.
-    for i in 0..n {
-        out.tau[i] = -(fn_[i] + zeta_hat[i]) + r.qdd[i] - gains.beta[i] * out.de[i];
+    {
+        let (tau, de) = (&mut out.tau.as_mut_slice()[..n], &out.de.as_slice()[..n]);
+        for i in 0..n {
+            tau[i] = -(fn_[i] + zeta[i]) + rqdd[i] - beta[i] * de[i];
+        }
     }
     mat_vec(mn, &out.tau, &mut out.tau_nominal);
-    for i in 0..n {
-        out.tau[i] = -(gains.k[i] * sat(out.s[i], gains.delta));
+    {
+        let (tau, sv) = (&mut out.tau.as_mut_slice()[..n], &out.s.as_slice()[..n]);
+        for i in 0..n {
+            tau[i] = -(k[i] * sat(sv[i], gains.delta));
+        }
     }
     mat_vec(mn, &out.tau, &mut out.tau_switching);
-    for i in 0..n {
-        out.tau[i] = out.tau_nominal[i] + out.tau_switching[i];
+    {
+        let (tau, tn, ts) = (&mut out.tau.as_mut_slice()[..n], &out.tau_nominal.as_slice()[..n], &out.tau_switching.as_slice()[..n]);
+        for i in 0..n {
+            tau[i] = tn[i] + ts[i];
+        }
     }
     out.zeta_hat.copy_from(zeta_hat);
 }

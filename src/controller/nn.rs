@@ -50,12 +50,14 @@ pub const fn input_len(n: usize) -> usize {
 }
 
 fn fill_input(q: &DVector<f64>, qd: &DVector<f64>, out: &mut Vec<f64>) {
-    out.clear();
-    for (a, b) in q.iter().zip(qd.iter()) {
-        out.push(*a);
-        out.push(*b);
+    let n = q.len();
+    out.resize(input_len(n), 0.0);
+    let (q, qd) = (q.as_slice(), &qd.as_slice()[..n]);
+    for (pair, (a, b)) in out.chunks_exact_mut(2).zip(q.iter().zip(qd)) {
+        pair[0] = *a;
+        pair[1] = *b;
     }
-    out.push(1.0);
+    out[2 * n] = 1.0;
 }
 
 impl<'a> Input<'a> {
