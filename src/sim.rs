@@ -402,6 +402,12 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
         rec.t = t;
         cfg.reference.at_into(t, &mut rec.reference);
         controller.control(&rec.measured, &rec.reference, &mut rec.out);
+        if let Some(len) = resized(&rec.out, n) {
+            // Everything after it (the saturation, the tape's rows, the log's joints) indexes
+            // the arm's n entries: a failure of this step, not a panic.
+            let why = format!("resized its output vectors (one has {len} entries; the arm has {n} joints): a controller writes into the vectors it is given");
+            return done(tape, &acc, Some(Error::param("controller", controller.name(), why)));
+        }
         for i in 0..n {
             let (u, lim) = (rec.out.tau[i], cfg.effort[i]);
             rec.tau[i] = u.clamp(-lim, lim);
@@ -456,6 +462,11 @@ fn done(tape: Tape, acc: &Accumulator, failure: Option<Error>) -> RunOutcome {
         metrics,
         failure,
     }
+}
+
+/// The length of the first output vector that is not the arm's `n`, if any.
+fn resized(o: &ControlOutput, n: usize) -> Option<usize> {
+    [o.tau.len(), o.e.len(), o.de.len(), o.s.len(), o.tau_nominal.len(), o.tau_switching.len(), o.zeta_hat.len()].into_iter().find(|l| *l != n)
 }
 
 fn check_finite(rec: &StepRecord) -> Option<String> {

@@ -64,9 +64,10 @@ fn each_engine_field_changes_the_trajectory_where_it_can() {
         // 90.5 rad); a difference of 1e-6 rad is far above rapier's f32 noise on a repeat,
         // which is exactly 0 (same inputs, same bits).
         assert!(d[1] > 1e-6, "{what} changes nothing on three_link driven into its limit");
-        // On the paper's arm only the substeps can act: it has no limit, and rapier's dry
-        // friction (a joint motor) is solved exactly in one sweep. So a scenario that changes
-        // one of the other three there is refused (below).
+        // On the paper's arm only the substeps change this path: it has no limit, and its two
+        // joints' friction motors are solved exactly in one sweep. The limit mode has nothing
+        // to act on there and is refused (below); the sweeps are honoured, since on a longer
+        // chain without limits they do act (below).
         if *on_paper {
             assert!(d[0] > 1e-6, "{what} changes nothing on the paper's arm");
         } else {
@@ -93,13 +94,10 @@ fn go(s: &armlab::Scenario) -> armlab::Result<armlab::run::RunReport> {
 
 #[test]
 fn a_field_that_cannot_act_on_the_arm_is_refused_and_the_default_written_out_is_not() {
-    // The paper's arm has no position limit: a changed limit mode or constraint sweep count
-    // would be recorded and change nothing.
-    for field in ["pgs_iterations = 8", "stabilization_iterations = 8", "limits = \"off\""] {
-        let e = go(&scenario("two_link.urdf", field).unwrap()).unwrap_err().to_string();
-        let name = field.split(' ').next().unwrap();
-        assert!(e.contains(&format!("engine.{name}")) && e.contains("two_link.urdf") && e.contains("position limit"), "{field}: {e}");
-    }
+    // The paper's arm has no position limit: a changed limit mode would be recorded and
+    // change nothing, so it is refused by name.
+    let e = go(&scenario("two_link.urdf", "limits = \"off\"").unwrap()).unwrap_err().to_string();
+    assert!(e.contains("engine.limits") && e.contains("two_link.urdf") && e.contains("position limit"), "{e}");
     // The preset's own values written out are the default, not a change: same numbers.
     let plain = go(&scenario("two_link.urdf", "").unwrap()).unwrap();
     let written = go(&scenario("two_link.urdf", "pgs_iterations = 1\nstabilization_iterations = 1\nlimits = \"always\"").unwrap()).unwrap();
@@ -111,6 +109,29 @@ fn a_field_that_cannot_act_on_the_arm_is_refused_and_the_default_written_out_is_
     for field in ["pgs_iterations = 8", "stabilization_iterations = 8", "limits = \"off\""] {
         assert!(go(&scenario("arms/three_link.urdf", field).unwrap()).unwrap().ok(), "{field}");
     }
+}
+
+#[test]
+fn the_constraint_sweeps_act_without_limits_so_they_are_accepted_there() {
+    // three_link with continuous joints has no position limit, yet more PGS sweeps change its
+    // closed loop over 20 s (its friction motors are coupled through three joints): the sweeps are not
+    // limit-only settings, and an arm without limits accepts them.
+    let text = std::fs::read_to_string(urdf_path("arms/three_link.urdf")).unwrap().replace("type=\"revolute\"", "type=\"continuous\"");
+    let dir = std::env::temp_dir().join(format!("armlab-engine-sweeps-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("three_link_continuous.urdf");
+    std::fs::write(&path, text).unwrap();
+    let at = |engine: &str| {
+        let toml = format!("urdf = {:?}\ncontroller = \"smc\"\n[engine]\n{engine}\n", path.display().to_string());
+        go(&armlab::Scenario::from_toml_str(&toml, "sweeps.toml").unwrap()).unwrap()
+    };
+    let (base, more) = (at(""), at("pgs_iterations = 8"));
+    assert!(more.ok());
+    assert_ne!(base.metrics.ise, more.metrics.ise, "pgs_iterations changed nothing on a limit-free three-joint chain");
+    // Its limit mode, with no limit to act on, is refused.
+    let e = armlab::Scenario::from_toml_str(&format!("urdf = {:?}\n[engine]\nlimits = \"off\"\n", path.display().to_string()), "l.toml").unwrap();
+    assert!(go(&e).unwrap_err().to_string().contains("engine.limits"));
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

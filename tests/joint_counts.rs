@@ -115,17 +115,39 @@ fn track(n: usize, controller: ControllerKind) -> Vec<f64> {
     late
 }
 
+/// Both controllers within the bound, and the network doing its share: ANNSMC's worst error is
+/// under three quarters of SMC's (measured 0.46x on the pendulum, 0.06x on nine joints), which a
+/// network whose estimate did not reach the law (zeta_hat = 0: ANNSMC = SMC) fails.
+fn both(n: usize) {
+    let worst = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
+    let (smc, annsmc) = (worst(track(n, ControllerKind::Smc)), worst(track(n, ControllerKind::Annsmc)));
+    assert!(annsmc < 0.75 * smc, "{n} joints: ANNSMC's worst error {annsmc} rad is not below 0.75 x SMC's {smc} rad");
+}
+
 #[test]
 fn a_pendulum_tracks_under_smc_and_annsmc() {
-    for c in [ControllerKind::Smc, ControllerKind::Annsmc] {
-        track(1, c);
-    }
+    both(1);
 }
 
 #[test]
 fn a_nine_joint_chain_tracks_under_smc_and_annsmc() {
+    both(9);
+}
+
+#[test]
+fn forty_joints_run_with_the_default_network_width() {
+    // 2n + 1 = 81 hidden units would exceed the network's 64: the default is capped there,
+    // so an arm of any length runs, SMC (which builds the untrained network for the log's
+    // provenance) and ANNSMC alike.
+    let path = write_arm(40);
     for c in [ControllerKind::Smc, ControllerKind::Annsmc] {
-        track(9, c);
+        // 40 links of 0.3 m and 1 kg held out straight: no disturbance, and a run short enough
+        // that the efforts (200 N m, below the proximal joints' gravity load) do not matter.
+        let mut s = Scenario { urdf: path.clone(), controller: c, duration: 0.02, seed: 1, disturbance: Some(armlab::joints::PerJoint::all(0.0)), ..Scenario::default() };
+        s.training.episodes = 1;
+        let r = Experiment::from_scenario(s).run().unwrap_or_else(|e| panic!("40 joints, {}: {e}", c.as_str()));
+        assert!(r.ok(), "{:?}", r.report.failure);
+        assert_eq!((r.q.nrows(), r.q.ncols()), (20, 40));
     }
 }
 

@@ -32,9 +32,9 @@ pub fn check_hidden(n: usize, hidden: usize) -> Result<()> {
 }
 
 /// The default hidden width for `n` joints: one unit per input, `2n + 1` (5 on two joints, the
-/// paper's).
+/// paper's), at most [`MAX_HIDDEN`] (from 32 joints on), so that every arm has a default.
 pub fn default_hidden(n: usize) -> usize {
-    2 * n + 1
+    (2 * n + 1).min(MAX_HIDDEN)
 }
 
 /// The network's input `x_bar = [q1, q1', ..., qN, qN', 1]`, flat (owned, or in a buffer the

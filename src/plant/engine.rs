@@ -148,29 +148,19 @@ impl EngineSpec {
         self.over(&EngineConfig::default()).validate()
     }
 
-    /// An error naming each given field that differs from `base` but cannot act on an arm
-    /// without position limits: the limit mode and the constraint sweeps (`pgs_iterations`,
-    /// `stabilization_iterations`) act only on a limit's constraint (rapier's dry friction, a
-    /// joint motor, is solved exactly in one sweep: `tests/engine_fields.rs`). A value equal to
-    /// `base`'s is the default written out, and is accepted.
+    /// An error when the limit mode is changed from `base`'s on an arm without position
+    /// limits, where no limit constraint exists for it to act on. (The constraint sweeps,
+    /// `pgs_iterations` and `stabilization_iterations`, also act on the joint motors that carry
+    /// the URDF's damping and dry friction, so they can act on any arm: `tests/engine_fields.rs`
+    /// measures both on the paper's arm, which has no limit.) A value equal to `base`'s is the
+    /// default written out, and is accepted.
     pub fn check_applies(&self, base: &EngineConfig, has_limits: bool, source: &str) -> crate::error::Result<()> {
-        if has_limits {
-            return Ok(());
-        }
-        let moot: Vec<String> = [
-            ("engine.pgs_iterations", self.pgs_iterations.filter(|v| *v != base.pgs_iterations).map(|v| v.to_string())),
-            ("engine.stabilization_iterations", self.stabilization_iterations.filter(|v| *v != base.stabilization_iterations).map(|v| v.to_string())),
-            ("engine.limits", self.limits.filter(|v| *v != base.limits).map(|v| format!("{v:?}").to_lowercase())),
-        ]
-        .into_iter()
-        .filter_map(|(f, v)| v.map(|v| format!("{f} = {v}")))
-        .collect();
-        match moot.first() {
+        match self.limits.filter(|v| !has_limits && *v != base.limits) {
             None => Ok(()),
-            Some(_) => Err(crate::error::Error::param(
-                "engine",
-                moot.join(", "),
-                format!("cannot change anything on {source}: none of its joints has a position limit, and these act only on a limit's constraint (remove them, or give an arm with limits)"),
+            Some(v) => Err(crate::error::Error::param(
+                "engine.limits",
+                format!("{v:?}").to_lowercase(),
+                format!("cannot change anything on {source}: none of its joints has a position limit, so there is no limit constraint for the mode to act on (remove it, or give an arm with limits)"),
             )),
         }
     }
