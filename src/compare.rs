@@ -186,12 +186,15 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         _ => return Err(Error::param("controllers", "?", "comparison lost a controller")),
     };
     // Defined only when both settled in every completed run on that joint.
+    // Defined only when both completed some run, and settled in every completed run on that
+    // joint (a summary of no run is not defined, never 0 or 100%).
+    let completed = nn.runs > nn.failed && ann.runs > ann.failed;
     let improvement: Vec<Option<f64>> = (0..n).map(|j| {
-        (ann.never_settled[j] == 0 && nn.never_settled[j] == 0)
+        (completed && ann.never_settled[j] == 0 && nn.never_settled[j] == 0)
             .then(|| metrics::improvement(ann.settle_s.mean[j], nn.settle_s.mean[j]))
             .flatten()
     }).collect();
-    let ise_reduction: Vec<f64> = (0..n).map(|j| 1.0 - ann.ise.mean[j] / nn.ise.mean[j]).collect();
+    let ise_reduction: Vec<Option<f64>> = (0..n).map(|j| (completed && nn.ise.mean[j] > 0.0).then(|| 1.0 - ann.ise.mean[j] / nn.ise.mean[j])).collect();
     let claims = claims(&runs, &opts.seeds, n);
     Ok(CompareReport {
         kind: COMPARE_REPORT_KIND.into(),

@@ -33,9 +33,14 @@ fn short(hash: &str) -> &str {
     hash.get(..12).unwrap_or(hash)
 }
 
-/// Whether two runs give the same numbers (status, steps, every measure).
+/// Whether two runs give the same numbers: status, steps, and every measure; for a run that
+/// stopped early (whose report records its failure instead of measures), the failure.
 pub fn same_numbers(a: &RunReport, b: &RunReport) -> bool {
-    a.status == b.status && a.steps == b.steps && a.metrics == b.metrics
+    let same_end = a.status == b.status && a.steps == b.steps;
+    match (a.ok(), b.ok()) {
+        (true, true) => same_end && a.metrics == b.metrics,
+        _ => same_end && a.failure == b.failure,
+    }
 }
 
 /// Reruns the report at `path`; a comparison writes its weights (carried whole in the report)

@@ -93,3 +93,35 @@ fn a_neural_run_without_weights_trains_them_beside_its_log() {
     assert!(dir.join("m.weights.json").is_file(), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_controller_with_no_completed_run_is_not_defined_anywhere_in_the_report() {
+    // Every ANNSMC run diverges (huge adaptation rates; a low speed bound). Before, its row read
+    // `0 ± 0` and "ISE reduction of ANNSMC over NNSMC: 100.00%".
+    let dir = tmp("none");
+    let scenario = dir.join("diverge.toml");
+    std::fs::write(
+        &scenario,
+        format!("urdf = {:?}\nduration = 2.0\nmax_velocity = 4.0\n[adaptive]\neta1 = 1e6\neta2 = 1e6\np = -1e6\nmb = 1e9\nmb2 = 1e9\n", paper_urdf()),
+    )
+    .unwrap();
+    let out = dir.join("cmp");
+    let (code, _, err) = armlab(&dir, &["compare", "--scenario", scenario.to_str().unwrap(), "--seeds", "2", "--no-logs", "--no-figures", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "a comparison with failed runs exits 1: {err}");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let row = md.lines().find(|l| l.starts_with("| annsmc |")).unwrap_or_else(|| panic!("{md}"));
+    assert!(row.contains("not defined (no completed run)") && row.ends_with("2 of 2 |") && !row.contains(" 0 ± 0 "), "{row}");
+    let line = md.lines().find(|l| l.starts_with("ISE reduction of ANNSMC over NNSMC")).unwrap();
+    assert!(line.contains("not defined") && !line.contains('%'), "{line}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let ann = v["summary"].as_array().unwrap().iter().find(|c| c["controller"] == "annsmc").unwrap();
+    assert!(ann["ise"]["mean"].as_array().unwrap().iter().all(|m| m.is_null()), "{}", ann["ise"]);
+    assert!(v["annsmc_vs_nnsmc_ise_reduction"].as_array().unwrap().iter().all(|m| m.is_null()));
+    // The controllers that completed still have their numbers.
+    let smc = md.lines().find(|l| l.starts_with("| smc |")).unwrap();
+    assert!(!smc.contains("not defined") && smc.ends_with("0 of 2 |"), "{smc}");
+    // And the report reads back (NaN is written as null and read as not defined).
+    let (code, stdout, err) = armlab(&dir, &["rerun", out.join("report.json").to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()]);
+    assert!(stdout.contains("20 of 20 identical"), "exit {code}: {stdout} {err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

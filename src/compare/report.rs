@@ -46,13 +46,22 @@ pub fn write_reports(r: &CompareReport, files: &ReportFiles, command: &str) -> R
     Ok(md)
 }
 
+/// A number, or "not defined" for NaN (a summary of no completed run).
+fn cell(v: f64) -> String {
+    if v.is_nan() { "not defined".into() } else { sig(v) }
+}
+
 fn pm(s: &Stat, j: usize) -> String {
+    if s.mean[j].is_nan() {
+        return "not defined (no completed run)".into();
+    }
     format!("{} ± {}", sig(s.mean[j]), sig(s.std[j]))
 }
 
 /// A settling cell: mean ± sd, or `> T` when some completed run never settled.
 fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     match c.never_settled[j] {
+        _ if c.runs == c.failed => pm(&c.settle_s, j),
         0 => pm(&c.settle_s, j),
         k => format!("> {} ({k} of {} never)", sig(duration), c.runs - c.failed),
     }
@@ -72,7 +81,7 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
     let columns = n * (2 + paper_columns as usize) + 6;
     *md += &"---|".repeat(columns);
     *md += "\n";
-    let joined = |s: &Stat| s.mean.iter().map(|v| sig(*v)).collect::<Vec<_>>().join(" / ");
+    let joined = |s: &Stat| s.mean.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(" / ");
     for k in kinds {
         let Some(c) = r.get(*k) else { continue };
         *md += &format!("| {} |", c.controller);
@@ -176,7 +185,7 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): {}.  \n",
         joints(r.annsmc_vs_nnsmc_settling_improvement.iter().map(|v| pct(*v)).collect()));
     md += &format!("ISE reduction of ANNSMC over NNSMC: {}.\n\n",
-        joints(r.annsmc_vs_nnsmc_ise_reduction.iter().map(|v| format!("{:.2}%", 100.0 * v)).collect()));
+        joints(r.annsmc_vs_nnsmc_ise_reduction.iter().map(|v| v.map_or("not defined (no completed run of one of them)".into(), |v| format!("{:.2}%", 100.0 * v))).collect()));
     let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
     if !pngs.is_empty() {
         md += &format!("## Figures (the paper's controllers, seed {})\n\n", r.seeds[0]);

@@ -13,11 +13,28 @@ pub const PAPER_TABLE1: [(&str, [f64; 2]); 3] = [("nnsmc", [6.1398, 80.2373]), (
 /// The paper's claimed convergence-speed improvement of ANNSMC over NNSMC (joint 1, joint 2).
 pub const PAPER_IMPROVEMENT: [f64; 2] = [0.4113, 0.4015];
 
-/// Mean and sample standard deviation per joint.
+/// Mean and sample standard deviation per joint, over the completed runs; NaN (written `null`
+/// in JSON) when no run completed: a summary of nothing is not defined, never 0.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stat {
+    #[serde(with = "nan_as_null")]
     pub mean: Vec<f64>,
+    #[serde(with = "nan_as_null")]
     pub std: Vec<f64>,
+}
+
+/// `Vec<f64>` with NaN written as JSON `null` (serde_json writes NaN as `null` and cannot read
+/// it back into an `f64`).
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        v.iter().map(|x| (!x.is_nan()).then_some(*x)).collect::<Vec<Option<f64>>>().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(d)?.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+    }
 }
 
 impl Stat {
@@ -27,15 +44,18 @@ impl Stat {
         Stat { mean: columns.iter().map(|c| Self::mean(c)).collect(), std: columns.iter().map(|c| Self::std(c)).collect() }
     }
 
-    /// Known bug, left as it is (issue #19, a separate item): with no completed run the mean
-    /// shows 0 (it is the empty sum, -0.0, over n = 1, as it always was) instead of "no value".
+    /// The mean; NaN (not defined) over no completed run.
     fn mean(column: &[f64]) -> f64 {
-        if column.is_empty() { -0.0 } else { stats::mean(column) }
+        stats::mean(column)
     }
 
-    /// One run has no spread to estimate: the tables show 0 for it.
+    /// One run has no spread to estimate: the tables show 0 for it; none, not defined.
     fn std(column: &[f64]) -> f64 {
-        if column.len() > 1 { stats::sample_sd(column) } else { 0.0 }
+        match column.len() {
+            0 => f64::NAN,
+            1 => 0.0,
+            _ => stats::sample_sd(column),
+        }
     }
 }
 
@@ -136,7 +156,8 @@ pub struct CompareReport {
     /// `(settle_nnsmc - settle_annsmc) / settle_nnsmc` of the mean settling times, per joint.
     pub annsmc_vs_nnsmc_settling_improvement: Vec<Option<f64>>,
     /// `1 - ISE_annsmc / ISE_nnsmc` of the mean ISEs, per joint.
-    pub annsmc_vs_nnsmc_ise_reduction: Vec<f64>,
+    /// `None` when either has no completed run (or NNSMC's mean ISE is 0).
+    pub annsmc_vs_nnsmc_ise_reduction: Vec<Option<f64>>,
     pub claims: Vec<Claim>,
     /// E.g. weights trained on another arm.
     #[serde(default)]
