@@ -40,6 +40,12 @@ impl Arm {
         Ok(Arm { source, text, robot, chain, family })
     }
 
+    /// The chain's notices that a run's report carries as warnings (a joint without an effort
+    /// limit).
+    pub fn run_warnings(&self) -> Vec<String> {
+        self.chain.notices.iter().filter(|n| n.contains("has no effort limit")).map(|n| format!("{}: {n}", self.source)).collect()
+    }
+
     /// Actuated joints.
     pub fn dof(&self) -> usize {
         self.chain.dof()
@@ -57,7 +63,8 @@ impl Arm {
 
     /// Effort limits (N m or N).
     pub fn effort(&self) -> Vec<f64> {
-        self.chain.joints.iter().map(|j| j.effort).collect()
+        // An effort of 0 (or none given) is no limit, as MuJoCo reads it (the chain notes it).
+        self.chain.joints.iter().map(|j| if j.effort > 0.0 { j.effort } else { f64::INFINITY }).collect()
     }
 
     /// Position limits, `None` for continuous joints.

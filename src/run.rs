@@ -415,7 +415,7 @@ impl Setup {
         let s = &self.scenario;
         let mut plant = self.plant()?;
         let cfg = self.loop_config(log.record_tape);
-        let mut warnings = Vec::new();
+        let mut warnings = self.arm.run_warnings();
         let mut logger = if log.mcap.is_some() || log.live.is_some() {
             let mut info = self.run_info(controller);
             let (meshes, problems) = self.meshes();

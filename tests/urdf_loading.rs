@@ -363,3 +363,26 @@ fn a_number_beyond_the_engines_f32_is_refused_by_the_engine() {
     let msg = e.to_string();
     assert!(msg.starts_with("huge_inertia.urdf: ") && msg.contains("link 'link1' <inertial>") && msg.contains("inertia 1e308") && msg.contains("f32"), "{msg}");
 }
+
+#[test]
+fn a_joint_without_an_effort_limit_is_driven_unsaturated_and_said_so() {
+    // three_link with joint1 continuous and its <limit> removed (valid URDF): its effort is
+    // absent, read as MuJoCo reads it, no limit. Before, it was an effort of 0: never driven
+    // (max |tau| 0, saturated fraction 1.000), with status ok and no warning.
+    let text = std::fs::read_to_string(common::urdf_path("arms/three_link.urdf"))
+        .unwrap()
+        .replacen(r#"<joint name="joint1" type="revolute">"#, r#"<joint name="joint1" type="continuous">"#, 1)
+        .replacen(r#"<limit lower="-3.1" upper="3.1" effort="60" velocity="10"/>"#, "", 1);
+    assert!(!text.contains(r#"effort="60""#), "precondition: joint1's limit removed");
+    let (arm, path) = common::arm_from_text(&text, "three_link_no_limit.urdf");
+    assert!(arm.chain.notices.iter().any(|n| n.contains("joint 'joint1' has no effort limit")), "{:?}", arm.chain.notices);
+    let s = armlab::Scenario { urdf: path.clone(), controller: armlab::ControllerKind::Smc, duration: 2.0, ..armlab::Scenario::default() };
+    let r = armlab::run::run(&s, &armlab::run::LogOptions { record_tape: false, ..Default::default() }).unwrap();
+    std::fs::remove_dir_all(path.parent().unwrap()).ok();
+    assert!(r.ok(), "{:?}", r.failure);
+    assert!(r.metrics.max_abs_tau[0] > 1.0 && r.metrics.saturated_fraction[0] == 0.0, "joint1: max |tau| {}, saturated {}", r.metrics.max_abs_tau[0], r.metrics.saturated_fraction[0]);
+    assert!(r.warnings.iter().any(|w| w.contains("joint1") && w.contains("no effort limit")), "{:?}", r.warnings);
+    // The shipped arms all state their efforts: no such warning.
+    let paper = armlab::run::run(&armlab::Scenario { duration: 0.1, ..armlab::Scenario::default() }, &armlab::run::LogOptions::default()).unwrap();
+    assert!(paper.warnings.is_empty(), "{:?}", paper.warnings);
+}

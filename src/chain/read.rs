@@ -80,6 +80,12 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
                 // On a path the chain joints are met root to tip, so body k is joint k's.
                 let k = joints.len();
                 joints.push(chain_joint(j, origin, &cx)?);
+                if j.limit.effort == 0.0 {
+                    notices.push(format!(
+                        "joint '{}' has no effort limit (<limit effort> is 0 or absent; read as MuJoCo reads it, no limit): its command is never saturated",
+                        j.name
+                    ));
+                }
                 bodies.push(Composite::empty());
                 add_inertial(&robot.links[c], &Pose::IDENTITY, &mut bodies[k], &cx)?;
                 owner[c] = (Some(k), Pose::IDENTITY);
