@@ -16,11 +16,11 @@ fn compute(tape: &Tape, band: f64, tail_s: f64) -> Metrics {
 /// `sat[k]`.
 fn tape(dt: f64, e: &[[f64; 2]], tau: &[[f64; 2]], sat: &[[bool; 2]]) -> Tape {
     let mut tape = Tape::new(dt, 2, e.len());
-    for k in 0..e.len() {
+    for (k, ek) in e.iter().enumerate() {
         let mut rec = StepRecord::zeros(2);
         rec.step = k;
         rec.t = k as f64 * dt;
-        rec.truth.q = DVector::from_column_slice(&e[k]);
+        rec.truth.q = DVector::from_column_slice(ek);
         rec.tau = DVector::from_column_slice(&tau.get(k).copied().unwrap_or([0.0; 2]));
         rec.saturated = sat.get(k).copied().unwrap_or([false; 2]).to_vec();
         tape.push(&rec);
