@@ -43,7 +43,7 @@ impl Arm {
     /// The chain's notices that a run's report carries as warnings (a joint without an effort
     /// limit).
     pub fn run_warnings(&self) -> Vec<String> {
-        self.chain.notices.iter().filter(|n| n.contains("has no effort limit")).map(|n| format!("{}: {n}", self.source)).collect()
+        self.chain.joints.iter().filter(|j| j.effort == 0.0).map(|j| format!("{}: {}", self.source, crate::chain::no_effort_limit_notice(&j.name))).collect()
     }
 
     /// Actuated joints.
@@ -92,6 +92,11 @@ impl Arm {
 
 /// Lower-case hex of a byte string (the SHA-256 digests that identify arms, weights and
 /// studies).
+/// The first 12 characters of a hash (all of it when shorter), for messages and tables.
+pub fn short_hash(hash: &str) -> &str {
+    hash.get(..12).unwrap_or(hash)
+}
+
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -4,6 +4,7 @@
 //! nothing is guessed from its other fields.
 
 use crate::compare::{compare, CompareOptions, CompareReport, COMPARE_REPORT_KIND};
+use crate::arm::short_hash;
 use crate::error::{Error, Result};
 use crate::run::{run, LogOptions, RunReport, RUN_REPORT_KIND};
 use crate::scenario::Scenario;
@@ -26,11 +27,6 @@ impl Rerun {
     pub fn reproduced(&self) -> bool {
         self.identical == self.total
     }
-}
-
-/// The first 12 characters of a hash (all of it when shorter), for messages.
-fn short(hash: &str) -> &str {
-    hash.get(..12).unwrap_or(hash)
 }
 
 /// Whether two runs give the same numbers: status, steps, and every measure; for a run that
@@ -88,8 +84,8 @@ fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usiz
         "{} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {identical} of {total} identical to the report",
         old.runs.len(),
         old.scenario.urdf.display(),
-        short(&old.urdf_sha256),
-        short(&old.weights.sha256),
+        short_hash(&old.urdf_sha256),
+        short_hash(&old.weights.sha256),
         old.seeds
     );
     Ok(Rerun { summary, identical, total, other_version: version_note(&old.armlab_version) })
@@ -103,7 +99,7 @@ fn rerun_run(old: &RunReport, path: &Path) -> Result<Rerun> {
         return Err(Error::param(
             "weights",
             old.scenario.weights.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
-            format!("has changed since the report {} (sha256 {} now, {} then)", path.display(), short(got), short(want)),
+            format!("has changed since the report {} (sha256 {} now, {} then)", path.display(), short_hash(got), short_hash(want)),
         ));
     }
     let same = same_numbers(old, &new);

@@ -173,9 +173,9 @@ impl WeightsFile {
             format!(
                 "weights were trained on {} (sha256 {}), not on {} (sha256 {})",
                 self.provenance.urdf,
-                &self.provenance.urdf_sha256[..12.min(self.provenance.urdf_sha256.len())],
+                crate::arm::short_hash(&self.provenance.urdf_sha256),
                 arm.source,
-                &arm.hash()[..12]
+                crate::arm::short_hash(&arm.hash())
             )
         })
     }

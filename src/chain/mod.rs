@@ -32,3 +32,4 @@ mod weld;
 pub use error::{ChainError, ChainResult};
 pub use pose::{axis_angle, rpy_matrix, Pose};
 pub use types::{Body, Chain, ChainJoint, ChainJointKind, WeldedLink};
+pub use read::no_effort_limit_notice;

@@ -81,10 +81,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
                 let k = joints.len();
                 joints.push(chain_joint(j, origin, &cx)?);
                 if j.limit.effort == 0.0 {
-                    notices.push(format!(
-                        "joint '{}' has no effort limit (<limit effort> is 0 or absent; read as MuJoCo reads it, no limit): its command is never saturated",
-                        j.name
-                    ));
+                    notices.push(no_effort_limit_notice(&j.name));
                 }
                 bodies.push(Composite::empty());
                 add_inertial(&robot.links[c], &Pose::IDENTITY, &mut bodies[k], &cx)?;
@@ -156,6 +153,11 @@ fn check_locks<'a>(robot: &urdf_rs::Robot, locks: &'a [(String, f64)], on_chain:
         }
     }
     Ok(out)
+}
+
+/// The notice of a chain joint whose `<limit effort>` is 0 or absent: no effort limit.
+pub fn no_effort_limit_notice(joint: &str) -> String {
+    format!("joint '{joint}' has no effort limit (<limit effort> is 0 or absent; read as MuJoCo reads it, no limit): its command is never saturated")
 }
 
 /// The actuated joint as the chain stores it (its body is filled in later).

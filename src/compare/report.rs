@@ -3,15 +3,11 @@
 //! `report.md` and `report.json`, which say their kind ([`COMPARE_REPORT_KIND`]).
 
 use super::types::{Claim, CompareReport, ControllerSummary, PairedDifference, Stat, COMPARE_REPORT_KIND, PAPER_TABLE1};
+use crate::arm::short_hash;
 use crate::error::{Error, Result};
 use crate::scenario::ControllerKind;
 use crate::stats::sig;
 use std::path::{Path, PathBuf};
-
-/// The first 12 characters of a hash (all of it when shorter).
-fn short(hash: &str) -> &str {
-    hash.get(..12).unwrap_or(hash)
-}
 
 /// The report files of a comparison into `dir`.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,10 +151,10 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     let s = &r.scenario;
     md += "# armlab comparison\n\n";
     md += &format!("Command: `{command}`  \narmlab {}; URDF `{}` (sha256 `{}`); plant {}; {} s at dt = {} s; disturbance uniform ±{} N m; seeds {:?}.  \n",
-        r.armlab_version, s.urdf.display(), short(&r.urdf_sha256), s.plant.as_str(), s.duration, s.dt,
+        r.armlab_version, s.urdf.display(), short_hash(&r.urdf_sha256), s.plant.as_str(), s.duration, s.dt,
         s.disturbance.as_ref().map_or("?".into(), |d| d.values().iter().map(|v| if *v == v.round() { format!("{v}") } else { sig(*v) }).collect::<Vec<_>>().join(" / ")), r.seeds);
     md += &format!("Weights: `{}` (sha256 `{}`), {} on {} episodes (seeds {:?}), loss per episode {:?}.  \nWall time: {:.2} s ({:.2} s training, while the controllers without a network ran).\n\n",
-        r.weights.path, short(&r.weights.sha256), if r.weights.trained_here { "trained here" } else { "loaded" },
+        r.weights.path, short_hash(&r.weights.sha256), if r.weights.trained_here { "trained here" } else { "loaded" },
         r.weights.file.provenance.training.episodes, r.weights.file.provenance.episode_seeds,
         r.weights.file.provenance.loss_per_episode.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
         r.wall_s, r.training_wall_s);
