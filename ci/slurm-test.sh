@@ -68,10 +68,10 @@ say "networks trained across the $SHARDS shards: $trained (2 plants)"
 # shellcheck disable=SC2086
 LC_ALL=C "$ARMLAB" sweep --urdfs urdf/two_link_high_friction.urdf urdf/two_link.urdf --seeds "$SEEDS" $SWEEP_ARGS --jobs 2 --out "$W/whole" >/dev/null \
   || fail "the unsharded sweep"
-for f in runs.csv summary.json summary.md; do
+for f in runs.csv runs.study.json summary.json summary.md; do
   cmp "$W/whole/$f" "$OUT/merged/$f" || fail "merged $f differs from the unsharded one"
 done
-say "merged runs.csv, summary.json, summary.md byte-identical to the unsharded sweep ($(($(wc -l <"$OUT/merged/runs.csv") - 2)) runs)"
+say "merged runs.csv, runs.study.json, summary.json, summary.md byte-identical to the unsharded sweep ($(($(wc -l <"$OUT/merged/runs.csv") - 1)) runs)"
 
 # 4. A resubmitted task keeps its complete shard; the merge again succeeds without --force.
 rid=$(sbatch --parsable --array=2 --output="$W/slurm-resubmit-%A_%a.out" examples/slurm/study.sbatch) || fail "resubmit"
@@ -116,10 +116,10 @@ dmid=$(squeue -h -o '%i %j' | awk '$2 == "armlab-merge" { print $1 }' | head -n 
 WAIT_S=900 wait_gone "$djid" "$dmid"   # 2400 runs of 2 s and 6 trainings, 2 tasks at a time
 [ "$(state "$djid" | grep -c '^COMPLETED$')" = 8 ] || fail "documented array: not every task completed: $(state "$djid" | sort | uniq -c | tr -s ' ')"
 [ "$(state "$dmid")" = COMPLETED ] || fail "the documented merge job did not complete: $(cat "$ROOT"/slurm-armlab-merge-"$dmid".out)"
-for f in runs.csv summary.json summary.md; do
+for f in runs.csv runs.study.json summary.json summary.md; do
   [ -s "$ROOT/runs/study/merged/$f" ] || fail "the documented merge wrote no runs/study/merged/$f"
 done
-say "docs/sweeps.md's Slurm commands as written: 8 tasks and the merge COMPLETED, runs/study/merged/ has $(($(wc -l <"$ROOT/runs/study/merged/runs.csv") - 2)) runs, in $(($(date +%s) - t6)) s (the build included)"
+say "docs/sweeps.md's Slurm commands as written: 8 tasks and the merge COMPLETED, runs/study/merged/ has $(($(wc -l <"$ROOT/runs/study/merged/runs.csv") - 1)) runs, in $(($(date +%s) - t6)) s (the build included)"
 rm -rf "$ROOT/runs/study" "$ROOT"/slurm-armlab-study-"$djid"_*.out "$ROOT"/slurm-armlab-merge-"$dmid".out
 
 say "ok in $(($(date +%s) - t0)) s"

@@ -23,7 +23,7 @@ mod study;
 mod summary;
 
 pub use cache::{cached_weights, training_key, weights, Source};
-pub use file::{csv_header, csv_name, read_csv, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_LINE};
+pub use file::{csv_header, csv_name, read_csv, study_path, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_KIND};
 pub use merge::{merge, shard_files, Merged};
 pub use shard::Shard;
 pub use study::{Item, Plant, Study};
@@ -186,7 +186,7 @@ pub fn own_file(path: &Path, study: &Study, shard: Option<Shard>) -> Result<Opti
         Err(e) => return refuse(format!("exists and is not a results file of armlab ({e})")),
     };
     match &file.header {
-        None => refuse("exists and has no study line (written by an older armlab)".into()),
+        None => refuse(format!("exists and has no study file ({}) beside it", study_path(path).display())),
         Some(h) if h.study != *study => refuse(format!("holds another study (study {}; this one is {}; they differ in: {})", h.study.id(), study.id(), study.differences(&h.study).join(", "))),
         Some(h) if h.shard != shard => {
             let part = |s: Option<Shard>| s.map_or("the whole study".to_string(), |s| format!("shard {}/{}", s.k, s.n));
@@ -234,7 +234,7 @@ pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
             if spec.force {
                 // Forced, the shard's files are replaced: the old ones go now, so that an
                 // interrupted sweep never leaves them beside the new logs, looking current.
-                let mut old = vec![csv.clone()];
+                let mut old = vec![csv.clone(), study_path(&csv)];
                 if whole {
                     old.extend(["summary.json", "summary.md"].map(|n| spec.out_dir.join(n)));
                 }

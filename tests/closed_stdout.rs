@@ -57,7 +57,8 @@ fn closed_stdout_is_not_a_panic_and_loses_nothing() {
     let merged = study.join("merged");
     let o = armlab_closed(&["merge", s(&study), "--out", s(&merged)], false);
     ok_quietly(&o, "merge");
-    assert_eq!(std::fs::read_to_string(merged.join("runs.csv")).unwrap().lines().count(), 2 + 2);
+    assert_eq!(std::fs::read_to_string(merged.join("runs.csv")).unwrap().lines().count(), 1 + 2, "the header and 2 rows");
+    assert!(merged.join("runs.study.json").is_file());
     assert!(merged.join("summary.md").is_file());
 
     // run prints its report before writing the metrics file: the file is still written.

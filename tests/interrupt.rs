@@ -137,7 +137,7 @@ fn sigint_during_sweep_writes_partial_rows_or_nothing() {
     let (code, err) = child.interrupt();
     assert_eq!(code, 130, "{err}");
     let csv = std::fs::read_to_string(sw.join("runs.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 8, "the study line, the header and a row for every run");
+    assert_eq!(csv.lines().count(), 7, "the header and a row for every run");
     assert!(csv.contains(",interrupted,"), "{csv}");
     assert!(csv.contains(",ok,"), "{csv}");
     assert!(std::fs::read_to_string(sw.join("summary.md")).unwrap().contains("PARTIAL"));

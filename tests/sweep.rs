@@ -8,7 +8,7 @@
 
 mod common;
 use armlab::scenario::{ControllerKind, Scenario};
-use armlab::sweep::{merge, read_csv, run_shard, run_sweep, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
+use armlab::sweep::{merge, read_csv, run_shard, run_sweep, study_path, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
 use common::urdf_path;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -161,6 +161,7 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     let copy = dir.join("copy");
     std::fs::create_dir_all(&copy).unwrap();
     std::fs::copy(&f2, copy.join("runs-shard-2-of-3.csv")).unwrap();
+    std::fs::copy(study_path(&f2), study_path(&copy.join("runs-shard-2-of-3.csv"))).unwrap();
     assert_eq!(merge(&[dir.clone(), copy.clone()], false).unwrap().rows, whole.rows);
     let mut f = read_csv(&f2).unwrap();
     f.rows[0].values[0][0] += 1.0;
@@ -192,17 +193,19 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     write_csv(&copy.join("runs-shard-2-of-3.csv"), &header, &b.rows, true).unwrap();
     let e = merge(&parts, false).unwrap_err().to_string();
     assert!(e.contains("another study") && e.contains("armlab_build") && e.contains("another build of armlab"), "{e}");
-    // A study line written before the build was recorded is refused, not read with a default.
-    let text = std::fs::read_to_string(&f2).unwrap();
-    let old = text.replacen(&format!("\"armlab_build\":\"{}\",", env!("ARMLAB_BUILD")), "", 1);
-    assert_ne!(old, text, "the study line holds the build");
-    std::fs::write(copy.join("runs-shard-2-of-3.csv"), old).unwrap();
-    assert!(merge(&parts, false).is_err());
-    // A file without the study line is not a shard.
+    // A study file written before the build was recorded is refused, not read with a default.
+    std::fs::copy(&f2, copy.join("runs-shard-2-of-3.csv")).unwrap();
+    let text = std::fs::read_to_string(study_path(&f2)).unwrap();
+    let old = text.replacen(&format!("\"armlab_build\": \"{}\",", env!("ARMLAB_BUILD")), "", 1);
+    assert_ne!(old, text, "the study file holds the build");
+    std::fs::write(study_path(&copy.join("runs-shard-2-of-3.csv")), old).unwrap();
+    let e = merge(&parts, false).unwrap_err().to_string();
+    assert!(e.contains("armlab_build") && e.contains("copy/runs-shard-2-of-3.study.json"), "{e}");
+    // A file without its study file is not a shard.
     let plain = copy.join("runs-shard-1-of-3.csv");
     std::fs::write(&plain, format!("{}\n", armlab::sweep::CSV_HEADER)).unwrap();
     let e = merge(&[plain], false).unwrap_err().to_string();
-    assert!(e.contains("no study line"), "{e}");
+    assert!(e.contains("no study file") && e.contains("runs-shard-1-of-3.study.json"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
     std::fs::remove_dir_all(&other).ok();
 }
@@ -337,11 +340,27 @@ fn csv_round_trips_and_summary_is_sane() {
     assert!((ise.std[0] - 1.0).abs() < 1e-12);
     // t(0.975, 2) = 4.303: half-width 4.303 / sqrt(3).
     assert!((ise.ci95[0][1] - (2.0 + 4.303 / 3f64.sqrt())).abs() < 1e-9);
-    // A study line naming an impossible shard is refused, not trusted.
-    let text = std::fs::read_to_string(dir.join("runs.csv")).unwrap().replace("\"shard\":{\"k\":2,\"n\":5}", "\"shard\":{\"k\":2,\"n\":0}");
-    std::fs::write(dir.join("bad.csv"), text).unwrap();
+    // The CSV is plain: its first line is the header, and the study is beside it.
+    let text = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert!(text.starts_with("index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,"), "{text}");
+    let side = std::fs::read_to_string(study_path(&dir.join("runs.csv"))).unwrap();
+    assert!(side.contains("\"kind\": \"armlab-study-file\"") && side.contains("\"results\": \"runs.csv\""), "{side}");
+    // A study file naming an impossible shard is refused, not trusted.
+    std::fs::copy(dir.join("runs.csv"), dir.join("bad.csv")).unwrap();
+    let bad = side.replace("\"n\": 5", "\"n\": 0");
+    assert_ne!(bad, side);
+    std::fs::write(study_path(&dir.join("bad.csv")), bad).unwrap();
     let e = read_csv(&dir.join("bad.csv")).unwrap_err().to_string();
-    assert!(e.contains("bad.csv:1") && e.contains("1 <= K <= N"), "{e}");
+    assert!(e.contains("bad.study.json") && e.contains("1 <= K <= N"), "{e}");
+    // A CSV changed after it was written no longer pairs with its study file.
+    std::fs::write(dir.join("runs.csv"), text.replacen(",ok,", ",failed,", 1)).unwrap();
+    let e = read_csv(&dir.join("runs.csv")).unwrap_err().to_string();
+    assert!(e.contains("runs.study.json") && e.contains("SHA-256 differs"), "{e}");
+    // Without its study file, the rows still read; the header is unknown.
+    std::fs::write(dir.join("runs.csv"), &text).unwrap();
+    std::fs::remove_file(study_path(&dir.join("runs.csv"))).unwrap();
+    let alone = read_csv(&dir.join("runs.csv")).unwrap();
+    assert_eq!((alone.rows, alone.header), (rows.clone(), None));
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -1,5 +1,6 @@
-//! A study's results file: one line naming the study (`# armlab-study {fingerprint JSON}`, with
-//! the shard it holds), the CSV header, and one row per run. Rows hold no wall-clock value and
+//! A study's results file: a plain CSV (the header, then one row per run) and beside it its
+//! study file (`runs.study.json`: the study's fingerprint, the shard it holds and the CSV's
+//! SHA-256). Rows hold no wall-clock value and
 //! print floats shortest-round-trip, so they reproduce and read back bit for bit. Files are
 //! written whole and renamed into place, so a reader never sees half a file. (Bookkeeping; no
 //! paper equation.)
@@ -8,10 +9,7 @@ use super::shard::Shard;
 use super::study::Study;
 use crate::error::{Error, Result};
 use crate::run::RunReport;
-use std::path::Path;
-
-/// What opens every results file, before the fingerprint's JSON.
-pub const STUDY_LINE: &str = "# armlab-study ";
+use std::path::{Path, PathBuf};
 
 /// The CSV columns of a study of two-joint arms (the paper's), in order.
 pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
@@ -160,7 +158,7 @@ fn split_csv(line: &str) -> Vec<String> {
     out
 }
 
-/// The first line of a results file: which study, and which part of it.
+/// What the study file beside a results file says: which study, and which part of it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FileHeader {
@@ -172,57 +170,121 @@ pub struct FileHeader {
     pub missing_shards: Vec<Shard>,
 }
 
+/// The study file as written: the header, and the results file it belongs to with the
+/// SHA-256 of its bytes (so a results file and a study file of two different writes are never
+/// taken for a pair).
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyFile {
+    kind: String,
+    results: String,
+    results_sha256: String,
+    study: Study,
+    shard: Option<Shard>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    missing_shards: Vec<Shard>,
+}
+
+/// The `kind` of a study file.
+pub const STUDY_KIND: &str = "armlab-study-file";
+
+/// The study file of the results file at `csv`: `runs.csv` -> `runs.study.json`.
+pub fn study_path(csv: &Path) -> PathBuf {
+    csv.with_extension("study.json")
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    crate::arm::hex(&Sha256::digest(bytes))
+}
+
 /// A results file read back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResultsFile {
-    /// `None` for a file without the study line (written by an older armlab).
+    /// `None` for a results file without its study file.
     pub header: Option<FileHeader>,
     pub rows: Vec<Row>,
 }
 
-/// Writes the study line, the CSV header and `rows` in the given order; refuses to replace an
-/// existing file unless `force`. Written to a temporary file and renamed into place.
+/// Writes `rows` as a plain CSV (the header line, then one line per run, in the given order)
+/// and its study file beside it ([`study_path`]); refuses to replace an existing file unless
+/// `force`. Both are written to temporary files and renamed into place, the study file first.
 pub fn write_csv(path: &Path, header: &FileHeader, rows: &[Row], force: bool) -> Result<()> {
+    let side = study_path(path);
     crate::log::check_output_path(path, force)?;
-    let json = serde_json::to_string(header).map_err(|e| Error::param("csv", path.display(), format!("fingerprint: {e}")))?;
+    crate::log::check_output_path(&side, force)?;
     let joints = rows.iter().map(Row::joints).max().unwrap_or(2).max(2);
-    let mut text = format!("{STUDY_LINE}{json}\n{}\n", csv_header(joints));
+    let mut text = format!("{}\n", csv_header(joints));
     for r in rows {
         text += &r.to_csv(joints);
         text.push('\n');
     }
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, "writing results", e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, "writing results", e))
+    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let study = StudyFile {
+        kind: STUDY_KIND.into(),
+        results: name(path),
+        results_sha256: sha256_hex(text.as_bytes()),
+        study: header.study.clone(),
+        shard: header.shard,
+        missing_shards: header.missing_shards.clone(),
+    };
+    let json = serde_json::to_string_pretty(&study).map_err(|e| Error::param("csv", side.display(), format!("fingerprint: {e}")))? + "\n";
+    let put = |p: &Path, bytes: &str| -> Result<()> {
+        let tmp = p.with_file_name(format!(".{}.tmp{}", name(p), std::process::id()));
+        std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, "writing results", e))?;
+        std::fs::rename(&tmp, p).map_err(|e| Error::io(p, "writing results", e))
+    };
+    put(&side, &json)?;
+    put(path, &text)
 }
 
-/// Reads a file written by [`write_csv`] (or, without the study line, by an older armlab).
+/// Reads a file written by [`write_csv`], with its study file if there is one beside it.
 pub fn read_csv(path: &Path) -> Result<ResultsFile> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading results", e))?;
-    let mut lines = text.lines().enumerate().peekable();
-    let header = match lines.peek() {
-        Some((_, l)) if l.starts_with(STUDY_LINE) => {
-            let h: FileHeader = serde_json::from_str(&l[STUDY_LINE.len()..]).map_err(|e| {
-                Error::param("csv", format!("{}:1", path.display()), format!("the study line is not one this armlab reads: {e}"))
-            })?;
-            if !h.shard.iter().chain(&h.missing_shards).all(Shard::is_valid) {
-                return Err(Error::param("csv", format!("{}:1", path.display()), "the study line names a shard outside 1 <= K <= N"));
-            }
-            lines.next();
-            Some(h)
-        }
-        _ => None,
-    };
+    let header = read_study_file(path, &text)?;
+    let mut lines = text.lines().enumerate();
     let joints = match lines.next().and_then(|(_, l)| header_joints(l)) {
         Some(j) => j,
-        None => return Err(Error::param("csv", path.display(), "not an armlab sweep CSV (header differs)")),
+        None => {
+            let why = if text.starts_with("# armlab-study ") {
+                "written by an older armlab (its first line is a `# armlab-study` comment; this armlab writes the study beside it, in a .study.json): rerun it"
+            } else {
+                "not an armlab sweep CSV (header differs)"
+            };
+            return Err(Error::param("csv", path.display(), why));
+        }
     };
     let rows = lines
         .filter(|(_, l)| !l.is_empty())
         .map(|(i, l)| Row::from_csv(l, &format!("{}:{}", path.display(), i + 1), joints))
         .collect::<Result<_>>()?;
     Ok(ResultsFile { header, rows })
+}
+
+/// The study file of the results file at `path` whose text is `text`: `None` if there is none,
+/// an error naming it if it is unreadable or belongs to other results.
+fn read_study_file(path: &Path, text: &str) -> Result<Option<FileHeader>> {
+    let side = study_path(path);
+    if !side.exists() {
+        return Ok(None);
+    }
+    let bad = |why: String| Error::param("csv", side.display(), why);
+    let json = std::fs::read_to_string(&side).map_err(|e| Error::io(&side, "reading the study file", e))?;
+    let f: StudyFile = serde_json::from_str(&json).map_err(|e| bad(format!("not a study file this armlab reads: {e}")))?;
+    if f.kind != STUDY_KIND {
+        return Err(bad(format!("kind is {:?}, not {STUDY_KIND:?}", f.kind)));
+    }
+    if f.results_sha256 != sha256_hex(text.as_bytes()) {
+        return Err(bad(format!(
+            "belongs to another version of {}: the results' SHA-256 differs from the one it records (the CSV was edited or replaced after it was written); rerun, or restore the file",
+            path.display()
+        )));
+    }
+    let h = FileHeader { study: f.study, shard: f.shard, missing_shards: f.missing_shards };
+    if !h.shard.iter().chain(&h.missing_shards).all(Shard::is_valid) {
+        return Err(bad("names a shard outside 1 <= K <= N".into()));
+    }
+    Ok(Some(h))
 }
 
 /// The file name of a shard's results.

@@ -1,5 +1,5 @@
 //! Merging the shard files of one study into the whole: the rows of every shard, in work order,
-//! exactly the unsharded result. Refused, with the files named: a file without a study line,
+//! exactly the unsharded result. Refused, with the files named: a results file without its study file,
 //! shards of different studies or shard counts, a shard present twice with different rows, rows
 //! that are not the shard's work items, and (unless partial merges are allowed) missing shards,
 //! missing runs or interrupted runs (a task stopped by its time limit). (Bookkeeping; no paper
@@ -98,7 +98,7 @@ pub fn merge(inputs: &[PathBuf], allow_partial: bool) -> Result<Merged> {
     for f in &files {
         let file = read_csv(f)?;
         let Some(h) = file.header else {
-            return Err(Error::param("merge", f.display(), "has no study line (`# armlab-study ...`): not a shard file of this armlab; rerun that shard"));
+            return Err(Error::param("merge", f.display(), format!("has no study file ({}) beside it: not a shard file of this armlab; rerun that shard", super::file::study_path(f).display())));
         };
         if !h.missing_shards.is_empty() {
             return Err(Error::param("merge", f.display(), "is a partial merge, not a shard: merge the shard files themselves"));
