@@ -11,13 +11,7 @@ fn main() -> anyhow::Result<()> {
     if let Some(urdf) = std::env::args().nth(1) {
         s.urdf = urdf.into();
     }
-    let opts = CompareOptions {
-        seeds: vec![1, 2, 3],
-        out_dir: "runs/example".into(),
-        logs: false,
-        force: true,
-        figures: true,
-    };
+    let opts = CompareOptions { logs: false, force: true, ..CompareOptions::new(vec![1, 2, 3], "runs/example".into()) };
     let report = compare(&s, &opts, &|phase, done, total| eprint!("\r{phase} {done}/{total}   "))?;
     eprintln!();
     println!("{}", markdown(&report, "cargo run --release --example paper_comparison"));

@@ -168,7 +168,7 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
 
     // The main job, as `cargo run --release` runs it.
     let out_dir = scratch.join("armlab-bench-compare");
-    let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: out_dir.clone(), logs: true, force: true, figures: true };
+    let opts = CompareOptions { force: true, ..CompareOptions::new(vec![1, 2, 3], out_dir.clone()) };
     let paper = Scenario { weights: None, ..s.clone() };
     let (compare_s, _) = time(|| compare(&paper, &opts, &|_, _, _| {}))?;
     std::fs::remove_dir_all(&out_dir).ok();

@@ -27,8 +27,8 @@ use std::time::Instant;
 
 /// One run of the comparison: its report, and its trace when a figure needs it.
 type RunResult = Result<(RunReport, Option<crate::plot::Trace>)>;
-/// One seed's pair of values (A, B) of a measure, per joint.
-type SeedPair = (u64, Vec<f64>, Vec<f64>);
+/// One pair's training seed, evaluation seed, and values (A, B) of a measure, per joint.
+type SeedPair = (u64, u64, Vec<f64>, Vec<f64>);
 
 /// What to compare and where to write it.
 #[derive(Debug, Clone)]
@@ -43,6 +43,21 @@ pub struct CompareOptions {
     pub force: bool,
     /// Draw the paper's figures (seed 1 of every controller) into `out_dir/figures`.
     pub figures: bool,
+    /// Training seeds K (>= 1): K networks are trained (training seed 1 is the scenario's
+    /// training configuration, seed t its `TrainingConfig::for_train_seed(t)`), every
+    /// controller with a network runs with each, and claims about them are decided over
+    /// training seed x evaluation seed.
+    pub train_seeds: usize,
+    /// Weights files for training seeds 2..=K, loaded instead of trained (`rerun`); empty to
+    /// train them. Training seed 1's is the scenario's `weights`.
+    pub more_weights: Vec<PathBuf>,
+}
+
+impl CompareOptions {
+    /// The options for `seeds` into `out_dir`: with logs and figures, one training seed.
+    pub fn new(seeds: Vec<u64>, out_dir: PathBuf) -> Self {
+        CompareOptions { seeds, out_dir, logs: true, force: false, figures: true, train_seeds: 1, more_weights: Vec::new() }
+    }
 }
 
 /// Where an interrupted command's run logs are, for its message (empty without logs).
@@ -68,6 +83,16 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
             format!("evaluation seeds must be below the training seed base {}", s.training.seed_base),
         ));
     }
+    if opts.train_seeds == 0 {
+        return Err(Error::param("train_seeds", 0, "need at least one training seed"));
+    }
+    if opts.train_seeds > 1 && s.weights.is_some() && opts.more_weights.len() + 1 != opts.train_seeds {
+        return Err(Error::param(
+            "train_seeds",
+            opts.train_seeds,
+            "trains one network per training seed, and a weights file is given: drop --weights, or --train-seeds",
+        ));
+    }
     if !opts.out_dir.is_dir() {
         std::fs::create_dir_all(&opts.out_dir).map_err(|e| Error::io(&opts.out_dir, "creating output directory", e))?;
     }
@@ -76,23 +101,30 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
 }
 
 fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: Progress, start: Instant) -> Result<CompareReport> {
-    let jobs: Vec<(ControllerKind, u64)> =
-        ControllerKind::ALL.iter().flat_map(|&c| opts.seeds.iter().map(move |&k| (c, k))).collect();
-    for &(c, seed) in &jobs {
+    let k_train = opts.train_seeds;
+    // A job: the controller, the evaluation seed, and the training seed (1..=K) of its network.
+    let jobs: Vec<(ControllerKind, u64, u64)> = ControllerKind::ALL
+        .iter()
+        .flat_map(|&c| {
+            let trains = if c.needs_weights() { k_train as u64 } else { 1 };
+            opts.seeds.iter().flat_map(move |&k| (1..=trains).map(move |t| (c, k, t)))
+        })
+        .collect();
+    for &(c, seed, t) in &jobs {
         if opts.logs {
-            crate::log::check_output_path(&log_path(&opts.out_dir, c, seed), opts.force)?;
+            crate::log::check_output_path(&log_path_trained(&opts.out_dir, c, seed, t), opts.force)?;
         }
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let first_seed = opts.seeds[0];
     let kin = setup.arm.kinematics();
-    let one = |c: ControllerKind, seed: u64, net: Option<&Network>, initial: &Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
+    let one = |c: ControllerKind, seed: u64, t: u64, net: Option<&Network>, initial: &Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
         let sc = setup.with_controller(c).with_seed(seed);
         let mut ctl = sc.controller(net, initial)?;
         // Only the figures' seed of the paper's controllers needs its steps kept.
-        let traced = seed == first_seed && ControllerKind::PAPER.contains(&c);
+        let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);
         let log = LogOptions {
-            mcap: opts.logs.then(|| log_path(&opts.out_dir, c, seed)),
+            mcap: opts.logs.then(|| log_path_trained(&opts.out_dir, c, seed, t)),
             force: opts.force,
             live: None,
             record_tape: traced && opts.figures,
@@ -112,42 +144,56 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     let untrained = setup.untrained_network()?;
     let n = setup.dof();
     let t_train = Instant::now();
+    let trained_episodes = std::sync::atomic::AtomicUsize::new(0);
     let (weights, plain_runs) = rayon::join(
-        || -> Result<(WeightsRef, f64)> {
-            let w = match &s.weights {
-                Some(path) => {
-                    let (file, _) = WeightsFile::load(path, n)?;
-                    file.check_disjoint(&opts.seeds, &path.display().to_string())?;
-                    WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file }
-                }
-                None => {
-                    let total = s.training.episodes;
-                    let file = train_setup(setup, &s.training, &mut |e, _| progress("training", e + 1, total))?;
-                    let path = opts.out_dir.join("weights.json");
+        || -> Result<(Vec<WeightsRef>, f64)> {
+            let ws = (1..=k_train as u64)
+                .into_par_iter()
+                .map(|t| -> Result<WeightsRef> {
+                    let given = if t == 1 { s.weights.clone() } else { opts.more_weights.get(t as usize - 2).cloned() };
+                    if let Some(path) = given {
+                        let (file, _) = WeightsFile::load(&path, n)?;
+                        file.check_disjoint(&opts.seeds, &path.display().to_string())?;
+                        return Ok(WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file });
+                    }
+                    let total = s.training.episodes * k_train;
+                    let cfg = s.training.for_train_seed(t);
+                    let file = train_setup(setup, &cfg, &mut |_, _| {
+                        let e = trained_episodes.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        progress("training", e, total)
+                    })?;
+                    let path = opts.out_dir.join(weights_name(t));
                     file.save(&path, true)?;
-                    WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: true, file }
-                }
-            };
-            Ok((w, t_train.elapsed().as_secs_f64()))
+                    Ok(WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: true, file })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            Ok((ws, t_train.elapsed().as_secs_f64()))
         },
-        || plain.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, None, &untrained)).collect::<Vec<_>>(),
+        || plain.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, 1, None, &untrained)).collect::<Vec<_>>(),
     );
-    let (weights, training_wall_s) = weights?;
-    if weights.file.provenance.partial {
-        let (k, n) = (weights.file.provenance.loss_per_episode.len(), s.training.episodes);
+    let (all_weights, training_wall_s) = weights?;
+    if let Some(partial) = all_weights.iter().find(|w| w.file.provenance.partial) {
+        let (k, n) = (partial.file.provenance.loss_per_episode.len(), s.training.episodes);
         let plain_done = plain_runs.iter().filter(|r| r.as_ref().is_ok_and(|(r, _)| r.status != "interrupted")).count();
         let what = format!(
             "the network's training completed ({k} of {n} episodes; the partial weights are in {}); {plain_done} of the {} runs without a network completed{}",
-            weights.path,
+            partial.path,
             plain.len(),
             logs_note(opts.logs, &opts.out_dir),
         );
         return Err(Error::InterruptedEarly { what });
     }
+    let weights = all_weights[0].clone();
     let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
-    let net = weights.file.network(&weights.path, n)?;
-    let initial = weights.file.initial_network(n)?;
-    let neural_runs: Vec<_> = neural.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, Some(&net), &initial)).collect();
+    let nets = all_weights.iter().map(|w| Ok((w.file.network(&w.path, n)?, w.file.initial_network(n)?))).collect::<Result<Vec<_>>>()?;
+    let neural_runs: Vec<_> = neural
+        .par_iter()
+        .map(|&i| {
+            let (c, seed, t) = jobs[i];
+            let (net, initial) = &nets[t as usize - 1];
+            one(c, seed, t, Some(net), initial)
+        })
+        .collect();
 
     let mut slots: Vec<Option<RunResult>> = (0..jobs.len()).map(|_| None).collect();
     for (i, r) in plain.iter().zip(plain_runs).chain(neural.iter().zip(neural_runs)) {
@@ -155,10 +201,11 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     }
     let mut runs = Vec::with_capacity(jobs.len());
     let mut traces = Vec::new();
-    for (slot, &(c, _)) in slots.into_iter().zip(&jobs) {
+    for (slot, &(c, _, t)) in slots.into_iter().zip(&jobs) {
         let (mut report, trace) = slot.ok_or_else(|| Error::param("runs", "?", "comparison lost a run"))??;
         if c.needs_weights() {
-            report.weights_sha256 = Some(weights.sha256.clone());
+            report.weights_sha256 = Some(all_weights[t as usize - 1].sha256.clone());
+            report.train_seed = (k_train > 1).then_some(t);
         }
         runs.push(report);
         traces.extend(trace);
@@ -195,14 +242,17 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
             .flatten()
     }).collect();
     let ise_reduction: Vec<Option<f64>> = (0..n).map(|j| (completed && nn.ise.mean[j] > 0.0).then(|| 1.0 - ann.ise.mean[j] / nn.ise.mean[j])).collect();
-    let claims = claims(&runs, &opts.seeds, n);
+    let claims = claims_over(&runs, &opts.seeds, k_train, n);
     Ok(CompareReport {
         kind: COMPARE_REPORT_KIND.into(),
         armlab_version: env!("CARGO_PKG_VERSION").into(),
         urdf_sha256: setup.arm.hash(),
         scenario: setup.scenario.clone(),
         seeds: opts.seeds.clone(),
+        train_seeds: k_train,
         weights,
+        more_weights: all_weights[1..].to_vec(),
+        interval: interval_method(k_train, opts.seeds.len()),
         summary,
         annsmc_vs_nnsmc_settling_improvement: improvement,
         annsmc_vs_nnsmc_ise_reduction: ise_reduction,
@@ -216,45 +266,92 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     })
 }
 
-/// The paired per-seed difference `A - B` of `measure` ("ise" or "settle_s") over `seeds`.
-/// `joints` is the arm's joint count.
+/// The paired per-seed difference `A - B` of `measure` ("ise" or "settle_s") over `seeds`,
+/// with one training seed. `joints` is the arm's joint count.
 pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
-    let get = |c: ControllerKind, k: u64| runs.iter().find(|r| r.controller == c.as_str() && r.seed == k);
+    paired_over(runs, seeds, 1, a, b, measure, joints)
+}
+
+/// [`paired`] over `train_seeds` training seeds K. A pair is (training seed, evaluation seed):
+/// a controller without a network is the same run for every training seed. With K = 1, or
+/// when neither controller has a network, the interval is the paired Student-t interval over
+/// the pairs (disturbance seeds only). Otherwise it is the Student-t interval (K - 1 degrees
+/// of freedom) of the K per-training-seed mean differences: each mean carries its evaluation
+/// seeds' variation, their spread the training seeds', so the interval covers both.
+pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
+    let trains = |c: ControllerKind| if c.needs_weights() { train_seeds as u64 } else { 1 };
+    let k_pairs = trains(a).max(trains(b));
+    let by_train = k_pairs > 1;
+    let get = |c: ControllerKind, k: u64, t: u64| {
+        let t = if c.needs_weights() && train_seeds > 1 { Some(t) } else { None };
+        runs.iter().find(|r| r.controller == c.as_str() && r.seed == k && r.train_seed == t)
+    };
+    let keys: Vec<(u64, u64)> = (1..=k_pairs).flat_map(|t| seeds.iter().map(move |&k| (t, k))).collect();
     let value = |r: &RunReport| if measure == "settle_s" { r.metrics.settle_s.clone() } else { r.metrics.ise.clone() };
-    let failed = [a, b].map(|c| seeds.iter().filter(|&&k| get(c, k).is_none_or(|r| !r.ok())).count());
+    let failed = [a, b].map(|c| (1..=trains(c)).flat_map(|t| seeds.iter().map(move |&k| (t, k))).filter(|&(t, k)| get(c, k, t).is_none_or(|r| !r.ok())).count());
     let never_settled = [a, b].map(|c| {
         (0..joints).map(|j| {
             if measure == "settle_s" {
-                seeds.iter().filter(|&&k| get(c, k).is_some_and(|r| r.ok() && !r.metrics.settled[j])).count()
+                (1..=trains(c)).flat_map(|t| seeds.iter().map(move |&k| (t, k))).filter(|&(t, k)| get(c, k, t).is_some_and(|r| r.ok() && !r.metrics.settled[j])).count()
             } else {
                 0
             }
         }).collect::<Vec<usize>>()
     });
-    let pairs: Vec<SeedPair> = seeds
+    let pairs: Vec<SeedPair> = keys
         .iter()
-        .filter_map(|&k| match (get(a, k), get(b, k)) {
-            (Some(x), Some(y)) if x.ok() && y.ok() => Some((k, value(x), value(y))),
+        .filter_map(|&(t, k)| match (get(a, k, t), get(b, k, t)) {
+            (Some(x), Some(y)) if x.ok() && y.ok() => Some((t, k, value(x), value(y))),
             _ => None,
         })
         .collect();
-    // Per joint, the values of A and of B over the seeds where both completed, in seed order.
-    let column = |j: usize, side: fn(&SeedPair) -> &Vec<f64>| pairs.iter().map(|p| side(p)[j]).collect::<Vec<f64>>();
-    let a_values: Vec<Vec<f64>> = (0..joints).map(|j| column(j, |p| &p.1)).collect();
-    let b_values: Vec<Vec<f64>> = (0..joints).map(|j| column(j, |p| &p.2)).collect();
+    // Per joint, the values of A and of B over the pairs where both completed, in pair order.
+    let a_values: Vec<Vec<f64>> = (0..joints).map(|j| pairs.iter().map(|p| p.2[j]).collect()).collect();
+    let b_values: Vec<Vec<f64>> = (0..joints).map(|j| pairs.iter().map(|p| p.3[j]).collect()).collect();
     let d: Vec<stats::Paired> = a_values.iter().zip(&b_values).map(|(x, y)| stats::paired(x, y)).collect();
+    // Per joint, the mean difference of each training seed (over its evaluation seeds).
+    let per_train: Vec<Vec<f64>> = if by_train {
+        (0..joints)
+            .map(|j| {
+                (1..=k_pairs)
+                    .filter_map(|t| {
+                        let v: Vec<f64> = pairs.iter().zip(&d[j].differences).filter(|(p, _)| p.0 == t).map(|(_, x)| *x).collect();
+                        (!v.is_empty()).then(|| stats::mean(&v))
+                    })
+                    .collect()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let ci95: Vec<[f64; 2]> = if by_train { per_train.iter().map(|v| stats::ci95(v)).collect() } else { d.iter().map(|d| d.ci95).collect() };
     PairedDifference {
         a: a.as_str().into(),
         b: b.as_str().into(),
         measure: measure.into(),
-        seeds: pairs.iter().map(|p| p.0).collect(),
+        seeds: pairs.iter().map(|p| p.1).collect(),
+        train_seeds: if by_train { pairs.iter().map(|p| p.0).collect() } else { Vec::new() },
         mean_a: a_values.iter().map(|v| stats::mean(v)).collect(),
         mean_b: b_values.iter().map(|v| stats::mean(v)).collect(),
         mean_difference: d.iter().map(|d| d.mean).collect(),
-        ci95: d.iter().map(|d| d.ci95).collect(),
+        ci95,
+        per_train_seed: per_train,
+        interval: interval_method(k_pairs as usize, seeds.len()),
         per_seed: d.into_iter().map(|d| d.differences).collect(),
         failed,
         never_settled,
+    }
+}
+
+/// What an interval over `train_seeds` training seeds and `seeds` evaluation seeds covers.
+pub fn interval_method(train_seeds: usize, seeds: usize) -> String {
+    if train_seeds > 1 {
+        format!(
+            "Student-t 95% interval ({} degrees of freedom) of the {train_seeds} per-training-seed means of the paired difference, each over {seeds} evaluation seed(s): it covers training-seed and disturbance-seed variation",
+            train_seeds - 1
+        )
+    } else {
+        format!("paired Student-t 95% interval over {seeds} evaluation seed(s): it covers disturbance seeds only, with one trained network (`--train-seeds K` trains K)")
     }
 }
 
@@ -263,11 +360,17 @@ pub fn every_joint(joints: usize) -> String {
     if joints == 2 { "both joints".into() } else { format!("all {joints} joints") }
 }
 
-/// Every claim of the comparison, decided on `runs` of an arm of `joints` joints.
+/// Every claim of the comparison, decided on `runs` of an arm of `joints` joints, with one
+/// training seed.
 pub fn claims(runs: &[RunReport], seeds: &[u64], joints: usize) -> Vec<Claim> {
+    claims_over(runs, seeds, 1, joints)
+}
+
+/// [`claims`] over `train_seeds` training seeds (see [`paired_over`]).
+pub fn claims_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, joints: usize) -> Vec<Claim> {
     use ControllerKind as K;
     let less = |group: &str, claim: String, a: K, b: K, measure: &str| {
-        let d = paired(runs, seeds, a, b, measure, joints);
+        let d = paired_over(runs, seeds, train_seeds, a, b, measure, joints);
         Claim { group: group.into(), claim, holds: d.a_below_everywhere(), numbers: serde_json::to_value(&d).unwrap_or_default() }
     };
     let on = every_joint(joints);
@@ -289,7 +392,18 @@ pub fn claims(runs: &[RunReport], seeds: &[u64], joints: usize) -> Vec<Claim> {
 
 /// The MCAP path of one run of the comparison.
 pub fn log_path(dir: &Path, c: ControllerKind, seed: u64) -> PathBuf {
-    dir.join(format!("{}-seed{seed}.mcap", c.as_str()))
+    log_path_trained(dir, c, seed, 1)
+}
+
+/// The MCAP path of one run with training seed `t`'s network (`-train<t>` from t = 2).
+pub fn log_path_trained(dir: &Path, c: ControllerKind, seed: u64, t: u64) -> PathBuf {
+    let train = if t > 1 { format!("-train{t}") } else { String::new() };
+    dir.join(format!("{}-seed{seed}{train}.mcap", c.as_str()))
+}
+
+/// The weights file of training seed `t`: `weights.json`, then `weights-train<t>.json`.
+pub fn weights_name(t: u64) -> String {
+    if t > 1 { format!("weights-train{t}.json") } else { "weights.json".into() }
 }
 
 fn summarise<'a>(name: &str, joints: usize, runs: impl Iterator<Item = &'a RunReport>) -> ControllerSummary {

@@ -68,11 +68,25 @@ fn version_note(made_by: &str) -> Option<String> {
 }
 
 fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rerun> {
-    // The report carries its weights file whole: rerun with exactly those weights.
-    let weights = out.join("weights.json");
-    old.weights.file.save(&weights, true)?;
-    let s = Scenario { weights: Some(weights), ..old.scenario.clone() };
-    let opts = CompareOptions { seeds: old.seeds.clone(), out_dir: out.to_path_buf(), logs: false, force: true, figures: false };
+    // The report carries its weights files whole: rerun with exactly those weights.
+    if old.more_weights.len() + 1 != old.train_seeds {
+        return Err(Error::param("report", "train_seeds", format!("is {} but the report carries {} network(s)", old.train_seeds, old.more_weights.len() + 1)));
+    }
+    let mut paths = Vec::new();
+    for (t, w) in std::iter::once(&old.weights).chain(&old.more_weights).enumerate() {
+        let p = out.join(crate::compare::weights_name(t as u64 + 1));
+        w.file.save(&p, true)?;
+        paths.push(p);
+    }
+    let s = Scenario { weights: Some(paths.remove(0)), ..old.scenario.clone() };
+    let opts = CompareOptions {
+        logs: false,
+        force: true,
+        figures: false,
+        train_seeds: old.train_seeds,
+        more_weights: paths,
+        ..CompareOptions::new(old.seeds.clone(), out.to_path_buf())
+    };
     let new = compare(&s, &opts, &|phase, done, total| {
         if phase == "runs" {
             progress(done, total)

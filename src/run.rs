@@ -89,6 +89,10 @@ pub struct RunReport {
     /// SHA-256 of the weights file the controller started from (set by [`run`] and `compare`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights_sha256: Option<String>,
+    /// The comparison's training seed (1..=K) whose network the controller used, when the
+    /// comparison trained more than one (`compare --train-seeds K`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub train_seed: Option<u64>,
     /// The resolved scenario: everything needed to rerun it (`armlab rerun`).
     pub scenario: Scenario,
     /// Things the user should know about this run (e.g. weights trained on another arm).
@@ -477,6 +481,7 @@ impl Setup {
             scenario: s.clone(),
             warnings,
             preset_why: self.preset_why.clone(),
+            train_seed: None,
             wall_s,
         };
         Ok(RunOutput { report, tape: outcome.tape })

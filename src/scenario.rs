@@ -73,6 +73,14 @@ impl TrainingConfig {
 
     /// The training seeds of `armlab train --seed S`: initial weights from `S`, episodes from
     /// `(1 + S) x 10^6`, always disjoint from evaluation seeds (below 10^6).
+    /// The training configuration of a comparison's training seed `t` (1..=K): seed 1 is this
+    /// one; seed t starts the network from `init_seed + t - 1` and draws its episodes'
+    /// disturbances from `seed_base + (t - 1) * 1_000_000`, still above every evaluation seed.
+    pub fn for_train_seed(&self, t: u64) -> Self {
+        let k = t.saturating_sub(1);
+        TrainingConfig { init_seed: self.init_seed.wrapping_add(k), seed_base: self.seed_base.saturating_add(k.saturating_mul(1_000_000)), ..*self }
+    }
+
     pub fn seeded(self, seed: u64) -> Self {
         TrainingConfig { init_seed: seed, seed_base: 1_000_000u64.saturating_mul(seed.saturating_add(1)), ..self }
     }

@@ -30,6 +30,7 @@ fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool
             ..Default::default()
         },
         weights_sha256: None,
+        train_seed: None,
         scenario: Scenario::default(),
         warnings: Vec::new(),
         wall_s: 0.0,
@@ -98,7 +99,7 @@ fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
     // In 1 s, SMC's joint 2 (1.1 rad of lag on this arm) cannot settle within 0.02 rad.
     let dir = std::env::temp_dir().join(format!("armlab-claims-{}", std::process::id()));
     let s = Scenario { duration: 1.0, ..Scenario::default() };
-    let opts = armlab::compare::CompareOptions { seeds: vec![1, 2], out_dir: dir.clone(), logs: false, force: true, figures: false };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1, 2], dir.clone()) };
     let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
     let names: Vec<&str> = r.summary.iter().map(|c| c.controller.as_str()).collect();
     assert_eq!(names, K::ALL.iter().map(|k| k.as_str()).collect::<Vec<_>>(), "one summary entry per controller");

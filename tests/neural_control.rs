@@ -99,7 +99,7 @@ fn projection_from_outside_only_lets_the_norm_shrink() {
 #[test]
 fn ise_ordering_on_the_default_arm_over_three_seeds() {
     let dir = std::env::temp_dir().join(format!("armlab-order-{}", std::process::id()));
-    let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: dir.clone(), logs: false, force: true, figures: false };
+    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], dir.clone()) };
     let r = compare(&Scenario::default(), &opts, &|_, _, _| {}).unwrap();
     let ise = |c: ControllerKind| r.get(c).unwrap().ise.mean.clone();
     let (smc, nn, ann) = (ise(ControllerKind::Smc), ise(ControllerKind::Nnsmc), ise(ControllerKind::Annsmc));

@@ -57,7 +57,7 @@ fn compare_refuses_seeds_the_weights_were_trained_on() {
     let path = d.join("w.json");
     weights_trained_on(vec![2, 5]).save(&path, true).unwrap();
     let s = Scenario { duration: 0.01, weights: Some(path), ..Scenario::default() };
-    let opts = CompareOptions { seeds: vec![1, 2, 3], out_dir: d.clone(), logs: false, force: true, figures: false };
+    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], d.clone()) };
     let e = compare(&s, &opts, &|_, _, _| {}).unwrap_err().to_string();
     assert!(e.contains("`seed` = 2") && e.contains("w.json"), "{e}");
     assert!(compare(&s, &CompareOptions { seeds: vec![1, 3], ..opts }, &|_, _, _| {}).is_ok());

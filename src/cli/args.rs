@@ -156,6 +156,11 @@ pub struct CompareArgs {
     /// Number of evaluation seeds (1..=N).
     #[arg(long, default_value_t = 3)]
     pub seeds: u64,
+    /// Number of training seeds K (1..): K networks are trained, each neural controller runs
+    /// with each on every evaluation seed, and the claims' intervals cover both sources
+    /// (the default, 1, covers disturbance seeds only and says so).
+    #[arg(long, default_value_t = 1)]
+    pub train_seeds: usize,
     /// Output directory for report.md, report.json, weights.json and the logs.
     #[arg(long, default_value = "runs")]
     pub out: PathBuf,

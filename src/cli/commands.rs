@@ -208,21 +208,27 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     if a.seeds == 0 {
         return Err(armlab::Error::param("seeds", 0, "need at least one evaluation seed").into());
     }
+    if a.train_seeds == 0 {
+        return Err(armlab::Error::param("train-seeds", 0, "need at least one training seed").into());
+    }
     let opts = armlab::compare::CompareOptions {
-        seeds: (1..=a.seeds).collect(),
-        out_dir: a.out.clone(),
         logs: !a.no_logs,
         force: a.force,
         figures: !a.no_figures,
+        train_seeds: a.train_seeds,
+        ..armlab::compare::CompareOptions::new((1..=a.seeds).collect(), a.out.clone())
     };
     if !a.out.is_dir() {
         std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
     }
     let files = armlab::compare::ReportFiles::prepare(&a.out, a.force)?;
-    let total = ControllerKind::ALL.len() * a.seeds as usize;
-    let training = Progress::new("compare", "training episode", "training", s.training.episodes);
+    let neural = ControllerKind::ALL.iter().filter(|c| c.needs_weights()).count();
+    let per_seed = ControllerKind::ALL.len() - neural + neural * a.train_seeds;
+    let total = per_seed * a.seeds as usize;
+    let training = Progress::new("compare", "training episode", "training", s.training.episodes * a.train_seeds);
     let runs = Progress::new("compare", "run", "runs", total);
-    runs.start(&format!("{total} runs ({} controllers x {} seeds) of {} s on {}", ControllerKind::ALL.len(), a.seeds, s.duration, s.urdf.display()));
+    let trains = if a.train_seeds > 1 { format!(", the {neural} with a network x {} training seeds", a.train_seeds) } else { String::new() };
+    runs.start(&format!("{total} runs ({} controllers x {} seeds{trains}) of {} s on {}", ControllerKind::ALL.len(), a.seeds, s.duration, s.urdf.display()));
     let progress = |phase: &str, done: usize, total: usize| match phase {
         "training" => training.step(done, total, ""),
         "runs" => runs.step(done, total, ""),

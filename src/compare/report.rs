@@ -104,7 +104,23 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
             c.runs
         );
     }
-    *md += "\n";
+    *md += &format!("\n{}\n\n", spread_note(r, kinds));
+}
+
+/// What the ± of a table covers.
+fn spread_note(r: &CompareReport, kinds: &[ControllerKind]) -> String {
+    let s = r.seeds.len();
+    if r.train_seeds > 1 && kinds.iter().any(|c| c.needs_weights()) {
+        format!(
+            "± is the standard deviation over each controller's runs: {} for a controller with a network ({} training seeds x {s} disturbance seeds: it covers both), {s} for one without.",
+            r.train_seeds * s,
+            r.train_seeds
+        )
+    } else if kinds.iter().any(|c| c.needs_weights()) {
+        format!("± is the standard deviation over {s} disturbance seeds only: one trained network, so the variation between training seeds is not in it (`--train-seeds K` adds it).")
+    } else {
+        format!("± is the standard deviation over {s} disturbance seeds (these controllers have no network).")
+    }
 }
 
 /// The numbers of a claim as one line: per joint, mean A vs mean B, the mean paired
@@ -141,7 +157,17 @@ fn claim_numbers(c: &Claim) -> String {
         }
     }
     let failed = if d.failed != [0, 0] { format!("; failed runs: {} {}, {} {}", d.a, d.failed[0], d.b, d.failed[1]) } else { String::new() };
-    format!("{} over seeds {:?}: {}{failed}", d.measure, d.seeds, parts.join("; "))
+    if d.per_train_seed.is_empty() {
+        return format!("{} over seeds {:?}: {}{failed}", d.measure, d.seeds, parts.join("; "));
+    }
+    let mut seeds = d.seeds.clone();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let k = d.per_train_seed.first().map_or(0, Vec::len);
+    for j in 0..d.joints() {
+        parts.push(format!("joint {} per training seed [{}]", j + 1, d.per_train_seed[j].iter().map(|v| sig(*v)).collect::<Vec<_>>().join(", ")));
+    }
+    format!("{} over {k} training seeds x seeds {seeds:?}: {}{failed}", d.measure, parts.join("; "))
 }
 
 /// The report as Markdown: the three tables (the paper's Table 1 beside the first), then the
@@ -158,6 +184,10 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         r.weights.file.provenance.training.episodes, r.weights.file.provenance.episode_seeds,
         r.weights.file.provenance.loss_per_episode.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>(),
         r.wall_s, r.training_wall_s);
+    if !r.more_weights.is_empty() {
+        let more: Vec<String> = r.more_weights.iter().enumerate().map(|(i, w)| format!("training seed {}: `{}` (sha256 `{}`)", i + 2, w.path, short_hash(&w.sha256))).collect();
+        md += &format!("Training seeds: {} networks, one per training seed (training seed 1 above); {}.\n\n", r.train_seeds, more.join(", "));
+    }
     for w in &r.warnings {
         md += &format!("**Warning:** {w}\n\n");
     }
@@ -192,7 +222,8 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         md += "\n";
     }
     md += "## Claims on this run\n\n";
-    md += "A claim \"A < B\" is ticked when no run of A or B failed and, on each joint, the Student-t 95% interval of the per-seed paired difference A - B lies below zero; a settling claim also needs every run of both to have settled.\n\n";
+    md += "A claim \"A < B\" is ticked when no run of A or B failed and, on each joint, the 95% interval of the mean paired difference A - B lies below zero; a settling claim also needs every run of both to have settled.  \n";
+    md += &format!("Intervals of claims involving a network: {}.\n\n", if r.interval.is_empty() { "paired Student-t over evaluation seeds" } else { &r.interval });
     for (group, title) in [("paper", "The paper's claims"), ("baselines", "ANNSMC against each baseline"), ("ablations", "Which ingredient of ANNSMC does the work")] {
         md += &format!("### {title}\n\n");
         for c in r.claims.iter().filter(|c| c.group == group) {

@@ -108,9 +108,19 @@ pub struct PairedDifference {
     pub a: String,
     pub b: String,
     pub measure: String,
+    /// The evaluation seed of each pair.
     pub seeds: Vec<u64>,
-    /// Per joint, per seed (in `seeds` order).
+    /// The training seed of each pair, when the interval is over training seeds (else empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub train_seeds: Vec<u64>,
+    /// Per joint, per pair (in `seeds` order).
     pub per_seed: Vec<Vec<f64>>,
+    /// Per joint, the mean difference of each training seed (empty with one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub per_train_seed: Vec<Vec<f64>>,
+    /// What `ci95` is and which variation it covers.
+    #[serde(default)]
+    pub interval: String,
     pub mean_a: Vec<f64>,
     pub mean_b: Vec<f64>,
     pub mean_difference: Vec<f64>,
@@ -151,7 +161,17 @@ pub struct CompareReport {
     pub urdf_sha256: String,
     pub scenario: Scenario,
     pub seeds: Vec<u64>,
+    /// Training seeds K: networks trained (or loaded), each run with every evaluation seed.
+    #[serde(default = "one")]
+    pub train_seeds: usize,
+    /// Training seed 1's network.
     pub weights: WeightsRef,
+    /// Training seeds 2..=K's networks.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub more_weights: Vec<WeightsRef>,
+    /// What the claims' and tables' intervals cover (see `compare::interval_method`).
+    #[serde(default)]
+    pub interval: String,
     pub summary: Vec<ControllerSummary>,
     /// `(settle_nnsmc - settle_annsmc) / settle_nnsmc` of the mean settling times, per joint.
     pub annsmc_vs_nnsmc_settling_improvement: Vec<Option<f64>>,
@@ -180,6 +200,10 @@ impl CompareReport {
     pub fn get(&self, c: ControllerKind) -> Option<&ControllerSummary> {
         self.summary.iter().find(|s| s.controller == c.as_str())
     }
+}
+
+fn one() -> usize {
+    1
 }
 
 /// The `kind` of a comparison's `report.json`: what `armlab rerun` reads to know it.
