@@ -148,6 +148,11 @@ pub struct Setup {
     pub limits: Vec<Option<(f64, f64)>>,
     /// Disturbance amplitude per joint (N m or N).
     pub disturbance: DVector<f64>,
+    /// Test hook (issue 22): (chain joint, factor) scales that joint's body in the engine, so
+    /// that a test can show the start-of-run mass-matrix check refusing the run. `None` in
+    /// every real run.
+    #[doc(hidden)]
+    pub engine_perturbation: Option<(usize, f64)>,
 }
 
 impl Setup {
@@ -283,15 +288,19 @@ impl Setup {
             trajectory,
             initial: JointState { q: q0, qd: qd0 },
             effort,
+            engine_perturbation: None,
         })
     }
 
     /// The plant the scenario names, for every arm the same: the chain's engine or its
-    /// analytic twin, with the resolved engine configuration.
+    /// analytic twin, with the resolved engine configuration. The engine is checked first:
+    /// its mass matrix at the initial state against the chain's model
+    /// (`plant::mass_check`), an error naming the worst joint when it is not the URDF's arm.
     pub fn plant(&self) -> Result<Box<dyn Plant>> {
         let s = &self.scenario;
         let engine = s.engine_config();
-        crate::plant::build_chain_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine)
+        let q0 = self.initial.q.as_slice();
+        crate::plant::build_checked_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine, q0, self.engine_perturbation)
     }
 
     /// The preset this run uses, why, and every value it set (for the run's header).

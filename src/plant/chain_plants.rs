@@ -2,7 +2,9 @@
 //! ([`ChainRapierPlant`]) and its analytic RK4 twin ([`ChainPlant`], CRBA + RNEA forward
 //! dynamics with the URDF's damping and regularised dry friction). Both work on slices in the
 //! chain's joint order; this file only moves values between those slices and the loop's
-//! vectors (sized once per run), so the per-step path allocates nothing.
+//! vectors (sized once per run), so the per-step path allocates nothing. A run's engine is
+//! built by [`build_checked_plant`], which checks its mass matrix at the initial state
+//! (`mass_check.rs`) before the first step.
 
 use super::chain_rapier::ChainRapierPlant;
 use super::interface::{JointState, Plant, PlantKind};
@@ -99,4 +101,34 @@ pub fn build_chain_plant(
         PlantKind::Rapier => Box::new(EnginePlant { engine: ChainRapierPlant::with_config(urdf_text, chain, dt, engine)?, dt, dof }),
         PlantKind::Analytic => Box::new(AnalyticChain { plant: ChainPlant::new(Model::from_chain(chain), dt), nan: vec![f64::NAN; dof] }),
     })
+}
+
+/// [`build_chain_plant`] for a run: the engine is checked at the initial positions `q0`
+/// against the chain's model (`super::mass_check::check`) and refused with a named error when
+/// it is not the URDF's arm. `perturb` is a test hook: (chain joint, factor) scales that
+/// joint's body in the engine before the check (`ChainRapierPlant::scale_body_mass`).
+pub fn build_checked_plant(
+    kind: PlantKind,
+    urdf_text: &str,
+    chain: &Chain,
+    dt: f64,
+    engine: &super::engine::EngineConfig,
+    q0: &[f64],
+    perturb: Option<(usize, f64)>,
+) -> Result<Box<dyn Plant>> {
+    if kind != PlantKind::Rapier {
+        return build_chain_plant(kind, urdf_text, chain, dt, engine);
+    }
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(Error::param("dt", dt, "must be a positive number of seconds"));
+    }
+    engine.validate()?;
+    let mut plant = ChainRapierPlant::with_config(urdf_text, chain, dt, engine)?;
+    if let Some((joint, factor)) = perturb
+        && !plant.scale_body_mass(joint, factor)
+    {
+        return Err(Error::param("perturb", format!("({joint}, {factor})"), "names no joint of the chain, or a factor that is not positive"));
+    }
+    super::mass_check::check(&mut plant, chain, q0)?;
+    Ok(Box::new(EnginePlant { engine: plant, dt, dof: chain.dof() }))
 }

@@ -269,6 +269,25 @@ impl ChainRapierPlant {
         m.try_inverse()
     }
 
+    /// Test hook (issue 22): multiplies the mass and rotational inertia of the body that chain
+    /// joint `joint` moves by `factor`, so that a test can show the start-of-run check
+    /// ([`super::mass_check`]) refusing a plant that is not the URDF. `false` if there is no
+    /// such joint or `factor` is not a positive finite number.
+    #[doc(hidden)]
+    pub fn scale_body_mass(&mut self, joint: usize, factor: f64) -> bool {
+        let Some(j) = self.joints.get(joint) else { return false };
+        if !(factor > 0.0 && factor.is_finite()) {
+            return false;
+        }
+        let Some(rb) = self.world.bodies.get_mut(j.child) else { return false };
+        let mut mp = rb.mass_properties().local_mprops;
+        mp.inv_mass /= factor as Real;
+        mp.inv_principal_inertia /= factor as Real;
+        rb.set_additional_mass_properties(mp, false);
+        rb.recompute_mass_properties_from_colliders(&self.world.colliders);
+        true
+    }
+
     /// One engine step under joint efforts `tau` (N m or N, chain order), held over the step.
     pub fn step(&mut self, tau: &[f64]) {
         for j in &self.joints {

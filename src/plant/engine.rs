@@ -1,8 +1,9 @@
 //! The rapier set-up of the engine plant (PLANT.md): a URDF into a rapier3d multibody with
 //! no colliders (the arm touches nothing, so no broad or narrow phase work), a fixed root,
 //! bodies that never sleep, gravity (0, 0, -g), `dt` and the solver iterations; each link's
-//! inertia rotated into its link frame first ([`inertias_in_link_frames`]); and the mass
-//! properties merged into the bodies, so that the engine's M is right before any step
+//! inertia rotated into its link frame first ([`inertias_in_link_frames`]), and its principal
+//! moments and axes computed in f64 by armlab (`super::inertia`; parry's f32 eigensolver
+//! misplaces them for small tensors); and the mass properties merged into the bodies, so that the engine's M is right before any step
 //! (rapier-urdf leaves them in `additional_mass_properties` until a step merges them).
 //! [`super::ChainRapierPlant`] indexes the result by its chain's joints (every arm, the paper's
 //! included). [`EngineConfig`] is the engine's configuration per arm
@@ -256,7 +257,15 @@ pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &Engi
         rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
         ..Default::default()
     };
-    let urdf_robot = UrdfRobot::from_robot(&robot, options, mesh_dir);
+    let mut urdf_robot = UrdfRobot::from_robot(&robot, options, mesh_dir);
+    // A link whose loader-built inertia is not its URDF tensor gets armlab's f64 decomposition
+    // (`super::inertia`: parry's f32 eigensolver misplaces the principal axes of tensors under
+    // about 1e-5 kg m^2).
+    for link in &mut urdf_robot.links {
+        if let Some(mp) = robot.links.get(link.urdf_link_index).and_then(|l| super::inertia::repaired(&l.inertial)) {
+            link.body.set_additional_mass_properties(mp, false);
+        }
+    }
     // The loader's joint order follows `robot.joints`; remember which URDF joint each is.
     let urdf_index: Vec<usize> = urdf_robot.joints.iter().map(|j| j.urdf_joint_index).collect();
     let mut world = PhysicsWorld::new();

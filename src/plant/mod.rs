@@ -18,8 +18,10 @@ mod chain_plants;
 mod chain_rapier;
 pub mod engine;
 pub mod engine_study;
+pub mod inertia;
 mod interface;
+pub mod mass_check;
 
-pub use chain_plants::build_chain_plant;
+pub use chain_plants::{build_chain_plant, build_checked_plant};
 pub use chain_rapier::ChainRapierPlant;
 pub use interface::{JointState, Plant, PlantKind};
