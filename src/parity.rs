@@ -6,8 +6,14 @@
 //! cheapest engine whose closed loop is the model's. Beside each candidate: the open-loop error
 //! of the engine against RK4 under a fixed torque profile (`plant::engine_study`).
 //!
+//! When no candidate keeps parity and the gap does not shrink with the substeps, the
+//! diagnosis names the causes the arm has (`causes.rs`), and only those.
+//!
 //! This is how the shipped arms' default (`scenario::chain_engine_default`) was chosen, as a
 //! command for any arm: `armlab parity --urdf F [--write scenario.toml]`.
+
+mod causes;
+pub use causes::{Causes, NEAR_LIMIT};
 
 use crate::error::{Error, Result};
 use crate::plant::engine::EngineConfig;
@@ -91,6 +97,9 @@ pub struct Study {
     pub analytic_us_per_step: f64,
     pub candidates: Vec<Candidate>,
     pub tolerance: f64,
+    /// What the arm has that makes the two plants' models differ (named by
+    /// [`Study::why_no_parity`] when the gap does not shrink with the substeps).
+    pub causes: Causes,
 }
 
 impl Study {
@@ -130,7 +139,7 @@ impl Study {
         } else if first.is_finite() && last < 0.75 * first {
             format!("; the gap shrinks with the substeps (the engine's integration): try more{suggestion}")
         } else if first.is_finite() {
-            "; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models (e.g. rapier's exact Coulomb friction against RK4's tanh): see BENCHMARKS.md".to_string()
+            format!("; the gap does not shrink with the substeps, so it is not the engine's integration but a difference of the two plants' models: {}", self.causes.describe())
         } else {
             format!("; the engine's runs stopped early at {} substep(s) and the others miss the tolerance: try more substeps{suggestion}", worst[0].0)
         };
@@ -234,6 +243,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     s.validate()?;
     let arm = crate::run::load_arm(s)?;
     let dof = arm.dof();
+    let causes = Causes::of(&crate::run::Setup::new(s, arm.clone())?);
     let preset = crate::preset::choose(s.preset, &arm.family, &arm.source)?.preset;
     let mut analytic_ise = Vec::new();
     let mut analytic_us = Vec::new();
@@ -281,6 +291,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
         analytic_us_per_step: median(analytic_us),
         candidates,
         tolerance,
+        causes,
     })
 }
 

@@ -23,7 +23,7 @@ fn candidate(substeps: usize, ise: Vec<Vec<f64>>, failure: Option<&str>) -> Cand
 }
 
 fn study(analytic: Vec<Vec<f64>>, candidates: Vec<Candidate>, tolerance: f64) -> Study {
-    Study { scenario: Scenario::default(), dof: 2, preset: armlab::preset::Preset::Urdf, seeds: vec![1, 2], analytic_ise: analytic, analytic_us_per_step: 1.0, candidates, tolerance }
+    Study { scenario: Scenario::default(), dof: 2, preset: armlab::preset::Preset::Urdf, seeds: vec![1, 2], analytic_ise: analytic, analytic_us_per_step: 1.0, candidates, tolerance, causes: Default::default() }
 }
 
 #[test]
