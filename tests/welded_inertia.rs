@@ -167,7 +167,7 @@ fn closed_loop_parity_with_a_welded_jaw() {
         let r = ise_ratios(jaw);
         println!("{jaw:?}: ISE engine / analytic per joint {:?}", r.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>());
         for (j, x) in r.iter().enumerate() {
-            if !((x - 1.0).abs() <= 0.02) {
+            if x.is_nan() || (x - 1.0).abs() > 0.02 {
                 misses.push(format!("{jaw:?} joint {}: ISE ratio {x:.4}", j + 1));
             }
         }
@@ -196,6 +196,9 @@ fn the_loader_misreads_small_tensors_and_the_engine_gets_the_urdf_s() {
     let gripper = link("gripper");
     let diag = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.2e-5, 1e-5, 6e-6));
     assert!(relative_error(&engine_tensor(&mass_properties(&gripper)), &diag) < 1e-6);
+    // The loader puts its smallest moment on x: diag(6e-6, 1e-5, 1.2e-5) (upstream/).
+    let misread = Matrix3::from_diagonal(&nalgebra::Vector3::new(6e-6, 1e-5, 1.2e-5));
+    assert!(relative_error(&engine_tensor(&loader_mass_properties(&gripper)), &misread) < 1e-5);
     // A yaw of pi/2 on the inertial frame: diag(a, b, c) becomes diag(b, a, c) in the link frame.
     let mut turned = gripper.clone();
     turned.origin.rpy = rapier3d_urdf::urdf_rs::Vec3([0.0, 0.0, std::f64::consts::FRAC_PI_2]);

@@ -33,7 +33,7 @@ pub fn scaled_differences(a: &DMatrix<f64>, m: &DMatrix<f64>) -> Vec<f64> {
             (0..n).fold(0.0_f64, |w, c| {
                 let scale = (m[(r, r)] * m[(c, c)]).sqrt();
                 let d = (a[(r, c)] - m[(r, c)]).abs() / scale;
-                if d.is_nan() || !(scale > 0.0) || w.is_nan() { f64::NAN } else { w.max(d) }
+                if d.is_nan() || scale.is_nan() || scale <= 0.0 || w.is_nan() { f64::NAN } else { w.max(d) }
             })
         })
         .collect()
