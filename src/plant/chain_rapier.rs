@@ -258,15 +258,24 @@ impl ChainRapierPlant {
         self.multibody().map_or_else(Vec::new, |mb| self.joints.iter().map(|j| mb.frictions()[j.dof] as f64).collect())
     }
 
-    /// The engine's joint-space inertia at the current configuration (chain order).
+    /// The engine's joint-space inertia at the current configuration (chain order): rapier's
+    /// own factorization of it (`P M = L U`, f32) multiplied back in f64. (Inverting the
+    /// factorization and the inverse again, as this did before, doubled the f32 error by the
+    /// condition number: 1.2e-3 on a forty-joint chain.) `None` if the engine has no
+    /// multibody or a factor is not finite.
     pub fn mass_matrix(&mut self) -> Option<DMatrix<f64>> {
         let world = &mut self.world;
         let (mb, _) = world.multibody_joints.get_mut(self.handle)?;
         mb.dof_inverse_inertia(&world.bodies);
-        let minv = mb.inv_augmented_mass().clone().try_inverse()?;
+        let (p, l, u) = mb.inv_augmented_mass().clone().unpack();
+        let mut full = l.map(|x| x as f64) * u.map(|x| x as f64);
+        p.inv_permute_rows(&mut full);
         let n = self.joints.len();
-        let m = DMatrix::from_fn(n, n, |r, c| minv[(self.joints[r].dof, self.joints[c].dof)] as f64);
-        m.try_inverse()
+        if self.joints.iter().any(|j| j.dof >= full.nrows()) {
+            return None;
+        }
+        let m = DMatrix::from_fn(n, n, |r, c| full[(self.joints[r].dof, self.joints[c].dof)]);
+        m.iter().all(|x| x.is_finite()).then_some(m)
     }
 
     /// Test hook (issue 22): multiplies the mass and rotational inertia of the body that chain
