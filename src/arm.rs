@@ -4,7 +4,7 @@
 //! paper's planar two-link family is a fact about the chain ([`crate::preset::paper_family`]),
 //! which offers the paper's preset; it never depends on which flags were given.
 
-use crate::chain::{Chain, ChainJointKind};
+use crate::chain::Chain;
 use crate::error::{Error, Result};
 use crate::kinematics::Kinematics;
 use crate::reference::JointRange;
@@ -40,10 +40,22 @@ impl Arm {
         Ok(Arm { source, text, robot, chain, family })
     }
 
-    /// The chain's notices that a run's report carries as warnings (a joint without an effort
-    /// limit).
+    /// The chain's notices that a run's report carries as warnings: a joint whose range is
+    /// read as no position limit, a joint without an effort limit (each changes what the run
+    /// does). A velocity limit changes nothing in a run (no part of it reads one), so its
+    /// notice stays the chain's.
     pub fn run_warnings(&self) -> Vec<String> {
-        self.chain.joints.iter().filter(|j| j.effort == 0.0).map(|j| format!("{}: {}", self.source, crate::chain::no_effort_limit_notice(&j.name))).collect()
+        use crate::chain::{no_effort_limit_notice, no_position_limit_notice};
+        let mut out = Vec::new();
+        for j in &self.chain.joints {
+            if j.limits_ignored() {
+                out.push(format!("{}: {}", self.source, no_position_limit_notice(&j.name)));
+            }
+            if j.effort_limit().is_infinite() {
+                out.push(format!("{}: {}", self.source, no_effort_limit_notice(&j.name)));
+            }
+        }
+        out
     }
 
     /// Actuated joints.
@@ -64,7 +76,7 @@ impl Arm {
     /// Effort limits (N m or N).
     pub fn effort(&self) -> Vec<f64> {
         // An effort of 0 (or none given) is no limit, as MuJoCo reads it (the chain notes it).
-        self.chain.joints.iter().map(|j| if j.effort > 0.0 { j.effort } else { f64::INFINITY }).collect()
+        self.chain.joints.iter().map(|j| j.effort_limit()).collect()
     }
 
     /// Position limits, `None` for continuous joints.
@@ -74,7 +86,7 @@ impl Arm {
 
     /// What the reference's defaults need of each joint.
     pub fn joint_ranges(&self) -> Vec<JointRange> {
-        self.chain.joints.iter().map(|j| JointRange { limits: j.kind.limits(), prismatic: matches!(j.kind, ChainJointKind::Prismatic { .. }) }).collect()
+        self.chain.joints.iter().map(|j| JointRange { limits: j.kind.limits(), prismatic: j.kind.is_prismatic() }).collect()
     }
 
     /// SHA-256 of the URDF text, hex.

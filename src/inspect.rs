@@ -191,17 +191,19 @@ pub fn to_text(ins: &Inspection) -> String {
             None => "unlimited".into(),
         };
         let a = j.axis;
+        // 0 or absent is no limit (chain::limits): "none", never a 0 that reads as a bound.
+        let bound = |v: f64, unit: &str| if v.is_finite() { format!("{v} {unit}") } else { "none".into() };
         let _ = writeln!(
             s,
-            "  {:>2} {:<24} {:<10} axis [{:.4} {:.4} {:.4}]  limits {limits}  effort {} {eu}  velocity {} {vu}  damping {} {du}  friction {} {eu}",
+            "  {:>2} {:<24} {:<10} axis [{:.4} {:.4} {:.4}]  limits {limits}  effort {}  velocity {}  damping {} {du}  friction {} {eu}",
             i + 1,
             j.name,
             j.kind.as_str(),
             a.x,
             a.y,
             a.z,
-            j.effort,
-            j.velocity,
+            bound(j.effort_limit(), eu),
+            bound(j.velocity_limit(), vu),
             j.damping,
             j.friction
         );
@@ -255,8 +257,9 @@ pub fn to_json(ins: &Inspection) -> String {
                 "axis": [j.axis.x, j.axis.y, j.axis.z],
                 "lower": lo,
                 "upper": hi,
-                "effort": j.effort,
-                "velocity": j.velocity,
+                // null: no limit (0 or absent in the URDF), as for lower and upper.
+                "effort": Some(j.effort_limit()).filter(|v| v.is_finite()),
+                "velocity": Some(j.velocity_limit()).filter(|v| v.is_finite()),
                 "damping": j.damping,
                 "friction": j.friction,
                 "link": j.body.link,

@@ -185,12 +185,13 @@ fn broken_trees_are_refused() {
 fn joints_armlab_does_not_control_are_refused() {
     // A floating base: armlab simulates arms on a fixed base.
     invalid("floating.urdf", &paper_text_with(r#"name="joint1" type="continuous""#, r#"name="joint1" type="floating""#), &["joint 'joint1'", "floating joint on the chain"]);
-    // A prismatic joint needs a range (lower < upper); the paper's limit element has none.
-    invalid(
-        "prismatic_no_range.urdf",
-        &paper_text_with(r#"name="joint2" type="continuous""#, r#"name="joint2" type="prismatic""#),
-        &["joint 'joint2' <limit>", "lower < upper"],
-    );
+    // A prismatic joint with no range stated (the paper's limit element has none: lower =
+    // upper = 0) is not refused: as MuJoCo reads it, equal limits are no limit, said by name
+    // (tests/urdf_limits.rs drives such joints through the engine).
+    let t = paper_text_with(r#"name="joint2" type="continuous""#, r#"name="joint2" type="prismatic""#);
+    let c = Chain::from_urdf_str(&t, "prismatic_no_range.urdf", None, &[]).unwrap();
+    assert_eq!((c.joints[1].kind.as_str(), c.joints[1].kind.limits()), ("prismatic", None));
+    assert!(c.notices.iter().any(|n| n.starts_with("joint 'joint2' has equal lower and upper limits")), "{:?}", c.notices);
 }
 
 #[test]
@@ -251,7 +252,7 @@ fn bad_values_are_refused() {
 </robot>"#,
             1,
         ),
-        &["joint 'joint2' <limit>", "lower < upper"],
+        &["joint 'joint2' <limit>", "lower <= upper", "1 > -1"],
     );
 }
 

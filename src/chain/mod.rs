@@ -21,6 +21,7 @@
 //! Touches no physics engine and no controller.
 
 mod error;
+mod limits;
 mod notices;
 mod pose;
 mod read;
@@ -32,4 +33,4 @@ mod weld;
 pub use error::{ChainError, ChainResult};
 pub use pose::{axis_angle, rpy_matrix, Pose};
 pub use types::{Body, Chain, ChainJoint, ChainJointKind, WeldedLink};
-pub use read::no_effort_limit_notice;
+pub use limits::{limit_or_infinity, no_effort_limit_notice, no_position_limit_notice, no_velocity_limit_notice, urdf_position_limits};

@@ -3,6 +3,7 @@
 //! every other link into the body (or the base) it hangs from.
 
 use super::error::{ChainError, ChainResult};
+use super::limits::{equal_limits, no_effort_limit_notice, no_position_limit_notice, no_velocity_limit_notice, urdf_position_limits};
 use super::notices::{ignored_notices, mesh_notice};
 use super::pose::Pose;
 use super::tree::Tree;
@@ -80,9 +81,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
                 // On a path the chain joints are met root to tip, so body k is joint k's.
                 let k = joints.len();
                 joints.push(chain_joint(j, origin, &cx)?);
-                if j.limit.effort == 0.0 {
-                    notices.push(no_effort_limit_notice(&j.name));
-                }
+                notices.extend(limit_notices(j));
                 bodies.push(Composite::empty());
                 add_inertial(&robot.links[c], &Pose::IDENTITY, &mut bodies[k], &cx)?;
                 owner[c] = (Some(k), Pose::IDENTITY);
@@ -141,9 +140,9 @@ fn check_locks<'a>(robot: &urdf_rs::Robot, locks: &'a [(String, f64)], on_chain:
         if on_chain.contains(&ji) {
             return Err(ChainError::LockOnChain { file: file.into(), joint: name.clone(), tip: tip.into() });
         }
-        let (lo, hi) = match j.joint_type {
-            urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-            _ => (j.limit.lower, j.limit.upper),
+        let (lo, hi) = match urdf_position_limits(j) {
+            Ok(range) => range.unwrap_or((f64::NEG_INFINITY, f64::INFINITY)),
+            Err(range) => range,
         };
         if !(value.is_finite() && *value >= lo && *value <= hi) {
             return Err(ChainError::LockOutsideLimits { file: file.into(), joint: name.clone(), value: *value, lower: lo, upper: hi });
@@ -155,20 +154,34 @@ fn check_locks<'a>(robot: &urdf_rs::Robot, locks: &'a [(String, f64)], on_chain:
     Ok(out)
 }
 
-/// The notice of a chain joint whose `<limit effort>` is 0 or absent: no effort limit.
-pub fn no_effort_limit_notice(joint: &str) -> String {
-    format!("joint '{joint}' has no effort limit (<limit effort> is 0 or absent; read as MuJoCo reads it, no limit): its command is never saturated")
+/// The notices of a chain joint's `<limit>` read as no limit (`super::limits`): equal position
+/// limits, an effort or a velocity of 0 or absent.
+fn limit_notices(j: &urdf_rs::Joint) -> Vec<String> {
+    let mut out = Vec::new();
+    if equal_limits(j) {
+        out.push(no_position_limit_notice(&j.name));
+    }
+    if j.limit.effort == 0.0 {
+        out.push(no_effort_limit_notice(&j.name));
+    }
+    if j.limit.velocity == 0.0 {
+        out.push(no_velocity_limit_notice(&j.name));
+    }
+    out
 }
 
 /// The actuated joint as the chain stores it (its body is filled in later).
 fn chain_joint(j: &urdf_rs::Joint, origin: Pose, cx: &Ctx) -> ChainResult<ChainJoint> {
     let elem = |what: &str| format!("joint '{}' {what}", j.name);
+    // No position limit (lower == upper) is an infinite range: `ChainJointKind::limits` is None.
     let limits = |unit: &str| -> ChainResult<(f64, f64)> {
-        let (lo, hi) = (j.limit.lower, j.limit.upper);
-        if lo >= hi {
-            return Err(cx.invalid(elem("<limit>"), format!("{} joint needs lower < upper in {unit} (got {lo} >= {hi})", type_name(&j.joint_type))));
+        match urdf_position_limits(j) {
+            Ok(range) => Ok(range.unwrap_or((f64::NEG_INFINITY, f64::INFINITY))),
+            Err((lo, hi)) => Err(cx.invalid(
+                elem("<limit>"),
+                format!("{} joint needs lower <= upper in {unit} (got {lo} > {hi}; lower == upper is read as no limit)", type_name(&j.joint_type)),
+            )),
         }
-        Ok((lo, hi))
     };
     let kind = match j.joint_type {
         urdf_rs::JointType::Revolute => {
@@ -216,10 +229,11 @@ fn weld_value(j: &urdf_rs::Joint, lock: Option<f64>, notices: &mut Vec<String>) 
     if let Some(v) = lock {
         return v;
     }
-    let limited = !matches!(j.joint_type, urdf_rs::JointType::Continuous) && j.limit.lower < j.limit.upper;
-    if limited && !(j.limit.lower..=j.limit.upper).contains(&0.0) {
-        let v = 0.0f64.clamp(j.limit.lower, j.limit.upper);
-        notices.push(format!("joint '{}' welded at {v} (0 is outside its limits [{}, {}])", j.name, j.limit.lower, j.limit.upper));
+    if let Ok(Some((lo, hi))) = urdf_position_limits(j)
+        && !(lo..=hi).contains(&0.0)
+    {
+        let v = 0.0f64.clamp(lo, hi);
+        notices.push(format!("joint '{}' welded at {v} (0 is outside its limits [{lo}, {hi}])", j.name));
         return v;
     }
     0.0

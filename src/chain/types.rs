@@ -9,11 +9,13 @@ use nalgebra::{Matrix3, Vector3};
 /// An actuated joint's type.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ChainJointKind {
-    /// Rotation within `[lower, upper]` rad.
+    /// Rotation within `[lower, upper]` rad; `[-inf, inf]` when the URDF gives `lower ==
+    /// upper`, read as no limit (use [`ChainJointKind::limits`], which is then `None`).
     Revolute { lower: f64, upper: f64 },
     /// Unlimited rotation.
     Continuous,
-    /// Translation along the axis within `[lower, upper]` m.
+    /// Translation along the axis within `[lower, upper]` m; `[-inf, inf]` for no limit, as
+    /// for [`ChainJointKind::Revolute`].
     Prismatic { lower: f64, upper: f64 },
 }
 
@@ -27,10 +29,13 @@ impl ChainJointKind {
         }
     }
 
-    /// Position limits (rad or m), `None` for a continuous joint.
+    /// Position limits (rad or m), `None` for a continuous joint and for a revolute or
+    /// prismatic joint without a position limit (the URDF's `lower == upper`).
     pub fn limits(self) -> Option<(f64, f64)> {
         match self {
-            ChainJointKind::Revolute { lower, upper } | ChainJointKind::Prismatic { lower, upper } => Some((lower, upper)),
+            ChainJointKind::Revolute { lower, upper } | ChainJointKind::Prismatic { lower, upper } => {
+                (lower.is_finite() && upper.is_finite()).then_some((lower, upper))
+            }
             ChainJointKind::Continuous => None,
         }
     }
@@ -64,9 +69,11 @@ pub struct ChainJoint {
     pub origin: Pose,
     /// Unit axis in the joint frame.
     pub axis: Vector3<f64>,
-    /// `<limit effort>`: N m (revolute) or N (prismatic).
+    /// `<limit effort>` as written: N m (revolute) or N (prismatic); 0 when absent. 0 is no
+    /// limit: see [`ChainJoint::effort_limit`].
     pub effort: f64,
-    /// `<limit velocity>`: rad/s or m/s.
+    /// `<limit velocity>` as written: rad/s or m/s; 0 when absent, no limit
+    /// ([`ChainJoint::velocity_limit`]).
     pub velocity: f64,
     /// `<dynamics damping>`: N m s/rad or N s/m.
     pub damping: f64,
@@ -74,6 +81,25 @@ pub struct ChainJoint {
     pub friction: f64,
     /// The body this joint moves; its frame is the joint's child link frame.
     pub body: Body,
+}
+
+impl ChainJoint {
+    /// The effort limit (N m or N): `INFINITY` when `<limit effort>` is 0 or absent, as MuJoCo
+    /// reads it.
+    pub fn effort_limit(&self) -> f64 {
+        super::limits::limit_or_infinity(self.effort)
+    }
+
+    /// True for a revolute or prismatic joint whose URDF range was read as no limit
+    /// (`lower == upper`).
+    pub fn limits_ignored(&self) -> bool {
+        !matches!(self.kind, ChainJointKind::Continuous) && self.kind.limits().is_none()
+    }
+
+    /// The velocity limit (rad/s or m/s): `INFINITY` when `<limit velocity>` is 0 or absent.
+    pub fn velocity_limit(&self) -> f64 {
+        super::limits::limit_or_infinity(self.velocity)
+    }
 }
 
 /// A link welded to a moving body or to the base.

@@ -39,7 +39,7 @@ pub struct Model {
     pub gravity: Vector3<f64>,
     /// Position limits (rad or m); `None` for continuous joints.
     pub limits: Vec<Option<(f64, f64)>>,
-    /// Effort limits (N m or N).
+    /// Effort limits (N m or N); `INFINITY` for none.
     pub effort: Vec<f64>,
     /// Viscous damping (N m s/rad or N s/m).
     pub damping: Vec<f64>,
@@ -67,7 +67,7 @@ impl Model {
             inertia: chain.joints.iter().map(|j| RigidInertia::from_com(j.body.mass, &j.body.com, &j.body.inertia)).collect(),
             gravity: GRAVITY,
             limits: chain.joints.iter().map(|j| j.kind.limits()).collect(),
-            effort: chain.joints.iter().map(|j| j.effort).collect(),
+            effort: chain.joints.iter().map(|j| j.effort_limit()).collect(),
             damping: chain.joints.iter().map(|j| j.damping).collect(),
             friction: chain.joints.iter().map(|j| j.friction).collect(),
         }

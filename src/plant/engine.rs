@@ -243,7 +243,8 @@ pub fn load(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, solver_iterations:
 
 /// [`load`] with a whole [`EngineConfig`]. The loader's integration parameters are set here;
 /// [`LimitMode::Near`] is applied step by step by the plant ([`super::ChainRapierPlant`]);
-/// [`LimitMode::Off`] clears every joint's limit here.
+/// [`LimitMode::Off`] clears every joint's limit here, and a joint the chain reads without a
+/// position limit (`lower == upper`) has its limit cleared whatever the mode.
 pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &EngineConfig) -> Engine {
     let mut robot = robot.clone();
     inertias_in_link_frames(&mut robot);
@@ -280,14 +281,17 @@ pub fn load_with(robot: &urdf_rs::Robot, mesh_dir: &Path, dt: f64, config: &Engi
             rb.recompute_mass_properties_from_colliders(&world.colliders);
         }
     }
-    if config.limits == LimitMode::Off {
-        let multibodies: Vec<MultibodyJointHandle> = handles.joints.iter().filter_map(|h| h.joint).collect();
-        for h in multibodies {
-            if let Some((mb, link)) = world.multibody_joints.get_mut(h)
-                && let Some(l) = mb.link_mut(link)
-            {
-                l.joint.data.limit_axes = JointAxesMask::empty();
-            }
+    // The limits rapier keeps: none with `LimitMode::Off`; otherwise the chain's reading of
+    // each joint (`chain::urdf_position_limits`): rapier3d-urdf hands over every revolute and
+    // prismatic range as written, and a `lower == upper` range, which the chain reads as no
+    // limit, would freeze the joint at that value.
+    let unlimited = |i: usize| config.limits == LimitMode::Off || robot.joints.get(i).is_some_and(|j| matches!(crate::chain::urdf_position_limits(j), Ok(None)));
+    let multibodies: Vec<MultibodyJointHandle> = urdf_index.iter().zip(&handles.joints).filter(|(i, _)| unlimited(**i)).filter_map(|(_, h)| h.joint).collect();
+    for h in multibodies {
+        if let Some((mb, link)) = world.multibody_joints.get_mut(h)
+            && let Some(l) = mb.link_mut(link)
+        {
+            l.joint.data.limit_axes = JointAxesMask::empty();
         }
     }
     Engine { world, joints: urdf_index.into_iter().zip(handles.joints).collect() }

@@ -22,7 +22,7 @@
 
 use super::engine::EngineConfig;
 use super::ChainRapierPlant;
-use crate::chain::{Chain, ChainJointKind};
+use crate::chain::Chain;
 use crate::dynamics::{crba, gravity, ChainPlant, Data, Model};
 use crate::error::{Error, Result};
 use std::time::Instant;
@@ -41,15 +41,12 @@ pub fn study_chain(chain: &Chain) -> Chain {
 }
 
 /// The start pose of the study: each limited joint 0.1 past the middle of its range (0.3 rad
-/// for a continuous joint), so that no joint starts at a symmetric point.
+/// for a joint without limits), so that no joint starts at a symmetric point.
 pub fn start_pose(chain: &Chain) -> Vec<f64> {
     chain
         .joints
         .iter()
-        .map(|j| match j.kind {
-            ChainJointKind::Revolute { lower, upper } | ChainJointKind::Prismatic { lower, upper } => 0.5 * (lower + upper) + 0.1,
-            ChainJointKind::Continuous => 0.3,
-        })
+        .map(|j| j.kind.limits().map_or(0.3, |(lower, upper)| 0.5 * (lower + upper) + 0.1))
         .collect()
 }
 
@@ -74,7 +71,7 @@ impl TorqueProfile {
         let hold = gravity(&model, &mut data, q0).as_slice().to_vec();
         let inertia = crba(&model, &mut data, q0).clone();
         // A URDF without an effort (0) is not clamped.
-        let effort = chain.joints.iter().map(|j| if j.effort > 0.0 { j.effort } else { f64::INFINITY }).collect();
+        let effort = chain.joints.iter().map(|j| j.effort_limit()).collect();
         TorqueProfile { hold, inertia, effort, acc: vec![0.0; chain.dof()] }
     }
 
