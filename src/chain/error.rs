@@ -25,12 +25,14 @@ pub enum ChainError {
     #[error("{file}: unknown tip link '{tip}'; the leaves of this tree are: {}", leaves.join(", "))]
     UnknownTip { file: String, tip: String, leaves: Vec<String> },
 
-    /// No `--tip`, and two or more leaves are reached through the most actuated joints.
+    /// No `--tip`, and two or more leaves are reached through the most actuated joints, along
+    /// different movable chains (`chains[i]`: candidate i's movable joints, root first).
     #[error(
-        "{file}: ambiguous tip: leaves {} are each reached through {joints} movable joint(s); choose one with --tip LINK",
-        candidates.join(", ")
+        "{file}: ambiguous tip: leaves {} are each reached through {joints} movable joint(s), along different chains: {}; choose one with --tip LINK",
+        candidates.join(", "),
+        candidates.iter().zip(chains).map(|(c, j)| format!("{c} through {}", j.join(", "))).collect::<Vec<_>>().join("; ")
     )]
-    AmbiguousTip { file: String, joints: usize, candidates: Vec<String> },
+    AmbiguousTip { file: String, joints: usize, candidates: Vec<String>, chains: Vec<Vec<String>> },
 
     /// A link is the child of more than one joint (a closed loop, or a graph that is not a tree).
     #[error("{file}: link '{link}' has more than one parent joint ({}): a URDF must be a tree", joints.join(", "))]

@@ -6,7 +6,13 @@
 //!
 //! The rules, from ARMS.md and the URDF specification:
 //! - any tree with one root; the chain runs from the root to the tip. The default tip is the
-//!   leaf reached through the most movable joints; a tie is [`ChainError::AmbiguousTip`];
+//!   leaf reached through the most movable joints. Leaves that tie behind the same movable
+//!   joints (fixed tool and finger-tip frames on one wrist) give the same chain: the tip is
+//!   the one named most like a tool frame (`tool0`, then `*_tcp`, then `ee*` or `*_ee*`, then
+//!   `*end_effector*`), else the first in document order, with a notice naming the others; a
+//!   tie between different movable chains is [`ChainError::AmbiguousTip`];
+//! - a revolute or prismatic joint with `lower == upper` has no position limit, an effort or a
+//!   velocity of 0 (or absent) is no such limit, as MuJoCo reads them (`limits`);
 //! - revolute, continuous and prismatic joints on the chain are actuated;
 //! - fixed joints are merged: the child's inertia is welded into the parent as a composite
 //!   rigid body (masses add, the centre of mass is the mass-weighted mean, each inertia is

@@ -40,7 +40,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     let robot = urdf_rs::read_from_string(text).map_err(|e| ChainError::Parse { file: file.into(), reason: e.to_string() })?;
     check_values(&robot, &cx)?;
     let tree = Tree::new(&robot, &cx)?;
-    let tip = tree.tip(tip, &cx)?;
+    let (tip, tip_notice) = tree.tip(tip, &cx)?;
     let tip_name = robot.links[tip].name.clone();
     let path = tree.path_to(tip);
     let on_chain: HashSet<usize> = path.iter().copied().filter(|&j| is_movable(&robot.joints[j].joint_type)).collect();
@@ -61,7 +61,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     // Walk the tree from the root, parents before children: each link either starts a new body
     // (the child of a chain joint) or is welded, with its joint at its weld value, to the body
     // (or base) its parent belongs to.
-    let mut notices = Vec::new();
+    let mut notices: Vec<String> = tip_notice.into_iter().collect();
     let n_links = robot.links.len();
     let mut owner: Vec<(Option<usize>, Pose)> = vec![(None, Pose::IDENTITY); n_links];
     let mut bodies: Vec<Composite> = Vec::new();
