@@ -120,9 +120,12 @@ fn check_arm(n: usize, rel: &str, tip: Option<&str>, tip_link: &str) {
         assert_eq!(m.log_time, m.publish_time);
         assert_eq!(m.log_time, ts.sec() as u64 * 1_000_000_000 + ts.nsec() as u64, "{rel}");
     }
-    for t in ["/joint_states", "/tf", "/tf_static", "/controller/state", "/metrics", "/reference", "/reference_path", "/robot_description", "/log"] {
+    for t in ["/joint_states", "/tf", "/controller/state", "/metrics", "/reference", "/reference_path", "/robot_description", "/log"] {
         assert!(by_topic.contains_key(t), "{rel}: no {t}");
     }
+    // The static world -> base, unless the base is the world frame itself (tests/world_root_log.rs).
+    let root = rapier3d_urdf::urdf_rs::read_file(&urdf).unwrap().links.iter().map(|l| l.name.clone()).find(|l| urdf_joints(&urdf).iter().all(|j| &j.3 != l)).unwrap();
+    assert_eq!(by_topic.contains_key("/tf_static"), root != "world", "{rel}: root '{root}'");
     let joints = urdf_joints(&urdf);
     let movable: BTreeSet<&str> = joints.iter().filter(|j| j.1 != "Fixed").map(|j| j.0.as_str()).collect();
 

@@ -4,7 +4,8 @@
 //! Samples are written every `log_every` steps (scenario field; 20 = 50 Hz at dt = 1 ms by
 //! default, 1 = every step); events are detected on every step. Channels: `/robot_description`
 //! (the URDF text at t0, `std_msgs/msg/String` in CDR, for the 3D panel's URDF layer),
-//! `/tf_static` (`foxglove.FrameTransforms`: the static `world -> base` at t0), `/tf` (one
+//! `/tf_static` (`foxglove.FrameTransforms`: the static `world -> base` at t0; no message when
+//! the base is itself named `world`), `/tf` (one
 //! transform per joint from the URDF origins and axes at the true q), `/joint_states` (`foxglove.JointStates`: true q, q',
 //! applied torque), `/controller/state` (JSON: per-joint q, q_ref, e, de, s, tau, tau_cmd,
 //! tau_nominal, tau_switching, zeta_hat, zeta_measured, disturbance, saturated), `/nn/state` for
@@ -265,7 +266,9 @@ impl RunLogger {
         if let Some(ch) = meshes {
             file.write_proto(ch, 0.0, &scene::mesh_scene(t0, &info.meshes))?;
         }
-        file.write_proto(tf_static, 0.0, &scene::world_transform(t0, &info.kinematics))?;
+        if let Some(world) = scene::world_transform(t0, &info.kinematics) {
+            file.write_proto(tf_static, 0.0, &world)?;
+        }
         file.write_proto(reference_path, 0.0, &scene::reference_path(t0, &info.kinematics, &info.reference, info.duration))?;
 
         // The periods of the slower topics, and the sampled messages, built once.

@@ -1,6 +1,7 @@
 //! Foxglove messages that show the arm in 3D (LOGGING.md): `/robot_description` as a ROS 2
 //! `std_msgs/msg/String` in CDR (what the 3D panel's URDF layer reads), `/tf` frame transforms
-//! (a static `world -> base` plus one per joint, frame ids = URDF link names), and `/reference`
+//! (a static `world -> base`, none when the base is named `world`, plus one per joint, frame ids
+//! = URDF link names), and `/reference`
 //! scene entities: the desired tip path, the desired tip now, and the actual tip's trail.
 
 use crate::kinematics::Kinematics;
@@ -45,11 +46,12 @@ fn transform(t: Timestamp, parent: &str, child: &str, iso: &Isometry3<f64>) -> F
     }
 }
 
-/// The static `world -> base` transform (identity).
-pub fn world_transform(t: Timestamp, kin: &Kinematics) -> FrameTransforms {
-    FrameTransforms {
-        transforms: vec![transform(t, WORLD_FRAME, &kin.base, &Isometry3::identity())],
-    }
+/// The static `world -> base` transform (identity); `None` when the base is the world frame
+/// itself (a root link named `world`, common in ROS descriptions): no frame is its own parent,
+/// and the URDF's own transforms already hang from `world` (a `world -> world` transform is a
+/// cycle the viewer drops).
+pub fn world_transform(t: Timestamp, kin: &Kinematics) -> Option<FrameTransforms> {
+    (kin.base != WORLD_FRAME).then(|| FrameTransforms { transforms: vec![transform(t, WORLD_FRAME, &kin.base, &Isometry3::identity())] })
 }
 
 /// One transform per URDF joint at the chain's positions `q`: parent link -> child link, for
