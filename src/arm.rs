@@ -40,13 +40,14 @@ impl Arm {
         Ok(Arm { source, text, robot, chain, family })
     }
 
-    /// The chain's notices that a run's report carries as warnings: a joint whose range is
-    /// read as no position limit, a joint without an effort limit (each changes what the run
-    /// does). A velocity limit changes nothing in a run (no part of it reads one), so its
-    /// notice stays the chain's.
+    /// The chain's notices that a run's report carries as warnings: the default tip chosen
+    /// among tied leaves (the tip the log tracks), a joint whose range is read as no position
+    /// limit, a joint without an effort limit (each changes what the run does). A velocity
+    /// limit changes nothing in a run (no part of it reads one), so its notice stays the
+    /// chain's.
     pub fn run_warnings(&self) -> Vec<String> {
         use crate::chain::{no_effort_limit_notice, no_position_limit_notice};
-        let mut out = Vec::new();
+        let mut out: Vec<String> = self.chain.tip_choice.iter().map(|n| format!("{}: {n}", self.source)).collect();
         for j in &self.chain.joints {
             if j.limits_ignored() {
                 out.push(format!("{}: {}", self.source, no_position_limit_notice(&j.name)));

@@ -54,12 +54,13 @@ fn a_ur5_like_wrist_with_ee_link_and_tool0_picks_tool0() {
     assert_eq!(c.tip, "tool0");
     assert_eq!(c.dof(), 6);
     let n = tip_notice(&c, &["tool0", "ee_link"]);
+    assert_eq!(c.tip_choice.as_deref(), Some(n));
     assert!(n.contains("others: ee_link") && n.contains("same 6 movable joint(s)"), "{n}");
     // The same chain (joints, bodies, welded frames) as with the tip named: only the tip differs.
     for named in ["tool0", "ee_link"] {
         let d = load(&t, Some(named)).unwrap();
         assert_eq!((&d.joints, &d.base, &d.welded), (&c.joints, &c.base, &c.welded), "--tip {named}");
-        assert!(!d.notices.iter().any(|x| x.starts_with("tip '")), "a named tip needs no notice: {:?}", d.notices);
+        assert!(!d.notices.iter().any(|x| x.starts_with("tip '")) && d.tip_choice.is_none(), "a named tip needs no notice: {:?}", d.notices);
     }
 }
 
@@ -120,5 +121,7 @@ fn inspect_and_a_run_take_the_chosen_tip() {
     let r = Experiment::from_scenario(s).run().unwrap();
     assert!(r.ok(), "{:?}", r.report.failure);
     assert_eq!(r.joint_names, (1..=6).map(|i| format!("joint{i}")).collect::<Vec<_>>());
+    let w: Vec<&String> = r.report.warnings.iter().filter(|w| w.contains("tip 'tool0' chosen among leaves ee_link, tool0")).collect();
+    assert_eq!(w.len(), 1, "the run says which tip it tracks: {:?}", r.report.warnings);
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
 }

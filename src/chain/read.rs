@@ -61,7 +61,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     // Walk the tree from the root, parents before children: each link either starts a new body
     // (the child of a chain joint) or is welded, with its joint at its weld value, to the body
     // (or base) its parent belongs to.
-    let mut notices: Vec<String> = tip_notice.into_iter().collect();
+    let mut notices: Vec<String> = tip_notice.iter().cloned().collect();
     let n_links = robot.links.len();
     let mut owner: Vec<(Option<usize>, Pose)> = vec![(None, Pose::IDENTITY); n_links];
     let mut bodies: Vec<Composite> = Vec::new();
@@ -122,6 +122,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
         welded,
         locked,
         notices,
+        tip_choice: tip_notice,
     })
 }
 

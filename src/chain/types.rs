@@ -131,8 +131,12 @@ pub struct Chain {
     pub welded: Vec<WeldedLink>,
     /// Movable joints welded off the chain, with the value (rad or m) they are welded at.
     pub locked: Vec<(String, f64)>,
-    /// One-line notices: what was ignored, where a default was clamped, missing mesh files.
+    /// One-line notices: what was ignored, where a default was clamped, missing mesh files,
+    /// limits read as none, how the tip was chosen.
     pub notices: Vec<String>,
+    /// The notice of a default tip chosen among leaves tied behind the same movable joints
+    /// (also in `notices`); `None` when the tip was named or the only candidate.
+    pub tip_choice: Option<String>,
 }
 
 impl Chain {
