@@ -40,7 +40,7 @@ fn tip_notice<'a>(c: &'a Chain, leaves: &[&str]) -> &'a str {
     let n: Vec<&String> = c.notices.iter().filter(|n| n.starts_with("tip '")).collect();
     assert_eq!(n.len(), 1, "{:?}", c.notices);
     for l in leaves {
-        assert!(n[0].contains(&format!("{l}")), "the notice lacks {l}: {}", n[0]);
+        assert!(n[0].contains(l), "the notice lacks {l}: {}", n[0]);
     }
     assert!(n[0].contains("--tip"), "{}", n[0]);
     n[0]
