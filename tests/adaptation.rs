@@ -179,3 +179,40 @@ fn observe_reuses_the_hidden_layer_only_at_the_controlled_input() {
         assert!(c.network().wj.iter().zip(expect_wj.iter()).all(|(a, b)| a.to_bits() == b.to_bits()), "Wj, adapted at q1 = {}", adapted.q[0]);
     }
 }
+
+/// The literal reading's defining difference (CONTROL.md section 7): it adapts on `e'` alone
+/// (eq. 17 as printed), so at a state where the velocity error is zero and the position error
+/// is not (`e' = 0`, `S = beta e != 0`), its rates `r = -B^T P e'` are zero and the weights do
+/// not move; `annsmc-printed-bounds` (`s_err = S`, the same printed bounds) moves them at the
+/// same state. With `e = (0.02, -0.04)`, `S = (0.1, -0.2)`, `r = 50 S = (5, -10)` and `Wj = 0`
+/// (h = 1/2): `dWk = 6 x 1/2 x (5, -10) = (15, -30)` in every row, as in the hand example at
+/// the top of this file, so printed-bounds' `Wk` moves by `dt` x 15 and x -30 per row.
+#[test]
+fn the_literal_reading_does_not_adapt_when_the_velocity_error_is_zero() {
+    let dt = 0.001;
+    // Wj = 0 (every h = 1/2), every row of Wk = (0.1, 0): |Wk| = 0.22, inside the bound 1.35.
+    let net = Network::from_weights(2, wj_zeros(), wk_from_fn(|_, c| if c == 0 { 0.1 } else { 0.0 })).unwrap();
+    let cfg = AdaptiveConfig::default();
+    let m = Measurement { t: 0.0, q: v2(1.0, 2.0), qd: v2(0.3, -0.7) };
+    // The same velocity as the reference: e' = 0; positions apart: S = beta e = (0.1, -0.2).
+    let r = RefPoint { q: v2(0.98, 2.04), qd: v2(0.3, -0.7), qdd: DVector::zeros(2) };
+    let mut lit = Annsmc::literal(nominal(), sliding(), cfg, net.clone(), dt);
+    let mut pb = Annsmc::printed_bounds(nominal(), sliding(), cfg, net.clone(), dt);
+    assert_eq!((lit.name(), lit.bounds()), ("annsmc-literal", (1.35, 2.0)));
+    assert_eq!(pb.bounds(), lit.bounds(), "the two differ in their error signal only");
+    let mut out = ControlOutput::zeros(2);
+    for _ in 0..10 {
+        lit.control(&m, &r, &mut out);
+        assert!(out.de.iter().all(|d| *d == 0.0), "precondition: e' = 0, got {}", out.de);
+        assert!((&out.s - v2(0.1, -0.2)).norm() < 1e-12, "precondition: S = (0.1, -0.2), got {}", out.s);
+        lit.observe(&m, &out.tau, &m);
+    }
+    assert_eq!(lit.network(), &net, "annsmc-literal adapted with e' = 0 (S = {}): its error signal is not e'", out.s);
+    // The reading it differs from: the same step moves printed-bounds' weights, by the hand values.
+    pb.control(&m, &r, &mut out);
+    pb.observe(&m, &out.tau, &m);
+    for i in 0..5 {
+        let (d0, d1) = (pb.network().wk[(i, 0)] - net.wk[(i, 0)], pb.network().wk[(i, 1)] - net.wk[(i, 1)]);
+        assert!((d0 - 15.0 * dt).abs() < 1e-12 && (d1 + 30.0 * dt).abs() < 1e-12, "printed-bounds' Wk row {i} moved by ({d0}, {d1})");
+    }
+}

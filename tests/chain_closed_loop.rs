@@ -82,25 +82,65 @@ fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_panda_and_its_w
 const TAIL_BOUND: f64 = 0.05;
 const ISE_BOUND: f64 = 0.05;
 
-/// Checks the bounds on every joint but those in `except` (which must fail them).
-fn bounds(m: &armlab::metrics::Metrics, what: &str, except: &[usize]) {
+/// A measured known limitation: a joint that misses the tracking bounds, why, what it measured,
+/// and the bound it is held to instead, so that it cannot get worse unnoticed. The stated bound
+/// is 1.5x the measured value (seed 1): room for the other seeds' spread (ISE and tail error
+/// vary by under 20% between seeds on these arms) and small engine changes, while a miss that
+/// doubles fails.
+struct Known {
+    joint: usize,
+    /// Measured max |e| over the last 5 s (rad) and ISE (rad^2 s), seed 1.
+    measured_tail: f64,
+    measured_ise: f64,
+    why: &'static str,
+}
+
+impl Known {
+    fn tail_bound(&self) -> f64 {
+        1.5 * self.measured_tail
+    }
+    fn ise_bound(&self) -> f64 {
+        1.5 * self.measured_ise
+    }
+}
+
+/// Checks the bounds on every joint, a known limitation's joint against its own bound.
+fn bounds(m: &armlab::metrics::Metrics, what: &str, known: &[Known]) {
     for j in 0..m.ise.len() {
-        let within = m.max_abs_e_tail[j] <= TAIL_BOUND && m.ise[j] <= ISE_BOUND;
-        if except.contains(&j) {
-            assert!(!within, "{what} joint {}: expected outside the bound, got |e| {:.4} rad, ISE {:.4e}", j + 1, m.max_abs_e_tail[j], m.ise[j]);
-        } else {
-            assert!(within, "{what} joint {}: |e| over the last 5 s {:.4} rad (bound {TAIL_BOUND}), ISE {:.4e} (bound {ISE_BOUND})", j + 1, m.max_abs_e_tail[j], m.ise[j]);
+        println!("{what} joint {}: |e| last 5 s {:.4} rad, ISE {:.4e}", j + 1, m.max_abs_e_tail[j], m.ise[j]);
+        match known.iter().find(|k| k.joint == j) {
+            Some(k) => assert!(
+                m.max_abs_e_tail[j] <= k.tail_bound() && m.ise[j] <= k.ise_bound(),
+                "{what} joint {} (known limitation: {}): |e| over the last 5 s {:.4} rad (measured {}, bound {:.4}), ISE {:.4e} (measured {:.4e}, bound {:.4e})",
+                j + 1, k.why, m.max_abs_e_tail[j], k.measured_tail, k.tail_bound(), m.ise[j], k.measured_ise, k.ise_bound()
+            ),
+            None => assert!(
+                m.max_abs_e_tail[j] <= TAIL_BOUND && m.ise[j] <= ISE_BOUND,
+                "{what} joint {}: |e| over the last 5 s {:.4} rad (bound {TAIL_BOUND}), ISE {:.4e} (bound {ISE_BOUND})",
+                j + 1, m.max_abs_e_tail[j], m.ise[j]
+            ),
         }
     }
 }
 
+/// The worst joint's max |e| over the last 5 s.
+fn worst_tail(m: &armlab::metrics::Metrics) -> f64 {
+    m.max_abs_e_tail.iter().copied().fold(0.0, f64::max)
+}
+
 #[test]
 fn three_link_tracking_bounds() {
-    // SMC misses the bound on joint 3 with its defaults: the joint's dry friction (0.1 N m)
-    // and damping over its small inertia ask for more than the switching gain k = 1.5 rad/s^2
-    // and the nominal model (no friction) give; the network learns it.
-    bounds(&run(3, &scenario("three_link", ControllerKind::Smc)), "three_link smc", &[2]);
-    bounds(&run(3, &scenario("three_link", ControllerKind::Annsmc)), "three_link annsmc", &[]);
+    let smc_joint3 = Known {
+        joint: 2,
+        measured_tail: 0.48,
+        measured_ise: 1.0,
+        why: "the joint's dry friction (0.1 N m) and damping over its small inertia ask for more than the switching gain \
+              k = 1.5 rad/s^2 and the nominal model (no friction) give; the network learns it",
+    };
+    let smc = run(3, &scenario("three_link", ControllerKind::Smc));
+    let annsmc = run(3, &scenario("three_link", ControllerKind::Annsmc));
+    bounds(&smc, "three_link smc", &[smc_joint3]);
+    bounds(&annsmc, "three_link annsmc", &[]);
 }
 
 #[test]
@@ -120,10 +160,14 @@ fn panda_tracking_bounds() {
     let (a, s): (f64, f64) = (annsmc.ise.iter().sum(), smc.ise.iter().sum());
     assert!(a < 0.5 * s, "panda: ISE annsmc {a:.4e}, smc {s:.4e}");
     let hand = Scenario { tip: Some("panda_hand_tcp".into()), ..scenario("panda_hand", ControllerKind::Smc) };
-    // With the hand, SMC misses the bound on joint 3 (measured |e| 0.103 rad over the last 5 s):
-    // the hand's inertia, far out, enlarges the default disturbance (M_ii(c) x 1 rad/s^2) and
-    // couples it onto joint 3 through M^-1 beyond what k = 1.5 rad/s^2 rejects; ANNSMC meets it.
-    bounds(&run(7, &hand), "panda_hand smc", &[2]);
+    let hand_joint3 = Known {
+        joint: 2,
+        measured_tail: 0.103,
+        measured_ise: 1.0,
+        why: "the hand's inertia, far out, enlarges the default disturbance (M_ii(c) x 1 rad/s^2) and couples it onto \
+              joint 3 through M^-1 beyond what k = 1.5 rad/s^2 rejects; ANNSMC meets the bound",
+    };
+    bounds(&run(7, &hand), "panda_hand smc", &[hand_joint3]);
     bounds(&run(7, &Scenario { controller: ControllerKind::Annsmc, ..hand }), "panda_hand annsmc", &[]);
 }
 
@@ -133,12 +177,17 @@ fn payload(name: &str, c: ControllerKind) -> Scenario {
 
 #[test]
 fn an_unknown_payload_defeats_smc_and_annsmc_learns_it() {
-    // SMC fails the bound on these joints (measured |e| up to 1.44, 1.87 and 2.03 rad); ANNSMC
-    // meets it on every joint.
-    bounds(&run(3, &payload("three_link", ControllerKind::Smc)), "three_link_payload smc", &[0, 1, 2]);
-    bounds(&run(3, &payload("three_link", ControllerKind::Annsmc)), "three_link_payload annsmc", &[]);
-    bounds(&run(6, &payload("ur5", ControllerKind::Smc)), "ur5_payload smc", &[0, 1, 2, 3, 4, 5]);
-    bounds(&run(6, &payload("ur5", ControllerKind::Annsmc)), "ur5_payload annsmc", &[]);
-    bounds(&run(7, &payload("panda", ControllerKind::Smc)), "panda_payload smc", &[0, 1, 2, 3, 4, 5, 6]);
-    bounds(&run(7, &payload("panda", ControllerKind::Annsmc)), "panda_payload annsmc", &[]);
+    // The payload study: the nominal model is the arm without its payload. SMC has no term for
+    // the missing load; ANNSMC's network learns it, meets the tracking bounds on every joint, and
+    // its worst joint's tail error is under a tenth of SMC's. SMC's worst joint is a known
+    // limitation held to 1.5x its measured value (seed 1).
+    for (name, n, smc_measured) in [("three_link", 3, 1.44), ("ur5", 6, 1.87), ("panda", 7, 2.03)] {
+        let smc = run(n, &payload(name, ControllerKind::Smc));
+        let annsmc = run(n, &payload(name, ControllerKind::Annsmc));
+        bounds(&annsmc, &format!("{name}_payload annsmc"), &[]);
+        let (s, a) = (worst_tail(&smc), worst_tail(&annsmc));
+        println!("{name}_payload: worst |e| last 5 s smc {s:.4} rad, annsmc {a:.4} rad");
+        assert!(s <= 1.5 * smc_measured, "{name}_payload smc (known limitation: no model of the payload): worst |e| over the last 5 s {s:.4} rad (measured {smc_measured}, bound {})", 1.5 * smc_measured);
+        assert!(a < 0.1 * s, "{name}_payload: annsmc's worst |e| {a:.4} rad is not under a tenth of smc's {s:.4}");
+    }
 }

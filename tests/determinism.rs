@@ -64,9 +64,13 @@ fn measurement_noise_does_not_change_the_disturbance() {
 }
 
 #[test]
-fn streamed_measures_equal_the_tapes() {
-    // Sweeps keep no tape: their measures, computed step by step, are the tape's to the bit,
-    // also for the neural controllers.
+fn the_reports_measures_are_the_tapes() {
+    // The report's measures come from the loop's accumulator, fed step by step; the tape is
+    // what the loop recorded. Recomputed from the tape (`Tape::metrics`, over its rows) they are
+    // the report's to the bit, and the ISE, torque variation and largest torque computed here
+    // from the tape's true error `q - q_d` and applied torque (not through the accumulator)
+    // agree with them. Measurement noise is on, so measures taken on the measured error would
+    // differ. Sweeps keep no tape: their measures are the same, also for the neural controllers.
     for controller in [armlab::scenario::ControllerKind::Smc, armlab::scenario::ControllerKind::Annsmc] {
         let s = Scenario { controller, ..short(11) };
         let net = armlab::controller::Network::random(2, 3, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
@@ -74,6 +78,24 @@ fn streamed_measures_equal_the_tapes() {
         let mut b = armlab::run::build_controller(&s, Some(&net)).unwrap();
         let kept = armlab::run::run_with(&s, a.as_mut(), &LogOptions::default()).unwrap();
         let streamed = armlab::run::run_with(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        assert!(kept.report.failure.is_none(), "{:?}", kept.report.failure);
+        assert_eq!(kept.tape.len(), s.steps());
+        let from_tape = kept.tape.metrics(s.settle_band, armlab::metrics::DEFAULT_TAIL_S);
+        assert_eq!(from_tape, kept.report.metrics, "{controller:?}: the report's measures are not its tape's");
+        let recs: Vec<_> = kept.tape.records().collect();
+        let t = recs.len() as f64 * s.dt;
+        for j in 0..2 {
+            let ise: f64 = recs.iter().map(|r| (r.truth.q[j] - r.reference.q[j]).powi(2) * s.dt).sum();
+            let tv: f64 = recs.windows(2).map(|w| (w[1].tau[j] - w[0].tau[j]).abs()).sum::<f64>() / t;
+            let max_tau = recs.iter().map(|r| r.tau[j].abs()).fold(0.0, f64::max);
+            let m = &kept.report.metrics;
+            assert!((m.ise[j] - ise).abs() <= 1e-12 * ise, "{controller:?} joint {}: report ISE {} vs the tape's {ise}", j + 1, m.ise[j]);
+            assert!((m.tv_per_s[j] - tv).abs() <= 1e-12 * tv, "{controller:?} joint {}: report TV/T {} vs the tape's {tv}", j + 1, m.tv_per_s[j]);
+            assert_eq!(m.max_abs_tau[j], max_tau, "{controller:?} joint {}", j + 1);
+            // The measured error is another number (noise 1e-3 rad): the check can tell them apart.
+            let ise_measured: f64 = recs.iter().map(|r| (r.measured.q[j] - r.reference.q[j]).powi(2) * s.dt).sum();
+            assert!((ise_measured - ise).abs() > 1e-9 * ise, "joint {}: noise too small to tell the errors apart", j + 1);
+        }
         assert!(streamed.tape.is_empty());
         assert_eq!(streamed.report.steps, kept.tape.len());
         assert_eq!(streamed.report.metrics, kept.report.metrics);

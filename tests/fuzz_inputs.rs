@@ -2,8 +2,9 @@
 //! few thousand mutated inputs each, the loaders return a value or a named error and never
 //! panic. The URDF goes through the one loader every run uses (the chain); every description
 //! it accepts builds the engine as the paper's preset does (`EngineConfig::default()`), or is
-//! refused by it with a named error, and steps with a finite state. (`fuzz/` has a cargo-fuzz
-//! target for longer campaigns.)
+//! refused by it with a named error, and steps with a finite state; drives every joint (no
+//! effort of 0 reaches the run); and runs five steps of SMC through a run's setup to a report,
+//! or a named error. (`fuzz/` has a cargo-fuzz target for longer campaigns.)
 
 mod common;
 use armlab::chain::{Chain, ChainError};
@@ -24,22 +25,31 @@ fn shipped() -> Vec<String> {
 
 #[derive(Debug, Clone)]
 enum Mutation {
+    /// The i-th quoted attribute value that starts like a number, replaced whole.
     Number(usize, &'static str),
+    /// The i-th number inside a quoted attribute value (one entry of an `xyz` or `rpy` too).
+    Token(usize, &'static str),
     DeleteLine(usize),
     DuplicateLine(usize),
     Truncate(usize),
     Byte(usize, u8),
 }
 
-const NUMBERS: [&str; 12] = ["NaN", "inf", "-inf", "-1", "0", "1e308", "-1e-300", "abc", "", "1 2", "0.5 0.5", "1e-12"];
+/// Values written over a number: invalid ones (refused by name) and valid but unusual ones
+/// (accepted: they reach the engine and the run).
+const NUMBERS: [&str; 18] = ["NaN", "inf", "-inf", "-1", "0", "1e308", "-1e-300", "abc", "", "1 2", "0.5 0.5", "1e-12", "2", "0.01", "1e3", "-0.5", "3.14", "1e-6"];
 
 fn mutation() -> impl Strategy<Value = Mutation> {
+    // Weighted toward the mutations that keep the XML well formed (a number), so that most
+    // cases get past the parser to the chain's checks, the engine and the run; a line deleted
+    // or duplicated, a truncation or a stray byte is mostly a parse error.
     prop_oneof![
-        (any::<usize>(), prop::sample::select(NUMBERS.to_vec())).prop_map(|(i, v)| Mutation::Number(i, v)),
-        any::<usize>().prop_map(Mutation::DeleteLine),
-        any::<usize>().prop_map(Mutation::DuplicateLine),
-        any::<usize>().prop_map(Mutation::Truncate),
-        (any::<usize>(), 32u8..127).prop_map(|(i, b)| Mutation::Byte(i, b)),
+        10 => (any::<usize>(), prop::sample::select(NUMBERS.to_vec())).prop_map(|(i, v)| Mutation::Token(i, v)),
+        2 => (any::<usize>(), prop::sample::select(NUMBERS.to_vec())).prop_map(|(i, v)| Mutation::Number(i, v)),
+        1 => any::<usize>().prop_map(Mutation::DeleteLine),
+        1 => any::<usize>().prop_map(Mutation::DuplicateLine),
+        1 => any::<usize>().prop_map(Mutation::Truncate),
+        1 => (any::<usize>(), 32u8..127).prop_map(|(i, b)| Mutation::Byte(i, b)),
     ]
 }
 
@@ -58,6 +68,31 @@ fn apply(text: &str, m: &Mutation) -> String {
                 .map(|c| (c[0].0 + 1, c[1].0))
                 .filter(|(a, b)| b > a && text[*a..*b].starts_with(|ch: char| ch.is_ascii_digit() || ch == '-'))
                 .collect();
+            if spans.is_empty() {
+                return text.to_string();
+            }
+            let (a, b) = spans[i % spans.len()];
+            format!("{}{v}{}", &text[..a], &text[b..])
+        }
+        Mutation::Token(i, v) => {
+            // Every whitespace-separated token inside a quoted value that starts like a number.
+            let mut spans = Vec::new();
+            for c in text.match_indices('"').collect::<Vec<_>>().chunks(2).filter(|c| c.len() == 2) {
+                let (a, b) = (c[0].0 + 1, c[1].0);
+                let mut start = None;
+                for (k, ch) in text[a..b].char_indices().chain(std::iter::once((b - a, ' '))) {
+                    match (ch.is_whitespace(), start) {
+                        (false, None) => start = Some(k),
+                        (true, Some(s0)) => {
+                            if text[a + s0..a + k].starts_with(|ch: char| ch.is_ascii_digit() || ch == '-') {
+                                spans.push((a + s0, a + k));
+                            }
+                            start = None;
+                        }
+                        _ => {}
+                    }
+                }
+            }
             if spans.is_empty() {
                 return text.to_string();
             }
@@ -90,42 +125,134 @@ fn apply(text: &str, m: &Mutation) -> String {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261214), ..ProptestConfig::default() })]
+/// What one mutated URDF came to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Outcome {
+    /// The chain refused it with a named error.
+    Refused,
+    /// The chain accepted it and the engine refused it with a named error.
+    EngineRefused,
+    /// Accepted and stepped by the engine; the run's setup refused it with a named error.
+    SetupRefused,
+    /// Accepted, stepped by the engine, and run (SMC, 5 steps) to a report.
+    Ran,
+}
 
-    #[test]
-    fn urdf_loader_never_panics(which in 0usize..4, muts in prop::collection::vec(mutation(), 1..4)) {
-        let mut text = shipped()[which].clone();
-        for m in &muts {
-            text = apply(&text, m);
+/// One mutated URDF through everything a run does with it: the chain loader; for a chain it
+/// accepts, the engine as the paper's preset builds it (5 steps under +-1 N m, a finite state,
+/// or a named engine error), every joint driven (an effort of 0 or none is no limit, never a
+/// zero torque, and the run warns of it), and the run itself (the arm loaded from a file as a run
+/// loads it, its setup, 5 steps of SMC on the scenario's engine) to a report or a named error.
+/// `Err` is a failure of the property, with the text.
+fn urdf_case(i: usize, text: &str, dir: &std::path::Path) -> Result<Outcome, String> {
+    let fail = |what: String| Err(format!("case {i}: {what}\n--- URDF ---\n{text}"));
+    let chain = match Chain::from_urdf_str(text, "fuzz.urdf", None, &[]) {
+        Ok(chain) => chain,
+        Err(e) => {
+            let named = matches!(e, ChainError::Parse { .. } | ChainError::Invalid { .. } | ChainError::Roots { .. } | ChainError::Loop { .. } | ChainError::MultipleParents { .. } | ChainError::AmbiguousTip { .. } | ChainError::NoActuatedJoints { .. } | ChainError::MovingLinkWithoutInertia { .. });
+            if !named || !e.to_string().starts_with("fuzz.urdf: ") {
+                return fail(format!("the chain's error is not named or does not name the file: {e:?}"));
+            }
+            return Ok(Outcome::Refused);
         }
-        match Chain::from_urdf_str(&text, "fuzz.urdf", None, &[]) {
-            Ok(chain) => {
-                // Accepted: the engine builds (or says why not) and steps to a finite state.
-                match ChainRapierPlant::with_config(&text, &chain, 1e-3, &EngineConfig::default()) {
-                    Ok(mut p) => {
-                        let n = chain.dof();
-                        let tau: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
-                        for _ in 0..5 {
-                            p.step(&tau);
-                        }
-                        let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
-                        p.state(&mut q, &mut qd);
-                        prop_assert!(q.iter().chain(&qd).all(|x| x.is_finite()), "engine state not finite after 5 steps: q {q:?} qd {qd:?} for {text}");
-                    }
-                    Err(e) => {
-                        prop_assert!(matches!(e, Error::Engine { .. }), "unexpected kind {e:?}");
-                        prop_assert!(e.to_string().starts_with("fuzz.urdf"), "error does not name the file: {e}");
-                    }
-                }
+    };
+    let n = chain.dof();
+    match ChainRapierPlant::with_config(text, &chain, 1e-3, &EngineConfig::default()) {
+        Ok(mut p) => {
+            let tau: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+            for _ in 0..5 {
+                p.step(&tau);
             }
-            Err(e) => {
-                let named = matches!(e, ChainError::Parse { .. } | ChainError::Invalid { .. } | ChainError::Roots { .. } | ChainError::Loop { .. } | ChainError::MultipleParents { .. } | ChainError::AmbiguousTip { .. } | ChainError::NoActuatedJoints { .. } | ChainError::MovingLinkWithoutInertia { .. });
-                prop_assert!(named, "unexpected kind {e:?}");
-                prop_assert!(e.to_string().starts_with("fuzz.urdf: "), "error does not name the file: {e}");
+            let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+            p.state(&mut q, &mut qd);
+            if !q.iter().chain(&qd).all(|x| x.is_finite()) {
+                return fail(format!("engine state not finite after 5 steps: q {q:?} qd {qd:?}"));
             }
+        }
+        Err(e) => {
+            if !matches!(e, Error::Engine { .. }) || !e.to_string().starts_with("fuzz.urdf") {
+                return fail(format!("the engine's error is not named or does not name the file: {e:?}"));
+            }
+            return Ok(Outcome::EngineRefused);
         }
     }
+    // As a run reads it: from a file, with the URDF parser's robot beside the chain.
+    let path = dir.join(format!("case{i}.urdf"));
+    std::fs::write(&path, text).unwrap();
+    let arm = match armlab::arm::Arm::load(&path, None, &[]) {
+        Ok(arm) => arm,
+        Err(e) => return fail(format!("the chain accepted it, loading it for a run did not: {e}")),
+    };
+    let effort = arm.effort();
+    for (j, joint) in arm.chain.joints.iter().enumerate() {
+        if !(effort[j] > 0.0) {
+            return fail(format!("joint '{}' is never driven: the run clips its torque at {} (chain effort {})", joint.name, effort[j], joint.effort));
+        }
+        if joint.effort == 0.0 && !arm.run_warnings().iter().any(|w| w.contains(&format!("'{}'", joint.name))) {
+            return fail(format!("joint '{}' has no effort limit and the run does not warn of it: {:?}", joint.name, arm.run_warnings()));
+        }
+    }
+    let s = Scenario { urdf: path.clone(), duration: 0.005, ..Scenario::default() };
+    let outcome = match armlab::run::Setup::new(&s, arm) {
+        Err(e) if e.to_string().is_empty() => return fail(format!("an empty error: {e:?}")),
+        Err(_) => Outcome::SetupRefused,
+        Ok(setup) => {
+            let mut c = match setup.controller(None, &setup.untrained_network().unwrap()) {
+                Ok(c) => c,
+                Err(e) => return fail(format!("SMC refused: {e}")),
+            };
+            match setup.run(c.as_mut(), &armlab::run::LogOptions { record_tape: false, ..Default::default() }) {
+                Ok(out) if out.report.ok() && out.report.steps == 5 => Outcome::Ran,
+                Ok(out) if out.report.failure.as_deref().is_some_and(|f| !f.is_empty()) => Outcome::Ran,
+                Ok(out) => return fail(format!("a report neither complete nor failed by name: status {}, {} steps", out.report.status, out.report.steps)),
+                Err(e) => return fail(format!("the run's error on an arm its setup accepted: {e}")),
+            }
+        }
+    };
+    std::fs::remove_file(&path).ok();
+    Ok(outcome)
+}
+
+#[test]
+fn urdf_loader_engine_and_run_never_panic() {
+    // 3000 mutated URDFs (fixed seed), each through `urdf_case`, panics caught and reported with
+    // the text; on both cores. The mutations must reach every stage: hundreds are refused by
+    // the chain, and about a third reach the engine and the run (measured 914 of 3000 run).
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    use rayon::prelude::*;
+    let texts = shipped();
+    let strategy = (0usize..texts.len(), prop::collection::vec(mutation(), 1..3));
+    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &[20; 32]));
+    let cases: Vec<String> = (0..3000)
+        .map(|_| {
+            let (which, muts) = strategy.new_tree(&mut runner).unwrap().current();
+            muts.iter().fold(texts[which].clone(), |t, m| apply(&t, m))
+        })
+        .collect();
+    let dir = std::env::temp_dir().join(format!("armlab-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let outcomes: Vec<Result<Outcome, String>> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(i, text)| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| urdf_case(i, text, &dir))).unwrap_or_else(|p| {
+                let why = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+                Err(format!("case {i}: panicked: {why}\n--- URDF ---\n{text}"))
+            })
+        })
+        .collect();
+    std::fs::remove_dir_all(&dir).ok();
+    let failures: Vec<&String> = outcomes.iter().filter_map(|o| o.as_ref().err()).collect();
+    assert!(failures.is_empty(), "{} of 3000 cases failed; the first:\n{}", failures.len(), failures[0]);
+    let mut counts = std::collections::BTreeMap::new();
+    for o in outcomes.iter().flatten() {
+        *counts.entry(*o).or_insert(0usize) += 1;
+    }
+    println!("3000 mutated URDFs: {counts:?}");
+    let count = |o: Outcome| counts.get(&o).copied().unwrap_or(0);
+    assert!(count(Outcome::Refused) >= 300, "{counts:?}");
+    assert!(count(Outcome::Ran) >= 750, "too few mutated URDFs reach the run: {counts:?}");
 }
 
 /// Equal JSON values, numbers compared as f64 (TOML `3` and `3.0` are the same duration).

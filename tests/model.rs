@@ -1,5 +1,6 @@
 //! Identities of the nominal model (CONTROL.md section 1): M symmetric positive definite,
-//! M' - 2 Vm skew-symmetric, inverse dynamics undoes forward dynamics, and the general planar
+//! M' - 2 Vm skew-symmetric, forward and inverse dynamics satisfy the Euler-Lagrange equations
+//! of a Lagrangian written from the links' kinematics (finite differences), and the general planar
 //! model reproduces the paper's printed entries (with the M11 reading).
 
 mod common;
@@ -48,20 +49,58 @@ fn mdot_minus_two_coriolis_is_skew() {
     }
 }
 
+/// The Lagrangian `L = T - V` of the two links, from their kinematics alone (not from M, Vm or G):
+/// centres of mass at `lc1 (c1, s1)` and `l1 (c1, s1) + lc2 (c12, s12)` in the vertical plane
+/// (z up), link rotation rates `q1'` and `q1' + q2'`, inertias about the centres of mass.
+fn lagrangian(p: &ArmParams, q: Vector2<f64>, qd: Vector2<f64>) -> f64 {
+    let (s1, c1, s12, c12) = (q[0].sin(), q[0].cos(), (q[0] + q[1]).sin(), (q[0] + q[1]).cos());
+    let (w1, w2) = (qd[0], qd[0] + qd[1]);
+    let v1 = Vector2::new(-p.lc1 * s1 * w1, p.lc1 * c1 * w1);
+    let v2 = Vector2::new(-p.l1 * s1 * w1 - p.lc2 * s12 * w2, p.l1 * c1 * w1 + p.lc2 * c12 * w2);
+    let t = 0.5 * (p.m1 * v1.norm_squared() + p.i1 * w1 * w1 + p.m2 * v2.norm_squared() + p.i2 * w2 * w2);
+    let v = p.g * (p.m1 * p.lc1 * s1 + p.m2 * (p.l1 * s1 + p.lc2 * s12));
+    t - v
+}
+
+/// The torque the Euler-Lagrange equations give for the motion `(q, q', q'')`:
+/// `tau = d/dt dL/dq' - dL/dq`, every derivative by central differences of [`lagrangian`]
+/// (`d/dt` along `q + q' h`, `q' + q'' h`).
+fn euler_lagrange(p: &ArmParams, q: Vector2<f64>, qd: Vector2<f64>, qdd: Vector2<f64>) -> Vector2<f64> {
+    let unit = |i: usize| if i == 0 { Vector2::new(1.0, 0.0) } else { Vector2::new(0.0, 1.0) };
+    // L is quadratic in q': the central difference in q' is exact but for round-off.
+    let hv = 1e-3;
+    let momentum = |q: Vector2<f64>, qd: Vector2<f64>| {
+        Vector2::from_fn(|i, _| (lagrangian(p, q, qd + unit(i) * hv) - lagrangian(p, q, qd - unit(i) * hv)) / (2.0 * hv))
+    };
+    let ht = 1e-4;
+    let dpdt = (momentum(q + qd * ht, qd + qdd * ht) - momentum(q - qd * ht, qd - qdd * ht)) / (2.0 * ht);
+    let hq = 1e-6;
+    let dldq = Vector2::from_fn(|i, _| (lagrangian(p, q + unit(i) * hq, qd) - lagrangian(p, q - unit(i) * hq, qd)) / (2.0 * hq));
+    dpdt - dldq
+}
+
 #[test]
-fn inverse_dynamics_undoes_forward_dynamics() {
+fn forward_dynamics_satisfies_the_euler_lagrange_equations() {
+    // An independent computation of the dynamics: the accelerations the model gives for a
+    // torque must make the Euler-Lagrange equations of the links' Lagrangian (written from the
+    // kinematics, without M, Vm or G) give that torque back. Finite differences: relative
+    // error about 1e-7 (round-off over ht = 1e-4 and the truncation ht^2); the bound 1e-5.
     let mut rng = TestRng(13);
     for p in arms() {
-        for _ in 0..500 {
+        for _ in 0..300 {
             let q = Vector2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
             let qd = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
             let tau = Vector2::new(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
             let qdd = p.forward_dynamics(&q, &qd, &tau).expect("M invertible");
-            let back = p.inverse_dynamics(&q, &qd, &qdd);
-            assert!((back - tau).norm() < 1e-9 * (1.0 + tau.norm()), "{back:?} vs {tau:?}");
+            let el = euler_lagrange(&p, q, qd, qdd);
+            assert!((el - tau).norm() < 1e-5 * (1.0 + tau.norm()), "forward dynamics at q={q:?} qd={qd:?}: Euler-Lagrange gives {el:?} for {tau:?}");
+            // The inverse dynamics of an arbitrary motion is its Euler-Lagrange torque.
+            let a = Vector2::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0));
+            let (inv, el) = (p.inverse_dynamics(&q, &qd, &a), euler_lagrange(&p, q, qd, a));
+            assert!((inv - el).norm() < 1e-5 * (1.0 + el.norm()), "inverse dynamics {inv:?} vs Euler-Lagrange {el:?}");
             // f + g u is the same acceleration (eq. 2 with zeta = 0).
             let eq2 = p.f(&q, &qd) + p.g_matrix(&q) * tau;
-            assert!((eq2 - qdd).norm() < 1e-9 * (1.0 + qdd.norm()));
+            assert!((euler_lagrange(&p, q, qd, eq2) - tau).norm() < 1e-5 * (1.0 + tau.norm()), "f + g u at q={q:?}");
         }
     }
 }

@@ -113,9 +113,18 @@ fn gravity_direction_and_sign_convention() {
         engine.step(&g);
     }
     let drift = (engine.state().q - dv(&q)).abs().max();
-    println!("gravity compensation by the closed form's G: drift {drift:.2e} rad in 0.5 s");
-    // Measured 1.19e-8 rad (f32 round-off: the closed form's G is the engine's gravity).
-    assert!(drift < 2e-3, "gravity compensation drifted {drift:.2e} rad in 0.5 s");
+    // The closed form's G is the engine's gravity but for f32 round-off: the engine holds
+    // torques and states in f32, so the torque left over is at most 2^-24 |G| per joint, an
+    // acceleration of at most |M^-1| (row sums) times that, which moves the arm by a t^2 / 2
+    // in t = 0.5 s; plus the rounding of the angle itself, 2^-24 |q|.
+    let eps = f32::EPSILON as f64 / 2.0;
+    let minv = twin.params.mass_matrix(&q).try_inverse().unwrap();
+    let row = (0..2).map(|i| minv[(i, 0)].abs() + minv[(i, 1)].abs()).fold(0.0, f64::max);
+    let a = row * eps * g.abs().max();
+    let bound = 0.5 * a * 0.5 * 0.5 + eps * q.abs().max();
+    println!("gravity compensation by the closed form's G: drift {drift:.2e} rad in 0.5 s (f32 bound {bound:.2e})");
+    // Measured 1.19e-8 rad.
+    assert!(drift <= bound, "gravity compensation drifted {drift:.2e} rad in 0.5 s, more than f32 round-off allows ({bound:.2e})");
 }
 
 #[test]
@@ -134,9 +143,22 @@ fn closed_loop_smc_agrees_on_both_plants() {
         .map(|(x, y)| (x.truth.q - y.truth.q).abs().max())
         .fold(0.0, f64::max);
     let (ma, mb) = (&results[0].report.metrics, &results[1].report.metrics);
-    println!("closed loop SMC 20 s: max angle difference {worst:.2e} rad; ISE rapier {:?} analytic {:?}", ma.ise, mb.ise);
+    // The bound from the integrators' order. The engine integrates by semi-implicit Euler
+    // (first order): a step of dt moves q by dt q'_{k+1} = dt q'_k + dt^2 q'', where the exact
+    // motion (RK4, fourth order, its own error negligible) moves it by dt q'_k + dt^2 q''/2:
+    // every step the engine's angle gains dt^2 |q''| / 2 over the analytic plant's. The closed
+    // loop removes an angle error at the surface's rate beta (S = e' + beta e with |S| held in
+    // the boundary layer, whose rate k/delta = 30/s is faster), so the gap settles where the
+    // gain per second, dt |q''| / 2, meets the removal, beta x gap: gap <= dt max|q''| / (2 beta),
+    // with q'' the analytic plant's largest acceleration (finite differences of its velocity).
+    // f32 round-off (2^-24 |q| a step, removed in 1/(beta dt) = 200 steps) adds under 1e-5.
+    let dt = s.dt;
+    let beta = 5.0;
+    let qdd_max = results[1].tape.records().collect::<Vec<_>>().windows(2).map(|w| ((&w[1].truth.qd - &w[0].truth.qd) / dt).abs().max()).fold(0.0, f64::max);
+    let bound = dt * qdd_max / (2.0 * beta) + 1e-5;
+    println!("closed loop SMC 20 s: max angle difference {worst:.2e} rad (bound {bound:.2e}, max |q''| {qdd_max:.2} rad/s^2); ISE rapier {:?} analytic {:?}", ma.ise, mb.ise);
     // Measured 9.93e-5 rad; the ISE differ by 0.03% (joint 1) and 0.2% (joint 2).
-    assert!(worst < 2e-3, "closed-loop trajectories differ by {worst:.2e} rad");
+    assert!(worst <= bound, "closed-loop trajectories differ by {worst:.2e} rad, more than the first-order integrator gives ({bound:.2e})");
     for j in 0..2 {
         assert!((ma.ise[j] - mb.ise[j]).abs() <= 0.05 * mb.ise[j].max(1e-4), "ISE differs on joint {}", j + 1);
     }

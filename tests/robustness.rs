@@ -6,6 +6,7 @@
 mod common;
 #[allow(unused_imports)]
 use common::CappedOutput;
+use armlab::compare::{compare, CompareOptions};
 use armlab::controller::{ControlOutput, Controller, Measurement};
 use armlab::reference::RefPoint;
 use armlab::run::{run, run_with, LogOptions};
@@ -73,7 +74,9 @@ fn non_finite_command_is_a_named_divergence() {
 }
 
 #[test]
-fn same_inputs_give_byte_identical_logs_whatever_the_threads() {
+fn same_inputs_give_byte_identical_logs() {
+    // One run is one thread (its log's writer aside, checked against the inline sink in
+    // `mcap_log.rs`): run twice, the same bytes.
     let dir = tmp("bytes");
     let s = Scenario { duration: 2.0, seed: 3, ..Scenario::default() };
     for k in ["a", "b"] {
@@ -81,10 +84,64 @@ fn same_inputs_give_byte_identical_logs_whatever_the_threads() {
     }
     let a = std::fs::read(dir.join("a.mcap")).unwrap();
     assert_eq!(a, std::fs::read(dir.join("b.mcap")).unwrap(), "same run, different bytes");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Every file under `dir`, by name, with its bytes.
+fn files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file()).map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap())).collect()
+}
+
+/// A report as JSON with its wall-clock fields removed and its output directory written `DIR`.
+fn comparable(v: &serde_json::Value, dir: &std::path::Path) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.contains("wall_s"));
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let text = v.to_string().replace(&dir.display().to_string(), "DIR");
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    strip(&mut v);
+    v
+}
+
+#[test]
+fn the_comparison_and_the_sweep_give_the_same_bits_whatever_the_threads() {
+    // The comparison runs its controllers on rayon's pool (while the network trains) and the
+    // sweep on `--jobs` workers: in a pool of 1 thread the runs go one after the other in job
+    // order, in a pool of 4 (on 2 cores) they interleave and finish in another order. The
+    // reports (wall-clock times aside) and every run's MCAP are the same bits.
+    let dir = tmp("threads");
+    let base = Scenario { duration: 1.0, seed: 3, ..Scenario::default() };
+    let mut reports = Vec::new();
+    for threads in [1, 4] {
+        let out = dir.join(format!("compare{threads}"));
+        let opts = CompareOptions { seeds: vec![1, 2], out_dir: out.clone(), logs: true, force: true, figures: false };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let r = pool.install(|| {
+            assert_eq!(rayon::current_num_threads(), threads);
+            compare(&base, &opts, &|_, _, _| {}).unwrap()
+        });
+        assert_eq!(r.runs.len(), 20);
+        reports.push((comparable(&serde_json::to_value(&r).unwrap(), &out), files(&out)));
+    }
+    let ((r1, f1), (r4, f4)) = (&reports[0], &reports[1]);
+    assert!(r1 == r4, "the comparison's report differs between 1 and 4 threads");
+    assert!(f1.len() >= 20 && f1.keys().eq(f4.keys()), "files: {:?} vs {:?}", f1.keys(), f4.keys());
+    for (name, bytes) in f1 {
+        if name.ends_with(".mcap") || name == "weights.json" {
+            assert!(bytes == &f4[name], "{name} differs between 1 and 4 threads");
+        }
+    }
     // A sweep with logs on 1 and 2 workers writes identical files.
     for jobs in [1, 2] {
         let spec = SweepSpec {
-            base: Scenario { duration: 1.0, ..Scenario::default() },
+            base: base.clone(),
             urdfs: vec![urdf_path("two_link.urdf")],
             controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
             seeds: vec![1, 2],

@@ -1,6 +1,7 @@
 //! Closed-loop SMC (eq. 13 with zeta_hat = 0) on the frictionless, noiseless uniform arm: the
 //! nominal model is then exact, and the tracking error must be below 0.01 rad on both joints
-//! after 3 s. Also: the controller's torque decomposes as documented.
+//! after 3 s. Also: the sliding law's terms against a hand computation from the paper's printed
+//! entries, and on the nominal model itself it gives S' = -k sat(S/delta).
 
 mod common;
 use armlab::controller::{sliding_law, ControlOutput, Measurement, Nominal, SlidingGains};
@@ -11,7 +12,7 @@ use armlab::reference::PaperReference;
 use armlab::run::{run_full, LogOptions};
 use armlab::scenario::Scenario;
 use common::urdf_path;
-use nalgebra::{DVector, Vector2};
+use nalgebra::{DVector, Matrix2, Vector2};
 
 /// A two-entry DVector as the closed form's `Vector2`.
 fn v2(d: &DVector<f64>) -> Vector2<f64> {
@@ -47,10 +48,29 @@ fn sliding_law_terms_add_up_and_cancel_the_nominal_dynamics() {
     let p = ArmParams::paper();
     let g = SlidingGains::default().resolve(2).unwrap();
     let r = PaperReference::default().at(1.3);
-    let m = Measurement { t: 1.3, q: &r.q + DVector::from_column_slice(&[0.01, -0.02]), qd: &r.qd + DVector::from_column_slice(&[-0.1, 0.05]) };
+    let m = Measurement { t: 1.3, q: &r.q + DVector::from_column_slice(&[0.004, -0.02]), qd: &r.qd + DVector::from_column_slice(&[-0.01, 0.03]) };
     let mut out = ControlOutput::zeros(2);
     sliding_law(&mut Nominal::paper(p, 2).unwrap(), &g, &m, &r, &DVector::zeros(2), &mut out);
-    assert!((&out.tau - &out.tau_nominal - &out.tau_switching).norm() < 1e-12);
+    // Each term by hand, from the paper's printed entries (m = l = 1, g = 9.81; section 2, with
+    // the M11 reading), not from the model's code: with zeta_hat = 0 and f_n = -M^-1 (Vm q' + G),
+    // tau_nominal = M (q_d'' - beta e') + Vm q' + G and tau_switching = -M k sat(S/delta).
+    let (q, qd) = (v2(&m.q), v2(&m.qd));
+    let (c2, s2) = (q[1].cos(), q[1].sin());
+    let mm = Matrix2::new(1.0 / 3.0 + 4.0 / 3.0 + c2, 1.0 / 3.0 + c2 / 2.0, 1.0 / 3.0 + c2 / 2.0, 1.0 / 3.0);
+    let vm = Matrix2::new(-0.5 * qd[1] * s2, -0.5 * (qd[0] + qd[1]) * s2, 0.5 * qd[0] * s2, 0.0);
+    let gv = Vector2::new(9.81 * q[0].cos() + 9.81 / 2.0 * q[0].cos() + 9.81 / 2.0 * (q[0] + q[1]).cos(), 9.81 / 2.0 * (q[0] + q[1]).cos());
+    let (e, de) = (q - v2(&r.q), qd - v2(&r.qd));
+    let (beta, k) = (v2(&g.beta), v2(&g.k));
+    let sv = de + beta.component_mul(&e);
+    let want_nominal = mm * (v2(&r.qdd) - beta.component_mul(&de)) + vm * qd + gv;
+    let want_switching = -(mm * Vector2::from_fn(|j, _| k[j] * (sv[j] / g.delta).clamp(-1.0, 1.0)));
+    assert!((v2(&out.s) - sv).norm() < 1e-12, "S = {} by hand {sv}", out.s);
+    assert!((v2(&out.tau_nominal) - want_nominal).norm() < 1e-9, "tau_nominal {} by hand {want_nominal}", out.tau_nominal);
+    assert!((v2(&out.tau_switching) - want_switching).norm() < 1e-9, "tau_switching {} by hand {want_switching}", out.tau_switching);
+    assert!((v2(&out.tau) - want_nominal - want_switching).norm() < 1e-9, "tau {} by hand {}", out.tau, want_nominal + want_switching);
+    // The state is inside the boundary layer on one joint and outside on the other, so both
+    // branches of sat are taken.
+    assert!(sv.iter().any(|x| x.abs() < g.delta) && sv.iter().any(|x| x.abs() > g.delta), "S = {sv}");
     // Applied to the nominal model itself, the closed loop gives S' = -k sat(S/delta) exactly
     // (Theorem 1 with zeta = zeta_hat = 0): q'' = q_d'' - beta e' - k sat(S/delta).
     let qdd = p.forward_dynamics(&v2(&m.q), &v2(&m.qd), &v2(&out.tau)).unwrap();
