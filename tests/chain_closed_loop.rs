@@ -5,10 +5,11 @@
 //! - closed-loop parity: SMC's ISE on the engine is within 2% of the analytic plant's on every
 //!   joint (the engine's open-loop figures are in `chain_engine_parity.rs`);
 //! - tracking bounds: SMC and ANNSMC with the nominal model `urdf` keep |e| <= 0.05 rad over the
-//!   last 5 s and ISE <= 0.05 rad^2 s on every joint of every arm, except where a test says
-//!   otherwise and why. The payload variants run with the arm *without* its payload as the
-//!   nominal model (the issue's payload study): there SMC fails the bound by design, ANNSMC
-//!   meets it.
+//!   last 5 s and ISE <= 0.05 rad^2 s on every joint of every arm, but for the known
+//!   limitations (a `Known`: why, the measured values, held to 1.5x them). The payload variants
+//!   run with the arm *without* its payload as the nominal model (the issue's payload study):
+//!   ANNSMC meets the bounds and its worst tail error is under a tenth of SMC's, whose worst
+//!   joint is held to 1.5x its measured error.
 //!
 //! Measured on this revision (seed 1, max |e| last 5 s, worst joint): SMC three_link 0.48 rad
 //! (joint 3, see below), ur5 0.006, panda 0.035, the Panda with its hand 0.103 (joint 3, see
@@ -84,9 +85,9 @@ const ISE_BOUND: f64 = 0.05;
 
 /// A measured known limitation: a joint that misses the tracking bounds, why, what it measured,
 /// and the bound it is held to instead, so that it cannot get worse unnoticed. The stated bound
-/// is 1.5x the measured value (seed 1): room for the other seeds' spread (ISE and tail error
-/// vary by under 20% between seeds on these arms) and small engine changes, while a miss that
-/// doubles fails.
+/// is 1.5x the value measured on seed 1 (the seed these runs use): room for small changes of
+/// the engine or of the defaults, while a miss that grows by half fails. A joint that comes
+/// within the tracking bounds passes (the limitation is then gone: update the list).
 struct Known {
     joint: usize,
     /// Measured max |e| over the last 5 s (rad) and ISE (rad^2 s), seed 1.
@@ -132,8 +133,8 @@ fn worst_tail(m: &armlab::metrics::Metrics) -> f64 {
 fn three_link_tracking_bounds() {
     let smc_joint3 = Known {
         joint: 2,
-        measured_tail: 0.48,
-        measured_ise: 1.0,
+        measured_tail: 0.484,
+        measured_ise: 2.19,
         why: "the joint's dry friction (0.1 N m) and damping over its small inertia ask for more than the switching gain \
               k = 1.5 rad/s^2 and the nominal model (no friction) give; the network learns it",
     };
@@ -163,7 +164,7 @@ fn panda_tracking_bounds() {
     let hand_joint3 = Known {
         joint: 2,
         measured_tail: 0.103,
-        measured_ise: 1.0,
+        measured_ise: 0.0352,
         why: "the hand's inertia, far out, enlarges the default disturbance (M_ii(c) x 1 rad/s^2) and couples it onto \
               joint 3 through M^-1 beyond what k = 1.5 rad/s^2 rejects; ANNSMC meets the bound",
     };

@@ -2,8 +2,9 @@
 //! the model gap; the
 //! projection of eq. 19 keeps the weights bounded and never steps outward at the bound; on
 //! `two_link.urdf` over three evaluation seeds the ISE ordering holds (ANNSMC below NNSMC and
-//! SMC on both joints, NNSMC below SMC on joint 2); ANNSMC meets tracking-error bounds on every
-//! URDF in `urdf/` (documented exceptions asserted with their own bounds and seeds);
+//! SMC on both joints, NNSMC below SMC on joint 2; on joint 1 it does not, reported); ANNSMC
+//! meets the boundary layer's tracking bounds (RMS delta/beta, tail 4 delta/beta) on every URDF
+//! in `urdf/` (the payload variant with eta2 = 0.1, and why);
 //! ANNSMC-literal, with the printed constants, runs to completion on every variant.
 
 mod common;
@@ -96,6 +97,12 @@ fn projection_from_outside_only_lets_the_norm_shrink() {
     }
 }
 
+/// The paper's Table 1 orders the ISE ANNSMC < NNSMC < SMC on both joints. On the rapier plant
+/// ANNSMC is below NNSMC and SMC on both joints at every seed, and NNSMC below SMC on joint 2 at
+/// every seed: asserted. NNSMC below SMC on joint 1 does not hold (measured, seeds 1-3 mean:
+/// NNSMC 0.216, SMC 0.154; as in CONTROL.md's independent implementation, 0.19 against 0.15):
+/// the frozen network's estimate helps joint 2, whose model gap it learns, and costs joint 1
+/// a little. That half of the claim is reported here, not asserted either way.
 #[test]
 fn ise_ordering_on_the_default_arm_over_three_seeds() {
     let dir = std::env::temp_dir().join(format!("armlab-order-{}", std::process::id()));
@@ -116,6 +123,7 @@ fn ise_ordering_on_the_default_arm_over_three_seeds() {
         }
         assert!(n[1] < s[1], "seed {seed} joint 2: ISE nnsmc {} >= smc {}", n[1], s[1]);
     }
+    println!("NNSMC < SMC on joint 1 (the half of the paper's claim that does not hold here): {} (ISE {:.3} vs {:.3})", nn[0] < smc[0], nn[0], smc[0]);
     std::fs::remove_dir_all(&dir).ok();
 }
 
