@@ -185,7 +185,7 @@ fn urdf_case(i: usize, text: &str, dir: &std::path::Path) -> Result<Outcome, Str
     };
     let effort = arm.effort();
     for (j, joint) in arm.chain.joints.iter().enumerate() {
-        if !(effort[j] > 0.0) {
+        if effort[j].is_nan() || effort[j] <= 0.0 {
             return fail(format!("joint '{}' is never driven: the run clips its torque at {} (chain effort {})", joint.name, effort[j], joint.effort));
         }
         if joint.effort == 0.0 && !arm.run_warnings().iter().any(|w| w.contains(&format!("'{}'", joint.name))) {
