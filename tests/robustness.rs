@@ -121,7 +121,7 @@ fn the_comparison_and_the_sweep_give_the_same_bits_whatever_the_threads() {
     let mut reports = Vec::new();
     for threads in [1, 4] {
         let out = dir.join(format!("compare{threads}"));
-        let opts = CompareOptions { seeds: vec![1, 2], out_dir: out.clone(), logs: true, force: true, figures: false };
+        let opts = CompareOptions { force: true, figures: false, ..CompareOptions::new(vec![1, 2], out.clone()) };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         let r = pool.install(|| {
             assert_eq!(rayon::current_num_threads(), threads);
