@@ -25,7 +25,7 @@ fn main() -> ExitCode {
         Some(Command::Rerun(a)) => cmd_rerun(a),
         Some(Command::Inspect(a)) => armlab::inspect::run(a).map(|out| print!("{out}")).map(|()| true).map_err(Into::into),
         // The main job: the paper's comparison with embedded defaults, into runs/.
-        None => cmd_compare(&CompareArgs { seeds: 3, out: PathBuf::from("runs"), force: true, ..Default::default() }),
+        None => cmd_compare(&CompareArgs { seeds: 3, train_seeds: 1, out: PathBuf::from("runs"), force: true, ..Default::default() }),
     };
     let interrupted = armlab::interrupt::requested();
     if let (Some(f), Ok(_)) = (cli::out::failure(), &result) {
