@@ -275,9 +275,11 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
 /// [`paired`] over `train_seeds` training seeds K. A pair is (training seed, evaluation seed):
 /// a controller without a network is the same run for every training seed. With K = 1, or
 /// when neither controller has a network, the interval is the paired Student-t interval over
-/// the pairs (disturbance seeds only). Otherwise it is the Student-t interval (K - 1 degrees
-/// of freedom) of the K per-training-seed mean differences: each mean carries its evaluation
-/// seeds' variation, their spread the training seeds', so the interval covers both.
+/// the evaluation seeds. Otherwise the K x S differences form a crossed design (every
+/// network meets the same disturbance seeds, so a seed's effect is shared by every training
+/// seed's mean), and the interval is [`stats::crossed_ci95`]'s: the variance of the grand mean
+/// from the spread of the K per-training-seed means and of the S per-evaluation-seed means,
+/// Satterthwaite's degrees of freedom. It covers both sources.
 pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
     let trains = |c: ControllerKind| if c.needs_weights() { train_seeds as u64 } else { 1 };
     let k_pairs = trains(a).max(trains(b));
@@ -310,12 +312,13 @@ pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: Con
     let b_values: Vec<Vec<f64>> = (0..joints).map(|j| pairs.iter().map(|p| p.3[j]).collect()).collect();
     let d: Vec<stats::Paired> = a_values.iter().zip(&b_values).map(|(x, y)| stats::paired(x, y)).collect();
     // Per joint, the mean difference of each training seed (over its evaluation seeds).
+    let cell = |j: usize, t: u64, k: u64| pairs.iter().zip(&d[j].differences).find(|(p, _)| p.0 == t && p.1 == k).map(|(_, x)| *x);
     let per_train: Vec<Vec<f64>> = if by_train {
         (0..joints)
             .map(|j| {
                 (1..=k_pairs)
                     .filter_map(|t| {
-                        let v: Vec<f64> = pairs.iter().zip(&d[j].differences).filter(|(p, _)| p.0 == t).map(|(_, x)| *x).collect();
+                        let v: Vec<f64> = seeds.iter().filter_map(|&k| cell(j, t, k)).collect();
                         (!v.is_empty()).then(|| stats::mean(&v))
                     })
                     .collect()
@@ -324,7 +327,18 @@ pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: Con
     } else {
         Vec::new()
     };
-    let ci95: Vec<[f64; 2]> = if by_train { per_train.iter().map(|v| stats::ci95(v)).collect() } else { d.iter().map(|d| d.ci95).collect() };
+    // Over training seeds, the crossed two-way interval of the grid of differences (defined
+    // when every pair completed; a claim with a failed run fails anyway).
+    let ci95: Vec<[f64; 2]> = if by_train {
+        (0..joints)
+            .map(|j| {
+                let grid: Option<Vec<Vec<f64>>> = (1..=k_pairs).map(|t| seeds.iter().map(|&k| cell(j, t, k)).collect()).collect();
+                grid.map_or([f64::NAN; 2], |g| stats::crossed_ci95(&g).0)
+            })
+            .collect()
+    } else {
+        d.iter().map(|d| d.ci95).collect()
+    };
     PairedDifference {
         a: a.as_str().into(),
         b: b.as_str().into(),
@@ -347,8 +361,7 @@ pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: Con
 pub fn interval_method(train_seeds: usize, seeds: usize) -> String {
     if train_seeds > 1 {
         format!(
-            "Student-t 95% interval ({} degrees of freedom) of the {train_seeds} per-training-seed means of the paired difference, each over {seeds} evaluation seed(s): it covers training-seed and disturbance-seed variation",
-            train_seeds - 1
+            "crossed two-way 95% interval over {train_seeds} training seeds x {seeds} evaluation seed(s): mean ± t(ν) sqrt(s_T²/{train_seeds} + s_E²/{seeds}), s_T² the variance of the per-training-seed means of the paired difference, s_E² of the per-evaluation-seed means, ν by Satterthwaite; it covers training-seed and disturbance-seed variation"
         )
     } else {
         format!("paired Student-t 95% interval over {seeds} evaluation seed(s): it covers disturbance seeds only, with one trained network (`--train-seeds K` trains K)")

@@ -71,6 +71,44 @@ pub fn ci95(values: &[f64]) -> [f64; 2] {
     [m - half, m + half]
 }
 
+/// The 95% interval of the grand mean of a crossed two-way sample: `cells[r][c]` for rows r
+/// (training seeds) and columns c (evaluation seeds), every cell present. The variance of the
+/// grand mean is taken as `s_r^2 / R + s_c^2 / C`, where `s_r^2` is the sample variance of the
+/// R row means and `s_c^2` that of the C column means: each source's main effect, the
+/// interaction counted in both (conservative: the `- MS_residual / (R C)` term of the exact
+/// random-effects variance is not subtracted, so the variance cannot come out negative). The
+/// degrees of freedom are Satterthwaite's, rounded down; the critical value is [`t975`]. With
+/// one row it is the Student-t interval of the column means (`s_c^2 / C`, C - 1 degrees of
+/// freedom); NaN when neither source has two levels. Returns `[low, high]` and the degrees of
+/// freedom used.
+pub fn crossed_ci95(cells: &[Vec<f64>]) -> ([f64; 2], usize) {
+    let rows = cells.len();
+    let cols = cells.first().map_or(0, Vec::len);
+    if rows == 0 || cols == 0 || cells.iter().any(|r| r.len() != cols) {
+        return ([f64::NAN; 2], 0);
+    }
+    let row_means: Vec<f64> = cells.iter().map(|r| mean(r)).collect();
+    let col_means: Vec<f64> = (0..cols).map(|c| mean(&cells.iter().map(|r| r[c]).collect::<Vec<f64>>())).collect();
+    let m = mean(&row_means);
+    let part = |means: &[f64]| if means.len() > 1 { sample_sd(means).powi(2) / means.len() as f64 } else { 0.0 };
+    let (a, b) = (part(&row_means), part(&col_means));
+    let df_of = |x: f64, n: usize| if n > 1 { x * x / (n - 1) as f64 } else { 0.0 };
+    let denom = df_of(a, rows) + df_of(b, cols);
+    let df = if rows < 2 && cols < 2 {
+        0
+    } else if denom > 0.0 {
+        ((a + b).powi(2) / denom).floor() as usize
+    } else {
+        // No spread at all: the levels available.
+        (rows - 1).max(cols - 1)
+    };
+    if df == 0 {
+        return ([f64::NAN; 2], 0);
+    }
+    let half = t975(df) * (a + b).sqrt();
+    ([m - half, m + half], df)
+}
+
 /// The paired comparison of A and B, measured on the same units in the same order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Paired {

@@ -1,9 +1,10 @@
 //! `compare --train-seeds K` (issue 20, item 5): K networks, each neural controller run with
 //! each on every evaluation seed, and claims about a network decided over training seed x
-//! evaluation seed. The interval is recomputed here from the runs alone (the K per-training-
-//! seed means of the paired difference, Student-t with K - 1 degrees of freedom, the quantile
-//! typed from a table), so it is checked against an independent computation, not against the
-//! code that made it. K = 1 gives exactly the one-network comparison; `--weights` with K > 1
+//! evaluation seed. The interval is recomputed here from the runs alone (the crossed two-way
+//! interval of the K x S grid of paired differences: the spread of its row and column means,
+//! Satterthwaite's degrees of freedom, the quantile typed from a table), so it is checked
+//! against an independent computation, not against the code that made it. K = 1 gives the
+//! paired Student-t interval over the evaluation seeds, recomputed here too; `--weights` with K > 1
 //! is refused; a K = 2 report reruns identically.
 
 use armlab::compare::{compare, CompareOptions, PairedDifference};
@@ -29,7 +30,7 @@ fn opts(dir: &Path, k: usize) -> CompareOptions {
 
 /// Student-t 0.975 quantiles, from a printed table, by degrees of freedom.
 fn t975(df: usize) -> f64 {
-    [f64::NAN, 12.706, 4.303, 3.182][df]
+    [f64::NAN, 12.706, 4.303, 3.182, 2.776][df]
 }
 
 #[test]
@@ -57,23 +58,35 @@ fn three_training_seeds_give_three_networks_and_an_interval_over_them() {
             assert!(runs.iter().all(|x| x.train_seed.is_none()));
         }
     }
-    // The claim ANNSMC < SMC, recomputed from the runs: per training seed, the mean over the
-    // evaluation seeds of ISE(annsmc, t, k) - ISE(smc, k); then mean +- t(2) sd / sqrt(3).
+    // The claim ANNSMC < SMC, recomputed from the runs: the 3 x 2 grid of differences
+    // ISE(annsmc, t, k) - ISE(smc, k); the variance of the grand mean from the spread of the
+    // row (training seed) means and the column (evaluation seed) means; Satterthwaite's
+    // degrees of freedom, rounded down; t from a printed table.
     let claim = r.claims.iter().find(|c| c.claim.starts_with("ISE(annsmc) < ISE(smc)")).unwrap();
     let d: PairedDifference = serde_json::from_value(claim.numbers.clone()).unwrap();
-    assert!(d.interval.contains("3 per-training-seed means") && d.interval.contains("2 degrees of freedom"), "{}", d.interval);
+    assert!(d.interval.contains("3 training seeds x 2 evaluation seed(s)") && d.interval.contains("Satterthwaite"), "{}", d.interval);
     let ise = |c: K, k: u64, t: Option<u64>| r.runs.iter().find(|x| x.controller == c.as_str() && x.seed == k && x.train_seed == t).unwrap().metrics.ise.clone();
+    let var = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
+    };
     for j in 0..2 {
-        let means: Vec<f64> = (1..=3).map(|t| (ise(K::Annsmc, 1, Some(t))[j] - ise(K::Smc, 1, None)[j] + ise(K::Annsmc, 2, Some(t))[j] - ise(K::Smc, 2, None)[j]) / 2.0).collect();
-        let m = means.iter().sum::<f64>() / 3.0;
-        let sd = (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / 2.0).sqrt();
-        let half = t975(2) * sd / 3f64.sqrt();
+        let grid: Vec<[f64; 2]> = (1..=3).map(|t| [1, 2].map(|k| ise(K::Annsmc, k, Some(t))[j] - ise(K::Smc, k, None)[j])).collect();
+        let rows: Vec<f64> = grid.iter().map(|r| (r[0] + r[1]) / 2.0).collect();
+        let cols: Vec<f64> = (0..2).map(|k| grid.iter().map(|r| r[k]).sum::<f64>() / 3.0).collect();
+        let m = rows.iter().sum::<f64>() / 3.0;
+        let (a, b) = (var(&rows) / 3.0, var(&cols) / 2.0);
+        let df = ((a + b).powi(2) / (a * a / 2.0 + b * b / 1.0)).floor() as usize;
+        let half = t975(df) * (a + b).sqrt();
         for (got, want) in d.ci95[j].iter().zip([m - half, m + half]) {
-            assert!((got - want).abs() <= 1e-3 * half.abs() + 1e-15, "joint {}: {:?} vs {}", j + 1, d.ci95[j], want);
+            assert!((got - want).abs() <= 1e-9 * half.abs() + 1e-15, "joint {} (df {df}): {:?} vs {}", j + 1, d.ci95[j], want);
         }
         assert_eq!(d.per_train_seed[j].len(), 3);
-        // The interval is centred on the mean of the per-training-seed means.
-        assert!(((d.ci95[j][0] + d.ci95[j][1]) / 2.0 - m).abs() <= 1e-12 * m.abs().max(1e-300), "joint {}", j + 1);
+        for (got, want) in d.per_train_seed[j].iter().zip(&rows) {
+            assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-300));
+        }
+        let rows_only = t975(2) * (var(&rows) / 3.0).sqrt();
+        println!("joint {}: grid {grid:?}; interval {:?} (df {df}); training-seed-means-only half-width {rows_only:e}", j + 1, d.ci95[j]);
     }
     // The report says what its tables' spread covers.
     let md = armlab::compare::markdown(&r, "test");
@@ -86,9 +99,24 @@ fn one_training_seed_is_the_one_network_comparison_and_says_so() {
     let dir = tmp("k1");
     let r = compare(&short(), &opts(&dir, 1), &|_, _, _| {}).unwrap();
     assert!(r.more_weights.is_empty() && r.runs.iter().all(|x| x.train_seed.is_none()));
-    // Claims over one training seed are the per-seed paired claims.
-    let again = armlab::compare::claims(&r.runs, &[1, 2], 2);
-    assert_eq!(again, r.claims);
+    // With one training seed, a claim's interval is the paired Student-t interval over the
+    // evaluation seeds, recomputed here: differences d_k, mean +- t(1) sd / sqrt(2).
+    let ise = |c: K, k: u64| r.runs.iter().find(|x| x.controller == c.as_str() && x.seed == k).unwrap().metrics.ise.clone();
+    for (a, b, name) in [(K::Annsmc, K::Smc, "ISE(annsmc) < ISE(smc)"), (K::Annsmc, K::Nnsmc, "ISE(annsmc) < ISE(nnsmc)")] {
+        let claim = r.claims.iter().find(|c| c.claim.starts_with(name)).unwrap();
+        let d: PairedDifference = serde_json::from_value(claim.numbers.clone()).unwrap();
+        assert!(d.per_train_seed.is_empty() && d.train_seeds.is_empty());
+        for j in 0..2 {
+            let diffs = [1, 2].map(|k| ise(a, k)[j] - ise(b, k)[j]);
+            let m = (diffs[0] + diffs[1]) / 2.0;
+            let sd = ((diffs[0] - m).powi(2) + (diffs[1] - m).powi(2)).sqrt();
+            let half = t975(1) * sd / 2f64.sqrt();
+            for (got, want) in d.ci95[j].iter().zip([m - half, m + half]) {
+                assert!((got - want).abs() <= 1e-9 * half.abs() + 1e-15, "{name} joint {}: {:?} vs {want}", j + 1, d.ci95[j]);
+            }
+            assert!(!claim.holds || m + half < 0.0, "{name} is ticked with an interval reaching {}", m + half);
+        }
+    }
     let md = armlab::compare::markdown(&r, "test");
     assert!(md.contains("over 2 disturbance seeds only: one trained network"), "{md}");
     assert!(md.contains("covers disturbance seeds only"), "{md}");
