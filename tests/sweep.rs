@@ -347,7 +347,11 @@ fn csv_round_trips_and_summary_is_sane() {
     assert!(side.contains("\"kind\": \"armlab-study-file\"") && side.contains("\"results\": \"runs.csv\""), "{side}");
     // A study file naming an impossible shard is refused, not trusted.
     std::fs::copy(dir.join("runs.csv"), dir.join("bad.csv")).unwrap();
-    let bad = side.replace("\"n\": 5", "\"n\": 0");
+    // Another CSV's study file is not this one's, even with the same rows.
+    std::fs::write(study_path(&dir.join("bad.csv")), &side).unwrap();
+    let e = read_csv(&dir.join("bad.csv")).unwrap_err().to_string();
+    assert!(e.contains("bad.study.json") && e.contains("not of \"bad.csv\""), "{e}");
+    let bad = side.replace("\"n\": 5", "\"n\": 0").replace("\"results\": \"runs.csv\"", "\"results\": \"bad.csv\"");
     assert_ne!(bad, side);
     std::fs::write(study_path(&dir.join("bad.csv")), bad).unwrap();
     let e = read_csv(&dir.join("bad.csv")).unwrap_err().to_string();

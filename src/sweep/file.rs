@@ -274,6 +274,10 @@ fn read_study_file(path: &Path, text: &str) -> Result<Option<FileHeader>> {
     if f.kind != STUDY_KIND {
         return Err(bad(format!("kind is {:?}, not {STUDY_KIND:?}", f.kind)));
     }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if f.results != name {
+        return Err(bad(format!("is the study file of {:?}, not of {name:?}", f.results)));
+    }
     if f.results_sha256 != sha256_hex(text.as_bytes()) {
         return Err(bad(format!(
             "belongs to another version of {}: the results' SHA-256 differs from the one it records (the CSV was edited or replaced after it was written); rerun, or restore the file",
