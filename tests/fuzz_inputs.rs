@@ -136,6 +136,10 @@ enum Outcome {
     SetupRefused,
     /// Accepted, stepped by the engine, and run (SMC, 5 steps) to a report.
     Ran,
+    /// Accepted, and refused by the run's start-of-run check (`plant::mass_check`): the
+    /// engine's mass matrix is not the model's, named with the worst joint (issue 22). Rare,
+    /// on degenerate mutations (a joint axis along a thin rod); bounded below.
+    MassCheckRefused,
 }
 
 /// One mutated URDF through everything a run does with it: the chain loader; for a chain it
@@ -205,6 +209,7 @@ fn urdf_case(i: usize, text: &str, dir: &std::path::Path) -> Result<Outcome, Str
                 Ok(out) if out.report.ok() && out.report.steps == 5 => Outcome::Ran,
                 Ok(out) if out.report.failure.as_deref().is_some_and(|f| !f.is_empty()) => Outcome::Ran,
                 Ok(out) => return fail(format!("a report neither complete nor failed by name: status {}, {} steps", out.report.status, out.report.steps)),
+                Err(e) if e.to_string().contains("the engine is not the URDF's arm") && e.to_string().contains("on joint '") => Outcome::MassCheckRefused,
                 Err(e) => return fail(format!("the run's error on an arm its setup accepted: {e}")),
             }
         }
@@ -253,6 +258,8 @@ fn urdf_loader_engine_and_run_never_panic() {
     let count = |o: Outcome| counts.get(&o).copied().unwrap_or(0);
     assert!(count(Outcome::Refused) >= 300, "{counts:?}");
     assert!(count(Outcome::Ran) >= 750, "too few mutated URDFs reach the run: {counts:?}");
+    // The start-of-run check refuses only degenerate mutations: at most 1 in 300 of the runs.
+    assert!(count(Outcome::MassCheckRefused) * 300 <= count(Outcome::Ran), "the mass check refuses too many: {counts:?}");
 }
 
 /// Equal JSON values, numbers compared as f64 (TOML `3` and `3.0` are the same duration).

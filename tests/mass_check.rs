@@ -149,3 +149,34 @@ fn the_check_s_cost_per_run() {
         assert!(us < 5_000.0, "{file}: {us} us");
     }
 }
+
+/// A thin rod (`ixx = 0`, the others 1/12 kg m^2) is a rigid body, but rapier inverts the
+/// principal inertia as a whole: before the fix the engine lost the link's whole rotational
+/// inertia (M11 0.5833 for CRBA's 0.6667, found by the chain fuzz through this check). The
+/// engine's M at random states now equals CRBA's to the engine's precision.
+#[test]
+fn a_zero_principal_moment_keeps_the_others() {
+    let text = std::fs::read_to_string(common::urdf_path("two_link.urdf")).unwrap();
+    let thin = text.replacen("ixx=\"0.0001\"", "ixx=\"0\"", 1);
+    assert_ne!(thin, text);
+    let dir = std::env::temp_dir().join(format!("armlab-mass-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("thin_rod.urdf");
+    std::fs::write(&path, &thin).unwrap();
+    let s = Scenario { urdf: path.clone(), ..Scenario::default() };
+    let setup = Setup::from_scenario(&s).unwrap();
+    let chain = &setup.arm.chain;
+    let mut engine = ChainRapierPlant::with_config(&setup.arm.text, chain, s.dt, &setup.scenario.engine_config()).unwrap();
+    let model = Model::from_chain(chain);
+    let mut data = Data::new(&model);
+    for q in [[0.0, 0.0], [0.7, -1.2], [-2.0, 2.5]] {
+        let found = mass_check::check(&mut engine, chain, &q).unwrap();
+        let m11 = crba(&model, &mut data, &q)[(0, 0)];
+        assert!(found.difference < 1e-5, "q {q:?}: {found:?}; CRBA M11 {m11}");
+    }
+    // CRBA's M11 at q2 = 0 by hand: 1/12 + 1 (0.5)^2 + 1/12 + 1 (1.5)^2 = 2.6667 (link 2 about
+    // z: izz 1/12 + m d^2 with d = 1.5).
+    let m11 = crba(&model, &mut data, &[0.0, 0.0])[(0, 0)];
+    assert!((m11 - (1.0 / 12.0 + 0.25 + 1.0 / 12.0 + 2.25)).abs() < 1e-9, "{m11}");
+    std::fs::remove_dir_all(&dir).ok();
+}

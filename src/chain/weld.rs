@@ -1,6 +1,8 @@
 //! Welding links into one rigid body (a composite rigid body): the masses add, the centre of
 //! mass is the mass-weighted mean, and each link's inertia is rotated into the body's axes
-//! (`R I R^T`) and then shifted by the parallel-axis theorem.
+//! (`R I R^T`) and then shifted by the parallel-axis theorem. An inertial is checked first: no
+//! negative mass, a positive semi-definite tensor whose principal moments obey the triangle
+//! inequality.
 
 use super::error::ChainResult;
 use super::pose::Pose;
@@ -63,6 +65,20 @@ pub(super) fn add_inertial(link: &urdf_rs::Link, at: &Pose, acc: &mut Composite,
         return Err(cx.invalid(
             elem(),
             format!("inertia is not positive semi-definite (ixx {} ixy {} ixz {} iyy {} iyz {} izz {})", t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz),
+        ));
+    }
+    // A rigid body's principal moments obey the triangle inequality (each at most the sum of
+    // the other two), as MuJoCo's compiler checks; a tensor that breaks it is no body's, and the
+    // engine and the model then disagree about it.
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    let slack = 1e-9 * scale;
+    if a + b < c - slack || b + c < a - slack || a + c < b - slack {
+        return Err(cx.invalid(
+            elem(),
+            format!(
+                "inertia is not a rigid body's: its principal moments {a:e}, {b:e}, {c:e} break the triangle inequality (each must be at most the sum of the other two) (ixx {} ixy {} ixz {} iyy {} iyz {} izz {})",
+                t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz
+            ),
         ));
     }
     if m == 0.0 && local.abs().max() == 0.0 {

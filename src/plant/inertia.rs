@@ -51,7 +51,14 @@ pub fn principal(tensor: &Matrix3<f64>) -> ([f64; 3], UnitQuaternion<f64>) {
 /// moments and frame computed in f64 ([`principal`]) from the tensor in the link frame.
 pub fn mass_properties(inertial: &urdf_rs::Inertial) -> MassProperties {
     let c = inertial.origin.xyz.0;
-    let (moments, rot) = principal(&tensor_in_link_frame(inertial));
+    let (mut moments, rot) = principal(&tensor_in_link_frame(inertial));
+    // rapier inverts the principal inertia as a whole: one zero moment (a thin rod's
+    // `ixx = 0`) and the body's whole rotational inertia is lost. A zero moment beside nonzero
+    // ones is raised to `ZERO_MOMENT_FLOOR` of the largest (see there).
+    let largest = moments.iter().copied().fold(0.0, f64::max);
+    for m in &mut moments {
+        *m = m.max(largest * ZERO_MOMENT_FLOOR);
+    }
     let q = rot.into_inner().coords; // (x, y, z, w)
     let frame = Rotation::from_xyzw(q.x as Real, q.y as Real, q.z as Real, q.w as Real).normalize();
     MassProperties::with_principal_inertia_frame(
@@ -91,11 +98,22 @@ pub const LOADER_TOLERANCE: f64 = 1e-5;
 /// reproduce the tensor in the link frame to [`LOADER_TOLERANCE`]; `None` when they do (the
 /// loader's are kept, so that an arm whose links it reads right runs bit for bit as before).
 /// `inertial`'s rpy must already be folded into its tensor (`engine::inertias_in_link_frames`).
+/// Also when some principal moment is zero and another is not (see [`mass_properties`]).
 pub fn repaired(inertial: &urdf_rs::Inertial) -> Option<MassProperties> {
     let want = tensor_in_link_frame(inertial);
     let got = engine_tensor(&loader_mass_properties(inertial));
-    (relative_error(&got, &want) > LOADER_TOLERANCE).then(|| mass_properties(inertial))
+    let (moments, _) = principal(&want);
+    let largest = moments.iter().copied().fold(0.0, f64::max);
+    let zero_beside_nonzero = largest > 0.0 && moments.iter().any(|&m| m < largest * ZERO_MOMENT_FLOOR);
+    (zero_beside_nonzero || relative_error(&got, &want) > LOADER_TOLERANCE).then(|| mass_properties(inertial))
 }
+
+/// A principal moment below this fraction of the largest is raised to it for the engine
+/// ([`mass_properties`]). rapier works in f32 on the inverse principal inertia, so the floor
+/// sets the conditioning: measured on a thin rod (`tests/mass_check.rs`), a floor of 1e-9 left
+/// the engine's M 2e-2 off CRBA's at a rotated state, 1e-4 1.2e-5, 1e-3 under 1e-5. The
+/// moment it adds is about the axis the body had none on, 1e-3 of its largest.
+pub const ZERO_MOMENT_FLOOR: f64 = 1e-3;
 
 /// The tensor (kg m^2, link frame) that rapier's mass properties `mp` stand for, in f64.
 pub fn engine_tensor(mp: &MassProperties) -> Matrix3<f64> {
