@@ -357,7 +357,9 @@ fn what_the_dynamics_does_not_need_is_accepted() {
 fn a_number_beyond_the_engines_f32_is_refused_by_the_engine() {
     // Finite in f64, so the chain takes it; rapier works in f32, where it would be an infinity
     // (the URDF fuzzing found it: the engine's state went non-finite). The engine says so.
-    let t = paper_text_with(r#"iyy="0.08333333333333333""#, r#"iyy="1e308""#);
+    // iyy and izz both 1e308, so that the tensor is still a rigid body's (its principal
+    // moments obey the triangle inequality, which the loader checks).
+    let t = paper_text_with(r#"iyy="0.08333333333333333""#, r#"iyy="1e308""#).replacen(r#"izz="0.08333333333333333""#, r#"izz="1e308""#, 1);
     let chain = Chain::from_urdf_str(&t, "huge_inertia.urdf", None, &[]).unwrap();
     let e = armlab::plant::ChainRapierPlant::with_config(&t, &chain, 1e-3, &armlab::plant::engine::EngineConfig::default()).err().expect("refused");
     assert!(matches!(e, Error::Engine { .. }), "{e:?}");
