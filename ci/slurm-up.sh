@@ -28,7 +28,13 @@ fail() {
   done
   exit 1
 }
-running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# A daemon runs when its PID file names a live process of that daemon's name (a stale PID file
+# left by a reboot can name a reused PID of another process).
+running() {
+  [ -f "$1" ] || return 1
+  local pid name; pid=$(cat "$1"); name=$(basename "$1" .pid)
+  kill -0 "$pid" 2>/dev/null && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ]
+}
 
 stop_one() {  # stop_one NAME PIDFILE
   if running "$2"; then
