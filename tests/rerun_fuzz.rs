@@ -43,12 +43,12 @@ impl Rng {
     }
 }
 
-/// Every node of `v`, as JSON pointers.
-fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
+/// Every node of `v`, as JSON pointers; of an array, only its first `per_array` elements.
+fn pointers(v: &Value, at: String, per_array: usize, out: &mut Vec<String>) {
     out.push(at.clone());
     match v {
-        Value::Object(m) => m.iter().for_each(|(k, x)| pointers(x, format!("{at}/{}", k.replace('~', "~0").replace('/', "~1")), out)),
-        Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| pointers(x, format!("{at}/{i}"), out)),
+        Value::Object(m) => m.iter().for_each(|(k, x)| pointers(x, format!("{at}/{}", k.replace('~', "~0").replace('/', "~1")), per_array, out)),
+        Value::Array(a) => a.iter().take(per_array).enumerate().for_each(|(i, x)| pointers(x, format!("{at}/{i}"), per_array, out)),
         _ => {}
     }
 }
@@ -85,23 +85,13 @@ fn odd_kind(k: usize, old: &Value, len: usize) -> Value {
     }
 }
 
-/// Every node of `v` but those inside an array past its first element (the runs of a
-/// comparison are alike), as JSON pointers.
-fn first_pointers(v: &Value, at: String, out: &mut Vec<String>) {
-    out.push(at.clone());
-    match v {
-        Value::Object(m) => m.iter().for_each(|(k, x)| first_pointers(x, format!("{at}/{}", k.replace('~', "~0").replace('/', "~1")), out)),
-        Value::Array(a) => a.iter().take(1).enumerate().for_each(|(i, x)| first_pointers(x, format!("{at}/{i}"), out)),
-        _ => {}
-    }
-}
-
 /// The systematic pass: every node to `depth` is removed, and replaced by `per_node` of
 /// [`odd_kind`]'s values, rotating so that consecutive nodes take different kinds (each kind
 /// reaches every `ODD_KINDS / per_node`-th node).
 fn each_node(v: &Value, depth: usize, per_node: usize) -> Vec<(String, Value)> {
     let mut ps = Vec::new();
-    first_pointers(v, String::new(), &mut ps);
+    // The runs of a comparison are alike: the first of each array stands for the rest.
+    pointers(v, String::new(), 1, &mut ps);
     let ps: Vec<&String> = ps[1..].iter().filter(|p| p.matches('/').count() <= depth).collect();
     let mut out = Vec::new();
     for (i, p) in ps.iter().enumerate() {
@@ -140,7 +130,7 @@ fn each_node(v: &Value, depth: usize, per_node: usize) -> Vec<(String, Value)> {
 fn mutate(rng: &mut Rng, v: &Value) -> Value {
     let mut v = v.clone();
     let mut ps = Vec::new();
-    pointers(&v, String::new(), &mut ps);
+    pointers(&v, String::new(), usize::MAX, &mut ps);
     let p = ps[1 + rng.below(ps.len() - 1)].clone();
     let (parent, last) = p.rsplit_once('/').unwrap();
     let kind = rng.below(4);

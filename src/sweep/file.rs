@@ -158,15 +158,14 @@ fn split_csv(line: &str) -> Vec<String> {
     out
 }
 
-/// What the study file beside a results file says: which study, and which part of it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+/// What the study file beside a results file says: which study, and which part of it (read
+/// and written through [`StudyFile`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct FileHeader {
     pub study: Study,
     /// The shard this file holds; `None` for the whole study (unsharded, or merged).
     pub shard: Option<Shard>,
     /// A partial merge: the shards that were missing.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub missing_shards: Vec<Shard>,
 }
 
