@@ -36,6 +36,8 @@ pub struct FrameJoint {
     pub origin_rpy: [f64; 3],
     pub axis: Unit<Vector3<f64>>,
     pub motion: FrameMotion,
+    /// The largest |value| a prismatic chain joint reaches within its limits (m); 0 otherwise.
+    pub travel: f64,
 }
 
 /// What FK needs of the arm.
@@ -82,6 +84,11 @@ impl Kinematics {
                     _ => FrameMotion::Fixed,
                 };
                 let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                let travel = match (source, &motion) {
+                    (Source::Joint(i), FrameMotion::Prismatic(_)) => chain.joints[i].kind.limits().map_or(0.0, |(lo, hi)| lo.abs().max(hi.abs())),
+                    (Source::Locked(v), FrameMotion::Prismatic(_)) => v.abs(),
+                    _ => 0.0,
+                };
                 FrameJoint {
                     parent: j.parent.link.clone(),
                     child: j.child.link.clone(),
@@ -89,6 +96,7 @@ impl Kinematics {
                     origin_rpy: [j.origin.rpy[0], j.origin.rpy[1], j.origin.rpy[2]],
                     axis: Unit::try_new(a, 1e-12).unwrap_or(Vector3::x_axis()),
                     motion,
+                    travel,
                 }
             })
             .collect();
@@ -131,6 +139,26 @@ impl Kinematics {
             pose = if n == 0 { self.joint_transform(k, q) } else { pose * self.joint_transform(k, q) };
         }
         pose
+    }
+
+    /// The shoulder (the first chain joint on the path to the tip, placed at `q`) in the base
+    /// frame, and the arm's reach from it (m): the sum of the lengths of every joint offset
+    /// beyond the shoulder, the prismatic joints' largest travel and the tracked point's offset,
+    /// an upper bound of how far the tip can get from the shoulder. An arm without a movable
+    /// joint on that path has its shoulder at the base.
+    pub fn reach(&self, q: &[f64]) -> (Vector3<f64>, f64) {
+        let movable = |k: usize| matches!(self.joints[k].motion, FrameMotion::Revolute(Source::Joint(_)) | FrameMotion::Prismatic(Source::Joint(_)));
+        let first = self.tip_path.iter().position(|&k| movable(k)).unwrap_or(self.tip_path.len());
+        let mut pose = Isometry3::identity();
+        for &k in &self.tip_path[..first] {
+            pose *= self.joint_transform(k, q);
+        }
+        let shoulder = match self.tip_path.get(first) {
+            Some(&k) => pose * nalgebra::Point3::from(self.joints[k].origin_xyz),
+            None => pose * nalgebra::Point3::origin(),
+        };
+        let beyond: f64 = self.tip_path.iter().skip(first).enumerate().map(|(n, &k)| if n == 0 { 0.0 } else { self.joints[k].origin_xyz.norm() } + self.joints[k].travel).sum();
+        (shoulder.coords, beyond + self.tip_offset.norm())
     }
 
     /// The tracked tip point in the base frame (m).

@@ -13,6 +13,7 @@
 //! command for any arm: `armlab parity --urdf F [--write scenario.toml]`.
 
 mod causes;
+pub mod first_run;
 pub use causes::{Causes, NEAR_LIMIT};
 
 use crate::error::{Error, Result};

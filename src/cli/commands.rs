@@ -10,10 +10,25 @@ use armlab::scenario::{ControllerKind, Scenario};
 pub fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
     let arm = armlab::arm::Arm::load(&a.urdf, a.tip.as_deref(), &[])?;
     armlab::log::check_output_path(&a.out, a.force)?;
-    let text = if arm.is_paper_family() { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true, false))? + "\n" };
+    let text = if arm.is_paper_family() { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true, false, &armlab::log::layout::Framing::of(&arm.kinematics(), &vec![0.0; arm.dof()])))? + "\n" };
     std::fs::write(&a.out, text).with_context(|| format!("{}: writing the layout", a.out.display()))?;
     println!("{}: layout for {} ({} joints); import it in Foxglove with Layouts -> Import from file", a.out.display(), a.urdf.display(), arm.dof());
     Ok(true)
+}
+
+/// The first-run parity check of the run's arm configuration (`parity::first_run`): a line on
+/// stderr when it ran now, and the warning (for the report) when parity is missed or was not
+/// checked.
+fn first_run_parity(s: &armlab::Scenario) -> Option<String> {
+    use armlab::parity::first_run::{cache_dir, check, FirstRun};
+    let found = check(s, cache_dir().as_deref());
+    if let FirstRun::Checked { verdict, cached: false, file } = &found {
+        let worst = verdict.ratios.iter().map(|r| (r - 1.0).abs()).reduce(f64::max);
+        let found = worst.map_or("the engine's closed loop stopped early".to_string(), |w| format!("worst joint {:.2}% off the analytic plant", 100.0 * w));
+        let at = file.as_ref().map_or("not cached: the cache folder could not be written".to_string(), |f| format!("cached in {}", f.display()));
+        eprintln!("armlab: first run of this arm configuration: engine parity checked under SMC, {found} ({at})");
+    }
+    found.warning(&s.urdf)
 }
 
 fn print_report(r: &RunReport) {
@@ -50,9 +65,11 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
             eprintln!("  weights: {}", path.display());
         }
     }
+    let parity = first_run_parity(&s);
     let live = super::live::start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
-    let report = run::run(&s, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?;
+    let mut report = run::run(&s, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?;
+    report.warnings.extend(parity);
     for w in &report.warnings {
         eprintln!("armlab: warning: {w}");
     }
@@ -222,6 +239,9 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
         std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
     }
     let files = armlab::compare::ReportFiles::prepare(&a.out, a.force)?;
+    if let Some(w) = first_run_parity(&s) {
+        eprintln!("armlab: warning: {w}");
+    }
     let neural = ControllerKind::ALL.iter().filter(|c| c.needs_weights()).count();
     let per_seed = ControllerKind::ALL.len() - neural + neural * a.train_seeds;
     let total = per_seed * a.seeds as usize;

@@ -4,16 +4,65 @@
 //! event log on the left; on the right one plot per joint of q against q_ref, in two columns so
 //! that seven stay readable, then the tracking errors, the sliding variables, the torques, the
 //! network's estimates, the tip's Cartesian error, the running ISE (and the network's weight
-//! norms for a neural controller).
+//! norms for a neural controller). The 3D panel is framed on the arm ([`Framing`]): the camera
+//! looks at the shoulder from 3.25 reaches away (a sphere of the arm's reach then fills about
+//! 70% of the panel's height at its 45 degree field of view), over a grid three reaches wide in
+//! cells of a quarter reach, rounded to 1, 2 or 5 times a power of ten. These are the shipped
+//! layout's numbers for the paper's arm (reach 2 m: 6.5 m, a 6 m grid of 0.5 m cells), scaled.
 
 use serde_json::{json, Value};
 
 /// The shipped Foxglove layout, attached to every log.
 pub const LAYOUT_JSON: &str = include_str!("../../foxglove/armlab-layout.json");
 
+/// Where the 3D panel looks, from the arm's geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Framing {
+    /// The point looked at (the shoulder), in the world frame (m).
+    pub target: [f64; 3],
+    /// The arm's reach from it (m).
+    pub reach: f64,
+}
+
+impl Framing {
+    /// The framing of an arm at the positions `q` (the shoulder and reach of
+    /// [`Kinematics::reach`](crate::kinematics::Kinematics::reach)).
+    pub fn of(kinematics: &crate::kinematics::Kinematics, q: &[f64]) -> Framing {
+        let (shoulder, reach) = kinematics.reach(q);
+        Framing { target: [shoulder.x, shoulder.y, shoulder.z], reach: if reach.is_finite() && reach > 1e-3 { reach } else { 1.0 } }
+    }
+
+    /// The camera's distance from the target (m).
+    pub fn distance(&self) -> f64 {
+        3.25 * self.reach
+    }
+
+    /// The grid's cell and its size (m): a quarter reach rounded to 1, 2 or 5 times a power of
+    /// ten, and the whole number of cells nearest three reaches (at least two).
+    pub fn grid(&self) -> (f64, f64) {
+        let quarter = self.reach / 4.0;
+        let decade = 10f64.powf(quarter.log10().floor());
+        let cell = [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * decade).min_by(|a, b| (a / quarter).ln().abs().total_cmp(&(b / quarter).ln().abs())).unwrap_or(quarter);
+        let cells = (3.0 * self.reach / cell).round().max(2.0);
+        (cell, cells * cell)
+    }
+
+    /// `three_d` (a 3D panel's config) looking at the arm.
+    fn apply(&self, three_d: &mut Value) {
+        let (cell, size) = self.grid();
+        three_d["cameraState"]["distance"] = json!(self.distance());
+        three_d["cameraState"]["target"] = json!([0.0, 0.0, 0.0]);
+        three_d["cameraState"]["targetOffset"] = json!(self.target);
+        three_d["layers"]["grid"]["size"] = json!(size);
+        three_d["layers"]["grid"]["divisions"] = json!((size / cell).round() as u64);
+        three_d["scene"]["transforms"]["axisScale"] = json!(0.15 * self.reach);
+    }
+}
+
 /// The layout for an arm of `joints` joints (`nn`: the controller has a network; `paper`: the
-/// arm is of the paper's family, whose layout is the shipped file).
-pub fn layout(joints: usize, nn: bool, paper: bool) -> Value {
+/// arm is of the paper's family, whose layout is the shipped file), its 3D panel framed by
+/// `framing`.
+pub fn layout(joints: usize, nn: bool, paper: bool, framing: &Framing) -> Value {
     let shipped: Value = serde_json::from_str(LAYOUT_JSON).unwrap_or(Value::Null);
     if paper || shipped.is_null() {
         return shipped;
@@ -21,6 +70,7 @@ pub fn layout(joints: usize, nn: bool, paper: bool) -> Value {
     let mut config = serde_json::Map::new();
     let mut three_d = shipped["configById"]["3D!arm"].clone();
     three_d["topics"]["/robot_meshes"] = json!({ "visible": true });
+    framing.apply(&mut three_d);
     config.insert("3D!arm".into(), three_d);
     config.insert("RosOut!log".into(), shipped["configById"]["RosOut!log"].clone());
     let template = shipped["configById"]["Plot!e"].clone();
@@ -119,16 +169,56 @@ mod tests {
         }
     }
 
+    const FRAME: Framing = Framing { target: [0.0, 0.0, 1.0], reach: 1.0 };
+
+    fn framing(urdf: &str) -> Framing {
+        let arm = crate::arm::Arm::load(std::path::Path::new(urdf), None, &[]).unwrap();
+        Framing::of(&arm.kinematics(), &vec![0.3; arm.dof()])
+    }
+
+    /// The rule, applied to the paper's arm, gives the hand-made shipped layout's camera and
+    /// grid; the UR5 gets the same framing scaled to its reach, computed here by hand from the
+    /// URDF's joint origins.
+    #[test]
+    fn the_3d_panel_is_framed_on_the_arms_reach() {
+        // Paper arm: shoulder joint1 at (0, 0.15, 2.2); beyond it joint2's offset (1, 0.06, 0)
+        // and the tracked link-2 end 1 m further.
+        let paper = framing("urdf/two_link.urdf");
+        let reach = (1.0f64 + 0.06 * 0.06).sqrt() + 1.0;
+        assert!((paper.reach - reach).abs() < 1e-12, "{paper:?}");
+        assert!(paper.target.iter().zip([0.0, 0.15, 2.2]).all(|(a, b)| (a - b).abs() < 1e-12), "{paper:?}");
+        let shipped: Value = serde_json::from_str(LAYOUT_JSON).unwrap();
+        let three_d = &shipped["configById"]["3D!arm"];
+        let d = three_d["cameraState"]["distance"].as_f64().unwrap();
+        assert!((paper.distance() / d - 1.0).abs() < 2e-3, "{} vs the shipped {d}", paper.distance());
+        let (size, divisions) = (three_d["layers"]["grid"]["size"].as_f64().unwrap(), three_d["layers"]["grid"]["divisions"].as_f64().unwrap());
+        assert_eq!(paper.grid(), (size / divisions, size));
+        // UR5: shoulder_pan at z = 0.089159 (the base's rotation about z leaves it there); then
+        // 0.425 (elbow), |(-0.39225, 0, 0.10915)| (wrist 1), 0.09465 and 0.0823 (wrists 2, 3).
+        let ur5 = framing("urdf/arms/ur5.urdf");
+        let reach = 0.425 + (0.39225f64.powi(2) + 0.10915f64.powi(2)).sqrt() + 0.09465 + 0.0823;
+        assert!((ur5.reach - reach).abs() < 1e-9, "{ur5:?} vs {reach}");
+        assert!(ur5.target.iter().zip([0.0, 0.0, 0.089159]).all(|(a, b)| (a - b).abs() < 1e-9), "{ur5:?}");
+        // A quarter reach is 0.252 m: the nearest of 0.1, 0.2, 0.5 m (by ratio) is 0.2; three
+        // reaches (3.03 m) is 15 such cells.
+        assert_eq!(ur5.grid(), (0.2, 3.0));
+        let l = layout(6, false, false, &ur5);
+        let cam = &l["configById"]["3D!arm"]["cameraState"];
+        assert!((cam["distance"].as_f64().unwrap() - 3.25 * reach).abs() < 1e-9);
+        assert_eq!(cam["targetOffset"][2].as_f64().unwrap(), ur5.target[2]);
+        assert_eq!(l["configById"]["3D!arm"]["layers"]["grid"]["divisions"], 15);
+    }
+
     #[test]
     fn the_papers_arm_gets_the_shipped_layout_and_any_other_a_panel_per_joint() {
-        let shipped = layout(2, true, true);
+        let shipped = layout(2, true, true, &FRAME);
         paths_exist(&shipped, 2);
         // A two-joint arm outside the paper's family gets the generated layout (with the tip).
-        let two = layout(2, true, false);
+        let two = layout(2, true, false, &FRAME);
         assert!(two["configById"]["Plot!tip"].is_object() && two["configById"]["Plot!q2"].is_object());
         paths_exist(&two, 2);
-        assert!(layout(3, false, false)["configById"].get("Plot!norms").is_none());
-        let l = layout(7, true, false);
+        assert!(layout(3, false, false, &FRAME)["configById"].get("Plot!norms").is_none());
+        let l = layout(7, true, false, &FRAME);
         paths_exist(&l, 7);
         let mut ids = Vec::new();
         leaves(&l["layout"], &mut ids);

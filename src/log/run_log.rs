@@ -258,7 +258,7 @@ impl RunLogger {
         // last message.
         file.attach(&urdf_name, "application/xml", 0.0, info.urdf_text.as_bytes())?;
         // Two joints: the shipped file, byte for byte.
-        let layout = if info.paper_family { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(n, info.has_nn, false)).unwrap_or_default() };
+        let layout = if info.paper_family { LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&super::layout::layout(n, info.has_nn, false, &super::layout::Framing::of(&info.kinematics, info.reference.center().as_slice()))).unwrap_or_default() };
         file.attach("armlab-layout.json", "application/json", 0.0, layout.as_bytes())?;
 
         let t0 = file.timestamp(0.0);

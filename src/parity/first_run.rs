@@ -1,0 +1,159 @@
+//! The first-run parity check (issue 22, item 1): the first time an arm configuration runs
+//! (its URDF's hash, root, tip, locks, and the engine configuration and step it runs at), the
+//! engine is checked against the arm's analytic RK4 twin by closed-loop parity, as
+//! `armlab parity` does for one candidate: SMC (CONTROL.md eq. 13) with the run's nominal
+//! model, reference, seed and disturbance, for the run's first [`CHECK_S`] seconds on both
+//! plants; parity is kept when each joint's ISE on the engine is within 2% of the analytic
+//! plant's. The verdict is cached, one small JSON file per configuration, in the cache folder
+//! ([`cache_dir`]), so later runs of the same configuration only read it. A configuration that
+//! misses parity is a warning in the run's header that names `armlab parity`; the run itself is
+//! unchanged (the check's runs are separate, and no number of the run depends on them).
+
+use super::{percent, study, DEFAULT_TOLERANCE};
+use crate::arm::{hex, Arm};
+use crate::plant::PlantKind;
+use crate::scenario::{ControllerKind, Scenario};
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// How much of the run the check simulates (s).
+pub const CHECK_S: f64 = 2.0;
+
+/// The environment variable that names the cache folder.
+pub const CACHE_ENV: &str = "ARMLAB_CACHE_DIR";
+
+/// The check's verdict on one arm configuration.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Verdict {
+    /// What identifies the configuration (hex SHA-256 of [`Verdict::configuration`]).
+    pub key: String,
+    /// The configuration in words: URDF hash, root, tip, locks, engine, dt.
+    pub configuration: String,
+    /// The engine's substeps per step.
+    pub substeps: usize,
+    /// Per joint, ISE on the engine / ISE on the analytic plant (empty when the engine's run
+    /// stopped early).
+    pub ratios: Vec<f64>,
+    /// The joints' names, root to tip.
+    pub joints: Vec<String>,
+    pub tolerance: f64,
+    /// Whether every joint is within the tolerance.
+    pub kept: bool,
+    /// Why parity is missed, in `armlab parity`'s words (empty when kept).
+    pub why: String,
+}
+
+/// What the check found for a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FirstRun {
+    /// The plant is the analytic model itself: nothing to check.
+    NoEngine,
+    /// Checked now (and cached in the file, when it could be written) or earlier (read from it).
+    Checked { verdict: Verdict, cached: bool, file: Option<PathBuf> },
+    /// The check could not run (the reason); the run goes on.
+    NotChecked(String),
+}
+
+impl FirstRun {
+    /// The warning for the run's header, if there is one.
+    pub fn warning(&self, urdf: &Path) -> Option<String> {
+        match self {
+            FirstRun::Checked { verdict, .. } if !verdict.kept => {
+                let worst = verdict
+                    .ratios
+                    .iter()
+                    .zip(&verdict.joints)
+                    .max_by(|a, b| (a.0 - 1.0).abs().total_cmp(&(b.0 - 1.0).abs()))
+                    .map(|(r, j)| format!("joint '{j}' has {r:.4}x the analytic plant's ISE"))
+                    .unwrap_or_else(|| "the engine's closed loop stopped early".into());
+                Some(format!(
+                    "the engine misses closed-loop parity on this arm configuration ({worst}; tolerance {}% at {} substep(s), first {CHECK_S} s under SMC): {}; `armlab parity --urdf {}` chooses an engine configuration that keeps it",
+                    percent(verdict.tolerance),
+                    verdict.substeps,
+                    verdict.why,
+                    urdf.display()
+                ))
+            }
+            FirstRun::NotChecked(why) => Some(format!("the engine's closed-loop parity was not checked: {why}")),
+            _ => None,
+        }
+    }
+}
+
+/// The cache folder: `$ARMLAB_CACHE_DIR`, else `$XDG_CACHE_HOME/armlab`, else
+/// `$HOME/.cache/armlab`.
+pub fn cache_dir() -> Option<PathBuf> {
+    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    var(CACHE_ENV).or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("armlab"))).or_else(|| var("HOME").map(|h| h.join(".cache").join("armlab")))
+}
+
+/// The configuration of `s` on `arm`, in words (what the cache key hashes).
+pub fn configuration(s: &Scenario, arm: &Arm) -> String {
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
+    let engine = Scenario { preset, ..s.clone() }.engine_config();
+    let locks: Vec<String> = arm.chain.locked.iter().map(|(j, v)| format!("{j}={v}")).collect();
+    format!(
+        "urdf sha256 {}, root {}, tip {}, locks [{}], engine {engine:?}, dt {} s, armlab {}",
+        arm.hash(),
+        arm.chain.root,
+        arm.chain.tip,
+        locks.join(", "),
+        s.dt,
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// The check for the run of `s`, from the cache in `dir` when it holds this configuration,
+/// else run now and written there (`dir` = `None`: run, not cached).
+pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
+    if s.plant != PlantKind::Rapier {
+        return FirstRun::NoEngine;
+    }
+    let arm = match crate::run::load_arm(s) {
+        Ok(a) => a,
+        Err(e) => return FirstRun::NotChecked(e.to_string()),
+    };
+    let configuration = configuration(s, &arm);
+    let key = hex(&Sha256::digest(configuration.as_bytes()));
+    let file = dir.map(|d| d.join(format!("parity-{}.json", &key[..24])));
+    if let Some(f) = &file
+        && let Ok(text) = std::fs::read_to_string(f)
+        && let Ok(verdict) = serde_json::from_str::<Verdict>(&text)
+        && verdict.key == key
+    {
+        return FirstRun::Checked { verdict, cached: true, file: file.clone() };
+    }
+    let probe = Scenario { controller: ControllerKind::Smc, weights: None, duration: s.duration.min(CHECK_S), ..s.clone() };
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
+    let substeps = Scenario { preset, ..s.clone() }.engine_config().solver_iterations;
+    let st = match study(&probe, &[s.seed], &[substeps], DEFAULT_TOLERANCE) {
+        Ok(st) => st,
+        Err(e) => return FirstRun::NotChecked(e.to_string()),
+    };
+    let Some(c) = st.candidates.first() else { return FirstRun::NotChecked("no engine candidate ran".into()) };
+    let kept = c.worst(&st.analytic_ise) <= st.tolerance;
+    let verdict = Verdict {
+        key,
+        configuration,
+        substeps,
+        ratios: c.ratios(&st.analytic_ise),
+        joints: arm.joint_names(),
+        tolerance: st.tolerance,
+        kept,
+        why: if kept { String::new() } else { st.why_no_parity() },
+    };
+    let written = file.as_deref().and_then(|f| write(f, &verdict).ok().map(|_| f.to_path_buf()));
+    FirstRun::Checked { verdict, cached: false, file: written }
+}
+
+/// Writes the verdict whole or not at all (a temporary file renamed over it), so runs in
+/// parallel never read half a file.
+fn write(file: &Path, verdict: &Verdict) -> std::io::Result<()> {
+    if let Some(d) = file.parent() {
+        std::fs::create_dir_all(d)?;
+    }
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let tmp = file.with_extension(format!("tmp{}-{}", std::process::id(), NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
+    std::fs::write(&tmp, serde_json::to_string_pretty(verdict).map_err(std::io::Error::other)? + "\n")?;
+    std::fs::rename(&tmp, file)
+}

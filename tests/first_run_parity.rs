@@ -1,0 +1,126 @@
+//! The first-run parity check (issue 22, item 1): the first run of an arm configuration checks
+//! the engine by closed-loop parity and caches the verdict; a configuration that misses parity
+//! is a warning naming `armlab parity`; one that keeps it says nothing. The expected verdicts
+//! come from the arms' parity studies (BENCHMARKS.md, issue 22): the paper arm at its six
+//! iterations keeps parity to 0.01%, the Panda at one substep misses it by far more than 2%.
+
+use armlab::parity::first_run::{check, configuration, FirstRun};
+use armlab::parity::with_substeps;
+use armlab::{Preset, Scenario};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scenario(urdf: &str) -> Scenario {
+    Scenario { urdf: root().join(urdf), duration: 2.0, ..Scenario::default() }
+}
+
+/// A fresh folder of the test's own.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armlab-first-run-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn verdict(found: &FirstRun) -> (&armlab::parity::first_run::Verdict, bool, Option<&Path>) {
+    match found {
+        FirstRun::Checked { verdict, cached, file } => (verdict, *cached, file.as_deref()),
+        other => panic!("not checked: {other:?}"),
+    }
+}
+
+#[test]
+fn a_configuration_that_misses_parity_is_checked_once_cached_and_warned_about() {
+    let dir = scratch("miss");
+    let dir = dir.as_path();
+    let panda = with_substeps(&scenario("urdf/arms/panda.urdf"), Preset::Urdf, 1);
+    let first = check(&panda, Some(dir));
+    let (v, cached, file) = verdict(&first);
+    assert!(!cached && !v.kept, "{v:?}");
+    assert_eq!(v.substeps, 1);
+    assert_eq!(v.ratios.len(), 7);
+    let worst = v.ratios.iter().map(|r| (r - 1.0).abs()).fold(0.0, f64::max);
+    assert!(worst > 0.02, "{:?}", v.ratios);
+    let file = file.expect("the verdict is cached").to_path_buf();
+    assert!(file.starts_with(dir));
+    let warning = first.warning(&panda.urdf).expect("a warning");
+    assert!(warning.contains("armlab parity --urdf") && warning.contains("panda_joint") && warning.contains("1 substep"), "{warning}");
+    // The second run of the configuration reads the verdict: the same, marked cached.
+    let second = check(&panda, Some(dir));
+    let (v2, cached2, _) = verdict(&second);
+    assert!(cached2);
+    assert_eq!(v2, v);
+    // A cache file that is not a verdict is checked again and overwritten.
+    std::fs::write(&file, "{ half a file").unwrap();
+    match check(&panda, Some(dir)) {
+        FirstRun::Checked { verdict: v3, cached: false, .. } => assert_eq!(&v3, v),
+        other => panic!("not checked again: {other:?}"),
+    }
+    assert!(serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&file).unwrap()).is_ok());
+}
+
+#[test]
+fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_counts() {
+    let dir = scratch("keep");
+    let dir = dir.as_path();
+    let paper = scenario("urdf/two_link.urdf");
+    let found = check(&paper, Some(dir));
+    let (v, _, _) = verdict(&found);
+    assert!(v.kept && v.ratios.iter().all(|r| (r - 1.0).abs() < 0.02), "{v:?}");
+    assert_eq!(found.warning(&paper.urdf), None);
+    // The analytic plant has no engine to check.
+    assert_eq!(check(&Scenario { plant: armlab::PlantKind::Analytic, ..paper.clone() }, Some(dir)), FirstRun::NoEngine);
+    // Another dt, engine, tip or lock is another configuration: another key.
+    let arm = |s: &Scenario| armlab::arm::Arm::load(&s.urdf, s.tip.as_deref(), &s.locks).unwrap();
+    let key = |s: &Scenario| configuration(s, &arm(s));
+    let base = scenario("urdf/arms/three_link.urdf");
+    let variants = [
+        Scenario { dt: 5e-4, ..base.clone() },
+        with_substeps(&base, Preset::Urdf, 5),
+        Scenario { tip: Some("link2".into()), ..base.clone() },
+        Scenario { tip: Some("link2".into()), locks: vec![("joint3".into(), 0.2)], ..base.clone() },
+    ];
+    let mut keys: Vec<String> = variants.iter().map(key).collect();
+    keys.push(key(&base));
+    let n = keys.len();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), n, "every variant is its own configuration");
+    assert_eq!(key(&Scenario { seed: 9, duration: 7.0, ..base.clone() }), key(&base), "seed and duration are not part of the arm configuration");
+}
+
+#[test]
+fn the_run_command_checks_the_first_run_only_and_records_a_miss_in_the_report() {
+    let (cache, out) = (scratch("cli-cache"), scratch("cli-out"));
+    let metrics = out.join("m.json");
+    let panda = root().join("urdf/arms/panda.urdf");
+    let toml = out.join("panda-1-substep.toml");
+    std::fs::write(&toml, format!("urdf = {:?}\nduration = 1.0\n[engine]\nsolver_iterations = 1\n", panda.display().to_string())).unwrap();
+    let run = || {
+        let o = Command::new(env!("CARGO_BIN_EXE_armlab"))
+            .current_dir(root())
+            .env("ARMLAB_CACHE_DIR", &cache)
+            .args(["run", "--no-log", "--force", "--scenario"])
+            .arg(&toml)
+            .arg("--metrics")
+            .arg(&metrics)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let first = run();
+    assert!(first.contains("first run of this arm configuration"), "{first}");
+    assert!(first.contains("misses closed-loop parity"), "{first}");
+    let second = run();
+    assert!(!second.contains("first run of this arm configuration"), "{second}");
+    assert!(second.contains("misses closed-loop parity"), "the cached miss is still a warning: {second}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&metrics).unwrap()).unwrap();
+    let warnings = report["warnings"].as_array().unwrap();
+    assert!(warnings.iter().any(|w| w.as_str().unwrap().contains("armlab parity")), "{warnings:?}");
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+}
