@@ -275,3 +275,49 @@ fn visual_meshes_of_a_urdf_load_and_a_missing_one_is_named() {
     assert!(su.entities[0].models[0].override_color && !su.entities[1].models[0].override_color);
     std::fs::remove_dir_all(&root).ok();
 }
+
+#[test]
+fn a_folder_named_as_the_package_holding_a_package_xml_is_found_after_a_named_package() {
+    let root = tmp("folder-match");
+    // The repository's folder is `robot_desc`, its package.xml says `robot_description`.
+    make_package(&root.join("ws"), "robot_desc", "robot_description");
+    let urdf = root.join("elsewhere/r.urdf");
+    let uri = "package://robot_desc/meshes/tetra.stl";
+    let got = mesh::resolve(uri, &search(&urdf, &[root.join("ws")], None)).unwrap();
+    assert_eq!(got, root.join("ws/robot_desc/meshes/tetra.stl"));
+    // A package whose package.xml names it `robot_desc` wins over the folder of that name,
+    // even where the folder comes first in the search.
+    let named = make_package(&root.join("ws2"), "zz_folder", "robot_desc");
+    let got = mesh::resolve(uri, &search(&urdf, &[root.join("ws"), root.join("ws2")], None)).unwrap();
+    assert_eq!(got, named.join("meshes/tetra.stl"));
+    // A folder of the name without a package.xml is not a package.
+    std::fs::create_dir_all(root.join("ws3/plain/meshes")).unwrap();
+    std::fs::write(root.join("ws3/plain/meshes/tetra.stl"), b"solid x\nendsolid x\n").unwrap();
+    assert!(mesh::resolve("package://plain/meshes/tetra.stl", &search(&urdf, &[root.join("ws3")], None)).is_err());
+}
+
+#[test]
+fn mesh_problems_are_named_once_per_reason_with_the_folders_searched() {
+    let root = tmp("dedupe");
+    let pkg = make_package(&root, "arm_pkg", "arm_pkg");
+    let visual = |uri: &str| format!(r#"<visual><geometry><mesh filename="{uri}"/></geometry></visual>"#);
+    let gone: String = (1..=4).map(|k| visual(&format!("package://gone_pkg/meshes/part{k}.stl"))).collect();
+    let twice = visual("package://arm_pkg/meshes/missing.dae");
+    let urdf_text = format!(
+        r#"<robot name="m"><link name="base_link">{gone}{twice}</link><link name="link1">{twice}</link>
+  <joint name="j" type="revolute"><parent link="base_link"/><child link="link1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+    );
+    let urdf = pkg.join("urdf/m.urdf");
+    std::fs::create_dir_all(urdf.parent().unwrap()).unwrap();
+    std::fs::write(&urdf, &urdf_text).unwrap();
+    let robot = rapier3d_urdf::urdf_rs::read_from_string(&urdf_text).unwrap();
+    let (_, problems) = mesh::visual_meshes(&robot, &search(&urdf, &[root.join("nowhere")], None));
+    assert_eq!(problems.len(), 2, "{problems:?}");
+    let package = problems[0].to_string();
+    assert!(package.starts_with("4 meshes (package://gone_pkg/meshes/part1.stl, package://gone_pkg/meshes/part2.stl, package://gone_pkg/meshes/part3.stl and 1 more)"), "{package}");
+    let dir = std::fs::canonicalize(urdf.parent().unwrap()).unwrap();
+    assert!(package.contains(&root.join("nowhere").display().to_string()) && package.contains(&dir.display().to_string()), "{package}");
+    // The same missing file used by two visuals is one problem with one URI.
+    assert_eq!(problems[1].uri, "package://arm_pkg/meshes/missing.dae");
+    assert!(problems[1].more.is_empty(), "{:?}", problems[1]);
+}

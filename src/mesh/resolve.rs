@@ -1,7 +1,9 @@
 //! URDF mesh URIs to files. `package://NAME/rest` is the ROS convention: the folder of the
 //! package named NAME, found (in this order) under the `--package-path` folders, under the
 //! folders of `ROS_PACKAGE_PATH`, and upward from the URDF's folder; a package is a folder that
-//! holds a `package.xml`, named by that file's `<name>` (or, without one, by the folder).
+//! holds a `package.xml`, named by that file's `<name>` (or, without one, by the folder). When
+//! no package has the name, a folder of that name holding a `package.xml` is taken (a
+//! description whose folder and `<name>` differ, as repositories often ship them).
 //! `file://PATH` is PATH. Anything else without a scheme is a path relative to the URDF's folder
 //! (the URDF specification); other schemes (`http://`, ...) are refused, since armlab fetches
 //! nothing at run time.
@@ -45,17 +47,7 @@ pub fn resolve(uri: &str, search: &PackageSearch) -> Result<PathBuf, MeshProblem
         if name.is_empty() {
             return Err(MeshProblem::new(uri, "empty package name"));
         }
-        let root = find_package(name, search).ok_or_else(|| {
-            MeshProblem::new(
-                uri,
-                format!(
-                    "package `{name}` not found (looked in --package-path {:?}, ROS_PACKAGE_PATH {:?}, and upward from {}); pass --package-path DIR",
-                    search.package_paths,
-                    search.ros_package_path,
-                    search.urdf_dir.display()
-                ),
-            )
-        })?;
+        let root = find_package(name, search).ok_or_else(|| MeshProblem::new(uri, format!("package `{name}` not found (searched {}); pass --package-path DIR", searched(search))))?;
         root.join(inner)
     } else if let Some(rest) = uri.strip_prefix("file://") {
         PathBuf::from(rest)
@@ -83,9 +75,39 @@ fn package_name(dir: &Path) -> Option<String> {
     named.or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()))
 }
 
-/// A package folder named `name` at or below `dir` (depth-first, sorted, bounded).
-fn find_below(name: &str, dir: &Path, depth: usize) -> Option<PathBuf> {
-    if dir.join("package.xml").is_file() && package_name(dir).as_deref() == Some(name) {
+/// The folders a `package://` search looks in, for the message when it finds nothing.
+fn searched(search: &PackageSearch) -> String {
+    let list = |v: &[PathBuf]| if v.is_empty() { "none".to_string() } else { v.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ") };
+    let start = std::fs::canonicalize(&search.urdf_dir).unwrap_or_else(|_| search.urdf_dir.clone());
+    format!(
+        "below --package-path: {}; below ROS_PACKAGE_PATH: {} ({MAX_DEPTH} levels deep); {} and the {} folders above it",
+        list(&search.package_paths),
+        list(&search.ros_package_path),
+        start.display(),
+        start.ancestors().count().saturating_sub(1)
+    )
+}
+
+/// How a folder holding a `package.xml` may match `package://NAME`.
+#[derive(Clone, Copy)]
+enum Match {
+    /// Its `package.xml` names it NAME.
+    Named,
+    /// The folder is called NAME.
+    Folder,
+}
+
+fn matches(dir: &Path, name: &str, how: Match) -> bool {
+    dir.join("package.xml").is_file()
+        && match how {
+            Match::Named => package_name(dir).as_deref() == Some(name),
+            Match::Folder => dir.file_name().is_some_and(|f| f == name),
+        }
+}
+
+/// A package folder matching `name` at or below `dir` (depth-first, sorted, bounded).
+fn find_below(name: &str, dir: &Path, depth: usize, how: Match) -> Option<PathBuf> {
+    if matches(dir, name, how) {
         return Some(dir.to_path_buf());
     }
     if depth == 0 {
@@ -93,13 +115,15 @@ fn find_below(name: &str, dir: &Path, depth: usize) -> Option<PathBuf> {
     }
     let mut subdirs: Vec<PathBuf> = std::fs::read_dir(dir).ok()?.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_dir()).collect();
     subdirs.sort();
-    subdirs.iter().find_map(|d| find_below(name, d, depth - 1))
+    subdirs.iter().find_map(|d| find_below(name, d, depth - 1, how))
 }
 
 fn find_package(name: &str, search: &PackageSearch) -> Option<PathBuf> {
     let roots = search.package_paths.iter().chain(&search.ros_package_path);
-    if let Some(p) = roots.clone().find_map(|r| find_below(name, r, MAX_DEPTH)) {
-        return Some(p);
+    for how in [Match::Named, Match::Folder] {
+        if let Some(p) = roots.clone().find_map(|r| find_below(name, r, MAX_DEPTH, how)) {
+            return Some(p);
+        }
     }
     // Upward from the URDF: the URDF usually sits inside its own package (pkg/urdf/arm.urdf),
     // or beside it in a workspace.

@@ -27,7 +27,8 @@ pub struct LinkMesh {
 }
 
 /// Every mesh visual of `robot`, loaded; a mesh that cannot be found or read is a problem (a
-/// warning for the caller to print), and the others are still loaded.
+/// warning for the caller to print, one per reason: a missing package or file is named once
+/// however many visuals use it), and the others are still loaded.
 pub fn visual_meshes(robot: &rapier3d_urdf::urdf_rs::Robot, search: &PackageSearch) -> (Vec<LinkMesh>, Vec<MeshProblem>) {
     use rapier3d_urdf::urdf_rs::Geometry;
     let named: std::collections::HashMap<&str, [f64; 4]> =
@@ -52,5 +53,5 @@ pub fn visual_meshes(robot: &rapier3d_urdf::urdf_rs::Robot, search: &PackageSear
             }
         }
     }
-    (meshes, problems)
+    (meshes, MeshProblem::grouped(problems))
 }
