@@ -147,7 +147,7 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     for jobs in [1usize, 2] {
         let spec = SweepSpec {
             base: Scenario { duration: 5.0, ..s.clone() },
-            urdfs: vec![s.urdf.clone()],
+            arms: vec![crate::sweep::ArmEntry::plain(&s.urdf)],
             controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
             seeds: (1..=4).collect(),
             shard: Shard::ALL,

@@ -15,6 +15,7 @@
 
 // The submodules import their siblings, never this module (it re-exports them): no module
 // imports one that imports it.
+mod arms;
 mod cache;
 mod file;
 mod merge;
@@ -22,6 +23,7 @@ mod shard;
 mod study;
 mod summary;
 
+pub use arms::{ArmEntry, ArmOptions};
 pub use cache::{cached_weights, training_key, weights, Source};
 pub use file::{csv_header, csv_name, read_csv, study_path, write_csv, FileHeader, ResultsFile, Row, CSV_HEADER, METRICS, STUDY_KIND};
 pub use merge::{merge, shard_files, Merged};
@@ -43,8 +45,8 @@ use std::path::{Path, PathBuf};
 pub struct SweepSpec {
     /// The base scenario (its `urdf`, `controller` and `seed` are replaced per run).
     pub base: Scenario,
-    /// The plants, in any order.
-    pub urdfs: Vec<PathBuf>,
+    /// The plants, in any order: `--urdf` files ([`ArmEntry::plain`]) or a study file's arms.
+    pub arms: Vec<ArmEntry>,
     pub controllers: Vec<ControllerKind>,
     /// Evaluation seeds.
     pub seeds: Vec<u64>,
@@ -61,7 +63,7 @@ impl SweepSpec {
     /// The study (its fingerprint and work list) and its plants, read and validated.
     pub fn study(&self) -> Result<(Study, Vec<Arm>)> {
         self.base.validate()?;
-        Study::new(&self.base, &self.urdfs, &self.controllers, &self.seeds)
+        Study::new(&self.base, &self.arms, &self.controllers, &self.seeds)
     }
 }
 
@@ -82,52 +84,55 @@ fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOp
 
 fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rows> {
     let mine: Vec<Item> = study.items().into_iter().filter(|i| spec.shard.owns(i.index)).collect();
-    let arms: BTreeMap<PathBuf, &Arm> = arms.iter().map(|a| (PathBuf::from(&a.source), a)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(spec.jobs)
         .build()
         .map_err(|e| Error::param("jobs", spec.jobs, e.to_string()))?;
     let cache = spec.out_dir.join("cache");
+    // Each plant's scenario: the base with its arm and the study file's options for it.
+    let scenarios: Vec<Scenario> = study.plants.iter().map(|p| p.scenario(&spec.base)).collect();
     pool.install(|| {
         // Train (or find) once per plant that this shard needs a network for, plants in parallel.
-        let mut need: Vec<(&PathBuf, &&Arm)> =
-            arms.iter().filter(|(u, _)| mine.iter().any(|i| &i.urdf == *u && i.controller.needs_weights())).collect();
+        let mut need: Vec<usize> = (0..arms.len()).filter(|&k| mine.iter().any(|i| i.plant == k && i.controller.needs_weights())).collect();
         // Shards that start together begin with different plants, so they train in parallel
         // instead of queueing on the same lock.
         if !need.is_empty() {
             let first = (spec.shard.k - 1) % need.len();
             need.rotate_left(first);
         }
-        let nets: Vec<(PathBuf, WeightsFile, Source)> = need
+        let nets: Vec<(usize, WeightsFile, Source)> = need
             .par_iter()
-            .map(|(u, arm)| {
-                let (net, src) = weights(u, arm, &spec.base, &cache, &spec.seeds)?;
-                Ok(((*u).clone(), net, src))
+            .map(|&k| {
+                let (net, src) = weights(&scenarios[k].urdf, &arms[k], &scenarios[k], &cache, &spec.seeds)?;
+                Ok((k, net, src))
             })
             .collect::<Result<_>>()?;
         let trained = nets.iter().filter(|n| n.2 == Source::Trained).count();
         let cached = nets.len() - trained;
-        let nets: BTreeMap<PathBuf, WeightsFile> = nets.into_iter().map(|(u, n, _)| (u, n)).collect();
+        let nets: BTreeMap<usize, WeightsFile> = nets.into_iter().map(|(k, n, _)| (k, n)).collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         let rows = mine
             .par_iter()
             .map(|item| {
-                let s = Scenario { urdf: item.urdf.clone(), controller: item.controller, seed: item.seed, ..spec.base.clone() };
-                let name = item.urdf.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                let s = Scenario { controller: item.controller, seed: item.seed, ..scenarios[item.plant].clone() };
+                let plant = &study.plants[item.plant];
+                let name = match &plant.options {
+                    Some(ArmOptions { name: Some(n), .. }) => n.clone(),
+                    _ => item.urdf.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+                };
                 let log = LogOptions {
                     mcap: spec.logs.then(|| spec.out_dir.join(format!("{name}-{}-seed{}.mcap", item.controller.as_str(), item.seed))),
                     force: log_force,
                     live: None,
                     record_tape: false,
                 };
-                let arm = arms[&item.urdf];
-                let weights = if item.controller.needs_weights() { nets.get(&item.urdf) } else { None };
-                let report = sweep_run(&s, arm, weights, &log)?;
+                let weights = if item.controller.needs_weights() { nets.get(&item.plant) } else { None };
+                let report = sweep_run(&s, &arms[item.plant], weights, &log)?;
                 // Progress counts completed runs only (an interrupted one is not done).
                 if report.status != "interrupted" {
                     progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
                 }
-                Ok(Row::from_report(item.index, &report))
+                Ok(Row::from_report(item.index, &plant.label(), &report))
             })
             .collect::<Result<Vec<Row>>>()?;
         Ok(Rows { rows, trained, cached })

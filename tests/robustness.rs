@@ -142,7 +142,7 @@ fn the_comparison_and_the_sweep_give_the_same_bits_whatever_the_threads() {
     for jobs in [1, 2] {
         let spec = SweepSpec {
             base: base.clone(),
-            urdfs: vec![urdf_path("two_link.urdf")],
+            arms: vec![armlab::sweep::ArmEntry::plain(urdf_path("two_link.urdf"))],
             controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
             seeds: vec![1, 2],
             shard: Shard::ALL,

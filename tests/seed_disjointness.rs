@@ -76,7 +76,7 @@ fn sweep_refuses_cached_weights_trained_on_its_seeds() {
     weights_trained_on(vec![2, 5]).save(&cached, true).unwrap();
     let spec = SweepSpec {
         base,
-        urdfs: vec![urdf],
+        arms: vec![armlab::sweep::ArmEntry::plain(urdf)],
         controllers: vec![ControllerKind::Annsmc],
         seeds: vec![1, 2],
         shard: Shard::ALL,

@@ -8,7 +8,7 @@
 
 mod common;
 use armlab::scenario::{ControllerKind, Scenario};
-use armlab::sweep::{merge, read_csv, run_shard, run_sweep, study_path, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
+use armlab::sweep::{merge, ArmEntry, read_csv, run_shard, run_sweep, study_path, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
 use common::urdf_path;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 fn spec(dir: &Path, jobs: usize, shard: Shard) -> SweepSpec {
     SweepSpec {
         base: Scenario { duration: 2.0, ..Scenario::default() },
-        urdfs: vec![urdf_path("two_link.urdf"), urdf_path("two_link_high_friction.urdf")],
+        arms: vec![ArmEntry::plain(urdf_path("two_link.urdf")), ArmEntry::plain(urdf_path("two_link_high_friction.urdf"))],
         controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
         seeds: vec![1, 2, 3],
         shard,
@@ -31,7 +31,7 @@ fn spec(dir: &Path, jobs: usize, shard: Shard) -> SweepSpec {
 fn smc_spec(dir: &Path, shard: Shard, seeds: Vec<u64>) -> SweepSpec {
     SweepSpec {
         base: Scenario { duration: 1.0, ..Scenario::default() },
-        urdfs: ["two_link.urdf", "two_link_heavy2.urdf", "two_link_payload.urdf"].iter().map(|n| urdf_path(n)).collect(),
+        arms: ["two_link.urdf", "two_link_heavy2.urdf", "two_link_payload.urdf"].iter().map(|n| ArmEntry::plain(urdf_path(n))).collect(),
         controllers: vec![ControllerKind::Smc],
         seeds,
         shard,
@@ -88,17 +88,18 @@ fn shuffled_plants_give_the_same_work_list_and_rows() {
     let dir = tmp("shuffle");
     let a = smc_spec(&dir, Shard::ALL, vec![2, 1]);
     let mut b = smc_spec(&dir, Shard::ALL, vec![1, 2]);
-    b.urdfs.reverse();
-    b.urdfs.swap(0, 1);
-    assert_ne!(a.urdfs, b.urdfs);
+    b.arms.reverse();
+    b.arms.swap(0, 1);
+    assert_ne!(a.arms, b.arms);
     let (sa, _) = a.study().unwrap();
     let (sb, _) = b.study().unwrap();
     assert_eq!(sa, sb);
     assert_eq!(sa.items(), sb.items());
     // The order is that of the SHA-256 of the file bytes, computed here.
     let mut want: Vec<(String, String)> = a
-        .urdfs
+        .arms
         .iter()
+        .map(|a| &a.urdf)
         .map(|p| (Sha256::digest(std::fs::read(p).unwrap()).iter().map(|b| format!("{b:02x}")).collect::<String>(), p.display().to_string()))
         .collect();
     want.sort();
@@ -113,7 +114,7 @@ fn shuffled_plants_give_the_same_work_list_and_rows() {
     let copy = dir.join("copy.urdf");
     std::fs::copy(urdf_path("two_link.urdf"), &copy).unwrap();
     let mut c = smc_spec(&dir, Shard::ALL, vec![1]);
-    c.urdfs.push(copy.clone());
+    c.arms.push(ArmEntry::plain(&copy));
     let e = c.study().unwrap_err().to_string();
     assert!(e.contains("copy.urdf") && e.contains("two_link.urdf") && e.contains("same content"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
@@ -273,7 +274,7 @@ fn two_shards_started_at_once_train_each_network_once() {
     let dir = tmp("lock");
     let mk = |k| SweepSpec {
         base: Scenario { duration: 1.0, ..Scenario::default() },
-        urdfs: vec![urdf_path("two_link.urdf"), urdf_path("two_link_heavy2.urdf")],
+        arms: vec![ArmEntry::plain(urdf_path("two_link.urdf")), ArmEntry::plain(urdf_path("two_link_heavy2.urdf"))],
         controllers: vec![ControllerKind::Nnsmc],
         seeds: vec![1, 2],
         shard: Shard { k, n: 2 },
@@ -317,6 +318,7 @@ fn csv_round_trips_and_summary_is_sane() {
         index,
         urdf: "urdf/a, with comma.urdf".into(),
         urdf_sha256: "ab".into(),
+        arm: "a, with comma".into(),
         controller: "smc".into(),
         seed,
         status: status.into(),
@@ -325,7 +327,7 @@ fn csv_round_trips_and_summary_is_sane() {
         failure: if status == "ok" { String::new() } else { "diverged, \"badly\"".into() },
     };
     let rows = vec![mk(0, 1, 1.0, "ok"), mk(1, 2, 2.0, "ok"), mk(2, 3, 3.0, "ok"), mk(3, 4, 1e9, "failed")];
-    let (study, _) = Study::new(&Scenario::default(), &[urdf_path("two_link.urdf")], &[ControllerKind::Smc], &[1, 2, 3, 4]).unwrap();
+    let (study, _) = Study::new(&Scenario::default(), &[ArmEntry::plain(urdf_path("two_link.urdf"))], &[ControllerKind::Smc], &[1, 2, 3, 4]).unwrap();
     let header = FileHeader { study, shard: Some(Shard { k: 2, n: 5 }), missing_shards: vec![] };
     write_csv(&dir.join("runs.csv"), &header, &rows, true).unwrap();
     let back = read_csv(&dir.join("runs.csv")).unwrap();
@@ -342,7 +344,7 @@ fn csv_round_trips_and_summary_is_sane() {
     assert!((ise.ci95[0][1] - (2.0 + 4.303 / 3f64.sqrt())).abs() < 1e-9);
     // The CSV is plain: its first line is the header, and the study is beside it.
     let text = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
-    assert!(text.starts_with("index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,"), "{text}");
+    assert!(text.starts_with("index,urdf,urdf_sha256,arm,controller,seed,status,steps,ise_1,"), "{text}");
     let side = std::fs::read_to_string(study_path(&dir.join("runs.csv"))).unwrap();
     assert!(side.contains("\"kind\": \"armlab-study-file\"") && side.contains("\"results\": \"runs.csv\""), "{side}");
     // A study file naming an impossible shard is refused, not trusted.

@@ -75,6 +75,10 @@ pub struct RerunArgs {
 pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    /// A study file of arms (TOML: `[[arm]]` tables, each a `urdf` with its own `name`, `tip`,
+    /// `locks`, `reference` and `nominal`), instead of `--urdf A B`.
+    #[arg(long, value_name = "FILE")]
+    pub arms: Option<PathBuf>,
     /// Controllers (default: the paper's four).
     #[arg(long = "controllers", num_args = 1.., value_enum, value_name = "CONTROLLER")]
     pub controllers: Vec<ControllerKind>,
@@ -164,6 +168,10 @@ pub struct CompareArgs {
     /// Output directory for report.md, report.json, weights.json and the logs.
     #[arg(long, default_value = "runs")]
     pub out: PathBuf,
+    /// A study file of arms (TOML `[[arm]]` tables, as for `sweep --arms`): one comparison per
+    /// arm, each in `<out>/<name>/` (the arm's `name`, else its URDF's file stem).
+    #[arg(long, value_name = "FILE")]
+    pub arms: Option<PathBuf>,
     /// Write no MCAP logs.
     #[arg(long)]
     pub no_logs: bool,

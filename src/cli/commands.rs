@@ -222,6 +222,26 @@ pub fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
 
 pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
+    let Some(file) = &a.arms else { return compare_one(a, s, &a.out) };
+    if !a.scenario.urdf.is_empty() {
+        bail!("--arms {} and --urdf: give the arms in one place (the study file lists each arm with its options)", file.display());
+    }
+    // One comparison per arm of the study file, each in its own folder under --out.
+    let arms = armlab::sweep::ArmEntry::read_file(file)?;
+    let folders: Vec<String> = arms.iter().map(|e| e.folder_name()).collect();
+    if let Some(d) = folders.iter().enumerate().find_map(|(i, f)| folders[..i].contains(f).then_some(f)) {
+        bail!("{}: two arms would write into {}/{d}: give each a distinct `name`", file.display(), a.out.display());
+    }
+    let mut ok = true;
+    for (e, folder) in arms.iter().zip(&folders) {
+        println!("== arm {} ({}), into {}", e.label(), e.urdf.display(), a.out.join(folder).display());
+        ok &= compare_one(a, e.scenario(&s), &a.out.join(folder))?;
+    }
+    Ok(ok)
+}
+
+/// One comparison: every controller on the arm of `s`, into `out`.
+fn compare_one(a: &CompareArgs, s: armlab::Scenario, out: &std::path::Path) -> anyhow::Result<bool> {
     if a.seeds == 0 {
         return Err(armlab::Error::param("seeds", 0, "need at least one evaluation seed").into());
     }
@@ -233,12 +253,12 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
         force: a.force,
         figures: !a.no_figures,
         train_seeds: a.train_seeds,
-        ..armlab::compare::CompareOptions::new((1..=a.seeds).collect(), a.out.clone())
+        ..armlab::compare::CompareOptions::new((1..=a.seeds).collect(), out.to_path_buf())
     };
-    if !a.out.is_dir() {
-        std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
+    if !out.is_dir() {
+        std::fs::create_dir_all(out).with_context(|| format!("{}: creating output directory", out.display()))?;
     }
-    let files = armlab::compare::ReportFiles::prepare(&a.out, a.force)?;
+    let files = armlab::compare::ReportFiles::prepare(out, a.force)?;
     if let Some(w) = first_run_parity(&s) {
         eprintln!("armlab: warning: {w}");
     }
@@ -258,12 +278,12 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     let r = armlab::compare::compare(&s, &opts, &progress);
     training.finish();
     runs.finish();
-    let r = r.with_context(|| format!("{}: no report written", a.out.display()))?;
+    let r = r.with_context(|| format!("{}: no report written", out.display()))?;
     let command: Vec<String> = std::env::args().collect();
     let command = if command.len() <= 1 { "cargo run --release".to_string() } else { format!("armlab {}", command[1..].join(" ")) };
     let md = armlab::compare::write_reports(&r, &files, &command)?;
     println!("{md}");
-    println!("report: {} and {}; logs: {}", files.md.display(), files.json.display(), if opts.logs { a.out.join("<controller>-seed<k>.mcap").display().to_string() } else { "none".into() });
+    println!("report: {} and {}; logs: {}", files.md.display(), files.json.display(), if opts.logs { out.join("<controller>-seed<k>.mcap").display().to_string() } else { "none".into() });
     Ok(!r.partial)
 }
 
@@ -280,8 +300,14 @@ pub fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
         (None, Some(i), Some(n)) => Shard::from_index(i, n, ("--shard-index", "--shard-count"))?,
         _ => Shard::ALL,
     };
+    let arms = match &a.arms {
+        Some(f) if !a.scenario.urdf.is_empty() => bail!("--arms {} and --urdf: give the arms in one place (the study file lists each arm with its options)", f.display()),
+        Some(f) => armlab::sweep::ArmEntry::read_file(f)?,
+        None if a.scenario.urdf.is_empty() => vec![armlab::sweep::ArmEntry::plain(&base.urdf)],
+        None => a.scenario.urdf.iter().map(armlab::sweep::ArmEntry::plain).collect(),
+    };
     let spec = armlab::sweep::SweepSpec {
-        urdfs: if a.scenario.urdf.is_empty() { vec![base.urdf.clone()] } else { a.scenario.urdf.clone() },
+        arms,
         controllers: if a.controllers.is_empty() { ControllerKind::PAPER.to_vec() } else { a.controllers.clone() },
         seeds: (1..=a.seeds).collect(),
         shard,
@@ -292,7 +318,7 @@ pub fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
         base,
     };
     let b = Progress::new("sweep", "run", "sweep", 0);
-    b.start(&format!("shard {}/{} of {} plant(s) x {} controller(s) x {} seed(s) of {} s, into {}", shard.k, shard.n, spec.urdfs.len(), spec.controllers.len(), a.seeds, spec.base.duration, a.out.display()));
+    b.start(&format!("shard {}/{} of {} plant(s) x {} controller(s) x {} seed(s) of {} s, into {}", shard.k, shard.n, spec.arms.len(), spec.controllers.len(), a.seeds, spec.base.duration, a.out.display()));
     let start = std::time::Instant::now();
     // Interrupted before any run completed, no results file is written, and the error says so.
     let r = armlab::sweep::run_shard(&spec, &|done, total| b.step(done, total, ""));

@@ -12,7 +12,7 @@ use crate::run::RunReport;
 use std::path::{Path, PathBuf};
 
 /// The CSV columns of a study of two-joint arms (the paper's), in order.
-pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
+pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,arm,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
 
 /// The metric columns summarised.
 pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail", "tv_per_s", "max_abs_tau", "saturated_fraction"];
@@ -20,7 +20,7 @@ pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail",
 /// The CSV columns of a study whose arms have at most `joints` joints: every metric per joint
 /// (`ise_1` ... `ise_J`); a row of an arm with fewer joints leaves the rest empty.
 pub fn csv_header(joints: usize) -> String {
-    let mut h = String::from("index,urdf,urdf_sha256,controller,seed,status,steps");
+    let mut h = String::from("index,urdf,urdf_sha256,arm,controller,seed,status,steps");
     for m in METRICS {
         for j in 1..=joints {
             h += &format!(",{m}_{j}");
@@ -41,6 +41,9 @@ pub struct Row {
     pub index: usize,
     pub urdf: String,
     pub urdf_sha256: String,
+    /// The arm's label (the study file's `name`, else the URDF's path): two arms of one URDF
+    /// with different tips are two labels.
+    pub arm: String,
     pub controller: String,
     pub seed: u64,
     pub status: String,
@@ -51,12 +54,13 @@ pub struct Row {
 }
 
 impl Row {
-    pub(crate) fn from_report(index: usize, r: &RunReport) -> Self {
+    pub(crate) fn from_report(index: usize, arm: &str, r: &RunReport) -> Self {
         let m = &r.metrics;
         Row {
             index,
             urdf: r.urdf.clone(),
             urdf_sha256: r.urdf_sha256.clone(),
+            arm: arm.to_string(),
             controller: r.controller.clone(),
             seed: r.seed,
             status: r.status.clone(),
@@ -86,6 +90,7 @@ impl Row {
             self.index.to_string(),
             csv_field(&self.urdf),
             self.urdf_sha256.clone(),
+            csv_field(&self.arm),
             self.controller.clone(),
             self.seed.to_string(),
             self.status.clone(),
@@ -105,25 +110,28 @@ impl Row {
     pub fn from_csv(line: &str, at: &str, joints: usize) -> Result<Self> {
         let bad = |why: String| Error::param("csv", at, why);
         let f = split_csv(line);
-        let columns = 8 + METRICS.len() * joints;
+        // index, urdf, urdf_sha256, arm, controller, seed, status, steps; the metrics; failure.
+        const FIRST: usize = 8;
+        let columns = FIRST + 1 + METRICS.len() * joints;
         if f.len() != columns {
             return Err(bad(format!("{} columns, expected {columns}", f.len())));
         }
         let num = |i: usize| -> Result<f64> { f[i].parse::<f64>().map_err(|_| bad(format!("column {} is not a number: {}", i + 1, f[i]))) };
         // The run's joints: the cells of the first metric that are filled.
-        let n = (0..joints).take_while(|&j| !f[7 + j].is_empty()).count();
+        let n = (0..joints).take_while(|&j| !f[FIRST + j].is_empty()).count();
         let mut values = Vec::with_capacity(METRICS.len());
         for k in 0..METRICS.len() {
-            values.push((0..n).map(|j| num(7 + joints * k + j)).collect::<Result<Vec<f64>>>()?);
+            values.push((0..n).map(|j| num(FIRST + joints * k + j)).collect::<Result<Vec<f64>>>()?);
         }
         Ok(Row {
             index: f[0].parse().map_err(|_| bad("index".into()))?,
             urdf: f[1].clone(),
             urdf_sha256: f[2].clone(),
-            controller: f[3].clone(),
-            seed: f[4].parse().map_err(|_| bad("seed".into()))?,
-            status: f[5].clone(),
-            steps: f[6].parse().map_err(|_| bad("steps".into()))?,
+            arm: f[3].clone(),
+            controller: f[4].clone(),
+            seed: f[5].parse().map_err(|_| bad("seed".into()))?,
+            status: f[6].clone(),
+            steps: f[7].parse().map_err(|_| bad("steps".into()))?,
             values,
             failure: f[columns - 1].clone(),
         })

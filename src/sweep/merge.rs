@@ -79,7 +79,7 @@ fn check_rows(f: &Path, rows: &[Row], study: &Study, shard: Shard) -> Result<()>
         if !shard.owns(r.index) {
             return bad(format!("does not belong to shard {}/{}", shard.k, shard.n));
         }
-        if r.urdf_sha256 != item.urdf_sha256 || r.controller != item.controller.as_str() || r.seed != item.seed {
+        if r.urdf_sha256 != item.urdf_sha256 || r.arm != study.plants[item.plant].label() || r.controller != item.controller.as_str() || r.seed != item.seed {
             return bad(format!("is {} {} seed {} in the file but {} {} seed {} in the study", r.urdf, r.controller, r.seed, item.urdf.display(), item.controller.as_str(), item.seed));
         }
         if !seen.insert(r.index) {

@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::arm::Arm;
 use crate::arm::hex;
+use super::arms::{ArmEntry, ArmOptions};
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
@@ -16,18 +17,40 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Item {
     pub index: usize,
+    /// Its plant, by position in [`Study::plants`].
+    pub plant: usize,
     pub urdf: PathBuf,
     pub urdf_sha256: String,
     pub controller: ControllerKind,
     pub seed: u64,
 }
 
-/// One plant of a study: the SHA-256 of its URDF text and the path it was read from.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+/// One plant of a study: the SHA-256 of its URDF text, the path it was read from, and the
+/// options a study file of arms gave it (none for `--urdf`: the base scenario's).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plant {
     pub sha256: String,
     pub urdf: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub options: Option<ArmOptions>,
+}
+
+impl Plant {
+    /// As the study file's entry.
+    pub fn entry(&self) -> ArmEntry {
+        ArmEntry { urdf: PathBuf::from(&self.urdf), options: self.options.clone() }
+    }
+
+    /// Its label in rows and tables.
+    pub fn label(&self) -> String {
+        self.entry().label()
+    }
+
+    /// The base scenario with this plant and its options.
+    pub fn scenario(&self, base: &Scenario) -> Scenario {
+        self.entry().scenario(base)
+    }
 }
 
 /// Everything that determines a study's rows: the fingerprint every results file carries.
@@ -56,25 +79,38 @@ fn rank(c: ControllerKind) -> (usize, &'static str) {
 }
 
 impl Study {
-    /// The study of `base` over these plants, controllers and seeds (in any order; a path given
+    /// The study of `base` over these arms, controllers and seeds (in any order; an arm given
     /// twice counts once), with the plants read and validated, in work order.
-    pub fn new(base: &Scenario, urdfs: &[PathBuf], controllers: &[ControllerKind], seeds: &[u64]) -> Result<(Study, Vec<Arm>)> {
-        if urdfs.is_empty() || controllers.is_empty() || seeds.is_empty() {
+    pub fn new(base: &Scenario, entries: &[ArmEntry], controllers: &[ControllerKind], seeds: &[u64]) -> Result<(Study, Vec<Arm>)> {
+        if entries.is_empty() || controllers.is_empty() || seeds.is_empty() {
             return Err(Error::param("sweep", "empty", "need at least one URDF, one controller and one seed"));
         }
-        let mut arms: Vec<(String, Arm)> = Vec::new();
-        for u in urdfs {
-            let arm = Arm::load(u, base.tip.as_deref(), &base.locks)?;
-            if !arms.iter().any(|(_, a)| a.source == arm.source) {
-                arms.push((arm.hash(), arm));
+        // (hash, the options as JSON, plant, arm): the options order plants of one URDF.
+        let mut arms: Vec<(String, String, Plant, Arm)> = Vec::new();
+        for e in entries {
+            let s = e.scenario(base);
+            let arm = Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)?;
+            let options = serde_json::to_string(&e.options).unwrap_or_default();
+            if !arms.iter().any(|(_, o, _, a)| a.source == arm.source && *o == options) {
+                let plant = Plant { sha256: arm.hash(), urdf: arm.source.clone(), options: e.options.clone() };
+                arms.push((arm.hash(), options, plant, arm));
             }
         }
-        arms.sort_by(|(ha, a), (hb, b)| (ha, &a.source).cmp(&(hb, &b.source)));
-        if let Some(w) = arms.windows(2).find(|w| w[0].0 == w[1].0) {
+        arms.sort_by(|(ha, oa, _, a), (hb, ob, _, b)| (ha, &a.source, oa).cmp(&(hb, &b.source, ob)));
+        if let Some(w) = arms.windows(2).find(|w| w[0].0 == w[1].0 && w[0].1 == w[1].1) {
             return Err(Error::param(
                 "urdfs",
-                format!("{} {}", w[0].1.source, w[1].1.source),
-                format!("the two files have the same content (sha256 {}): a plant is listed twice", &w[0].0[..12]),
+                format!("{} {}", w[0].3.source, w[1].3.source),
+                format!("the two files have the same content (sha256 {}) and options: a plant is listed twice", &w[0].0[..12]),
+            ));
+        }
+        let mut labels: Vec<(String, &str)> = arms.iter().map(|(_, _, p, a)| (p.label(), a.source.as_str())).collect();
+        labels.sort();
+        if let Some(w) = labels.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(Error::param(
+                "arms",
+                &w[0].0,
+                format!("two arms ({} and {}) have this label: give each a `name` in the study file", w[0].1, w[1].1),
             ));
         }
         let mut controllers = controllers.to_vec();
@@ -86,21 +122,21 @@ impl Study {
         let study = Study {
             armlab_version: env!("CARGO_PKG_VERSION").into(),
             armlab_build: env!("ARMLAB_BUILD").into(),
-            plants: arms.iter().map(|(h, a)| Plant { sha256: h.clone(), urdf: a.source.clone() }).collect(),
+            plants: arms.iter().map(|(_, _, p, _)| p.clone()).collect(),
             controllers,
             seeds,
             scenario: Scenario { urdf: PathBuf::new(), controller: ControllerKind::default(), seed: 0, weights: None, ..base.clone() },
         };
-        Ok((study, arms.into_iter().map(|(_, a)| a).collect()))
+        Ok((study, arms.into_iter().map(|(_, _, _, a)| a).collect()))
     }
 
     /// Every item of the study in its fixed order (plant-major, then controller, then seed).
     pub fn items(&self) -> Vec<Item> {
         let mut out = Vec::new();
-        for p in &self.plants {
+        for (plant, p) in self.plants.iter().enumerate() {
             for &controller in &self.controllers {
                 for &seed in &self.seeds {
-                    out.push(Item { index: out.len(), urdf: PathBuf::from(&p.urdf), urdf_sha256: p.sha256.clone(), controller, seed });
+                    out.push(Item { index: out.len(), plant, urdf: PathBuf::from(&p.urdf), urdf_sha256: p.sha256.clone(), controller, seed });
                 }
             }
         }

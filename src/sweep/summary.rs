@@ -24,6 +24,8 @@ pub struct MetricSummary {
 pub struct Cell {
     pub urdf: String,
     pub urdf_sha256: String,
+    /// The arm's label (see [`Row::arm`]).
+    pub arm: String,
     pub controller: String,
     pub runs: usize,
     pub failed: usize,
@@ -33,16 +35,16 @@ pub struct Cell {
 /// The summary of rows, per plant x controller in first-seen order; failed runs are counted,
 /// not averaged.
 pub fn summarise(rows: &[Row]) -> Vec<Cell> {
-    let mut keys: Vec<(String, String)> = Vec::new();
+    let mut keys: Vec<(String, String, String)> = Vec::new();
     for r in rows {
-        let k = (r.urdf_sha256.clone(), r.controller.clone());
+        let k = (r.urdf_sha256.clone(), r.arm.clone(), r.controller.clone());
         if !keys.contains(&k) {
             keys.push(k);
         }
     }
     keys.into_iter()
-        .map(|(hash, controller)| {
-            let all: Vec<&Row> = rows.iter().filter(|r| r.urdf_sha256 == hash && r.controller == controller).collect();
+        .map(|(hash, arm, controller)| {
+            let all: Vec<&Row> = rows.iter().filter(|r| r.urdf_sha256 == hash && r.arm == arm && r.controller == controller).collect();
             let ok: Vec<&&Row> = all.iter().filter(|r| r.status == "ok").collect();
             let n = ok.len();
             let joints = all.iter().map(|r| r.joints()).max().unwrap_or(0);
@@ -70,6 +72,7 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
             Cell {
                 urdf: all[0].urdf.clone(),
                 urdf_sha256: hash,
+                arm,
                 controller,
                 runs: all.len(),
                 failed: all.len() - n,
@@ -129,7 +132,7 @@ impl Summary {
         };
         for c in &self.cells {
             let m = |k: &str| c.metrics.get(k).map(|s| (0..s.mean.len()).map(|j| fmt(s, j)).collect::<Vec<_>>().join(" / ")).unwrap_or_default();
-            md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.urdf, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
+            md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.arm, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
         }
         md
     }
