@@ -154,7 +154,7 @@ fn sweep(c: &mut Criterion) {
     for jobs in [1usize, 2] {
         let spec = SweepSpec {
             base: Scenario { duration: 2.0, ..Scenario::default() },
-            urdfs: vec!["urdf/two_link.urdf".into()],
+            arms: vec![armlab::sweep::ArmEntry::plain("urdf/two_link.urdf")],
             controllers: vec![ControllerKind::Smc, ControllerKind::Annsmc],
             seeds: (1..=4).collect(),
             shard: Shard::ALL,
