@@ -81,6 +81,8 @@ pub mod compare;
 pub mod controller;
 pub mod dynamics;
 pub mod error;
+pub mod following;
+pub mod header;
 pub mod inspect;
 pub mod joints;
 pub mod interrupt;

@@ -4,7 +4,8 @@
 //!
 //! - ISE_i = sum_k e_i(k)^2 dt (eq. 20).
 //! - Settling time_i: the first t after which |e_i| <= band until the end (the run's length if
-//!   the last sample is outside the band).
+//!   the last sample is outside the band). A run that never settled is printed `> T`, never as
+//!   a settling time of T ([`never_settled_text`], the one wording of every table).
 //! - Chattering: total variation of the applied torque per second, sum_k |u_{k+1} - u_k| / T.
 //! - max |tau|, RMS error over the second half, max |e| over the last `tail_s` seconds,
 //!   fraction of steps at the torque limit.
@@ -158,6 +159,19 @@ impl Accumulator {
             m.saturated_fraction.push(self.saturated[j] as f64 / n as f64);
         }
         m
+    }
+}
+
+/// The settling cell of `never` runs of `of` that never settled within a run of `duration` s:
+/// `> T (never)` for one run, `> T (k of n never)` for several (T printed by
+/// [`crate::stats::sig`]). Every table that shows a settling time (`run`'s, `compare`'s, a
+/// sweep's summary) prints this instead of a number when a run never settled.
+pub fn never_settled_text(duration: f64, never: usize, of: usize) -> String {
+    let t = crate::stats::sig(duration);
+    if of == 1 && never == 1 {
+        format!("> {t} (never)")
+    } else {
+        format!("> {t} ({never} of {of} never)")
     }
 }
 

@@ -1,10 +1,12 @@
 //! Where a single run's files go when the user does not say (`armlab run`), checked before any
 //! work starts, and the network a neural controller needs, trained first when none is given.
 //!
-//! - The log: `runs/<controller>-seed<k>.mcap` (where the comparison, `cargo run --release`,
-//!   also writes its logs), never overwritten without `force`, the default path included.
+//! - The log: `runs/<controller>-seed<k>.mcap` on the paper's arm (where the comparison,
+//!   `cargo run --release`, also writes its logs), `runs/<arm>-<controller>-seed<k>.mcap` on
+//!   any other (`<arm>` the URDF's file stem, so that two arms' runs do not collide), never
+//!   overwritten without `force`, the default path included.
 //! - The weights trained for the run: beside the metrics file (`m.json` -> `m.weights.json`),
-//!   else beside the log, else `runs/<controller>-seed<k>.weights.json`: never into the working
+//!   else beside the log, else `runs/[<arm>-]<controller>-seed<k>.weights.json`: never into the working
 //!   directory, where the next run would find a file it refuses to overwrite.
 
 use crate::error::{Error, Result};
@@ -29,7 +31,18 @@ pub struct RunOutputs {
 
 /// The default log of a run of `s`.
 pub fn default_log(s: &Scenario) -> PathBuf {
-    Path::new(RUNS_DIR).join(format!("{}-seed{}.mcap", s.controller.as_str(), s.seed))
+    Path::new(RUNS_DIR).join(format!("{}.mcap", default_stem(s)))
+}
+
+/// `<controller>-seed<k>` on the paper's arm (the default URDF's file name), else
+/// `<arm>-<controller>-seed<k>` with the URDF's file stem.
+fn default_stem(s: &Scenario) -> String {
+    let run = format!("{}-seed{}", s.controller.as_str(), s.seed);
+    let paper = Scenario::default().urdf;
+    match s.urdf.file_stem() {
+        Some(stem) if Some(stem) != paper.file_stem() => format!("{}-{run}", stem.to_string_lossy()),
+        _ => run,
+    }
 }
 
 impl RunOutputs {
@@ -64,7 +77,7 @@ impl RunOutputs {
         match (&self.metrics, &self.mcap) {
             (Some(m), _) => m.with_extension("weights.json"),
             (None, Some(log)) => log.with_extension("weights.json"),
-            (None, None) => Path::new(RUNS_DIR).join(format!("{}-seed{}.weights.json", s.controller.as_str(), s.seed)),
+            (None, None) => Path::new(RUNS_DIR).join(format!("{}.weights.json", default_stem(s))),
         }
     }
 

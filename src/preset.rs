@@ -159,10 +159,10 @@ pub fn describe(s: &crate::scenario::Scenario, why: &str) -> String {
     };
     let reference = match &s.reference {
         Some(Reference::Paper(r)) => format!(
-            "the paper's (eq. 14): centre of joint 1 {} rad, amplitude {} rad, omega {} rad/s",
+            "the paper's (eq. 14): q_d1 = c1 - a cos(w t), q_d2 = a sin(w t) with centres [{}, 0] rad, amplitudes [{a}, {a}] rad, w {} rad/s",
             round(r.offset1),
-            round(r.amplitude),
-            round(r.omega)
+            round(r.omega),
+            a = round(r.amplitude),
         ),
         Some(Reference::Sines(r)) => format!(
             "c + a sin(w t + phi) with c {}, a {}, w {} rad/s, phi {}",

@@ -46,6 +46,9 @@ pub fn rerun(path: &Path, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) 
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading report", e))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("is not JSON: {e}")))?;
     let kind = v.get("kind").and_then(|k| k.as_str()).unwrap_or_default().to_string();
+    if let Some(scenario) = v.get("scenario").and_then(|s| s.as_object()) {
+        crate::scenario::check_retired(|k| scenario.contains_key(k), &format!("{} (its scenario)", path.display()))?;
+    }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, "creating output directory", e))?;
     match kind.as_str() {
         COMPARE_REPORT_KIND => {

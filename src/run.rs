@@ -172,6 +172,10 @@ impl Setup {
 
         // The preset: a fact of the scenario (or, for `auto`, of the arm), never of the flags.
         let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
+        // The chain as loaded, the automatic choices included (the default tip, the joints
+        // welded off the chain at 0): a rerun loads the same chain without re-deciding them.
+        r.tip = Some(arm.chain.tip.clone());
+        r.locks = arm.chain.locked.clone();
         let paper = choice.preset == Preset::Paper;
         r.preset = choice.preset;
 
@@ -309,7 +313,10 @@ impl Setup {
 
     /// The preset this run uses, why, and every value it set (for the run's header).
     pub fn preset_summary(&self) -> String {
-        crate::preset::describe(&self.scenario, &self.preset_why)
+        // The disturbance per joint, as the loop applies it (a scalar scenario value is one
+        // amplitude for every joint).
+        let s = Scenario { disturbance: Some(PerJoint::each(self.disturbance.as_slice().to_vec())), ..self.scenario.clone() };
+        crate::preset::describe(&s, &self.preset_why)
     }
 
     /// The loop's settings.
@@ -459,6 +466,13 @@ impl Setup {
 
         let metrics = outcome.metrics.clone();
         let failure = outcome.failure.as_ref().map(Error::to_string);
+        // A joint that did not follow its reference (a completed run only: a run that stopped
+        // early says why it stopped).
+        let not_following = match &outcome.failure {
+            None => crate::following::warnings(&outcome.motion, &crate::following::JointFacts::of_chain(&self.arm.chain)),
+            Some(_) => Vec::new(),
+        };
+        warnings.extend(not_following.iter().cloned());
         let status = match &outcome.failure {
             None => "ok",
             Some(Error::Diverged { .. }) => "diverged",
@@ -466,7 +480,7 @@ impl Setup {
             Some(_) => "failed",
         };
         // A log that failed during the run fails again here: the first error is the cause.
-        if let Some(Err(e)) = logger.map(|l| l.finish(Some(&metrics), failure.as_deref())) {
+        if let Some(Err(e)) = logger.map(|l| l.finish(Some(&metrics), failure.as_deref(), &not_following)) {
             return Err(match outcome.failure {
                 Some(first @ Error::Log { .. }) => first,
                 _ => e,

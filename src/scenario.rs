@@ -14,12 +14,34 @@ use std::path::{Path, PathBuf};
 
 pub use crate::sim::MeasurementNoise;
 
+/// Top-level fields of an older armlab's scenario that this one no longer reads, and where
+/// each value lives now. A scenario (TOML, or the resolved scenario of a report) that has one
+/// is refused by name: read with a default, it would run another experiment than it says.
+pub const RETIRED_FIELDS: [(&str, &str); 1] = [(
+    "solver_iterations",
+    "the engine's substeps are `[engine] solver_iterations` now, the scenario's one engine field (in a report's JSON `\"engine\": {\"solver_iterations\": N, ...}`); move the value there",
+)];
+
+/// An error naming the first of [`RETIRED_FIELDS`] that `has` (a scenario's top-level keys)
+/// holds; `source` names the file.
+pub fn check_retired(has: impl Fn(&str) -> bool, source: &str) -> Result<()> {
+    match RETIRED_FIELDS.iter().find(|(k, _)| has(k)) {
+        Some((k, why)) => Err(Error::ScenarioParse { file: source.to_string(), reason: format!("top-level `{k}` is a field of an older armlab's scenario: {why}") }),
+        None => Ok(()),
+    }
+}
+
 /// Settings of the offline stage (`train`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrainingConfig {
-    /// Training episodes (each a full run of the task).
+    /// Training episodes (each a run of the task, [`TrainingConfig::episode_s`] long).
     pub episodes: usize,
+    /// Length of each training episode (s); absent: the scenario's `duration`, the run's own
+    /// length (what every training did before this field). The weights file records the
+    /// length used (`provenance.duration`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub episode_s: Option<f64>,
     /// SGD learning rate.
     pub learning_rate: f64,
     /// Seed of the initial weights.
@@ -39,6 +61,7 @@ impl Default for TrainingConfig {
     fn default() -> Self {
         TrainingConfig {
             episodes: 5,
+            episode_s: None,
             learning_rate: 0.002,
             init_seed: 0,
             init_std_wj: 0.5,
@@ -54,6 +77,11 @@ impl TrainingConfig {
     pub fn validate(&self) -> Result<()> {
         if self.episodes == 0 || self.episodes > 10_000 {
             return Err(Error::param("training.episodes", self.episodes, "must be between 1 and 10000"));
+        }
+        if let Some(t) = self.episode_s
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(Error::param("training.episode_s", t, "must be a positive finite number of seconds"));
         }
         if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
             return Err(Error::param("training.learning_rate", self.learning_rate, "must be > 0"));
@@ -83,6 +111,11 @@ impl TrainingConfig {
 
     pub fn seeded(self, seed: u64) -> Self {
         TrainingConfig { init_seed: seed, seed_base: 1_000_000u64.saturating_mul(seed.saturating_add(1)), ..self }
+    }
+
+    /// The length of a training episode (s) for a scenario of `duration` s.
+    pub fn episode_length(&self, duration: f64) -> f64 {
+        self.episode_s.unwrap_or(duration)
     }
 
     /// Hidden units for `n` joints: the configured width, or the default `2n + 1`.
@@ -395,6 +428,9 @@ impl Scenario {
 
     /// Parses scenario TOML; `source` names it in errors.
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self> {
+        if let Ok(table) = text.parse::<toml::Table>() {
+            check_retired(|k| table.contains_key(k), source)?;
+        }
         let s: Scenario = toml::from_str(text).map_err(|e| Error::ScenarioParse {
             file: source.to_string(),
             reason: e.to_string().trim().to_string(),
@@ -466,6 +502,12 @@ impl Scenario {
             Self::validate_params(p)?;
         }
         self.training.validate()?;
+        if let Some(t) = self.training.episode_s {
+            let k = t / self.dt;
+            if (k - k.round()).abs() > 1e-6 * k.max(1.0) || k.round() < 1.0 {
+                return Err(Error::param("training.episode_s", t, format!("must be a whole number of steps of dt = {} s (got {k})", self.dt)));
+            }
+        }
         self.adaptive.validate()?;
         self.ctc.validate()?;
         self.pid.validate()?;

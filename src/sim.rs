@@ -10,6 +10,7 @@
 
 use crate::controller::{ControlOutput, Controller, Measurement, Nominal};
 use crate::error::{Error, Result};
+use crate::following::Motion;
 use crate::metrics::{Accumulator, Metrics};
 use crate::plant::{JointState, Plant};
 use crate::reference::{RefPoint, Trajectory};
@@ -346,6 +347,8 @@ impl LoopConfig {
 pub struct RunOutcome {
     pub tape: Tape,
     pub metrics: crate::metrics::Metrics,
+    /// The ranges and limit counts of every joint, for [`crate::following`]'s check.
+    pub motion: Motion,
     /// Steps run.
     pub steps: usize,
     pub failure: Option<Error>,
@@ -372,8 +375,9 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
     let n = plant.dof();
     let mut tape = Tape::new(dt, n, if cfg.record_tape { cfg.steps } else { 0 });
     let mut acc = Accumulator::new(n, dt, cfg.steps, cfg.settle_band, crate::metrics::DEFAULT_TAIL_S);
+    let mut motion = Motion::new(n);
     if let Err(e) = cfg.check(n) {
-        return done(tape, &acc, Some(e));
+        return done(tape, &acc, motion, Some(e));
     }
     let mut nominal = cfg.nominal.clone();
     let mut dist_rng = SeededRng::new(cfg.seed, Stream::Disturbance);
@@ -396,7 +400,7 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
     for step in 0..cfg.steps {
         let t = step as f64 * dt;
         if crate::interrupt::requested() {
-            return done(tape, &acc, Some(Error::Interrupted { t, step }));
+            return done(tape, &acc, motion, Some(Error::Interrupted { t, step }));
         }
         rec.step = step;
         rec.t = t;
@@ -406,7 +410,7 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
             // Everything after it (the saturation, the tape's rows, the log's joints) indexes
             // the arm's n entries: a failure of this step, not a panic.
             let why = format!("resized its output vectors (one has {len} entries; the arm has {n} joints): a controller writes into the vectors it is given");
-            return done(tape, &acc, Some(Error::param("controller", controller.name(), why)));
+            return done(tape, &acc, motion, Some(Error::param("controller", controller.name(), why)));
         }
         for i in 0..n {
             let (u, lim) = (rec.out.tau[i], cfg.effort[i]);
@@ -418,7 +422,7 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
             rec.zeta_measured[i] = 0.0;
         }
         if let Some(what) = check_finite(&rec) {
-            return done(tape, &acc, Some(Error::Diverged { t, step, what }));
+            return done(tape, &acc, motion, Some(Error::Diverged { t, step, what }));
         }
         for i in 0..n {
             input[i] = rec.tau[i] + rec.disturbance[i];
@@ -437,29 +441,31 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
             *e = rec.error_of(j);
         }
         acc.push(&error, rec.tau.as_slice(), &rec.saturated);
+        motion.push(rec.truth.q.as_slice(), rec.reference.q.as_slice(), rec.out.tau.as_slice(), &rec.saturated, &rec.at_limit);
         if cfg.record_tape {
             tape.push(&rec);
         }
         // The observer sees the controller as it was for this step's command, before it adapts.
         if let Err(e) = observer.on_step(&rec, controller) {
-            return done(tape, &acc, Some(e));
+            return done(tape, &acc, motion, Some(e));
         }
         controller.observe(&rec.measured, &rec.tau, &next_measured);
         if let Some(what) = check_state(&next, cfg.max_velocity) {
-            return done(tape, &acc, Some(Error::Diverged { t: t + dt, step: step + 1, what }));
+            return done(tape, &acc, motion, Some(Error::Diverged { t: t + dt, step: step + 1, what }));
         }
         std::mem::swap(&mut rec.truth, &mut next);
         std::mem::swap(&mut rec.measured, &mut next_measured);
     }
-    done(tape, &acc, None)
+    done(tape, &acc, motion, None)
 }
 
-fn done(tape: Tape, acc: &Accumulator, failure: Option<Error>) -> RunOutcome {
+fn done(tape: Tape, acc: &Accumulator, motion: Motion, failure: Option<Error>) -> RunOutcome {
     let metrics = acc.finish();
     RunOutcome {
         steps: acc.steps(),
         tape,
         metrics,
+        motion,
         failure,
     }
 }

@@ -3,6 +3,8 @@
 //! `zeta_k = (q'_{k+1} - q'_k)/dt - f_n(x_k) - g_n(x_k) u_k` (backpropagation, section 3.2),
 //! then a versioned weights file that records what produced it.
 //!
+//! Each episode is `training.episode_s` long (the run's `duration` when absent).
+//!
 //! Training episodes draw their disturbance from seeds `seed_base + episode`, disjoint from
 //! evaluation seeds (which must stay below `seed_base`), so no evaluation run has been seen in
 //! training.
@@ -26,6 +28,15 @@ pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize,
 pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
     cfg.validate()?;
     let s = &setup.scenario;
+    let length = cfg.episode_length(s.duration);
+    let mut episode_setup = setup.clone();
+    if length != s.duration {
+        // Another length than the run's: the reference's limits are checked over it.
+        let names = setup.arm.joint_names();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        setup.trajectory.check_limits(&setup.limits, &names, length, s.dt)?;
+        episode_setup.scenario.duration = length;
+    }
     // The one definition of the initial weights, which `annsmc-untrained` also uses.
     let net = untrained_network(setup.dof(), cfg)?;
     let mut ctl = crate::controller::NnSmc::learning(setup.nominal.clone(), setup.gains.clone(), net, cfg.learning_rate, s.dt);
@@ -33,11 +44,11 @@ pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut
     let mut losses = Vec::with_capacity(cfg.episodes);
     for episode in 0..cfg.episodes {
         let seed = cfg.seed_base + episode as u64;
-        let out = setup.with_seed(seed).run(&mut ctl, &LogOptions::default())?;
+        let out = episode_setup.with_seed(seed).run(&mut ctl, &LogOptions::default())?;
         if out.report.status == "interrupted" {
             if episode == 0 {
                 let t = out.report.steps as f64 * s.dt;
-                let what = format!("the first of {} training episodes completed (it stopped at t = {t:.3} s of {} s)", cfg.episodes, s.duration);
+                let what = format!("the first of {} training episodes completed (it stopped at t = {t:.3} s of {length} s)", cfg.episodes);
                 return Err(Error::InterruptedEarly { what });
             }
             // Keep the episodes that completed; the file says it is partial.
@@ -70,7 +81,7 @@ pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut
         episode_seeds: seeds,
         loss_per_episode: losses,
         dt: s.dt,
-        duration: s.duration,
+        duration: length,
         disturbance: setup.disturbance_spec(),
     };
     Ok(WeightsFile::new(ctl.network(), provenance))

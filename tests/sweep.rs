@@ -322,6 +322,7 @@ fn csv_round_trips_and_summary_is_sane() {
         status: status.into(),
         steps: 10,
         values: vec![vec![ise, 0.1 + 1e-17], vec![1.0, 2.0], vec![0.0, 1e-300], vec![3.0, 4.0], vec![5.0, 6.0], vec![7.0, 8.0], vec![0.0, 0.5]],
+        settled: vec![true, false],
         failure: if status == "ok" { String::new() } else { "diverged, \"badly\"".into() },
     };
     let rows = vec![mk(0, 1, 1.0, "ok"), mk(1, 2, 2.0, "ok"), mk(2, 3, 3.0, "ok"), mk(3, 4, 1e9, "failed")];

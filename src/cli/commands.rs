@@ -16,34 +16,48 @@ pub fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
     Ok(true)
 }
 
-fn print_report(r: &RunReport) {
-    println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", r.controller, r.urdf, r.plant, r.seed, r.duration_s, r.dt_s, r.steps);
-    for line in armlab::preset::describe(&r.scenario, &r.preset_why).lines() {
+/// The header of a run of `s` (what it chose, before it runs), each line indented by two.
+fn print_header(s: &Scenario) -> anyhow::Result<()> {
+    let setup = armlab::run::Setup::from_scenario(s)?;
+    for line in armlab::header::header(&setup, s).lines() {
         println!("  {line}");
     }
+    Ok(())
+}
+
+fn print_report(r: &RunReport) {
     let m = &r.metrics;
     let joints = m.ise.len();
     let header: String = (1..=joints).map(|j| format!(" {:>12}", format!("joint {j}"))).collect();
     println!("  {:<26}{header}", "measure");
     let row = |name: &str, v: &[f64]| println!("  {:<26}{}", name, v.iter().map(|x| format!(" {x:>12.6}")).collect::<String>());
     row("ISE (rad^2 s)", &m.ise);
-    row("settling time (s)", &m.settle_s);
+    // A joint that never settled is `> T`, not a settling time of T.
+    let settle: String = m
+        .settle_s
+        .iter()
+        .zip(&m.settled)
+        .map(|(t, ok)| format!(" {:>12}", if *ok { format!("{t:.6}") } else { armlab::metrics::never_settled_text(r.duration_s, 1, 1) }))
+        .collect();
+    println!("  {:<26}{settle}", "settling time (s)");
     row("RMS e, second half (rad)", &m.rms_late);
     row(&format!("max |e|, last {} s (rad)", m.tail_s), &m.max_abs_e_tail);
     row("chattering TV (N m/s)", &m.tv_per_s);
     row("max |tau| (N m)", &m.max_abs_tau);
     row("saturated fraction", &m.saturated_fraction);
-    println!("  status: {}{}   wall: {:.3} s", r.status, r.failure.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(), r.wall_s);
+    println!("  status: {}{} after {} steps   wall: {:.3} s", r.status, r.failure.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(), r.steps, r.wall_s);
 }
 
 pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
     let outputs = armlab::outputs::RunOutputs::resolve(&s, a.out.as_deref(), a.no_log, a.metrics.as_deref(), a.force)?;
+    println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", s.controller.as_str(), s.urdf.display(), s.plant.as_str(), s.seed, s.duration, s.dt, s.steps());
+    print_header(&s)?;
     if s.controller.needs_weights() && s.weights.is_none() {
         eprintln!("{} needs network weights and none were given (--weights): training first", s.controller.as_str());
         let n = s.training.episodes;
         let p = Progress::new("run", "training episode", "training", n);
-        p.start(&format!("{n} episodes of {} s on {}", s.duration, s.urdf.display()));
+        p.start(&format!("{n} episodes of {} s on {}", s.training.episode_length(s.duration), s.urdf.display()));
         let path = outputs.ensure_weights(&mut s, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
         p.finish();
         if let Some(path) = path? {
@@ -169,7 +183,7 @@ fn bar(len: usize, what: &str) -> indicatif::ProgressBar {
 fn train_with_bar(command: &'static str, s: &Scenario) -> anyhow::Result<armlab::train::WeightsFile> {
     let n = s.training.episodes;
     let p = Progress::new(command, "training episode", "training", n);
-    p.start(&format!("{n} episodes of {} s on {}", s.duration, s.urdf.display()));
+    p.start(&format!("{n} episodes of {} s on {}", s.training.episode_length(s.duration), s.urdf.display()));
     let w = armlab::train::train(s, &s.training, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
     p.finish();
     Ok(w?)
@@ -222,6 +236,8 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
         std::fs::create_dir_all(&a.out).with_context(|| format!("{}: creating output directory", a.out.display()))?;
     }
     let files = armlab::compare::ReportFiles::prepare(&a.out, a.force)?;
+    println!("armlab compare: {} seed(s) of {} s on {} ({} plant)", a.seeds, s.duration, s.urdf.display(), s.plant.as_str());
+    print_header(&s)?;
     let neural = ControllerKind::ALL.iter().filter(|c| c.needs_weights()).count();
     let per_seed = ControllerKind::ALL.len() - neural + neural * a.train_seeds;
     let total = per_seed * a.seeds as usize;

@@ -59,7 +59,7 @@ fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     match c.never_settled[j] {
         _ if c.runs == c.failed => pm(&c.settle_s, j),
         0 => pm(&c.settle_s, j),
-        k => format!("> {} ({k} of {} never)", sig(duration), c.runs - c.failed),
+        k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
     }
 }
 

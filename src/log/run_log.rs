@@ -14,7 +14,8 @@
 //! running ISE, then the final measures),
 //! `/reference_path` (`foxglove.SceneUpdate`: the desired tip path, once at t0), `/reference`
 //! (the desired tip and the actual tip's last 4 s, at 25 Hz), and `/log` (`foxglove.Log` events: run start
-//! and end, torque saturation and projection as episodes that begin and end (`events`),
+//! and end, torque saturation and projection as episodes that begin and end (`events`), a joint
+//! that did not follow its reference (`crate::following`, a warning at the end),
 //! divergence, interruption). A `run_config` metadata record holds the resolved scenario, URDF
 //! hash, crate version and the clock's epoch; the URDF and the Foxglove layout are attached,
 //! at t0. Adding a channel is one `add_*_channel` call in `create` and one write in `on_step`.
@@ -336,8 +337,10 @@ impl RunLogger {
         self.file.write_proto(self.events, t, &msg)
     }
 
-    /// Writes the final measures and closes the file.
-    pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>) -> Result<()> {
+    /// Writes the final measures and closes the file; each of `warnings` (e.g. a joint that did
+    /// not follow its reference, `crate::following`) is a `/log` event of level warning at the
+    /// end.
+    pub fn finish(mut self, metrics: Option<&Metrics>, failure: Option<&str>, warnings: &[String]) -> Result<()> {
         use foxglove::messages::log::Level;
         // Episodes still open: on at the last step, or ended less than the hold before it.
         let last = self.last_t;
@@ -356,6 +359,9 @@ impl RunLogger {
                 let msg = projection_message(k, c, None, on_at(c, last, self.dt));
                 self.event(last, Level::Info, &msg)?;
             }
+        }
+        for w in warnings {
+            self.event(self.last_t, Level::Warning, w)?;
         }
         match failure {
             Some(f) => self.event(self.last_t, Level::Error, &format!("run stopped: {f}"))?,

@@ -11,8 +11,10 @@ use crate::error::{Error, Result};
 use crate::run::RunReport;
 use std::path::{Path, PathBuf};
 
-/// The CSV columns of a study of two-joint arms (the paper's), in order.
-pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,failure";
+/// The CSV columns of a study of two-joint arms (the paper's), in order. `settled_j` is
+/// `true` when joint j's error ended inside the settling band, `false` when it never settled
+/// (its `settle_s_j` is then the run's length T, which is not a settling time).
+pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,settled_1,settled_2,failure";
 
 /// The metric columns summarised.
 pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail", "tv_per_s", "max_abs_tau", "saturated_fraction"];
@@ -25,6 +27,9 @@ pub fn csv_header(joints: usize) -> String {
         for j in 1..=joints {
             h += &format!(",{m}_{j}");
         }
+    }
+    for j in 1..=joints {
+        h += &format!(",settled_{j}");
     }
     h + ",failure"
 }
@@ -47,6 +52,8 @@ pub struct Row {
     pub steps: usize,
     /// Per metric of [`METRICS`], one value per joint of the run's arm.
     pub values: Vec<Vec<f64>>,
+    /// Per joint: whether its error ended inside the settling band (`settled_j`).
+    pub settled: Vec<bool>,
     pub failure: String,
 }
 
@@ -70,6 +77,7 @@ impl Row {
                 m.max_abs_tau.clone(),
                 m.saturated_fraction.clone(),
             ],
+            settled: m.settled.clone(),
             failure: r.failure.clone().unwrap_or_default(),
         }
     }
@@ -96,6 +104,9 @@ impl Row {
                 f.push(v.get(j).map_or(String::new(), |x| x.to_string()));
             }
         }
+        for j in 0..joints {
+            f.push(self.settled.get(j).map_or(String::new(), |b| b.to_string()));
+        }
         f.push(csv_field(&self.failure));
         f.join(",")
     }
@@ -105,7 +116,7 @@ impl Row {
     pub fn from_csv(line: &str, at: &str, joints: usize) -> Result<Self> {
         let bad = |why: String| Error::param("csv", at, why);
         let f = split_csv(line);
-        let columns = 8 + METRICS.len() * joints;
+        let columns = 8 + (METRICS.len() + 1) * joints;
         if f.len() != columns {
             return Err(bad(format!("{} columns, expected {columns}", f.len())));
         }
@@ -116,6 +127,14 @@ impl Row {
         for k in 0..METRICS.len() {
             values.push((0..n).map(|j| num(7 + joints * k + j)).collect::<Result<Vec<f64>>>()?);
         }
+        let at = 7 + joints * METRICS.len();
+        let settled = (0..n)
+            .map(|j| match f[at + j].as_str() {
+                "true" => Ok(true),
+                "false" => Ok(false),
+                other => Err(bad(format!("column {} (settled_{}) is not true or false: '{other}'", at + j + 1, j + 1))),
+            })
+            .collect::<Result<Vec<bool>>>()?;
         Ok(Row {
             index: f[0].parse().map_err(|_| bad("index".into()))?,
             urdf: f[1].clone(),
@@ -125,6 +144,7 @@ impl Row {
             status: f[5].clone(),
             steps: f[6].parse().map_err(|_| bad("steps".into()))?,
             values,
+            settled,
             failure: f[columns - 1].clone(),
         })
     }
@@ -247,6 +267,8 @@ pub fn read_csv(path: &Path) -> Result<ResultsFile> {
         None => {
             let why = if text.starts_with("# armlab-study ") {
                 "written by an older armlab (its first line is a `# armlab-study` comment; this armlab writes the study beside it, in a .study.json): rerun it"
+            } else if text.starts_with("index,urdf,") && !text.lines().next().unwrap_or_default().contains(",settled_1") {
+                "written by an older armlab, without the settled_j columns (whether each joint settled): rerun it"
             } else {
                 "not an armlab sweep CSV (header differs)"
             };

@@ -1,6 +1,8 @@
 //! The summary of a study's rows: per plant x controller, the mean, sample standard deviation
 //! and Student-t 95% interval of the mean of every measure (CONTROL.md's measures), with failed
-//! runs counted, not averaged; and, for a partial merge, which shards are missing.
+//! runs counted, not averaged; the runs that never settled counted per joint (the Markdown's
+//! settling cell is then `> T (k of n never)`, never a mean that takes T for a settling time);
+//! and, for a partial merge, which shards are missing.
 
 use super::file::{Row, METRICS};
 use super::shard::Shard;
@@ -27,6 +29,10 @@ pub struct Cell {
     pub controller: String,
     pub runs: usize,
     pub failed: usize,
+    /// Per joint, the completed runs whose error never settled into the band (their
+    /// `settle_s` is the run's length, which `metrics.settle_s` then averages in).
+    #[serde(default)]
+    pub never_settled: Vec<usize>,
     pub metrics: BTreeMap<String, MetricSummary>,
 }
 
@@ -73,6 +79,7 @@ pub fn summarise(rows: &[Row]) -> Vec<Cell> {
                 controller,
                 runs: all.len(),
                 failed: all.len() - n,
+                never_settled: (0..joints).map(|j| ok.iter().filter(|r| !r.settled.get(j).copied().unwrap_or(true)).count()).collect(),
                 metrics,
             }
         })
@@ -106,7 +113,7 @@ impl Summary {
     /// The summary as Markdown.
     pub fn markdown(&self, title: &str) -> String {
         let mut md = format!(
-            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], per joint (joint 1 / joint 2 / ...); failed runs are counted, not averaged.\n\n",
+            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], per joint (joint 1 / joint 2 / ...); failed runs are counted, not averaged; settling is `> T (k of n never)` when k of the n completed runs never settled.\n\n",
             self.study.id(),
             self.study.armlab_version
         );
@@ -127,9 +134,29 @@ impl Summary {
         let fmt = |s: &MetricSummary, j: usize| {
             format!("{} ± {} [{}, {}]", crate::stats::sig(s.mean[j]), crate::stats::sig(s.std[j]), crate::stats::sig(s.ci95[j][0]), crate::stats::sig(s.ci95[j][1]))
         };
+        let duration = self.study.scenario.duration;
         for c in &self.cells {
             let m = |k: &str| c.metrics.get(k).map(|s| (0..s.mean.len()).map(|j| fmt(s, j)).collect::<Vec<_>>().join(" / ")).unwrap_or_default();
-            md += &format!("| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.urdf, c.controller, c.runs, c.failed, m("ise"), m("settle_s"), m("rms_late"), m("max_abs_tau"));
+            let settle = c.metrics.get("settle_s").map(|s| {
+                (0..s.mean.len())
+                    .map(|j| match c.never_settled.get(j).copied().unwrap_or(0) {
+                        0 => fmt(s, j),
+                        k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" / ")
+            });
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                c.urdf,
+                c.controller,
+                c.runs,
+                c.failed,
+                m("ise"),
+                settle.unwrap_or_default(),
+                m("rms_late"),
+                m("max_abs_tau")
+            );
         }
         md
     }
