@@ -106,6 +106,15 @@ impl JointFacts {
     }
 }
 
+/// The words every warning of [`warnings`] carries (how a study finds them among a run's
+/// other warnings).
+pub const MARK: &str = "does not follow its reference";
+
+/// Whether `warning` is one of [`warnings`].
+pub fn is_not_following(warning: &str) -> bool {
+    warning.contains(MARK)
+}
+
 /// One warning per joint of `joints` that did not follow in `motion`, naming what it saw and
 /// the visible causes (or saying that none is visible).
 pub fn warnings(motion: &Motion, joints: &[JointFacts]) -> Vec<String> {
@@ -137,7 +146,7 @@ pub fn warnings(motion: &Motion, joints: &[JointFacts]) -> Vec<String> {
             causes.push(format!("the joint was at a position limit on {:.0}% of the steps", 100.0 * at_limit));
         }
         let why = if causes.is_empty() { "no cause visible (no dry friction above the commanded torque, no limit reached)".to_string() } else { causes.join("; ") };
-        out.push(format!("joint '{}' does not follow its reference: {}; cause: {why}", facts.name, what.join(", and ")));
+        out.push(format!("joint '{}' {MARK}: {}; cause: {why}", facts.name, what.join(", and ")));
     }
     out
 }

@@ -156,8 +156,11 @@ fn the_resolved_scenario_has_one_engine_field_and_every_choice_and_reruns() {
     assert_eq!(s["tip"], "link2", "{s}");
     // The jaw the chain welded by itself (the user gave no --lock) is recorded with its value.
     assert_eq!(s["locks"], serde_json::json!([["j3", 0.0]]), "{s}");
-    assert!(s["reference"]["sines"]["center"].is_array() || s["reference"].to_string().contains("center"), "{s}");
-    assert!(s["disturbance"].is_array(), "{s}");
+    // The arm's default reference and disturbance, one value per joint.
+    for k in ["center", "amplitude", "omega", "phase"] {
+        assert_eq!(s["reference"][k].as_array().map(Vec::len), Some(2), "reference.{k}: {s}");
+    }
+    assert_eq!(s["disturbance"].as_array().map(Vec::len), Some(2), "{s}");
     // `rerun` of the metrics gives the same numbers.
     let (ok, out, err) = armlab(&dir, &["rerun", "m.json", "--out", "again"]);
     assert!(ok && out.contains("identical to the report"), "{out}{err}");

@@ -191,6 +191,13 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     for w in &r.warnings {
         md += &format!("**Warning:** {w}\n\n");
     }
+    // A joint that did not follow in a run (`crate::following`), named with the run.
+    for run in &r.runs {
+        for w in run.warnings.iter().filter(|w| crate::following::is_not_following(w)) {
+            let train = run.train_seed.map_or(String::new(), |t| format!(" (training seed {t})"));
+            md += &format!("**Warning:** {} seed {}{train}: {w}\n\n", run.controller, run.seed);
+        }
+    }
     if r.partial {
         let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
         md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
