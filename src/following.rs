@@ -188,7 +188,7 @@ mod tests {
         // joint still does not follow, and no cause is visible.
         let w = warnings(&held_joint(), &[facts("shoulder", 0.0, 100.0), facts("wrist", 0.005, 100.0)]);
         assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("no cause visible") && !w[0].contains("dry friction"), "{}", w[0]);
+        assert!(w[0].contains("no cause visible") && !w[0].contains("exceeds"), "{}", w[0]);
     }
 
     #[test]
