@@ -139,6 +139,10 @@ fn the_header_says_what_the_run_chose_before_it_runs() {
         assert!(out.contains(want), "'{want}' in:\n{out}");
     }
     assert!(!err.contains("does not follow"), "the paper's arm follows: {err}");
+    // Joint 1 starts pi/6 from its reference and SMC needs about 1.5 s to bring it within the
+    // 0.02 rad band (the README's table): in 0.2 s it never settles, which is `> T`, not 0.2.
+    let settle = out.lines().find(|l| l.contains("settling time (s)")).unwrap();
+    assert!(settle.contains("> 0.2000 (never)") && !settle.contains("0.200000"), "{settle}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
