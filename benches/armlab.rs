@@ -113,7 +113,7 @@ fn logging(c: &mut Criterion) {
                 logger.on_step(black_box(&rec), ctl.as_ref()).unwrap();
             })
         });
-        logger.finish(None, None).unwrap();
+        logger.finish(None, None, &[]).unwrap();
     }
 }
 
