@@ -59,8 +59,10 @@ fn allocations(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: us
 /// hand in `sim::simulate`): this step's record (truth q, q'; measured q, q'; reference q, q',
 /// q''; the controller's seven output vectors; applied torque, saturated and at-limit flags,
 /// disturbance, measured gap: 19), the next state and its measurement (4), the plant's input
-/// and the measures' error (2), and the tape's one buffer (1).
-const WORKSPACES: usize = 26;
+/// and the measures' error (2), the tape's one buffer (1), and the follow check's per-joint
+/// ranges and counts (`following::Motion`: min and max of q and of the reference, the largest
+/// command, the saturated and at-limit step counts: 7).
+const WORKSPACES: usize = 33;
 
 /// Every controller on one arm: runs of 1, 1000 and 2000 steps make the same number of
 /// allocations, and the loop's set-up makes at most [`WORKSPACES`] beyond the copies of its
