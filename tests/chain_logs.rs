@@ -278,7 +278,10 @@ fn source_triangles(path: &Path) -> usize {
 fn a_mesh_arms_log_carries_every_mesh_once_and_the_viewer_urdf_needs_no_file() {
     let urdf = arm("mesh_arm/urdf/mesh_arm.urdf");
     let (by_topic, report) = log_of(3, &urdf, None, "mesh_arm");
-    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    // The mesh warnings (SMC's joint 3 on this arm does not follow its reference, a warning of
+    // its own: `following`).
+    let warnings: Vec<&String> = report.warnings.iter().filter(|w| !armlab::following::is_not_following(w)).collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
     let meshes = &by_topic["/robot_meshes"];
     assert_eq!(meshes.len(), 1, "the meshes are sent once");
     let scene = SceneUpdate::decode(&meshes[0].data[..]).unwrap();
@@ -342,8 +345,9 @@ fn a_missing_mesh_is_a_warning_and_the_run_completes() {
     std::fs::write(&urdf, text).unwrap();
     let (by_topic, report) = log_of(3, &urdf, None, "missing_mesh");
     assert!(report.ok());
-    assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
-    assert!(report.warnings[0].contains("meshes/not_there.stl"), "{}", report.warnings[0]);
+    let warnings: Vec<&String> = report.warnings.iter().filter(|w| !armlab::following::is_not_following(w)).collect();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("meshes/not_there.stl"), "{}", warnings[0]);
     assert!(!by_topic.contains_key("/robot_meshes"), "no mesh loaded, no mesh topic");
 }
 
