@@ -59,7 +59,7 @@ fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     match c.never_settled[j] {
         _ if c.runs == c.failed => pm(&c.settle_s, j),
         0 => pm(&c.settle_s, j),
-        k => format!("> {} ({k} of {} never)", sig(duration), c.runs - c.failed),
+        k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
     }
 }
 
@@ -190,6 +190,13 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     }
     for w in &r.warnings {
         md += &format!("**Warning:** {w}\n\n");
+    }
+    // A joint that did not follow in a run (`crate::following`), named with the run.
+    for run in &r.runs {
+        for w in run.warnings.iter().filter(|w| crate::following::is_not_following(w)) {
+            let train = run.train_seed.map_or(String::new(), |t| format!(" (training seed {t})"));
+            md += &format!("**Warning:** {} seed {}{train}: {w}\n\n", run.controller, run.seed);
+        }
     }
     if r.partial {
         let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
