@@ -102,6 +102,12 @@ impl Experiment {
         self
     }
 
+    /// The link the chain starts at (`--root`): the movable joints above it are welded.
+    pub fn root(mut self, link: &str) -> Self {
+        self.scenario.root = Some(link.to_string());
+        self
+    }
+
     /// A trained network for the neural controllers (without one they are trained first, in
     /// memory: no file is written).
     pub fn weights(mut self, path: impl AsRef<Path>) -> Self {

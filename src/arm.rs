@@ -32,8 +32,13 @@ pub struct Arm {
 impl Arm {
     /// Reads a URDF file with the chain's tip and the locks of off-chain joints.
     pub fn load(path: &Path, tip: Option<&str>, locks: &[(String, f64)]) -> Result<Arm> {
+        Arm::load_rooted(path, None, tip, locks)
+    }
+
+    /// [`Arm::load`] with the chain starting at link `root` (`--root`).
+    pub fn load_rooted(path: &Path, root: Option<&str>, tip: Option<&str>, locks: &[(String, f64)]) -> Result<Arm> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading URDF", e))?;
-        let chain = Chain::from_file(path, tip, locks)?;
+        let chain = Chain::from_file_rooted(path, root, tip, locks)?;
         let source = path.display().to_string();
         let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::UrdfParse { file: source.clone(), reason: e.to_string() })?;
         let family = crate::preset::paper_family(&robot, &chain);
@@ -41,13 +46,14 @@ impl Arm {
     }
 
     /// The chain's notices that a run's report carries as warnings: the default tip chosen
-    /// among tied leaves (the tip the log tracks), a joint whose range is read as no position
+    /// among tied leaves or before a gripper (the tip the log tracks), a base link's inertial
+    /// left out (`Chain::warnings`), a joint whose range is read as no position
     /// limit, a joint without an effort limit (each changes what the run does). A velocity
     /// limit changes nothing in a run (no part of it reads one), so its notice stays the
     /// chain's.
     pub fn run_warnings(&self) -> Vec<String> {
         use crate::chain::{no_effort_limit_notice, no_position_limit_notice};
-        let mut out: Vec<String> = self.chain.tip_choice.iter().map(|n| format!("{}: {n}", self.source)).collect();
+        let mut out: Vec<String> = self.chain.tip_choice.iter().chain(&self.chain.warnings).map(|n| format!("{}: {n}", self.source)).collect();
         for j in &self.chain.joints {
             if j.limits_ignored() {
                 out.push(format!("{}: {}", self.source, no_position_limit_notice(&j.name)));

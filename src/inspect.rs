@@ -29,9 +29,13 @@ pub struct InspectArgs {
     #[arg(long)]
     pub urdf: PathBuf,
     /// Tip link of the controlled chain (default: the leaf reached through the most movable
-    /// joints).
+    /// joints; a gripper's short branches are welded, see the README).
     #[arg(long)]
     pub tip: Option<String>,
+    /// The link the chain starts at (default: the URDF's root); the movable joints above it
+    /// are welded at 0 or their --lock value.
+    #[arg(long, value_name = "LINK")]
+    pub root: Option<String>,
     /// Show the controller's nominal model instead of the true arm's: alone, the one a run
     /// gives it (under --preset); or `paper` (the paper's closed form, two-link family only),
     /// `urdf` (the URDF's rigid bodies, no friction) or a nominal URDF path, as `run --nominal`.
@@ -102,7 +106,7 @@ fn parse_state(field: &str, text: Option<&str>, names: &[&str]) -> Result<Vec<f6
 /// Reads the arm and computes the inspection.
 pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
     let locks = parse_locks(&args.lock)?;
-    let chain = Chain::from_file(&args.urdf, args.tip.as_deref(), &locks)?;
+    let chain = Chain::from_file_rooted(&args.urdf, args.root.as_deref(), args.tip.as_deref(), &locks)?;
     let names = chain.joint_names();
     let q = parse_state("q", args.q.as_deref(), &names)?;
     let qd = parse_state("qd", args.qd.as_deref(), &names)?;
@@ -136,7 +140,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
             )
         }
         Some(NominalSpec::Path(path)) => {
-            let nominal = Chain::from_file(path, args.tip.as_deref(), &locks)?;
+            let nominal = Chain::from_file_rooted(path, args.root.as_deref(), args.tip.as_deref(), &locks)?;
             chain.check_nominal(&nominal)?;
             terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
         }
@@ -179,7 +183,11 @@ fn fmt_vec(v: &[f64]) -> String {
 pub fn to_text(ins: &Inspection) -> String {
     let c = &ins.chain;
     let mut s = String::new();
-    let _ = writeln!(s, "armlab inspect: {} (robot '{}'): root '{}', tip '{}', {} actuated joint(s)", c.source, c.robot_name, c.root, c.tip, c.dof());
+    let root = if c.chain_root == c.root { format!("'{}'", c.root) } else { format!("'{}' (the URDF's root: '{}')", c.chain_root, c.root) };
+    let _ = writeln!(s, "armlab inspect: {} (robot '{}'): root {root}, tip '{}', {} actuated joint(s)", c.source, c.robot_name, c.tip, c.dof());
+    for w in &c.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
     for n in &c.notices {
         let _ = writeln!(s, "notice: {n}");
     }
@@ -218,8 +226,8 @@ pub fn to_text(ins: &Inspection) -> String {
         let list: Vec<String> = c.welded.iter().map(|w| format!("{} -> {}", w.link, into(w.body))).collect();
         let _ = writeln!(s, "welded links ({}): {}", list.len(), list.join(", "));
     }
-    for (name, v) in &c.locked {
-        let _ = writeln!(s, "locked joint '{name}' at {v}");
+    for l in &c.locked {
+        let _ = writeln!(s, "locked joint '{}' at {} ({})", l.joint, l.value, l.reason);
     }
     let _ = writeln!(s, "state: q = {}, qd = {}", fmt_vec(&ins.q), fmt_vec(&ins.qd));
     for n in &ins.state_notices {
@@ -273,13 +281,15 @@ pub fn to_json(ins: &Inspection) -> String {
         "urdf": c.source,
         "robot": c.robot_name,
         "root": c.root,
+        "chain_root": c.chain_root,
         "tip": c.tip,
         "dof": c.dof(),
         "joints": c.joint_names(),
         "chain": chain,
         "welded": c.welded_names(),
-        "locked": c.locked.iter().map(|(n, v)| json!({"joint": n, "value": v})).collect::<Vec<_>>(),
+        "locked": c.locked.iter().map(|l| json!({"joint": l.joint, "value": l.value, "reason": l.reason.as_str()})).collect::<Vec<_>>(),
         "notices": c.notices.iter().chain(&ins.state_notices).collect::<Vec<_>>(),
+        "warnings": c.warnings,
         "nominal": ins.nominal,
         "preset": ins.preset.as_str(),
         "q": ins.q,

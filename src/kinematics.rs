@@ -57,7 +57,7 @@ impl Kinematics {
     /// tip link's frame.
     pub fn new(robot: &urdf_rs::Robot, chain: &Chain, tip_offset: Vector3<f64>) -> Self {
         let chain_index: HashMap<&str, usize> = chain.joints.iter().enumerate().map(|(i, j)| (j.name.as_str(), i)).collect();
-        let locked: HashMap<&str, f64> = chain.locked.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        let locked: HashMap<&str, f64> = chain.locked.iter().map(|l| (l.joint.as_str(), l.value)).collect();
         // Parents before children: a breadth-first walk from the root.
         let mut order = Vec::new();
         let mut frontier = vec![chain.root.clone()];

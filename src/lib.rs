@@ -100,6 +100,7 @@ pub mod rng;
 pub mod run;
 pub mod scenario;
 pub mod sim;
+pub mod singular;
 pub mod stats;
 pub mod sweep;
 pub mod train;

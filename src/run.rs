@@ -95,6 +95,10 @@ pub struct RunReport {
     pub train_seed: Option<u64>,
     /// The resolved scenario: everything needed to rerun it (`armlab rerun`).
     pub scenario: Scenario,
+    /// The chain's root and tip and every welded joint with its value and why (the scenario
+    /// records the same root, tip and values as `root`, `tip` and `locks`).
+    #[serde(default)]
+    pub chain: crate::chain::ChainChoice,
     /// Things the user should know about this run (e.g. weights trained on another arm).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
@@ -157,6 +161,8 @@ pub struct Setup {
     /// every real run.
     #[doc(hidden)]
     pub engine_perturbation: Option<(usize, f64)>,
+    /// What the singular-reference rule did or found (`crate::singular`), for the report.
+    pub reference_notice: Option<String>,
 }
 
 impl Setup {
@@ -190,7 +196,7 @@ impl Setup {
             }
             NominalSpec::Urdf => Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?,
             NominalSpec::Path(p) => {
-                let nominal_chain = Chain::from_file(p, s.tip.as_deref(), &s.locks)?;
+                let nominal_chain = Chain::from_file_rooted(p, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
                 arm.chain.check_nominal(&nominal_chain)?;
                 Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?
             }
@@ -200,7 +206,7 @@ impl Setup {
         // The reference, with the arm's defaults: on the paper's family its own (scalar
         // amplitude and frequency alone keep the paper's form), on any other arm per-joint
         // sines inside the limits.
-        let reference = match &s.reference {
+        let mut reference = match &s.reference {
             None if paper => Reference::Paper(PaperReference::default()),
             None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
             Some(Reference::Sines(sines)) if paper && sines.is_paper_form() => {
@@ -211,6 +217,12 @@ impl Setup {
             Some(Reference::Sines(sines)) if paper => Reference::Sines(sines.or(&Sines::paper())),
             Some(Reference::Sines(sines)) => Reference::Sines(sines.or(&Sines::default()).defaults_for(&arm.joint_ranges())),
             Some(other) => other.clone(),
+        };
+        // Default centres off aligned joint axes (src/singular.rs); given ones are kept.
+        let centre_given = matches!(&s.reference, Some(Reference::Sines(x)) if x.center.is_some());
+        let singular_notice = match &mut reference {
+            Reference::Sines(sines) if !paper => crate::singular::apply(sines, !centre_given, &arm.chain),
+            _ => None,
         };
         let trajectory = reference.trajectory(n)?;
         let limits = arm.limits();
@@ -280,6 +292,7 @@ impl Setup {
             spec.check_applies(&base, limits.iter().any(Option::is_some), &arm.source)?;
         }
         r.engine = Some(s.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base)).into());
+        record_chain_choice(&mut r, &arm.chain);
         let effort = DVector::from_column_slice(&arm.effort());
         Ok(Setup {
             preset_why: choice.why,
@@ -293,6 +306,7 @@ impl Setup {
             initial: JointState { q: q0, qd: qd0 },
             effort,
             engine_perturbation: None,
+            reference_notice: singular_notice,
         })
     }
 
@@ -429,6 +443,7 @@ impl Setup {
         let mut plant = self.plant()?;
         let cfg = self.loop_config(log.record_tape);
         let mut warnings = self.arm.run_warnings();
+        warnings.extend(self.reference_notice.clone());
         let mut logger = if log.mcap.is_some() || log.live.is_some() {
             let mut info = self.run_info(controller);
             let (meshes, problems) = self.meshes();
@@ -488,6 +503,7 @@ impl Setup {
             metrics,
             weights_sha256: None,
             scenario: s.clone(),
+            chain: crate::chain::ChainChoice::of(&self.arm.chain),
             warnings,
             preset_why: self.preset_why.clone(),
             train_seed: None,
@@ -538,9 +554,18 @@ pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<d
     setup.controller(weights, &setup.untrained_network()?)
 }
 
-/// Loads the scenario's arm (its URDF, tip and locks).
+/// Records in the resolved scenario what the chain chose, so that a rerun reads the same chain
+/// whatever a later armlab's defaults: the root when it is not the URDF's, the tip, and every
+/// welded joint's value (the automatic ones included) as `locks`.
+fn record_chain_choice(r: &mut Scenario, chain: &Chain) {
+    r.root = (chain.chain_root != chain.root).then(|| chain.chain_root.clone());
+    r.tip = Some(chain.tip.clone());
+    r.locks = chain.lock_values();
+}
+
+/// Loads the scenario's arm (its URDF, root, tip and locks).
 pub fn load_arm(s: &Scenario) -> Result<Arm> {
-    Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)
+    Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)
 }
 
 /// Runs a scenario with its controller, keeping the tape; neural controllers load `s.weights`

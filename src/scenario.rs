@@ -316,10 +316,18 @@ pub struct Scenario {
     /// The model the controller believes in (`auto`: the paper's on its family, the URDF's
     /// rigid bodies otherwise).
     pub nominal: NominalSpec,
-    /// The tip link of the chain (absent: the leaf reached through the most actuated joints).
+    /// The link the chain starts at (absent: the URDF's root); the movable joints above it are
+    /// welded at 0 or their `locks` value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub root: Option<String>,
+    /// The tip link of the chain (absent: the default of `chain`: the leaf reached through the
+    /// most actuated joints, a gripper's short branches welded). A resolved scenario records
+    /// the tip chosen.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip: Option<String>,
-    /// Values (rad or m) of movable joints off the chain, which are welded (default 0).
+    /// Values (rad or m) of movable joints off the chain, which are welded (default 0, or the
+    /// nearer limit when 0 is outside the limits). A resolved scenario records every welded
+    /// joint's value, the automatic ones included.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub locks: Vec<(String, f64)>,
     /// Folders that hold ROS packages, for `package://NAME/...` mesh URIs (searched before
@@ -369,6 +377,7 @@ impl Default for Scenario {
             initial: InitialState::default(),
             reference: None,
             nominal: NominalSpec::Auto,
+            root: None,
             tip: None,
             locks: Vec::new(),
             package_paths: Vec::new(),

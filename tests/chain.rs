@@ -190,7 +190,8 @@ fn default_tip_is_the_leaf_through_the_most_movable_joints() {
     assert_eq!(c.tip, "l3");
     assert_eq!(c.joint_names(), ["j1", "j2", "j3"]);
     assert_eq!(c.welded_names(), ["sensor", "side"]);
-    assert_eq!(c.locked, [("j4".to_string(), 0.0)]);
+    assert_eq!(c.lock_values(), [("j4".to_string(), 0.0)]);
+    assert_eq!(c.locked[0].reason, armlab::chain::WeldReason::OffChain);
     // The side branch is welded into l1's body: 2 kg.
     assert!((c.joints[0].body.mass - 2.0).abs() < 1e-15);
 }
@@ -225,7 +226,7 @@ fn a_tie_lists_the_candidates_and_an_unknown_tip_lists_the_leaves() {
   <joint name="sensor_joint" type="fixed">"#,
     );
     match load(&text) {
-        Err(ChainError::AmbiguousTip { joints: 3, candidates, .. }) => assert_eq!(candidates, ["l3", "twin"]),
+        Err(ChainError::AmbiguousTip { at, candidates, .. }) => assert_eq!((at.as_str(), candidates), ("l1", vec!["l3".to_string(), "twin".to_string()])),
         other => panic!("expected AmbiguousTip, got {other:?}"),
     }
     let e = Chain::from_urdf_str(&tree(), "tree", Some("nowhere"), &[]).unwrap_err();
@@ -238,11 +239,8 @@ fn a_tie_lists_the_candidates_and_an_unknown_tip_lists_the_leaves() {
 #[test]
 fn the_pandas_gripper_is_welded_as_payload() {
     let file = arms_dir().join("panda_hand.urdf");
-    // Two fingers tie for the default tip.
-    match Chain::from_file(&file, None, &[]) {
-        Err(ChainError::AmbiguousTip { joints: 8, candidates, .. }) => assert_eq!(candidates, ["panda_leftfinger", "panda_rightfinger"]),
-        other => panic!("expected AmbiguousTip, got {other:?}"),
-    }
+    // Two fingers are a gripper (issue 22): the default chain is the arm to the TCP.
+    assert_eq!(Chain::from_file(&file, None, &[]).unwrap().tip, "panda_hand_tcp");
     let c = Chain::from_file(&file, Some("panda_hand_tcp"), &[]).unwrap();
     assert_eq!(c.dof(), 7);
     assert_eq!(c.root, "world");

@@ -2,13 +2,14 @@
 //! frames on one wrist) are no ambiguity: the tip is the one named most like a tool frame
 //! (`tool0`, then `*_tcp`, then `ee*` / `*_ee*`, then `*end_effector*`), else the first in
 //! document order, with a notice naming the others and `--tip`; the chain is the same whichever
-//! leaf is named. Leaves behind different movable joints (a hand with two moving fingers) are
-//! still refused, each named with its joints. Descriptions written here, and the shipped hand.
+//! leaf is named. Leaves behind different short branches (a hand with two moving fingers) are
+//! a gripper since issue 22 (tests/chain_gripper.rs), no longer refused. Descriptions written
+//! here.
 
 mod common;
 
 use armlab::arm::Arm;
-use armlab::chain::{Chain, ChainError};
+use armlab::chain::{Chain, ChainError, WeldReason};
 use armlab::inspect::{run as inspect, InspectArgs};
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::Experiment;
@@ -84,28 +85,25 @@ fn an_end_effector_frame_beats_two_finger_tips() {
 }
 
 #[test]
-fn fingers_on_different_joints_are_still_refused_naming_each_with_its_joints() {
-    let file = common::urdf_path("arms/panda_hand.urdf");
-    let e = Chain::from_file(&file, None, &[]).unwrap_err();
-    let ChainError::AmbiguousTip { joints: 8, candidates, chains, .. } = &e else { panic!("expected AmbiguousTip, got {e:?}") };
-    assert_eq!(candidates, &["panda_leftfinger", "panda_rightfinger"]);
-    let arm: Vec<String> = (1..=7).map(|i| format!("panda_joint{i}")).collect();
-    assert_eq!(chains[0], [arm.clone(), vec!["panda_finger_joint1".into()]].concat());
-    assert_eq!(chains[1], [arm, vec!["panda_finger_joint2".into()]].concat());
-    let msg = e.to_string();
-    assert!(msg.contains("panda_leftfinger through panda_joint1, ") && msg.contains("panda_joint7, panda_finger_joint1;"), "{msg}");
-    assert!(msg.contains("panda_rightfinger through ") && msg.contains("panda_finger_joint2") && msg.contains("--tip"), "{msg}");
-    // A tool0 among leaves on different chains changes nothing: the count decides first, and
-    // the two 7-joint leaves behind different last joints are refused.
+fn two_one_joint_branches_below_a_longer_trunk_are_a_gripper_and_the_tool_frame_is_the_tip() {
+    // Issue 20 refused this (two leaves behind different last joints, 6 movable joints each);
+    // issue 22 reads two branches of one joint each below a 5-joint trunk as a gripper: the
+    // chain is the trunk, its tip the tool frame on it, both branch joints welded at 0.
     let mut t = six_joint_arm(&[]);
     t = t.replace("</robot>\n", r#"  <link name="tool0"/><joint name="f" type="fixed"><parent link="link5"/><child link="tool0"/></joint>
   <link name="side"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <joint name="side_joint" type="revolute"><parent link="link5"/><child link="side"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="5" velocity="1"/></joint>
 </robot>
 "#);
-    match load(&t, None) {
-        Err(ChainError::AmbiguousTip { joints: 6, candidates, .. }) => assert_eq!(candidates, ["link6", "side"]),
-        other => panic!("expected AmbiguousTip, got {other:?}"),
+    let c = load(&t, None).unwrap();
+    assert_eq!(c.joint_names(), ["joint1", "joint2", "joint3", "joint4", "joint5"]);
+    assert_eq!(c.tip, "tool0");
+    let locked: Vec<(&str, f64, WeldReason)> = c.locked.iter().map(|l| (l.joint.as_str(), l.value, l.reason)).collect();
+    assert_eq!(locked, [("joint6", 0.0, WeldReason::GripperBranch), ("side_joint", 0.0, WeldReason::GripperBranch)]);
+    // Named, either branch is still a chain of six.
+    for (tip, last) in [("link6", "joint6"), ("side", "side_joint")] {
+        let d = load(&t, Some(tip)).unwrap();
+        assert_eq!((d.dof(), d.joints[5].name.as_str()), (6, last), "--tip {tip}");
     }
 }
 

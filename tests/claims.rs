@@ -32,6 +32,7 @@ fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool
         weights_sha256: None,
         train_seed: None,
         scenario: Scenario::default(),
+        chain: Default::default(),
         warnings: Vec::new(),
         wall_s: 0.0,
     }

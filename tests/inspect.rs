@@ -105,8 +105,11 @@ fn the_cli_prints_json_and_refuses_bad_input() {
     let text = Command::new(exe).args(["inspect", "--urdf"]).arg(&ur5).output_capped();
     let s = String::from_utf8_lossy(&text.stdout);
     assert!(s.contains("shoulder_pan_joint") && s.contains("M(q) =") && s.contains("welded links (3)"), "{s}");
-    let bad = Command::new(exe).args(["inspect", "--urdf"]).arg(path("urdf/arms/panda_hand.urdf")).output_capped();
+    // The hand defaults to its arm (issue 22); a tip below the root it is not is refused.
+    let hand = Command::new(exe).args(["inspect", "--urdf"]).arg(path("urdf/arms/panda_hand.urdf")).output_capped();
+    assert!(hand.status.success() && String::from_utf8_lossy(&hand.stdout).contains("tip 'panda_hand_tcp', 7 actuated joint(s)"));
+    let bad = Command::new(exe).args(["inspect", "--urdf"]).arg(path("urdf/arms/panda_hand.urdf")).args(["--root", "panda_link3", "--tip", "panda_link2"]).output_capped();
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("ambiguous tip") && err.contains("panda_leftfinger"), "{err}");
+    assert!(err.contains("tip 'panda_link2' is not below root 'panda_link3'"), "{err}");
 }

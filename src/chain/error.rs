@@ -25,14 +25,24 @@ pub enum ChainError {
     #[error("{file}: unknown tip link '{tip}'; the leaves of this tree are: {}", leaves.join(", "))]
     UnknownTip { file: String, tip: String, leaves: Vec<String> },
 
-    /// No `--tip`, and two or more leaves are reached through the most actuated joints, along
-    /// different movable chains (`chains[i]`: candidate i's movable joints, root first).
+    /// No `--tip`, and the tree branches at link `at` into two or more arms (branches of 2 or
+    /// more movable joints; or, where none has 2, branches of 1 that no gripper rule takes):
+    /// `candidates[i]` is branch i's tip, `chains[i]` the movable joints from the chain's root
+    /// to it.
     #[error(
-        "{file}: ambiguous tip: leaves {} are each reached through {joints} movable joint(s), along different chains: {}; choose one with --tip LINK",
-        candidates.join(", "),
+        "{file}: ambiguous tip: the tree branches into {} arms at link '{at}': {}; choose one with --tip LINK (the others are then welded, and listed)",
+        candidates.len(),
         candidates.iter().zip(chains).map(|(c, j)| format!("{c} through {}", j.join(", "))).collect::<Vec<_>>().join("; ")
     )]
-    AmbiguousTip { file: String, joints: usize, candidates: Vec<String>, chains: Vec<Vec<String>> },
+    AmbiguousTip { file: String, at: String, candidates: Vec<String>, chains: Vec<Vec<String>> },
+
+    /// `--root` names no link of the URDF.
+    #[error("{file}: unknown root link '{root}' (--root names the link the chain starts at)")]
+    UnknownRoot { file: String, root: String },
+
+    /// The tip is not below the chain's root.
+    #[error("{file}: tip '{tip}' is not below root '{root}': the chain runs from --root down to --tip")]
+    TipNotBelowRoot { file: String, tip: String, root: String },
 
     /// A link is the child of more than one joint (a closed loop, or a graph that is not a tree).
     #[error("{file}: link '{link}' has more than one parent joint ({}): a URDF must be a tree", joints.join(", "))]
@@ -67,7 +77,7 @@ pub enum ChainError {
 
     /// `--lock` names a joint of the controlled chain itself.
     #[error(
-        "{file}: --lock: joint '{joint}' is actuated on the chain to tip '{tip}'; only joints off the chain or beyond the tip are welded (choose a nearer --tip to weld it)"
+        "{file}: --lock: joint '{joint}' is actuated on the chain to tip '{tip}'; only joints off the chain, above the root or beyond the tip are welded (choose a nearer --tip, or a --root below it, to weld it)"
     )]
     LockOnChain { file: String, joint: String, tip: String },
 

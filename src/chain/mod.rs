@@ -26,17 +26,21 @@
 //!
 //! Touches no physics engine and no controller.
 
+mod choice;
 mod error;
 mod limits;
 mod notices;
 mod pose;
 mod read;
+mod select;
 mod tree;
 mod types;
 mod urdf;
 mod weld;
 
+pub use choice::ChainChoice;
 pub use error::{ChainError, ChainResult};
 pub use pose::{axis_angle, rpy_matrix, Pose};
-pub use types::{Body, Chain, ChainJoint, ChainJointKind, WeldedLink};
+pub use select::GRIPPER_MAX;
+pub use types::{Body, Chain, ChainJoint, ChainJointKind, LockedJoint, WeldReason, WeldedLink};
 pub use limits::{limit_or_infinity, no_effort_limit_notice, no_position_limit_notice, no_velocity_limit_notice, urdf_position_limits};

@@ -1,13 +1,16 @@
-//! URDF text -> [`Chain`]: parse, check every number, validate the tree and pick the tip, check
-//! the locks, then walk the tree from the root, starting a body at each chain joint and welding
-//! every other link into the body (or the base) it hangs from.
+//! URDF text -> [`Chain`]: parse, check every number, validate the tree and choose the chain
+//! (`select`: root and tip), check the locks, then walk the tree from the URDF's root, starting
+//! a body at each chain joint and welding every other link into the body (or the fixed base) it
+//! hangs from; each welded movable joint is recorded with its value and why
+//! ([`WeldReason`]). A link welded to the fixed base cannot affect the dynamics: an inertial
+//! no body could have is a warning there, never a refusal.
 
 use super::error::{ChainError, ChainResult};
 use super::limits::{equal_limits, no_effort_limit_notice, no_position_limit_notice, no_velocity_limit_notice, urdf_position_limits};
 use super::notices::{ignored_notices, mesh_notice};
 use super::pose::Pose;
 use super::tree::Tree;
-use super::types::{Body, Chain, ChainJoint, ChainJointKind, WeldedLink};
+use super::types::{Body, Chain, ChainJoint, ChainJointKind, LockedJoint, WeldReason, WeldedLink};
 use super::urdf::{is_movable, type_name, Ctx, TOL};
 use super::weld::{add_inertial, Composite};
 use nalgebra::{Matrix3, Vector3};
@@ -19,20 +22,38 @@ impl Chain {
     /// Reads a URDF file. `tip`: the tip link (default: see the module note). `locks`: values
     /// (rad or m) of movable joints off the chain.
     pub fn from_file(path: impl AsRef<Path>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
+        Chain::from_file_rooted(path, None, tip, locks)
+    }
+
+    /// [`Chain::from_file`] with the chain starting at link `root` (`--root`; the URDF's root
+    /// when `None`): the movable joints above it are welded like the locks'.
+    pub fn from_file_rooted(path: impl AsRef<Path>, root: Option<&str>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        build(&text, &file, Some(dir), tip, locks)
+        build(&text, &file, Some(dir), Select { root, tip, locks })
     }
 
     /// Reads URDF text; `source` names it in errors. Relative mesh paths are not checked.
     pub fn from_urdf_str(text: &str, source: &str, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
-        build(text, source, None, tip, locks)
+        Chain::from_urdf_str_rooted(text, source, None, tip, locks)
+    }
+
+    /// [`Chain::from_urdf_str`] with the chain starting at link `root`.
+    pub fn from_urdf_str_rooted(text: &str, source: &str, root: Option<&str>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
+        build(text, source, None, Select { root, tip, locks })
     }
 }
 
-fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
+/// What the caller chose: the chain's root and tip links, and the locks.
+struct Select<'a> {
+    root: Option<&'a str>,
+    tip: Option<&'a str>,
+    locks: &'a [(String, f64)],
+}
+
+fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> ChainResult<Chain> {
     let cx = Ctx { file };
     if !text.contains("<robot") {
         return Err(ChainError::Parse { file: file.into(), reason: "no <robot> element".into() });
@@ -40,14 +61,14 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     let robot = urdf_rs::read_from_string(text).map_err(|e| ChainError::Parse { file: file.into(), reason: e.to_string() })?;
     check_values(&robot, &cx)?;
     let tree = Tree::new(&robot, &cx)?;
-    let (tip, tip_notice) = tree.tip(tip, &cx)?;
-    let tip_name = robot.links[tip].name.clone();
-    let path = tree.path_to(tip);
-    let on_chain: HashSet<usize> = path.iter().copied().filter(|&j| is_movable(&robot.joints[j].joint_type)).collect();
+    let sel = tree.select(select.root, select.tip, &cx)?;
+    let tip_name = robot.links[sel.tip].name.clone();
+    let above: HashSet<usize> = tree.path_to(sel.root).into_iter().collect();
+    let on_chain: HashSet<usize> = tree.movable_between(sel.root, sel.tip).into_iter().collect();
     if on_chain.is_empty() {
         return Err(ChainError::NoActuatedJoints { file: file.into(), tip: tip_name });
     }
-    for &j in &path {
+    for &j in tree.path_to(sel.tip).iter().filter(|j| !above.contains(j)) {
         let jt = &robot.joints[j];
         if !is_movable(&jt.joint_type) && jt.joint_type != urdf_rs::JointType::Fixed {
             return Err(cx.invalid(
@@ -56,12 +77,27 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
             ));
         }
     }
-    let lock_value = check_locks(&robot, locks, &on_chain, &tip_name, &cx)?;
+    let lock_value = check_locks(&robot, select.locks, &on_chain, &tip_name, &cx)?;
+    let gripper: HashSet<usize> = sel.gripper.iter().flat_map(|g| g.joints.iter().copied()).collect();
+    let reason = |ji: usize| {
+        if lock_value.contains_key(robot.joints[ji].name.as_str()) {
+            WeldReason::Lock
+        } else if gripper.contains(&ji) {
+            WeldReason::GripperBranch
+        } else if above.contains(&ji) {
+            WeldReason::AboveRoot
+        } else if tree.is_below(tree.parent(ji), sel.tip) {
+            WeldReason::BeyondTip
+        } else {
+            WeldReason::OffChain
+        }
+    };
 
     // Walk the tree from the root, parents before children: each link either starts a new body
     // (the child of a chain joint) or is welded, with its joint at its weld value, to the body
     // (or base) its parent belongs to.
-    let mut notices: Vec<String> = tip_notice.iter().cloned().collect();
+    let mut notices: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = Vec::new();
     let n_links = robot.links.len();
     let mut owner: Vec<(Option<usize>, Pose)> = vec![(None, Pose::IDENTITY); n_links];
     let mut bodies: Vec<Composite> = Vec::new();
@@ -69,7 +105,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
     let mut joints: Vec<ChainJoint> = Vec::new();
     let mut welded = Vec::new();
     let mut locked = Vec::new();
-    add_inertial(&robot.links[tree.root], &Pose::IDENTITY, &mut base, &cx)?;
+    add_to_base(&robot.links[tree.root], &Pose::IDENTITY, &mut base, &mut warnings, &cx)?;
     let mut queue = VecDeque::from([tree.root]);
     while let Some(l) = queue.pop_front() {
         let (body, pose) = owner[l];
@@ -88,7 +124,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
             } else {
                 let motion = if is_movable(&j.joint_type) {
                     let value = weld_value(j, lock_value.get(j.name.as_str()).copied(), &mut notices);
-                    locked.push((j.name.clone(), value));
+                    locked.push(LockedJoint { joint: j.name.clone(), value, reason: reason(ji) });
                     joint_motion(j, value, &cx)?
                 } else {
                     if j.joint_type != urdf_rs::JointType::Fixed {
@@ -97,7 +133,10 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
                     Pose::IDENTITY
                 };
                 let at = origin.compose(&motion);
-                add_inertial(&robot.links[c], &at, body.map_or(&mut base, |k| &mut bodies[k]), &cx)?;
+                match body {
+                    Some(k) => add_inertial(&robot.links[c], &at, &mut bodies[k], &cx)?,
+                    None => add_to_base(&robot.links[c], &at, &mut base, &mut warnings, &cx)?,
+                }
                 welded.push(WeldedLink { link: j.child.link.clone(), body, pose: at });
                 owner[c] = (body, at);
             }
@@ -110,20 +149,61 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, tip: Option<&str>, loc
             return Err(ChainError::MovingLinkWithoutInertia { file: file.into(), link: j.body.link.clone(), joint: j.name.clone(), mass: j.body.mass });
         }
     }
+    let tip_choice = match &sel.gripper {
+        Some(g) => Some(gripper_notice(&robot.links[g.hand].name, &tip_name, joints.len(), &locked)),
+        None => sel.tip_notice,
+    };
+    let chain_root = robot.links[sel.root].name.clone();
+    let above_root: Vec<&LockedJoint> = locked.iter().filter(|l| robot.joints.iter().position(|j| j.name == l.joint).is_some_and(|ji| above.contains(&ji))).collect();
+    let mut front: Vec<String> = root_notice(&chain_root, &robot.links[tree.root].name, &above_root).into_iter().collect();
+    front.extend(tip_choice.iter().cloned());
+    notices.splice(0..0, front);
     notices.extend(ignored_notices(text, &robot));
     notices.extend(mesh_notice(&robot, mesh_dir));
     Ok(Chain {
         source: file.into(),
         robot_name: robot.name.clone(),
         root: robot.links[tree.root].name.clone(),
+        chain_root,
         tip: tip_name,
         base: base.body(&robot.links[tree.root].name),
         joints,
         welded,
         locked,
         notices,
-        tip_choice: tip_notice,
+        tip_choice,
+        warnings,
     })
+}
+
+/// Welds a link into the fixed base. An inertial no body could have (a negative mass, a tensor
+/// that is not positive semi-definite or breaks the triangle inequality) cannot affect the
+/// dynamics there: it is left out, with a warning naming the link, never refused.
+fn add_to_base(link: &urdf_rs::Link, at: &Pose, base: &mut Composite, warnings: &mut Vec<String>, cx: &Ctx) -> ChainResult<()> {
+    if let Err(e) = add_inertial(link, at, base, cx) {
+        warnings.push(format!("{e}: accepted, since link '{}' is welded to the fixed base, where it cannot affect the dynamics (its inertial is left out of the base)", link.name));
+    }
+    Ok(())
+}
+
+/// The notice of a chain started below the URDF's root (`None` when it is not).
+fn root_notice(chain_root: &str, urdf_root: &str, above_root: &[&LockedJoint]) -> Option<String> {
+    if chain_root == urdf_root {
+        return None;
+    }
+    let above: Vec<String> = above_root.iter().map(|l| format!("'{}' at {} ({})", l.joint, l.value, l.reason)).collect();
+    let welded = if above.is_empty() { "no movable joint".to_string() } else { format!("joint(s) {}", above.join(", ")) };
+    Some(format!("chain starts at root '{chain_root}': {welded} between the URDF's root '{urdf_root}' and it welded to the fixed base (--lock NAME=VALUE for another value)"))
+}
+
+/// The notice of a default chain that stops before a gripper.
+fn gripper_notice(hand: &str, tip: &str, dof: usize, locked: &[LockedJoint]) -> String {
+    let branch: Vec<String> = locked.iter().filter(|l| l.reason == WeldReason::GripperBranch).map(|l| format!("'{}' at {}", l.joint, l.value)).collect();
+    format!(
+        "default chain: the trunk of {dof} joint(s) to tip '{tip}'; the branches below '{hand}' reach at most {} movable joint(s) each, read as a gripper, not arm joints: joint(s) {} locked (gripper branch; 0, or the nearer limit when 0 is outside the limits); --tip LINK into a branch to control it, --lock NAME=VALUE for another value",
+        super::select::GRIPPER_MAX,
+        branch.join(", ")
+    )
 }
 
 /// Validates `locks` (known, movable, off the chain, within limits, once each).

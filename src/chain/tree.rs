@@ -1,8 +1,6 @@
 //! The URDF's kinematic tree, validated: unique names, joints between known links, one parent
-//! joint per link, no cycle, one root; and the tip of the controlled chain (the named link, or
-//! the leaf reached through the most movable joints; a tie between leaves behind the same
-//! movable joints is settled by their names, a tie between different movable chains is an
-//! error).
+//! joint per link, no cycle, one root; the walks the chain's selection (`select`) needs, and
+//! the tool-frame rank of a link's name.
 
 use super::error::{ChainError, ChainResult};
 use super::urdf::{is_movable, Ctx};
@@ -100,60 +98,48 @@ impl<'r> Tree<'r> {
         path
     }
 
-    /// The tip link and, when it was chosen among several leaves, the notice that says so:
-    /// `name`, or the leaf reached through the most movable joints. When several leaves tie and
-    /// every one is reached through the same movable joints (fixed frames on one wrist: UR5's
-    /// `ee_link` and `tool0`, finger-tip frames), the chain and its dynamics are the same
-    /// whichever is chosen: the tip is chosen by [`tool_frame_rank`], then document order.
-    /// Leaves behind different movable joints (two moving fingers) are
-    /// [`ChainError::AmbiguousTip`], naming each with its joints.
-    pub fn tip(&self, name: Option<&str>, cx: &Ctx) -> ChainResult<(usize, Option<String>)> {
-        let leaves: Vec<usize> = (0..self.robot.links.len()).filter(|&l| self.children[l].is_empty()).collect();
-        let link_name = |l: &usize| self.robot.links[*l].name.clone();
-        if let Some(name) = name {
-            return self
-                .link_index
-                .get(name)
-                .copied()
-                .map(|l| (l, None))
-                .ok_or_else(|| ChainError::UnknownTip { file: cx.file.into(), tip: name.into(), leaves: leaves.iter().map(link_name).collect() });
-        }
-        let movable = |l: usize| -> Vec<usize> { self.path_to(l).into_iter().filter(|&j| is_movable(&self.robot.joints[j].joint_type)).collect() };
-        let chains: Vec<Vec<usize>> = leaves.iter().map(|&l| movable(l)).collect();
-        let best = chains.iter().map(Vec::len).max().unwrap_or(0);
-        let candidates: Vec<(usize, &Vec<usize>)> = leaves.iter().zip(&chains).filter(|(_, c)| c.len() == best).map(|(l, c)| (*l, c)).collect();
-        let joint_names = |c: &[usize]| c.iter().map(|&j| self.robot.joints[j].name.clone()).collect::<Vec<_>>();
-        match candidates.as_slice() {
-            [] => Ok((self.root, None)),
-            [(l, _)] => Ok((*l, None)),
-            [(_, first), rest @ ..] if rest.iter().all(|(_, c)| c == first) => {
-                // Leaves in document order; the best-ranked name wins, the first on a tie.
-                let (tip, _) = *candidates.iter().min_by_key(|(l, _)| tool_frame_rank(&self.robot.links[*l].name)).unwrap_or(&candidates[0]);
-                let others: Vec<String> = candidates.iter().filter(|(l, _)| *l != tip).map(|(l, _)| link_name(l)).collect();
-                let why = match tool_frame_rank(&self.robot.links[tip].name) {
-                    TOOL_FRAME_NONE => "none is named as a tool frame (tool0, *_tcp, ee*, *_ee*, *end_effector*): the first in document order",
-                    _ => "the one named most as a tool frame (tool0, then *_tcp, then ee* or *_ee*, then *end_effector*; the first in document order on a tie)",
-                };
-                let notice = format!(
-                    "tip '{}' chosen among leaves {} (others: {}): each is reached through the same {best} movable joint(s), so the chain's dynamics do not depend on the choice; {why}; another with --tip LINK",
-                    link_name(&tip),
-                    candidates.iter().map(|(l, _)| link_name(l)).collect::<Vec<_>>().join(", "),
-                    others.join(", "),
-                );
-                Ok((tip, Some(notice)))
+    /// The link index of joint `j`'s parent.
+    pub fn parent(&self, j: usize) -> usize {
+        self.link_index[self.robot.joints[j].parent.link.as_str()]
+    }
+
+    /// True when `l` is `root` or lies below it.
+    pub fn is_below(&self, l: usize, root: usize) -> bool {
+        let mut at = l;
+        loop {
+            if at == root {
+                return true;
             }
-            _ => Err(ChainError::AmbiguousTip {
-                file: cx.file.into(),
-                joints: best,
-                candidates: candidates.iter().map(|(l, _)| link_name(l)).collect(),
-                chains: candidates.iter().map(|(_, c)| joint_names(c)).collect(),
-            }),
+            match self.parent_joint[at] {
+                Some(j) => at = self.parent(j),
+                None => return false,
+            }
         }
+    }
+
+    /// Whether joint `j` moves (revolute, continuous or prismatic).
+    pub fn movable(&self, j: usize) -> bool {
+        is_movable(&self.robot.joints[j].joint_type)
+    }
+
+    /// The leaves (links without children), in document order.
+    pub fn leaves(&self) -> Vec<usize> {
+        (0..self.robot.links.len()).filter(|&l| self.children[l].is_empty()).collect()
+    }
+
+    /// The link's name.
+    pub fn name(&self, l: usize) -> &'r str {
+        &self.robot.links[l].name
+    }
+
+    /// The joint's name.
+    pub fn joint_name(&self, j: usize) -> &'r str {
+        &self.robot.joints[j].name
     }
 }
 
 /// The rank of a link named like nothing the tool-frame rule knows.
-const TOOL_FRAME_NONE: usize = 4;
+pub(super) const TOOL_FRAME_NONE: usize = 4;
 
 /// How much a link's name (case-insensitive) says "tool frame", best first: 0 `tool0`, 1
 /// `*_tcp`, 2 `ee*` or `*_ee*`, 3 `*end_effector*`, [`TOOL_FRAME_NONE`] otherwise.

@@ -112,6 +112,53 @@ pub struct WeldedLink {
     pub pose: Pose,
 }
 
+/// Why a movable joint is welded instead of actuated (issue 22, items 2 and 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum WeldReason {
+    /// In the subtree of the tip.
+    #[serde(rename = "beyond the tip")]
+    BeyondTip,
+    /// Between the URDF's root and the chain's root (`--root`).
+    #[serde(rename = "above the root")]
+    AboveRoot,
+    /// A short branch (at most 2 movable joints) of the default chain's gripper.
+    #[serde(rename = "gripper branch")]
+    GripperBranch,
+    /// On another branch of the tree (another arm, a head, a wheel).
+    #[serde(rename = "off the chain")]
+    OffChain,
+    /// Named by `--lock` (its value is the user's).
+    #[serde(rename = "--lock")]
+    Lock,
+}
+
+impl WeldReason {
+    /// The words a header or a notice prints.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WeldReason::BeyondTip => "beyond the tip",
+            WeldReason::AboveRoot => "above the root",
+            WeldReason::GripperBranch => "gripper branch",
+            WeldReason::OffChain => "off the chain",
+            WeldReason::Lock => "--lock",
+        }
+    }
+}
+
+impl std::fmt::Display for WeldReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A movable joint the chain welds: at `value` (rad or m), for `reason`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LockedJoint {
+    pub joint: String,
+    pub value: f64,
+    pub reason: WeldReason,
+}
+
 /// The controlled chain of a URDF.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
@@ -119,8 +166,11 @@ pub struct Chain {
     pub source: String,
     /// The robot's name attribute.
     pub robot_name: String,
-    /// The root link (the fixed base frame; gravity is (0, 0, -9.81) in it).
+    /// The URDF's root link (the fixed base frame; gravity is (0, 0, -9.81) in it).
     pub root: String,
+    /// The link the chain starts at (`--root`): its first joint is the first movable joint
+    /// below it; everything above it is welded to the fixed base. The URDF's root by default.
+    pub chain_root: String,
     /// The tip link.
     pub tip: String,
     /// The fixed base: the root with the links welded to it.
@@ -129,18 +179,21 @@ pub struct Chain {
     pub joints: Vec<ChainJoint>,
     /// Every link welded to a body or the base, in tree order.
     pub welded: Vec<WeldedLink>,
-    /// Movable joints welded off the chain, with the value (rad or m) they are welded at.
-    pub locked: Vec<(String, f64)>,
+    /// Movable joints welded off the chain, in tree order: the value (rad or m) each is welded
+    /// at, and why.
+    pub locked: Vec<LockedJoint>,
     /// One-line notices: what was ignored, where a default was clamped, missing mesh files,
     /// limits read as none, how the tip was chosen.
     pub notices: Vec<String>,
     /// The notice of a default tip chosen among leaves tied behind the same movable joints
     /// (also in `notices`); `None` when the tip was named or the only candidate.
     pub tip_choice: Option<String>,
+    /// What a run repeats as a warning: a link welded to the fixed base whose inertia no body
+    /// could have (it cannot affect the dynamics, so it is accepted).
+    pub warnings: Vec<String>,
 }
 
 impl Chain {
-
     /// Number of actuated joints.
     pub fn dof(&self) -> usize {
         self.joints.len()
@@ -149,6 +202,11 @@ impl Chain {
     /// Actuated joint names, root to tip.
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// The welded movable joints and their values (rad or m), as `--lock` takes them.
+    pub fn lock_values(&self) -> Vec<(String, f64)> {
+        self.locked.iter().map(|l| (l.joint.clone(), l.value)).collect()
     }
 
     /// Names of the welded links.

@@ -53,6 +53,9 @@ pub struct LayoutArgs {
     /// The chain's tip link.
     #[arg(long)]
     pub tip: Option<String>,
+    /// The link the chain starts at (default: the URDF's root).
+    #[arg(long, value_name = "LINK")]
+    pub root: Option<String>,
     /// Layout file to write.
     #[arg(long, default_value = "armlab-layout.json")]
     pub out: PathBuf,
@@ -258,9 +261,14 @@ pub struct ScenarioArgs {
     /// before ROS_PACKAGE_PATH and the folders above the URDF).
     #[arg(long = "package-path", value_name = "DIR")]
     pub package_paths: Vec<PathBuf>,
-    /// The chain's tip link (default: the leaf reached through the most actuated joints).
+    /// The chain's tip link (default: the leaf reached through the most actuated joints; a
+    /// gripper's short branches are welded, not arm joints).
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
+    /// The link the chain starts at (default: the URDF's root): the movable joints above it
+    /// (a torso, a mobile base) are welded at 0 or their --lock value.
+    #[arg(long, value_name = "LINK")]
+    pub root: Option<String>,
     /// Weld a movable joint off the chain at a value (rad or m): NAME=VALUE; repeatable.
     #[arg(long = "lock", value_name = "NAME=VALUE")]
     pub locks: Vec<String>,
@@ -462,6 +470,9 @@ impl ScenarioArgs {
         }
         if let Some(v) = &self.tip {
             s.tip = Some(v.clone());
+        }
+        if let Some(v) = &self.root {
+            s.root = Some(v.clone());
         }
         if !self.package_paths.is_empty() {
             s.package_paths = self.package_paths.clone();

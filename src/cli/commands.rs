@@ -8,7 +8,7 @@ use armlab::run::{self, LogOptions, RunReport};
 use armlab::scenario::{ControllerKind, Scenario};
 
 pub fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
-    let arm = armlab::arm::Arm::load(&a.urdf, a.tip.as_deref(), &[])?;
+    let arm = armlab::arm::Arm::load_rooted(&a.urdf, a.root.as_deref(), a.tip.as_deref(), &[])?;
     armlab::log::check_output_path(&a.out, a.force)?;
     let text = if arm.is_paper_family() { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true, false))? + "\n" };
     std::fs::write(&a.out, text).with_context(|| format!("{}: writing the layout", a.out.display()))?;
@@ -21,6 +21,7 @@ fn print_report(r: &RunReport) {
     for line in armlab::preset::describe(&r.scenario, &r.preset_why).lines() {
         println!("  {line}");
     }
+    println!("  {}", r.chain.header_line());
     let m = &r.metrics;
     let joints = m.ise.len();
     let header: String = (1..=joints).map(|j| format!(" {:>12}", format!("joint {j}"))).collect();

@@ -97,7 +97,7 @@ impl ChainRapierPlant {
                 "the engine built {} degrees of freedom for a chain of {} (the joints the chain locks, {:?}, should have been welded)",
                 mb.ndofs(),
                 chain.dof(),
-                chain.locked
+                chain.lock_values()
             )));
         }
         let mut joints = Vec::with_capacity(found.len());
@@ -332,7 +332,7 @@ impl ChainRapierPlant {
 /// translation).
 fn weld_locked(robot: &mut urdf_rs::Robot, chain: &Chain) {
     use nalgebra::{Rotation3, Unit, Vector3 as V3};
-    for (name, value) in &chain.locked {
+    for crate::chain::LockedJoint { joint: name, value, .. } in &chain.locked {
         let Some(j) = robot.joints.iter_mut().find(|j| &j.name == name) else { continue };
         let o = &j.origin;
         let rot = Rotation3::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]);

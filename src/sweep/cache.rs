@@ -100,6 +100,6 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
 /// Trained weights for `arm_path` under `s`, from `cache_dir` when present, else trained and
 /// stored (see [`weights`]); refused when trained on any of the evaluation `seeds`.
 pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<WeightsFile> {
-    let arm = Arm::load(arm_path, s.tip.as_deref(), &s.locks)?;
+    let arm = Arm::load_rooted(arm_path, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
     Ok(weights(arm_path, &arm, s, cache_dir, seeds)?.0)
 }

@@ -64,7 +64,7 @@ impl Study {
         }
         let mut arms: Vec<(String, Arm)> = Vec::new();
         for u in urdfs {
-            let arm = Arm::load(u, base.tip.as_deref(), &base.locks)?;
+            let arm = Arm::load_rooted(u, base.root.as_deref(), base.tip.as_deref(), &base.locks)?;
             if !arms.iter().any(|(_, a)| a.source == arm.source) {
                 arms.push((arm.hash(), arm));
             }

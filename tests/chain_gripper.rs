@@ -1,0 +1,195 @@
+//! Grippers are not arm joints by default, and a tree that branches into arms names them
+//! (issue 22, items 2 and 3; this replaces issue 20's refusal of a hand with two moving
+//! fingers). Where the leaves diverge only in short branches (at most 2 movable joints each,
+//! fewer than the trunk), the default chain is the trunk, its tip a tool frame on it, and the
+//! branches' joints are locked (0, or the nearer limit) with a notice naming them. Descriptions
+//! written here, and the shipped Panda hand.
+
+mod common;
+
+use armlab::chain::{Chain, ChainChoice, ChainError, LockedJoint, WeldReason};
+use armlab::dynamics::{crba, Data, Model};
+
+/// An `n`-joint arm (`link0` .. `linkN`, joints `joint1` .. `jointN` about z, y, y, ... z),
+/// then `extra` (links and joints hung from `linkN`).
+fn arm(n: usize, extra: &str) -> String {
+    let inertial = r#"<inertial><origin xyz="0.02 0.01 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.012" iyz="0" izz="0.008"/></inertial>"#;
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"armg\">\n  <link name=\"link0\"/>\n");
+    for i in 1..=n {
+        let axis = if i == 1 || i == n { "0 0 1" } else { "0 1 0" };
+        s += &format!(
+            "  <link name=\"link{i}\">{inertial}</link>\n  <joint name=\"joint{i}\" type=\"revolute\"><parent link=\"link{}\"/><child link=\"link{i}\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"50\" velocity=\"3\"/></joint>\n",
+            i - 1
+        );
+    }
+    s + extra + "</robot>\n"
+}
+
+const FINGER: &str = r#"<inertial><origin xyz="0 0 0.02"/><mass value="0.05"/><inertia ixx="1e-5" ixy="2e-7" ixz="0" iyy="1e-5" iyz="0" izz="5e-6"/></inertial>"#;
+
+/// A hand on `link4` with two prismatic fingers: the left's range holds 0, the right's is
+/// [0.01, 0.04] (0 outside: locked at its nearer limit 0.01); a TCP frame on the hand.
+fn two_fingers(left: &str, right: &str) -> String {
+    arm(
+        4,
+        &format!(
+            r#"  <link name="hand"><inertial><mass value="0.6"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <joint name="hand_joint" type="fixed"><parent link="link4"/><child link="hand"/><origin xyz="0 0 0.1"/></joint>
+  <link name="hand_tcp"/>
+  <joint name="tcp_joint" type="fixed"><parent link="hand"/><child link="hand_tcp"/><origin xyz="0 0 0.1"/></joint>
+  <link name="left_finger">{FINGER}</link>
+  {left}
+  <link name="right_finger">{FINGER}</link>
+  {right}
+"#
+        ),
+    )
+}
+
+const LEFT: &str = r#"<joint name="left_finger_joint" type="prismatic"><parent link="hand"/><child link="left_finger"/><origin xyz="0 0.01 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>"#;
+const RIGHT: &str = r#"<joint name="right_finger_joint" type="prismatic"><parent link="hand"/><child link="right_finger"/><origin xyz="0 -0.01 0.05"/><axis xyz="0 -1 0"/><limit lower="0.01" upper="0.04" effort="20" velocity="0.2"/></joint>"#;
+
+fn mass_matrix(c: &Chain, q: &[f64]) -> nalgebra::DMatrix<f64> {
+    let model = Model::from_chain(c);
+    let mut data = Data::new(&model);
+    crba(&model, &mut data, q).clone()
+}
+
+/// The branch joints written by hand as fixed joints at their lock values (an independent
+/// description of the welded gripper): the same trunk must have the same M.
+fn fixed_at(joint: &str, xyz: &str) -> String {
+    let (head, child) = joint.split_once("<child link=\"").map(|(a, b)| (a, b.split('"').next().unwrap_or(""))).unwrap();
+    let parent = head.split("<parent link=\"").nth(1).and_then(|p| p.split('"').next()).unwrap_or("");
+    let jname = joint.split("name=\"").nth(1).and_then(|p| p.split('"').next()).unwrap_or("");
+    format!(r#"<joint name="{jname}" type="fixed"><parent link="{parent}"/><child link="{child}"/><origin xyz="{xyz}"/></joint>"#)
+}
+
+fn assert_same_m(a: &Chain, b: &Chain) {
+    for q in [[0.0, 0.0, 0.0, 0.0], [0.3, -0.7, 1.1, 0.4], [-1.2, 0.5, -0.3, 2.0]] {
+        let (ma, mb) = (mass_matrix(a, &q), mass_matrix(b, &q));
+        assert!((&ma - &mb).amax() < 1e-12, "q {q:?}: {ma} vs {mb}");
+    }
+}
+
+#[test]
+fn two_prismatic_fingers_default_to_the_trunk_with_the_fingers_locked() {
+    let c = Chain::from_urdf_str(&two_fingers(LEFT, RIGHT), "hand.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names(), ["joint1", "joint2", "joint3", "joint4"]);
+    assert_eq!(c.tip, "hand_tcp");
+    assert_eq!(
+        c.locked,
+        [
+            LockedJoint { joint: "left_finger_joint".into(), value: 0.0, reason: WeldReason::GripperBranch },
+            LockedJoint { joint: "right_finger_joint".into(), value: 0.01, reason: WeldReason::GripperBranch },
+        ]
+    );
+    let n = c.tip_choice.as_deref().expect("the default chain's notice");
+    assert!(c.notices.iter().any(|x| x == n), "the notice is among the chain's notices");
+    for word in ["default chain", "tip 'hand_tcp'", "'left_finger_joint' at 0", "'right_finger_joint' at 0.01", "gripper", "--tip"] {
+        assert!(n.contains(word), "the notice lacks {word}: {n}");
+    }
+    // Independent: the fingers written as fixed joints at 0 and at 0.01 m along their axes
+    // (right: axis -y, origin y -0.01 - 0.01).
+    let by_hand = Chain::from_urdf_str(&two_fingers(&fixed_at(LEFT, "0 0.01 0.05"), &fixed_at(RIGHT, "0 -0.02 0.05")), "fixed.urdf", None, &[]).unwrap();
+    assert_eq!(by_hand.joint_names(), c.joint_names());
+    assert_same_m(&c, &by_hand);
+    // At 0 the right finger would be another arm: a different M (the lock value matters).
+    let at0 = Chain::from_urdf_str(&two_fingers(&fixed_at(LEFT, "0 0.01 0.05"), &fixed_at(RIGHT, "0 -0.01 0.05")), "fixed0.urdf", None, &[]).unwrap();
+    assert!((mass_matrix(&c, &[0.3, -0.7, 1.1, 0.4]) - mass_matrix(&at0, &[0.3, -0.7, 1.1, 0.4])).amax() > 1e-9);
+
+    // --tip into a finger still works: five joints, the other finger welded off the chain.
+    let f = Chain::from_urdf_str(&two_fingers(LEFT, RIGHT), "hand.urdf", Some("left_finger"), &[]).unwrap();
+    assert_eq!(f.joint_names(), ["joint1", "joint2", "joint3", "joint4", "left_finger_joint"]);
+    assert_eq!(f.locked, [LockedJoint { joint: "right_finger_joint".into(), value: 0.01, reason: WeldReason::OffChain }]);
+    assert!(f.tip_choice.is_none());
+    // --lock gives a finger another value, and says so.
+    let l = Chain::from_urdf_str(&two_fingers(LEFT, RIGHT), "hand.urdf", None, &[("left_finger_joint".into(), 0.03)]).unwrap();
+    assert_eq!(l.locked[0], LockedJoint { joint: "left_finger_joint".into(), value: 0.03, reason: WeldReason::Lock });
+}
+
+#[test]
+fn one_revolute_jaw_beside_a_tool_frame_defaults_to_the_trunk() {
+    let jaw = r#"<joint name="jaw_joint" type="revolute"><parent link="gripper"/><child link="jaw"/><origin xyz="0.02 0 0.03"/><axis xyz="1 0 0"/><limit lower="-0.2" upper="1.2" effort="3" velocity="2"/></joint>"#;
+    let hand = |jaw: &str, tcp: &str| {
+        arm(
+            5,
+            &format!(
+                r#"  <link name="gripper"><inertial><origin xyz="0 0 0.02"/><mass value="0.1"/><inertia ixx="3e-5" ixy="1e-6" ixz="2e-6" iyy="4e-5" iyz="0" izz="2e-5"/></inertial></link>
+  <joint name="gripper_joint" type="fixed"><parent link="link5"/><child link="gripper"/><origin xyz="0 0 0.05"/></joint>
+  <link name="jaw">{FINGER}</link>
+  {jaw}
+  <link name="{tcp}"/>
+  <joint name="tcp_joint" type="fixed"><parent link="gripper"/><child link="{tcp}"/><origin xyz="0 0 0.08"/></joint>
+"#
+            ),
+        )
+    };
+    let c = Chain::from_urdf_str(&hand(jaw, "gripper_tcp"), "jaw.urdf", None, &[]).unwrap();
+    assert_eq!(c.dof(), 5);
+    assert_eq!(c.tip, "gripper_tcp");
+    assert_eq!(c.locked, [LockedJoint { joint: "jaw_joint".into(), value: 0.0, reason: WeldReason::GripperBranch }]);
+    let n = c.tip_choice.as_deref().expect("notice");
+    assert!(n.contains("'jaw_joint' at 0") && n.contains("tip 'gripper_tcp'"), "{n}");
+    let by_hand = Chain::from_urdf_str(&hand(&fixed_at(jaw, "0.02 0 0.03"), "gripper_tcp"), "fixed.urdf", None, &[]).unwrap();
+    assert_eq!(by_hand.dof(), 5);
+    for q in [[0.1, 0.2, -0.3, 0.4, 0.5], [-1.0, 1.0, 0.7, -0.2, 2.5]] {
+        assert!((mass_matrix(&c, &q) - mass_matrix(&by_hand, &q)).amax() < 1e-12);
+    }
+    // The rule needs the tool frame beside one jaw: a single branch with no tool frame on the
+    // body is read as the arm's last joint (a wrist and a jaw look the same without it).
+    let plain = Chain::from_urdf_str(&hand(jaw, "camera_link"), "plain.urdf", None, &[]).unwrap();
+    assert_eq!(plain.dof(), 6);
+    assert_eq!(plain.tip, "jaw");
+}
+
+#[test]
+fn a_two_arm_tree_lists_both_arms_with_their_tips_and_joints() {
+    let inertial = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+    let mut s = String::from("<robot name=\"two\">\n  <link name=\"base\"/>\n  <link name=\"torso\">");
+    s += inertial;
+    s += "</link>\n  <joint name=\"torso_joint\" type=\"fixed\"><parent link=\"base\"/><child link=\"torso\"/></joint>\n";
+    for side in ["left", "right"] {
+        let mut parent = "torso".to_string();
+        for i in 1..=3 {
+            s += &format!("  <link name=\"{side}_l{i}\">{inertial}</link>\n  <joint name=\"{side}_j{i}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{side}_l{i}\"/><origin xyz=\"0 0.2 0.1\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"1\"/></joint>\n");
+            parent = format!("{side}_l{i}");
+        }
+        s += &format!("  <link name=\"{side}_gripper\"/>\n  <joint name=\"{side}_g\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{side}_gripper\"/></joint>\n");
+    }
+    // A head with one joint: no arm.
+    s += &format!("  <link name=\"head\">{inertial}</link>\n  <joint name=\"head_pan\" type=\"revolute\"><parent link=\"torso\"/><child link=\"head\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n");
+    let e = Chain::from_urdf_str(&s, "two.urdf", None, &[]).unwrap_err();
+    let ChainError::AmbiguousTip { at, candidates, chains, .. } = &e else { panic!("expected the arms' error, got {e:?}") };
+    assert_eq!(at, "torso");
+    assert_eq!(candidates, &["left_gripper", "right_gripper"]);
+    assert_eq!(chains[0], ["left_j1", "left_j2", "left_j3"]);
+    assert_eq!(chains[1], ["right_j1", "right_j2", "right_j3"]);
+    let msg = e.to_string();
+    assert!(msg.contains("branches into 2 arms at link 'torso'"), "{msg}");
+    assert!(msg.contains("left_gripper through left_j1, left_j2, left_j3; right_gripper through right_j1, right_j2, right_j3"), "{msg}");
+    assert!(msg.contains("--tip"), "{msg}");
+    // --tip left_gripper: the right arm and the head are welded, and listed.
+    let c = Chain::from_urdf_str(&s, "two.urdf", Some("left_gripper"), &[]).unwrap();
+    assert_eq!(c.joint_names(), ["left_j1", "left_j2", "left_j3"]);
+    assert_eq!(
+        ChainChoice::of(&c).header_line(),
+        "chain: root 'base', tip 'left_gripper'; welded joints: right_j1 = 0 (off the chain), head_pan = 0 (off the chain), right_j2 = 0 (off the chain), right_j3 = 0 (off the chain)"
+    );
+}
+
+#[test]
+fn the_shipped_panda_hand_defaults_to_the_seven_arm_joints_and_its_tcp() {
+    let c = Chain::from_file(common::urdf_path("arms/panda_hand.urdf"), None, &[]).unwrap();
+    assert_eq!(c.joint_names(), (1..=7).map(|i| format!("panda_joint{i}")).collect::<Vec<_>>());
+    assert_eq!(c.tip, "panda_hand_tcp");
+    assert_eq!(
+        c.locked,
+        [
+            LockedJoint { joint: "panda_finger_joint1".into(), value: 0.0, reason: WeldReason::GripperBranch },
+            LockedJoint { joint: "panda_finger_joint2".into(), value: 0.0, reason: WeldReason::GripperBranch },
+        ]
+    );
+    // The same chain as the one named by hand (issue 20's --tip panda_hand_tcp).
+    let named = Chain::from_file(common::urdf_path("arms/panda_hand.urdf"), Some("panda_hand_tcp"), &[]).unwrap();
+    assert_eq!((&named.joints, &named.base, &named.welded), (&c.joints, &c.base, &c.welded));
+}
