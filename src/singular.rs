@@ -17,10 +17,14 @@
 //! - this repeats until no pair is aligned (at most once per joint). A pair with no joint that
 //!   can part them (adjacent collinear joints), or a centre the user gave, is a warning.
 //!
-//! Each move is reported with the centres before and after and the conditioning there: the
-//! smallest singular value of the geometric Jacobian of the tip (6 x n, base frame, at the
-//! tip link's origin) and the condition number of M. The paper's arm (its own reference) and
-//! any arm without aligned axes keep their centres.
+//! Each move is reported with the centres before and after and the pair's conditioning there:
+//! the smallest singular value of the pair's two columns of the tip's geometric Jacobian
+//! (6 x 2; 0 when the two joints give the same twist) and the condition number of the pair's
+//! 2 x 2 block of M (the inertia of the two joints turning against each other, against their
+//! turning together). The whole Jacobian of a 7-joint arm keeps its rank 6 at such an
+//! alignment (the pair's difference becomes its self-motion), and the whole M's condition is
+//! set by the light wrist, so neither shows it. The paper's arm (its own reference) and any
+//! arm without aligned axes keep their centres.
 
 use crate::chain::Chain;
 use crate::dynamics::{crba, forward_kinematics, Data, JointType, Model};
@@ -40,12 +44,12 @@ pub struct Move {
     pub to: f64,
 }
 
-/// The conditioning of the arm at a configuration.
+/// The conditioning of an aligned pair of joints at a configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Conditioning {
-    /// The smallest of the Jacobian's min(6, n) singular values.
+    /// The smaller singular value of the pair's two Jacobian columns (m or rad per rad).
     pub jacobian_sigma_min: f64,
-    /// `lambda_max / lambda_min` of the joint-space mass matrix.
+    /// `lambda_max / lambda_min` of the pair's 2 x 2 block of M.
     pub mass_condition: f64,
 }
 
@@ -112,13 +116,12 @@ pub fn move_off_alignment(model: &Model, centres: &[f64], amplitudes: &[f64]) ->
     Outcome { centres: c, moves, left }
 }
 
-/// The conditioning at `q`: the tip Jacobian's smallest singular value and cond(M).
-pub fn conditioning(chain: &Chain, model: &Model, q: &[f64]) -> Conditioning {
-    let j = jacobian(chain, model, q);
-    let sv = j.singular_values();
-    let jacobian_sigma_min = sv.iter().copied().fold(f64::INFINITY, f64::min);
+/// The conditioning of joints `(i, k)` at `q` (see [`Conditioning`]).
+pub fn conditioning(chain: &Chain, model: &Model, q: &[f64], (i, k): (usize, usize)) -> Conditioning {
+    let j = jacobian(chain, model, q).select_columns(&[i, k]);
+    let jacobian_sigma_min = j.singular_values().iter().copied().fold(f64::INFINITY, f64::min);
     let mut data = Data::new(model);
-    let m = crba(model, &mut data, q).clone();
+    let m = crba(model, &mut data, q).select_rows(&[i, k]).select_columns(&[i, k]);
     let eig = m.symmetric_eigenvalues();
     let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &e| (lo.min(e), hi.max(e)));
     Conditioning { jacobian_sigma_min, mass_condition: hi / lo }
@@ -154,21 +157,30 @@ pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> 
     let fmt = |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "));
     let mut parts = Vec::new();
     if !out.moves.is_empty() {
-        let (b, a) = (conditioning(chain, model, before), conditioning(chain, model, &out.centres));
         let what: Vec<String> = out
             .moves
             .iter()
-            .map(|m| format!("'{}' and '{}' are collinear, so the centre of '{}' moved {:.4} -> {:.4}", name(m.pair.0), name(m.pair.1), name(m.joint), m.from, m.to))
+            .map(|m| {
+                let (b, a) = (conditioning(chain, model, before, m.pair), conditioning(chain, model, &out.centres, m.pair));
+                format!(
+                    "'{}' and '{}' are collinear, so the centre of '{}' moved {:.4} -> {:.4} (the pair's Jacobian columns: smallest singular value {:.4} -> {:.4}; the pair's block of M: condition number {:.1} -> {:.1})",
+                    name(m.pair.0),
+                    name(m.pair.1),
+                    name(m.joint),
+                    m.from,
+                    m.to,
+                    b.jacobian_sigma_min,
+                    a.jacobian_sigma_min,
+                    b.mass_condition,
+                    a.mass_condition
+                )
+            })
             .collect();
         parts.push(format!(
-            "reference centres moved off aligned joint axes (the rule of src/singular.rs): {}; centres {} -> {}; Jacobian's smallest singular value {:.4} -> {:.4}, cond(M) {:.1} -> {:.1}",
+            "reference centres moved off aligned joint axes (the rule of src/singular.rs): {}; centres {} -> {}",
             what.join("; "),
             fmt(before),
             fmt(&out.centres),
-            b.jacobian_sigma_min,
-            a.jacobian_sigma_min,
-            b.mass_condition,
-            a.mass_condition
         ));
     }
     for (i, k) in &out.left {
