@@ -136,12 +136,11 @@ pub fn jacobian(chain: &Chain, model: &Model, q: &[f64]) -> DMatrix<f64> {
         Some((Some(b), pose)) => world[b].compose(&pose).pos,
         _ => world.last().map_or(Vector3::zeros(), |p| p.pos),
     };
-    let n = model.nv();
-    let mut jac = DMatrix::zeros(6, n);
-    for i in 0..n {
-        let a = world[i].rot * model.axis[i];
+    let mut jac = DMatrix::zeros(6, model.nv());
+    for (i, w) in world.iter().enumerate() {
+        let a = w.rot * model.axis[i];
         let (lin, ang) = match model.joint_type[i] {
-            JointType::Revolute => (a.cross(&(tip - world[i].pos)), a),
+            JointType::Revolute => (a.cross(&(tip - w.pos)), a),
             JointType::Prismatic => (a, Vector3::zeros()),
         };
         jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);

@@ -92,7 +92,7 @@ fn arms_without_aligned_axes_keep_their_range_centres() {
 
 #[test]
 fn given_centres_on_an_alignment_are_kept_with_a_warning() {
-    let given = vec![0.0, 0.0, 0.0, -1.5708, 0.0, 1.8675, 0.0];
+    let given = vec![0.0, 0.0, 0.0, -1.5, 0.0, 1.8675, 0.0];
     let r = Reference::Sines(Sines { center: Some(PerJoint::each(given.clone())), ..Sines::default() });
     let s = setup("arms/panda.urdf", Some(r));
     assert_eq!(s.trajectory.center().as_slice(), given.as_slice());
