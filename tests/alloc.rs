@@ -13,6 +13,7 @@ use armlab::run::Setup;
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use armlab::sim::{simulate, NoObserver};
 use std::path::PathBuf;
+mod common;
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 
@@ -145,7 +146,10 @@ fn the_logged_loop_does_not_allocate_per_step() {
     // messages go through the same overwritten buffers, 2000 more samples in 2 s more).
     for (file, log_every) in [("two_link.urdf", 20), ("arms/three_link.urdf", 20), ("arms/panda.urdf", 20), ("two_link.urdf", 1), ("arms/panda.urdf", 1)] {
         let count = |duration: f64| -> (usize, usize) {
-            let s = Scenario { controller: ControllerKind::Annsmc, plant: PlantKind::Analytic, urdf: urdf(file), duration, seed: 1, log_every, ..Scenario::default() };
+            // The Panda at its range centres, where its weights below were chosen (issue 22's
+            // default centre moves joint 2, src/singular.rs).
+            let reference = file.ends_with("panda.urdf").then(common::panda_range_centres);
+            let s = Scenario { controller: ControllerKind::Annsmc, plant: PlantKind::Analytic, urdf: urdf(file), duration, seed: 1, log_every, reference, ..Scenario::default() };
             let n = armlab::run::load_arm(&s).unwrap().dof();
             let path = dir.join("run.mcap");
             let opts = armlab::run::LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None };

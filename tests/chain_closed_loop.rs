@@ -16,6 +16,8 @@
 //! below); ANNSMC three_link 0.006, ur5 0.0065, panda
 //! 0.032; with unknown payloads SMC 1.44 / 1.87 / 2.03 rad, ANNSMC 0.004 / 0.043 / 0.004.
 
+mod common;
+
 use armlab::plant::PlantKind;
 use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
@@ -40,7 +42,10 @@ fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
 }
 
 fn scenario(name: &str, c: ControllerKind) -> Scenario {
-    Scenario { urdf: arm(name), controller: c, ..Scenario::default() }
+    // The Panda's parity and bounds below were measured at its range centres; issue 22's
+    // default moves joint 2 off them (src/singular.rs), so they are pinned here.
+    let reference = name.starts_with("panda").then(common::panda_range_centres);
+    Scenario { urdf: arm(name), controller: c, reference, ..Scenario::default() }
 }
 
 /// SMC's ISE on the engine against the analytic plant's, joint by joint.

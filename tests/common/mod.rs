@@ -382,3 +382,12 @@ pub fn mcap_has_message(path: &std::path::Path, topic: &str) -> bool {
     }
     false
 }
+
+/// The 7-joint Panda's reference centred at its joints' range centres: the default before
+/// issue 22, where joints 1 and 3 are collinear (joint 2 at 0). Since then the default moves
+/// joint 2's centre to 1.0 rad (src/singular.rs); tests whose numbers were measured at the
+/// range centres pin them with this.
+pub fn panda_range_centres() -> armlab::reference::Reference {
+    let centres = vec![0.0, 0.0, 0.0, 0.5 * (-3.0718 - 0.0698), 0.0, 0.5 * (-0.0175 + 3.7525), 0.0];
+    armlab::reference::Reference::Sines(armlab::reference::Sines { center: Some(armlab::joints::PerJoint::each(centres)), ..Default::default() })
+}
