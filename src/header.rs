@@ -25,15 +25,12 @@ pub fn chain_lines(chain: &Chain, asked: &Scenario) -> Vec<String> {
         chain
             .locked
             .iter()
-            .map(|(name, v)| {
-                let why = if asked.locks.iter().any(|(n, _)| n == name) { "as given" } else { "off the chain: welded at 0, clamped into its limits" };
-                format!("{name} = {v} ({why})")
-            })
+            .map(|l| format!("{} = {} ({})", l.joint, l.value, l.reason))
             .collect::<Vec<_>>()
             .join("; ")
     };
     vec![
-        format!("chain: root '{}', tip '{}' ({tip_why})", chain.root, chain.tip),
+        format!("chain: root '{}'{}, tip '{}' ({tip_why})", chain.chain_root, if asked.root.is_some() { " (as given)" } else { "" }, chain.tip),
         format!("  joints: {}", joints.join(", ")),
         format!("  locked joints: {locks}"),
     ]

@@ -8,7 +8,7 @@ use armlab::run::{self, LogOptions, RunReport};
 use armlab::scenario::{ControllerKind, Scenario};
 
 pub fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
-    let arm = armlab::arm::Arm::load(&a.urdf, a.tip.as_deref(), &[])?;
+    let arm = armlab::arm::Arm::load_rooted(&a.urdf, a.root.as_deref(), a.tip.as_deref(), &[])?;
     armlab::log::check_output_path(&a.out, a.force)?;
     let text = if arm.is_paper_family() { armlab::log::LAYOUT_JSON.to_string() } else { serde_json::to_string_pretty(&armlab::log::layout::layout(arm.dof(), true, false, &armlab::log::layout::Framing::of(&arm.kinematics(), &vec![0.0; arm.dof()])))? + "\n" };
     std::fs::write(&a.out, text).with_context(|| format!("{}: writing the layout", a.out.display()))?;

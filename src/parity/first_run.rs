@@ -91,11 +91,11 @@ pub fn cache_dir() -> Option<PathBuf> {
 pub fn configuration(s: &Scenario, arm: &Arm) -> String {
     let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
     let engine = Scenario { preset, ..s.clone() }.engine_config();
-    let locks: Vec<String> = arm.chain.locked.iter().map(|(j, v)| format!("{j}={v}")).collect();
+    let locks: Vec<String> = arm.chain.lock_values().iter().map(|(j, v)| format!("{j}={v}")).collect();
     format!(
         "urdf sha256 {}, root {}, tip {}, locks [{}], engine {engine:?}, dt {} s, armlab {}",
         arm.hash(),
-        arm.chain.root,
+        arm.chain.chain_root,
         arm.chain.tip,
         locks.join(", "),
         s.dt,

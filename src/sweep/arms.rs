@@ -1,5 +1,5 @@
 //! A study file of arms (issue 22, item 5): a TOML list of the arms a study runs, each with the
-//! options it needs (its tip, locks, reference and nominal model), so that arms with grippers
+//! options it needs (its root, tip, locks, reference and nominal model), so that arms with grippers
 //! or torsos can be swept and compared together. `--urdf A B` is the same list with no options:
 //! every arm then takes the base scenario's. (Bookkeeping; no paper equation.)
 //!
@@ -7,6 +7,7 @@
 //! [[arm]]
 //! urdf = "urdf/arms/panda_hand.urdf"   # relative to this file's folder
 //! name = "panda-tcp"                   # the label in tables and log names (default: the URDF's path)
+//! root = "panda_link0"                # optional, as --root
 //! tip = "panda_hand_tcp"
 //! locks = [["panda_finger_joint1", 0.02]]
 //! nominal = "urdf"                      # paper | urdf | auto | a URDF path
@@ -26,6 +27,9 @@ pub struct ArmOptions {
     /// Its label in tables and log names (default: the URDF's path).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// The link the chain starts at (`--root`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -90,6 +94,9 @@ impl ArmEntry {
     pub fn scenario(&self, base: &Scenario) -> Scenario {
         let mut s = Scenario { urdf: self.urdf.clone(), ..base.clone() };
         if let Some(o) = &self.options {
+            if o.root.is_some() {
+                s.root = o.root.clone();
+            }
             if o.tip.is_some() {
                 s.tip = o.tip.clone();
             }

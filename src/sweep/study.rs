@@ -89,7 +89,7 @@ impl Study {
         let mut arms: Vec<(String, String, Plant, Arm)> = Vec::new();
         for e in entries {
             let s = e.scenario(base);
-            let arm = Arm::load(&s.urdf, s.tip.as_deref(), &s.locks)?;
+            let arm = Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
             let options = serde_json::to_string(&e.options).unwrap_or_default();
             if !arms.iter().any(|(_, o, _, a)| a.source == arm.source && *o == options) {
                 let plant = Plant { sha256: arm.hash(), urdf: arm.source.clone(), options: e.options.clone() };
