@@ -37,6 +37,13 @@ pub trait Control {
     fn name(&self) -> &str {
         "custom"
     }
+    /// Why the controller cannot go on, once it cannot (e.g. a callback into another language
+    /// that raised): asked after every [`Control::control`], it stops the run there with
+    /// [`crate::Error::ControllerFailed`] as the report's failure, the log finalized with every
+    /// step before it. The default never fails.
+    fn failure(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// A run to set up, then [`Experiment::run`].
@@ -183,6 +190,10 @@ impl Controller for Custom<'_> {
     fn reset(&mut self) {
         self.user.reset();
     }
+
+    fn failure(&mut self) -> Option<String> {
+        self.user.failure()
+    }
 }
 
 /// What a run did: its measures, the resolved scenario (every default filled in: rerunning it
@@ -207,7 +218,7 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    fn new(report: RunReport, tape: crate::sim::Tape, joint_names: Vec<String>) -> Self {
+    pub(crate) fn new(report: RunReport, tape: crate::sim::Tape, joint_names: Vec<String>) -> Self {
         let (rows, n) = (tape.len(), tape.dof());
         let take = |name: &str| {
             let cols: Vec<Vec<f64>> = (0..n).map(|j| tape.series(name, j).unwrap_or_default()).collect();

@@ -47,6 +47,11 @@ pub enum Error {
     #[error("simulation diverged at t = {t:.4} s (step {step}): {what}")]
     Diverged { t: f64, step: usize, what: String },
 
+    /// The controller said it cannot go on (`Controller::failure`: a user's callback that
+    /// raised); the run stopped before this step's command was applied.
+    #[error("controller {controller} failed at t = {t:.4} s (step {step}): {reason}")]
+    ControllerFailed { controller: String, t: f64, step: usize, reason: String },
+
     /// The run was interrupted (SIGINT/SIGTERM) at this step; what ran is kept.
     #[error("interrupted at t = {t:.4} s (step {step})")]
     Interrupted { t: f64, step: usize },

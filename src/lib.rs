@@ -9,7 +9,10 @@
 //! The stable surface is small: [`Experiment`] (a builder over a [`Scenario`]) runs an arm and
 //! returns a [`RunResult`] (the measures, the resolved scenario, the tape as arrays of one row
 //! per step and one column per joint); a controller of your own implements [`Control`]. No type
-//! of it has a joint-count parameter. [`Preset`], [`ControllerKind`], [`PlantKind`] and
+//! of it has a joint-count parameter. Beside them: [`ArmDynamics`] (an arm's `M(q)`, bias and
+//! `G(q)`), [`Episode`] (a run stepped from outside, one command per call) and
+//! [`read_run_log`] (a run's MCAP back into the tape's arrays), which the Python binding
+//! (`python/`) wraps. [`Preset`], [`ControllerKind`], [`PlantKind`] and
 //! [`Error`] complete it.
 //!
 //! ```
@@ -75,17 +78,20 @@
 
 pub mod api;
 pub mod arm;
+pub mod arm_dynamics;
 pub mod bench;
 pub mod chain;
 pub mod compare;
 pub mod controller;
 pub mod dynamics;
+pub mod episode;
 pub mod error;
 pub mod inspect;
 pub mod joints;
 pub mod interrupt;
 pub mod kinematics;
 pub mod log;
+pub mod log_tape;
 pub mod mesh;
 pub mod metrics;
 pub mod model;
@@ -106,6 +112,9 @@ pub mod train;
 pub mod weights;
 
 pub use api::{Control, Experiment, RunResult, Target};
+pub use arm_dynamics::ArmDynamics;
+pub use episode::{Episode, Observation, StepOutcome};
+pub use log_tape::{read_run_log, LoggedTape};
 pub use error::{Error, Result};
 pub use plant::PlantKind;
 pub use preset::Preset;

@@ -92,6 +92,13 @@ pub trait Controller {
     fn projecting(&self) -> Option<(bool, bool)> {
         None
     }
+    /// Why this controller cannot go on, once it cannot (a user's callback that raised, a
+    /// channel that closed): the loop asks after every command and stops the run there, as a
+    /// failure ([`crate::Error::ControllerFailed`]); the tape and the log keep every step
+    /// before it. `None` (the default) for the crate's own controllers, which cannot fail.
+    fn failure(&mut self) -> Option<String> {
+        None
+    }
 }
 
 /// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot
