@@ -3,8 +3,11 @@
 Each controller drives the paper's arm (urdf/two_link.urdf) for ``--duration`` s at dt = 1 ms,
 without a log; the cost per step is the run's loop time (the report's ``wall_s``: plant,
 controller, saturation, disturbance, measures, tape) over its steps, the median of
-``--repeats`` runs. The Python controllers: a trivial one (returns a preallocated zero array)
-and a PD law with gravity compensation in numpy (armlab.Arm.gravity each step).
+``--repeats`` runs. Beside the built-in SMC: a trivial Python controller (returns a
+preallocated zero array), and a PD law with gravity compensation written in Python (numpy,
+armlab.Arm.gravity each step) beside the same law built in (the PID with ki = 0 on the URDF's
+nominal model): those two give the same tape bit for bit (tests/test_controllers.py), so their
+difference is the binding's cost alone.
 
     python python/benchmarks/controller_cost.py --duration 5 --repeats 5
 
@@ -14,9 +17,10 @@ A benchmark, not a test: it asserts nothing and its numbers depend on the machin
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 from pathlib import Path
-from typing import Any, Callable, Dict
+from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
@@ -25,11 +29,11 @@ import armlab
 REPO = Path(__file__).resolve().parents[2]
 
 
-def per_step_us(controller: Any, urdf: Path, duration: float, repeats: int) -> float:
+def per_step_us(controller: Any, urdf: Path, duration: float, repeats: int, **options: Any) -> float:
     """Median loop time per step (us) of `repeats` runs."""
     costs = []
     for _ in range(repeats):
-        r = armlab.run(urdf=urdf, controller=controller, seed=1, duration=duration)
+        r = armlab.run(urdf=urdf, controller=controller, seed=1, duration=duration, **options)
         assert r.ok, r.failure
         costs.append(r.report["wall_s"] / r.steps * 1e6)
     return statistics.median(costs)
@@ -51,14 +55,18 @@ def main() -> None:
     def pd(t: float, q: np.ndarray, qd: np.ndarray, ref: Any) -> np.ndarray:
         return arm.gravity(q) - (kp * (q - ref.q) + kd * (qd - ref.qd))
 
-    controllers: Dict[str, Callable[..., Any] | str] = {"smc (built in)": "smc", "python: trivial": trivial, "python: PD + gravity (numpy)": pd}
+    same_law = dict(nominal="urdf", pid_kp=kp, pid_ki=0.0, pid_kd=kd)
+    rows: List[Tuple[str, Any, Dict[str, Any]]] = [
+        ("smc (built in)", "smc", {}),
+        ("python: trivial (zero torque)", trivial, {}),
+        ("pid, ki = 0 (built in)", "pid", same_law),
+        ("python: the same PD + gravity", pd, {"nominal": "urdf"}),
+    ]
     steps = int(round(a.duration / 0.001))
-    print(f"cost per step on {a.urdf.relative_to(REPO) if a.urdf.is_relative_to(REPO) else a.urdf}, {steps} steps per run, median of {a.repeats} runs")
-    base = None
-    for name, c in controllers.items():
-        us = per_step_us(c, a.urdf, a.duration, a.repeats)
-        base = us if base is None else base
-        print(f"  {name:32s} {us:8.2f} us/step  ({us / base:4.2f}x smc; {us - base:+.2f} us)")
+    print(f"cost per step on {a.urdf.name}, {steps} steps per run, median of {a.repeats} runs; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    for name, c, opts in rows:
+        us = per_step_us(c, a.urdf, a.duration, a.repeats, **opts)
+        print(f"  {name:32s} {us:8.2f} us/step")
 
 
 if __name__ == "__main__":
