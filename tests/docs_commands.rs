@@ -73,6 +73,16 @@ const SHORTER: &[(&str, &str, Rewrite, &str)] = &[
 /// Commands not run here: (document, the command as written, why).
 const SKIPPED: &[(&str, &str, Skip)] = &[
     (
+        "docs/python.md",
+        "python3 -m venv .venv",
+        Skip::Other("the Python binding's install: .ci/run's Python step makes a fresh venv the same way"),
+    ),
+    (
+        "docs/python.md",
+        ".venv/bin/pip install \"./python[gym]\"",
+        Skip::Other("compiles the crate again for the wheel (minutes): .ci/run's Python step runs `pip install ./python[test]` and the package's tests"),
+    ),
+    (
         "README.md",
         "cargo test --release",
         Skip::Other("the test suite itself: this test is one of its tests (it would run itself)"),

@@ -31,7 +31,7 @@ from .errors import (
     UrdfError,
     WeightsError,
 )
-from .results import LogData, RunResult
+from .results import LogData, RunResult, Tape
 
 __version__: str = _armlab.__version__
 
@@ -136,6 +136,7 @@ __all__ = [
     "Reference",
     "RunInterrupted",
     "RunResult",
+    "Tape",
     "UrdfError",
     "WeightsError",
     "compare",

@@ -7,20 +7,32 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
-#: The tape's arrays, each of shape (steps, joints) and dtype float64 (``t`` is (steps,)).
-TAPE_ARRAYS = ("q", "qd", "q_ref", "qd_ref", "tau", "e")
+@dataclass(frozen=True)
+class Tape:
+    """A run's arrays: one row per step (or logged sample), one column per joint, root to tip,
+    in ``joint_names``' order: ``q``, ``qd`` (true state, rad and rad/s), ``q_ref``, ``qd_ref``
+    (the reference), ``tau`` (the applied torque after saturation, without the disturbance,
+    N m) and ``e`` (the tracking error ``q - q_ref``). ``t`` is each row's time (s)."""
+
+    joint_names: List[str]
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    q_ref: np.ndarray
+    qd_ref: np.ndarray
+    tau: np.ndarray
+    e: np.ndarray
+
+    @property
+    def steps(self) -> int:
+        """The rows."""
+        return int(self.t.shape[0])
 
 
 @dataclass(frozen=True)
-class RunResult:
-    """One run: its measures, its resolved scenario and its tape.
-
-    Each tape array has one row per step and one column per joint, root to tip, in
-    ``joint_names``' order: ``q``, ``qd`` (true state, rad and rad/s), ``q_ref``, ``qd_ref``
-    (the reference), ``tau`` (the applied torque after saturation, without the disturbance,
-    N m) and ``e`` (the tracking error ``q - q_ref`` the controller saw). ``t`` is each
-    step's time (s).
-    """
+class RunResult(Tape):
+    """One run: its measures, its resolved scenario and its tape (every step; ``e`` is the
+    error the controller saw, with its measurement noise if the scenario has any)."""
 
     metrics: Dict[str, Any]
     """The measures (``ise``, ``settle_s``, ``tv_per_s``, ...; one value per joint each). For a
@@ -34,39 +46,18 @@ class RunResult:
     """``"ok"``, or why the run stopped early: ``"diverged"``, ``"interrupted"``, ``"failed"``."""
     failure: Optional[str]
     controller: str
-    joint_names: List[str]
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    q_ref: np.ndarray
-    qd_ref: np.ndarray
-    tau: np.ndarray
-    e: np.ndarray
 
     @classmethod
     def from_dict(cls, d: Dict[str, Any]) -> "RunResult":
         """The result of the binding's dict."""
         return cls(**d)
 
-    @property
-    def steps(self) -> int:
-        """The steps run."""
-        return int(self.t.shape[0])
-
 
 @dataclass(frozen=True)
-class LogData:
+class LogData(Tape):
     """A run's MCAP log read back: the samples it holds (one every ``scenario["log_every"]``
-    steps), in the same arrays as :class:`RunResult`. ``e`` is the true error ``q - q_ref``
-    (the run's ``e`` when the scenario has no measurement noise)."""
+    steps). ``e`` is the true error ``q - q_ref`` (the run's ``e`` when the scenario has no
+    measurement noise)."""
 
     controller: str
-    joint_names: List[str]
     scenario: Dict[str, Any]
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    q_ref: np.ndarray
-    qd_ref: np.ndarray
-    tau: np.ndarray
-    e: np.ndarray
