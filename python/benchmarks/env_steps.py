@@ -17,6 +17,7 @@ A benchmark, not a test: it asserts nothing and its numbers depend on the machin
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 import xml.etree.ElementTree as ET
@@ -94,7 +95,7 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=3)
     a = p.parse_args()
     episode_s = a.steps * DT
-    print(f"env.step per second, {a.steps} steps per episode at dt = {DT} s, median of {a.repeats} episodes")
+    print(f"env.step per second, {a.steps} steps per episode at dt = {DT} s, median of {a.repeats} episodes; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     for joints, urdf in ARMS.items():
         armlab_env = TrackingEnv(urdf=urdf, episode_s=episode_s)
         mj_env = MujocoTrackingEnv(urdf, armlab_env.action_space.high, episode_s)
