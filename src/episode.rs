@@ -56,8 +56,8 @@ enum Message {
     Observed(Observation),
     /// The loop wants the next command.
     Ready,
-    /// The loop ended.
-    Ended(Result<RunResult>),
+    /// The loop ended (boxed: a result is far larger than the other messages).
+    Ended(Box<Result<RunResult>>),
 }
 
 /// The reason an episode's run records when it was ended from outside.
@@ -89,7 +89,7 @@ impl Episode {
             .name("armlab-episode".into())
             .spawn(move || {
                 let out = setup.run(&mut remote, &opts).map(|o| RunResult::new(o.report, o.tape, names));
-                let _ = to_caller.send(Message::Ended(out));
+                let _ = to_caller.send(Message::Ended(Box::new(out)));
             })
             .map_err(|e| Error::param("episode", "thread", format!("could not be started: {e}")))?;
         let mut episode = Episode { dof, commands: Some(commands), messages, worker: Some(worker), last: Observation { t: 0.0, q: vec![], qd: vec![], q_ref: vec![], qd_ref: vec![] }, ended: false };
@@ -100,7 +100,7 @@ impl Episode {
             }
             Message::Ended(r) => {
                 episode.ended = true;
-                Err(r.err().unwrap_or_else(|| Error::param("duration", scenario.duration, "gives an episode of no step")))
+                Err((*r).err().unwrap_or_else(|| Error::param("duration", scenario.duration, "gives an episode of no step")))
             }
             Message::Ready => Err(Error::param("episode", "start", "the loop asked for a command before showing its state")),
         }
@@ -133,7 +133,7 @@ impl Episode {
                 Message::Ended(r) => {
                     self.ended = true;
                     self.join();
-                    return Ok(StepOutcome { observation: self.last.clone(), ended: Some(r?) });
+                    return Ok(StepOutcome { observation: self.last.clone(), ended: Some((*r)?) });
                 }
             }
         }
@@ -148,7 +148,7 @@ impl Episode {
                 Message::Ended(r) => {
                     self.ended = true;
                     self.join();
-                    return r;
+                    return *r;
                 }
                 Message::Observed(_) | Message::Ready => {}
             }
