@@ -407,7 +407,7 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
         cfg.reference.at_into(t, &mut rec.reference);
         controller.control(&rec.measured, &rec.reference, &mut rec.out);
         if let Some(reason) = controller.failure() {
-            return done(tape, &acc, Some(Error::ControllerFailed { controller: controller.name().to_string(), t, step, reason }));
+            return done(tape, &acc, motion, Some(Error::ControllerFailed { controller: controller.name().to_string(), t, step, reason }));
         }
         if let Some(len) = resized(&rec.out, n) {
             // Everything after it (the saturation, the tape's rows, the log's joints) indexes
