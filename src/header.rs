@@ -15,6 +15,7 @@ use crate::scenario::Scenario;
 pub fn chain_lines(chain: &Chain, asked: &Scenario) -> Vec<String> {
     let tip_why = match (&asked.tip, &chain.tip_choice) {
         (Some(_), _) => "as given".to_string(),
+        (None, Some(notice)) if notice.starts_with("default") => notice.clone(),
         (None, Some(notice)) => format!("default: {notice}"),
         (None, None) => "default: the leaf reached through the most actuated joints".to_string(),
     };

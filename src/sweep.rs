@@ -116,10 +116,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
             .map(|item| {
                 let s = Scenario { controller: item.controller, seed: item.seed, ..scenarios[item.plant].clone() };
                 let plant = &study.plants[item.plant];
-                let name = match &plant.options {
-                    Some(ArmOptions { name: Some(n), .. }) => n.clone(),
-                    _ => item.urdf.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-                };
+                let name = plant.entry().folder_name();
                 let log = LogOptions {
                     mcap: spec.logs.then(|| spec.out_dir.join(format!("{name}-{}-seed{}.mcap", item.controller.as_str(), item.seed))),
                     force: log_force,

@@ -47,7 +47,7 @@ fn a_configuration_that_misses_parity_is_checked_once_cached_and_warned_about() 
     assert!(worst > 0.02, "{:?}", v.ratios);
     let file = file.expect("the verdict is cached").to_path_buf();
     assert!(file.starts_with(dir));
-    let warning = first.warning(&panda.urdf).expect("a warning");
+    let warning = first.warning(&panda).expect("a warning");
     assert!(warning.contains("armlab parity --urdf") && warning.contains("panda_joint") && warning.contains("1 substep"), "{warning}");
     // The second run of the configuration reads the verdict: the same, marked cached.
     let second = check(&panda, Some(dir));
@@ -71,7 +71,7 @@ fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_c
     let found = check(&paper, Some(dir));
     let (v, _, _) = verdict(&found);
     assert!(v.kept && v.ratios.iter().all(|r| (r - 1.0).abs() < 0.02), "{v:?}");
-    assert_eq!(found.warning(&paper.urdf), None);
+    assert_eq!(found.warning(&paper), None);
     // The analytic plant has no engine to check.
     assert_eq!(check(&Scenario { plant: armlab::PlantKind::Analytic, ..paper.clone() }, Some(dir)), FirstRun::NoEngine);
     // Another dt, engine, tip or lock is another configuration: another key.
@@ -83,6 +83,7 @@ fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_c
         with_substeps(&base, Preset::Urdf, 5),
         Scenario { tip: Some("link2".into()), ..base.clone() },
         Scenario { tip: Some("link2".into()), locks: vec![("joint3".into(), 0.2)], ..base.clone() },
+        Scenario { nominal: armlab::scenario::NominalSpec::Path(root().join("urdf/arms/three_link_payload.urdf")), ..base.clone() },
     ];
     let mut keys: Vec<String> = variants.iter().map(key).collect();
     keys.push(key(&base));
@@ -90,7 +91,13 @@ fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_c
     keys.sort();
     keys.dedup();
     assert_eq!(keys.len(), n, "every variant is its own configuration");
-    assert_eq!(key(&Scenario { seed: 9, duration: 7.0, ..base.clone() }), key(&base), "seed and duration are not part of the arm configuration");
+    // What is not the arm configuration is not checked either: the check's scenario (and so its
+    // verdict) is the same for another seed, length, reference or noise.
+    let written = Scenario::from_toml_str("seed = 9\nduration = 7.0\n[reference]\namplitude = 0.05\n", "other").unwrap();
+    let other = Scenario { urdf: base.urdf.clone(), ..written };
+    assert!(other.reference.is_some() && other.seed == 9);
+    assert_eq!(key(&other), key(&base));
+    assert_eq!(armlab::parity::first_run::probe(&other), armlab::parity::first_run::probe(&base));
 }
 
 #[test]

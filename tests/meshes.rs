@@ -297,6 +297,12 @@ fn a_folder_named_as_the_package_holding_a_package_xml_is_found_after_a_named_pa
 }
 
 #[test]
+fn a_bare_urdf_file_name_searches_upward_from_the_working_folder() {
+    assert_eq!(search(Path::new("r.urdf"), &[], None).urdf_dir, PathBuf::from("."));
+    assert_eq!(search(Path::new("a/r.urdf"), &[], None).urdf_dir, PathBuf::from("a"));
+}
+
+#[test]
 fn mesh_problems_are_named_once_per_reason_with_the_folders_searched() {
     let root = tmp("dedupe");
     let pkg = make_package(&root, "arm_pkg", "arm_pkg");

@@ -115,7 +115,7 @@ fn the_header_says_what_the_run_chose_before_it_runs() {
     for want in [
         "chain: root 'base_link', tip 'link2' (as given)",
         "joints: 1 j1 (revolute), 2 j2 (revolute)",
-        "locked joints: j3 = 0 (off the chain",
+        "locked joints: j3 = 0 (beyond the tip)",
         "reference: c + a sin(w t + phi) with c [",
         "disturbance: uniform in +-[",
         "engine: 2 it, limits near",

@@ -28,7 +28,7 @@ fn first_run_parity(s: &armlab::Scenario) -> Option<String> {
         let at = file.as_ref().map_or("not cached: the cache folder could not be written".to_string(), |f| format!("cached in {}", f.display()));
         eprintln!("armlab: first run of this arm configuration: engine parity checked under SMC, {found} ({at})");
     }
-    found.warning(&s.urdf)
+    found.warning(s)
 }
 
 /// The header of a run of `s` (what it chose, before it runs), each line indented by two.

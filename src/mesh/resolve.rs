@@ -31,7 +31,9 @@ impl PackageSearch {
     /// `ROS_PACKAGE_PATH` (colon-separated; `None` when unset).
     pub fn new(urdf: &Path, package_paths: &[PathBuf], ros_package_path: Option<&str>) -> Self {
         PackageSearch {
-            urdf_dir: urdf.parent().map(Path::to_path_buf).unwrap_or_default(),
+            // A bare file name's folder is the working one (`.`), not "" (which canonicalizes
+            // to nothing, and the upward search would see no folder).
+            urdf_dir: urdf.parent().filter(|p| !p.as_os_str().is_empty()).map_or_else(|| PathBuf::from("."), Path::to_path_buf),
             package_paths: package_paths.to_vec(),
             ros_package_path: ros_package_path
                 .map(|v| v.split(':').filter(|s| !s.is_empty()).map(PathBuf::from).collect())

@@ -1,10 +1,10 @@
 //! The first-run parity check (issue 22, item 1): the first time an arm configuration runs
-//! (its URDF's hash, root, tip, locks, and the engine configuration and step it runs at), the
-//! engine is checked against the arm's analytic RK4 twin by closed-loop parity, as
-//! `armlab parity` does for one candidate: SMC (CONTROL.md eq. 13) with the run's nominal
-//! model, reference, seed and disturbance, for the run's first [`CHECK_S`] seconds on both
-//! plants; parity is kept when each joint's ISE on the engine is within 2% of the analytic
-//! plant's. The verdict is cached, one small JSON file per configuration, in the cache folder
+//! (its URDF's hash, root, tip, locks, preset, nominal model, and the engine configuration and
+//! step it runs at, with the build of armlab), the engine is checked against the arm's analytic
+//! RK4 twin by closed-loop parity, as `armlab parity` does for one candidate: SMC (CONTROL.md
+//! eq. 13) with that nominal model, under the arm's default reference and disturbance at seed 1
+//! ([`probe`]: nothing else of the run's scenario), for [`CHECK_S`] seconds on both plants;
+//! parity is kept when each joint's ISE on the engine is within 2% of the analytic plant's. The verdict is cached, one small JSON file per configuration, in the cache folder
 //! ([`cache_dir`]), so later runs of the same configuration only read it. A configuration that
 //! misses parity is a warning in the run's header that names `armlab parity`; the run itself is
 //! unchanged (the check's runs are separate, and no number of the run depends on them).
@@ -56,7 +56,7 @@ pub enum FirstRun {
 
 impl FirstRun {
     /// The warning for the run's header, if there is one.
-    pub fn warning(&self, urdf: &Path) -> Option<String> {
+    pub fn warning(&self, s: &Scenario) -> Option<String> {
         match self {
             FirstRun::Checked { verdict, .. } if !verdict.kept => {
                 let worst = verdict
@@ -66,12 +66,21 @@ impl FirstRun {
                     .max_by(|a, b| (a.0 - 1.0).abs().total_cmp(&(b.0 - 1.0).abs()))
                     .map(|(r, j)| format!("joint '{j}' has {r:.4}x the analytic plant's ISE"))
                     .unwrap_or_else(|| "the engine's closed loop stopped early".into());
+                let mut command = format!("armlab parity --urdf {}", s.urdf.display());
+                if let Some(r) = &s.root {
+                    command += &format!(" --root {r}");
+                }
+                if let Some(t) = &s.tip {
+                    command += &format!(" --tip {t}");
+                }
+                for (j, v) in &s.locks {
+                    command += &format!(" --lock {j}={v}");
+                }
                 Some(format!(
-                    "the engine misses closed-loop parity on this arm configuration ({worst}; tolerance {}% at {} substep(s), first {CHECK_S} s under SMC): {}; `armlab parity --urdf {}` chooses an engine configuration that keeps it",
+                    "the engine misses closed-loop parity on this arm configuration ({worst}; tolerance {}% at {} substep(s), {CHECK_S} s under SMC at the arm's default reference, seed 1): {}; `{command}` chooses an engine configuration that keeps it",
                     percent(verdict.tolerance),
                     verdict.substeps,
                     verdict.why,
-                    urdf.display()
                 ))
             }
             FirstRun::NotChecked(why) => Some(format!("the engine's closed-loop parity was not checked: {why}")),
@@ -87,19 +96,43 @@ pub fn cache_dir() -> Option<PathBuf> {
     var(CACHE_ENV).or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("armlab"))).or_else(|| var("HOME").map(|h| h.join(".cache").join("armlab")))
 }
 
+/// The scenario the check runs for a run of `s`: the arm configuration of `s` (URDF, root,
+/// tip, locks, preset, nominal model, engine, dt, package paths), and every other field at
+/// its default (SMC, seed 1, the arm's default reference and disturbance), for [`CHECK_S`] s.
+pub fn probe(s: &Scenario) -> Scenario {
+    Scenario {
+        urdf: s.urdf.clone(),
+        root: s.root.clone(),
+        tip: s.tip.clone(),
+        locks: s.locks.clone(),
+        preset: s.preset,
+        nominal: s.nominal.clone(),
+        engine: s.engine.clone(),
+        dt: s.dt,
+        package_paths: s.package_paths.clone(),
+        plant: PlantKind::Rapier,
+        controller: ControllerKind::Smc,
+        duration: CHECK_S,
+        ..Scenario::default()
+    }
+}
+
 /// The configuration of `s` on `arm`, in words (what the cache key hashes).
 pub fn configuration(s: &Scenario, arm: &Arm) -> String {
     let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
     let engine = Scenario { preset, ..s.clone() }.engine_config();
     let locks: Vec<String> = arm.chain.lock_values().iter().map(|(j, v)| format!("{j}={v}")).collect();
+    let nominal = serde_json::to_string(&s.nominal).unwrap_or_default();
     format!(
-        "urdf sha256 {}, root {}, tip {}, locks [{}], engine {engine:?}, dt {} s, armlab {}",
+        "urdf sha256 {}, root {}, tip {}, locks [{}], preset {}, nominal {nominal}, engine {engine:?}, dt {} s, armlab {} build {}",
         arm.hash(),
         arm.chain.chain_root,
         arm.chain.tip,
         locks.join(", "),
+        preset.as_str(),
         s.dt,
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        env!("ARMLAB_BUILD")
     )
 }
 
@@ -123,10 +156,10 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
     {
         return FirstRun::Checked { verdict, cached: true, file: file.clone() };
     }
-    let probe = Scenario { controller: ControllerKind::Smc, weights: None, duration: s.duration.min(CHECK_S), ..s.clone() };
+    let probe = probe(s);
     let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
     let substeps = Scenario { preset, ..s.clone() }.engine_config().solver_iterations;
-    let st = match study(&probe, &[s.seed], &[substeps], DEFAULT_TOLERANCE) {
+    let st = match study(&probe, &[probe.seed], &[substeps], DEFAULT_TOLERANCE) {
         Ok(st) => st,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
     };

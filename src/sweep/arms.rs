@@ -117,7 +117,9 @@ impl ArmEntry {
     /// URDF's file stem, with any character but letters, digits, `.`, `-` and `_` as `_`.
     pub fn folder_name(&self) -> String {
         let name = self.options.as_ref().and_then(|o| o.name.clone()).unwrap_or_else(|| self.urdf.file_stem().map_or_else(|| "arm".into(), |s| s.to_string_lossy().into_owned()));
-        name.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect()
+        let clean: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect();
+        // Never the output folder itself or its parent.
+        if clean.chars().all(|c| c == '.') { format!("arm{}", clean.replace('.', "_")) } else { clean }
     }
 
     /// Its label: the name given, else the URDF's path.

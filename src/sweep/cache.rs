@@ -20,7 +20,7 @@ pub fn training_key(arm: &Arm, s: &Scenario) -> String {
         "training": s.training,
         "dt": s.dt, "duration": s.duration, "disturbance": s.disturbance, "plant": s.plant.as_str(),
         "gains": s.gains, "nominal": s.nominal, "noise": s.measurement_noise, "reference": s.reference,
-        "initial": s.initial, "preset": s.preset, "engine": s.engine, "tip": s.tip, "locks": s.locks,
+        "initial": s.initial, "preset": s.preset, "engine": s.engine, "root": s.root, "tip": s.tip, "locks": s.locks,
     });
     hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
 }

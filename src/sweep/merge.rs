@@ -80,7 +80,17 @@ fn check_rows(f: &Path, rows: &[Row], study: &Study, shard: Shard) -> Result<()>
             return bad(format!("does not belong to shard {}/{}", shard.k, shard.n));
         }
         if r.urdf_sha256 != item.urdf_sha256 || r.arm != study.plants[item.plant].label() || r.controller != item.controller.as_str() || r.seed != item.seed {
-            return bad(format!("is {} {} seed {} in the file but {} {} seed {} in the study", r.urdf, r.controller, r.seed, item.urdf.display(), item.controller.as_str(), item.seed));
+            return bad(format!(
+                "is {} (arm {}) {} seed {} in the file but {} (arm {}) {} seed {} in the study",
+                r.urdf,
+                r.arm,
+                r.controller,
+                r.seed,
+                item.urdf.display(),
+                study.plants[item.plant].label(),
+                item.controller.as_str(),
+                item.seed
+            ));
         }
         if !seen.insert(r.index) {
             return bad("appears twice".into());
