@@ -63,7 +63,16 @@ impl SweepSpec {
     /// The study (its fingerprint and work list) and its plants, read and validated.
     pub fn study(&self) -> Result<(Study, Vec<Arm>)> {
         self.base.validate()?;
-        Study::new(&self.base, &self.arms, &self.controllers, &self.seeds)
+        let (study, arms) = Study::new(&self.base, &self.arms, &self.controllers, &self.seeds)?;
+        if self.logs {
+            // Logs are named by each plant's folder name: two plants must not share one.
+            let names: Vec<(String, String)> = study.plants.iter().map(|p| (p.entry().folder_name(), p.urdf.clone())).collect();
+            if let Some((i, (n, u))) = names.iter().enumerate().find(|(i, (n, _))| names[..*i].iter().any(|(m, _)| m == n)) {
+                let other = &names[..i].iter().find(|(m, _)| m == n).map_or(String::new(), |(_, u)| u.clone());
+                return Err(Error::param("logs", n, format!("{other} and {u} would write logs of the same name: list them in a study file (--arms) with a distinct `name` each")));
+            }
+        }
+        Ok((study, arms))
     }
 }
 

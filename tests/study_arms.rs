@@ -147,3 +147,28 @@ fn a_bad_study_file_is_refused_by_name() {
     let e = run(&["compare", "--seeds", "1", "--arms"], &empty);
     assert!(e.contains("empty.toml") && e.contains("no [[arm]]"), "{e}");
 }
+
+#[test]
+fn clashing_outputs_are_refused_before_anything_runs() {
+    let dir = scratch("clash");
+    // Two URDFs of one stem in two folders: their sweep logs would share names.
+    for d in ["a", "b"] {
+        std::fs::create_dir_all(dir.join(d)).unwrap();
+        std::fs::copy(root().join("urdf/arms/three_link.urdf"), dir.join(d).join("arm.urdf")).unwrap();
+    }
+    std::fs::write(dir.join("b/arm.urdf"), std::fs::read_to_string(dir.join("a/arm.urdf")).unwrap().replace("0.2", "0.25")).unwrap();
+    let o = armlab(&["sweep", "--controllers", "smc", "--seeds", "1", "--duration", "0.2", "--logs", "--urdf"], &[&dir.join("a/arm.urdf"), &dir.join("b/arm.urdf"), Path::new("--out"), &dir.join("sweep")]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("a/arm.urdf") && e.contains("b/arm.urdf") && e.contains("`name`"), "{e}");
+    assert!(!dir.join("sweep/runs.csv").exists());
+    // compare --arms: the second arm's folder holds a report; nothing runs, not even the first.
+    let f = study_file(&dir);
+    let out = dir.join("out");
+    std::fs::create_dir_all(out.join("elbow")).unwrap();
+    std::fs::write(out.join("elbow/report.md"), "an earlier report\n").unwrap();
+    let o = armlab(&["compare", "--seeds", "1", "--duration", "0.2", "--no-logs", "--no-figures", "--arms"], &[&f, Path::new("--out"), &out]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("elbow/report.md"), "{e}");
+    assert!(!out.join("whole/report.md").exists(), "the first arm ran before the clash was found");
+    assert_eq!(std::fs::read_to_string(out.join("elbow/report.md")).unwrap(), "an earlier report\n");
+}

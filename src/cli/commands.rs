@@ -250,6 +250,14 @@ pub fn cmd_compare(a: &CompareArgs) -> anyhow::Result<bool> {
     if let Some(d) = folders.iter().enumerate().find_map(|(i, f)| folders[..i].contains(f).then_some(f)) {
         bail!("{}: two arms would write into {}/{d}: give each a distinct `name`", file.display(), a.out.display());
     }
+    // Every folder's reports are checked (or, with --force, cleared) before the first comparison
+    // runs, so that a later arm's old reports never stop the study halfway.
+    for folder in &folders {
+        let d = a.out.join(folder);
+        if d.is_dir() {
+            armlab::compare::ReportFiles::prepare(&d, a.force)?;
+        }
+    }
     let mut ok = true;
     for (e, folder) in arms.iter().zip(&folders) {
         println!("== arm {} ({}), into {}", e.label(), e.urdf.display(), a.out.join(folder).display());
