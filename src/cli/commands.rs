@@ -23,7 +23,7 @@ fn first_run_parity(s: &armlab::Scenario) -> Option<String> {
     use armlab::parity::first_run::{cache_dir, check, FirstRun};
     let found = check(s, cache_dir().as_deref());
     if let FirstRun::Checked { verdict, cached: false, file } = &found {
-        let worst = verdict.ratios.iter().map(|r| (r - 1.0).abs()).reduce(f64::max);
+        let worst = verdict.worst().map(|(_, r)| (r - 1.0).abs());
         let found = worst.map_or("the engine's closed loop stopped early".to_string(), |w| format!("worst joint {:.2}% off the analytic plant", 100.0 * w));
         let at = file.as_ref().map_or("not cached: the cache folder could not be written".to_string(), |f| format!("cached in {}", f.display()));
         eprintln!("armlab: first run of this arm configuration: engine parity checked under SMC, {found} ({at})");

@@ -43,6 +43,20 @@ pub struct Verdict {
     pub why: String,
 }
 
+impl Verdict {
+    /// The joint whose ratio is farthest from 1, and that ratio (`None` when the engine's run
+    /// stopped early and there are no ratios).
+    pub fn worst(&self) -> Option<(&str, f64)> {
+        self.ratios.iter().zip(&self.joints).max_by(|a, b| (a.0 - 1.0).abs().total_cmp(&(b.0 - 1.0).abs())).map(|(r, j)| (j.as_str(), *r))
+    }
+}
+
+/// The preset a run of `s` on `arm` takes, and its engine configuration.
+fn engine_of(s: &Scenario, arm: &Arm) -> (crate::scenario::Preset, crate::plant::engine::EngineConfig) {
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
+    (preset, Scenario { preset, ..s.clone() }.engine_config())
+}
+
 /// What the check found for a run.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FirstRun {
@@ -60,11 +74,8 @@ impl FirstRun {
         match self {
             FirstRun::Checked { verdict, .. } if !verdict.kept => {
                 let worst = verdict
-                    .ratios
-                    .iter()
-                    .zip(&verdict.joints)
-                    .max_by(|a, b| (a.0 - 1.0).abs().total_cmp(&(b.0 - 1.0).abs()))
-                    .map(|(r, j)| format!("joint '{j}' has {r:.4}x the analytic plant's ISE"))
+                    .worst()
+                    .map(|(j, r)| format!("joint '{j}' has {r:.4}x the analytic plant's ISE"))
                     .unwrap_or_else(|| "the engine's closed loop stopped early".into());
                 let mut command = format!("armlab parity --urdf {}", s.urdf.display());
                 if let Some(r) = &s.root {
@@ -119,8 +130,7 @@ pub fn probe(s: &Scenario) -> Scenario {
 
 /// The configuration of `s` on `arm`, in words (what the cache key hashes).
 pub fn configuration(s: &Scenario, arm: &Arm) -> String {
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
-    let engine = Scenario { preset, ..s.clone() }.engine_config();
+    let (preset, engine) = engine_of(s, arm);
     let locks: Vec<String> = arm.chain.lock_values().iter().map(|(j, v)| format!("{j}={v}")).collect();
     let nominal = serde_json::to_string(&s.nominal).unwrap_or_default();
     format!(
@@ -157,8 +167,7 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
         return FirstRun::Checked { verdict, cached: true, file: file.clone() };
     }
     let probe = probe(s);
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
-    let substeps = Scenario { preset, ..s.clone() }.engine_config().solver_iterations;
+    let substeps = engine_of(s, &arm).1.solver_iterations;
     let st = match study(&probe, &[probe.seed], &[substeps], DEFAULT_TOLERANCE) {
         Ok(st) => st,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
