@@ -164,9 +164,9 @@ fn sweep(c: &mut Criterion) {
             force: true,
         };
         // Warm the weights cache so the benchmark measures runs, not training.
-        run_sweep(&spec, &|_, _| {}).unwrap();
+        run_sweep(&spec, &|_| {}).unwrap();
         g.throughput(Throughput::Elements(8));
-        g.bench_function(format!("8 runs of 2 s, {jobs} worker(s)"), |b| b.iter(|| run_sweep(&spec, &|_, _| {}).unwrap().len()));
+        g.bench_function(format!("8 runs of 2 s, {jobs} worker(s)"), |b| b.iter(|| run_sweep(&spec, &|_| {}).unwrap().len()));
     }
     g.finish();
 }

@@ -156,10 +156,10 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
             logs: false,
             force: true,
         };
-        run_sweep(&spec, &|_, _| {})?;
+        run_sweep(&spec, &|_| {})?;
         let mut rates = Vec::new();
         for _ in 0..repeats.clamp(1, 5) {
-            let (t, rows) = time(|| run_sweep(&spec, &|_, _| {}))?;
+            let (t, rows) = time(|| run_sweep(&spec, &|_| {}))?;
             rates.push(rows.len() as f64 / t);
         }
         throughput.push(figure(&format!("sweep throughput, {jobs} worker(s)"), "runs/s", rates));

@@ -3,8 +3,10 @@
 //! span, or when its command was clipped at the effort limit on more than
 //! [`SATURATED_FRACTION`] of the steps. Such a joint is a warning in the run's report and a
 //! `/log` event, and the warning names the causes it can see from the arm and the run: dry
-//! friction larger than every torque the controller commanded, the effort limit, a position
-//! limit. No paper equation: a check on the run, beside the measures (`metrics`), computed
+//! friction larger than every torque the controller commanded, or dry friction holding a joint
+//! that stood still on at least [`HELD_FRACTION`] of the steps (the command can exceed the
+//! friction and still not overcome it, when most of it holds the arm against gravity), the
+//! effort limit, a position limit. No paper equation: a check on the run, beside the measures (`metrics`), computed
 //! step by step so that a run need not keep its tape.
 
 use crate::stats::sig;
@@ -16,10 +18,18 @@ pub const SATURATED_FRACTION: f64 = 0.5;
 /// A joint at a position limit on at least this fraction of the steps names the limit as a
 /// cause.
 pub const AT_LIMIT_FRACTION: f64 = 0.1;
+/// A joint with dry friction that stood still on at least this fraction of the steps names
+/// the friction as a cause. A joint that follows stands still only at its reference's turns
+/// (about 0.3% of a sine's period at 0.25 rad/s); one held by stiction sticks and slips (on
+/// three_link's joint 3 under SMC: still on 49.7% of the steps, 46.1% under 1e-4 rad/s).
+pub const HELD_FRACTION: f64 = 0.25;
+/// A joint slower than this (rad/s or m/s) stands still.
+pub const STILL_SPEED: f64 = 1e-3;
 
 /// What the check needs of a run, per joint, accumulated step by step: the ranges of the true
-/// position and of the reference, the largest commanded torque, and the steps at the effort
-/// and position limits. Sized once; [`Motion::push`] allocates nothing.
+/// position and of the reference, the largest commanded torque, the steps it stood still,
+/// and the steps at the effort and position limits. Sized once; [`Motion::push`] allocates
+/// nothing.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Motion {
     q_min: Vec<f64>,
@@ -27,6 +37,7 @@ pub struct Motion {
     ref_min: Vec<f64>,
     ref_max: Vec<f64>,
     max_command: Vec<f64>,
+    still: Vec<usize>,
     saturated: Vec<usize>,
     at_limit: Vec<usize>,
     steps: usize,
@@ -41,17 +52,19 @@ impl Motion {
             ref_min: vec![f64::INFINITY; n],
             ref_max: vec![f64::NEG_INFINITY; n],
             max_command: vec![0.0; n],
+            still: vec![0; n],
             saturated: vec![0; n],
             at_limit: vec![0; n],
             steps: 0,
         }
     }
 
-    /// Adds one step: true positions `q` and reference `q_ref` (rad or m), the controller's
-    /// command before saturation `tau_command` (N m or N), and per joint whether the command
-    /// was clipped and whether the joint was at a position limit.
-    pub fn push(&mut self, q: &[f64], q_ref: &[f64], tau_command: &[f64], saturated: &[bool], at_limit: &[bool]) {
+    /// Adds one step: true positions `q` and speeds `qd` (rad or m, per s), reference `q_ref`,
+    /// the controller's command before saturation `tau_command` (N m or N), and per joint
+    /// whether the command was clipped and whether the joint was at a position limit.
+    pub fn push(&mut self, q: &[f64], qd: &[f64], q_ref: &[f64], tau_command: &[f64], saturated: &[bool], at_limit: &[bool]) {
         for j in 0..self.q_min.len() {
+            self.still[j] += usize::from(qd[j].abs() < STILL_SPEED);
             self.q_min[j] = self.q_min[j].min(q[j]);
             self.q_max[j] = self.q_max[j].max(q[j]);
             self.ref_min[j] = self.ref_min[j].min(q_ref[j]);
@@ -134,9 +147,16 @@ pub fn warnings(motion: &Motion, joints: &[JointFacts]) -> Vec<String> {
             continue;
         }
         let mut causes = Vec::new();
-        let command = motion.max_command(j);
+        let (command, still) = (motion.max_command(j), motion.fraction(motion.still[j]));
         if facts.friction > command {
             causes.push(format!("dry friction {} {unit} exceeds the largest commanded torque {} {unit}", facts.friction, sig(command)));
+        } else if facts.friction > 0.0 && still >= HELD_FRACTION {
+            causes.push(format!(
+                "dry friction {} {unit} held it: it stood still (|q'| < {STILL_SPEED}) on {:.0}% of the steps, though the command reached {} {unit} (a command can exceed the friction and not overcome it, when most of it balances gravity)",
+                facts.friction,
+                100.0 * still,
+                sig(command)
+            ));
         }
         if saturated > 0.0 {
             causes.push(format!("the effort limit {} {unit} clipped the command on {:.0}% of the steps", facts.effort, 100.0 * saturated));
@@ -145,7 +165,7 @@ pub fn warnings(motion: &Motion, joints: &[JointFacts]) -> Vec<String> {
         if at_limit >= AT_LIMIT_FRACTION {
             causes.push(format!("the joint was at a position limit on {:.0}% of the steps", 100.0 * at_limit));
         }
-        let why = if causes.is_empty() { "no cause visible (no dry friction above the commanded torque, no limit reached)".to_string() } else { causes.join("; ") };
+        let why = if causes.is_empty() { "no cause visible (no dry friction above the commanded torque or holding the joint still, no limit reached)".to_string() } else { causes.join("; ") };
         out.push(format!("joint '{}' {MARK}: {}; cause: {why}", facts.name, what.join(", and ")));
     }
     out
@@ -163,10 +183,16 @@ mod tests {
     /// joint 2 moves 0..0.009 against a reference of 0..0.9 (span 0.009 < 10% of 0.9 = 0.09)
     /// under commands of at most 0.011 N m, held by 1 N m of dry friction.
     fn held_joint() -> Motion {
+        held_with(0.011, 0.01)
+    }
+
+    /// [`held_joint`] with joint 2's largest command `peak` (N m, at step 3; 0.002 elsewhere)
+    /// and its speed `speed` (rad/s) on every step.
+    fn held_with(peak: f64, speed: f64) -> Motion {
         let mut m = Motion::new(2);
         for k in 0..10 {
             let x = 0.1 * k as f64;
-            m.push(&[x, 0.01 * x], &[x, x], &[5.0, if k == 3 { -0.011 } else { 0.002 }], &[false, false], &[false, false]);
+            m.push(&[x, 0.01 * x], &[1.0, speed], &[x, x], &[5.0, if k == 3 { -peak } else { 0.002 }], &[false, false], &[false, false]);
         }
         m
     }
@@ -192,12 +218,32 @@ mod tests {
     }
 
     #[test]
+    fn friction_holding_a_still_joint_is_named_though_a_command_exceeds_it() {
+        // A command of 2 N m (gravity's share, say) exceeds the 1 N m friction, but the joint
+        // stood still (speed 1e-4 < 1e-3 rad/s) on every step: friction is named.
+        let w = warnings(&held_with(2.0, 1e-4), &[facts("shoulder", 0.0, 100.0), facts("wrist", 1.0, 100.0)]);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("dry friction 1 N m held it: it stood still (|q'| < 0.001) on 100% of the steps, though the command reached 2.000 N m"), "{}", w[0]);
+        // Moving (0.01 rad/s), it is not named; without friction, standing still names nothing.
+        let w = warnings(&held_with(2.0, 0.01), &[facts("shoulder", 0.0, 100.0), facts("wrist", 1.0, 100.0)]);
+        assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
+        let w = warnings(&held_with(2.0, 1e-4), &[facts("shoulder", 0.0, 100.0), facts("wrist", 0.0, 100.0)]);
+        assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
+        // Still on 2 of 10 steps (20% < 25%): not named.
+        let mut m = Motion::new(1);
+        for k in 0..10 {
+            m.push(&[0.0], &[if k < 2 { 0.0 } else { 0.01 }], &[0.1 * k as f64], &[2.0], &[false], &[false]);
+        }
+        assert!(warnings(&m, &[facts("wrist", 1.0, 100.0)])[0].contains("no cause visible"));
+    }
+
+    #[test]
     fn a_joint_saturated_over_half_the_run_is_named_with_the_effort_limit() {
         // 6 of 10 steps clipped at 2 N m, with a full span: it does not follow by saturation.
         let mut m = Motion::new(1);
         for k in 0..10 {
             let x = 0.1 * k as f64;
-            m.push(&[x], &[x], &[3.0], &[k < 6], &[k >= 8]);
+            m.push(&[x], &[1.0], &[x], &[3.0], &[k < 6], &[k >= 8]);
         }
         let w = warnings(&m, &[facts("elbow", 0.0, 2.0)]);
         assert_eq!(w.len(), 1, "{w:?}");
@@ -206,7 +252,7 @@ mod tests {
         // 5 of 10 is not over half: no warning.
         let mut m = Motion::new(1);
         for k in 0..10 {
-            m.push(&[0.1 * k as f64], &[0.1 * k as f64], &[3.0], &[k < 5], &[false]);
+            m.push(&[0.1 * k as f64], &[1.0], &[0.1 * k as f64], &[3.0], &[k < 5], &[false]);
         }
         assert!(warnings(&m, &[facts("elbow", 0.0, 2.0)]).is_empty());
     }

@@ -140,7 +140,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
             )
         }
         Some(NominalSpec::Path(path)) => {
-            let nominal = Chain::from_file_rooted(path, args.root.as_deref(), args.tip.as_deref(), &locks)?;
+            let nominal = Chain::nominal_of(path, &chain, &locks)?;
             chain.check_nominal(&nominal)?;
             terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
         }

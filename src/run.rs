@@ -196,7 +196,7 @@ impl Setup {
             }
             NominalSpec::Urdf => Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?,
             NominalSpec::Path(p) => {
-                let nominal_chain = Chain::from_file_rooted(p, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
+                let nominal_chain = Chain::nominal_of(p, &arm.chain, &s.locks)?;
                 arm.chain.check_nominal(&nominal_chain)?;
                 Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?
             }

@@ -444,7 +444,7 @@ pub fn simulate(plant: &mut dyn Plant, controller: &mut dyn Controller, cfg: &Lo
             *e = rec.error_of(j);
         }
         acc.push(&error, rec.tau.as_slice(), &rec.saturated);
-        motion.push(rec.truth.q.as_slice(), rec.reference.q.as_slice(), rec.out.tau.as_slice(), &rec.saturated, &rec.at_limit);
+        motion.push(rec.truth.q.as_slice(), rec.truth.qd.as_slice(), rec.reference.q.as_slice(), rec.out.tau.as_slice(), &rec.saturated, &rec.at_limit);
         if cfg.record_tape {
             tape.push(&rec);
         }

@@ -76,6 +76,16 @@ impl SweepSpec {
     }
 }
 
+/// What a sweep reports while it works (the `progress` of [`run_shard`] and [`run_sweep`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event<'a> {
+    /// The network of plant `arm` (its label) is being trained: `episode` of `episodes` done,
+    /// with that episode's `loss`. Plants train in parallel; cached networks send none.
+    Training { arm: &'a str, episode: usize, episodes: usize, loss: f64 },
+    /// `done` of this shard's `total` runs completed.
+    Ran { done: usize, total: usize },
+}
+
 /// Rows of a shard, and how its networks were obtained.
 struct Rows {
     rows: Vec<Row>,
@@ -91,7 +101,7 @@ fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOp
     Ok(setup.run(c.as_mut(), log)?.report)
 }
 
-fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Rows> {
+fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, progress: &(dyn Fn(Event) + Sync)) -> Result<Rows> {
     let mine: Vec<Item> = study.items().into_iter().filter(|i| spec.shard.owns(i.index)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(spec.jobs)
@@ -112,7 +122,10 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
         let nets: Vec<(usize, WeightsFile, Source)> = need
             .par_iter()
             .map(|&k| {
-                let (net, src) = weights(&scenarios[k].urdf, &arms[k], &scenarios[k], &cache, &spec.seeds)?;
+                let (arm, episodes) = (study.plants[k].label(), scenarios[k].training.episodes);
+                let (net, src) = weights(&scenarios[k].urdf, &arms[k], &scenarios[k], &cache, &spec.seeds, &mut |e, loss| {
+                    progress(Event::Training { arm: &arm, episode: e + 1, episodes, loss });
+                })?;
                 Ok((k, net, src))
             })
             .collect::<Result<_>>()?;
@@ -136,7 +149,7 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
                 let report = sweep_run(&s, &arms[item.plant], weights, &log)?;
                 // Progress counts completed runs only (an interrupted one is not done).
                 if report.status != "interrupted" {
-                    progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, mine.len());
+                    progress(Event::Ran { done: done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, total: mine.len() });
                 }
                 Ok(Row::from_report(item.index, &plant.label(), &report))
             })
@@ -146,8 +159,9 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
 }
 
 /// Runs this shard of the study, writing nothing but the weights cache (and the MCAP logs when
-/// asked); `progress(done, total)` after each run. Returns its rows in index order.
-pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Row>> {
+/// asked); `progress` after each training episode and each run. Returns its rows in index
+/// order.
+pub fn run_sweep(spec: &SweepSpec, progress: &(dyn Fn(Event) + Sync)) -> Result<Vec<Row>> {
     let (study, arms) = spec.study()?;
     if !spec.out_dir.is_dir() {
         std::fs::create_dir_all(&spec.out_dir).map_err(|e| Error::io(&spec.out_dir, "creating output directory", e))?;
@@ -221,7 +235,7 @@ fn shard_complete(rows: &[Row], study: &Study, shard: Shard) -> bool {
 /// weights cache. Idempotent: a file of this shard of this study is kept when complete and
 /// replaced when not; another study's file is refused unless `force` (which also reruns a
 /// complete shard). Every check happens before any run.
-pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<ShardRun> {
+pub fn run_shard(spec: &SweepSpec, progress: &(dyn Fn(Event) + Sync)) -> Result<ShardRun> {
     let (study, arms) = spec.study()?;
     let whole = spec.shard.n == 1;
     let shard = spec.shard;

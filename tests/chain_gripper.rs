@@ -135,11 +135,61 @@ fn one_revolute_jaw_beside_a_tool_frame_defaults_to_the_trunk() {
     for q in [[0.1, 0.2, -0.3, 0.4, 0.5], [-1.0, 1.0, 0.7, -0.2, 2.5]] {
         assert!((mass_matrix(&c, &q) - mass_matrix(&by_hand, &q)).amax() < 1e-12);
     }
-    // The rule needs the tool frame beside one jaw: a single branch with no tool frame on the
-    // body is read as the arm's last joint (a wrist and a jaw look the same without it).
-    let plain = Chain::from_urdf_str(&hand(jaw, "camera_link"), "plain.urdf", None, &[]).unwrap();
+    // Without the tool frame the jaw is still read as one by its name (the next test); a
+    // single branch with neither is read as the arm's last joint (a wrist and a jaw look the
+    // same without them).
+    let wrist = jaw.replace("jaw_joint", "wrist_roll").replace("\"jaw\"", "\"flange\"");
+    let plain = Chain::from_urdf_str(&hand(&wrist, "camera_link").replace("<link name=\"jaw\">", "<link name=\"flange\">"), "plain.urdf", None, &[]).unwrap();
     assert_eq!(plain.dof(), 6);
-    assert_eq!(plain.tip, "jaw");
+    assert_eq!(plain.tip, "flange");
+    assert!(plain.locked.is_empty(), "{:?}", plain.locked);
+}
+
+/// A hobby arm's gripper (as on 5-joint desktop arms): the fixed jaw is the wrist's own link,
+/// so the moving jaw is the tree's only leaf, with no tool frame. The default tip used to be
+/// the moving jaw, so the reference opened and closed the gripper (issue 22).
+fn lone_jaw(joint: &str, child: &str, beyond: &str) -> String {
+    arm(
+        5,
+        &format!(
+            r#"  <link name="Fixed_Jaw"><inertial><origin xyz="0 0 0.03"/><mass value="0.08"/><inertia ixx="2e-5" ixy="1e-6" ixz="0" iyy="2.5e-5" iyz="0" izz="1.5e-5"/></inertial></link>
+  <joint name="wrist_mount" type="fixed"><parent link="link5"/><child link="Fixed_Jaw"/><origin xyz="0 0 0.05"/></joint>
+  <link name="{child}">{FINGER}</link>
+  <joint name="{joint}" type="revolute"><parent link="Fixed_Jaw"/><child link="{child}"/><origin xyz="0.02 0 0.04"/><axis xyz="0 1 0"/><limit lower="-0.2" upper="1.7" effort="3" velocity="2"/></joint>
+{beyond}"#
+        ),
+    )
+}
+
+#[test]
+fn a_lone_jaw_named_as_one_defaults_to_the_trunk() {
+    let c = Chain::from_urdf_str(&lone_jaw("Jaw", "Moving_Jaw", ""), "so_arm.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names(), ["joint1", "joint2", "joint3", "joint4", "joint5"]);
+    assert_eq!(c.tip, "Fixed_Jaw", "the link the jaw leaves from");
+    assert_eq!(c.locked, [LockedJoint { joint: "Jaw".into(), value: 0.0, reason: WeldReason::GripperBranch }]);
+    let n = c.tip_choice.as_deref().expect("notice");
+    assert!(n.contains("'Jaw' is named as a gripper part ('jaw')") && n.contains("'Jaw' at 0") && n.contains("--tip LINK"), "{n}");
+    // The same arm with the jaw written as a fixed joint at 0: the same M.
+    let jaw = r#"<joint name="Jaw" type="revolute"><parent link="Fixed_Jaw"/><child link="Moving_Jaw"/><origin xyz="0.02 0 0.04"/>"#;
+    let by_hand = lone_jaw("Jaw", "Moving_Jaw", "").replace(jaw, r#"<joint name="Jaw" type="fixed"><parent link="Fixed_Jaw"/><child link="Moving_Jaw"/><origin xyz="0.02 0 0.04"/>"#);
+    let by_hand = Chain::from_urdf_str(&by_hand, "fixed.urdf", None, &[]).unwrap();
+    assert_eq!(by_hand.dof(), 5);
+    for q in [[0.1, 0.2, -0.3, 0.4, 0.5], [-1.0, 1.0, 0.7, -0.2, 2.5]] {
+        assert!((mass_matrix(&c, &q) - mass_matrix(&by_hand, &q)).amax() < 1e-12);
+    }
+    // A gripper word in the child link's name is enough ("gripper_link" under "joint6").
+    let g = Chain::from_urdf_str(&lone_jaw("joint6", "gripper_link", ""), "g.urdf", None, &[]).unwrap();
+    assert_eq!((g.dof(), g.tip.as_str()), (5, "Fixed_Jaw"));
+    // --tip into the jaw still controls it.
+    let t = Chain::from_urdf_str(&lone_jaw("Jaw", "Moving_Jaw", ""), "so_arm.urdf", Some("Moving_Jaw"), &[]).unwrap();
+    assert_eq!(t.dof(), 6);
+    assert!(t.locked.is_empty());
+    // A tool frame beyond the named joint means the joint carries the tool: an arm joint.
+    let tool = r#"  <link name="tool0"/>
+  <joint name="tool_joint" type="fixed"><parent link="gripper_link"/><child link="tool0"/><origin xyz="0 0 0.05"/></joint>
+"#;
+    let w = Chain::from_urdf_str(&lone_jaw("gripper_roll", "gripper_link", tool), "w.urdf", None, &[]).unwrap();
+    assert_eq!((w.dof(), w.tip.as_str()), (6, "tool0"));
 }
 
 #[test]

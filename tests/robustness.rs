@@ -151,7 +151,7 @@ fn the_comparison_and_the_sweep_give_the_same_bits_whatever_the_threads() {
             logs: true,
             force: true,
         };
-        run_sweep(&spec, &|_, _| {}).unwrap();
+        run_sweep(&spec, &|_| {}).unwrap();
     }
     for name in ["two_link-smc-seed1.mcap", "two_link-annsmc-seed2.mcap"] {
         let x = std::fs::read(dir.join("jobs1").join(name)).unwrap();

@@ -85,8 +85,8 @@ fn sweep_refuses_cached_weights_trained_on_its_seeds() {
         logs: false,
         force: true,
     };
-    let e = run_sweep(&spec, &|_, _| {}).unwrap_err().to_string();
+    let e = run_sweep(&spec, &|_| {}).unwrap_err().to_string();
     assert!(e.contains("`seed` = 2") && e.contains("weights-"), "{e}");
-    assert!(run_sweep(&SweepSpec { seeds: vec![1, 3], ..spec }, &|_, _| {}).is_ok());
+    assert!(run_sweep(&SweepSpec { seeds: vec![1, 3], ..spec }, &|_| {}).is_ok());
     std::fs::remove_dir_all(&d).ok();
 }

@@ -52,18 +52,18 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn rows_do_not_depend_on_threads_or_shards() {
     let dir = tmp("threads");
-    let one = run_sweep(&spec(&dir, 1, Shard::ALL), &|_, _| {}).unwrap();
-    let two = run_sweep(&spec(&dir, 2, Shard::ALL), &|_, _| {}).unwrap();
+    let one = run_sweep(&spec(&dir, 1, Shard::ALL), &|_| {}).unwrap();
+    let two = run_sweep(&spec(&dir, 2, Shard::ALL), &|_| {}).unwrap();
     assert_eq!(one.len(), 12);
     assert_eq!(one, two, "--jobs 1 and --jobs 2 differ");
     assert!(one.iter().all(|r| r.status == "ok"));
     assert!(one.windows(2).all(|w| w[0].index + 1 == w[1].index), "rows in work order");
 
     // Three shards, written and merged, are the unsharded study, file for file.
-    let whole = run_shard(&spec(&dir.join("whole"), 2, Shard::ALL), &|_, _| {}).unwrap();
+    let whole = run_shard(&spec(&dir.join("whole"), 2, Shard::ALL), &|_| {}).unwrap();
     assert_eq!(whole.rows, one);
     for k in 1..=3 {
-        let r = run_shard(&spec(&dir, 2, Shard { k, n: 3 }), &|_, _| {}).unwrap();
+        let r = run_shard(&spec(&dir, 2, Shard { k, n: 3 }), &|_| {}).unwrap();
         assert_eq!(r.rows.len(), 4);
     }
     let merged = merge(std::slice::from_ref(&dir), false).unwrap();
@@ -106,8 +106,8 @@ fn shuffled_plants_give_the_same_work_list_and_rows() {
     let got: Vec<(String, String)> = sa.plants.iter().map(|p| (p.sha256.clone(), p.urdf.clone())).collect();
     assert_eq!(got, want);
     assert_eq!(sa.seeds, vec![1, 2]);
-    let ra = run_sweep(&a, &|_, _| {}).unwrap();
-    let rb = run_sweep(&b, &|_, _| {}).unwrap();
+    let ra = run_sweep(&a, &|_| {}).unwrap();
+    let rb = run_sweep(&b, &|_| {}).unwrap();
     assert_eq!(ra, rb);
     assert_eq!(ra.iter().map(|r| r.urdf_sha256.clone()).collect::<Vec<_>>(), want.iter().flat_map(|(h, _)| [h.clone(), h.clone()]).collect::<Vec<_>>());
     // The same content under two names is one plant listed twice: refused, both named.
@@ -124,7 +124,7 @@ fn shuffled_plants_give_the_same_work_list_and_rows() {
 fn merge_refuses_missing_foreign_and_conflicting_shards() {
     let dir = tmp("merge");
     for k in 1..=3 {
-        run_shard(&smc_spec(&dir, Shard { k, n: 3 }, vec![1, 2]), &|_, _| {}).unwrap();
+        run_shard(&smc_spec(&dir, Shard { k, n: 3 }, vec![1, 2]), &|_| {}).unwrap();
     }
     let whole = merge(std::slice::from_ref(&dir), false).unwrap();
     assert_eq!(whole.rows.len(), 6);
@@ -150,11 +150,11 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
 
     // A shard of another study (other seeds): named, with what differs.
     let other = tmp("merge-other");
-    run_shard(&smc_spec(&other, Shard { k: 2, n: 3 }, vec![1, 2, 3]), &|_, _| {}).unwrap();
+    run_shard(&smc_spec(&other, Shard { k: 2, n: 3 }, vec![1, 2, 3]), &|_| {}).unwrap();
     let e = merge(&[dir.join("runs-shard-1-of-3.csv"), other.join("runs-shard-2-of-3.csv"), dir.join("runs-shard-3-of-3.csv")], false).unwrap_err().to_string();
     assert!(e.contains("another study") && e.contains("seeds") && e.contains("merge-other"), "{e}");
     // Another shard count.
-    run_shard(&smc_spec(&other, Shard { k: 1, n: 2 }, vec![1, 2]), &|_, _| {}).unwrap();
+    run_shard(&smc_spec(&other, Shard { k: 1, n: 2 }, vec![1, 2]), &|_| {}).unwrap();
     let e = merge(&[dir.join("runs-shard-1-of-3.csv"), other.join("runs-shard-1-of-2.csv")], false).unwrap_err().to_string();
     assert!(e.contains("different shard counts"), "{e}");
 
@@ -218,7 +218,7 @@ fn a_shard_with_no_runs_writes_its_empty_file() {
     let dir = tmp("empty");
     let mut files = Vec::new();
     for k in 1..=4 {
-        let r = run_shard(&smc_spec(&dir, Shard { k, n: 4 }, vec![1]), &|_, _| {}).unwrap();
+        let r = run_shard(&smc_spec(&dir, Shard { k, n: 4 }, vec![1]), &|_| {}).unwrap();
         assert_eq!(r.rows.len(), if k == 4 { 0 } else { 1 }, "shard {k}/4 of 3 runs");
         assert!(r.csv.is_file(), "{}", r.csv.display());
         files.push(r.csv);
@@ -231,13 +231,13 @@ fn a_shard_with_no_runs_writes_its_empty_file() {
 fn rerunning_a_shard_is_idempotent() {
     let dir = tmp("rerun");
     let shard = Shard { k: 2, n: 2 };
-    let first = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_, _| {}).unwrap();
+    let first = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_| {}).unwrap();
     assert_eq!(first.action, Action::Ran);
     let f = dir.join("runs-shard-2-of-2.csv");
     let bytes = std::fs::read(&f).unwrap();
     // Complete: kept, nothing runs.
     let ran = std::sync::atomic::AtomicUsize::new(0);
-    let again = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_, _| {
+    let again = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_| {
         ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     })
     .unwrap();
@@ -250,20 +250,20 @@ fn rerunning_a_shard_is_idempotent() {
     cut.rows[0].status = "interrupted".into();
     cut.rows.pop();
     write_csv(&f, cut.header.as_ref().unwrap(), &cut.rows, true).unwrap();
-    let fixed = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_, _| {}).unwrap();
+    let fixed = run_shard(&smc_spec(&dir, shard, vec![1, 2]), &|_| {}).unwrap();
     assert_eq!(fixed.action, Action::Replaced);
     assert_eq!(std::fs::read(&f).unwrap(), bytes);
     // Another study's file at that path is refused, untouched, unless --force.
-    let e = run_shard(&smc_spec(&dir, shard, vec![1, 2, 3]), &|_, _| {}).unwrap_err().to_string();
+    let e = run_shard(&smc_spec(&dir, shard, vec![1, 2, 3]), &|_| {}).unwrap_err().to_string();
     assert!(e.contains("runs-shard-2-of-2.csv") && e.contains("another study") && e.contains("seeds") && e.contains("--force"), "{e}");
     assert_eq!(std::fs::read(&f).unwrap(), bytes);
-    let forced = run_shard(&SweepSpec { force: true, ..smc_spec(&dir, shard, vec![1, 2, 3]) }, &|_, _| {}).unwrap();
+    let forced = run_shard(&SweepSpec { force: true, ..smc_spec(&dir, shard, vec![1, 2, 3]) }, &|_| {}).unwrap();
     assert_eq!((forced.action, forced.rows.len()), (Action::Replaced, 4));
     // The whole study: rerun skips, and its summary is rewritten identically.
     let w = dir.join("whole");
-    run_shard(&smc_spec(&w, Shard::ALL, vec![1]), &|_, _| {}).unwrap();
+    run_shard(&smc_spec(&w, Shard::ALL, vec![1]), &|_| {}).unwrap();
     let (csv, summary) = (std::fs::read(w.join("runs.csv")).unwrap(), std::fs::read(w.join("summary.json")).unwrap());
-    let r = run_shard(&smc_spec(&w, Shard::ALL, vec![1]), &|_, _| {}).unwrap();
+    let r = run_shard(&smc_spec(&w, Shard::ALL, vec![1]), &|_| {}).unwrap();
     assert_eq!(r.action, Action::Skipped);
     assert_eq!((std::fs::read(w.join("runs.csv")).unwrap(), std::fs::read(w.join("summary.json")).unwrap()), (csv, summary));
     std::fs::remove_dir_all(&dir).ok();
@@ -290,7 +290,7 @@ fn two_shards_started_at_once_train_each_network_once() {
                 let (spec, barrier) = (mk(k), &barrier);
                 s.spawn(move || {
                     barrier.wait();
-                    run_shard(&spec, &|_, _| {}).unwrap()
+                    run_shard(&spec, &|_| {}).unwrap()
                 })
             })
             .into_iter()
@@ -389,4 +389,34 @@ fn shard_numbers_are_checked_and_named() {
         let e = Shard::from_index(i, n, names).unwrap_err().to_string();
         assert!(e.contains(needle), "{i} {n}: {e}");
     }
+}
+
+/// A sweep reports its own training (issue 22, item 7): every episode of each plant it trains,
+/// by the plant's label, before the first run; a network found in the cache reports none.
+#[test]
+fn a_sweep_reports_each_training_episode_then_each_run() {
+    let dir = tmp("training-events");
+    let mut s = SweepSpec {
+        base: Scenario { duration: 1.0, ..Scenario::default() },
+        arms: vec![ArmEntry::plain(urdf_path("two_link.urdf"))],
+        controllers: vec![ControllerKind::Annsmc],
+        seeds: vec![1, 2],
+        ..spec(&dir, 1, Shard::ALL)
+    };
+    s.base.training.episodes = 3;
+    let events = std::sync::Mutex::new(Vec::new());
+    let record = |e: armlab::sweep::Event| {
+        events.lock().unwrap().push(match e {
+            armlab::sweep::Event::Training { arm, episode, episodes, loss } => {
+                assert!(loss.is_finite() && loss >= 0.0, "loss {loss}");
+                format!("train {} {episode}/{episodes}", Path::new(arm).file_name().unwrap().to_string_lossy())
+            }
+            armlab::sweep::Event::Ran { done, total } => format!("ran {done}/{total}"),
+        })
+    };
+    run_sweep(&s, &record).unwrap();
+    assert_eq!(*events.lock().unwrap(), ["train two_link.urdf 1/3", "train two_link.urdf 2/3", "train two_link.urdf 3/3", "ran 1/2", "ran 2/2"]);
+    events.lock().unwrap().clear();
+    run_sweep(&s, &record).unwrap();
+    assert_eq!(*events.lock().unwrap(), ["ran 1/2", "ran 2/2"], "the cached network trains nothing");
 }

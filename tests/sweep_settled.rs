@@ -34,7 +34,7 @@ fn sweep(dir: &Path, band: f64) -> (Vec<Vec<String>>, String, serde_json::Value)
         logs: false,
         force: true,
     };
-    run_shard(&spec, &|_, _| {}).unwrap();
+    run_shard(&spec, &|_| {}).unwrap();
     let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     let rows: Vec<Vec<String>> = csv.lines().map(|l| l.split(',').map(str::to_string).collect()).collect();
     let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();

@@ -32,7 +32,22 @@ impl Chain {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        build(&text, &file, Some(dir), Select { root, tip, locks })
+        build(&text, &file, Some(dir), Select { root, tip, locks, lenient: false })
+    }
+
+    /// The chain of another description of `truth`'s arm (a nominal model, `--nominal PATH`,
+    /// e.g. the arm without its payload or its hand), started at `truth`'s root and ended at
+    /// its tip where the file has those links, else at the file's own default. Of `locks`, only
+    /// the joints the file has are applied: a lock of a joint it lacks welds a body it does not
+    /// describe (so a run's resolved scenario, which records the locks armlab chose for the
+    /// true arm, reruns with such a model). Whether the joints are the true chain's is
+    /// [`Chain::check_nominal`]'s to say.
+    pub fn nominal_of(path: impl AsRef<Path>, truth: &Chain, locks: &[(String, f64)]) -> ChainResult<Chain> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        build(&text, &file, Some(dir), Select { root: Some(&truth.chain_root), tip: Some(&truth.tip), locks, lenient: true })
     }
 
     /// Reads URDF text; `source` names it in errors. Relative mesh paths are not checked.
@@ -42,15 +57,17 @@ impl Chain {
 
     /// [`Chain::from_urdf_str`] with the chain starting at link `root`.
     pub fn from_urdf_str_rooted(text: &str, source: &str, root: Option<&str>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
-        build(text, source, None, Select { root, tip, locks })
+        build(text, source, None, Select { root, tip, locks, lenient: false })
     }
 }
 
-/// What the caller chose: the chain's root and tip links, and the locks.
+/// What the caller chose: the chain's root and tip links, and the locks. `lenient`: a root or
+/// tip link the file lacks is the file's default, and a lock of a joint it lacks is dropped.
 struct Select<'a> {
     root: Option<&'a str>,
     tip: Option<&'a str>,
     locks: &'a [(String, f64)],
+    lenient: bool,
 }
 
 fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> ChainResult<Chain> {
@@ -61,7 +78,15 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
     let robot = urdf_rs::read_from_string(text).map_err(|e| ChainError::Parse { file: file.into(), reason: e.to_string() })?;
     check_values(&robot, &cx)?;
     let tree = Tree::new(&robot, &cx)?;
-    let sel = tree.select(select.root, select.tip, &cx)?;
+    let kept: Vec<(String, f64)>;
+    let (root, tip, locks) = if select.lenient {
+        let has_link = |l: &str| robot.links.iter().any(|k| k.name == l);
+        kept = select.locks.iter().filter(|(j, _)| robot.joints.iter().any(|k| k.name == *j)).cloned().collect();
+        (select.root.filter(|l| has_link(l)), select.tip.filter(|l| has_link(l)), kept.as_slice())
+    } else {
+        (select.root, select.tip, select.locks)
+    };
+    let sel = tree.select(root, tip, &cx)?;
     let tip_name = robot.links[sel.tip].name.clone();
     let above: HashSet<usize> = tree.path_to(sel.root).into_iter().collect();
     let on_chain: HashSet<usize> = tree.movable_between(sel.root, sel.tip).into_iter().collect();
@@ -77,7 +102,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
             ));
         }
     }
-    let lock_value = check_locks(&robot, select.locks, &on_chain, &tip_name, &cx)?;
+    let lock_value = check_locks(&robot, locks, &on_chain, &tip_name, &cx)?;
     let gripper: HashSet<usize> = sel.gripper.iter().flat_map(|g| g.joints.iter().copied()).collect();
     let reason = |ji: usize| {
         if lock_value.contains_key(robot.joints[ji].name.as_str()) {
@@ -150,7 +175,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
         }
     }
     let tip_choice = match &sel.gripper {
-        Some(g) => Some(gripper_notice(&robot.links[g.hand].name, &tip_name, joints.len(), &locked)),
+        Some(g) => Some(gripper_notice(&robot.links[g.hand].name, g.named.as_ref(), &tip_name, joints.len(), &locked)),
         None => sel.tip_notice,
     };
     let chain_root = robot.links[sel.root].name.clone();
@@ -196,12 +221,19 @@ fn root_notice(chain_root: &str, urdf_root: &str, above_root: &[&LockedJoint]) -
     Some(format!("chain starts at root '{chain_root}': {welded} between the URDF's root '{urdf_root}' and it welded to the fixed base (--lock NAME=VALUE for another value)"))
 }
 
-/// The notice of a default chain that stops before a gripper.
-fn gripper_notice(hand: &str, tip: &str, dof: usize, locked: &[LockedJoint]) -> String {
+/// The notice of a default chain that stops before a gripper (`named`: the name and gripper
+/// word that made a lone branch a jaw).
+fn gripper_notice(hand: &str, named: Option<&(String, &str)>, tip: &str, dof: usize, locked: &[LockedJoint]) -> String {
     let branch: Vec<String> = locked.iter().filter(|l| l.reason == WeldReason::GripperBranch).map(|l| format!("'{}' at {}", l.joint, l.value)).collect();
+    let max = super::select::GRIPPER_MAX;
+    let why = match named {
+        None => format!("the branches below '{hand}' reach at most {max} movable joint(s) each"),
+        Some((name, word)) => format!(
+            "the one branch below '{hand}' reaches at most {max} movable joint(s), no tool frame lies beyond it, and '{name}' is named as a gripper part ('{word}')"
+        ),
+    };
     format!(
-        "default chain: the trunk of {dof} joint(s) to tip '{tip}'; the branches below '{hand}' reach at most {} movable joint(s) each, read as a gripper, not arm joints: joint(s) {} locked (gripper branch; 0, or the nearer limit when 0 is outside the limits); --tip LINK into a branch to control it, --lock NAME=VALUE for another value",
-        super::select::GRIPPER_MAX,
+        "default chain: the trunk of {dof} joint(s) to tip '{tip}'; {why}, read as a gripper, not arm joints: joint(s) {} locked (gripper branch; 0, or the nearer limit when 0 is outside the limits); --tip LINK into a branch to control it, --lock NAME=VALUE for another value",
         branch.join(", ")
     )
 }

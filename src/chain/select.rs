@@ -11,9 +11,11 @@
 //!   `*end_effector*`), else the first in document order, with a notice;
 //! - a gripper: every branch reaches at most [`GRIPPER_MAX`] movable joints, the trunk has more
 //!   movable joints than any branch reaches, and either two or more branches leave the body
-//!   (fingers) or one does and a link of the body is named as a tool frame (a jaw beside a
-//!   TCP). The chain is the trunk; its tip is the body's best tool frame, else the link the
-//!   first branch leaves from; every joint of the branches is welded ("gripper branch");
+//!   (fingers), or one does and a link of the body is named as a tool frame (a jaw beside a
+//!   TCP), or one does with a single movable joint, no tool frame lies below it, and the
+//!   joint or the link it moves is named as a gripper part ([`gripper_word`]: a lone jaw, as
+//!   on hobby arms whose fixed jaw is the wrist link). The chain is the trunk; its tip is the body's best tool frame, else the link
+//!   the first branch leaves from; every joint of the branches is welded ("gripper branch");
 //! - one branch (not a jaw): the walk follows it;
 //! - several: the arms are the branches that reach 2 or more movable joints (all of them when
 //!   none does). One arm: the walk follows it, the others are welded ("off the chain"). Two or
@@ -30,6 +32,16 @@ use super::urdf::Ctx;
 /// A branch that reaches at most this many movable joints can be a gripper's finger or jaw.
 pub const GRIPPER_MAX: usize = 2;
 
+/// Words that name a link or joint as a gripper's part (matched case-insensitively inside the
+/// name).
+pub const GRIPPER_WORDS: [&str; 5] = ["grip", "jaw", "finger", "claw", "pincer"];
+
+/// The gripper word `name` contains, if any.
+pub fn gripper_word(name: &str) -> Option<&'static str> {
+    let n = name.to_ascii_lowercase();
+    GRIPPER_WORDS.into_iter().find(|w| n.contains(w))
+}
+
 /// The gripper the default chain stops before.
 #[derive(Debug, Clone)]
 pub(super) struct Gripper {
@@ -37,6 +49,8 @@ pub(super) struct Gripper {
     pub hand: usize,
     /// Every movable joint of the branches, in tree order.
     pub joints: Vec<usize>,
+    /// For a lone branch read as a jaw by its name: the name and the gripper word in it.
+    pub named: Option<(String, &'static str)>,
 }
 
 /// The chain chosen in a tree.
@@ -117,6 +131,19 @@ impl Tree<'_> {
         joints
     }
 
+    /// Whether the lone branch through movable joint `j` is a jaw by its name: `j` is the
+    /// branch's only movable joint, no link below it is named as a tool frame (a joint that
+    /// carries the tool is the arm's), and the joint or the link it moves carries a gripper
+    /// word (a word in a frame further down, `left_gripper` at an arm's end, says where the
+    /// gripper is mounted, not that the joint is its jaw). Returns that name and its word.
+    fn named_jaw(&self, j: usize, reach: &[usize]) -> Option<(String, &'static str)> {
+        let child = self.child(j);
+        if reach[child] > 0 || (0..self.robot.links.len()).any(|l| self.is_below(l, child) && tool_frame_rank(self.name(l)) < TOOL_FRAME_NONE) {
+            return None;
+        }
+        [self.joint_name(j), self.name(child)].into_iter().find_map(|n| gripper_word(n).map(|w| (n.to_string(), w)))
+    }
+
     /// The movable joints from `root` down to `tip`, root first.
     pub fn movable_between(&self, root: usize, tip: usize) -> Vec<usize> {
         let above = self.path_to(root);
@@ -137,16 +164,17 @@ impl Tree<'_> {
                 _ => (tool_frame_rank(self.name(l)) < TOOL_FRAME_NONE).then_some(l),
             });
             let short = trunk > longest && longest <= GRIPPER_MAX;
-            let gripper = |tool: Option<usize>| {
+            let gripper = |tool: Option<usize>, named: Option<(String, &'static str)>| {
                 let hand = self.parent(exits[0]);
                 let joints = exits.iter().flat_map(|&j| self.movable_below(j)).collect();
-                Ok((tool.unwrap_or(hand), None, Some(Gripper { hand, joints })))
+                Ok((tool.unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
             };
             match exits.len() {
                 0 => return Ok(self.tied_leaves(&body, trunk)),
-                1 if short && tool.is_some() => return gripper(tool),
+                1 if short && tool.is_some() => return gripper(tool, None),
+                1 if short && self.named_jaw(exits[0], reach).is_some() => return gripper(tool, self.named_jaw(exits[0], reach)),
                 1 => at = self.child(exits[0]),
-                _ if short => return gripper(tool),
+                _ if short => return gripper(tool, None),
                 _ => {
                     let mut arms: Vec<usize> = exits.iter().copied().filter(|&j| reach_of(j) >= 2).collect();
                     if arms.is_empty() {

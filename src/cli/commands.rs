@@ -348,8 +348,26 @@ pub fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
     let b = Progress::new("sweep", "run", "sweep", 0);
     b.start(&format!("shard {}/{} of {} plant(s) x {} controller(s) x {} seed(s) of {} s, into {}", shard.k, shard.n, spec.arms.len(), spec.controllers.len(), a.seeds, spec.base.duration, a.out.display()));
     let start = std::time::Instant::now();
+    // Training episodes (of every plant being trained, in parallel) count on the bar first,
+    // then the runs; without a terminal, each is a line.
+    let trained = std::sync::Mutex::new(std::collections::BTreeMap::<String, (usize, usize)>::new());
+    let on_event = |e: armlab::sweep::Event| match e {
+        armlab::sweep::Event::Training { arm, episode, episodes, loss } => {
+            if b.plain() {
+                b.line(&format!("training {arm}: episode {episode} of {episodes} done, loss {loss:.4}"));
+            } else if let Ok(mut t) = trained.lock() {
+                t.insert(arm.to_string(), (episode, episodes));
+                let (done, total) = t.values().fold((0, 0), |(d, n), (e, of)| (d + e, n + of));
+                b.step(done, total, &format!("training {arm}: episode {episode}, loss {loss:.4}"));
+            }
+        }
+        armlab::sweep::Event::Ran { done, total } => {
+            b.note("");
+            b.step(done, total, "")
+        }
+    };
     // Interrupted before any run completed, no results file is written, and the error says so.
-    let r = armlab::sweep::run_shard(&spec, &|done, total| b.step(done, total, ""));
+    let r = armlab::sweep::run_shard(&spec, &on_event);
     b.finish();
     let r = r.with_context(|| format!("{}: no results written", a.out.display()))?;
     let failed = r.rows.iter().filter(|r| r.status != "ok").count();

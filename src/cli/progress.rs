@@ -36,6 +36,11 @@ impl Progress {
 
     /// A line that says what starts (printed in plain mode only; the bar shows it otherwise).
     pub fn start(&self, text: &str) {
+        self.line(text);
+    }
+
+    /// A plain line on stderr (in plain mode only), `armlab <command>: <text>`.
+    pub fn line(&self, text: &str) {
         if self.plain() {
             crate::cli::out::stderr(format_args!("armlab {}: {text}", self.command), true);
         }

@@ -45,8 +45,9 @@ fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<WeightsFile> {
 
 /// Trained weights for `arm` (read from `arm_path`) under `s`, from `cache_dir` when present,
 /// else trained and stored, with at most one trainer per network at a time across processes;
-/// refused when their recorded episode seeds meet the evaluation `seeds`.
-pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<(WeightsFile, Source)> {
+/// refused when their recorded episode seeds meet the evaluation `seeds`. `progress(episode,
+/// loss)` after each training episode (never called for cached weights).
+pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds: &[u64], progress: &mut dyn FnMut(usize, f64)) -> Result<(WeightsFile, Source)> {
     let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)));
     if path.is_file() {
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
@@ -77,7 +78,7 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }
     let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
-    let w = train(&sc, &s.training, &mut |_, _| {})?;
+    let w = train(&sc, &s.training, progress)?;
     if w.provenance.partial {
         // Interrupted: weights of fewer episodes must not be cached as the study's.
         let n = w.provenance.loss_per_episode.len();
@@ -101,5 +102,5 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
 /// stored (see [`weights`]); refused when trained on any of the evaluation `seeds`.
 pub fn cached_weights(arm_path: &Path, s: &Scenario, cache_dir: &Path, seeds: &[u64]) -> Result<WeightsFile> {
     let arm = Arm::load_rooted(arm_path, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
-    Ok(weights(arm_path, &arm, s, cache_dir, seeds)?.0)
+    Ok(weights(arm_path, &arm, s, cache_dir, seeds, &mut |_, _| {})?.0)
 }

@@ -1,0 +1,69 @@
+//! A nominal model from another URDF (`--nominal PATH`) that lacks what armlab welded on the
+//! true arm (issue 22, item 4: the resolved scenario records every automatic choice, so that
+//! `rerun` reproduces the run). The true arm here has a gripper jaw, locked by default and
+//! recorded in the run's scenario as a lock, with the tip beside it; the nominal file is the
+//! arm without the gripper. Before the fix, rerunning the report failed with "unknown tip
+//! link" in the nominal file.
+
+use armlab::chain::{Chain, WeldReason};
+use armlab::run::{run, LogOptions};
+use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
+use std::path::PathBuf;
+
+/// A 4-joint arm (joints about z, y, y, z, 0.2 m apart), then `extra` hung from `link4`.
+fn arm(extra: &str) -> String {
+    let inertial = r#"<inertial><origin xyz="0.02 0.01 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.012" iyz="0" izz="0.008"/></inertial>"#;
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"armn\">\n  <link name=\"link0\"/>\n");
+    for i in 1..=4 {
+        let axis = if i == 1 || i == 4 { "0 0 1" } else { "0 1 0" };
+        s += &format!(
+            "  <link name=\"link{i}\">{inertial}</link>\n  <joint name=\"joint{i}\" type=\"revolute\"><parent link=\"link{}\"/><child link=\"link{i}\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"50\" velocity=\"3\"/></joint>\n",
+            i - 1
+        );
+    }
+    s + extra + "</robot>\n"
+}
+
+const GRIPPER: &str = r#"  <link name="gripper"><inertial><origin xyz="0 0 0.03"/><mass value="0.3"/><inertia ixx="2e-4" ixy="1e-5" ixz="0" iyy="2.5e-4" iyz="0" izz="1.5e-4"/></inertial></link>
+  <joint name="gripper_mount" type="fixed"><parent link="link4"/><child link="gripper"/><origin xyz="0 0 0.05"/></joint>
+  <link name="gripper_tcp"/>
+  <joint name="tcp_joint" type="fixed"><parent link="gripper"/><child link="gripper_tcp"/><origin xyz="0 0 0.1"/></joint>
+  <link name="jaw"><inertial><origin xyz="0 0 0.02"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="5e-6"/></inertial></link>
+  <joint name="jaw_joint" type="revolute"><parent link="gripper"/><child link="jaw"/><origin xyz="0.02 0 0.04"/><axis xyz="0 1 0"/><limit lower="0.1" upper="1.2" effort="3" velocity="2"/></joint>
+"#;
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_run_with_a_nominal_file_lacking_the_welded_gripper_reruns_identically() {
+    let dir = std::env::temp_dir().join(format!("armlab-nominal-file-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truth = write(&dir, "with_gripper.urdf", &arm(GRIPPER));
+    let bare = write(&dir, "bare.urdf", &arm(""));
+    // The true chain: 4 joints to the TCP, the jaw locked at its nearer limit 0.1 (0 is outside).
+    let c = Chain::from_file(&truth, None, &[]).unwrap();
+    assert_eq!((c.dof(), c.tip.as_str()), (4, "gripper_tcp"));
+    assert_eq!((c.locked[0].joint.as_str(), c.locked[0].value, c.locked[0].reason), ("jaw_joint", 0.1, WeldReason::GripperBranch));
+
+    let s = Scenario { urdf: truth.clone(), controller: ControllerKind::Smc, duration: 1.0, nominal: NominalSpec::Path(bare.clone()), ..Scenario::default() };
+    let first = run(&s, &LogOptions::default()).unwrap();
+    assert!(first.ok(), "{:?}", first.failure);
+    // The resolved scenario records the automatic choices: the tip and the jaw's lock.
+    assert_eq!(first.scenario.tip.as_deref(), Some("gripper_tcp"));
+    assert_eq!(first.scenario.locks, [("jaw_joint".to_string(), 0.1)]);
+    // It reruns (the nominal file has neither the tip link nor the jaw), to the same numbers.
+    let again = run(&first.scenario, &LogOptions::default()).unwrap();
+    assert!(armlab::rerun::same_numbers(&first, &again), "{:?} vs {:?}", first.metrics, again.metrics);
+    // The nominal model is the bare arm's: the gripper's 0.35 kg is the gap it does not know,
+    // so the run differs from one with the true URDF as its model.
+    let known = run(&Scenario { nominal: NominalSpec::Urdf, ..s.clone() }, &LogOptions::default()).unwrap();
+    assert!(!armlab::rerun::same_numbers(&first, &known), "a nominal file that changes nothing");
+    // A nominal file whose joints are not the true chain's is still refused, by name.
+    let other = write(&dir, "other.urdf", &arm("").replace("joint4", "wrist"));
+    let e = run(&Scenario { nominal: NominalSpec::Path(other), ..s }, &LogOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("other.urdf") && e.contains("'wrist'") && e.contains("'joint4'"), "{e}");
+}
