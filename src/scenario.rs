@@ -126,15 +126,17 @@ impl TrainingConfig {
 
 /// The engine configuration of an arm outside the paper's family, when the scenario gives
 /// none: the fewest substeps at which SMC's ISE on the engine stays within 2% of the analytic
-/// plant's on every shipped arm (measured in BENCHMARKS.md, asserted by
-/// `tests/chain_closed_loop.rs`), with joint limits handed to rapier only near them.
+/// plant's on every joint of every shipped arm at its default reference, seeds 1-3 over 20 s
+/// (measured in BENCHMARKS.md, asserted by `tests/chain_closed_loop.rs`), with joint limits
+/// handed to rapier only near them. It was 2 until issue 22 moved the Panda's default centre
+/// off its aligned axes, where 2 substeps miss by 0.12-0.20% on all three Pandas.
 pub fn chain_engine_default() -> crate::plant::engine::EngineConfig {
     use crate::plant::engine::{EngineConfig, LimitMode};
     EngineConfig { solver_iterations: CHAIN_SOLVER_ITERATIONS, limits: LimitMode::Near { margin: 0.01 }, ..EngineConfig::default() }
 }
 
 /// Substeps of [`chain_engine_default`].
-pub const CHAIN_SOLVER_ITERATIONS: usize = 2;
+pub const CHAIN_SOLVER_ITERATIONS: usize = 3;
 
 /// A named set of defaults for what a scenario leaves out (see [`crate::preset`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]

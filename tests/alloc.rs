@@ -62,8 +62,8 @@ fn allocations(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: us
 /// disturbance, measured gap: 19), the next state and its measurement (4), the plant's input
 /// and the measures' error (2), the tape's one buffer (1), and the follow check's per-joint
 /// ranges and counts (`following::Motion`: min and max of q and of the reference, the largest
-/// command, the saturated and at-limit step counts: 7).
-const WORKSPACES: usize = 33;
+/// command, the still, saturated and at-limit step counts: 8).
+const WORKSPACES: usize = 34;
 
 /// Every controller on one arm: runs of 1, 1000 and 2000 steps make the same number of
 /// allocations, and the loop's set-up makes at most [`WORKSPACES`] beyond the copies of its

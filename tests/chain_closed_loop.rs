@@ -1,9 +1,10 @@
 //! The closed loop on the shipped arms of 3, 6 and 7 joints (issues 11 and 12), on the engine at
-//! its default configuration (`scenario::chain_engine_default`: 2 substeps, limits handed over
+//! its default configuration (`scenario::chain_engine_default`: 3 substeps, limits handed over
 //! near them):
 //!
 //! - closed-loop parity: SMC's ISE on the engine is within 2% of the analytic plant's on every
-//!   joint (the engine's open-loop figures are in `chain_engine_parity.rs`);
+//!   joint, at each arm's default reference (the engine's open-loop figures are in
+//!   `chain_engine_parity.rs`);
 //! - tracking bounds: SMC and ANNSMC with the nominal model `urdf` keep |e| <= 0.05 rad over the
 //!   last 5 s and ISE <= 0.05 rad^2 s on every joint of every arm, but for the known
 //!   limitations (a `Known`: why, the measured values, held to 1.5x them). The payload variants
@@ -11,10 +12,13 @@
 //!   ANNSMC meets the bounds and its worst tail error is under a tenth of SMC's, whose worst
 //!   joint is held to 1.5x its measured error.
 //!
-//! Measured on this revision (seed 1, max |e| last 5 s, worst joint): SMC three_link 0.48 rad
-//! (joint 3, see below), ur5 0.006, panda 0.035, the Panda with its hand 0.103 (joint 3, see
-//! below); ANNSMC three_link 0.006, ur5 0.0065, panda
-//! 0.032; with unknown payloads SMC 1.44 / 1.87 / 2.03 rad, ANNSMC 0.004 / 0.043 / 0.004.
+//! Measured on this revision (seed 1, max |e| last 5 s, worst joint; the Panda's bounds at its
+//! range centres, see [`centred`]): SMC three_link 0.48 rad (joint 3, see below), ur5 0.005,
+//! panda 0.032, the Panda with its hand 0.104 (joint 3, see below); ANNSMC three_link 0.006,
+//! ur5 0.005, panda 0.037; with unknown payloads SMC 1.44 / 1.86 / 2.03 rad, ANNSMC 0.0065 /
+//! 0.0048 / 0.0049. Parity, worst joint: three_link 1.86%, ur5 0.62%, panda 1.47%, the hand
+//! 1.42%, payloads 1.06% / 0.61% / 1.45% (at the former default of 2 substeps the Pandas
+//! missed, 2.12-2.20% at their default reference, seeds 1-3: BENCHMARKS.md).
 
 mod common;
 
@@ -41,17 +45,25 @@ fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
     out.report.metrics
 }
 
+/// The arm's default scenario (its default reference: on the Panda, joint 2's centre moved
+/// to 1.0 rad off the alignment of joints 1 and 3, src/singular.rs).
 fn scenario(name: &str, c: ControllerKind) -> Scenario {
-    // The Panda's parity and bounds below were measured at its range centres; issue 22's
-    // default moves joint 2 off them (src/singular.rs), so they are pinned here.
+    Scenario { urdf: arm(name), controller: c, ..Scenario::default() }
+}
+
+/// [`scenario`], with the Panda at its joints' range centres (joint 2 at 0, joints 1 and 3 on
+/// one line): the harder case, where the tracking bounds below were measured.
+fn centred(name: &str, c: ControllerKind) -> Scenario {
     let reference = name.starts_with("panda").then(common::panda_range_centres);
-    Scenario { urdf: arm(name), controller: c, reference, ..Scenario::default() }
+    Scenario { reference, ..scenario(name, c) }
 }
 
 /// SMC's ISE on the engine against the analytic plant's, joint by joint.
 fn parity(n: usize, s: Scenario) {
     let engine = run(n, &s);
     let analytic = run(n, &Scenario { plant: PlantKind::Analytic, ..s.clone() });
+    let worst = (0..n).map(|j| ((engine.ise[j] / analytic.ise[j] - 1.0).abs(), j)).fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+    println!("{}: worst |ISE ratio - 1| {:.2}% (joint {})", s.urdf.display(), 100.0 * worst.0, worst.1 + 1);
     for j in 0..n {
         let ratio = engine.ise[j] / analytic.ise[j];
         assert!((ratio - 1.0).abs() <= 0.02, "{} joint {}: ISE engine {:.4e} / analytic {:.4e} = {ratio:.4}", s.urdf.display(), j + 1, engine.ise[j], analytic.ise[j]);
@@ -157,15 +169,15 @@ fn ur5_tracking_bounds() {
 
 #[test]
 fn panda_tracking_bounds() {
-    let smc = run(7, &scenario("panda", ControllerKind::Smc));
-    let annsmc = run(7, &scenario("panda", ControllerKind::Annsmc));
+    let smc = run(7, &centred("panda", ControllerKind::Smc));
+    let annsmc = run(7, &centred("panda", ControllerKind::Annsmc));
     bounds(&smc, "panda smc", &[]);
     bounds(&annsmc, "panda annsmc", &[]);
     // The bounds alone do not tell the two apart here; the adaptation does its work: ANNSMC's
     // summed ISE is below half of SMC's (seeds 1-3: 0.00586 against 0.0230).
     let (a, s): (f64, f64) = (annsmc.ise.iter().sum(), smc.ise.iter().sum());
     assert!(a < 0.5 * s, "panda: ISE annsmc {a:.4e}, smc {s:.4e}");
-    let hand = Scenario { tip: Some("panda_hand_tcp".into()), ..scenario("panda_hand", ControllerKind::Smc) };
+    let hand = Scenario { tip: Some("panda_hand_tcp".into()), ..centred("panda_hand", ControllerKind::Smc) };
     let hand_joint3 = Known {
         joint: 2,
         measured_tail: 0.103,
@@ -178,7 +190,7 @@ fn panda_tracking_bounds() {
 }
 
 fn payload(name: &str, c: ControllerKind) -> Scenario {
-    Scenario { nominal: NominalSpec::Path(arm(name)), ..scenario(&format!("{name}_payload"), c) }
+    Scenario { nominal: NominalSpec::Path(arm(name)), ..centred(&format!("{name}_payload"), c) }
 }
 
 #[test]

@@ -177,9 +177,16 @@ fn a_lone_jaw_named_as_one_defaults_to_the_trunk() {
     for q in [[0.1, 0.2, -0.3, 0.4, 0.5], [-1.0, 1.0, 0.7, -0.2, 2.5]] {
         assert!((mass_matrix(&c, &q) - mass_matrix(&by_hand, &q)).amax() < 1e-12);
     }
-    // A gripper word in the child link's name is enough ("gripper_link" under "joint6").
-    let g = Chain::from_urdf_str(&lone_jaw("joint6", "gripper_link", ""), "g.urdf", None, &[]).unwrap();
+    // A jaw word in the moved link's name is enough ("finger_link" under "joint6"); a joint
+    // named "gripper" too. A moved link named "gripper_link" is not: a wrist joint moves the
+    // gripper's body as often as a jaw.
+    let g = Chain::from_urdf_str(&lone_jaw("joint6", "finger_link", ""), "g.urdf", None, &[]).unwrap();
     assert_eq!((g.dof(), g.tip.as_str()), (5, "Fixed_Jaw"));
+    let g = Chain::from_urdf_str(&lone_jaw("gripper", "moving_part", ""), "g.urdf", None, &[]).unwrap();
+    assert_eq!((g.dof(), g.tip.as_str()), (5, "Fixed_Jaw"));
+    assert!(g.tip_choice.as_deref().unwrap().contains("'gripper' is named as a gripper part ('grip')"));
+    let body = Chain::from_urdf_str(&lone_jaw("joint6", "gripper_link", ""), "g.urdf", None, &[]).unwrap();
+    assert_eq!((body.dof(), body.tip.as_str()), (6, "gripper_link"));
     // --tip into the jaw still controls it.
     let t = Chain::from_urdf_str(&lone_jaw("Jaw", "Moving_Jaw", ""), "so_arm.urdf", Some("Moving_Jaw"), &[]).unwrap();
     assert_eq!(t.dof(), 6);

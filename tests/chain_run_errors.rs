@@ -55,10 +55,12 @@ fn a_nominal_urdf_whose_chain_differs_names_both_files() {
     let s = Scenario { nominal: NominalSpec::Path(arm("ur5")), ..three_link() };
     let e = error(&s);
     assert!(e.contains("ur5.urdf") && e.contains("three_link.urdf") && e.contains("6 actuated joint(s)"), "{e}");
-    // The other way round: the two-link paper arm against three_link's chain (3 joints).
+    // The other way round: the two-link paper arm against three_link. The nominal chain ends
+    // at the true tip, `link2`, which three_link also has (`Chain::nominal_of`): its first two
+    // joints, revolute where the paper arm's are continuous.
     let two = Scenario { urdf: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/two_link.urdf")), nominal: NominalSpec::Path(arm("three_link")), ..Scenario::default() };
     let e = Setup::from_scenario(&two).unwrap_err().to_string();
-    assert!(e.contains("three_link.urdf") && e.contains("3 actuated joint(s)") && e.contains("has 2"), "{e}");
+    assert!(e.contains("three_link.urdf") && e.contains("two_link.urdf") && e.contains("joint 'joint1' is revolute, the true arm's is continuous"), "{e}");
 }
 
 #[test]

@@ -118,7 +118,7 @@ fn the_header_says_what_the_run_chose_before_it_runs() {
         "locked joints: j3 = 0 (beyond the tip)",
         "reference: c + a sin(w t + phi) with c [",
         "disturbance: uniform in +-[",
-        "engine: 2 it, limits near",
+        "engine: 3 it, limits near",
         "nominal model: the URDF's rigid bodies, without friction",
     ] {
         assert!(line(want) < table, "'{want}' is printed before the run's table:\n{out}");
@@ -156,7 +156,7 @@ fn the_resolved_scenario_has_one_engine_field_and_every_choice_and_reruns() {
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let s = &v["scenario"];
     assert_eq!(text.matches("\"solver_iterations\"").count(), 1, "one engine field:\n{text}");
-    assert!(s.get("solver_iterations").is_none() && s["engine"]["solver_iterations"] == 2, "{s}");
+    assert!(s.get("solver_iterations").is_none() && s["engine"]["solver_iterations"] == armlab::scenario::CHAIN_SOLVER_ITERATIONS, "{s}");
     assert_eq!(s["tip"], "link2", "{s}");
     // The jaw the chain welded by itself (the user gave no --lock) is recorded with its value.
     assert_eq!(s["locks"], serde_json::json!([["j3", 0.0]]), "{s}");

@@ -13,8 +13,8 @@
 //!   movable joints than any branch reaches, and either two or more branches leave the body
 //!   (fingers), or one does and a link of the body is named as a tool frame (a jaw beside a
 //!   TCP), or one does with a single movable joint, no tool frame lies below it, and the
-//!   joint or the link it moves is named as a gripper part ([`gripper_word`]: a lone jaw, as
-//!   on hobby arms whose fixed jaw is the wrist link). The chain is the trunk; its tip is the body's best tool frame, else the link
+//!   joint or the link it moves is named as a gripper's ([`GRIPPER_JOINT_WORDS`],
+//!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link). The chain is the trunk; its tip is the body's best tool frame, else the link
 //!   the first branch leaves from; every joint of the branches is welded ("gripper branch");
 //! - one branch (not a jaw): the walk follows it;
 //! - several: the arms are the branches that reach 2 or more movable joints (all of them when
@@ -32,14 +32,19 @@ use super::urdf::Ctx;
 /// A branch that reaches at most this many movable joints can be a gripper's finger or jaw.
 pub const GRIPPER_MAX: usize = 2;
 
-/// Words that name a link or joint as a gripper's part (matched case-insensitively inside the
-/// name).
-pub const GRIPPER_WORDS: [&str; 5] = ["grip", "jaw", "finger", "claw", "pincer"];
+/// Words that name a moving link as a gripper's jaw (matched case-insensitively inside the
+/// name). Not "gripper": a link of that name is as often the gripper's body, which a wrist
+/// joint moves.
+pub const JAW_WORDS: [&str; 4] = ["jaw", "finger", "claw", "pincer"];
 
-/// The gripper word `name` contains, if any.
-pub fn gripper_word(name: &str) -> Option<&'static str> {
+/// Words that name a joint as a gripper's: the jaw words and "grip" (a joint named `gripper`
+/// opens and closes it).
+pub const GRIPPER_JOINT_WORDS: [&str; 5] = ["grip", "jaw", "finger", "claw", "pincer"];
+
+/// The first of `words` that `name` contains, if any.
+fn word_in(name: &str, words: &[&'static str]) -> Option<&'static str> {
     let n = name.to_ascii_lowercase();
-    GRIPPER_WORDS.into_iter().find(|w| n.contains(w))
+    words.iter().copied().find(|w| n.contains(w))
 }
 
 /// The gripper the default chain stops before.
@@ -133,15 +138,18 @@ impl Tree<'_> {
 
     /// Whether the lone branch through movable joint `j` is a jaw by its name: `j` is the
     /// branch's only movable joint, no link below it is named as a tool frame (a joint that
-    /// carries the tool is the arm's), and the joint or the link it moves carries a gripper
-    /// word (a word in a frame further down, `left_gripper` at an arm's end, says where the
-    /// gripper is mounted, not that the joint is its jaw). Returns that name and its word.
+    /// carries the tool is the arm's), and the joint carries a gripper joint word
+    /// ([`GRIPPER_JOINT_WORDS`]) or the link it moves a jaw word ([`JAW_WORDS`]). A word in a
+    /// frame further down (`left_gripper` at an arm's end) says where the gripper is mounted,
+    /// and a moved link named `gripper` is the gripper's body on a wrist joint: neither makes
+    /// the joint a jaw. Returns the name and its word.
     fn named_jaw(&self, j: usize, reach: &[usize]) -> Option<(String, &'static str)> {
         let child = self.child(j);
         if reach[child] > 0 || (0..self.robot.links.len()).any(|l| self.is_below(l, child) && tool_frame_rank(self.name(l)) < TOOL_FRAME_NONE) {
             return None;
         }
-        [self.joint_name(j), self.name(child)].into_iter().find_map(|n| gripper_word(n).map(|w| (n.to_string(), w)))
+        let (joint, link) = (self.joint_name(j), self.name(child));
+        word_in(joint, &GRIPPER_JOINT_WORDS).map(|w| (joint.to_string(), w)).or_else(|| word_in(link, &JAW_WORDS).map(|w| (link.to_string(), w)))
     }
 
     /// The movable joints from `root` down to `tip`, root first.
