@@ -187,6 +187,13 @@ fn a_lone_jaw_named_as_one_defaults_to_the_trunk() {
     assert!(g.tip_choice.as_deref().unwrap().contains("'gripper' is named as a gripper part ('grip')"));
     let body = Chain::from_urdf_str(&lone_jaw("joint6", "gripper_link", ""), "g.urdf", None, &[]).unwrap();
     assert_eq!((body.dof(), body.tip.as_str()), (6, "gripper_link"));
+    // A fixed frame on the hand not named as a tool frame is the tip when it is the body's
+    // only leaf (as `gripper_frame_link` on a real hobby arm).
+    let frame = r#"  <link name="gripper_frame"/>
+  <joint name="frame_joint" type="fixed"><parent link="Fixed_Jaw"/><child link="gripper_frame"/><origin xyz="0 0 0.09"/></joint>
+"#;
+    let f = Chain::from_urdf_str(&lone_jaw("Jaw", "Moving_Jaw", frame), "so_arm.urdf", None, &[]).unwrap();
+    assert_eq!((f.dof(), f.tip.as_str()), (5, "gripper_frame"));
     // --tip into the jaw still controls it.
     let t = Chain::from_urdf_str(&lone_jaw("Jaw", "Moving_Jaw", ""), "so_arm.urdf", Some("Moving_Jaw"), &[]).unwrap();
     assert_eq!(t.dof(), 6);

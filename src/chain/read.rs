@@ -229,7 +229,7 @@ fn gripper_notice(hand: &str, named: Option<&(String, &str)>, tip: &str, dof: us
     let why = match named {
         None => format!("the branches below '{hand}' reach at most {max} movable joint(s) each"),
         Some((name, word)) => format!(
-            "the one branch below '{hand}' reaches at most {max} movable joint(s), no tool frame lies beyond it, and '{name}' is named as a gripper part ('{word}')"
+            "the one branch below '{hand}' is a single movable joint, no tool frame lies beyond it, and '{name}' is named as a gripper part ('{word}')"
         ),
     };
     format!(

@@ -14,8 +14,9 @@
 //!   (fingers), or one does and a link of the body is named as a tool frame (a jaw beside a
 //!   TCP), or one does with a single movable joint, no tool frame lies below it, and the
 //!   joint or the link it moves is named as a gripper's ([`GRIPPER_JOINT_WORDS`],
-//!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link). The chain is the trunk; its tip is the body's best tool frame, else the link
-//!   the first branch leaves from; every joint of the branches is welded ("gripper branch");
+//!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link). The chain
+//!   is the trunk; its tip is the body's best tool frame, else its one fixed leaf frame, else
+//!   the link the first branch leaves from; every joint of the branches is welded ("gripper branch");
 //! - one branch (not a jaw): the walk follows it;
 //! - several: the arms are the branches that reach 2 or more movable joints (all of them when
 //!   none does). One arm: the walk follows it, the others are welded ("off the chain"). Two or
@@ -175,7 +176,10 @@ impl Tree<'_> {
             let gripper = |tool: Option<usize>, named: Option<(String, &'static str)>| {
                 let hand = self.parent(exits[0]);
                 let joints = exits.iter().flat_map(|&j| self.movable_below(j)).collect();
-                Ok((tool.unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
+                // Without a tool frame, the body's one fixed leaf frame (a `gripper_frame`).
+                let leaves: Vec<usize> = body.iter().copied().filter(|&l| self.children[l].is_empty()).collect();
+                let frame = (leaves.len() == 1).then(|| leaves[0]);
+                Ok((tool.or(frame).unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
             };
             match exits.len() {
                 0 => return Ok(self.tied_leaves(&body, trunk)),
