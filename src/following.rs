@@ -3,11 +3,16 @@
 //! span, or when its command was clipped at the effort limit on more than
 //! [`SATURATED_FRACTION`] of the steps. Such a joint is a warning in the run's report and a
 //! `/log` event, and the warning names the causes it can see from the arm and the run: dry
-//! friction larger than every torque the controller commanded, or dry friction holding a joint
-//! that stood still on at least [`HELD_FRACTION`] of the steps (the command can exceed the
+//! friction larger than every torque the controller commanded, or dry friction of at least
+//! [`HELD_MIN_SHARE`] of the largest command on a joint that stood still, away from its limits
+//! and unclipped, on at least [`HELD_FRACTION`] of the steps (the command can exceed the
 //! friction and still not overcome it, when most of it holds the arm against gravity), the
-//! effort limit, a position limit. No paper equation: a check on the run, beside the measures (`metrics`), computed
-//! step by step so that a run need not keep its tape.
+//! effort limit, a position limit. The stillness is the engine's exact Coulomb friction
+//! sticking; the analytic twin's regularized friction (tanh, `DRY_FRICTION_V0` = 1e-3 rad/s)
+//! lets a held joint creep at about that speed, so there the cause can go unnamed (three_link's
+//! joint 3 under SMC: named on the engine, "no cause visible" on the twin). No paper equation:
+//! a check on the run, beside the measures (`metrics`), computed step by step so that a run
+//! need not keep its tape.
 
 use crate::stats::sig;
 
@@ -23,6 +28,9 @@ pub const AT_LIMIT_FRACTION: f64 = 0.1;
 /// (about 0.3% of a sine's period at 0.25 rad/s); one held by stiction sticks and slips (on
 /// three_link's joint 3 under SMC: still on 49.7% of the steps, 46.1% under 1e-4 rad/s).
 pub const HELD_FRACTION: f64 = 0.25;
+/// Friction below this share of the largest command is not named as holding a still joint.
+/// On three_link's joint 3 the share is 4.4% (0.1 N m against 2.255 N m).
+pub const HELD_MIN_SHARE: f64 = 0.01;
 /// A joint slower than this (rad/s or m/s) stands still.
 pub const STILL_SPEED: f64 = 1e-3;
 
@@ -64,7 +72,7 @@ impl Motion {
     /// whether the command was clipped and whether the joint was at a position limit.
     pub fn push(&mut self, q: &[f64], qd: &[f64], q_ref: &[f64], tau_command: &[f64], saturated: &[bool], at_limit: &[bool]) {
         for j in 0..self.q_min.len() {
-            self.still[j] += usize::from(qd[j].abs() < STILL_SPEED);
+            self.still[j] += usize::from(qd[j].abs() < STILL_SPEED && !saturated[j] && !at_limit[j]);
             self.q_min[j] = self.q_min[j].min(q[j]);
             self.q_max[j] = self.q_max[j].max(q[j]);
             self.ref_min[j] = self.ref_min[j].min(q_ref[j]);
@@ -150,9 +158,9 @@ pub fn warnings(motion: &Motion, joints: &[JointFacts]) -> Vec<String> {
         let (command, still) = (motion.max_command(j), motion.fraction(motion.still[j]));
         if facts.friction > command {
             causes.push(format!("dry friction {} {unit} exceeds the largest commanded torque {} {unit}", facts.friction, sig(command)));
-        } else if facts.friction > 0.0 && still >= HELD_FRACTION {
+        } else if facts.friction > 0.0 && facts.friction >= HELD_MIN_SHARE * command && still >= HELD_FRACTION {
             causes.push(format!(
-                "dry friction {} {unit} held it: it stood still (|q'| < {STILL_SPEED}) on {:.0}% of the steps, though the command reached {} {unit} (a command can exceed the friction and not overcome it, when most of it balances gravity)",
+                "dry friction {} {unit} likely held it: it stood still (|q'| < {STILL_SPEED}), away from its limits and unclipped, on {:.0}% of the steps, though the command reached {} {unit} (a command can exceed the friction and not overcome it, when most of it balances gravity)",
                 facts.friction,
                 100.0 * still,
                 sig(command)
@@ -223,18 +231,31 @@ mod tests {
         // stood still (speed 1e-4 < 1e-3 rad/s) on every step: friction is named.
         let w = warnings(&held_with(2.0, 1e-4), &[facts("shoulder", 0.0, 100.0), facts("wrist", 1.0, 100.0)]);
         assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("dry friction 1 N m held it: it stood still (|q'| < 0.001) on 100% of the steps, though the command reached 2.000 N m"), "{}", w[0]);
+        assert!(w[0].contains("dry friction 1 N m likely held it: it stood still (|q'| < 0.001), away from its limits and unclipped, on 100% of the steps, though the command reached 2.000 N m"), "{}", w[0]);
+        // Just above the still speed (2e-3 rad/s) it moves: not named.
+        let w = warnings(&held_with(2.0, 2e-3), &[facts("shoulder", 0.0, 100.0), facts("wrist", 1.0, 100.0)]);
+        assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
+        // Friction under 1% of the largest command (0.015 N m against 2 N m) is not named.
+        let w = warnings(&held_with(2.0, 1e-4), &[facts("shoulder", 0.0, 100.0), facts("wrist", 0.015, 100.0)]);
+        assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
         // Moving (0.01 rad/s), it is not named; without friction, standing still names nothing.
         let w = warnings(&held_with(2.0, 0.01), &[facts("shoulder", 0.0, 100.0), facts("wrist", 1.0, 100.0)]);
         assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
         let w = warnings(&held_with(2.0, 1e-4), &[facts("shoulder", 0.0, 100.0), facts("wrist", 0.0, 100.0)]);
         assert!(w.len() == 1 && w[0].contains("no cause visible"), "{w:?}");
-        // Still on 2 of 10 steps (20% < 25%): not named.
-        let mut m = Motion::new(1);
-        for k in 0..10 {
-            m.push(&[0.0], &[if k < 2 { 0.0 } else { 0.01 }], &[0.1 * k as f64], &[2.0], &[false], &[false]);
-        }
-        assert!(warnings(&m, &[facts("wrist", 1.0, 100.0)])[0].contains("no cause visible"));
+        // Still on 3 of 10 steps (30% >= 25%): named; on 2 (20%): not.
+        let still_on = |n: usize, limit: bool| {
+            let mut m = Motion::new(1);
+            for k in 0..10 {
+                m.push(&[0.0], &[if k < n { 0.0 } else { 0.01 }], &[0.1 * k as f64], &[2.0], &[false], &[limit]);
+            }
+            warnings(&m, &[facts("wrist", 1.0, 100.0)])
+        };
+        assert!(still_on(3, false)[0].contains("likely held it") && still_on(3, false)[0].contains("on 30% of the steps"), "{:?}", still_on(3, false));
+        assert!(still_on(2, false)[0].contains("no cause visible"), "{:?}", still_on(2, false));
+        // Standing still at a position limit is the limit's doing, not friction's.
+        let w = still_on(10, true);
+        assert!(!w[0].contains("friction") && w[0].contains("at a position limit on 100% of the steps"), "{w:?}");
     }
 
     #[test]

@@ -202,8 +202,24 @@ fn a_lone_jaw_named_as_one_defaults_to_the_trunk() {
     let tool = r#"  <link name="tool0"/>
   <joint name="tool_joint" type="fixed"><parent link="gripper_link"/><child link="tool0"/><origin xyz="0 0 0.05"/></joint>
 "#;
-    let w = Chain::from_urdf_str(&lone_jaw("gripper_roll", "gripper_link", tool), "w.urdf", None, &[]).unwrap();
+    let w = Chain::from_urdf_str(&lone_jaw("gripper_joint", "gripper_link", tool), "w.urdf", None, &[]).unwrap();
     assert_eq!((w.dof(), w.tip.as_str()), (6, "tool0"));
+    let named = Chain::from_urdf_str(&lone_jaw("gripper_joint", "gripper_link", ""), "w.urdf", None, &[]).unwrap();
+    assert_eq!(named.dof(), 5, "the same joint without the tool frame is a jaw");
+    // A wrist's motion or a mount in the name keeps a joint an arm joint, with no tool frame.
+    for (joint, link) in [("gripper_roll", "gripper_link"), ("wrist_3_to_gripper", "flange_link"), ("joint6", "finger_mount_link")] {
+        let c = Chain::from_urdf_str(&lone_jaw(joint, link, ""), "w.urdf", None, &[]).unwrap();
+        assert_eq!((c.dof(), c.tip.as_str()), (6, link), "{joint} -> {link}");
+    }
+    // Only a branch of one movable joint is a jaw: of `gripper_joint1` then `gripper_joint2`
+    // (moving the jaw), the first stays an arm joint and the second is the jaw.
+    let two = r#"  <link name="jaw_2">{FINGER}</link>
+  <joint name="gripper_joint2" type="revolute"><parent link="link_a"/><child link="jaw_2"/><origin xyz="0 0 0.02"/><axis xyz="0 1 0"/><limit lower="-0.2" upper="1.7" effort="3" velocity="2"/></joint>
+"#
+    .replace("{FINGER}", FINGER);
+    let c = Chain::from_urdf_str(&lone_jaw("gripper_joint1", "link_a", &two), "two.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names()[5], "gripper_joint1");
+    assert_eq!(c.locked, [LockedJoint { joint: "gripper_joint2".into(), value: 0.0, reason: WeldReason::GripperBranch }]);
 }
 
 #[test]

@@ -294,6 +294,11 @@ fn plan(c: &DocCommand, examples: &Path, used_shorter: &mut [bool], used_skipped
         let (name, args) = rest.split_once(' ').unwrap_or((rest, ""));
         let args = args.strip_prefix("-- ").or_else(|| (args == "--").then_some("")).unwrap_or(args);
         let bin = examples.join(name);
+        let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(format!("{name}.rs"));
+        if !source.is_file() {
+            // A documented example that is not in the repository fails, it is never skipped.
+            return Err(format!("it names the example '{name}', and {} does not exist", source.display()));
+        }
         if !bin.is_file() {
             return Ok(Plan::Skip(format!(
                 "the example binary {} is not built (cargo builds the examples for a whole `cargo test --release`, not for `--test docs_commands` alone)",

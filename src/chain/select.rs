@@ -15,8 +15,8 @@
 //!   TCP), or one does with a single movable joint, no tool frame lies below it, and the
 //!   joint or the link it moves is named as a gripper's ([`GRIPPER_JOINT_WORDS`],
 //!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link). The chain
-//!   is the trunk; its tip is the body's best tool frame, else its one fixed leaf frame, else
-//!   the link the first branch leaves from; every joint of the branches is welded ("gripper branch");
+//!   is the trunk; its tip is the body's best tool frame, else (a lone jaw) its one fixed leaf
+//!   frame, else the link the first branch leaves from; every joint of the branches is welded ("gripper branch");
 //! - one branch (not a jaw): the walk follows it;
 //! - several: the arms are the branches that reach 2 or more movable joints (all of them when
 //!   none does). One arm: the walk follows it, the others are welded ("off the chain"). Two or
@@ -33,19 +33,30 @@ use super::urdf::Ctx;
 /// A branch that reaches at most this many movable joints can be a gripper's finger or jaw.
 pub const GRIPPER_MAX: usize = 2;
 
-/// Words that name a moving link as a gripper's jaw (matched case-insensitively inside the
-/// name). Not "gripper": a link of that name is as often the gripper's body, which a wrist
-/// joint moves.
+/// Words that name a moving link as a gripper's jaw (matched case-insensitively inside a
+/// word of the name, its words split at `_`, `-`, `.` and blanks). Not "gripper": a link of
+/// that name is as often the gripper's body, which a wrist joint moves.
 pub const JAW_WORDS: [&str; 4] = ["jaw", "finger", "claw", "pincer"];
 
 /// Words that name a joint as a gripper's: the jaw words and "grip" (a joint named `gripper`
 /// opens and closes it).
 pub const GRIPPER_JOINT_WORDS: [&str; 5] = ["grip", "jaw", "finger", "claw", "pincer"];
 
-/// The first of `words` that `name` contains, if any.
+/// Words of a name that say the joint or link is a wrist's motion or a mount, not a jaw
+/// (`gripper_roll`, `wrist_3_to_gripper`, `finger_mount_link`): a name with one of them is
+/// never read as a jaw.
+pub const NOT_JAW_WORDS: [&str; 16] =
+    ["roll", "yaw", "pitch", "rotate", "rotation", "rot", "wrist", "flex", "twist", "tilt", "pan", "lift", "swivel", "mount", "base", "flange"];
+
+/// The first of `words` inside a word of `name`, if any, and none when a word of `name` is
+/// one of [`NOT_JAW_WORDS`].
 fn word_in(name: &str, words: &[&'static str]) -> Option<&'static str> {
     let n = name.to_ascii_lowercase();
-    words.iter().copied().find(|w| n.contains(w))
+    let parts: Vec<&str> = n.split(['_', '-', '.', ' ']).filter(|p| !p.is_empty()).collect();
+    if parts.iter().any(|p| NOT_JAW_WORDS.contains(p)) {
+        return None;
+    }
+    words.iter().copied().find(|w| parts.iter().any(|p| p.contains(w)))
 }
 
 /// The gripper the default chain stops before.
@@ -176,9 +187,10 @@ impl Tree<'_> {
             let gripper = |tool: Option<usize>, named: Option<(String, &'static str)>| {
                 let hand = self.parent(exits[0]);
                 let joints = exits.iter().flat_map(|&j| self.movable_below(j)).collect();
-                // Without a tool frame, the body's one fixed leaf frame (a `gripper_frame`).
+                // A lone jaw without a tool frame: the body's one fixed leaf frame (a hobby
+                // arm's `gripper_frame`).
                 let leaves: Vec<usize> = body.iter().copied().filter(|&l| self.children[l].is_empty()).collect();
-                let frame = (leaves.len() == 1).then(|| leaves[0]);
+                let frame = (named.is_some() && leaves.len() == 1).then(|| leaves[0]);
                 Ok((tool.or(frame).unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
             };
             match exits.len() {
