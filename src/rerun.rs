@@ -52,11 +52,11 @@ pub fn rerun(path: &Path, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) 
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, "creating output directory", e))?;
     match kind.as_str() {
         COMPARE_REPORT_KIND => {
-            let old: CompareReport = serde_json::from_value(v).map_err(|e| bad(format!("is not a readable comparison report: {e}")))?;
+            let old: CompareReport = serde_json::from_str(&text).map_err(|e| bad(format!("is not a readable comparison report: {}", without_position(&e))))?;
             rerun_compare(&old, out, progress)
         }
         RUN_REPORT_KIND => {
-            let old: RunReport = serde_json::from_value(v).map_err(|e| bad(format!("is not a readable run report: {e}")))?;
+            let old: RunReport = serde_json::from_str(&text).map_err(|e| bad(format!("is not a readable run report: {}", without_position(&e))))?;
             rerun_run(&old, path)
         }
         "" => Err(bad(format!(
@@ -64,6 +64,15 @@ pub fn rerun(path: &Path, out: &Path, progress: &(dyn Fn(usize, usize) + Sync)) 
         ))),
         other => Err(bad(format!("is of kind '{other}': armlab reruns {RUN_REPORT_KIND} and {COMPARE_REPORT_KIND} files"))),
     }
+}
+
+/// A serde_json error's message without the " at line L column C" that reading from text adds.
+/// The report is read again from its text rather than from the parsed value (one deserializer per
+/// report type instead of two, a smaller build), and its refusals keep the words they had.
+fn without_position(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    let position = format!(" at line {} column {}", e.line(), e.column());
+    text.strip_suffix(&position).map(str::to_string).unwrap_or(text)
 }
 
 fn version_note(made_by: &str) -> Option<String> {
