@@ -129,7 +129,7 @@ impl TrainingConfig {
 /// plant's on every joint of every shipped arm at its default reference, seeds 1-3 over 20 s
 /// (measured in BENCHMARKS.md, asserted by `tests/chain_closed_loop.rs`), with joint limits
 /// handed to rapier only near them. It was 2 until issue 22 moved the Panda's default centre
-/// off its aligned axes, where 2 substeps miss by 0.12-0.20% on all three Pandas.
+/// off its aligned axes, where 2 substeps miss on all three Pandas (2.12-2.20% against the 2%).
 pub fn chain_engine_default() -> crate::plant::engine::EngineConfig {
     use crate::plant::engine::{EngineConfig, LimitMode};
     EngineConfig { solver_iterations: CHAIN_SOLVER_ITERATIONS, limits: LimitMode::Near { margin: 0.01 }, ..EngineConfig::default() }

@@ -84,7 +84,7 @@ fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_ur5() {
 
 #[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_on_the_payload_arms() {
-    // Measured 1.18%, 0.91% and 1.61% (BENCHMARKS.md).
+    // Measured at seed 1: 1.06%, 0.61% and 1.45% (the module note).
     parity(3, scenario("three_link_payload", ControllerKind::Smc));
     parity(6, scenario("ur5_payload", ControllerKind::Smc));
     parity(7, scenario("panda_payload", ControllerKind::Smc));

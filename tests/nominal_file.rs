@@ -2,8 +2,9 @@
 //! true arm (issue 22, item 4: the resolved scenario records every automatic choice, so that
 //! `rerun` reproduces the run). The true arm here has a gripper jaw, locked by default and
 //! recorded in the run's scenario as a lock, with the tip beside it; the nominal file is the
-//! arm without the gripper. Before the fix, rerunning the report failed with "unknown tip
-//! link" in the nominal file.
+//! arm without the gripper and without the true arm's `world` root link. Before the fix,
+//! rerunning the report failed with "unknown tip link" in the nominal file (the resolved
+//! scenario names the true arm's tip).
 
 use armlab::chain::{Chain, WeldReason};
 use armlab::run::{run, LogOptions};
@@ -42,11 +43,15 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
 fn a_run_with_a_nominal_file_lacking_the_welded_gripper_reruns_identically() {
     let dir = std::env::temp_dir().join(format!("armlab-nominal-file-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let truth = write(&dir, "with_gripper.urdf", &arm(GRIPPER));
+    let world = r#"<link name="world"/>
+  <joint name="world_joint" type="fixed"><parent link="world"/><child link="link0"/></joint>
+  <link name="link0"/>"#;
+    let truth = write(&dir, "with_gripper.urdf", &arm(GRIPPER).replace(r#"<link name="link0"/>"#, world));
     let bare = write(&dir, "bare.urdf", &arm(""));
-    // The true chain: 4 joints to the TCP, the jaw locked at its nearer limit 0.1 (0 is outside).
+    // The true chain: from `world`, 4 joints to the TCP, the jaw locked at its nearer limit 0.1
+    // (0 is outside).
     let c = Chain::from_file(&truth, None, &[]).unwrap();
-    assert_eq!((c.dof(), c.tip.as_str()), (4, "gripper_tcp"));
+    assert_eq!((c.dof(), c.chain_root.as_str(), c.tip.as_str()), (4, "world", "gripper_tcp"));
     assert_eq!((c.locked[0].joint.as_str(), c.locked[0].value, c.locked[0].reason), ("jaw_joint", 0.1, WeldReason::GripperBranch));
 
     let s = Scenario { urdf: truth.clone(), controller: ControllerKind::Smc, duration: 1.0, nominal: NominalSpec::Path(bare.clone()), ..Scenario::default() };
@@ -58,6 +63,24 @@ fn a_run_with_a_nominal_file_lacking_the_welded_gripper_reruns_identically() {
     // It reruns (the nominal file has neither the tip link nor the jaw), to the same numbers.
     let again = run(&first.scenario, &LogOptions::default()).unwrap();
     assert!(armlab::rerun::same_numbers(&first, &again), "{:?} vs {:?}", first.metrics, again.metrics);
+    // `inspect --nominal` reads the same file the same way (the model a run gives the
+    // controller), with the true chain's root and tip given, and it is the bare arm's model.
+    let inspect = |urdf: &std::path::Path, nominal: Option<&std::path::Path>| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"));
+        cmd.args(["inspect", "--json", "--q", "0.3,-0.5,0.8,0.2", "--urdf"]).arg(urdf);
+        if let Some(n) = nominal {
+            // The true chain named in full, as a rerun names it: neither is in the bare file.
+            cmd.args(["--root", "world", "--tip", "gripper_tcp", "--nominal"]).arg(n);
+        }
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["mass_matrix"].clone()
+    };
+    let (nominal_m, bare_m, true_m) = (inspect(&truth, Some(&bare)), inspect(&bare, None), inspect(&truth, None));
+    assert!(nominal_m.as_array().is_some_and(|r| r.len() == 4), "{nominal_m}");
+    assert_eq!(nominal_m, bare_m, "the nominal model is the bare arm's");
+    assert_ne!(nominal_m, true_m, "and not the arm with its gripper");
     // The nominal model is the bare arm's: the gripper's 0.35 kg is the gap it does not know,
     // so the run differs from one with the true URDF as its model.
     let known = run(&Scenario { nominal: NominalSpec::Urdf, ..s.clone() }, &LogOptions::default()).unwrap();
