@@ -28,11 +28,7 @@ impl Chain {
     /// [`Chain::from_file`] with the chain starting at link `root` (`--root`; the URDF's root
     /// when `None`): the movable joints above it are welded like the locks'.
     pub fn from_file_rooted(path: impl AsRef<Path>, root: Option<&str>, tip: Option<&str>, locks: &[(String, f64)]) -> ChainResult<Chain> {
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        build(&text, &file, Some(dir), Select { root, tip, locks, lenient: false })
+        build_file(path.as_ref(), Select { root, tip, locks, lenient: false })
     }
 
     /// The chain of another description of `truth`'s arm (a nominal model, `--nominal PATH`,
@@ -43,11 +39,7 @@ impl Chain {
     /// true arm, reruns with such a model). Whether the joints are the true chain's is
     /// [`Chain::check_nominal`]'s to say.
     pub fn nominal_of(path: impl AsRef<Path>, truth: &Chain, locks: &[(String, f64)]) -> ChainResult<Chain> {
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        build(&text, &file, Some(dir), Select { root: Some(&truth.chain_root), tip: Some(&truth.tip), locks, lenient: true })
+        build_file(path.as_ref(), Select { root: Some(&truth.chain_root), tip: Some(&truth.tip), locks, lenient: true })
     }
 
     /// Reads URDF text; `source` names it in errors. Relative mesh paths are not checked.
@@ -68,6 +60,13 @@ struct Select<'a> {
     tip: Option<&'a str>,
     locks: &'a [(String, f64)],
     lenient: bool,
+}
+
+/// [`build`] from the file at `path` (its meshes looked up beside it).
+fn build_file(path: &Path, select: Select) -> ChainResult<Chain> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ChainError::Read { file: file.clone(), reason: e.to_string() })?;
+    build(&text, &file, Some(path.parent().unwrap_or(Path::new("."))), select)
 }
 
 fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> ChainResult<Chain> {

@@ -193,10 +193,12 @@ impl Tree<'_> {
                 let frame = (named.is_some() && leaves.len() == 1).then(|| leaves[0]);
                 Ok((tool.or(frame).unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
             };
+            // A lone short branch without a tool frame beside it: a jaw only by its name.
+            let jaw = if exits.len() == 1 && short && tool.is_none() { self.named_jaw(exits[0], reach) } else { None };
             match exits.len() {
                 0 => return Ok(self.tied_leaves(&body, trunk)),
                 1 if short && tool.is_some() => return gripper(tool, None),
-                1 if short && self.named_jaw(exits[0], reach).is_some() => return gripper(tool, self.named_jaw(exits[0], reach)),
+                1 if jaw.is_some() => return gripper(tool, jaw),
                 1 => at = self.child(exits[0]),
                 _ if short => return gripper(tool, None),
                 _ => {
