@@ -9,21 +9,7 @@ mod common;
 
 use armlab::chain::{Chain, ChainChoice, ChainError, LockedJoint, WeldReason};
 use armlab::dynamics::{crba, Data, Model};
-
-/// An `n`-joint arm (`link0` .. `linkN`, joints `joint1` .. `jointN` about z, y, y, ... z),
-/// then `extra` (links and joints hung from `linkN`).
-fn arm(n: usize, extra: &str) -> String {
-    let inertial = r#"<inertial><origin xyz="0.02 0.01 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.012" iyz="0" izz="0.008"/></inertial>"#;
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"armg\">\n  <link name=\"link0\"/>\n");
-    for i in 1..=n {
-        let axis = if i == 1 || i == n { "0 0 1" } else { "0 1 0" };
-        s += &format!(
-            "  <link name=\"link{i}\">{inertial}</link>\n  <joint name=\"joint{i}\" type=\"revolute\"><parent link=\"link{}\"/><child link=\"link{i}\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"50\" velocity=\"3\"/></joint>\n",
-            i - 1
-        );
-    }
-    s + extra + "</robot>\n"
-}
+use common::serial_arm as arm;
 
 const FINGER: &str = r#"<inertial><origin xyz="0 0 0.02"/><mass value="0.05"/><inertia ixx="1e-5" ixy="2e-7" ixz="0" iyy="1e-5" iyz="0" izz="5e-6"/></inertial>"#;
 

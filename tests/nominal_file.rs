@@ -6,6 +6,8 @@
 //! rerunning the report failed with "unknown tip link" in the nominal file (the resolved
 //! scenario names the true arm's tip).
 
+mod common;
+
 use armlab::chain::{Chain, WeldReason};
 use armlab::run::{run, LogOptions};
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
@@ -13,16 +15,7 @@ use std::path::PathBuf;
 
 /// A 4-joint arm (joints about z, y, y, z, 0.2 m apart), then `extra` hung from `link4`.
 fn arm(extra: &str) -> String {
-    let inertial = r#"<inertial><origin xyz="0.02 0.01 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.012" iyz="0" izz="0.008"/></inertial>"#;
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"armn\">\n  <link name=\"link0\"/>\n");
-    for i in 1..=4 {
-        let axis = if i == 1 || i == 4 { "0 0 1" } else { "0 1 0" };
-        s += &format!(
-            "  <link name=\"link{i}\">{inertial}</link>\n  <joint name=\"joint{i}\" type=\"revolute\"><parent link=\"link{}\"/><child link=\"link{i}\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"50\" velocity=\"3\"/></joint>\n",
-            i - 1
-        );
-    }
-    s + extra + "</robot>\n"
+    common::serial_arm(4, extra)
 }
 
 const GRIPPER: &str = r#"  <link name="gripper"><inertial><origin xyz="0 0 0.03"/><mass value="0.3"/><inertia ixx="2e-4" ixy="1e-5" ixz="0" iyy="2.5e-4" iyz="0" izz="1.5e-4"/></inertial></link>

@@ -391,3 +391,18 @@ pub fn panda_range_centres() -> armlab::reference::Reference {
     let centres = vec![0.0, 0.0, 0.0, 0.5 * (-3.0718 - 0.0698), 0.0, 0.5 * (-0.0175 + 3.7525), 0.0];
     armlab::reference::Reference::Sines(armlab::reference::Sines { center: Some(armlab::joints::PerJoint::each(centres)), ..Default::default() })
 }
+
+/// An `n`-joint arm (`link0` .. `linkN`, joints `joint1` .. `jointN` about z, y, y, ... z),
+/// then `extra` (links and joints hung from `linkN`).
+pub fn serial_arm(n: usize, extra: &str) -> String {
+    let inertial = r#"<inertial><origin xyz="0.02 0.01 0.1"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.012" iyz="0" izz="0.008"/></inertial>"#;
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"serial\">\n  <link name=\"link0\"/>\n");
+    for i in 1..=n {
+        let axis = if i == 1 || i == n { "0 0 1" } else { "0 1 0" };
+        s += &format!(
+            "  <link name=\"link{i}\">{inertial}</link>\n  <joint name=\"joint{i}\" type=\"revolute\"><parent link=\"link{}\"/><child link=\"link{i}\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"50\" velocity=\"3\"/></joint>\n",
+            i - 1
+        );
+    }
+    s + extra + "</robot>\n"
+}
