@@ -1,9 +1,10 @@
 //! Build identity: a hash of the source that this armlab is built from (src/, Cargo.toml,
-//! Cargo.lock), as `ARMLAB_BUILD`. A sweep's study fingerprint records it, so that shards of two
-//! different builds (after a `git pull` and a rebuild, say) are never merged as one study, even
-//! though the crate version did not change. FNV-1a (64 bit) over the sorted relative paths and
-//! the bytes of each file: stable across machines and toolchains, needs no dependency, and needs
-//! no git (a source tarball builds the same identity).
+//! Cargo.lock, and the core crate's core/src/ and core/Cargo.toml), as `ARMLAB_BUILD`. A sweep's
+//! study fingerprint records it, so that shards of two different builds (after a `git pull` and a
+//! rebuild, say) are never merged as one study, even though the crate version did not change.
+//! FNV-1a (64 bit) over the sorted relative paths and the bytes of each file: stable across
+//! machines and toolchains, needs no dependency, and needs no git (a source tarball builds the
+//! same identity).
 
 use std::path::{Path, PathBuf};
 
@@ -21,8 +22,9 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into()));
-    let mut list = vec![root.join("Cargo.toml"), root.join("Cargo.lock")];
+    let mut list = vec![root.join("Cargo.toml"), root.join("Cargo.lock"), root.join("core/Cargo.toml")];
     files(&root.join("src"), &mut list);
+    files(&root.join("core/src"), &mut list);
     let mut rel: Vec<(String, PathBuf)> =
         list.into_iter().map(|p| (p.strip_prefix(&root).unwrap_or(&p).to_string_lossy().replace('\\', "/"), p)).collect();
     rel.sort();
@@ -43,4 +45,6 @@ fn main() {
     println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=Cargo.toml");
     println!("cargo:rerun-if-changed=Cargo.lock");
+    println!("cargo:rerun-if-changed=core/src");
+    println!("cargo:rerun-if-changed=core/Cargo.toml");
 }

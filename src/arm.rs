@@ -119,3 +119,51 @@ pub fn short_hash(hash: &str) -> &str {
 pub fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    //! The log's 3D framing rule ([`crate::log::layout`]) on real arms: it reads the arm's
+    //! kinematics, which this layer builds (the paper family's tip offset included).
+    use super::Arm;
+    use crate::log::layout::{layout, Framing, LAYOUT_JSON};
+    use serde_json::Value;
+
+    fn framing(urdf: &str) -> Framing {
+        let arm = Arm::load(std::path::Path::new(urdf), None, &[]).unwrap();
+        Framing::of(&arm.kinematics(), &vec![0.3; arm.dof()])
+    }
+
+    /// The rule, applied to the paper's arm, gives the hand-made shipped layout's camera and
+    /// grid; the UR5 gets the same framing scaled to its reach, computed here by hand from the
+    /// URDF's joint origins.
+    #[test]
+    fn the_3d_panel_is_framed_on_the_arms_reach() {
+        // Paper arm: shoulder joint1 at (0, 0.15, 2.2); beyond it joint2's offset (1, 0.06, 0)
+        // and the tracked link-2 end 1 m further.
+        let paper = framing("urdf/two_link.urdf");
+        let reach = (1.0f64 + 0.06 * 0.06).sqrt() + 1.0;
+        assert!((paper.reach - reach).abs() < 1e-12, "{paper:?}");
+        assert!(paper.target.iter().zip([0.0, 0.15, 2.2]).all(|(a, b)| (a - b).abs() < 1e-12), "{paper:?}");
+        let shipped: Value = serde_json::from_str(LAYOUT_JSON).unwrap();
+        let three_d = &shipped["configById"]["3D!arm"];
+        let d = three_d["cameraState"]["distance"].as_f64().unwrap();
+        assert!((paper.distance() / d - 1.0).abs() < 2e-3, "{} vs the shipped {d}", paper.distance());
+        let (size, divisions) = (three_d["layers"]["grid"]["size"].as_f64().unwrap(), three_d["layers"]["grid"]["divisions"].as_f64().unwrap());
+        assert_eq!(paper.grid(), (size / divisions, size));
+        // UR5: shoulder_pan at z = 0.089159 (the base's rotation about z leaves it there); then
+        // 0.425 (elbow), |(-0.39225, 0, 0.10915)| (wrist 1), 0.09465 and 0.0823 (wrists 2, 3).
+        let ur5 = framing("urdf/arms/ur5.urdf");
+        let reach = 0.425 + (0.39225f64.powi(2) + 0.10915f64.powi(2)).sqrt() + 0.09465 + 0.0823;
+        assert!((ur5.reach - reach).abs() < 1e-9, "{ur5:?} vs {reach}");
+        assert!(ur5.target.iter().zip([0.0, 0.0, 0.089159]).all(|(a, b)| (a - b).abs() < 1e-9), "{ur5:?}");
+        // A quarter reach is 0.252 m: the nearest of 0.1, 0.2, 0.5 m (by ratio) is 0.2; three
+        // reaches (3.03 m) is 15 such cells.
+        assert_eq!(ur5.grid(), (0.2, 3.0));
+        let l = layout(6, false, false, &ur5);
+        let cam = &l["configById"]["3D!arm"]["cameraState"];
+        assert!((cam["distance"].as_f64().unwrap() - 3.25 * reach).abs() < 1e-9);
+        assert_eq!(cam["targetOffset"][2].as_f64().unwrap(), ur5.target[2]);
+        assert_eq!(l["configById"]["3D!arm"]["layers"]["grid"]["divisions"], 15);
+    }
+
+}

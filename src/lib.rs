@@ -80,39 +80,32 @@ pub mod api;
 pub mod arm;
 pub mod arm_dynamics;
 pub mod bench;
-pub mod chain;
 pub mod compare;
-pub mod controller;
-pub mod dynamics;
 pub mod episode;
-pub mod error;
-pub mod following;
 pub mod header;
 pub mod inspect;
-pub mod joints;
-pub mod interrupt;
-pub mod kinematics;
-pub mod log;
 pub mod log_tape;
-pub mod mesh;
-pub mod metrics;
-pub mod model;
 pub mod parity;
 pub mod plot;
 pub mod outputs;
 pub mod preset;
 pub mod rerun;
-pub mod plant;
-pub mod reference;
-pub mod rng;
 pub mod run;
 pub mod scenario;
-pub mod sim;
 pub mod singular;
-pub mod stats;
 pub mod sweep;
 pub mod train;
 pub mod weights;
+
+// The numerical core (the chain, its dynamics, the plants, the controllers, the loop, the log)
+// is the crate `armlab-core` (`core/`), compiled optimized; this crate is the layer above it
+// (scenarios, presets, runs, comparisons, sweeps, reports, figures), compiled for build speed
+// (Cargo.toml, `[profile.release.package.armlab]`). Its modules appear here under their usual
+// paths, so `armlab::chain`, `armlab::plant`, ... are what they always were.
+pub use armlab_core::{
+    chain, controller, dynamics, error, following, interrupt, joints, kinematics, log, mesh, metrics, model, plant,
+    reference, rng, sim, stats,
+};
 
 pub use api::{Control, Experiment, RunResult, Target};
 pub use arm_dynamics::ArmDynamics;

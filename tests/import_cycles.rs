@@ -1,7 +1,9 @@
-//! No module of the library imports a module that imports it: the module import graph of `src/`
-//! has no cycle. The same check as `ci/import_cycles.py`, here so that `cargo test` runs it.
+//! No module of the library imports a module that imports it: the module import graph of each
+//! crate (`core/src/`, armlab-core; `src/`, armlab) has no cycle. The same check as
+//! `ci/import_cycles.py`, here so that `cargo test` runs it.
 //!
-//! - **Which modules.** Every `.rs` file under `src/` but the binary's (`main.rs`, `src/cli/`):
+//! - **Which modules.** Every `.rs` file under `core/src/` and `src/` but the binary's (`main.rs`,
+//!   `src/cli/`), each crate's own graph:
 //!   `lib.rs` is the crate root, `a/mod.rs` and `a.rs` are `a`, `a/b.rs` is `a::b`.
 //! - **Which text.** A file without its `//` comments (doc comments included) and without its
 //!   `#[cfg(test)]` tail: tests may import what they like.
@@ -274,16 +276,39 @@ fn describe(g: &Graph, cycles: &[Vec<String>]) -> String {
     s
 }
 
+/// The top-level modules of armlab-core (`pub mod X;` in core/src/lib.rs), which the armlab
+/// crate re-exports under its own root.
+fn core_modules(lib: &str) -> Vec<String> {
+    lib.lines().filter_map(|l| l.trim().strip_prefix("pub mod ")?.strip_suffix(';').map(str::to_string)).collect()
+}
+
+/// The graph of one crate's `src/`, with `external` (modules of another crate re-exported at
+/// this crate's root) as modules without code: leaves.
+fn crate_graph(src: &Path, external: &[String]) -> Graph {
+    let mut files: Vec<(String, String)> = external.iter().map(|m| (format!("{m}.rs"), String::new())).collect();
+    read_rs(src, src, &mut files);
+    graph(&files)
+}
+
 #[test]
 fn no_module_imports_a_module_that_imports_it() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    read_rs(&src, &src, &mut files);
-    let g = graph(&files);
-    let found = cycles(&g);
-    println!("{} modules, {} import edges, {} cycles (strongly connected groups)", g.modules.len(), g.edges.len(), found.len());
-    assert!(g.modules.len() > 50 && g.modules.contains("") && g.modules.contains("controller"), "src/ not read: {:?}", g.modules);
-    assert!(found.is_empty(), "the module import graph of src/ has {} cycle(s):\n{}", found.len(), describe(&g, &found));
+    // Each crate by itself: armlab-core (core/src/), then armlab (src/), where `crate::chain`
+    // and the other re-exported core modules are another crate's, which cannot import armlab
+    // (cargo refuses a cycle of crates).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let core_src = root.join("core/src");
+    let external = core_modules(&std::fs::read_to_string(core_src.join("lib.rs")).unwrap());
+    assert!(external.len() > 10 && external.iter().any(|m| m == "chain") && external.iter().any(|m| m == "controller"), "core/src/lib.rs: {external:?}");
+    let core = crate_graph(&core_src, &[]);
+    let armlab = crate_graph(&root.join("src"), &external);
+    for (name, g, has) in [("core/src", &core, "controller::law"), ("src", &armlab, "sweep::merge")] {
+        let found = cycles(g);
+        println!("{name}: {} modules, {} import edges, {} cycles (strongly connected groups)", g.modules.len(), g.edges.len(), found.len());
+        assert!(g.modules.len() > 40 && g.modules.contains("") && g.modules.contains(has), "{name} not read: {:?}", g.modules);
+        assert!(found.is_empty(), "the module import graph of {name} has {} cycle(s):\n{}", found.len(), describe(g, &found));
+    }
+    // The armlab crate reaches the core's modules as leaves (here `run` imports `sim`).
+    assert!(armlab.edges.contains(&("run".to_string(), "sim".to_string())), "{:?}", armlab.edges);
 }
 
 /// The graph code itself, on hand-written modules: it finds the cycle of a parent whose child

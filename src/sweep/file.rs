@@ -188,7 +188,7 @@ fn split_csv(line: &str) -> Vec<String> {
 }
 
 /// What the study file beside a results file says: which study, and which part of it (read
-/// and written through [`StudyFile`]).
+/// and written through `StudyFile`, this module's serialized form).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FileHeader {
     pub study: Study,
