@@ -10,7 +10,7 @@
 //! gives its controller under `--preset` (default `auto`), taken from the same function as the
 //! run's ([`crate::preset::nominal_for`]): on the paper's arm, the paper's closed form. With a
 //! value it is the model a run with that `--nominal` gives: `urdf`, `paper` (the paper's closed
-//! form, src/model.rs, its two-link family only) or a nominal URDF path, whose chain must match
+//! form, core/src/model.rs, its two-link family only) or a nominal URDF path, whose chain must match
 //! the true one (names, count, types).
 
 use crate::chain::{Chain, ChainJointKind};
@@ -236,7 +236,7 @@ pub fn to_text(ins: &Inspection) -> String {
     let what = match ins.nominal.as_str() {
         "true" => "the true arm's: the URDF's rigid bodies, without friction (what the controller is given: --nominal)".to_string(),
         "urdf" => format!("the controller's nominal model (preset {}): the URDF's rigid bodies, without friction", ins.preset.as_str()),
-        "paper" => format!("the controller's nominal model (preset {}): the paper's closed form with its printed parameters (src/model.rs)", ins.preset.as_str()),
+        "paper" => format!("the controller's nominal model (preset {}): the paper's closed form with its printed parameters (core/src/model.rs)", ins.preset.as_str()),
         p => format!("the controller's nominal model (preset {}): the nominal URDF {p}, without friction", ins.preset.as_str()),
     };
     let _ = writeln!(s, "model: {what}");

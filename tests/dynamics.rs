@@ -6,7 +6,7 @@
 //!   central differences of CRBA's M, h = 1e-6), and that C's `C q'` equals RNEA's velocity
 //!   terms `bias - G`, so the check fails if either algorithm is wrong;
 //! - frictionless free motion keeps its energy on the analytic chain plant (RK4);
-//! - the paper's closed form (src/model.rs) reproduced on the paper's arm to 1e-12;
+//! - the paper's closed form (core/src/model.rs) reproduced on the paper's arm to 1e-12;
 //! - forward dynamics inverts RNEA; the chain plant matches RK4 of the paper's closed form with
 //!   the same friction (`common::ClosedForm`).
 
@@ -271,7 +271,7 @@ fn damping_and_friction_only_remove_energy() {
     assert!(last < e0 - 1.0, "3 s of damping removed only {} J", e0 - last);
 }
 
-/// The paper's arm: RNEA/CRBA on the URDF equal the closed form of src/model.rs.
+/// The paper's arm: RNEA/CRBA on the URDF equal the closed form of core/src/model.rs.
 #[test]
 fn reproduces_the_papers_closed_form_to_1e_12() {
     let paper = ArmParams::paper();
@@ -305,7 +305,7 @@ fn reproduces_the_papers_closed_form_to_1e_12() {
 }
 
 /// The chain plant on the paper's arm (with its friction) against RK4 of the paper's closed
-/// form with the same friction model (`common::ClosedForm`: src/model.rs, no recursive
+/// form with the same friction model (`common::ClosedForm`: core/src/model.rs, no recursive
 /// algorithm), its parameters, damping and friction written here from the URDF's comment.
 #[test]
 fn chain_plant_matches_the_closed_form_twin() {

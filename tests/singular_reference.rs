@@ -2,7 +2,7 @@
 //! centres the 7-joint Panda has joint 2 at 0, which puts joints 1 and 3 on one line; the rule
 //! of src/singular.rs moves joint 2's centre by min(2 a, h - a) = min(2 x 0.5, 1.7628 - 0.5) =
 //! 1.0 rad towards its upper limit. Checked against an independent Jacobian: central
-//! differences of the log's forward kinematics (src/kinematics.rs, the URDF composed joint by
+//! differences of the log's forward kinematics (core/src/kinematics.rs, the URDF composed joint by
 //! joint as Foxglove does), not the dynamics' frames the rule uses.
 
 mod common;

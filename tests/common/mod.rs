@@ -72,7 +72,7 @@ impl Plant for Engine2 {
     }
 }
 
-/// The closed form's parameters (src/model.rs) of an arm of the paper's family, read off its
+/// The closed form's parameters (core/src/model.rs) of an arm of the paper's family, read off its
 /// chain: link masses, centres of mass along x, inertias about y (the joint axis), joint 2's
 /// distance along link 1, and link 2's reach (the family check's). Panics off the family.
 pub fn closed_form_params(arm: &Arm) -> ArmParams {
@@ -102,7 +102,7 @@ pub fn params_close(a: &ArmParams, b: &ArmParams) -> bool {
 /// analytic plant (`armlab::dynamics::DRY_FRICTION_V0`; `tests/dynamics.rs` checks they agree).
 pub const COULOMB_V0: f64 = 1e-3;
 
-/// Classic RK4 of the paper's closed form (eq. 1, `ArmParams` of src/model.rs) with viscous
+/// Classic RK4 of the paper's closed form (eq. 1, `ArmParams` of core/src/model.rs) with viscous
 /// damping `F q'` and regularised dry friction `fc tanh(q'/v0)`: the two-link twin that shares
 /// no code with the chain's recursive algorithms (CRBA, RNEA) nor with rapier.
 #[derive(Debug, Clone)]
