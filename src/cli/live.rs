@@ -13,13 +13,6 @@ pub type Live = armlab::log::live::LiveServer;
 pub enum Live {}
 
 #[cfg(not(feature = "live"))]
-impl Live {
-    fn stop(self, _timeout: std::time::Duration) -> bool {
-        match self {}
-    }
-}
-
-#[cfg(not(feature = "live"))]
 impl armlab::log::LiveTarget for Live {
     fn sink(&self, _run_name: &str) -> armlab::Result<Box<dyn armlab::log::Sink>> {
         match *self {}
