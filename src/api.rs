@@ -5,46 +5,16 @@
 //! parameter. (The loop inside is the crate's, the same as the command line's: CONTROL.md
 //! section 2, measure -> control -> saturate -> disturb -> step -> record.)
 
-use crate::controller::{ControlOutput, Controller, Measurement};
+pub use crate::controller::custom::{Control, Target};
+use crate::controller::custom::Custom;
 use crate::error::Result;
 use crate::metrics::Metrics;
 use crate::plant::PlantKind;
 use crate::preset::Preset;
-use crate::reference::RefPoint;
 use crate::run::{LogOptions, RunReport, Setup};
 use crate::scenario::{ControllerKind, Scenario};
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
-
-/// The reference at one instant, per joint (rad or m, and their derivatives).
-#[derive(Debug, Clone, Copy)]
-pub struct Target<'a> {
-    pub q: &'a [f64],
-    pub qd: &'a [f64],
-    pub qdd: &'a [f64],
-}
-
-/// A feedback controller written by the user. It is called once per step with the measured
-/// state and the reference, and writes the joint torques (N m, or N for a prismatic joint) into
-/// `tau`, one per joint, root to tip. The loop then saturates them at the URDF's effort limits
-/// and adds the disturbance, as for every built-in controller.
-pub trait Control {
-    /// The command at time `t` (s) for the measured `q`, `qd`.
-    fn control(&mut self, t: f64, q: &[f64], qd: &[f64], reference: &Target, tau: &mut [f64]);
-    /// Back to the state before a run (called once at its start).
-    fn reset(&mut self) {}
-    /// Name for the report and the log.
-    fn name(&self) -> &str {
-        "custom"
-    }
-    /// Why the controller cannot go on, once it cannot (e.g. a callback into another language
-    /// that raised): asked after every [`Control::control`], it stops the run there with
-    /// [`crate::Error::ControllerFailed`] as the report's failure, the log finalized with every
-    /// step before it. The default never fails.
-    fn failure(&mut self) -> Option<String> {
-        None
-    }
-}
 
 /// A run to set up, then [`Experiment::run`].
 #[derive(Default)]
@@ -153,7 +123,7 @@ fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>,
     let out = match custom {
         Some(user) => {
             let setup = Setup::new(s, arm)?;
-            let mut c = Custom { user };
+            let mut c = Custom::new(user);
             setup.run(&mut c, log)?
         }
         None if s.controller.needs_weights() && s.weights.is_none() => {
@@ -169,37 +139,6 @@ fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>,
         None => crate::run::run_full(s, log)?,
     };
     Ok((out.report, out.tape))
-}
-
-/// The user's controller behind the crate's controller trait.
-struct Custom<'a> {
-    user: &'a mut dyn Control,
-}
-
-impl Controller for Custom<'_> {
-    fn name(&self) -> &str {
-        self.user.name()
-    }
-
-    fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
-        let target = Target { q: r.q.as_slice(), qd: r.qd.as_slice(), qdd: r.qdd.as_slice() };
-        out.tau.fill(0.0);
-        self.user.control(m.t, m.q.as_slice(), m.qd.as_slice(), &target, out.tau.as_mut_slice());
-        // The user's law is one term: all of it is "nominal", none of it switching.
-        for i in 0..m.q.len() {
-            out.e[i] = m.q[i] - r.q[i];
-            out.de[i] = m.qd[i] - r.qd[i];
-            out.tau_nominal[i] = out.tau[i];
-        }
-    }
-
-    fn reset(&mut self) {
-        self.user.reset();
-    }
-
-    fn failure(&mut self) -> Option<String> {
-        self.user.failure()
-    }
 }
 
 /// What a run did: its measures, the resolved scenario (every default filled in: rerunning it
@@ -225,11 +164,7 @@ pub struct RunResult {
 
 impl RunResult {
     pub(crate) fn new(report: RunReport, tape: crate::sim::Tape, joint_names: Vec<String>) -> Self {
-        let (rows, n) = (tape.len(), tape.dof());
-        let take = |name: &str| {
-            let cols: Vec<Vec<f64>> = (0..n).map(|j| tape.series(name, j).unwrap_or_default()).collect();
-            DMatrix::from_fn(rows, n, |i, j| cols[j][i])
-        };
+        let take = |name: &str| tape.matrix(name).unwrap_or_else(|| DMatrix::zeros(tape.len(), tape.dof()));
         RunResult {
             t: tape.times(),
             q: take("q"),

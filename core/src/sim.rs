@@ -246,6 +246,14 @@ impl Tape {
         (j < self.dof).then(|| (0..self.rows).map(|i| self.row(i)[3 + k * self.dof + j]).collect())
     }
 
+    /// Column `name` of [`TAPE_VECTORS`] for every joint: one row per step, one column per
+    /// joint.
+    pub fn matrix(&self, name: &str) -> Option<nalgebra::DMatrix<f64>> {
+        let k = TAPE_VECTORS.iter().position(|c| *c == name)?;
+        let (n, at) = (self.dof, 3 + k * self.dof);
+        Some(nalgebra::DMatrix::from_fn(self.rows, n, |i, j| self.row(i)[at + j]))
+    }
+
     /// The times of the steps (s).
     pub fn times(&self) -> Vec<f64> {
         (0..self.rows).map(|i| self.row(i)[1]).collect()

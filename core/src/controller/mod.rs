@@ -10,6 +10,7 @@
 
 pub mod adaptive;
 mod ctc;
+pub mod custom;
 mod law;
 pub mod nn;
 mod nnsmc;
