@@ -2,13 +2,13 @@
 //!
 //! The controlled chain read from a URDF ([`chain`]), its rigid-body dynamics ([`dynamics`]:
 //! RNEA, CRBA, ABA), the plants ([`plant`]: the rapier3d multibody and its analytic twin), the
-//! controllers of the paper and the baselines ([`controller`], eq. 13 and its parts) and the
-//! adapter of a user's own ([`controller::custom`]), the reference ([`mod@reference`]), the
-//! closed loop ([`sim`]), its measures ([`metrics`]) and the MCAP log ([`log`]). What runs per
-//! step lives here, so that it is compiled optimized on its own; the crate `armlab` (the
-//! repository's root) builds scenarios, runs, comparisons, sweeps and reports on it and
-//! re-exports these modules under the same paths. Not a stable surface of its own: use
-//! `armlab`.
+//! controllers of the paper and the baselines ([`controller`], eq. 13 and its parts), the
+//! adapter of a user's own ([`controller::custom`]) and an episode's hand-off
+//! ([`controller::remote`]), the reference ([`mod@reference`]), the closed loop ([`sim`]), its
+//! measures ([`metrics`]) and the MCAP log ([`log`]). What runs per step lives here, so that it
+//! is compiled optimized on its own; the crate `armlab` (the repository's root) builds
+//! scenarios, runs, comparisons, sweeps and reports on it and re-exports these modules under
+//! the same paths. Not a stable surface of its own: use `armlab`.
 
 pub mod chain;
 pub mod controller;

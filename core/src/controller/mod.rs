@@ -11,6 +11,7 @@
 pub mod adaptive;
 mod ctc;
 pub mod custom;
+pub mod remote;
 mod law;
 pub mod nn;
 mod nnsmc;
