@@ -36,6 +36,17 @@ pub trait Control {
     }
 }
 
+/// The rest of `out` for a command written from outside (a user's law, an episode's caller):
+/// the errors the loop records, and the command as one term, all of it "nominal", none of it
+/// switching.
+pub(super) fn one_term(m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
+    for i in 0..m.q.len() {
+        out.e[i] = m.q[i] - r.q[i];
+        out.de[i] = m.qd[i] - r.qd[i];
+        out.tau_nominal[i] = out.tau[i];
+    }
+}
+
 /// The user's controller behind the crate's controller trait.
 pub struct Custom<'a> {
     user: &'a mut dyn Control,
@@ -56,12 +67,7 @@ impl Controller for Custom<'_> {
         let target = Target { q: r.q.as_slice(), qd: r.qd.as_slice(), qdd: r.qdd.as_slice() };
         out.tau.fill(0.0);
         self.user.control(m.t, m.q.as_slice(), m.qd.as_slice(), &target, out.tau.as_mut_slice());
-        // The user's law is one term: all of it is "nominal", none of it switching.
-        for i in 0..m.q.len() {
-            out.e[i] = m.q[i] - r.q[i];
-            out.de[i] = m.qd[i] - r.qd[i];
-            out.tau_nominal[i] = out.tau[i];
-        }
+        one_term(m, r, out);
     }
 
     fn reset(&mut self) {

@@ -155,12 +155,8 @@ impl Controller for Remote {
                 self.failure = Some(STOPPED.to_string());
             }
         }
-        // The caller's command is one term, as a user's controller is (see `custom`).
-        for i in 0..m.q.len() {
-            out.e[i] = m.q[i] - r.q[i];
-            out.de[i] = m.qd[i] - r.qd[i];
-            out.tau_nominal[i] = out.tau[i];
-        }
+        // The caller's command is one term, as a user's controller is.
+        super::custom::one_term(m, r, out);
     }
 
     fn observe(&mut self, _prev: &Measurement, _applied: &nalgebra::DVector<f64>, next: &Measurement) {
