@@ -240,12 +240,6 @@ impl Tape {
         (0..self.rows).map(|i| self.get(i))
     }
 
-    /// Column `name` of [`TAPE_VECTORS`] for joint `j`, one value per step.
-    pub fn series(&self, name: &str, j: usize) -> Option<Vec<f64>> {
-        let k = TAPE_VECTORS.iter().position(|c| *c == name)?;
-        (j < self.dof).then(|| (0..self.rows).map(|i| self.row(i)[3 + k * self.dof + j]).collect())
-    }
-
     /// Column `name` of [`TAPE_VECTORS`] for every joint: one row per step, one column per
     /// joint.
     pub fn matrix(&self, name: &str) -> Option<nalgebra::DMatrix<f64>> {
