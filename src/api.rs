@@ -43,7 +43,9 @@ impl Experiment {
         self
     }
 
-    /// The user's own controller instead of a built-in one.
+    /// The user's own controller instead of a built-in one; the report's resolved scenario
+    /// records it as [`ControllerKind::Custom`] (a rerun of it is refused: armlab cannot
+    /// rebuild the user's code).
     pub fn custom(mut self, controller: impl Control + 'static) -> Self {
         self.custom = Some(Box::new(controller));
         self
@@ -122,16 +124,16 @@ impl Experiment {
 fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>, log: &LogOptions) -> Result<(RunReport, crate::sim::Tape)> {
     let out = match custom {
         Some(user) => {
-            let setup = Setup::new(s, arm)?;
+            // The report and its resolved scenario say what ran: the user's own law.
+            let s = Scenario { controller: ControllerKind::Custom, weights: None, ..s.clone() };
+            let setup = Setup::new(&s, arm)?;
             let mut c = Custom::new(user);
             setup.run(&mut c, log)?
         }
         None if s.controller.needs_weights() && s.weights.is_none() => {
             let setup = Setup::new(s, arm)?;
-            let n = setup.dof();
             let file = crate::train::train_setup(&setup, &s.training, &mut |_, _| {})?;
-            let net = file.network("the network trained for this run", n)?;
-            let mut c = setup.controller(Some(&net), &file.initial_network(n)?)?;
+            let mut c = setup.controller_from_file(&file, "the network trained for this run")?;
             let mut out = setup.run(c.as_mut(), log)?;
             out.report.weights_sha256 = Some(file.hash());
             out

@@ -83,6 +83,7 @@ pub mod bench;
 pub mod compare;
 pub mod episode;
 pub mod header;
+pub mod identity;
 pub mod inspect;
 pub mod log_tape;
 pub mod parity;

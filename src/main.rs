@@ -1,6 +1,6 @@
 //! The `armlab` command line: parse, call the library, print (`cli/`); the exit status.
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches};
 use std::process::ExitCode;
 
 #[macro_use]
@@ -10,7 +10,15 @@ use cli::commands::*;
 use std::path::PathBuf;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // A flag the command would not use is refused by name before anything runs.
+    if let (Some(command), Some((name, sub))) = (&cli.command, matches.subcommand())
+        && let Err(e) = cli::refuse::check(command, name, sub)
+    {
+        eprintln!("armlab: error: {e:#}");
+        return ExitCode::from(2);
+    }
     armlab::interrupt::install_handler();
     let result = match &cli.command {
         Some(Command::Run(a)) => cmd_run(a),

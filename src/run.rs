@@ -386,7 +386,26 @@ impl Setup {
             ControllerKind::AnnsmcUntrained => Box::new(Annsmc::untrained(nom, g, s.adaptive, &need()?, initial.clone(), dt)),
             ControllerKind::AnnsmcPrintedBounds => Box::new(Annsmc::printed_bounds(nom, g, s.adaptive, need()?, dt)),
             ControllerKind::AnnsmcWkOnly => Box::new(Annsmc::wk_only(nom, g, s.adaptive, need()?, dt)),
+            ControllerKind::Custom => {
+                return Err(Error::param(
+                    "controller",
+                    "custom",
+                    "is a user's own controller (a `Control` given to `Experiment::custom`): armlab cannot build it again; run it with `Experiment::custom` (a rerun of its report is refused)",
+                ))
+            }
         })
+    }
+
+    /// The scenario's neural controller with the network of `file` (`what` names it in
+    /// errors), after the executor's guards: the run's seed is none of the file's training
+    /// episode seeds, and the network fits the arm. Every entry point that runs a network it
+    /// holds as a weights file (a run, the library's [`crate::Experiment`], a trained-in-memory
+    /// network) builds it here.
+    pub fn controller_from_file(&self, file: &WeightsFile, what: &str) -> Result<Box<dyn Controller>> {
+        file.check_disjoint(&[self.scenario.seed], what)?;
+        let n = self.dof();
+        let net = file.network(what, n)?;
+        self.controller(Some(&net), &file.initial_network(n)?)
     }
 
     /// The arm's mesh visuals, loaded for the log, and a warning per mesh that could not be
@@ -582,16 +601,14 @@ pub fn load_arm(s: &Scenario) -> Result<Arm> {
 /// (a warning in the report says so when they were trained on another arm).
 pub fn run_full(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
     let setup = Setup::new(s, load_arm(s)?)?;
-    let (net, warning, hash, initial) = match (&s.weights, s.controller.needs_weights()) {
+    let (mut c, warning, hash) = match (&s.weights, s.controller.needs_weights()) {
         (Some(path), true) => {
-            let (file, net) = WeightsFile::load(path, setup.dof())?;
-            file.check_disjoint(&[s.seed], &path.display().to_string())?;
-            let initial = file.initial_network(setup.dof())?;
-            (Some(net), file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()), initial)
+            let (file, _) = WeightsFile::load(path, setup.dof())?;
+            let c = setup.controller_from_file(&file, &path.display().to_string())?;
+            (c, file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()))
         }
-        _ => (None, None, None, setup.untrained_network()?),
+        _ => (setup.controller(None, &setup.untrained_network()?)?, None, None),
     };
-    let mut c = setup.controller(net.as_ref(), &initial)?;
     let mut out = setup.run(c.as_mut(), log)?;
     out.report.warnings.extend(warning);
     out.report.weights_sha256 = hash;

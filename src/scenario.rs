@@ -245,6 +245,11 @@ pub enum ControllerKind {
     AnnsmcPrintedBounds,
     /// Ablation: ANNSMC with only the output layer adapting (eta2 = 0).
     AnnsmcWkOnly,
+    /// A user's own controller (`Experiment::custom`, a `Control`): what a report of such a
+    /// run records, so that it never names a built-in law it did not run. armlab cannot build
+    /// it again, so a rerun of such a report is refused by name. Not a command-line value.
+    #[value(skip)]
+    Custom,
 }
 
 impl ControllerKind {
@@ -261,6 +266,7 @@ impl ControllerKind {
             ControllerKind::AnnsmcUntrained => "annsmc-untrained",
             ControllerKind::AnnsmcPrintedBounds => "annsmc-printed-bounds",
             ControllerKind::AnnsmcWkOnly => "annsmc-wk-only",
+            ControllerKind::Custom => "custom",
         }
     }
 
@@ -287,7 +293,7 @@ impl ControllerKind {
 
     /// Whether it needs network weights (the untrained ablation needs them for its bounds).
     pub fn needs_weights(self) -> bool {
-        !matches!(self, ControllerKind::Smc | ControllerKind::Ctc | ControllerKind::Pid | ControllerKind::Stsmc)
+        !matches!(self, ControllerKind::Smc | ControllerKind::Ctc | ControllerKind::Pid | ControllerKind::Stsmc | ControllerKind::Custom)
     }
 }
 

@@ -72,7 +72,7 @@ fn sweep_refuses_cached_weights_trained_on_its_seeds() {
     let arm = Arm::load(&urdf, None, &[]).unwrap();
     // Plant a cache entry whose provenance says it was trained on seed 2.
     std::fs::create_dir_all(d.join("cache")).unwrap();
-    let cached = d.join("cache").join(format!("weights-{}.json", training_key(&arm, &base)));
+    let cached = d.join("cache").join(format!("weights-{}.json", training_key(&arm, &base).unwrap()));
     weights_trained_on(vec![2, 5]).save(&cached, true).unwrap();
     let spec = SweepSpec {
         base,

@@ -198,7 +198,7 @@ pub struct BenchArgs {
 #[derive(Args, Debug)]
 pub struct ParityArgs {
     /// The arm, seed, duration, nominal model, ... (`--controller` defaults to smc here, the
-    /// criterion of issue 12; `--plant` is ignored: both plants run).
+    /// criterion of issue 12; `--plant` is refused: both plants run).
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Seeds: parity must hold at each of SEED, SEED+1, ..., SEED+N-1 (`--seed`, default 1;

@@ -138,9 +138,6 @@ pub fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     if let Some(p) = &a.write {
         armlab::log::check_output_path(p, a.force)?;
     }
-    if a.scenario.plant.is_some() {
-        eprintln!("armlab parity: --plant is ignored: the study runs both plants");
-    }
     let b = bar(1, "parity");
     b.set_message(format!("{} closed loops of {} s", (armlab::parity::distinct(&a.substeps).len() + 1) * seeds.len(), s.duration));
     let study = armlab::parity::study(&s, &seeds, &a.substeps, a.tolerance)?;

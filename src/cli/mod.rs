@@ -22,3 +22,4 @@ pub mod commands;
 pub mod live;
 pub mod out;
 pub mod progress;
+pub mod refuse;

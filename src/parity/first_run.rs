@@ -1,6 +1,7 @@
 //! The first-run parity check (issue 22, item 1): the first time an arm configuration runs
-//! (its URDF's hash, root, tip, locks, preset, nominal model, and the engine configuration and
-//! step it runs at, with the build of armlab), the engine is checked against the arm's analytic
+//! (the [`crate::identity`] of the check's resolved probe scenario: its URDF's and nominal
+//! URDF's bytes, root, tip, locks, preset, and the engine configuration and step it runs at,
+//! with the build of armlab), the engine is checked against the arm's analytic
 //! RK4 twin by closed-loop parity, as `armlab parity` does for one candidate: SMC (CONTROL.md
 //! eq. 13) with that nominal model, under the arm's default reference and disturbance at seed 1
 //! ([`probe`]: nothing else of the run's scenario), for [`CHECK_S`] seconds on both plants;
@@ -10,10 +11,9 @@
 //! unchanged (the check's runs are separate, and no number of the run depends on them).
 
 use super::{percent, study, DEFAULT_TOLERANCE};
-use crate::arm::{hex, Arm};
+use crate::arm::Arm;
 use crate::plant::PlantKind;
 use crate::scenario::{ControllerKind, Scenario};
-use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 /// How much of the run the check simulates (s).
@@ -25,7 +25,8 @@ pub const CACHE_ENV: &str = "ARMLAB_CACHE_DIR";
 /// The check's verdict on one arm configuration.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Verdict {
-    /// What identifies the configuration (hex SHA-256 of [`Verdict::configuration`]).
+    /// What identifies the configuration: the [`crate::identity`] of the check's resolved
+    /// probe scenario ([`probe`]).
     pub key: String,
     /// The configuration in words: URDF hash, root, tip, locks, engine, dt.
     pub configuration: String,
@@ -128,7 +129,8 @@ pub fn probe(s: &Scenario) -> Scenario {
     }
 }
 
-/// The configuration of `s` on `arm`, in words (what the cache key hashes).
+/// The configuration of `s` on `arm`, in words (for the verdict file's reader; the cache key is
+/// the probe's identity).
 pub fn configuration(s: &Scenario, arm: &Arm) -> String {
     let (preset, engine) = engine_of(s, arm);
     let locks: Vec<String> = arm.chain.lock_values().iter().map(|(j, v)| format!("{j}={v}")).collect();
@@ -157,7 +159,13 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
         Err(e) => return FirstRun::NotChecked(e.to_string()),
     };
     let configuration = configuration(s, &arm);
-    let key = hex(&Sha256::digest(configuration.as_bytes()));
+    // The key is the identity of the probe's resolved scenario (the build, the URDF's and a
+    // nominal URDF's bytes, the engine, dt, root, tip, locks, preset: everything the check's
+    // numbers depend on), never a path.
+    let key = match crate::run::Setup::new(&probe(s), arm.clone()).and_then(|setup| crate::identity::of(&setup.scenario)) {
+        Ok(id) => id.hash,
+        Err(e) => return FirstRun::NotChecked(e.to_string()),
+    };
     let file = dir.map(|d| d.join(format!("parity-{}.json", &key[..24])));
     if let Some(f) = &file
         && let Ok(text) = std::fs::read_to_string(f)

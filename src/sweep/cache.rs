@@ -9,20 +9,14 @@ use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::train::{train, WeightsFile};
-use crate::arm::hex;
-use sha2::{Digest, Sha256};
 use std::path::Path;
 
-/// Hash of what determines trained weights: the URDF text and the training-relevant scenario.
-pub fn training_key(arm: &Arm, s: &Scenario) -> String {
-    let key = serde_json::json!({
-        "urdf": arm.hash(),
-        "training": s.training,
-        "dt": s.dt, "duration": s.duration, "disturbance": s.disturbance, "plant": s.plant.as_str(),
-        "gains": s.gains, "nominal": s.nominal, "noise": s.measurement_noise, "reference": s.reference,
-        "initial": s.initial, "preset": s.preset, "engine": s.engine, "root": s.root, "tip": s.tip, "locks": s.locks,
-    });
-    hex(&Sha256::digest(key.to_string().as_bytes()))[..16].to_string()
+/// What determines trained weights: the [`crate::identity`] of the training projection of
+/// `s` resolved for `arm` (the build, the URDF's and a nominal URDF's bytes, every resolved
+/// value but the run's controller, seed, weights file and log spacing), in 16 hex digits.
+pub fn training_key(arm: &Arm, s: &Scenario) -> Result<String> {
+    let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario;
+    Ok(crate::identity::of(&crate::identity::training(&resolved))?.short(16).to_string())
 }
 
 /// Where the weights come from.
@@ -48,7 +42,7 @@ fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<WeightsFile> {
 /// refused when their recorded episode seeds meet the evaluation `seeds`. `progress(episode,
 /// loss)` after each training episode (never called for cached weights).
 pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds: &[u64], progress: &mut dyn FnMut(usize, f64)) -> Result<(WeightsFile, Source)> {
-    let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)));
+    let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)?));
     if path.is_file() {
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }

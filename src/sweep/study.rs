@@ -1,5 +1,6 @@
 //! The identity of a study (its fingerprint) and its fixed work list. Plants are identified by
-//! content: they are ordered by the SHA-256 of their URDF text, then by path, so the work list
+//! content (each records its experiment's [`crate::identity`], so a nominal URDF edited in place
+//! is another study): they are ordered by the SHA-256 of their URDF text, then by path, so the work list
 //! does not depend on the order of `--urdfs` nor on the locale a shell sorted `urdf/*.urdf`
 //! in. Controllers and seeds are put in a canonical order too. Every results file records the
 //! fingerprint, so that shards of different studies are never merged. (Bookkeeping; no paper
@@ -25,8 +26,10 @@ pub struct Item {
     pub seed: u64,
 }
 
-/// One plant of a study: the SHA-256 of its URDF text, the path it was read from, and the
-/// options a study file of arms gave it (none for `--urdf`: the base scenario's).
+/// One plant of a study: the SHA-256 of its URDF text, the path it was read from, the options a
+/// study file of arms gave it (none for `--urdf`: the base scenario's), and the identity of
+/// its experiment ([`crate::identity`]: the URDF's and a nominal URDF's bytes, the build and
+/// every resolved value but the per-run controller and seed).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plant {
@@ -34,6 +37,8 @@ pub struct Plant {
     pub urdf: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub options: Option<ArmOptions>,
+    /// Required: a results file written before it existed is refused, not read with a default.
+    pub identity: String,
 }
 
 impl Plant {
@@ -92,7 +97,9 @@ impl Study {
             let arm = Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
             let options = serde_json::to_string(&e.options).unwrap_or_default();
             if !arms.iter().any(|(_, o, _, a)| a.source == arm.source && *o == options) {
-                let plant = Plant { sha256: arm.hash(), urdf: arm.source.clone(), options: e.options.clone() };
+                let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario;
+                let identity = crate::identity::of(&crate::identity::training(&resolved))?.hash;
+                let plant = Plant { sha256: arm.hash(), urdf: arm.source.clone(), options: e.options.clone(), identity };
                 arms.push((arm.hash(), options, plant, arm));
             }
         }
@@ -169,7 +176,12 @@ impl Study {
             out.push(format!("armlab_build ({} vs {}: another build of armlab)", self.armlab_build, other.armlab_build));
         }
         if self.plants != other.plants {
-            out.push("plants".into());
+            let paths = |s: &Study| s.plants.iter().map(|p| (p.urdf.clone(), p.options.clone())).collect::<Vec<_>>();
+            out.push(if paths(self) == paths(other) {
+                "plants (the same files and options, another content: a URDF or a nominal URDF was edited, or a value resolves differently)".into()
+            } else {
+                "plants".into()
+            });
         }
         if self.controllers != other.controllers {
             out.push("controllers".into());
