@@ -160,8 +160,11 @@ pub struct RunResult {
     pub qd_ref: DMatrix<f64>,
     /// The applied torque, after saturation, without the disturbance (N m or N).
     pub tau: DMatrix<f64>,
-    /// The tracking error `e = q - q_d` the controller saw (measured q).
+    /// The true tracking error `e = q - q_d` (the measures' and the log's `e`).
     pub e: DMatrix<f64>,
+    /// The tracking error the controller saw, from the measured q (`e` itself without
+    /// measurement noise).
+    pub e_measured: DMatrix<f64>,
 }
 
 impl RunResult {
@@ -174,7 +177,8 @@ impl RunResult {
             q_ref: take("q_ref"),
             qd_ref: take("qd_ref"),
             tau: take("tau"),
-            e: take("e"),
+            e: take("q") - take("q_ref"),
+            e_measured: take("e_measured"),
             report,
             joint_names,
         }

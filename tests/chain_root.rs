@@ -191,3 +191,17 @@ fn a_bad_inertia_welded_to_the_base_is_a_warning_but_on_a_moving_body_an_error()
     assert!(r.report.warnings.iter().any(|w| w.contains("link 'antenna'")), "{:?}", r.report.warnings);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_joint_welded_without_a_lock_sits_at_zero_or_at_its_nearer_limit() {
+    // The torso welded above --root torso_lift_link, with no lock: at 0 when its limits hold 0,
+    // else at the limit nearer 0 (MuJoCo's and Pinocchio's neutral configuration clamped into
+    // the range). Worked by hand: [0, 0.4] -> 0; [0.1, 0.4] -> 0.1 (the lower);
+    // [-0.4, -0.1] -> -0.1 (the upper, the nearer one); [-0.3, 0.2] -> 0.
+    for (lower, upper, expected) in [(0.0, 0.4, 0.0), (0.1, 0.4, 0.1), (-0.4, -0.1, -0.1), (-0.3, 0.2, 0.0)] {
+        let torso = TORSO_PRISMATIC.replace(r#"lower="0" upper="0.4""#, &format!(r#"lower="{lower}" upper="{upper}""#));
+        let c = rooted(&mobile(&torso, GOOD_ANTENNA), Some("torso_lift_link"), &[]).unwrap();
+        let value = c.lock_values().into_iter().find(|(j, _)| j == "torso_lift_joint").map(|(_, v)| v);
+        assert_eq!(value, Some(expected), "limits [{lower}, {upper}]");
+    }
+}

@@ -123,3 +123,36 @@ fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
     assert!(!r.claims.iter().find(|c| c.claim.starts_with("annsmc settles faster")).unwrap().holds);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back() {
+    // 3 s on the paper's arm: on joint 1 both ANNSMC (about 0.7 s) and NNSMC (about 2.2 s)
+    // settle, so the paper's convergence-speed improvement is defined there.
+    let dir = std::env::temp_dir().join(format!("armlab-claims-one-{}", std::process::id()));
+    let s = Scenario { duration: 3.0, ..Scenario::default() };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1], dir.clone()) };
+    let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
+    // The improvement is (settle_NNSMC - settle_ANNSMC) / settle_NNSMC of the two means.
+    let (ann, nn) = (r.get(K::Annsmc).unwrap(), r.get(K::Nnsmc).unwrap());
+    assert_eq!((ann.never_settled[0], nn.never_settled[0]), (0, 0));
+    let (a, b) = (ann.settle_s.mean[0], nn.settle_s.mean[0]);
+    assert!(a > 0.0 && b > a, "ANNSMC {a} s, NNSMC {b} s");
+    assert_eq!(r.annsmc_vs_nnsmc_settling_improvement[0], Some((b - a) / b));
+    let md = armlab::compare::markdown(&r, "test");
+    assert!(md.contains(&format!("joint 1 {:.2}%", 100.0 * (b - a) / b)), "{md}");
+    // One seed: a value and n = 1, never "± 0"; every claim not decided, with its numbers.
+    let row = md.lines().find(|l| l.starts_with("| smc |")).unwrap();
+    assert!(row.contains("(n = 1)") && !row.contains("± 0"), "{row}");
+    let claims: Vec<&str> = md.lines().filter(|l| l.starts_with("- [")).collect();
+    assert_eq!(claims.len(), r.claims.len());
+    for c in &claims {
+        assert!(c.starts_with("- [?] ") && c.contains("not decided: 1 seed (2 or more needed)"), "{c}");
+    }
+    assert!(md.contains("no 95% CI with one seed") && md.contains("per seed ["), "the means and per-seed differences stay");
+    // The JSON (its intervals NaN, written as null) reads back as the same report.
+    let json = serde_json::to_string(&r).unwrap();
+    let back: armlab::compare::CompareReport = serde_json::from_str(&json).expect("report.json reads back");
+    assert_eq!(back.claims.len(), r.claims.len());
+    assert_eq!(serde_json::to_string(&back).unwrap(), json);
+    std::fs::remove_dir_all(&dir).ok();
+}

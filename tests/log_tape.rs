@@ -30,6 +30,24 @@ fn a_log_of_every_step_reads_back_as_the_runs_tape() {
 }
 
 #[test]
+fn under_measurement_noise_the_logs_e_is_the_true_error_and_the_controllers_is_e_measured() {
+    // One name per signal: `e` is q - q_d from the true state in the log and in the result;
+    // the controller's error, from the noisy measurement, is `e_measured` and differs from it.
+    let log = temp("noisy.mcap");
+    let noise = armlab::scenario::MeasurementNoise { q_std: 0.01, qd_std: 0.0 };
+    let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf"), duration: 0.05, log_every: 1, measurement_noise: noise, ..Scenario::default() };
+    let r = Experiment::from_scenario(s).controller(ControllerKind::Smc).log(&log).run().unwrap();
+    let back = read_run_log(&log).unwrap();
+    let true_error = &back.q - &back.q_ref;
+    assert_eq!(back.e, true_error, "the log's e is q - q_ref of the true state");
+    assert_eq!(r.e, true_error);
+    // The measured error is off by the noise: about 0.01 rad per sample, never all equal.
+    let gap = (&r.e_measured - &r.e).abs().max();
+    assert!(gap > 1e-3 && gap < 0.1, "measured vs true error differ by the noise (0.01 rad sd): {gap}");
+    std::fs::remove_file(&log).ok();
+}
+
+#[test]
 fn a_log_of_every_20th_step_holds_every_20th_row() {
     let log = temp("sampled.mcap");
     let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf"), duration: 0.2, ..Scenario::default() };

@@ -90,3 +90,32 @@ fn saturated_fraction_counts_clipped_steps() {
     let m = compute(&tape(0.001, &[[0.0; 2]; 4], &[], &sat), 1.0, 0.0);
     assert_eq!(m.saturated_fraction, [0.5, 0.25]);
 }
+
+#[test]
+fn the_tail_window_starts_at_its_first_step_and_is_the_whole_run_when_longer() {
+    // Six steps of 0.5 s, a tail of 1 s: its first step is step 6 - 2 = 4. The error is 3 at
+    // step 4 only (then 0), so the tail's max is 3: a window that began one step late says 0.
+    let mut e = vec![[0.0, 0.0]; 6];
+    e[3] = [7.0, 7.0];
+    e[4] = [3.0, -2.0];
+    let m = compute(&tape(0.5, &e, &[], &[]), 100.0, 1.0);
+    assert_eq!(m.max_abs_e_tail, [3.0, 2.0]);
+    assert_eq!(m.tail_s, 1.0);
+    // A tail of 5 s on a 3 s run (six steps of 0.5 s) covers every step, and records the
+    // window it used, 3 s, not the 5 s asked for.
+    let m = compute(&tape(0.5, &e, &[], &[]), 100.0, 5.0);
+    assert_eq!(m.max_abs_e_tail, [7.0, 7.0]);
+    assert_eq!(m.tail_s, 3.0);
+    assert_eq!(armlab::metrics::tail_label(m.tail_s, 3.0), "last 3 s (the whole run)");
+    assert_eq!(armlab::metrics::tail_label(5.0, 20.0), "last 5 s");
+}
+
+#[test]
+fn the_settling_improvement_is_one_formula_and_not_defined_at_zero() {
+    // (settle_B - settle_A) / settle_B: A at 1 s, B at 4 s is (4 - 1) / 4 = 0.75.
+    assert_eq!(armlab::metrics::improvement(1.0, 4.0), Some(0.75));
+    assert_eq!(armlab::metrics::improvement(4.0, 1.0), Some(-3.0));
+    // Either at 0 s: nothing converged, no ratio.
+    assert_eq!(armlab::metrics::improvement(0.0, 4.0), None);
+    assert_eq!(armlab::metrics::improvement(1.0, 0.0), None);
+}

@@ -172,3 +172,42 @@ fn measured_gap_recovers_a_known_extra_acceleration() {
     let gap = p.measured_gap(&q, &qd, &tau, &(qd + qdd * dt), dt);
     assert!((gap - z).norm() < 1e-9);
 }
+
+#[test]
+fn the_chain_nominal_equals_the_closed_form_with_velocity() {
+    // The URDF-derived nominal (CRBA + RNEA on the chain, what every arm's controller uses)
+    // against the paper's closed form (eq. 1, checked against a Lagrangian above) with the
+    // parameters read off the same chain, at seeded states with q' != 0: M, the bias
+    // Vm(q, q') q' + G and f = -M^-1 (Vm q' + G) to 1e-12. Dropping the Coriolis term (the
+    // bias at q' = 0) misses by |Vm q'|, here above 0.1 N m.
+    use armlab::controller::nominal::Nominal;
+    use nalgebra::DVector;
+    for name in ["two_link.urdf", "two_link_payload.urdf", "two_link_long2.urdf"] {
+        let arm = common::arm(name);
+        let p = common::closed_form_params(&arm);
+        let mut nominal = Nominal::chain_for(armlab::dynamics::Model::from_chain(&arm.chain.without_friction()), 2).unwrap();
+        let mut rng = TestRng(7);
+        for _ in 0..20 {
+            let q = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+            let qd = Vector2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+            let (qv, qdv) = (DVector::from_column_slice(q.as_slice()), DVector::from_column_slice(qd.as_slice()));
+            let (m, f) = {
+                let (m, f) = nominal.mass_and_f(&qv, &qdv);
+                (m.clone(), f.clone())
+            };
+            let bias = nominal.bias(&qv, &qdv).clone();
+            let (m_ref, bias_ref, f_ref) = (p.mass_matrix(&q), p.bias(&q, &qd), p.f(&q, &qd));
+            for r in 0..2 {
+                assert!((bias[r] - bias_ref[r]).abs() < 1e-12 * bias_ref.amax().max(1.0), "{name} bias at q {q:?} q' {qd:?}: {bias} vs {bias_ref}");
+                assert!((f[r] - f_ref[r]).abs() < 1e-12 * f_ref.amax().max(1.0), "{name} f: {f} vs {f_ref}");
+                for c in 0..2 {
+                    assert!((m[(r, c)] - m_ref[(r, c)]).abs() < 1e-12 * m_ref.amax(), "{name} M: {m} vs {m_ref}");
+                }
+            }
+            // The states exercise the velocity terms: the bias differs from G alone.
+            if qd.amax() > 1.0 {
+                assert!((bias_ref - p.gravity(&q)).amax() > 0.1 || q[1].sin().abs() < 0.1, "{name}: q' {qd:?} moves the bias little");
+            }
+        }
+    }
+}

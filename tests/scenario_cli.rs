@@ -77,7 +77,9 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
         (&["run", "--metrics", "/nonexistent-dir/m.json", "--no-log"], "output directory /nonexistent-dir does not exist"),
         (&["sweep", "--shard", "3/2", "--seeds", "1"], "`shard` = 3/2"),
         (&["compare", "--seeds", "0", "--no-logs", "--out", "/tmp/armlab-cli-seeds0"], "`seeds` = 0"),
-        (&["run", "--log-every", "0", "--no-log"], "`log_every` = 0"),
+        (&["run", "--log-every", "0", "--out", "/tmp/armlab-cli-log-every-0.mcap"], "`log_every` = 0"),
+        (&["run", "--log-every", "5", "--no-log"], "--log-every is refused: --no-log writes no log"),
+        (&["compare", "--seed", "7", "--seeds", "1", "--no-logs", "--out", "/tmp/armlab-cli-seed7"], "--seed is refused: compare runs the evaluation seeds 1..=N"),
         (&["run", "--controller", "annsmc", "--weights", "nowhere.json", "--no-log"], "nowhere.json"),
         (&["sweep", "--weights", "w.json", "--seeds", "1", "--out", "/tmp/armlab-cli-sweep-weights"], "a sweep does not take a weights file"),
     ];

@@ -99,3 +99,16 @@ fn given_centres_on_an_alignment_are_kept_with_a_warning() {
     let n = s.reference_notice.as_deref().expect("a warning");
     assert!(n.contains("'panda_joint1' and 'panda_joint3' are collinear at the reference's given centres"), "{n}");
 }
+
+#[test]
+fn a_partial_reference_without_centres_still_moves_them_off_the_alignment() {
+    // Only amplitudes given (a reference without `center`): the centres are still the arm's
+    // defaults, so the rule applies to them as to no reference at all: joint 2 moves by
+    // min(2 a, h - a) = min(2 x 0.2, 1.7628 - 0.2) = 0.4 rad.
+    let r = Reference::Sines(Sines { amplitude: Some(PerJoint::all(0.2)), ..Sines::default() });
+    let s = setup("arms/panda.urdf", Some(r));
+    let c = s.trajectory.center();
+    assert!((c[1] - 0.4).abs() < 1e-12, "joint 2's centre {} (the singular 0 kept?)", c[1]);
+    let n = s.reference_notice.as_deref().expect("a notice");
+    assert!(n.contains("'panda_joint2' moved 0.0000 -> "), "{n}");
+}

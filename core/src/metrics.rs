@@ -28,7 +28,8 @@ pub struct Metrics {
     pub rms_late: Vec<f64>,
     /// Largest |e| over the last `tail_s` seconds (rad).
     pub max_abs_e_tail: Vec<f64>,
-    /// The tail window used (s).
+    /// The tail window used (s): the window asked for ([`DEFAULT_TAIL_S`]), or the whole run
+    /// when the run is shorter than it.
     pub tail_s: f64,
     /// Fraction of steps whose command was clipped at the effort limit.
     pub saturated_fraction: Vec<f64>,
@@ -64,15 +65,17 @@ pub struct Accumulator {
 
 impl Accumulator {
     /// For a run of `joints` joints and `planned` steps of `dt` (s), settling band `band`
-    /// (rad), tail `tail_s` (s).
+    /// (rad), tail `tail_s` (s; the whole run when it is shorter, and the measures record the
+    /// window used).
     pub fn new(joints: usize, dt: f64, planned: usize, band: f64, tail_s: f64) -> Self {
         let z = vec![0.0; joints];
+        let tail_steps = ((tail_s / dt).round() as usize).min(planned);
         Accumulator {
             dt,
             band,
-            tail_s,
+            tail_s: tail_steps as f64 * dt,
             half: planned / 2,
-            tail_start: planned.saturating_sub((tail_s / dt).round() as usize),
+            tail_start: planned - tail_steps,
             k: 0,
             ise: z.clone(),
             last_out: vec![None; joints],
@@ -162,6 +165,17 @@ impl Accumulator {
     }
 }
 
+/// The tail window's label in every table: `last 5 s`, or `last 1 s (the whole run)` when the
+/// run was no longer than the window asked for.
+pub fn tail_label(tail_s: f64, duration: f64) -> String {
+    let t = (tail_s * 1e9).round() / 1e9;
+    if tail_s >= duration - 1e-9 * duration.max(1.0) {
+        format!("last {t} s (the whole run)")
+    } else {
+        format!("last {t} s")
+    }
+}
+
 /// The settling cell of `never` runs of `of` that never settled within a run of `duration` s:
 /// `> T (never)` for one run, `> T (k of n never)` for several (T printed by
 /// [`crate::stats::sig`]). Every table that shows a settling time (`run`'s, `compare`'s, a
@@ -176,7 +190,12 @@ pub fn never_settled_text(duration: f64, never: usize, of: usize) -> String {
 }
 
 /// Convergence-speed improvement of A over B, `(settle_B - settle_A) / settle_B` (the paper's
-/// "41.13%"), as a fraction; `None` when B settled instantly.
+/// "41.13%"), as a fraction; `None` when either settled at 0 s (its error never left the band:
+/// there was nothing to converge, and a ratio against it says nothing; see
+/// [`IMPROVEMENT_AT_ZERO`]). The one formula of every table and claim.
 pub fn improvement(settle_a: f64, settle_b: f64) -> Option<f64> {
-    (settle_b > 0.0).then(|| (settle_b - settle_a) / settle_b)
+    (settle_a > 0.0 && settle_b > 0.0).then(|| (settle_b - settle_a) / settle_b)
 }
+
+/// Why [`improvement`] is not defined when a controller settled at 0 s.
+pub const IMPROVEMENT_AT_ZERO: &str = "not defined: a controller settled at 0 s (its error never left the band)";

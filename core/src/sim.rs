@@ -141,9 +141,11 @@ impl StepRecord {
 /// The vectors of a record, in a tape row's order.
 const VECTORS: usize = 17;
 
-/// The names of a tape row's vector columns, in order (each has one entry per joint).
+/// The names of a tape row's vector columns, in order (each has one entry per joint). One name
+/// per signal: `e_measured` is the controller's error `q_measured - q_d` (what `de` and `s` are
+/// computed from too); the true error `e = q - q_d` is `q - q_ref`, the log's `e`.
 pub const TAPE_VECTORS: [&str; VECTORS] = [
-    "q", "qd", "q_measured", "qd_measured", "q_ref", "qd_ref", "qdd_ref", "tau_command", "e", "de", "s", "tau_nominal", "tau_switching",
+    "q", "qd", "q_measured", "qd_measured", "q_ref", "qd_ref", "qdd_ref", "tau_command", "e_measured", "de", "s", "tau_nominal", "tau_switching",
     "zeta_hat", "tau", "disturbance", "zeta_measured",
 ];
 

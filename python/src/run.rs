@@ -31,7 +31,7 @@ pub fn result_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, P
     d.set_item("controller", &r.report.controller)?;
     d.set_item("joint_names", &r.joint_names)?;
     d.set_item("t", numpy::PyArray1::from_slice(py, &r.t))?;
-    for (name, m) in [("q", &r.q), ("qd", &r.qd), ("q_ref", &r.q_ref), ("qd_ref", &r.qd_ref), ("tau", &r.tau), ("e", &r.e)] {
+    for (name, m) in [("q", &r.q), ("qd", &r.qd), ("q_ref", &r.q_ref), ("qd_ref", &r.qd_ref), ("tau", &r.tau), ("e", &r.e), ("e_measured", &r.e_measured)] {
         d.set_item(name, matrix(py, m)?)?;
     }
     Ok(d)

@@ -56,7 +56,7 @@ fn print_report(r: &RunReport) {
         .collect();
     println!("  {:<26}{settle}", "settling time (s)");
     row("RMS e, second half (rad)", &m.rms_late);
-    row(&format!("max |e|, last {} s (rad)", m.tail_s), &m.max_abs_e_tail);
+    row(&format!("max |e|, {} (rad)", armlab::metrics::tail_label(m.tail_s, r.duration_s)), &m.max_abs_e_tail);
     row("chattering TV (N m/s)", &m.tv_per_s);
     row("max |tau| (N m)", &m.max_abs_tau);
     row("saturated fraction", &m.saturated_fraction);

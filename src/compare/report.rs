@@ -47,9 +47,14 @@ fn cell(v: f64) -> String {
     if v.is_nan() { "not defined".into() } else { sig(v) }
 }
 
-fn pm(s: &Stat, j: usize) -> String {
+/// Mean ± standard deviation over `n` completed runs; one run has no spread to show, so its
+/// cell says `n = 1`.
+fn pm(s: &Stat, j: usize, n: usize) -> String {
     if s.mean[j].is_nan() {
         return "not defined (no completed run)".into();
+    }
+    if n == 1 {
+        return format!("{} (n = 1)", sig(s.mean[j]));
     }
     format!("{} ± {}", sig(s.mean[j]), sig(s.std[j]))
 }
@@ -57,8 +62,8 @@ fn pm(s: &Stat, j: usize) -> String {
 /// A settling cell: mean ± sd, or `> T` when some completed run never settled.
 fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     match c.never_settled[j] {
-        _ if c.runs == c.failed => pm(&c.settle_s, j),
-        0 => pm(&c.settle_s, j),
+        _ if c.runs == c.failed => pm(&c.settle_s, j, c.runs - c.failed),
+        0 => pm(&c.settle_s, j, c.runs - c.failed),
         k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
     }
 }
@@ -73,7 +78,8 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
         *md += &per_joint("paper", "");
     }
     *md += &per_joint("settling", " (s)");
-    *md += " RMS e late (rad) | max abs e, last 5 s (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|";
+    let tail = r.runs.iter().find(|x| x.ok()).map_or(crate::metrics::DEFAULT_TAIL_S, |x| x.metrics.tail_s);
+    *md += &format!(" RMS e late (rad) | max abs e, {} (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|", crate::metrics::tail_label(tail, duration));
     let columns = n * (2 + paper_columns as usize) + 6;
     *md += &"---|".repeat(columns);
     *md += "\n";
@@ -82,7 +88,7 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
         let Some(c) = r.get(*k) else { continue };
         *md += &format!("| {} |", c.controller);
         for j in 0..n {
-            *md += &format!(" {} |", pm(&c.ise, j));
+            *md += &format!(" {} |", pm(&c.ise, j, c.runs - c.failed));
         }
         if paper_columns {
             let paper = PAPER_TABLE1.iter().find(|(name, _)| *name == c.controller);
@@ -110,7 +116,9 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
 /// What the ± of a table covers.
 fn spread_note(r: &CompareReport, kinds: &[ControllerKind]) -> String {
     let s = r.seeds.len();
-    if r.train_seeds > 1 && kinds.iter().any(|c| c.needs_weights()) {
+    if s == 1 && (r.train_seeds == 1 || !kinds.iter().any(|c| c.needs_weights())) {
+        "One seed: each cell is that run's value (n = 1), with no spread to show (`--seeds N` gives N).".to_string()
+    } else if r.train_seeds > 1 && kinds.iter().any(|c| c.needs_weights()) {
         format!(
             "± is the standard deviation over each controller's runs: {} for a controller with a network ({} training seeds x {s} disturbance seeds: it covers both), {s} for one without.",
             r.train_seeds * s,
@@ -137,21 +145,14 @@ fn claim_numbers(c: &Claim) -> String {
             continue;
         }
         let ratio = if d.measure == "settle_s" {
-            format!("improvement {:.2}%", 100.0 * (d.mean_b[j] - d.mean_a[j]) / d.mean_b[j])
+            crate::metrics::improvement(d.mean_a[j], d.mean_b[j]).map_or(crate::metrics::IMPROVEMENT_AT_ZERO.to_string(), |v| format!("improvement {:.2}%", 100.0 * v))
         } else {
             format!("ratio {}", sig(d.mean_a[j] / d.mean_b[j]))
         };
-        parts.push(format!(
-            "joint {}: {} vs {} ({ratio}), difference {} [95% CI {}, {}]",
-            j + 1,
-            sig(d.mean_a[j]),
-            sig(d.mean_b[j]),
-            sig(d.mean_difference[j]),
-            sig(d.ci95[j][0]),
-            sig(d.ci95[j][1])
-        ));
+        let ci = if d.ci95[j].iter().any(|x| x.is_nan()) { "no 95% CI with one seed".to_string() } else { format!("95% CI {}, {}", sig(d.ci95[j][0]), sig(d.ci95[j][1])) };
+        parts.push(format!("joint {}: {} vs {} ({ratio}), difference {} [{ci}]", j + 1, sig(d.mean_a[j]), sig(d.mean_b[j]), sig(d.mean_difference[j])));
     }
-    if c.group == "ablations" {
+    if c.group == "ablations" || d.undecidable().is_some() {
         for j in 0..d.joints() {
             parts.push(format!("joint {} per seed [{}]", j + 1, d.per_seed[j].iter().map(|v| sig(*v)).collect::<Vec<_>>().join(", ")));
         }
@@ -213,10 +214,9 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     let mut ablation = vec![ControllerKind::Annsmc];
     ablation.extend(ControllerKind::ABLATIONS);
     table(&mut md, r, &ablation, false);
-    let pct = |v: Option<f64>| v.map_or("not defined (a run never settled, or NNSMC settled at once)".into(), |v| format!("{:.2}%", 100.0 * v));
     let joints = |v: Vec<String>| v.iter().enumerate().map(|(j, x)| format!("joint {} {x}", j + 1)).collect::<Vec<_>>().join(", ");
     md += &format!("Convergence-speed improvement of ANNSMC over NNSMC (paper: 41.13% / 40.15%): {}.  \n",
-        joints(r.annsmc_vs_nnsmc_settling_improvement.iter().map(|v| pct(*v)).collect()));
+        joints(r.annsmc_vs_nnsmc_settling_improvement.iter().enumerate().map(|(j, v)| improvement_cell(r, j, *v)).collect()));
     md += &format!("ISE reduction of ANNSMC over NNSMC: {}.\n\n",
         joints(r.annsmc_vs_nnsmc_ise_reduction.iter().map(|v| v.map_or("not defined (no completed run of one of them)".into(), |v| format!("{:.2}%", 100.0 * v))).collect()));
     let pngs: Vec<&String> = r.figures.iter().filter(|f| f.ends_with(".png")).collect();
@@ -234,9 +234,29 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
     for (group, title) in [("paper", "The paper's claims"), ("baselines", "ANNSMC against each baseline"), ("ablations", "Which ingredient of ANNSMC does the work")] {
         md += &format!("### {title}\n\n");
         for c in r.claims.iter().filter(|c| c.group == group) {
-            md += &format!("- [{}] {}  \n  {}\n", if c.holds { "x" } else { " " }, c.claim, claim_numbers(c));
+            let undecided = serde_json::from_value::<PairedDifference>(c.numbers.clone()).ok().and_then(|d| d.undecidable());
+            match undecided {
+                Some(why) => md += &format!("- [?] {} ({why})  \n  {}\n", c.claim, claim_numbers(c)),
+                None => md += &format!("- [{}] {}  \n  {}\n", if c.holds { "x" } else { " " }, c.claim, claim_numbers(c)),
+            }
         }
         md += "\n";
     }
     md
+}
+
+/// The settling improvement of ANNSMC over NNSMC on joint `j` as the report prints it: the
+/// percentage, or "not defined" with the reason read off the two summaries.
+fn improvement_cell(r: &CompareReport, j: usize, v: Option<f64>) -> String {
+    if let Some(v) = v {
+        return format!("{:.2}%", 100.0 * v);
+    }
+    let find = |c: ControllerKind| r.summary.iter().find(|x| x.controller == c.as_str());
+    match (find(ControllerKind::Annsmc), find(ControllerKind::Nnsmc)) {
+        (Some(a), Some(b)) if a.runs == a.failed || b.runs == b.failed => "not defined (no completed run of one of them)".into(),
+        (Some(a), Some(b)) if a.never_settled[j] + b.never_settled[j] > 0 => {
+            format!("not defined ({} run(s) never settled)", a.never_settled[j] + b.never_settled[j])
+        }
+        _ => crate::metrics::IMPROVEMENT_AT_ZERO.to_string(),
+    }
 }

@@ -37,6 +37,19 @@ mod nan_as_null {
     }
 }
 
+/// [`nan_as_null`] for intervals `[low, high]`.
+mod nan_pairs_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[[f64; 2]], s: S) -> Result<S::Ok, S::Error> {
+        v.iter().map(|p| p.map(|x| (!x.is_nan()).then_some(x))).collect::<Vec<[Option<f64>; 2]>>().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+        Ok(Vec::<[Option<f64>; 2]>::deserialize(d)?.into_iter().map(|p| p.map(|x| x.unwrap_or(f64::NAN))).collect())
+    }
+}
+
 impl Stat {
     /// The statistics of per-run values (`values[run][joint]`), joint by joint.
     pub(super) fn of(values: &[Vec<f64>], joints: usize) -> Self {
@@ -125,7 +138,8 @@ pub struct PairedDifference {
     pub mean_b: Vec<f64>,
     pub mean_difference: Vec<f64>,
     /// Student-t 95% interval of the mean difference, `[low, high]` per joint (NaN with one
-    /// seed).
+    /// seed, written as JSON `null` and read back as NaN).
+    #[serde(with = "nan_pairs_as_null")]
     pub ci95: Vec<[f64; 2]>,
     /// Failed runs of A and of B.
     pub failed: [usize; 2],
@@ -143,6 +157,12 @@ impl PairedDifference {
     /// no failed run, and (for settling) every run settled.
     pub fn a_below(&self, j: usize) -> bool {
         self.failed == [0, 0] && self.never_settled[0][j] == 0 && self.never_settled[1][j] == 0 && self.ci95[j][1] < 0.0
+    }
+
+    /// Why no interval decides the claim: fewer than 2 pairs (`None` when there are enough).
+    pub fn undecidable(&self) -> Option<String> {
+        let pairs = self.seeds.len();
+        (pairs < 2).then(|| format!("not decided: {pairs} seed{} (2 or more needed)", if pairs == 1 { "" } else { "s" }))
     }
 
     /// Whether A is below B on every joint.
