@@ -16,7 +16,7 @@
 
 use crate::controller::Network;
 use crate::error::{Error, Result};
-use crate::metrics;
+use crate::metrics::{self, Measure};
 use crate::stats;
 use crate::run::{LogOptions, RunReport, Setup};
 use crate::scenario::{ControllerKind, Scenario};
@@ -225,9 +225,9 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
 
     let summary: Vec<ControllerSummary> = ControllerKind::ALL
         .iter()
-        .map(|c| summarise(c.as_str(), n, runs.iter().filter(|r| r.controller == c.as_str())))
+        .map(|c| summarise(*c, n, runs.iter().filter(|r| r.scenario.controller == *c)))
         .collect();
-    let find = |c: ControllerKind| summary.iter().find(|x| x.controller == c.as_str());
+    let find = |c: ControllerKind| summary.iter().find(|x| x.controller == c);
     let (nn, ann) = match (find(ControllerKind::Nnsmc), find(ControllerKind::Annsmc)) {
         (Some(a), Some(b)) => (a, b),
         _ => return Err(Error::param("controllers", "?", "comparison lost a controller")),
@@ -266,9 +266,9 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     })
 }
 
-/// The paired per-seed difference `A - B` of `measure` ("ise" or "settle_s") over `seeds`,
+/// The paired per-seed difference `A - B` of `measure` (ISE or the settling time) over `seeds`,
 /// with one training seed. `joints` is the arm's joint count.
-pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
+pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: ControllerKind, measure: Measure, joints: usize) -> PairedDifference {
     paired_over(runs, seeds, 1, a, b, measure, joints)
 }
 
@@ -280,20 +280,20 @@ pub fn paired(runs: &[RunReport], seeds: &[u64], a: ControllerKind, b: Controlle
 /// seed's mean), and the interval is [`stats::crossed_ci95`]'s: the variance of the grand mean
 /// from the spread of the K per-training-seed means and of the S per-evaluation-seed means,
 /// Satterthwaite's degrees of freedom. It covers both sources.
-pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: ControllerKind, b: ControllerKind, measure: &str, joints: usize) -> PairedDifference {
+pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: ControllerKind, b: ControllerKind, measure: Measure, joints: usize) -> PairedDifference {
     let trains = |c: ControllerKind| if c.needs_weights() { train_seeds as u64 } else { 1 };
     let k_pairs = trains(a).max(trains(b));
     let by_train = k_pairs > 1;
     let get = |c: ControllerKind, k: u64, t: u64| {
         let t = if c.needs_weights() && train_seeds > 1 { Some(t) } else { None };
-        runs.iter().find(|r| r.controller == c.as_str() && r.seed == k && r.train_seed == t)
+        runs.iter().find(|r| r.scenario.controller == c && r.seed == k && r.train_seed == t)
     };
     let keys: Vec<(u64, u64)> = (1..=k_pairs).flat_map(|t| seeds.iter().map(move |&k| (t, k))).collect();
-    let value = |r: &RunReport| if measure == "settle_s" { r.metrics.settle_s.clone() } else { r.metrics.ise.clone() };
+    let value = |r: &RunReport| r.metrics.get(measure).to_vec();
     let failed = [a, b].map(|c| (1..=trains(c)).flat_map(|t| seeds.iter().map(move |&k| (t, k))).filter(|&(t, k)| get(c, k, t).is_none_or(|r| !r.ok())).count());
     let never_settled = [a, b].map(|c| {
         (0..joints).map(|j| {
-            if measure == "settle_s" {
+            if measure == Measure::SettleS {
                 (1..=trains(c)).flat_map(|t| seeds.iter().map(move |&k| (t, k))).filter(|&(t, k)| get(c, k, t).is_some_and(|r| r.ok() && !r.metrics.settled[j])).count()
             } else {
                 0
@@ -342,7 +342,7 @@ pub fn paired_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, a: Con
     PairedDifference {
         a: a.as_str().into(),
         b: b.as_str().into(),
-        measure: measure.into(),
+        measure,
         seeds: pairs.iter().map(|p| p.1).collect(),
         train_seeds: if by_train { pairs.iter().map(|p| p.0).collect() } else { Vec::new() },
         mean_a: a_values.iter().map(|v| stats::mean(v)).collect(),
@@ -382,24 +382,24 @@ pub fn claims(runs: &[RunReport], seeds: &[u64], joints: usize) -> Vec<Claim> {
 /// [`claims`] over `train_seeds` training seeds (see [`paired_over`]).
 pub fn claims_over(runs: &[RunReport], seeds: &[u64], train_seeds: usize, joints: usize) -> Vec<Claim> {
     use ControllerKind as K;
-    let less = |group: &str, claim: String, a: K, b: K, measure: &str| {
+    let less = |group: &str, claim: String, a: K, b: K, measure: Measure| {
         let d = paired_over(runs, seeds, train_seeds, a, b, measure, joints);
         Claim { group: group.into(), claim, holds: d.a_below_everywhere(), numbers: serde_json::to_value(&d).unwrap_or_default() }
     };
     let on = every_joint(joints);
     let ise = |a: K, b: K| format!("ISE({}) < ISE({}) on {on}", a.as_str(), b.as_str());
     let mut v = vec![
-        less("paper", ise(K::Annsmc, K::Nnsmc), K::Annsmc, K::Nnsmc, "ise"),
-        less("paper", ise(K::Annsmc, K::Smc), K::Annsmc, K::Smc, "ise"),
-        less("paper", ise(K::Nnsmc, K::Smc), K::Nnsmc, K::Smc, "ise"),
-        less("paper", format!("annsmc settles faster than nnsmc on {on} (paper: 41.13% / 40.15%)"), K::Annsmc, K::Nnsmc, "settle_s"),
+        less("paper", ise(K::Annsmc, K::Nnsmc), K::Annsmc, K::Nnsmc, Measure::Ise),
+        less("paper", ise(K::Annsmc, K::Smc), K::Annsmc, K::Smc, Measure::Ise),
+        less("paper", ise(K::Nnsmc, K::Smc), K::Nnsmc, K::Smc, Measure::Ise),
+        less("paper", format!("annsmc settles faster than nnsmc on {on} (paper: 41.13% / 40.15%)"), K::Annsmc, K::Nnsmc, Measure::SettleS),
     ];
     for b in ControllerKind::BASELINES {
-        v.push(less("baselines", ise(K::Annsmc, b), K::Annsmc, b, "ise"));
+        v.push(less("baselines", ise(K::Annsmc, b), K::Annsmc, b, Measure::Ise));
     }
-    v.push(less("ablations", format!("offline training improves ANNSMC: {}", ise(K::Annsmc, K::AnnsmcUntrained)), K::Annsmc, K::AnnsmcUntrained, "ise"));
-    v.push(less("ablations", format!("bounds from the injected weights beat the printed bounds: {}", ise(K::Annsmc, K::AnnsmcPrintedBounds)), K::Annsmc, K::AnnsmcPrintedBounds, "ise"));
-    v.push(less("ablations", format!("adapting the hidden layer helps: {}", ise(K::Annsmc, K::AnnsmcWkOnly)), K::Annsmc, K::AnnsmcWkOnly, "ise"));
+    v.push(less("ablations", format!("offline training improves ANNSMC: {}", ise(K::Annsmc, K::AnnsmcUntrained)), K::Annsmc, K::AnnsmcUntrained, Measure::Ise));
+    v.push(less("ablations", format!("bounds from the injected weights beat the printed bounds: {}", ise(K::Annsmc, K::AnnsmcPrintedBounds)), K::Annsmc, K::AnnsmcPrintedBounds, Measure::Ise));
+    v.push(less("ablations", format!("adapting the hidden layer helps: {}", ise(K::Annsmc, K::AnnsmcWkOnly)), K::Annsmc, K::AnnsmcWkOnly, Measure::Ise));
     v
 }
 
@@ -419,12 +419,12 @@ pub fn weights_name(t: u64) -> String {
     if t > 1 { format!("weights-train{t}.json") } else { "weights.json".into() }
 }
 
-fn summarise<'a>(name: &str, joints: usize, runs: impl Iterator<Item = &'a RunReport>) -> ControllerSummary {
+fn summarise<'a>(kind: ControllerKind, joints: usize, runs: impl Iterator<Item = &'a RunReport>) -> ControllerSummary {
     let runs: Vec<&RunReport> = runs.collect();
     let ok: Vec<&&RunReport> = runs.iter().filter(|r| r.failure.is_none()).collect();
     let stat = |f: fn(&RunReport) -> &Vec<f64>| Stat::of(&ok.iter().map(|r| f(r).clone()).collect::<Vec<_>>(), joints);
     ControllerSummary {
-        controller: name.to_string(),
+        controller: kind,
         runs: runs.len(),
         failed: runs.len() - ok.len(),
         never_settled: (0..joints).map(|j| ok.iter().filter(|r| !r.metrics.settled[j]).count()).collect(),

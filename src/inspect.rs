@@ -142,6 +142,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
         Some(NominalSpec::Path(path)) => {
             let nominal = Chain::nominal_of(path, &chain, &locks)?;
             chain.check_nominal(&nominal)?;
+            state_notices.extend(chain.nominal_cut_notice(&nominal));
             terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
         }
         Some(NominalSpec::Auto) => return Err(Error::param("nominal", "auto", "unresolved (an armlab bug)")),

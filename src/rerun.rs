@@ -129,6 +129,13 @@ fn rerun_run(old: &RunReport, path: &Path) -> Result<Rerun> {
         ));
     }
     let same = same_numbers(old, &new);
-    let summary = format!("{} seed {} on {}: {}", old.controller, old.seed, old.urdf, if same { "identical to the report" } else { "DIFFERS from the report" });
+    // The identity says whether this is still the report's experiment (the files' bytes, the
+    // build, every resolved value); the numbers say whether they came out the same.
+    let identity = match old.identity.as_str() {
+        "" => String::new(),
+        id if id == new.identity => format!("; the same experiment (identity {})", short_hash(id)),
+        id => format!("; NOT the report's experiment: identity {} then, {} now (a file it reads, or the armlab build, has changed)", short_hash(id), short_hash(&new.identity)),
+    };
+    let summary = format!("{} seed {} on {}: {}{identity}", old.controller, old.seed, old.urdf, if same { "identical to the report" } else { "DIFFERS from the report" });
     Ok(Rerun { summary, identical: usize::from(same), total: 1, other_version: version_note(&old.armlab_version) })
 }

@@ -95,6 +95,10 @@ pub struct RunReport {
     pub train_seed: Option<u64>,
     /// The resolved scenario: everything needed to rerun it (`armlab rerun`).
     pub scenario: Scenario,
+    /// The experiment's identity ([`crate::identity`]: the build, the bytes of the files it
+    /// read and every resolved value), hex SHA-256; a rerun says when it is not the report's.
+    #[serde(default)]
+    pub identity: String,
     /// The chain's root and tip and every welded joint with its value and why (the scenario
     /// records the same root, tip and values as `root`, `tip` and `locks`).
     #[serde(default)]
@@ -109,9 +113,6 @@ pub struct RunReport {
     pub wall_s: f64,
 }
 
-/// The metric keys of a report's JSON, dropped when a run stopped early.
-const METRIC_KEYS: [&str; 9] = ["ise", "settle_s", "settled", "tv_per_s", "max_abs_tau", "rms_late", "max_abs_e_tail", "tail_s", "saturated_fraction"];
-
 impl RunReport {
     /// Whether the run completed.
     pub fn ok(&self) -> bool {
@@ -123,8 +124,9 @@ impl RunReport {
     pub fn to_json(&self) -> serde_json::Value {
         let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
         if let (false, Some(map)) = (self.ok(), v.as_object_mut()) {
-            for k in METRIC_KEYS {
-                map.remove(k);
+            // The metric keys (flattened into the report), read off `Metrics` itself.
+            for k in crate::metrics::Metrics::keys() {
+                map.remove(&k);
             }
             map.insert("partial".into(), true.into());
         }
@@ -163,6 +165,9 @@ pub struct Setup {
     pub engine_perturbation: Option<(usize, f64)>,
     /// What the singular-reference rule did or found (`crate::singular`), for the report.
     pub reference_notice: Option<String>,
+    /// What a nominal file longer than the true arm lost at the true tip
+    /// ([`Chain::nominal_cut_notice`]), for the header and the report.
+    pub nominal_notice: Option<String>,
 }
 
 impl Setup {
@@ -183,6 +188,7 @@ impl Setup {
 
         // What the controller believes.
         r.nominal = crate::preset::nominal_for(&s.nominal, choice.preset);
+        let mut nominal_notice = None;
         let nominal = match &r.nominal {
             NominalSpec::Params(p) => {
                 if let Err(why) = &arm.family {
@@ -198,6 +204,7 @@ impl Setup {
             NominalSpec::Path(p) => {
                 let nominal_chain = Chain::nominal_of(p, &arm.chain, &s.locks)?;
                 arm.chain.check_nominal(&nominal_chain)?;
+                nominal_notice = arm.chain.nominal_cut_notice(&nominal_chain);
                 Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?
             }
             NominalSpec::Auto => unreachable_auto()?,
@@ -262,6 +269,11 @@ impl Setup {
 
         // Per-joint gains, explicit; the PID's placed on the nominal inertia at the centre.
         let gains = s.gains.resolve(n)?;
+        // The network's width as trained (`2n + 1` when not given): given or not, one
+        // experiment. A weights file brings its own width, so the scenario's stays as given.
+        if s.weights.is_none() {
+            r.training.hidden = Some(s.training.hidden_for(n));
+        }
         r.gains.beta = s.gains.beta.for_joints(n, "gains.beta")?;
         r.gains.k = s.gains.k.for_joints(n, "gains.k")?;
         r.ctc.omega = s.ctc.omega.for_joints(n, "ctc.omega")?;
@@ -307,6 +319,7 @@ impl Setup {
             effort,
             engine_perturbation: None,
             reference_notice: singular_notice,
+            nominal_notice,
         })
     }
 
@@ -466,6 +479,7 @@ impl Setup {
         let cfg = self.loop_config(log.record_tape);
         let mut warnings = self.arm.run_warnings();
         warnings.extend(self.reference_notice.clone());
+        warnings.extend(self.nominal_notice.clone());
         let mut logger = if log.mcap.is_some() || log.live.is_some() {
             let mut info = self.run_info(controller);
             let (meshes, problems) = self.meshes();
@@ -532,6 +546,7 @@ impl Setup {
             metrics,
             weights_sha256: None,
             scenario: s.clone(),
+            identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
             chain: crate::chain::ChainChoice::of(&self.arm.chain),
             warnings,
             preset_why: self.preset_why.clone(),

@@ -252,6 +252,12 @@ pub enum ControllerKind {
     Custom,
 }
 
+impl std::fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl ControllerKind {
     /// The name used in tables, file names and logs.
     pub fn as_str(self) -> &'static str {

@@ -77,7 +77,9 @@ pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut
         urdf_sha256: setup.arm.hash(),
         plant: s.plant.as_str().into(),
         armlab_version: env!("CARGO_PKG_VERSION").into(),
-        training: *cfg,
+        // The width recorded as used: a default left out and the same width given are one
+        // training.
+        training: TrainingConfig { hidden: Some(cfg.hidden_for(setup.dof())), ..*cfg },
         episode_seeds: seeds,
         loss_per_episode: losses,
         dt: s.dt,

@@ -14,6 +14,9 @@ use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use armlab::sim::{simulate, NoObserver};
 use std::path::PathBuf;
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 
@@ -142,8 +145,7 @@ fn the_count_sees_an_allocation_per_step() {
 #[test]
 fn the_logged_loop_does_not_allocate_per_step() {
     let _one_at_a_time = COUNTING.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = std::env::temp_dir().join(format!("armlab-alloc-log-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("alloc-log");
     // The default sampling (every 20 steps), and every step (`--log-every 1`: each step's
     // messages go through the same overwritten buffers, 2000 more samples in 2 s more).
     for (file, log_every) in [("two_link.urdf", 20), ("arms/three_link.urdf", 20), ("arms/panda.urdf", 20), ("two_link.urdf", 1), ("arms/panda.urdf", 1)] {

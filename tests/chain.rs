@@ -11,6 +11,9 @@
 //! - every named error; every shipped arm in urdf/arms loads.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 
 use armlab::chain::{Chain, ChainError, ChainJointKind};
 use armlab::dynamics::{bias, crba, forward_kinematics, gravity, ChainPlant, Data, Model};
@@ -120,7 +123,7 @@ fn fixed_tool_link_equals_its_inertia_merged_by_hand() {
 // ---------------------------------------------------------------- tip selection and locks
 
 /// The two URDFs of [`fixed_tool_link_equals_its_inertia_merged_by_hand`], written to files.
-fn merge_pair() -> (PathBuf, PathBuf) {
+fn merge_pair() -> (Scratch, PathBuf, PathBuf) {
     let tool = format!(
         r#"<link name="tool">{}</link>
   <joint name="tool_joint" type="fixed"><origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/><parent link="link2"/><child link="tool"/></joint>"#,
@@ -133,12 +136,11 @@ fn merge_pair() -> (PathBuf, PathBuf) {
         &format!(r#"<inertial><origin xyz="{} {} 0"/><mass value="1.5"/><inertia ixx="{ixx}" ixy="{ixy}" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>"#, 2.0 / 3.0, 1.0 / 30.0),
         "",
     ));
-    let dir = std::env::temp_dir().join(format!("armlab-merge-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("merge");
     let (a, b) = (dir.join("with_tool.urdf"), dir.join("merged.urdf"));
     std::fs::write(&a, with_tool).unwrap();
     std::fs::write(&b, merged).unwrap();
-    (a, b)
+    (dir, a, b)
 }
 
 #[test]
@@ -146,7 +148,7 @@ fn a_fixed_tool_link_and_its_hand_merge_give_the_same_run() {
     use armlab::plant::PlantKind;
     use armlab::run::{LogOptions, Setup};
     use armlab::scenario::{ControllerKind, Scenario};
-    let (with_tool, merged) = merge_pair();
+    let (_dir, with_tool, merged) = merge_pair();
     let ise = |urdf: &PathBuf, plant: PlantKind| {
         let s = Scenario { urdf: urdf.clone(), plant, controller: ControllerKind::Smc, duration: 3.0, ..Scenario::default() };
         let setup = Setup::from_scenario(&s).unwrap();
@@ -452,8 +454,7 @@ fn any_axis_and_rpy_match_a_brute_force_computation() {
 
 #[test]
 fn a_mesh_visual_whose_file_is_missing_loads_with_a_notice() {
-    let dir = std::env::temp_dir().join(format!("armlab_chain_mesh_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("chain-mesh");
     std::fs::write(dir.join("present.stl"), b"solid x\nendsolid x\n").unwrap();
     let text = format!(
         r#"<robot name="meshy"><link name="base"><visual><geometry><mesh filename="present.stl"/></geometry></visual></link>

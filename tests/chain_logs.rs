@@ -7,6 +7,9 @@
 //! `/robot_meshes`, and decodes to the triangle count of its source file; the URDF the viewer
 //! reads has no mesh left for it to fetch.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::log::read::read_validated;
 use armlab::log::scene::decode_cdr_string;
 use armlab::run::{LogOptions, Setup};
@@ -21,19 +24,17 @@ fn arm(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/arms").join(rel)
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-chain-logs-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("chain-logs-{name}"))
 }
 
 /// Writes a 2 s SMC run of `urdf` (with `tip` and `locks`) and returns the log's messages by
-/// topic, and the run's report.
-fn log_of(n: usize, urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+/// topic, the run's report, and the scratch folder that holds the log (`{name}.mcap`).
+fn log_of(n: usize, urdf: &Path, tip: Option<&str>, name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport, Scratch) {
     log_locked(n, urdf, tip, &[], name)
 }
 
-fn log_locked(n: usize, urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport) {
+fn log_locked(n: usize, urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], name: &str) -> (BTreeMap<String, Vec<mcap::Message<'static>>>, armlab::run::RunReport, Scratch) {
     let s = Scenario {
         urdf: urdf.to_path_buf(),
         tip: tip.map(String::from),
@@ -45,14 +46,15 @@ fn log_locked(n: usize, urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], n
     let setup = Setup::from_scenario(&s).unwrap();
     assert_eq!(setup.dof(), n, "{name}: joints");
     let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let path = tmp(&format!("{name}.mcap"));
+    let dir = tmp(name);
+    let path = dir.join(format!("{name}.mcap"));
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
     assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
     let mut by_topic: BTreeMap<String, Vec<mcap::Message<'static>>> = BTreeMap::new();
     for m in read_validated(&path).unwrap() {
         by_topic.entry(m.channel.topic.clone()).or_default().push(m);
     }
-    (by_topic, out.report)
+    (by_topic, out.report, dir)
 }
 
 /// The URDF's joints as (name, type, parent, child, xyz, rpy, axis), read here with the URDF
@@ -111,7 +113,7 @@ fn check_every_transform(rel: &str, by_topic: &BTreeMap<String, Vec<mcap::Messag
 /// Everything a viewer needs of an n-joint arm's log.
 fn check_arm(n: usize, rel: &str, tip: Option<&str>, tip_link: &str) {
     let urdf = arm(rel);
-    let (by_topic, report) = log_of(n, &urdf, tip, &rel.replace('/', "_"));
+    let (by_topic, report, _dir) = log_of(n, &urdf, tip, &rel.replace('/', "_"));
     check_every_transform(rel, &by_topic, &urdf_joints(&urdf), &[]);
     // One clock: log time = publish time = the message's own stamp, for the joint states.
     for m in &by_topic["/joint_states"] {
@@ -208,7 +210,7 @@ fn locked_fingers_are_drawn_at_their_lock_value() {
     // by 0.03 m along their axes (0 at the default lock would fail here).
     let urdf = arm("panda_hand.urdf");
     let locks = [("panda_finger_joint1", 0.03), ("panda_finger_joint2", 0.03)];
-    let (by_topic, report) = log_locked(7, &urdf, Some("panda_hand_tcp"), &locks, "panda_hand_locked");
+    let (by_topic, report, _dir) = log_locked(7, &urdf, Some("panda_hand_tcp"), &locks, "panda_hand_locked");
     assert!(report.ok());
     check_every_transform("panda_hand (locked)", &by_topic, &urdf_joints(&urdf), &locks);
     let tf = FrameTransforms::decode(&by_topic["/tf"].last().unwrap().data[..]).unwrap();
@@ -234,7 +236,7 @@ fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
 </robot>"#,
     )
     .unwrap();
-    let (by_topic, report) = log_of(2, &urdf, None, "cart_pole");
+    let (by_topic, report, _log_dir) = log_of(2, &urdf, None, "cart_pole");
     assert!(report.ok(), "{:?}", report.failure);
     check_every_transform("cart_pole", &by_topic, &urdf_joints(&urdf), &[]);
     let js = JointStates::decode(&by_topic["/joint_states"].last().unwrap().data[..]).unwrap();
@@ -248,8 +250,8 @@ fn a_prismatic_joint_on_the_chain_moves_its_link_in_the_log() {
 
 #[test]
 fn an_n_joint_log_attaches_its_own_layout() {
-    let (_, _) = log_of(3, &arm("three_link.urdf"), None, "layout_three");
-    let bytes = std::fs::read(tmp("layout_three.mcap")).unwrap();
+    let (_, _, dir) = log_of(3, &arm("three_link.urdf"), None, "layout_three");
+    let bytes = std::fs::read(dir.join("layout_three.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     let index = summary.attachment_indexes.iter().find(|a| a.name == "armlab-layout.json").unwrap();
     let att = mcap::read::attachment(&bytes, index).unwrap();
@@ -277,7 +279,7 @@ fn source_triangles(path: &Path) -> usize {
 #[test]
 fn a_mesh_arms_log_carries_every_mesh_once_and_the_viewer_urdf_needs_no_file() {
     let urdf = arm("mesh_arm/urdf/mesh_arm.urdf");
-    let (by_topic, report) = log_of(3, &urdf, None, "mesh_arm");
+    let (by_topic, report, _dir) = log_of(3, &urdf, None, "mesh_arm");
     // The mesh warnings (SMC's joint 3 on this arm does not follow its reference, a warning of
     // its own: `following`).
     let warnings: Vec<&String> = report.warnings.iter().filter(|w| !armlab::following::is_not_following(w)).collect();
@@ -343,7 +345,7 @@ fn a_missing_mesh_is_a_warning_and_the_run_completes() {
     assert!(text.contains("not_there.stl"));
     let urdf = dir.join("three_link_missing_mesh.urdf");
     std::fs::write(&urdf, text).unwrap();
-    let (by_topic, report) = log_of(3, &urdf, None, "missing_mesh");
+    let (by_topic, report, _log_dir) = log_of(3, &urdf, None, "missing_mesh");
     assert!(report.ok());
     let warnings: Vec<&String> = report.warnings.iter().filter(|w| !armlab::following::is_not_following(w)).collect();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -366,7 +368,8 @@ fn a_joint_at_its_position_limit_is_a_log_event() {
     let setup = Setup::from_scenario(&s).unwrap();
     assert_eq!(setup.dof(), 3);
     let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let path = tmp("at_limit.mcap");
+    let dir = tmp("at_limit");
+    let path = dir.join("at_limit.mcap");
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: true, live: None }).unwrap();
     assert!(out.report.ok());
     let first = out.tape.get(0);
@@ -398,7 +401,8 @@ fn heavy_topics_have_their_rates_at_any_log_every() {
         let net = setup.untrained_network().unwrap();
         assert_eq!(net.wj.len() + net.wk.len(), 70);
         let mut c = setup.controller(Some(&net), &net).unwrap();
-        let path = tmp(&format!("rates-{log_every}.mcap"));
+        let dir = tmp(&format!("rates-{log_every}"));
+        let path = dir.join(format!("rates-{log_every}.mcap"));
         let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
         assert!(out.report.ok());
         let msgs = read_validated(&path).unwrap();

@@ -4,6 +4,9 @@
 //! Descriptions written here: a mobile base with a wheel, a 1 mg antenna and a prismatic torso
 //! carrying a 3-joint arm.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::chain::{Chain, ChainChoice, ChainError, LockedJoint, WeldReason};
 use armlab::dynamics::{crba, forward_kinematics, Data, Model};
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
@@ -123,8 +126,7 @@ fn a_root_above_a_prismatic_torso_welds_it_at_its_lock_and_lists_it() {
 
 #[test]
 fn smc_tracks_the_arm_above_the_locked_torso_within_its_boundary_layer() {
-    let dir = std::env::temp_dir().join(format!("armlab-root-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("root");
     let path = dir.join("mobile.urdf");
     std::fs::write(&path, mobile(TORSO_PRISMATIC, GOOD_ANTENNA)).unwrap();
     let s = Scenario {
@@ -181,8 +183,7 @@ fn a_bad_inertia_welded_to_the_base_is_a_warning_but_on_a_moving_body_an_error()
     assert!(matches!(&e, ChainError::Invalid { element, .. } if element.contains("antenna")), "{e}");
 
     // A run on it starts (the engine takes the base as it is) and repeats the warning.
-    let dir = std::env::temp_dir().join(format!("armlab-antenna-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("antenna");
     let path = dir.join("mobile.urdf");
     std::fs::write(&path, &text).unwrap();
     let s = Scenario { urdf: path, root: Some("torso_lift_link".into()), controller: ControllerKind::Smc, duration: 0.5, ..Scenario::default() };

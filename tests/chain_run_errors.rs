@@ -4,6 +4,9 @@
 //! inertia, are in `chain.rs`.)
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 
@@ -111,8 +114,7 @@ fn a_bad_lock_is_named_by_the_command_line() {
 
 #[test]
 fn an_arm_of_one_joint_runs_and_its_paper_preset_is_refused() {
-    let dir = std::env::temp_dir().join(format!("armlab-one-joint-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("one-joint");
     let p = dir.join("pendulum.urdf");
     std::fs::write(
         &p,

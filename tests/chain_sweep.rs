@@ -3,10 +3,13 @@
 //! joint of the largest arm, a smaller arm's rows leave the rest empty, and the file reads back.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn root() -> &'static Path {
@@ -29,7 +32,7 @@ fn sweep(flag: &str, out: &Path) -> String {
 
 #[test]
 fn one_urdf_flag_takes_several_arms_of_different_joint_counts() {
-    let base: PathBuf = std::env::temp_dir().join(format!("armlab-chain-sweep-{}", std::process::id()));
+    let base = Scratch::new("chain-sweep");
     let csv = sweep("--urdf", &base.join("a"));
     let lines: Vec<&str> = csv.lines().collect();
     let header: Vec<&str> = lines[0].split(',').collect();

@@ -110,7 +110,7 @@ fn two_one_joint_branches_below_a_longer_trunk_are_a_gripper_and_the_tool_frame_
 #[test]
 fn inspect_and_a_run_take_the_chosen_tip() {
     let t = six_joint_arm(&[("ee_link", "link6"), ("tool0", "link6")]);
-    let (arm, path): (Arm, _) = common::arm_from_text(&t, "ur5_like.urdf");
+    let (arm, path, _dir): (Arm, _, _) = common::arm_from_text(&t, "ur5_like.urdf");
     assert_eq!(arm.chain.tip, "tool0");
     let text = inspect(&InspectArgs { urdf: path.clone(), ..Default::default() }).unwrap();
     assert!(text.starts_with(&format!("armlab inspect: {} (robot 'six'): root 'link0', tip 'tool0'", path.display())), "{text}");

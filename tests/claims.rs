@@ -3,6 +3,9 @@
 //! claim about a controller with failed runs is not ticked; a settling time that never
 //! happened is `> T` and leaves the improvement "not defined".
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::compare::{claims, paired};
 use armlab::metrics::Metrics;
 use armlab::run::RunReport;
@@ -31,7 +34,8 @@ fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool
         },
         weights_sha256: None,
         train_seed: None,
-        scenario: Scenario::default(),
+        scenario: Scenario { controller: c, ..Scenario::default() },
+        identity: String::new(),
         chain: Default::default(),
         warnings: Vec::new(),
         wall_s: 0.0,
@@ -49,7 +53,7 @@ fn the_margin_is_the_student_t_interval_of_paired_differences() {
         runs.push(report(K::Annsmc, k, [v, v], Some([1.0, 1.0]), false));
         runs.push(report(K::Nnsmc, k, [2.0 * v, v + 2.0], Some([2.0, 3.0]), false));
     }
-    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, "ise", 2);
+    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, armlab::metrics::Measure::Ise, 2);
     assert_eq!(d.per_seed[0], vec![-1.0, -2.0, -3.0]);
     assert!((d.mean_difference[0] + 2.0).abs() < 1e-12);
     assert!((d.ci95[0][0] + 4.484_3).abs() < 1e-3 && (d.ci95[0][1] - 0.484_3).abs() < 1e-3, "{:?}", d.ci95[0]);
@@ -98,9 +102,9 @@ fn failed_runs_and_unsettled_runs_are_not_ticked() {
 #[test]
 fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
     // In 1 s, SMC's joint 2 (1.1 rad of lag on this arm) cannot settle within 0.02 rad.
-    let dir = std::env::temp_dir().join(format!("armlab-claims-{}", std::process::id()));
+    let dir = Scratch::new("claims");
     let s = Scenario { duration: 1.0, ..Scenario::default() };
-    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1, 2], dir.clone()) };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1, 2], dir.to_path_buf()) };
     let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
     let names: Vec<&str> = r.summary.iter().map(|c| c.controller.as_str()).collect();
     assert_eq!(names, K::ALL.iter().map(|k| k.as_str()).collect::<Vec<_>>(), "one summary entry per controller");
@@ -128,9 +132,9 @@ fn a_short_comparison_reports_never_settled_as_beyond_t_and_every_controller() {
 fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back() {
     // 3 s on the paper's arm: on joint 1 both ANNSMC (about 0.7 s) and NNSMC (about 2.2 s)
     // settle, so the paper's convergence-speed improvement is defined there.
-    let dir = std::env::temp_dir().join(format!("armlab-claims-one-{}", std::process::id()));
+    let dir = Scratch::new("claims-one");
     let s = Scenario { duration: 3.0, ..Scenario::default() };
-    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1], dir.clone()) };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1], dir.to_path_buf()) };
     let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
     // The improvement is (settle_NNSMC - settle_ANNSMC) / settle_NNSMC of the two means.
     let (ann, nn) = (r.get(K::Annsmc).unwrap(), r.get(K::Nnsmc).unwrap());

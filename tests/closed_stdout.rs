@@ -4,14 +4,14 @@
 //! with its normal status and prints no panic. Without the handling, std's println! panics
 //! ("failed printing to stdout: Broken pipe", exit 101).
 
-use std::path::{Path, PathBuf};
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-pipe-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("pipe-{name}"))
 }
 
 /// Runs armlab with `args`; stdout (and stderr when `close_stderr`) is a pipe nobody reads.

@@ -2,6 +2,9 @@
 //! says failed, with the controller's reason and the step; the tape and the log keep every
 //! step before it, and the log reads back ([`armlab::read_run_log`]).
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::{Control, Experiment, Scenario, Target};
 use std::path::PathBuf;
 
@@ -34,8 +37,7 @@ impl Control for FailsAt {
 
 #[test]
 fn a_failing_controller_stops_the_run_and_its_log_reads_back() {
-    let dir = std::env::temp_dir().join(format!("armlab-controller-failure-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("controller-failure");
     let log = dir.join("failed.mcap");
     let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf"), duration: 0.1, log_every: 1, ..Scenario::default() };
     let r = Experiment::from_scenario(s).custom(FailsAt { at: 7, calls: 0, failure: None }).log(&log).run().unwrap();

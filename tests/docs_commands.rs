@@ -23,6 +23,9 @@
 //! command's stderr. An entry of [`SHORTER`] or [`SKIPPED`] that no longer matches a command
 //! fails it too. The test prints what it ran and skipped, and why (`--nocapture` to see it).
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -446,8 +449,9 @@ fn every_documented_command_runs_from_a_fresh_copy() {
     assert!(problems.is_empty(), "documented commands this test cannot run as they stand:\n{}", problems.join("\n"));
 
     // The fresh copies, and `armlab` on PATH as the binary this test was built with.
-    let work = std::env::temp_dir().join(format!("armlab-docs-commands-{}", std::process::id()));
-    std::fs::remove_dir_all(&work).ok();
+    // Removed at the end when every command passed; kept (the guard skips its removal on a
+    // panic) for a look when one failed.
+    let work = Scratch::new("docs-commands");
     let bin = work.join("bin");
     std::fs::create_dir_all(&bin).unwrap();
     std::os::unix::fs::symlink(armlab, bin.join("armlab")).unwrap();

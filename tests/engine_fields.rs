@@ -11,6 +11,9 @@
 //! only `off` must differ. `ccd_substeps` was a field and is refused now (no colliders).
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::chain::Chain;
 use armlab::plant::engine::{EngineConfig, LimitMode};
 use armlab::plant::ChainRapierPlant;
@@ -117,8 +120,7 @@ fn the_constraint_sweeps_act_without_limits_so_they_are_accepted_there() {
     // closed loop over 20 s (its friction motors are coupled through three joints): the sweeps are not
     // limit-only settings, and an arm without limits accepts them.
     let text = std::fs::read_to_string(urdf_path("arms/three_link.urdf")).unwrap().replace("type=\"revolute\"", "type=\"continuous\"");
-    let dir = std::env::temp_dir().join(format!("armlab-engine-sweeps-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("engine-sweeps");
     let path = dir.join("three_link_continuous.urdf");
     std::fs::write(&path, text).unwrap();
     let at = |engine: &str| {
@@ -145,4 +147,20 @@ fn a_partial_engine_table_keeps_the_presets_other_fields() {
     let e = r.scenario.engine_config();
     assert_eq!(e, EngineConfig { solver_iterations: 3, ..preset.clone() });
     assert_eq!(r.scenario.engine.as_ref().and_then(|e| e.limits), Some(preset.limits), "recorded whole");
+}
+
+#[test]
+fn sweeps_that_would_make_one_step_unstoppable_are_refused_by_name() {
+    // The loop checks Ctrl-C between steps; rerun's fuzz found a damaged report with
+    // `pgs_iterations` 1e5 whose single step ran for minutes. The bounds: 1..=100 PGS sweeps,
+    // 0..=100 stabilization sweeps per substep; 100 itself runs.
+    for (field, value) in [("pgs_iterations", 101), ("pgs_iterations", 100_000), ("stabilization_iterations", 101), ("pgs_iterations", 0)] {
+        // Refused as the scenario is read (a report's scenario too, on rerun), before any run.
+        let e = scenario("arms/three_link.urdf", &format!("{field} = {value}")).and_then(|s| go(&s)).unwrap_err().to_string();
+        assert!(e.contains(&format!("engine.{field}")) && e.contains(&value.to_string()), "{field} = {value}: {e}");
+    }
+    for field in ["pgs_iterations = 100", "stabilization_iterations = 100", "stabilization_iterations = 0"] {
+        let s = armlab::Scenario { duration: 0.01, ..scenario("arms/three_link.urdf", field).unwrap() };
+        assert!(go(&s).unwrap().ok(), "{field}");
+    }
 }

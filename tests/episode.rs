@@ -4,6 +4,9 @@
 //! a command of the wrong length is an error and the episode goes on; a non-finite command
 //! ends it as diverged.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::episode::STOPPED;
 use armlab::{Control, Episode, Error, Experiment, Observation, Scenario, Target};
 use std::path::PathBuf;
@@ -70,8 +73,7 @@ fn an_episode_driven_by_a_pd_is_the_pd_run_bit_for_bit() {
 
 #[test]
 fn an_episode_stopped_early_is_a_failed_run_whose_log_reads_back() {
-    let dir = std::env::temp_dir().join(format!("armlab-episode-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("episode");
     let log = dir.join("stopped.mcap");
     let s = Scenario { log_every: 1, ..scenario("two_link.urdf", 1.0) };
     let (mut ep, mut obs) = Episode::start(&s, Some(log.clone())).unwrap();

@@ -4,6 +4,9 @@
 //! come from the arms' parity studies (BENCHMARKS.md, issue 22): the paper arm at its six
 //! iterations keeps parity to 0.01%, the Panda at one substep misses it by far more than 2%.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::parity::first_run::{check, configuration, FirstRun};
 use armlab::parity::with_substeps;
 use armlab::{Preset, Scenario};
@@ -19,11 +22,8 @@ fn scenario(urdf: &str) -> Scenario {
 }
 
 /// A fresh folder of the test's own.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-first-run-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("first-run-{name}"))
 }
 
 fn verdict(found: &FirstRun) -> (&armlab::parity::first_run::Verdict, bool, Option<&Path>) {
@@ -36,7 +36,7 @@ fn verdict(found: &FirstRun) -> (&armlab::parity::first_run::Verdict, bool, Opti
 #[test]
 fn a_configuration_that_misses_parity_is_checked_once_cached_and_warned_about() {
     let dir = scratch("miss");
-    let dir = dir.as_path();
+    let dir = dir.path();
     let panda = with_substeps(&scenario("urdf/arms/panda.urdf"), Preset::Urdf, 1);
     let first = check(&panda, Some(dir));
     let (v, cached, file) = verdict(&first);
@@ -66,7 +66,7 @@ fn a_configuration_that_misses_parity_is_checked_once_cached_and_warned_about() 
 #[test]
 fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_counts() {
     let dir = scratch("keep");
-    let dir = dir.as_path();
+    let dir = dir.path();
     let paper = scenario("urdf/two_link.urdf");
     let found = check(&paper, Some(dir));
     let (v, _, _) = verdict(&found);
@@ -110,7 +110,7 @@ fn the_run_command_checks_the_first_run_only_and_records_a_miss_in_the_report() 
     let run = || {
         let o = Command::new(env!("CARGO_BIN_EXE_armlab"))
             .current_dir(root())
-            .env("ARMLAB_CACHE_DIR", &cache)
+            .env("ARMLAB_CACHE_DIR", cache.path())
             .args(["run", "--no-log", "--force", "--scenario"])
             .arg(&toml)
             .arg("--metrics")

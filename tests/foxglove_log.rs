@@ -7,6 +7,9 @@
 //! topic the shipped layout refers to exists in the log.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::controller::Network;
 use armlab::log::scene::decode_cdr_string;
 use armlab::run::{build_controller, run_with, LogOptions};
@@ -37,16 +40,16 @@ fn iso(t: &foxglove::messages::FrameTransform) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::new(p.x, p.y, p.z), UnitQuaternion::new_unchecked(Quaternion::new(q.w, q.x, q.y, q.z)))
 }
 
-/// A 2 s ANNSMC run on a variant (so that /nn/state exists), logged.
-fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOutput, Scenario) {
-    let dir = std::env::temp_dir().join(format!("armlab-fox-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// A 2 s ANNSMC run on a variant (so that /nn/state exists), logged; and the scratch folder
+/// that holds its log.
+fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOutput, Scenario, Scratch) {
+    let dir = Scratch::new(&format!("fox-{name}"));
     let path = dir.join("run.mcap");
     let s = Scenario { urdf: urdf_path(urdf), duration: 2.0, controller: ControllerKind::Annsmc, ..Scenario::default() };
     let net = Network::random(2, 2, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
     let mut c = build_controller(&s, Some(&net)).unwrap();
     let out = run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
-    (path, out, s)
+    (path, out, s, dir)
 }
 
 #[test]
@@ -60,7 +63,7 @@ fn every_channel_decodes_and_is_consistent() {
 }
 
 fn check(urdf: &str, params: ArmParams) {
-    let (path, out, s) = logged_run(urdf, urdf);
+    let (path, out, s, _dir) = logged_run(urdf, urdf);
     let arm = armlab::arm::Arm::load(&s.urdf, None, &[]).unwrap();
     let p = common::closed_form_params(&arm);
     assert!((p.l1 - params.l1).abs() < 1e-12 && (p.l2 - params.l2).abs() < 1e-12, "{urdf}: the chain's lengths {p:?}");
@@ -200,7 +203,7 @@ fn layout_topics() -> BTreeSet<String> {
 
 #[test]
 fn every_layout_topic_exists_in_a_default_run() {
-    let (path, _, _) = logged_run("two_link.urdf", "layout");
+    let (path, _, _, _dir) = logged_run("two_link.urdf", "layout");
     let have: BTreeSet<String> = read_all(&path).iter().map(|m| m.channel.topic.clone()).collect();
     let want = layout_topics();
     assert!(want.len() >= 6, "{want:?}");

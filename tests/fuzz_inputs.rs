@@ -7,6 +7,9 @@
 //! or a named error. (`fuzz/` has a cargo-fuzz target for longer campaigns.)
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::chain::{Chain, ChainError};
 use armlab::plant::engine::EngineConfig;
 use armlab::plant::ChainRapierPlant;
@@ -235,8 +238,7 @@ fn urdf_loader_engine_and_run_never_panic() {
             muts.iter().fold(texts[which].clone(), |t, m| apply(&t, m))
         })
         .collect();
-    let dir = std::env::temp_dir().join(format!("armlab-fuzz-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("fuzz");
     let outcomes: Vec<Result<Outcome, String>> = cases
         .par_iter()
         .enumerate()

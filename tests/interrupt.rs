@@ -9,14 +9,14 @@
 //! the signal arrives, milliseconds after the line it waits for.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use common::{mcap_has_message, wait_until, Watched};
 use std::path::{Path, PathBuf};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-int-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("int-{name}"))
 }
 
 fn spawn(args: &[&str]) -> Watched {

@@ -8,17 +8,17 @@
 //! another path and check that every cache still hits (identity is content, not path).
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::parity::first_run::{check, FirstRun};
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use armlab::sweep::{run_shard, training_key, Action, ArmEntry, Shard, SweepSpec};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A scratch folder of this test, removed by the caller.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-identity-{name}-{}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("identity-{name}"))
 }
 
 /// The three-link arm's URDF text with link 2's mass `m` (1.5 kg as shipped).

@@ -11,6 +11,9 @@
 //! logged sample; one Ctrl-C did not end a finished live run.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::controller::Network;
@@ -24,20 +27,20 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-viewer-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("viewer-{name}"))
 }
 
-/// A logged run of `controller` (a network with random weights for the neural ones).
-fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Scenario) {
-    let path = tmp(name).join("run.mcap");
+/// A logged run of `controller` (a network with random weights for the neural ones), and the
+/// scratch folder that holds its log.
+fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Scenario, Scratch) {
+    let dir = tmp(name);
+    let path = dir.join("run.mcap");
     let s = Scenario { duration, controller, ..Scenario::default() };
     let net = Network::random(2, 3, 0.5, 1.0, s.training.hidden_for(2)).unwrap();
     let mut c = build_controller(&s, Some(&net)).unwrap();
     run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
-    (path, s)
+    (path, s, dir)
 }
 
 fn summary(path: &Path) -> mcap::Summary {
@@ -51,7 +54,7 @@ fn messages(path: &Path) -> Vec<mcap::Message<'static>> {
 
 #[test]
 fn chunks_statistics_and_attachments_lie_within_the_run() {
-    let (path, s) = logged(ControllerKind::Annsmc, 1.0, "chunks");
+    let (path, s, _dir) = logged(ControllerKind::Annsmc, 1.0, "chunks");
     let t0 = armlab::log::DEFAULT_T0_NS;
     let end = t0 + (s.duration * 1e9) as u64;
     let sum = summary(&path);
@@ -94,7 +97,7 @@ fn types(v: &serde_json::Value, at: &str, out: &mut Vec<(String, serde_json::Val
 #[test]
 fn no_json_schema_has_a_union_type() {
     for (kind, name) in [(ControllerKind::Annsmc, "schema-annsmc"), (ControllerKind::Nnsmc, "schema-nnsmc"), (ControllerKind::Smc, "schema-smc")] {
-        let (path, _) = logged(kind, 0.2, name);
+        let (path, _, _dir) = logged(kind, 0.2, name);
         let sum = summary(&path);
         let mut json_channels = 0;
         for ch in sum.channels.values() {
@@ -118,7 +121,7 @@ fn no_json_schema_has_a_union_type() {
 
 #[test]
 fn static_transforms_and_scene_have_their_own_topics() {
-    let (path, _) = logged(ControllerKind::Smc, 0.5, "static");
+    let (path, _, _dir) = logged(ControllerKind::Smc, 0.5, "static");
     let msgs = messages(&path);
     let on = |topic: &str| msgs.iter().filter(|m| m.channel.topic == topic).collect::<Vec<_>>();
     let statics = on("/tf_static");
@@ -200,7 +203,7 @@ fn projection_active_most_of_the_time_gives_a_bounded_number_of_events() {
     // ~3: the projection acts on most steps, and used to log an event at every toggle (841
     // projection events in this 10 s run).
     let duration = 10.0;
-    let (path, _) = logged(ControllerKind::AnnsmcLiteral, duration, "events");
+    let (path, _, _dir) = logged(ControllerKind::AnnsmcLiteral, duration, "events");
     let msgs = messages(&path);
     let nn: Vec<serde_json::Value> =
         msgs.iter().filter(|m| m.channel.topic == "/nn/state").map(|m| serde_json::from_slice(&m.data).unwrap()).collect();

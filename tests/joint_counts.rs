@@ -10,6 +10,9 @@
 //! to that bound. The arms' model error is their joint friction (not in the controllers' nominal
 //! model) plus the default disturbance, `M_ii(c)` x 1 rad/s^2, below `k` = 1.5 rad/s^2.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::Experiment;
 use std::fmt::Write;
@@ -47,12 +50,11 @@ fn chain_urdf(n: usize) -> String {
     s + "</robot>\n"
 }
 
-fn write_arm(n: usize) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armlab-joint-counts-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+fn write_arm(n: usize) -> (Scratch, PathBuf) {
+    let dir = Scratch::new(&format!("joint-counts-{n}"));
     let path = dir.join(format!("chain{n}.urdf"));
     std::fs::write(&path, chain_urdf(n)).unwrap();
-    path
+    (dir, path)
 }
 
 /// The boundary layer's bound on |e| (rad) for the scenario's gains.
@@ -82,7 +84,7 @@ fn inverse_inertia(s: &Scenario) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn track(n: usize, controller: ControllerKind) -> Vec<f64> {
-    let path = write_arm(n);
+    let (_dir, path) = write_arm(n);
     let mut s = Scenario { urdf: path.clone(), controller, duration: 8.0, seed: 1, ..Scenario::default() };
     // A short offline stage for ANNSMC (trained in memory on the same arm).
     s.training.episodes = 3;
@@ -139,7 +141,7 @@ fn forty_joints_run_with_the_default_network_width() {
     // 2n + 1 = 81 hidden units would exceed the network's 64: the default is capped there,
     // so an arm of any length runs, SMC (which builds the untrained network for the log's
     // provenance) and ANNSMC alike.
-    let path = write_arm(40);
+    let (_dir, path) = write_arm(40);
     for c in [ControllerKind::Smc, ControllerKind::Annsmc] {
         // 40 links of 0.3 m and 1 kg held out straight: no disturbance, and a run short enough
         // that the efforts (200 N m, below the proximal joints' gravity load) do not matter.
@@ -154,7 +156,7 @@ fn forty_joints_run_with_the_default_network_width() {
 #[test]
 fn a_run_of_any_joint_count_is_deterministic() {
     // Twelve joints: beyond any count the old monomorphized runs accepted (2 to 7).
-    let path = write_arm(12);
+    let (_dir, path) = write_arm(12);
     let run = || Experiment::new(&path).controller(ControllerKind::Smc).seed(3).duration(1.0).run().unwrap();
     let (a, b) = (run(), run());
     assert!(a.ok(), "{:?}", a.report.failure);

@@ -3,18 +3,22 @@
 //! tape in memory: an independent path), the joint names and the resolved scenario too; with
 //! the default `log_every` it holds every 20th row. A file that is no run log is a named error.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::{read_run_log, ControllerKind, Error, Experiment, Scenario};
 use std::path::PathBuf;
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armlab-log-tape-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A scratch folder of the test's own, and the file `name` in it.
+fn temp(name: &str) -> (Scratch, PathBuf) {
+    let dir = Scratch::new(&format!("log-tape-{name}"));
+    let path = dir.join(name);
+    (dir, path)
 }
 
 #[test]
 fn a_log_of_every_step_reads_back_as_the_runs_tape() {
-    let log = temp("every.mcap");
+    let (_dir, log) = temp("every.mcap");
     let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/arms/three_link.urdf"), duration: 0.2, log_every: 1, seed: 9, ..Scenario::default() };
     let r = Experiment::from_scenario(s).controller(ControllerKind::Smc).log(&log).run().unwrap();
     assert!(r.ok());
@@ -33,7 +37,7 @@ fn a_log_of_every_step_reads_back_as_the_runs_tape() {
 fn under_measurement_noise_the_logs_e_is_the_true_error_and_the_controllers_is_e_measured() {
     // One name per signal: `e` is q - q_d from the true state in the log and in the result;
     // the controller's error, from the noisy measurement, is `e_measured` and differs from it.
-    let log = temp("noisy.mcap");
+    let (_dir, log) = temp("noisy.mcap");
     let noise = armlab::scenario::MeasurementNoise { q_std: 0.01, qd_std: 0.0 };
     let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf"), duration: 0.05, log_every: 1, measurement_noise: noise, ..Scenario::default() };
     let r = Experiment::from_scenario(s).controller(ControllerKind::Smc).log(&log).run().unwrap();
@@ -49,7 +53,7 @@ fn under_measurement_noise_the_logs_e_is_the_true_error_and_the_controllers_is_e
 
 #[test]
 fn a_log_of_every_20th_step_holds_every_20th_row() {
-    let log = temp("sampled.mcap");
+    let (_dir, log) = temp("sampled.mcap");
     let s = Scenario { urdf: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf"), duration: 0.2, ..Scenario::default() };
     let r = Experiment::from_scenario(s).log(&log).run().unwrap();
     let back = read_run_log(&log).unwrap();
@@ -62,13 +66,14 @@ fn a_log_of_every_20th_step_holds_every_20th_row() {
 
 #[test]
 fn a_file_that_is_no_run_log_is_a_named_error() {
-    let path = temp("not-a-log.mcap");
+    let (_dir, path) = temp("not-a-log.mcap");
     std::fs::write(&path, b"not an mcap file").unwrap();
     match read_run_log(&path) {
         Err(e @ Error::Log { .. }) => assert!(e.to_string().starts_with(&path.display().to_string()), "{e}"),
         other => panic!("expected a log error, got {other:?}"),
     }
-    match read_run_log(&temp("absent.mcap")) {
+    let (_absent_dir, absent) = temp("absent.mcap");
+    match read_run_log(&absent) {
         Err(Error::Io { error, .. }) => assert_eq!(error.kind(), std::io::ErrorKind::NotFound),
         other => panic!("expected a not-found error, got {other:?}"),
     }

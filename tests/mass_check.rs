@@ -19,6 +19,9 @@ use armlab::Error;
 use std::path::{Path, PathBuf};
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 
 /// Per joint, the largest `|a_ij - m_ij| / sqrt(m_ii m_jj)` (this file's own measure).
 fn per_joint(a: &nalgebra::DMatrix<f64>, m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
@@ -159,8 +162,7 @@ fn a_zero_principal_moment_keeps_the_others() {
     let text = std::fs::read_to_string(common::urdf_path("two_link.urdf")).unwrap();
     let thin = text.replacen("ixx=\"0.0001\"", "ixx=\"0\"", 1);
     assert_ne!(thin, text);
-    let dir = std::env::temp_dir().join(format!("armlab-mass-check-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("mass-check");
     let path = dir.join("thin_rod.urdf");
     std::fs::write(&path, &thin).unwrap();
     let s = Scenario { urdf: path.clone(), ..Scenario::default() };

@@ -3,6 +3,9 @@
 //! the messages, and the logged values are the tape's. Logging observes only.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::run::{run, run_full, LogOptions, Setup};
 use armlab::scenario::Scenario;
 use foxglove::Decode;
@@ -18,8 +21,7 @@ fn stamp_ns(v: &serde_json::Value) -> u64 {
 
 #[test]
 fn log_reads_back_and_decodes() {
-    let dir = std::env::temp_dir().join(format!("armlab-mcap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("mcap");
     let path = dir.join("run.mcap");
     let s = Scenario { duration: 2.0, log_every: 1, ..Scenario::default() };
     let out = run_full(&s, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
@@ -116,8 +118,7 @@ fn logging_observes_only() {
     // With a stateful controller (ANNSMC adapts every step, and the logger reads its network
     // each step): the same tape and measures with and without the log, and the same final
     // weights.
-    let dir = std::env::temp_dir().join(format!("armlab-observe-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("observe");
     let s = Scenario { duration: 2.0, seed: 9, controller: armlab::scenario::ControllerKind::Annsmc, log_every: 1, ..Scenario::default() };
     let net = armlab::controller::Network::random(2, 4, 0.5, 0.1, 5).unwrap();
     let nominal = armlab::controller::Nominal::paper(armlab::model::ArmParams::paper(), 2).unwrap();
@@ -134,8 +135,7 @@ fn logging_observes_only() {
 
 #[test]
 fn existing_log_is_not_overwritten_without_force() {
-    let dir = std::env::temp_dir().join(format!("armlab-force-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("force");
     let path = dir.join("x.mcap");
     std::fs::write(&path, b"keep me").unwrap();
     let s = Scenario { duration: 0.1, ..Scenario::default() };
@@ -147,8 +147,7 @@ fn existing_log_is_not_overwritten_without_force() {
 
 #[test]
 fn neural_controller_logs_nn_state() {
-    let dir = std::env::temp_dir().join(format!("armlab-nn-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("nn");
     let path = dir.join("ann.mcap");
     let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
     let net = armlab::controller::Network::random(2, 4, 0.5, 0.1, 5).unwrap();
@@ -183,8 +182,7 @@ fn neural_controller_logs_nn_state() {
 
 #[test]
 fn log_every_decimates_samples_not_measures() {
-    let dir = std::env::temp_dir().join(format!("armlab-every-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("every");
     let s = Scenario { duration: 1.0, log_every: 25, ..Scenario::default() };
     let out = run_full(&s, &LogOptions { mcap: Some(dir.join("d.mcap")), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&dir.join("d.mcap"));
@@ -212,8 +210,7 @@ impl armlab::log::LiveTarget for Inline {
 /// many batches cross the threads; and the Panda, with its larger messages) both ways.
 #[test]
 fn the_log_thread_writes_the_same_bytes_as_the_inline_sink() {
-    let dir = std::env::temp_dir().join(format!("armlab-mcap-bytes-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("mcap-bytes");
     let arms = [("two_link", Scenario { duration: 1.0, log_every: 1, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() }), (
         "panda",
         Scenario { urdf: std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/arms/panda.urdf"), duration: 1.0, log_every: 1, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() },

@@ -4,14 +4,14 @@
 //! cannot be found or read is a problem that names it, and the other meshes still load; the
 //! log's binary STL decodes, with an independent parser, to the source's triangles.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::mesh::{self, PackageSearch};
 use std::path::{Path, PathBuf};
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-mesh-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("mesh-{name}"))
 }
 
 /// A tetrahedron with corners at the origin and the unit axes, as ASCII STL: 4 facets, and so

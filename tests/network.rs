@@ -2,6 +2,9 @@
 //! weight matrices; SGD reduces the loss; the weights file round-trips and refuses bad files.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::controller::nn::{input, Network};
 use armlab::joints::PerJoint;
 use armlab::train::{Provenance, TrainingConfig, WeightsFile};
@@ -91,8 +94,7 @@ fn sample_file() -> WeightsFile {
 
 #[test]
 fn weights_file_round_trips() {
-    let dir = std::env::temp_dir().join(format!("armlab-w-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("w");
     let path = dir.join("w.json");
     let w = sample_file();
     w.save(&path, false).unwrap();
@@ -105,8 +107,7 @@ fn weights_file_round_trips() {
 
 #[test]
 fn bad_weights_files_are_named_errors() {
-    let dir = std::env::temp_dir().join(format!("armlab-wbad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("wbad");
     let missing = WeightsFile::load(&dir.join("none.json"), 2).unwrap_err();
     assert!(matches!(missing, Error::Io { .. }) && missing.to_string().contains("none.json"));
 

@@ -8,6 +8,9 @@
 //! ANNSMC-literal, with the printed constants, runs to completion on every variant.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::compare::{compare, CompareOptions};
 use armlab::controller::adaptive::projected_step;
 use armlab::controller::nn::input;
@@ -105,8 +108,8 @@ fn projection_from_outside_only_lets_the_norm_shrink() {
 /// a little. That half of the claim is reported here, not asserted either way.
 #[test]
 fn ise_ordering_on_the_default_arm_over_three_seeds() {
-    let dir = std::env::temp_dir().join(format!("armlab-order-{}", std::process::id()));
-    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], dir.clone()) };
+    let dir = Scratch::new("order");
+    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], dir.to_path_buf()) };
     let r = compare(&Scenario::default(), &opts, &|_, _, _| {}).unwrap();
     let ise = |c: ControllerKind| r.get(c).unwrap().ise.mean.clone();
     let (smc, nn, ann) = (ise(ControllerKind::Smc), ise(ControllerKind::Nnsmc), ise(ControllerKind::Annsmc));

@@ -7,6 +7,9 @@
 //! scenario names the true arm's tip).
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 
 use armlab::chain::{Chain, WeldReason};
 use armlab::run::{run, LogOptions};
@@ -34,8 +37,7 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn a_run_with_a_nominal_file_lacking_the_welded_gripper_reruns_identically() {
-    let dir = std::env::temp_dir().join(format!("armlab-nominal-file-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("nominal-file");
     let world = r#"<link name="world"/>
   <joint name="world_joint" type="fixed"><parent link="world"/><child link="link0"/></joint>
   <link name="link0"/>"#;

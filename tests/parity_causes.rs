@@ -4,6 +4,9 @@
 //! without friction. The arms are written here (or shipped, three_link); what each has is read
 //! off the text by hand, not from the code under test.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::parity::{Candidate, Causes, Study};
 use armlab::reference::{Reference, Sines};
 use armlab::joints::PerJoint;
@@ -30,12 +33,11 @@ fn arm(friction: f64, jaw: bool) -> String {
     s + "</robot>"
 }
 
-fn write(text: &str, label: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armlab-causes-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+fn write(text: &str, label: &str) -> (Scratch, PathBuf) {
+    let dir = Scratch::new(&format!("causes-{label}"));
     let p = dir.join(format!("{label}.urdf"));
     std::fs::write(&p, text).unwrap();
-    p
+    (dir, p)
 }
 
 /// The diagnosis of a study whose gap does not shrink (hand-made: 5% at 1, 2 and 4 substeps).
@@ -58,7 +60,8 @@ fn diagnosis(causes: Causes) -> String {
 
 #[test]
 fn a_frictionless_arm_with_a_welded_jaw_is_told_of_its_jaw_and_never_of_friction() {
-    let s = Scenario { urdf: write(&arm(0.0, true), "jaw"), ..Scenario::default() };
+    let (_dir, urdf) = write(&arm(0.0, true), "jaw");
+    let s = Scenario { urdf, ..Scenario::default() };
     let causes = Causes::of_scenario(&s).unwrap();
     assert!(causes.friction.is_empty() && causes.near_limit.is_empty(), "{causes:?}");
     assert_eq!(causes.welded, vec![("jaw".to_string(), "joint2".to_string())]);
@@ -70,7 +73,8 @@ fn a_frictionless_arm_with_a_welded_jaw_is_told_of_its_jaw_and_never_of_friction
 
 #[test]
 fn an_arm_with_none_of_the_causes_is_told_so() {
-    let s = Scenario { urdf: write(&arm(0.0, false), "bare"), ..Scenario::default() };
+    let (_dir, urdf) = write(&arm(0.0, false), "bare");
+    let s = Scenario { urdf, ..Scenario::default() };
     let causes = Causes::of_scenario(&s).unwrap();
     assert_eq!(causes, Causes::default());
     let why = diagnosis(causes);
@@ -81,7 +85,8 @@ fn an_arm_with_none_of_the_causes_is_told_so() {
 
 #[test]
 fn friction_is_named_where_the_arm_has_it_on_the_joints_that_have_it() {
-    let s = Scenario { urdf: write(&arm(0.2, false), "friction"), ..Scenario::default() };
+    let (_dir, urdf) = write(&arm(0.2, false), "friction");
+    let s = Scenario { urdf, ..Scenario::default() };
     let causes = Causes::of_scenario(&s).unwrap();
     assert_eq!(causes.friction, vec![("joint2".to_string(), 0.2)]);
     let why = diagnosis(causes);
@@ -104,7 +109,8 @@ fn a_reference_near_a_limit_is_named_for_its_joint_only() {
         omega: Some(PerJoint::all(2.0)),
         phase: Some(PerJoint::all(0.0)),
     });
-    let s = Scenario { urdf: write(&arm(0.0, false), "limit"), reference: Some(reference), duration: 2.0, ..Scenario::default() };
+    let (_dir, urdf) = write(&arm(0.0, false), "limit");
+    let s = Scenario { urdf, reference: Some(reference), duration: 2.0, ..Scenario::default() };
     let causes = Causes::of_scenario(&s).unwrap();
     assert_eq!(causes.near_limit.len(), 1, "{causes:?}");
     assert_eq!(causes.near_limit[0].0, "joint1");

@@ -4,6 +4,9 @@
 //! command line's bad inputs.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 
@@ -126,8 +129,7 @@ fn armlab(args: &[&str]) -> (bool, String) {
 
 #[test]
 fn the_command_refuses_bad_inputs_by_name() {
-    let dir = std::env::temp_dir().join(format!("armlab-parity-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("parity-cli");
     let existing = dir.join("exists.toml");
     std::fs::write(&existing, "keep").unwrap();
     let existing = existing.to_str().unwrap();
@@ -155,8 +157,7 @@ fn the_command_writes_the_chosen_candidate_at_every_seed() {
     // ur5 over 2 s at three seeds: 1 substep misses 2% and 6 keeps it, so the chosen count is
     // one of the middle candidates (not the first, not the last, not the default 2): a command
     // that wrote the first or the last candidate, or ran fewer seeds, would write another file.
-    let dir = std::env::temp_dir().join(format!("armlab-parity-ur5-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("parity-ur5");
     let out = dir.join("ur5.toml");
     let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/ur5.urdf", "--duration", "2", "--seeds", "3", "--substeps", "6,1,3", "--write", out.to_str().unwrap(), "--force"]);
     assert!(ok, "{text}");
@@ -173,8 +174,7 @@ fn the_command_writes_the_chosen_candidate_at_every_seed() {
 
 #[test]
 fn the_command_writes_the_chosen_scenario_or_nothing() {
-    let dir = std::env::temp_dir().join(format!("armlab-parity-write-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("parity-write");
     let out = dir.join("chosen.toml");
     let _ = std::fs::remove_file(&out);
     let base = ["parity", "--urdf", "urdf/arms/three_link.urdf", "--duration", "1", "--seeds", "1", "--substeps", "2,1"];

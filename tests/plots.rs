@@ -2,6 +2,9 @@
 //! the one taken from the run's tape, and `armlab plot` writes decodable PNG and SVG figures.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::plot::{write_figures, Trace};
@@ -11,8 +14,7 @@ use std::process::Command;
 
 #[test]
 fn trace_from_log_equals_trace_from_tape_and_figures_render() {
-    let dir = std::env::temp_dir().join(format!("armlab-plot-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("plot");
     let log = dir.join("smc.mcap");
     let s = Scenario { duration: 4.0, log_every: 1, ..Scenario::default() };
     let out = run_full(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();
@@ -73,8 +75,7 @@ fn png_size(path: &std::path::Path) -> (u32, u32) {
 /// two-column grid beyond (450 pixels per row), and the tip's error as its own figure; the trace
 /// read from the log has the arm's joint count and the tape's tip error.
 fn n_joint_figures(n: usize, arm: &str, size: (u32, u32)) {
-    let dir = std::env::temp_dir().join(format!("armlab-plots-{arm}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new(&format!("plots-{arm}"));
     let log = dir.join("run.mcap");
     let s = Scenario { urdf: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/arms").join(format!("{arm}.urdf")), duration: 1.0, log_every: 1, ..Scenario::default() };
     let out = run_full(&s, &LogOptions { mcap: Some(log.clone()), force: true, ..Default::default() }).unwrap();

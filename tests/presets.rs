@@ -13,6 +13,9 @@
 //! controller, on every shipped arm.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::joints::PerJoint;
@@ -89,8 +92,7 @@ fn no_op_flags_change_no_number_on_a_three_joint_arm() {
 
 #[test]
 fn the_cli_tip_flag_is_a_no_op_on_the_papers_arm() {
-    let dir = std::env::temp_dir().join(format!("armlab-presets-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("presets");
     let metrics = |extra: &[&str], name: &str| -> serde_json::Value {
         let out = dir.join(name);
         let mut args = vec!["run", "--controller", "smc", "--duration", "2", "--no-log", "--force", "--metrics", out.to_str().unwrap()];

@@ -4,16 +4,16 @@
 //! without weights writes the network it trains beside its log, not into the working directory.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 
 use common::CappedOutput;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-reports-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("reports-{name}"))
 }
 
 /// Runs armlab in `cwd`; exit code, stdout, stderr.

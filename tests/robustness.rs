@@ -4,6 +4,9 @@
 //! thread count; `armlab rerun` reproduces a report from the report alone.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::compare::{compare, CompareOptions};
@@ -20,10 +23,8 @@ fn read_all(path: &std::path::Path) -> Vec<mcap::Message<'static>> {
     armlab::log::read::read_validated(path).expect("CRC-checked read")
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-rob-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("rob-{name}"))
 }
 
 #[test]

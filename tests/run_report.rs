@@ -12,6 +12,9 @@
 //! 100 rad/s^2 asks for 4e-3 N m, far under the friction: it cannot follow.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::run::{run, LogOptions};
 use armlab::scenario::Scenario;
 use common::CappedOutput;
@@ -51,11 +54,8 @@ const HELD: &str = r#"<robot name="held">
 </robot>
 "#;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-run-report-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("run-report-{name}"))
 }
 
 fn held_urdf(dir: &Path) -> PathBuf {

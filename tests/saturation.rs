@@ -6,6 +6,9 @@
 #![allow(clippy::needless_range_loop, clippy::manual_clamp)]
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::controller::{Nominal, Smc};
 use armlab::model::ArmParams;
 use armlab::plant::engine::EngineConfig;
@@ -106,8 +109,7 @@ fn the_urdf_effort_limit_reaches_the_loop_through_run() {
     // The same 3 N m arm through `Setup` (the path every command takes): the URDF's limit,
     // not a hand-built loop configuration, clips the command.
     let text = common::paper_text_with("effort=\"100\"", "effort=\"3\"").replace("effort=\"100\"", "effort=\"3\"");
-    let dir = std::env::temp_dir().join(format!("armlab-effort3-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("effort3");
     let path = dir.join("effort3.urdf");
     std::fs::write(&path, &text).unwrap();
     let arm = armlab::arm::Arm::load(&path, None, &[]).unwrap();

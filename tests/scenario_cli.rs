@@ -3,6 +3,9 @@
 //! panic on bad input, and writes the metrics JSON with the documented keys.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::scenario::Scenario;
@@ -94,8 +97,7 @@ fn cli_bad_inputs_exit_nonzero_without_panic() {
 
 #[test]
 fn cli_run_writes_metrics_json() {
-    let dir = std::env::temp_dir().join(format!("armlab-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("cli");
     let metrics = dir.join("m.json");
     let log = dir.join("r.mcap");
     let out = armlab(&[

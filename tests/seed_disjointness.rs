@@ -3,6 +3,9 @@
 //! with an error naming the seed and the file.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::compare::{compare, CompareOptions};
 use armlab::controller::Network;
 use armlab::run::{run, LogOptions};
@@ -30,10 +33,8 @@ fn weights_trained_on(seeds: Vec<u64>) -> WeightsFile {
     WeightsFile::new(&Network::random(2, 3, 0.5, 0.1, TrainingConfig::default().hidden_for(2)).unwrap(), p)
 }
 
-fn dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-seeds-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn dir(name: &str) -> Scratch {
+    Scratch::new(&format!("seeds-{name}"))
 }
 
 #[test]
@@ -57,7 +58,7 @@ fn compare_refuses_seeds_the_weights_were_trained_on() {
     let path = d.join("w.json");
     weights_trained_on(vec![2, 5]).save(&path, true).unwrap();
     let s = Scenario { duration: 0.01, weights: Some(path), ..Scenario::default() };
-    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], d.clone()) };
+    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1, 2, 3], d.to_path_buf()) };
     let e = compare(&s, &opts, &|_, _, _| {}).unwrap_err().to_string();
     assert!(e.contains("`seed` = 2") && e.contains("w.json"), "{e}");
     assert!(compare(&s, &CompareOptions { seeds: vec![1, 3], ..opts }, &|_, _, _| {}).is_ok());
@@ -81,7 +82,7 @@ fn sweep_refuses_cached_weights_trained_on_its_seeds() {
         seeds: vec![1, 2],
         shard: Shard::ALL,
         jobs: 1,
-        out_dir: d.clone(),
+        out_dir: d.to_path_buf(),
         logs: false,
         force: true,
     };

@@ -7,6 +7,9 @@
 //! train each network once.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{merge, ArmEntry, read_csv, run_shard, run_sweep, study_path, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
 use common::urdf_path;
@@ -42,11 +45,8 @@ fn smc_spec(dir: &Path, shard: Shard, seeds: Vec<u64>) -> SweepSpec {
     }
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-sweep-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("sweep-{name}"))
 }
 
 #[test]
@@ -66,7 +66,7 @@ fn rows_do_not_depend_on_threads_or_shards() {
         let r = run_shard(&spec(&dir, 2, Shard { k, n: 3 }), &|_| {}).unwrap();
         assert_eq!(r.rows.len(), 4);
     }
-    let merged = merge(std::slice::from_ref(&dir), false).unwrap();
+    let merged = merge(&[dir.to_path_buf()], false).unwrap();
     assert!(merged.complete() && merged.missing_shards.is_empty());
     assert_eq!(merged.rows, one);
     assert_eq!(summarise(&merged.rows), summarise(&one));
@@ -126,17 +126,17 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     for k in 1..=3 {
         run_shard(&smc_spec(&dir, Shard { k, n: 3 }, vec![1, 2]), &|_| {}).unwrap();
     }
-    let whole = merge(std::slice::from_ref(&dir), false).unwrap();
+    let whole = merge(&[dir.to_path_buf()], false).unwrap();
     assert_eq!(whole.rows.len(), 6);
 
     // A missing shard: the error names it, its file and its 0-based index.
     let f2 = dir.join("runs-shard-2-of-3.csv");
     let saved = std::fs::read(&f2).unwrap();
     std::fs::remove_file(&f2).unwrap();
-    let e = merge(std::slice::from_ref(&dir), false).unwrap_err().to_string();
+    let e = merge(&[dir.to_path_buf()], false).unwrap_err().to_string();
     assert!(e.contains("missing 1 of 3 shards: 2/3") && e.contains("runs-shard-2-of-3.csv") && e.contains("--shard-index 1"), "{e}");
     // --allow-partial merges what is there and the summary says what is missing.
-    let part = merge(std::slice::from_ref(&dir), true).unwrap();
+    let part = merge(&[dir.to_path_buf()], true).unwrap();
     assert_eq!(part.missing_shards, vec![Shard { k: 2, n: 3 }]);
     assert_eq!(part.rows.len(), 4);
     assert!(!part.complete());
@@ -163,11 +163,11 @@ fn merge_refuses_missing_foreign_and_conflicting_shards() {
     std::fs::create_dir_all(&copy).unwrap();
     std::fs::copy(&f2, copy.join("runs-shard-2-of-3.csv")).unwrap();
     std::fs::copy(study_path(&f2), study_path(&copy.join("runs-shard-2-of-3.csv"))).unwrap();
-    assert_eq!(merge(&[dir.clone(), copy.clone()], false).unwrap().rows, whole.rows);
+    assert_eq!(merge(&[dir.to_path_buf(), copy.clone()], false).unwrap().rows, whole.rows);
     let mut f = read_csv(&f2).unwrap();
     f.rows[0].values[0][0] += 1.0;
     write_csv(&copy.join("runs-shard-2-of-3.csv"), f.header.as_ref().unwrap(), &f.rows, true).unwrap();
-    let e = merge(&[dir.clone(), copy.clone()], false).unwrap_err().to_string();
+    let e = merge(&[dir.to_path_buf(), copy.clone()], false).unwrap_err().to_string();
     assert!(e.contains("shard 2/3 is also in") && e.contains("different rows") && e.contains(&format!("run {}", f.rows[0].index)), "{e}");
     // Rows that are not the shard's work items are refused.
     let mut g = read_csv(&f2).unwrap();
@@ -279,7 +279,7 @@ fn two_shards_started_at_once_train_each_network_once() {
         seeds: vec![1, 2],
         shard: Shard { k, n: 2 },
         jobs: 1,
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         logs: false,
         force: false,
     };
@@ -305,7 +305,7 @@ fn two_shards_started_at_once_train_each_network_once() {
     names.sort();
     assert_eq!(names.len(), 2, "{names:?}");
     assert!(names.iter().all(|n| n.starts_with("weights-") && n.ends_with(".json")), "{names:?}");
-    let merged = merge(std::slice::from_ref(&dir), false).unwrap();
+    let merged = merge(&[dir.to_path_buf()], false).unwrap();
     assert_eq!(merged.rows.len(), 4);
     assert!(merged.rows.iter().all(|r| r.status == "ok"));
     std::fs::remove_dir_all(&dir).ok();

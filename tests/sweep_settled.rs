@@ -9,16 +9,16 @@
 //! joint 1, and SMC keeps it there) is inside from the first step, so each joint settles at 0.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{run_shard, Shard, SweepSpec};
 use common::urdf_path;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-settled-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("settled-{name}"))
 }
 
 /// SMC on the paper's arm, seeds 1 and 2, 0.5 s runs, settling band `band` (rad).
@@ -59,8 +59,11 @@ fn runs_that_never_settled_are_a_column_and_a_count() {
         assert_eq!(column(&rows, &format!("settle_s_{j}")), ["0.5", "0.5"], "joint {j}");
     }
     assert_eq!(json["cells"][0]["never_settled"], serde_json::json!([2, 2]), "{json}");
-    let row = md.lines().find(|l| l.starts_with("| ") && l.contains("| smc |")).unwrap();
-    assert!(row.contains("> 0.5000 (2 of 2 never) / > 0.5000 (2 of 2 never)"), "{row}");
+    // One row per joint: the cell's first row names it, the next is its joint 2.
+    let cell: Vec<&str> = md.lines().skip_while(|l| !l.contains("| smc |")).take(2).collect();
+    for (j, row) in cell.iter().enumerate() {
+        assert!(row.contains(&format!(" | {} | ", j + 1)) && row.contains("| > 0.5000 (2 of 2 never) |"), "joint {}: {row}\n{md}", j + 1);
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -73,7 +76,9 @@ fn runs_that_settled_are_averaged_and_marked_settled() {
         assert_eq!(column(&rows, &format!("settle_s_{j}")), ["0", "0"], "joint {j}");
     }
     assert_eq!(json["cells"][0]["never_settled"], serde_json::json!([0, 0]), "{json}");
-    let row = md.lines().find(|l| l.starts_with("| ") && l.contains("| smc |")).unwrap();
-    assert!(!row.contains("never") && row.contains("| 0 ± 0 [0, 0] / 0 ± 0 [0, 0] |"), "{row}");
+    let cell: Vec<&str> = md.lines().skip_while(|l| !l.contains("| smc |")).take(2).collect();
+    for (j, row) in cell.iter().enumerate() {
+        assert!(!row.contains("never") && row.contains(&format!(" | {} | ", j + 1)) && row.contains("| 0 ± 0 [0, 0] |"), "joint {}: {row}\n{md}", j + 1);
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

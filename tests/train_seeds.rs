@@ -7,15 +7,15 @@
 //! paired Student-t interval over the evaluation seeds, recomputed here too; `--weights` with K > 1
 //! is refused; a K = 2 report reruns identically.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::compare::{compare, CompareOptions, PairedDifference};
 use armlab::scenario::{ControllerKind as K, Scenario};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-train-seeds-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmp(name: &str) -> Scratch {
+    Scratch::new(&format!("train-seeds-{name}"))
 }
 
 fn short() -> Scenario {

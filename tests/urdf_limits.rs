@@ -5,6 +5,9 @@
 //! `armlab inspect`'s text and JSON, the engine open loop, and a closed-loop run.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 
 use armlab::chain::Chain;
 use armlab::inspect::{run as inspect, InspectArgs};
@@ -79,8 +82,7 @@ fn equal_limits_and_zero_velocity_are_no_limit_in_the_chain_and_inspect() {
         }
     }
     // The text names "unlimited" and "none"; the JSON has null for each missing bound.
-    let dir = std::env::temp_dir().join(format!("armlab-limits-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("limits");
     let file = dir.join("double_pendulum.urdf");
     std::fs::write(&file, DOUBLE_PENDULUM).unwrap();
     let text = inspect(&InspectArgs { urdf: file.clone(), ..Default::default() }).unwrap();
@@ -162,8 +164,7 @@ fn a_run_on_the_double_pendulum_moves_and_tracks_each_joint() {
     // [0, 0] a joint's error would reach 0.5 rad. The urdf preset's engine (limits near them);
     // a run refuses another limit mode here, since no joint has a limit left for it to act on
     // (the engine with limits always handed over is the test above).
-    let dir = std::env::temp_dir().join(format!("armlab-limits-run-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("limits-run");
     let file = dir.join("double_pendulum.urdf");
     std::fs::write(&file, DOUBLE_PENDULUM).unwrap();
     let always = Scenario { engine: Some(EngineSpec { limits: Some(LimitMode::Always), ..EngineSpec::default() }), urdf: file.clone(), ..Scenario::default() };

@@ -17,6 +17,9 @@
 //!   `auto` preset runs it on the URDF's own defaults.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::arm::Arm;
 use armlab::chain::{Chain, ChainError};
 use armlab::preset::{paper_family, Preset};
@@ -269,7 +272,7 @@ fn not_the_family(n: usize, label: &str, text: &str, needles: &[&str]) {
     for needle in needles {
         assert!(why.contains(needle), "{label}: the family check lacks {needle:?}: {why}");
     }
-    let (arm, path) = common::arm_from_text(text, label);
+    let (arm, path, _dir) = common::arm_from_text(text, label);
     assert_eq!(arm.family.as_ref().unwrap_err(), &why, "{label}: a run decides as paper_family does");
     let s = Scenario { urdf: path.clone(), controller: ControllerKind::Smc, duration: 0.02, ..Scenario::default() };
     let e = Setup::new(&Scenario { preset: Preset::Paper, ..s.clone() }, arm.clone()).err().unwrap_or_else(|| panic!("{label}: preset = \"paper\" was accepted"));
@@ -311,8 +314,7 @@ fn a_fixed_elbow_is_a_one_joint_chain_outside_the_family() {
     assert_eq!(chain.joints[0].body.mass, 2.0, "link 2 welded into link 1");
     let why = paper_family(&urdf_rs::read_from_string(&t).unwrap(), &chain).unwrap_err();
     assert!(why.contains("1 joint(s), not 2"), "{why}");
-    let dir = std::env::temp_dir().join(format!("armlab-fixed-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("fixed");
     let path = dir.join("fixed.urdf");
     std::fs::write(&path, &t).unwrap();
     // It loads as a one-joint arm (any joint count runs), outside the paper's family.
@@ -377,7 +379,7 @@ fn a_joint_without_an_effort_limit_is_driven_unsaturated_and_said_so() {
         .replacen(r#"<joint name="joint1" type="revolute">"#, r#"<joint name="joint1" type="continuous">"#, 1)
         .replacen(r#"<limit lower="-3.1" upper="3.1" effort="60" velocity="10"/>"#, "", 1);
     assert!(!text.contains(r#"effort="60""#), "precondition: joint1's limit removed");
-    let (arm, path) = common::arm_from_text(&text, "three_link_no_limit.urdf");
+    let (arm, path, _dir) = common::arm_from_text(&text, "three_link_no_limit.urdf");
     assert!(arm.chain.notices.iter().any(|n| n.contains("joint 'joint1' has no effort limit")), "{:?}", arm.chain.notices);
     let s = armlab::Scenario { urdf: path.clone(), controller: armlab::ControllerKind::Smc, duration: 2.0, ..armlab::Scenario::default() };
     let r = armlab::run::run(&s, &armlab::run::LogOptions { record_tape: false, ..Default::default() }).unwrap();

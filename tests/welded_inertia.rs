@@ -21,6 +21,9 @@ use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use common::TestRng;
 
 /// How the jaw hangs off the wrist.
@@ -138,8 +141,7 @@ fn the_engine_mass_matrix_equals_crba_with_a_welded_jaw() {
 /// SMC's ISE on the engine against the analytic plant's, joint by joint (seed 1, the default
 /// scenario of an arm of the `urdf` preset).
 fn ise_ratios(jaw: Jaw) -> Vec<f64> {
-    let dir = std::env::temp_dir().join(format!("armlab-welded-{}-{jaw:?}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new(&format!("welded-{jaw:?}"));
     let path = dir.join("hobby5.urdf");
     std::fs::write(&path, arm5(jaw)).unwrap();
     // 8 substeps: the gap left is the engine's first-order integration, which halves with the

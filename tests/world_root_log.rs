@@ -5,13 +5,16 @@
 //! a description written here, on the shipped Panda with its hand (root `world`), and on the
 //! paper's arm (root `base_link`, which keeps its static `world -> base_link`).
 
+#[path = "support/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
 use armlab::log::read::read_validated;
 use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 use foxglove::messages::FrameTransforms;
 use foxglove::Decode;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Two revolute joints under a `world` root, through a fixed `world_joint` to `base_link`.
 const WORLD_ROOTED: &str = r#"<?xml version="1.0"?>
@@ -32,19 +35,14 @@ const WORLD_ROOTED: &str = r#"<?xml version="1.0"?>
 </robot>
 "#;
 
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armlab-world-root-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 /// A 1 s SMC run of `urdf` logged every step; every (parent, child) of every `/tf` and
 /// `/tf_static` message, by topic.
 fn transforms_of(urdf: &Path, tip: Option<&str>, name: &str) -> BTreeMap<String, Vec<(String, String)>> {
     let s = Scenario { urdf: urdf.to_path_buf(), tip: tip.map(String::from), controller: ControllerKind::Smc, duration: 1.0, log_every: 1, ..Scenario::default() };
     let setup = Setup::from_scenario(&s).unwrap();
     let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let path = dir().join(format!("{name}.mcap"));
+    let dir = Scratch::new(&format!("world-root-{name}"));
+    let path = dir.join(format!("{name}.mcap"));
     let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
     assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
     let mut by_topic: BTreeMap<String, Vec<(String, String)>> = BTreeMap::new();
@@ -87,7 +85,8 @@ fn check_tree(name: &str, by_topic: &BTreeMap<String, Vec<(String, String)>>) ->
 
 #[test]
 fn a_root_named_world_is_the_world_frame() {
-    let file = dir().join("world_rooted.urdf");
+    let dir = Scratch::new("world-root");
+    let file = dir.join("world_rooted.urdf");
     std::fs::write(&file, WORLD_ROOTED).unwrap();
     let by_topic = transforms_of(&file, None, "world_rooted");
     let frames = check_tree("world_rooted", &by_topic);

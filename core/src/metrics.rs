@@ -35,6 +35,69 @@ pub struct Metrics {
     pub saturated_fraction: Vec<f64>,
 }
 
+/// A per-joint real-valued measure of [`Metrics`], by its JSON key: the one list of them that a
+/// sweep's CSV columns, its summary and a comparison's claims are written from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    Ise,
+    SettleS,
+    RmsLate,
+    MaxAbsETail,
+    TvPerS,
+    MaxAbsTau,
+    SaturatedFraction,
+}
+
+impl Measure {
+    /// Every measure, in the sweep CSV's column order.
+    pub const ALL: [Measure; 7] =
+        [Measure::Ise, Measure::SettleS, Measure::RmsLate, Measure::MaxAbsETail, Measure::TvPerS, Measure::MaxAbsTau, Measure::SaturatedFraction];
+
+    /// Its key in a report's JSON (the field of [`Metrics`]).
+    pub fn key(self) -> &'static str {
+        match self {
+            Measure::Ise => "ise",
+            Measure::SettleS => "settle_s",
+            Measure::RmsLate => "rms_late",
+            Measure::MaxAbsETail => "max_abs_e_tail",
+            Measure::TvPerS => "tv_per_s",
+            Measure::MaxAbsTau => "max_abs_tau",
+            Measure::SaturatedFraction => "saturated_fraction",
+        }
+    }
+}
+
+impl std::fmt::Display for Measure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl Metrics {
+    /// The values of measure `m`, per joint.
+    pub fn get(&self, m: Measure) -> &[f64] {
+        match m {
+            Measure::Ise => &self.ise,
+            Measure::SettleS => &self.settle_s,
+            Measure::RmsLate => &self.rms_late,
+            Measure::MaxAbsETail => &self.max_abs_e_tail,
+            Measure::TvPerS => &self.tv_per_s,
+            Measure::MaxAbsTau => &self.max_abs_tau,
+            Measure::SaturatedFraction => &self.saturated_fraction,
+        }
+    }
+
+    /// The keys of [`Metrics`] in a report's JSON, read off its serialization (so that a field
+    /// added to it is among them).
+    pub fn keys() -> Vec<String> {
+        match serde_json::to_value(Metrics::default()) {
+            Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
+            _ => Vec::new(),
+        }
+    }
+}
+
 /// The default tail window for `max_abs_e_tail` (s).
 pub const DEFAULT_TAIL_S: f64 = 5.0;
 

@@ -91,63 +91,54 @@ impl StepRecord {
     pub fn error(&self) -> DVector<f64> {
         &self.truth.q - &self.reference.q
     }
-
-    /// The record's vectors in the tape's row order (see [`Tape`]).
-    fn vectors(&self) -> [&DVector<f64>; VECTORS] {
-        [
-            &self.truth.q,
-            &self.truth.qd,
-            &self.measured.q,
-            &self.measured.qd,
-            &self.reference.q,
-            &self.reference.qd,
-            &self.reference.qdd,
-            &self.out.tau,
-            &self.out.e,
-            &self.out.de,
-            &self.out.s,
-            &self.out.tau_nominal,
-            &self.out.tau_switching,
-            &self.out.zeta_hat,
-            &self.tau,
-            &self.disturbance,
-            &self.zeta_measured,
-        ]
-    }
-
-    fn vectors_mut(&mut self) -> [&mut DVector<f64>; VECTORS] {
-        [
-            &mut self.truth.q,
-            &mut self.truth.qd,
-            &mut self.measured.q,
-            &mut self.measured.qd,
-            &mut self.reference.q,
-            &mut self.reference.qd,
-            &mut self.reference.qdd,
-            &mut self.out.tau,
-            &mut self.out.e,
-            &mut self.out.de,
-            &mut self.out.s,
-            &mut self.out.tau_nominal,
-            &mut self.out.tau_switching,
-            &mut self.out.zeta_hat,
-            &mut self.tau,
-            &mut self.disturbance,
-            &mut self.zeta_measured,
-        ]
-    }
 }
 
 /// The vectors of a record, in a tape row's order.
 const VECTORS: usize = 17;
 
-/// The names of a tape row's vector columns, in order (each has one entry per joint). One name
-/// per signal: `e_measured` is the controller's error `q_measured - q_d` (what `de` and `s` are
-/// computed from too); the true error `e = q - q_d` is `q - q_ref`, the log's `e`.
-pub const TAPE_VECTORS: [&str; VECTORS] = [
-    "q", "qd", "q_measured", "qd_measured", "q_ref", "qd_ref", "qdd_ref", "tau_command", "e_measured", "de", "s", "tau_nominal", "tau_switching",
-    "zeta_hat", "tau", "disturbance", "zeta_measured",
-];
+/// The vectors of a tape row: each column's name and the record's field it holds, in one list
+/// (the names, [`StepRecord`]'s reads and its writes are generated from it, so they cannot fall
+/// out of step).
+macro_rules! tape_vectors {
+    ($($name:literal => $($field:ident).+),* $(,)?) => {
+        /// The names of a tape row's vector columns, in order (each has one entry per joint). One
+        /// name per signal: `e_measured` is the controller's error `q_measured - q_d` (what `de`
+        /// and `s` are computed from too); the true error `e = q - q_d` is `q - q_ref`, the log's
+        /// `e`.
+        pub const TAPE_VECTORS: [&str; VECTORS] = [$($name),*];
+
+        impl StepRecord {
+            /// The record's vectors in the tape's row order (see [`Tape`]).
+            fn vectors(&self) -> [&DVector<f64>; VECTORS] {
+                [$(&self.$($field).+),*]
+            }
+
+            fn vectors_mut(&mut self) -> [&mut DVector<f64>; VECTORS] {
+                [$(&mut self.$($field).+),*]
+            }
+        }
+    };
+}
+
+tape_vectors! {
+    "q" => truth.q,
+    "qd" => truth.qd,
+    "q_measured" => measured.q,
+    "qd_measured" => measured.qd,
+    "q_ref" => reference.q,
+    "qd_ref" => reference.qd,
+    "qdd_ref" => reference.qdd,
+    "tau_command" => out.tau,
+    "e_measured" => out.e,
+    "de" => out.de,
+    "s" => out.s,
+    "tau_nominal" => out.tau_nominal,
+    "tau_switching" => out.tau_switching,
+    "zeta_hat" => out.zeta_hat,
+    "tau" => tau,
+    "disturbance" => disturbance,
+    "zeta_measured" => zeta_measured,
+}
 
 /// The recorded run: one row per step in one flat buffer (reserved once, so recording a step
 /// allocates nothing). A row is `step, t, t_measured`, then each vector of [`TAPE_VECTORS`]

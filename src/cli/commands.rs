@@ -113,6 +113,14 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
 pub fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
     let s = a.scenario.resolve()?;
     println!("armlab bench: {} s runs on {} at dt = {} s ({} steps), {} repeats, {} cores", s.duration, s.urdf.display(), s.dt, s.steps(), a.repeats, rayon::current_num_threads());
+    print_header(&s)?;
+    // The logged loop's log embeds the arm's meshes (found through --package-path and the
+    // folders above the URDF): what it carries is part of what is measured.
+    let (meshes, problems) = armlab::run::Setup::from_scenario(&s)?.meshes();
+    println!("  meshes in the logged loop's log: {} loaded, {} not found", meshes.len(), problems.len());
+    for p in &problems {
+        eprintln!("armlab: warning: {p}");
+    }
     let b = bar(1, "bench");
     b.set_message("measuring (about a minute)");
     let r = armlab::bench::headline(&s, a.repeats, &std::env::temp_dir())?;
@@ -138,6 +146,7 @@ pub fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     if let Some(p) = &a.write {
         armlab::log::check_output_path(p, a.force)?;
     }
+    print_header(&s)?;
     let b = bar(1, "parity");
     b.set_message(format!("{} closed loops of {} s", (armlab::parity::distinct(&a.substeps).len() + 1) * seeds.len(), s.duration));
     let study = armlab::parity::study(&s, &seeds, &a.substeps, a.tolerance)?;
@@ -209,9 +218,10 @@ fn train_with_bar(command: &'static str, s: &Scenario) -> anyhow::Result<armlab:
 
 pub fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
-    // --seed S picks the training seeds (see `TrainingConfig::seeded`).
-    if let Some(seed) = a.scenario.seed {
-        s.training = s.training.seeded(seed);
+    // --seed S (or the scenario file's `seed`) picks the training seeds (see
+    // `TrainingConfig::seeded`).
+    if a.scenario.seed.is_some() || super::refuse::scenario_file_keys(&a.scenario).iter().any(|k| k == "seed") {
+        s.training = s.training.seeded(s.seed);
     }
     if let Some(v) = a.episodes {
         s.training.episodes = v;
@@ -221,6 +231,8 @@ pub fn cmd_train(a: &TrainArgs) -> anyhow::Result<bool> {
     }
     s.validate()?;
     armlab::log::check_output_path(&a.out, a.force)?;
+    println!("armlab train: {} episodes of {} s on {}", s.training.episodes, s.training.episode_length(s.duration), s.urdf.display());
+    print_header(&s)?;
     // Interrupted before an episode completed, nothing is written, and the error says so.
     let w = train_with_bar("train", &s).with_context(|| format!("{}: no weights written", a.out.display()))?;
     w.save(&a.out, a.force)?;

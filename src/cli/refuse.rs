@@ -124,9 +124,35 @@ pub fn refused(command: &Command) -> Vec<Refusal> {
             out.push(("hidden", "parity compares plants under a model-based law (smc, ctc, stsmc or pid), with no network".into()));
             out.extend(log_only("parity writes no log"));
         }
-        Command::Merge(_) | Command::Plot(_) | Command::Rerun(_) | Command::Inspect(_) | Command::Layout(_) => {}
+        Command::Inspect(a) => {
+            if a.nominal.is_none() {
+                out.push(("preset", "inspect shows a preset's nominal model only with --nominal (e.g. --nominal auto)".into()));
+            }
+        }
+        Command::Merge(_) | Command::Plot(_) | Command::Rerun(_) | Command::Layout(_) => {}
     }
     out
+}
+
+/// The top-level keys of the scenario file of `s` (`--scenario`), empty without one (or when
+/// it does not parse: reading it later says why).
+pub fn scenario_file_keys(s: &ScenarioArgs) -> Vec<String> {
+    let Some(path) = &s.scenario else { return Vec::new() };
+    std::fs::read_to_string(path).ok().and_then(|t| t.parse::<toml::Table>().ok()).map_or_else(Vec::new, |t| t.keys().cloned().collect())
+}
+
+/// The scenario file's fields that `command` does not use, refused like its flags: a
+/// comparison and a sweep run every controller (or `--controllers`) on the seeds 1..=N, so a
+/// file's `controller` or `seed` would be ignored; so would `controller` in `train` and `bench`.
+fn file_refusals(command: &Command) -> Option<(&ScenarioArgs, &'static str, Vec<(&'static str, &'static str)>)> {
+    let (s, name, fields) = match command {
+        Command::Compare(a) => (&a.scenario, "compare", vec![("controller", "compare runs every controller"), ("seed", "compare runs the evaluation seeds 1..=N of --seeds N")]),
+        Command::Sweep(a) => (&a.scenario, "sweep", vec![("controller", "a sweep runs the controllers of --controllers"), ("seed", "a sweep runs the evaluation seeds 1..=N of --seeds N")]),
+        Command::Train(a) => (&a.scenario, "train", vec![("controller", "training always runs NNSMC")]),
+        Command::Bench(a) => (&a.scenario, "bench", vec![("controller", "bench measures ANNSMC's closed loop")]),
+        _ => return None,
+    };
+    Some((s, name, fields))
 }
 
 /// The first flag given on the command line (`matches`, the subcommand's) that `command`
@@ -136,6 +162,12 @@ pub fn check(command: &Command, name: &str, matches: &ArgMatches) -> anyhow::Res
         let given = matches.try_contains_id(id).unwrap_or(false) && matches.value_source(id) == Some(ValueSource::CommandLine);
         if given {
             anyhow::bail!("armlab {name}: {} is refused: {why}", flag_name(id));
+        }
+    }
+    if let Some((s, command_name, fields)) = file_refusals(command) {
+        let keys = scenario_file_keys(s);
+        if let (Some(path), Some((field, why))) = (&s.scenario, fields.iter().find(|(f, _)| keys.iter().any(|k| k == f))) {
+            anyhow::bail!("armlab {command_name}: --scenario {}: its `{field}` is refused: {why} (remove it from the file)", path.display());
         }
     }
     Ok(())

@@ -68,9 +68,16 @@ fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     }
 }
 
+/// Above this many joints a table has one row per joint (about 120 columns at any joint count)
+/// instead of a column per joint and measure (18 columns at 6 joints).
+const WIDE_MAX_JOINTS: usize = 3;
+
 fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_columns: bool) {
     let duration = r.scenario.duration;
     let n = r.summary.first().map_or(2, |c| c.ise.mean.len());
+    if n > WIDE_MAX_JOINTS {
+        return long_table(md, r, kinds, n);
+    }
     let per_joint = |name: &str, unit: &str| (1..=n).map(|j| format!(" {name} e{j}{unit} |")).collect::<String>();
     *md += "| controller |";
     *md += &per_joint("ISE", "");
@@ -113,6 +120,36 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
     *md += &format!("\n{}\n\n", spread_note(r, kinds));
 }
 
+/// The table of [`table`] with one row per controller and joint: the controller's name and its
+/// failed runs on its first row.
+fn long_table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], n: usize) {
+    let duration = r.scenario.duration;
+    let tail = r.runs.iter().find(|x| x.ok()).map_or(crate::metrics::DEFAULT_TAIL_S, |x| x.metrics.tail_s);
+    *md += &format!(
+        "| controller | joint | ISE | settling (s) | RMS e late (rad) | max abs e, {} (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        crate::metrics::tail_label(tail, duration)
+    );
+    for k in kinds {
+        let Some(c) = r.get(*k) else { continue };
+        let done = c.runs - c.failed;
+        for j in 0..n {
+            let (name, failed) = if j == 0 { (c.controller.to_string(), format!("{} of {}", c.failed, c.runs)) } else { Default::default() };
+            *md += &format!(
+                "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {failed} |\n",
+                j + 1,
+                pm(&c.ise, j, done),
+                settle_cell(c, j, duration),
+                cell(c.rms_late.mean[j]),
+                cell(c.max_abs_e_tail.mean[j]),
+                cell(c.tv_per_s.mean[j]),
+                cell(c.max_abs_tau.mean[j]),
+                cell(c.saturated_fraction.mean[j]),
+            );
+        }
+    }
+    *md += &format!("\n{}\n\n", spread_note(r, kinds));
+}
+
 /// What the ± of a table covers.
 fn spread_note(r: &CompareReport, kinds: &[ControllerKind]) -> String {
     let s = r.seeds.len();
@@ -144,7 +181,7 @@ fn claim_numbers(c: &Claim) -> String {
             parts.push(format!("joint {}: not defined ({unsettled} run(s) never settled)", j + 1));
             continue;
         }
-        let ratio = if d.measure == "settle_s" {
+        let ratio = if d.measure == crate::metrics::Measure::SettleS {
             crate::metrics::improvement(d.mean_a[j], d.mean_b[j]).map_or(crate::metrics::IMPROVEMENT_AT_ZERO.to_string(), |v| format!("improvement {:.2}%", 100.0 * v))
         } else {
             format!("ratio {}", sig(d.mean_a[j] / d.mean_b[j]))
@@ -203,7 +240,8 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         let bad: Vec<String> = r.runs.iter().filter(|x| !x.ok()).map(|x| format!("{} seed {} ({})", x.controller, x.seed, x.status)).collect();
         md += &format!("**PARTIAL RESULT:** {} run(s) did not complete: {}. The tables cover completed runs only.\n\n", bad.len(), bad.join(", "));
     }
-    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means (joint 1 / joint 2 / ...). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n", s.settle_band);
+    md += &format!("Measures: ISE (eq. 20, rad² s) and settling time, mean ± standard deviation over seeds; the other columns are means ({}). Settling: first time after which |e| <= {} rad until the end; `> T` when a run never settled.\n\n",
+        if r.summary.first().map_or(2, |c| c.ise.mean.len()) > WIDE_MAX_JOINTS { "one row per joint" } else { "joint 1 / joint 2 / ..." }, s.settle_band);
     md += "## 1. The paper's controllers, next to its Table 1\n\n";
     // The paper's Table 1 columns only beside the paper's own arm and model.
     let paper_arm = matches!(s.nominal, crate::scenario::NominalSpec::Params(_));
@@ -251,7 +289,7 @@ fn improvement_cell(r: &CompareReport, j: usize, v: Option<f64>) -> String {
     if let Some(v) = v {
         return format!("{:.2}%", 100.0 * v);
     }
-    let find = |c: ControllerKind| r.summary.iter().find(|x| x.controller == c.as_str());
+    let find = |c: ControllerKind| r.summary.iter().find(|x| x.controller == c);
     match (find(ControllerKind::Annsmc), find(ControllerKind::Nnsmc)) {
         (Some(a), Some(b)) if a.runs == a.failed || b.runs == b.failed => "not defined (no completed run of one of them)".into(),
         (Some(a), Some(b)) if a.never_settled[j] + b.never_settled[j] > 0 => {

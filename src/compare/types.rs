@@ -9,7 +9,8 @@ use crate::stats;
 use crate::train::WeightsFile;
 
 /// The paper's Table 1 (its own MATLAB run): ISE e1, e2 for NNSMC, ANNSMC, SMC.
-pub const PAPER_TABLE1: [(&str, [f64; 2]); 3] = [("nnsmc", [6.1398, 80.2373]), ("annsmc", [2.8940, 47.241]), ("smc", [9.6930, 108.6011])];
+pub const PAPER_TABLE1: [(ControllerKind, [f64; 2]); 3] =
+    [(ControllerKind::Nnsmc, [6.1398, 80.2373]), (ControllerKind::Annsmc, [2.8940, 47.241]), (ControllerKind::Smc, [9.6930, 108.6011])];
 /// The paper's claimed convergence-speed improvement of ANNSMC over NNSMC (joint 1, joint 2).
 pub const PAPER_IMPROVEMENT: [f64; 2] = [0.4113, 0.4015];
 
@@ -75,7 +76,7 @@ impl Stat {
 /// One controller's measures over the seeds.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControllerSummary {
-    pub controller: String,
+    pub controller: ControllerKind,
     pub runs: usize,
     pub failed: usize,
     /// Completed runs whose error did not end inside the settling band, per joint: their
@@ -120,7 +121,7 @@ pub struct Claim {
 pub struct PairedDifference {
     pub a: String,
     pub b: String,
-    pub measure: String,
+    pub measure: crate::metrics::Measure,
     /// The evaluation seed of each pair.
     pub seeds: Vec<u64>,
     /// The training seed of each pair, when the interval is over training seeds (else empty).
@@ -218,7 +219,7 @@ pub struct CompareReport {
 impl CompareReport {
     /// The summary of one controller.
     pub fn get(&self, c: ControllerKind) -> Option<&ControllerSummary> {
-        self.summary.iter().find(|s| s.controller == c.as_str())
+        self.summary.iter().find(|s| s.controller == c)
     }
 }
 

@@ -8,6 +8,7 @@
 use super::shard::Shard;
 use super::study::Study;
 use crate::error::{Error, Result};
+use crate::metrics::Measure;
 use crate::run::RunReport;
 use std::path::{Path, PathBuf};
 
@@ -16,8 +17,8 @@ use std::path::{Path, PathBuf};
 /// (its `settle_s_j` is then the run's length T, which is not a settling time).
 pub const CSV_HEADER: &str = "index,urdf,urdf_sha256,arm,controller,seed,status,steps,ise_1,ise_2,settle_s_1,settle_s_2,rms_late_1,rms_late_2,max_abs_e_tail_1,max_abs_e_tail_2,tv_per_s_1,tv_per_s_2,max_abs_tau_1,max_abs_tau_2,saturated_fraction_1,saturated_fraction_2,settled_1,settled_2,failure";
 
-/// The metric columns summarised.
-pub const METRICS: [&str; 7] = ["ise", "settle_s", "rms_late", "max_abs_e_tail", "tv_per_s", "max_abs_tau", "saturated_fraction"];
+/// The metric columns summarised: every per-joint measure of a run's `Metrics`.
+pub const METRICS: [Measure; 7] = Measure::ALL;
 
 /// The CSV columns of a study whose arms have at most `joints` joints: every metric per joint
 /// (`ise_1` ... `ise_J`); a row of an arm with fewer joints leaves the rest empty.
@@ -72,15 +73,7 @@ impl Row {
             seed: r.seed,
             status: r.status.clone(),
             steps: r.steps,
-            values: vec![
-                m.ise.clone(),
-                m.settle_s.clone(),
-                m.rms_late.clone(),
-                m.max_abs_e_tail.clone(),
-                m.tv_per_s.clone(),
-                m.max_abs_tau.clone(),
-                m.saturated_fraction.clone(),
-            ],
+            values: METRICS.iter().map(|k| m.get(*k).to_vec()).collect(),
             settled: m.settled.clone(),
             failure: r.failure.clone().unwrap_or_default(),
         }

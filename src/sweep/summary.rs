@@ -116,7 +116,7 @@ impl Summary {
     /// The summary as Markdown.
     pub fn markdown(&self, title: &str) -> String {
         let mut md = format!(
-            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], per joint (joint 1 / joint 2 / ...); failed runs are counted, not averaged; settling is `> T (k of n never)` when k of the n completed runs never settled.\n\n",
+            "# {title}\n\nStudy {} (armlab {}). Mean ± standard deviation [95% interval of the mean], one row per joint; failed runs are counted, not averaged; settling is `> T (k of n never)` when k of the n completed runs never settled.\n\n",
             self.study.id(),
             self.study.armlab_version
         );
@@ -133,33 +133,31 @@ impl Summary {
         if failed > 0 {
             md += &format!("**PARTIAL:** {failed} run(s) did not complete (see the status column of the CSV).\n\n");
         }
-        md += "| plant | controller | runs | failed | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|\n";
+        // One row per joint of each cell, so that a table stays about 120 columns wide at any
+        // joint count (a cell of "joint 1 / joint 2 / ..." is 7 intervals wide at 7 joints).
+        md += "| plant | controller | runs | failed | joint | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|---|\n";
         let fmt = |s: &MetricSummary, j: usize| {
             format!("{} ± {} [{}, {}]", crate::stats::sig(s.mean[j]), crate::stats::sig(s.std[j]), crate::stats::sig(s.ci95[j][0]), crate::stats::sig(s.ci95[j][1]))
         };
         let duration = self.study.scenario.duration;
         for c in &self.cells {
-            let m = |k: &str| c.metrics.get(k).map(|s| (0..s.mean.len()).map(|j| fmt(s, j)).collect::<Vec<_>>().join(" / ")).unwrap_or_default();
-            let settle = c.metrics.get("settle_s").map(|s| {
-                (0..s.mean.len())
-                    .map(|j| match c.never_settled.get(j).copied().unwrap_or(0) {
-                        0 => fmt(s, j),
-                        k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" / ")
-            });
-            md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                c.arm,
-                c.controller,
-                c.runs,
-                c.failed,
-                m("ise"),
-                settle.unwrap_or_default(),
-                m("rms_late"),
-                m("max_abs_tau")
-            );
+            let m = |k: &str, j: usize| c.metrics.get(k).filter(|s| j < s.mean.len()).map(|s| fmt(s, j)).unwrap_or_default();
+            let joints = c.metrics.get("ise").map_or(0, |s| s.mean.len());
+            for j in 0..joints.max(1) {
+                let settle = match c.never_settled.get(j).copied().unwrap_or(0) {
+                    0 => m("settle_s", j),
+                    k => crate::metrics::never_settled_text(duration, k, c.runs - c.failed),
+                };
+                let (arm, controller, runs, failed) =
+                    if j == 0 { (c.arm.clone(), c.controller.clone(), c.runs.to_string(), c.failed.to_string()) } else { Default::default() };
+                md += &format!(
+                    "| {arm} | {controller} | {runs} | {failed} | {} | {} | {settle} | {} | {} |\n",
+                    if joints == 0 { "—".to_string() } else { (j + 1).to_string() },
+                    m("ise", j),
+                    m("rms_late", j),
+                    m("max_abs_tau", j)
+                );
+            }
         }
         md
     }

@@ -11,6 +11,11 @@ use armlab::plant::{ChainRapierPlant, JointState, Plant};
 use nalgebra::{DVector, Vector2};
 use std::path::PathBuf;
 
+// The scratch-folder guard, for `arm_from_text` (a test crate that makes folders of its own
+// includes the same file itself).
+#[path = "../support/scratch.rs"]
+pub mod scratch;
+
 /// Path of a shipped URDF.
 pub fn urdf_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf").join(name)
@@ -22,13 +27,13 @@ pub fn arm(name: &str) -> Arm {
 }
 
 /// An arm from URDF text: written to a file of its own (named `label`) and loaded as a run
-/// loads it. Returns the arm and the file (remove its directory when done).
-pub fn arm_from_text(text: &str, label: &str) -> (Arm, PathBuf) {
-    let dir = std::env::temp_dir().join(format!("armlab-text-{}-{label}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// loads it. Returns the arm, the file, and the guard of the file's scratch folder (hold it
+/// while the file is used: the folder is removed when it drops).
+pub fn arm_from_text(text: &str, label: &str) -> (Arm, PathBuf, scratch::Scratch) {
+    let dir = scratch::Scratch::new(&format!("text-{label}"));
     let path = dir.join(label);
     std::fs::write(&path, text).unwrap();
-    (Arm::load(&path, None, &[]).unwrap_or_else(|e| panic!("{label}: {e}")), path)
+    (Arm::load(&path, None, &[]).unwrap_or_else(|e| panic!("{label}: {e}")), path, dir)
 }
 
 /// The chain of URDF text (default tip, no locks); panics naming `label` if refused.

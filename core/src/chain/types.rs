@@ -254,4 +254,23 @@ impl Chain {
         }
         Ok(())
     }
+
+    /// What [`Chain::nominal_of`] cut, as a notice: the movable joints of a nominal file
+    /// (`nominal`) beyond this chain's tip that this arm does not have, welded there (at 0 or
+    /// their nearer limit) into the tip's body, since the controller drives this chain's joints
+    /// only. `None` when the file ends where this arm does.
+    pub fn nominal_cut_notice(&self, nominal: &Chain) -> Option<String> {
+        let ours = |name: &str| self.joints.iter().any(|j| j.name == name) || self.locked.iter().any(|l| l.joint == name);
+        let cut: Vec<String> =
+            nominal.locked.iter().filter(|l| l.reason == WeldReason::BeyondTip && !ours(&l.joint)).map(|l| format!("{} = {}", l.joint, l.value)).collect();
+        (!cut.is_empty()).then(|| {
+            format!(
+                "the nominal model {} is longer than the true arm: cut at the true tip '{}', its {} movable joint(s) beyond it welded into the tip's body ({})",
+                nominal.source,
+                self.tip,
+                cut.len(),
+                cut.join(", ")
+            )
+        })
+    }
 }

@@ -58,6 +58,9 @@ pub struct EngineConfig {
     pub limits: LimitMode,
 }
 
+/// The most constraint sweeps (PGS or stabilization) per substep that a scenario may ask for.
+pub const MAX_SWEEPS: usize = 100;
+
 impl Default for EngineConfig {
     fn default() -> Self {
         EngineConfig { solver_iterations: 6, pgs_iterations: 1, stabilization_iterations: 1, limits: LimitMode::Always }
@@ -70,14 +73,20 @@ impl EngineConfig {
         EngineConfig { solver_iterations, ..EngineConfig::default() }
     }
 
-    /// Checks the values: at least one solver and one PGS iteration, a finite margin >= 0.
+    /// Checks the values: 1 to 1000 substeps, 1 to [`MAX_SWEEPS`] PGS sweeps and at most
+    /// [`MAX_SWEEPS`] stabilization sweeps per substep, a finite margin >= 0. The bounds keep
+    /// one step short enough to be interrupted (the loop checks Ctrl-C between steps): a
+    /// damaged report's `pgs_iterations` of 1e5 made a single step run for minutes.
     pub fn validate(&self) -> crate::error::Result<()> {
         use crate::error::Error;
         if self.solver_iterations == 0 || self.solver_iterations > 1000 {
             return Err(Error::param("engine.solver_iterations", self.solver_iterations, "must be between 1 and 1000"));
         }
-        if self.pgs_iterations == 0 {
-            return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, "must be at least 1"));
+        if self.pgs_iterations == 0 || self.pgs_iterations > MAX_SWEEPS {
+            return Err(Error::param("engine.pgs_iterations", self.pgs_iterations, format!("must be between 1 and {MAX_SWEEPS}")));
+        }
+        if self.stabilization_iterations > MAX_SWEEPS {
+            return Err(Error::param("engine.stabilization_iterations", self.stabilization_iterations, format!("must be between 0 and {MAX_SWEEPS}")));
         }
         if let LimitMode::Near { margin } = self.limits
             && !(margin.is_finite() && margin >= 0.0)
