@@ -450,7 +450,7 @@ impl Setup {
     /// The provenance and layout facts a run's log needs.
     pub fn run_info(&self, controller: &dyn Controller) -> RunInfo {
         let s = &self.scenario;
-        let nn = controller.nn_state();
+        let nn = controller.network().map(crate::log::NnState::of);
         RunInfo {
             meshes: Vec::new(),
             paper_family: self.scenario.preset == Preset::Paper,

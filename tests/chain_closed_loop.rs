@@ -12,6 +12,9 @@
 //!   ANNSMC meets the bounds and its worst tail error is under a tenth of SMC's, whose worst
 //!   joint is held to 1.5x its measured error.
 //!
+//! Every joint of every run is also held to 1.5x what it measured on this revision
+//! (`MEASURED`), so that a defect far inside the requirement still fails.
+//!
 //! Measured on this revision (seed 1, max |e| last 5 s, worst joint; the Panda's bounds at its
 //! range centres, see [`centred`]): SMC three_link 0.48 rad (joint 3, see below), ur5 0.005,
 //! panda 0.032, the Panda with its hand 0.104 (joint 3, see below); ANNSMC three_link 0.006,
@@ -122,10 +125,49 @@ impl Known {
     }
 }
 
-/// Checks the bounds on every joint, a known limitation's joint against its own bound.
+/// What each run measured on this revision (seed 1), per joint: max |e| over the last 5 s (rad,
+/// printed to 4 decimals) and ISE (rad^2 s). Every joint is held to 1.5x its value, so that a
+/// change that makes any joint's tracking half again worse fails here even far inside the
+/// requirement (dropping the chain nominal's Coriolis terms made the UR5's joint 4 seven
+/// times worse and stayed inside 0.05 rad). An intended change of the numbers updates this
+/// table from the test's own output (`--nocapture`).
+const MEASURED: &[(&str, &[f64], &[f64])] = &[
+    ("three_link smc", &[0.0040, 0.0274, 0.4835], &[1.4482e-4, 4.5928e-3, 2.1929e0]),
+    ("three_link annsmc", &[0.0011, 0.0025, 0.0061], &[1.2736e-5, 1.1682e-4, 1.0032e-3]),
+    ("ur5 smc", &[0.0007, 0.0019, 0.0049, 0.0048, 0.0022, 0.0025], &[3.7297e-5, 3.8642e-5, 2.4386e-4, 7.6940e-5, 4.7260e-5, 5.7798e-5]),
+    ("ur5 annsmc", &[0.0007, 0.0019, 0.0052, 0.0043, 0.0021, 0.0022], &[2.9742e-5, 3.2432e-5, 1.7193e-4, 6.8707e-5, 3.8027e-5, 4.6006e-5]),
+    ("panda smc", &[0.0231, 0.0018, 0.0318, 0.0030, 0.0058, 0.0054, 0.0058], &[7.3192e-3, 4.6245e-5, 1.1632e-2, 6.8499e-5, 1.0540e-4, 8.4281e-5, 9.5646e-5]),
+    ("panda annsmc", &[0.0241, 0.0010, 0.0367, 0.0015, 0.0051, 0.0040, 0.0051], &[1.7755e-3, 3.9407e-5, 1.5115e-3, 4.8200e-5, 6.0849e-5, 5.0252e-5, 5.4744e-5]),
+    ("panda_hand smc", &[0.0286, 0.0020, 0.1043, 0.0034, 0.0142, 0.0074, 0.0056], &[1.9382e-2, 4.8926e-5, 3.5295e-2, 8.0260e-5, 2.9069e-4, 1.2586e-4, 8.7117e-5]),
+    ("panda_hand annsmc", &[0.0303, 0.0010, 0.0441, 0.0018, 0.0111, 0.0043, 0.0047], &[3.6768e-3, 4.0232e-5, 2.9290e-3, 5.0825e-5, 1.1183e-4, 5.6438e-5, 5.4227e-5]),
+    ("three_link_payload annsmc", &[0.0013, 0.0031, 0.0065], &[5.6012e-6, 5.3638e-5, 1.7012e-3]),
+    ("ur5_payload annsmc", &[0.0006, 0.0014, 0.0027, 0.0048, 0.0009, 0.0025], &[5.1226e-6, 6.6372e-6, 1.7176e-4, 4.7190e-4, 1.8841e-3, 6.2569e-3]),
+    ("panda_payload annsmc", &[0.0022, 0.0010, 0.0017, 0.0012, 0.0041, 0.0049, 0.0026], &[6.4534e-5, 2.8211e-6, 7.0336e-5, 8.6509e-6, 4.4553e-4, 6.3938e-4, 5.2398e-5]),
+];
+
+/// The measured margin: each joint of run `what` within 1.5x its [`MEASURED`] value (the tail
+/// error's rounding to 4 decimals allowed for).
+fn measured_bounds(m: &armlab::metrics::Metrics, what: &str) {
+    let (_, tail, ise) = MEASURED.iter().find(|(w, _, _)| *w == what).unwrap_or_else(|| panic!("no measured values for {what}"));
+    assert_eq!((tail.len(), ise.len()), (m.ise.len(), m.ise.len()), "{what}: joint count");
+    for j in 0..m.ise.len() {
+        let (t_bound, i_bound) = (1.5 * (tail[j] + 0.00005), 1.5 * ise[j]);
+        assert!(
+            m.max_abs_e_tail[j] <= t_bound && m.ise[j] <= i_bound,
+            "{what} joint {}: |e| over the last 5 s {:.4} rad (measured {}, bound {t_bound:.5}), ISE {:.4e} (measured {:.4e}, bound {i_bound:.4e})",
+            j + 1, m.max_abs_e_tail[j], tail[j], m.ise[j], ise[j]
+        );
+    }
+}
+
+/// Checks the bounds on every joint, a known limitation's joint against its own bound, then
+/// every joint against its measured margin ([`measured_bounds`]).
 fn bounds(m: &armlab::metrics::Metrics, what: &str, known: &[Known]) {
     for j in 0..m.ise.len() {
         println!("{what} joint {}: |e| last 5 s {:.4} rad, ISE {:.4e}", j + 1, m.max_abs_e_tail[j], m.ise[j]);
+    }
+    measured_bounds(m, what);
+    for j in 0..m.ise.len() {
         match known.iter().find(|k| k.joint == j) {
             Some(k) => assert!(
                 m.max_abs_e_tail[j] <= k.tail_bound() && m.ise[j] <= k.ise_bound(),

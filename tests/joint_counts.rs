@@ -111,6 +111,18 @@ fn track(n: usize, controller: ControllerKind) -> Vec<f64> {
     for (j, e) in late.iter().enumerate() {
         assert!(*e <= b, "{n} joints, {}: joint {} error {e} rad after 4 s exceeds delta/beta = {b} rad", controller.as_str(), j + 1);
     }
+    // And each joint within 1.5x what it measured on this revision (seed 1), so that a defect
+    // far inside the boundary layer's bound still fails.
+    let measured: &[f64] = match (n, controller) {
+        (1, ControllerKind::Smc) => &[5.679e-4],
+        (1, ControllerKind::Annsmc) => &[2.594e-4],
+        (9, ControllerKind::Smc) => &[7.706e-6, 5.073e-5, 1.004e-4, 2.492e-5, 1.067e-4, 9.137e-5, 3.882e-5, 3.290e-4, 9.253e-4],
+        (9, ControllerKind::Annsmc) => &[4.124e-6, 8.974e-6, 1.924e-5, 4.841e-6, 2.671e-5, 2.765e-5, 7.433e-6, 3.058e-5, 5.752e-5],
+        _ => &[],
+    };
+    for (j, (e, m)) in late.iter().zip(measured).enumerate() {
+        assert!(*e <= 1.5 * m, "{n} joints, {}: joint {} error {e:.4e} rad after 4 s (measured {m:.4e}, bound {:.4e})", controller.as_str(), j + 1, 1.5 * m);
+    }
     // The reference moves (amplitude 0.5 rad on every joint): the bound is not met by standing still.
     let swing = (0..r.q_ref.nrows()).map(|i| r.q_ref[(i, n - 1)]).fold(f64::NEG_INFINITY, f64::max);
     assert!(swing > 0.4, "{n} joints: the last joint's reference reaches {swing} rad");

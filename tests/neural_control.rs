@@ -148,6 +148,22 @@ struct Expect {
     seeds: &'static [u64],
 }
 
+/// What ANNSMC measured on this revision, per (URDF, seed): the RMS error over the second half
+/// and the max |e| over the last 5 s, joint 1 and joint 2 (rad; printed to 3 significant digits
+/// and 4 decimals). Each is held to 1.5x its value besides the boundary layer's bounds, so that
+/// a defect far inside them still fails.
+const MEASURED: &[(&str, u64, [f64; 2], [f64; 2])] = &[
+    ("two_link.urdf", 1, [3.09e-4, 9.40e-4], [0.0009, 0.0030]),
+    ("two_link_ideal.urdf", 1, [2.18e-4, 7.22e-4], [0.0010, 0.0032]),
+    ("two_link_heavy2.urdf", 1, [4.35e-4, 1.36e-3], [0.0008, 0.0019]),
+    ("two_link_high_friction.urdf", 1, [8.82e-4, 3.10e-3], [0.0029, 0.0136]),
+    ("two_link_long2.urdf", 1, [1.77e-3, 7.32e-3], [0.0072, 0.0361]),
+    ("two_link_long2.urdf", 2, [1.54e-3, 5.95e-3], [0.0064, 0.0254]),
+    ("two_link_long2.urdf", 3, [1.84e-3, 7.27e-3], [0.0076, 0.0325]),
+    ("two_link_long2.urdf", 4, [2.05e-3, 8.36e-3], [0.0081, 0.0371]),
+    ("two_link_payload.urdf", 1, [2.69e-3, 5.06e-3], [0.0059, 0.0074]),
+];
+
 /// The bound on the RMS error over the second half, delta/beta of the default gains (rad).
 fn rms_bound() -> f64 {
     let s = Scenario::default();
@@ -222,6 +238,12 @@ fn check_variant(ex: &Expect) -> String {
         for j in 0..2 {
             assert!(m.rms_late[j] <= rms_bound(), "{} seed {seed} joint {}: RMS late {} > delta/beta = {} {}", ex.file, j + 1, m.rms_late[j], rms_bound(), ex.note);
             assert!(m.max_abs_e_tail[j] <= tail_bound(), "{} seed {seed} joint {}: max |e| last 5 s {} > 4 delta/beta = {} {}", ex.file, j + 1, m.max_abs_e_tail[j], tail_bound(), ex.note);
+        }
+        let (_, _, rms, tail) = MEASURED.iter().find(|(f, k, _, _)| *f == ex.file && *k == seed).unwrap_or_else(|| panic!("no measured values for {} seed {seed}", ex.file));
+        for j in 0..2 {
+            let (rb, tb) = (1.5 * rms[j] * 1.005, 1.5 * (tail[j] + 0.00005));
+            assert!(m.rms_late[j] <= rb, "{} seed {seed} joint {}: RMS late {:.3e} (measured {:.3e}, bound {rb:.3e})", ex.file, j + 1, m.rms_late[j], rms[j]);
+            assert!(m.max_abs_e_tail[j] <= tb, "{} seed {seed} joint {}: max |e| last 5 s {:.4} (measured {}, bound {tb:.5})", ex.file, j + 1, m.max_abs_e_tail[j], tail[j]);
         }
         line += &format!(" seed {seed} annsmc RMS late {:.2e}/{:.2e}, tail {:.4}/{:.4};", m.rms_late[0], m.rms_late[1], m.max_abs_e_tail[0], m.max_abs_e_tail[1]);
     }

@@ -38,6 +38,10 @@ fn smc_tracks_the_ideal_arm_within_a_centiradian_after_three_seconds() {
             .fold(0.0, f64::max);
         println!("{:?}: max |e| after 3 s = {worst:.2e} rad", plant);
         assert!(worst <= 0.01, "{plant:?}: |e| reached {worst:.3e} rad after 3 s");
+        // And within 1.5x what it measured on this revision (9.85e-5 rad on the engine, 9.82e-5
+        // on the analytic plant), so that a defect far inside the centiradian still fails.
+        let measured = if plant == PlantKind::Rapier { 9.85e-5 } else { 9.82e-5 };
+        assert!(worst <= 1.5 * measured, "{plant:?}: |e| reached {worst:.3e} rad after 3 s (measured {measured:.2e}, bound {:.3e})", 1.5 * measured);
         // It did have to work: the initial error is pi/6 on joint 1.
         assert!(out.tape.get(0).error()[0].abs() > 0.5);
     }

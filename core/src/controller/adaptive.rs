@@ -27,7 +27,7 @@
 //! - `annsmc-wk-only`: `annsmc` with `eta2 = 0` (only the output layer adapts).
 
 use super::nn::{Hidden, Input, Network};
-use super::law::{sliding_law, ControlOutput, Controller, Measurement, NnState, Sliding};
+use super::law::{sliding_law, Adaptation, ControlOutput, Controller, Measurement, NetworkView, Sliding};
 use super::nominal::Nominal;
 use crate::error::{Error, Result};
 use crate::reference::RefPoint;
@@ -387,13 +387,9 @@ impl Controller for Annsmc {
         self.projecting = (false, false);
     }
 
-    fn nn_state_into(&self, out: &mut NnState) -> bool {
-        out.fill(&self.net, Some((self.bounds, self.projecting)));
-        true
-    }
-
-    fn projecting(&self) -> Option<(bool, bool)> {
-        Some(self.projecting)
+    fn network(&self) -> Option<NetworkView<'_>> {
+        let (wk_bound, wj_bound) = self.bounds;
+        Some(NetworkView { net: &self.net, adaptive: Some(Adaptation { wk_bound, wj_bound, projecting: self.projecting }) })
     }
 }
 

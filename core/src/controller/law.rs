@@ -1,5 +1,5 @@
 //! The controllers' shared vocabulary: what a controller is given ([`Measurement`]) and writes
-//! ([`ControlOutput`]), the [`Controller`] trait, the network snapshot it logs ([`NnState`]), and
+//! ([`ControlOutput`]), the [`Controller`] trait and the view of its network ([`NetworkView`]), and
 //! the sliding-mode law of eq. 13 ([`sliding_law`]) with its gains ([`SlidingGains`]).
 
 use super::nn::Network;
@@ -73,23 +73,10 @@ pub trait Controller {
     fn observe(&mut self, _prev: &Measurement, _applied: &DVector<f64>, _next: &Measurement) {}
     /// Back to the state it had before the run.
     fn reset(&mut self) {}
-    /// The network's state, for controllers that have one (logged on `/nn/state`): a new
-    /// snapshot through [`Controller::nn_state_into`].
-    fn nn_state(&self) -> Option<NnState> {
-        let mut s = NnState::default();
-        self.nn_state_into(&mut s).then_some(s)
-    }
-    /// The network's state written into `out` (whose vectors keep their capacity, so the log's
-    /// sampled path allocates nothing), true; false, and `out` untouched, for controllers
-    /// without a network (the default). A controller with a network implements this one, with
-    /// [`NnState::fill`] (ANNSMC and NNSMC do).
-    fn nn_state_into(&self, _out: &mut NnState) -> bool {
-        false
-    }
-    /// Whether the projection changed this step's update of (Wk, Wj), for adaptive
-    /// controllers: what the log checks every step (the whole [`NnState`] is taken only for
-    /// the logged samples and the events).
-    fn projecting(&self) -> Option<(bool, bool)> {
+    /// The network this controller carries, as data, for whoever watches the run (the log
+    /// builds `/nn/state` from it): the weights, and for an adaptive controller the projection's
+    /// bounds and whether it changed this step's update. `None` (the default) without one.
+    fn network(&self) -> Option<NetworkView<'_>> {
         None
     }
     /// Why this controller cannot go on, once it cannot (a user's callback that raised, a
@@ -101,46 +88,25 @@ pub trait Controller {
     }
 }
 
-/// A snapshot of a controller's network for the log: flat weights (Foxglove cannot plot
-/// arrays of arrays), Frobenius norms, and the projection's bounds and activity.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
-pub struct NnState {
-    /// `Wj` row-major (inputs x hidden, 5 x 5 on two joints).
-    pub wj: Vec<f64>,
-    /// `Wk` row-major (hidden x outputs, 5 x 2 on two joints).
-    pub wk: Vec<f64>,
-    pub wj_norm: f64,
-    pub wk_norm: f64,
-    /// Projection bounds (MB2 on |Wj|, MB on |Wk|); absent for frozen networks.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wj_bound: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wk_bound: Option<f64>,
-    /// Whether the projection modified this step's update.
-    pub wj_projecting: bool,
-    pub wk_projecting: bool,
+/// A controller's network seen from outside ([`Controller::network`]): the network, and for an
+/// adaptive controller its adaptation's state.
+#[derive(Debug, Clone, Copy)]
+pub struct NetworkView<'a> {
+    pub net: &'a Network,
+    /// `None` for a frozen network.
+    pub adaptive: Option<Adaptation>,
 }
 
-impl NnState {
-    /// Snapshot of `net` into `self`, with `((MB, MB2), (projecting Wk, projecting Wj))` if
-    /// adaptive: the weight vectors keep their capacity (no allocation once they have held the
-    /// network: the log's per-sample path).
-    pub fn fill(&mut self, net: &Network, adaptive: Option<((f64, f64), (bool, bool))>) {
-        let rows = |m: &nalgebra::DMatrix<f64>, out: &mut Vec<f64>| {
-            out.clear();
-            for r in 0..m.nrows() {
-                out.extend((0..m.ncols()).map(|c| m[(r, c)]));
-            }
-        };
-        rows(&net.wj, &mut self.wj);
-        rows(&net.wk, &mut self.wk);
-        self.wj_norm = net.wj.norm();
-        self.wk_norm = net.wk.norm();
-        self.wj_bound = adaptive.map(|a| a.0 .1);
-        self.wk_bound = adaptive.map(|a| a.0 .0);
-        self.wj_projecting = adaptive.is_some_and(|a| a.1 .1);
-        self.wk_projecting = adaptive.is_some_and(|a| a.1 .0);
-    }
+/// The projection of an adaptive controller (eq. 19): its bounds and whether it changed the
+/// last step's update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Adaptation {
+    /// MB, the bound on |Wk|.
+    pub wk_bound: f64,
+    /// MB2, the bound on |Wj|.
+    pub wj_bound: f64,
+    /// Whether the projection changed the last update of (Wk, Wj).
+    pub projecting: (bool, bool),
 }
 
 /// Gains of the sliding surface and switching term (CONTROL.md section 4).

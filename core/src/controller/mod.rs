@@ -22,7 +22,7 @@ mod stsmc;
 
 pub use adaptive::{AdaptiveConfig, Annsmc};
 pub use ctc::{Ctc, CtcGains};
-pub use law::{sat, sliding_law, ControlOutput, Controller, Measurement, NnState, Sliding, SlidingGains};
+pub use law::{sat, sliding_law, Adaptation, ControlOutput, Controller, Measurement, NetworkView, Sliding, SlidingGains};
 pub use nn::Network;
 pub use nnsmc::NnSmc;
 pub use nominal::Nominal;

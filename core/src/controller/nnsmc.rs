@@ -4,7 +4,7 @@
 //! is the measured gap of the step (`Nominal::measured_gap`), never the engine's internals.
 
 use super::nn::{Input, Network};
-use super::law::{sliding_law, ControlOutput, Controller, Measurement, NnState, Sliding};
+use super::law::{sliding_law, ControlOutput, Controller, Measurement, NetworkView, Sliding};
 use super::nominal::Nominal;
 use crate::reference::RefPoint;
 use nalgebra::DVector;
@@ -100,8 +100,7 @@ impl Controller for NnSmc {
         self.net.clone_from(&self.initial);
     }
 
-    fn nn_state_into(&self, out: &mut NnState) -> bool {
-        out.fill(&self.net, None);
-        true
+    fn network(&self) -> Option<NetworkView<'_>> {
+        Some(NetworkView { net: &self.net, adaptive: None })
     }
 }

@@ -131,7 +131,7 @@ struct NnMessage<'a> {
     timestamp: Stamp,
     controller: &'a str,
     #[serde(flatten)]
-    state: &'a crate::controller::NnState,
+    state: &'a super::nn_state::NnState,
 }
 
 #[derive(serde::Serialize)]
@@ -212,7 +212,7 @@ pub struct RunLogger {
     js: JointStates,
     tf_msg: FrameTransforms,
     tip_msg: SceneUpdate,
-    nn_msg: crate::controller::NnState,
+    nn_msg: super::nn_state::NnState,
     keys: Vec<String>,
 }
 
@@ -298,7 +298,7 @@ impl RunLogger {
             js,
             tf_msg,
             tip_msg,
-            nn_msg: crate::controller::NnState::default(),
+            nn_msg: super::nn_state::NnState::default(),
             keys: (0..n).map(schema::joint_key).collect(),
             n,
             file,
@@ -464,10 +464,11 @@ impl Observer for RunLogger {
                 self.event(t, level, &msg)?;
             }
         }
-        if let Some((wk, wj)) = controller.projecting().filter(|_| self.nn.is_some()) {
+        let view = controller.network();
+        if let Some(((wk, wj), net)) = view.and_then(|v| v.adaptive.map(|a| (a.projecting, v.net))).filter(|_| self.nn.is_some()) {
             for (k, now) in [wk, wj].into_iter().enumerate() {
                 if let Some(c) = self.projection[k].update(t, now) {
-                    let norms = controller.nn_state().map(|s| (s.wk_norm, s.wj_norm));
+                    let norms = Some((net.wk.norm(), net.wj.norm()));
                     let msg = projection_message(k, c, norms, false);
                     self.event(t, Level::Info, &msg)?;
                 }
@@ -530,7 +531,8 @@ impl Observer for RunLogger {
         self.file.write_json(self.controller_state, t, &msg)?;
 
         let nn = self.nn.filter(|_| r.step.is_multiple_of(self.nn_every));
-        if let Some(ch) = nn.filter(|_| controller.nn_state_into(&mut self.nn_msg)) {
+        if let (Some(ch), Some(view)) = (nn, controller.network()) {
+            self.nn_msg.fill(view);
             self.nn_msg.wk_projecting = self.projected.0;
             self.nn_msg.wj_projecting = self.projected.1;
             self.projected = (false, false);

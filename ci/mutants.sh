@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# Mutation testing with cargo-mutants (issue 31, item 5): does a test fail when a number's
+# code is wrong?
+#
+#   ci/mutants.sh [diff] [BASE]          the mutants of the lines changed since BASE (default
+#                                        HEAD~1; `git diff BASE` is what is mutated), each
+#                                        against the tests that guard the files it touches
+#   ci/mutants.sh module NAME [k/n]      a whole module (shard k of n), against its guards:
+#                                        NAME is one of the keys of GUARDS below
+#   ci/mutants.sh survivors FILE         each mutant named in FILE (a `missed.txt` of a run)
+#                                        against the whole suite
+#
+# Every mode builds with the release profile (`cargo test --release`'s: the core optimized,
+# the layer above at opt-level 0), in a copy of the tree with its `target/` copied too (or in
+# place, below), so each mutant rebuilds only what it touches (about 15 s on 2 cores). Results go to
+# `mutants.out/` (caught.txt, missed.txt, unviable.txt, timeout.txt); docs/tests.md has the
+# catch rates. cargo-mutants is installed when missing (`cargo install cargo-mutants --locked`).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# The test targets that guard each module (what a mutant of it is run against).
+declare -A FILES=(
+  [metrics]="core/src/metrics.rs"
+  [stats]="core/src/stats.rs"
+  [dynamics]="core/src/dynamics/*.rs"
+  [nominal]="core/src/controller/nominal.rs"
+  [chain-rules]="core/src/chain/weld.rs core/src/chain/limits.rs"
+  [claims]="src/compare.rs src/compare/types.rs"
+)
+declare -A GUARDS=(
+  [metrics]="metrics determinism claims sweep_settled run_report"
+  [stats]="claims train_seeds sweep"
+  [dynamics]="dynamics model arm_dynamics parity chain_engine_parity dynamics_alloc"
+  [nominal]="model smc chain_closed_loop nominal_file presets"
+  [chain-rules]="chain chain_root chain_gripper chain_tip urdf_limits"
+  [claims]="claims train_seeds reports"
+)
+
+command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
+
+# The guards are the root package's tests: with --test-workspace each `--test NAME` finds its
+# target there (mutants of core/ included). ARMLAB_MUTANTS_IN_PLACE=1 mutates this tree in
+# place (each mutant restored after it) and reuses its target/: for a checkout that nobody edits
+# meanwhile, e.g. a `git worktree` of the commit under test; it saves the first full build that
+# a copy needs (3.5 min on 2 cores).
+# cargo-mutants 27.1's baseline ignores --test-workspace (it runs `cargo test -p armlab-core
+# --test NAME`, which fails), so the baseline is skipped: the suite passing on the commit is the
+# baseline (`cargo test --release` before this), and the timeouts are explicit.
+common=(--workspace --test-workspace true --profile release --no-shuffle --baseline skip --timeout 600 --build-timeout 900)
+if [[ ${ARMLAB_MUTANTS_IN_PLACE:-0} == 1 ]]; then common+=(--in-place); else common+=(--copy-target=true); fi
+
+# The guards of the files a diff touches: the union of their modules' targets, or none
+# (the whole suite) when a touched file belongs to no module above.
+guards_of_files() {
+  local all="" f key hit
+  for f in "$@"; do
+    hit=""
+    for key in "${!FILES[@]}"; do
+      for g in ${FILES[$key]}; do
+        # shellcheck disable=SC2053
+        [[ $f == $g ]] && hit=$key
+      done
+    done
+    if [[ -z $hit ]]; then echo ""; return; fi
+    all="$all ${GUARDS[$hit]}"
+  done
+  echo "$all" | tr ' ' '\n' | sort -u | tr '\n' ' '
+}
+
+# The guards as arguments of every cargo command (`--cargo-arg`), so that a mutant builds only
+# its guards' test binaries, not the suite's 70 (after `--` they would reach `cargo test` only,
+# and its `--no-run` build would link them all).
+test_args() {
+  local t
+  for t in $1; do printf '%s\n' --cargo-arg=--test "--cargo-arg=$t"; done
+  return 0
+}
+
+mode=${1:-diff}
+case $mode in
+  diff)
+    base=${2:-HEAD~1}
+    diff=$(mktemp)
+    git diff "$base" -- '*.rs' >"$diff"
+    files=$(git diff --name-only "$base" -- 'src/*.rs' 'core/src/*.rs' | grep -v '^src/main.rs$' || true)
+    if [[ -z $files ]]; then echo "ci/mutants.sh: no Rust source changed since $base"; exit 0; fi
+    guards=$(guards_of_files $files)
+    echo "ci/mutants.sh: the lines changed since $base in: $files"
+    echo "ci/mutants.sh: against ${guards:-the whole suite}"
+    mapfile -t extra < <(test_args "$guards")
+    exec cargo mutants "${common[@]}" --in-diff "$diff" "${extra[@]}"
+    ;;
+  module)
+    name=${2:?"usage: ci/mutants.sh module NAME [k/n] (NAME: ${!FILES[*]})"}
+    [[ -n ${FILES[$name]:-} ]] || { echo "ci/mutants.sh: no module '$name' (one of: ${!FILES[*]})" >&2; exit 2; }
+    shard=()
+    [[ -n ${3:-} ]] && shard=(--shard "$3")
+    fileargs=()
+    for g in ${FILES[$name]}; do fileargs+=(-f "$g"); done
+    mapfile -t extra < <(test_args "${GUARDS[$name]}")
+    exec cargo mutants "${common[@]}" "${fileargs[@]}" "${shard[@]}" -o "mutants-$name${3:+-${3/\//of}}" "${extra[@]}"
+    ;;
+  survivors)
+    list=${2:?"usage: ci/mutants.sh survivors mutants.out/missed.txt"}
+    # Each line of missed.txt is `file:line:col: description`; select them by name.
+    re=()
+    while IFS= read -r line; do
+      [[ -z $line ]] && continue
+      re+=(-F "$(printf '%s' "${line#*: }" | sed 's/[][\\.^$*+?(){}|/]/\\&/g')")
+    done <"$list"
+    files=$(cut -d: -f1 "$list" | sort -u)
+    fileargs=()
+    for f in $files; do fileargs+=(-f "$f"); done
+    exec cargo mutants "${common[@]}" "${fileargs[@]}" "${re[@]}" -o mutants-survivors
+    ;;
+  *)
+    echo "usage: ci/mutants.sh [diff [BASE] | module NAME [k/n] | survivors FILE]" >&2
+    exit 2
+    ;;
+esac
