@@ -57,6 +57,12 @@ pub struct Target {
 pub struct BenchReport {
     pub figures: Vec<Figure>,
     pub targets: Vec<Target>,
+    /// The measures of the loop that was timed (ANNSMC with its random network, on the
+    /// scenario as given): what says that the bench ran the scenario it was asked for.
+    pub timed: crate::metrics::Metrics,
+    /// The size of the logged loop's MCAP log (bytes; deterministic): what its log options
+    /// (`--log-every`, the meshes) made it carry.
+    pub log_bytes: u64,
 }
 
 fn time<T>(f: impl FnOnce() -> Result<T>) -> Result<(f64, T)> {
@@ -83,7 +89,7 @@ pub fn peak_rss_mb() -> Option<f64> {
 /// the states it moves through in the closed loop (it is deterministic), so the ratio of the two
 /// is the cost of everything that is not the plant. (A made-up open-loop command would drive
 /// the arm elsewhere, e.g. onto its limits, where the engine's step costs something else.)
-pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) -> Result<[Figure; 4]> {
+pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) -> Result<([Figure; 4], crate::metrics::Metrics, u64)> {
     let ann = setup.with_controller(ControllerKind::Annsmc);
     let n = setup.dof();
     let net = Network::random(n, 1, 0.5, 0.5, s.training.hidden_for(n))?;
@@ -115,13 +121,18 @@ pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) 
         logged_us.push(t * 1e6 / out.report.steps.max(1) as f64);
         run_s.push(t);
     }
+    let log_bytes = std::fs::metadata(&log_path).map_or(0, |m| m.len());
     std::fs::remove_file(&log_path).ok();
-    Ok([
-        figure(&format!("plant step ({}, the loop's torques replayed)", s.plant.as_str()), "us", plant_us),
-        figure("closed-loop step, annsmc, no log", "us", loop_us),
-        figure("closed-loop step, annsmc, MCAP log", "us", logged_us),
-        figure(&format!("{} s run end to end (annsmc, MCAP log)", s.duration), "s", run_s),
-    ])
+    Ok((
+        [
+            figure(&format!("plant step ({}, the loop's torques replayed)", s.plant.as_str()), "us", plant_us),
+            figure("closed-loop step, annsmc, no log", "us", loop_us),
+            figure("closed-loop step, annsmc, MCAP log", "us", logged_us),
+            figure(&format!("{} s run end to end (annsmc, MCAP log)", s.duration), "s", run_s),
+        ],
+        taped.report.metrics,
+        log_bytes,
+    ))
 }
 
 /// Measures everything on scenario `s` (its URDF), `repeats` times each; files go to `scratch`.
@@ -130,7 +141,7 @@ pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) 
 pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchReport> {
     let arm = crate::run::load_arm(s)?;
     let paper_family = arm.is_paper_family();
-    let [plant, bare, logged, run20] = arm_figures(s, &Setup::new(s, arm)?, repeats, scratch)?;
+    let ([plant, bare, logged, run20], timed, log_bytes) = arm_figures(s, &Setup::new(s, arm)?, repeats, scratch)?;
     let ratio = logged.median / plant.median;
     let mut targets = vec![
         Target { what: "closed loop with log / plant step".into(), value: ratio, limit: "<= 1.15".into(), met: ratio <= 1.15 },
@@ -139,7 +150,7 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     ];
     let mut figures = vec![plant, bare, logged, run20];
     if !paper_family {
-        return Ok(BenchReport { figures, targets });
+        return Ok(BenchReport { figures, targets, timed, log_bytes });
     }
 
     // Sweep throughput: 8 runs of 5 s (SMC and ANNSMC), weights cached beforehand.
@@ -182,5 +193,5 @@ pub fn headline(s: &Scenario, repeats: usize, scratch: &Path) -> Result<BenchRep
     ]);
     figures.extend(throughput);
     figures.push(figure(&format!("comparison (train, {} runs, logs, figures)", ControllerKind::ALL.len() * 3), "s", vec![compare_s]));
-    Ok(BenchReport { figures, targets })
+    Ok(BenchReport { figures, targets, timed, log_bytes })
 }

@@ -12,8 +12,9 @@
 //! of it has a joint-count parameter. Beside them: [`ArmDynamics`] (an arm's `M(q)`, bias and
 //! `G(q)`), [`Episode`] (a run stepped from outside, one command per call) and
 //! [`read_run_log`] (a run's MCAP back into the tape's arrays), which the Python binding
-//! (`python/`) wraps. [`Preset`], [`ControllerKind`], [`PlantKind`] and
-//! [`Error`] complete it.
+//! (`python/`) wraps. The result types [`RunReport`] and [`Metrics`] (each per-joint measure
+//! named by a [`Measure`]), and [`Preset`], [`ControllerKind`], [`PlantKind`] and [`Error`]
+//! complete it; everything else is hidden (below).
 //!
 //! ```
 //! use armlab::{ControllerKind, Experiment};
@@ -56,14 +57,14 @@
 //! ## The pipeline, inside
 //!
 //! Every arm, the paper's included, takes one path:
-//! 1. [`chain`]: URDF file -> the controlled chain, validated once ([`arm::Arm`] holds it).
-//! 2. [`preset`]: the scenario's named defaults (the paper's setup on its arm, or the URDF's own).
-//! 3. [`plant`]: the chain -> a [`plant::Plant`] (the rapier engine, or its analytic RK4 twin).
-//! 4. [`controller`]: measurements + [`mod@reference`] + the nominal model -> torque (eq. 13).
-//! 5. [`sim`]: measure -> control -> saturate -> disturb -> step -> record, into a
-//!    [`sim::Tape`], watched by the MCAP [`log`]ger; [`metrics`]: pure functions of the tape.
+//! 1. `chain`: URDF file -> the controlled chain, validated once (`arm::Arm` holds it).
+//! 2. `preset`: the scenario's named defaults (the paper's setup on its arm, or the URDF's own).
+//! 3. `plant`: the chain -> a `plant::Plant` (the rapier engine, or its analytic RK4 twin).
+//! 4. `controller`: measurements + `reference` + the nominal model -> torque (eq. 13).
+//! 5. `sim`: measure -> control -> saturate -> disturb -> step -> record, into a `sim::Tape`,
+//!    watched by the MCAP `log`ger; `metrics`: pure functions of the tape.
 //!
-//! [`scenario::Scenario`] describes a run completely; [`run::run`] executes one.
+//! `scenario::Scenario` describes a run completely; `run::run` executes one.
 //!
 //! ## Sign conventions
 //! z up, gravity (0, 0, -9.81); on the paper's arm links extend along +x of their frame and the
@@ -72,30 +73,51 @@
 //!
 //! ## Internals: unstable
 //!
-//! The modules below are public so that the command line, the tests, the examples and the
-//! benchmarks can use them. They are not the stable surface: their items may change in any
-//! release. Build on [`Experiment`], [`RunResult`] and [`Control`].
+//! The modules are public so that the command line, the tests, the examples, the benchmarks
+//! and the Python binding can use them, and hidden from these docs (`#[doc(hidden)]`): their
+//! items may change in any release. Build on [`Experiment`], [`RunResult`] and [`Control`].
 
+#[doc(hidden)]
 pub mod api;
+#[doc(hidden)]
 pub mod arm;
+#[doc(hidden)]
 pub mod arm_dynamics;
+#[doc(hidden)]
 pub mod bench;
+#[doc(hidden)]
 pub mod compare;
+#[doc(hidden)]
 pub mod episode;
+#[doc(hidden)]
 pub mod header;
+#[doc(hidden)]
 pub mod identity;
+#[doc(hidden)]
 pub mod inspect;
+#[doc(hidden)]
 pub mod log_tape;
+#[doc(hidden)]
 pub mod parity;
+#[doc(hidden)]
 pub mod plot;
+#[doc(hidden)]
 pub mod outputs;
+#[doc(hidden)]
 pub mod preset;
+#[doc(hidden)]
 pub mod rerun;
+#[doc(hidden)]
 pub mod run;
+#[doc(hidden)]
 pub mod scenario;
+#[doc(hidden)]
 pub mod singular;
+#[doc(hidden)]
 pub mod sweep;
+#[doc(hidden)]
 pub mod train;
+#[doc(hidden)]
 pub mod weights;
 
 // The numerical core (the chain, its dynamics, the plants, the controllers, the loop, the log)
@@ -103,12 +125,15 @@ pub mod weights;
 // (scenarios, presets, runs, comparisons, sweeps, reports, figures), compiled for build speed
 // (Cargo.toml, `[profile.release.package.armlab]`). Its modules appear here under their usual
 // paths, so `armlab::chain`, `armlab::plant`, ... are what they always were.
+#[doc(hidden)]
 pub use armlab_core::{
     chain, controller, dynamics, error, following, interrupt, joints, kinematics, log, mesh, metrics, model, plant,
     reference, rng, sim, stats,
 };
 
 pub use api::{Control, Experiment, RunResult, Target};
+pub use metrics::{Measure, Metrics};
+pub use run::RunReport;
 pub use arm_dynamics::ArmDynamics;
 pub use episode::{Episode, Observation, StepOutcome};
 pub use log_tape::{read_run_log, LoggedTape};

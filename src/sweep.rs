@@ -5,7 +5,7 @@
 //! Work is a fixed, ordered list ([`Study::items`]: plants by URDF hash, so neither argument
 //! order nor locale changes it); `--shard K/N` takes every item whose index is K-1 modulo N,
 //! so N machines (a Slurm job array, a Kubernetes Indexed Job) split a study without talking to
-//! each other, and [`merge`] of their files is exactly the unsharded result. Every results file
+//! each other, and `merge` of their files is exactly the unsharded result. Every results file
 //! records the study's fingerprint and its shard: a rerun shard replaces (or, when complete,
 //! keeps) its own file and refuses another study's, and merge refuses missing shards and
 //! shards of other studies. Rows are written in work order and hold no wall-clock value, so

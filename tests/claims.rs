@@ -160,3 +160,21 @@ fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back
     assert_eq!(serde_json::to_string(&back).unwrap(), json);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Three networks (training seeds) on one disturbance seed are three pairs but one seed: the
+/// disturbance's variation is in no interval, so no claim is decided (was: 3 pairs counted as
+/// 3 seeds, and the claim decided on one disturbance seed).
+#[test]
+fn three_networks_on_one_seed_do_not_decide_a_claim() {
+    let mut runs = Vec::new();
+    for t in 1..=3u64 {
+        let mut r = report(K::Annsmc, 1, [t as f64, 1.0], Some([1.0, 1.0]), false);
+        r.train_seed = Some(t);
+        runs.push(r);
+    }
+    runs.push(report(K::Smc, 1, [5.0, 5.0], Some([1.0, 1.0]), false));
+    let d = armlab::compare::paired_over(&runs, &[1], 3, K::Annsmc, K::Smc, armlab::metrics::Measure::Ise, 2);
+    assert_eq!(d.seeds, vec![1, 1, 1], "three pairs, one per network");
+    assert_eq!(d.per_seed[0], vec![-4.0, -3.0, -2.0]);
+    assert_eq!(d.undecidable().as_deref(), Some("not decided: 1 seed (2 or more needed)"));
+}

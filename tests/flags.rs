@@ -26,12 +26,18 @@ enum Case {
     Honoured { base: &'static [&'static str], a: &'static [&'static str], b: &'static [&'static str] },
     /// `args` exits non-zero with an error naming the flag.
     Refused { args: &'static [&'static str] },
+    /// A flag that by design changes no computed number (how many workers run the same runs):
+    /// `base + a` and `base + b` both succeed and compute the same output.
+    Invariant { base: &'static [&'static str], a: &'static [&'static str], b: &'static [&'static str] },
 }
 
 /// Files written into a case's folder before it runs: (name, text).
-const FILES: [(&str, &str); 7] = [
+const FILES: [(&str, &str); 8] = [
     ("s.toml", "seed = 2\nsettle_band = 0.05\n[gains]\ndelta = 0.2\n"),
     ("m.toml", "settle_band = 0.05\n[gains]\ndelta = 0.2\n"),
+    // A file that records the defaults of `controller` and `seed` (as armlab's own files do):
+    // asks for nothing a comparison ignores, so it is accepted.
+    ("d.toml", "controller = \"smc\"\nseed = 1\nsettle_band = 0.05\n"),
     // Outputs already there, of no study: refused without --force.
     ("busy/runs.csv", "not a results file\n"),
     ("busy/report.md", "an old report\n"),
@@ -109,9 +115,13 @@ fn without_wall(v: &mut serde_json::Value) {
 /// The words of a line that are not this machine's timings.
 fn untimed(command: &str, stdout: &str) -> String {
     let mut out = String::new();
+    let mut timings = false;
     for line in stdout.lines() {
         if command == "bench" && line.trim_start().starts_with("figure") {
-            break; // the header ends here; the rest are timings
+            timings = true; // the header ends here; the rest are timings, but the timed loop's measures
+        }
+        if timings && !line.trim_start().starts_with("the timed loop") {
+            continue;
         }
         let mut l = line.to_string();
         for key in ["wall: ", " in "] {
@@ -135,8 +145,68 @@ fn untimed(command: &str, stdout: &str) -> String {
     out
 }
 
+/// The keys of a JSON output that echo the input (the resolved scenario, the identity, the
+/// command line, content hashes of files that record the scenario), left out of [`numbers`].
+const ECHO_KEYS: &[&str] = &["scenario", "identity", "command", "study", "configuration", "key", "scenario_json", "preset_why"];
+
+/// A JSON value without the keys that echo the input ([`ECHO_KEYS`], and every `*sha256*`).
+fn without_echo(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.retain(|k, _| !ECHO_KEYS.contains(&k.as_str()) && !k.contains("sha256"));
+            m.values_mut().for_each(without_echo);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(without_echo),
+        _ => {}
+    }
+}
+
+/// Text without the lines that echo the input: the command's own first line (`armlab
+/// COMMAND: ...`), the header's block (from its `chain:` line through `experiment identity`),
+/// a report's `Command:` line and lines naming a file's SHA-256.
+fn text_numbers(text: &str) -> String {
+    let mut out = String::new();
+    let mut in_header = false;
+    for l in text.lines() {
+        let t = l.trim_start();
+        if t.starts_with("chain: root") {
+            in_header = true;
+        }
+        let echo = in_header || t.starts_with("armlab ") && t.contains(": ") || t.starts_with("Command:") || t.contains("sha256");
+        if t.starts_with("experiment identity") {
+            in_header = false;
+        }
+        if !echo {
+            out += l;
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// What an MCAP log computed: every topic's message count, and the bytes of the topics that
+/// carry the run's numbers (the joint states, the controller's state, the network, the
+/// running measures) and of the meshes; not the description, the scene or the events, which
+/// echo the input.
+fn mcap_numbers(path: &Path, bytes: &[u8]) -> String {
+    let Ok(messages) = armlab::log::read::read_validated(path) else { return format!("{} bytes, fnv {:016x}", bytes.len(), fnv(bytes)) };
+    let mut topics: BTreeMap<String, (usize, u64)> = BTreeMap::new();
+    for m in &messages {
+        let e = topics.entry(m.channel.topic.clone()).or_insert((0, 0xcbf2_9ce4_8422_2325));
+        e.0 += 1;
+        if ["/joint_states", "/controller/state", "/nn/state", "/metrics", "/robot_meshes"].contains(&m.channel.topic.as_str()) {
+            e.1 = m.data.iter().fold(e.1 ^ e.0 as u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3));
+        }
+    }
+    topics.iter().map(|(t, (n, h))| format!("{t} x{n} {h:016x}")).collect::<Vec<_>>().join(", ")
+}
+
 /// What `args` produced in a fresh folder: status, stdout (untimed), files (JSON unwalled).
 struct Outcome {
+    /// What was computed: the status, stdout and the files, without what echoes the input
+    /// (`text_numbers`, `without_echo`, `mcap_numbers`). A flag is honoured when it changes this,
+    /// not when it only changes a header or a recorded scenario.
+    numbers: String,
     fingerprint: String,
     /// The exit status and the files but Markdown (which records the command line).
     files: String,
@@ -183,8 +253,22 @@ fn go(command: &str, args: &[&str], cache: &Path) -> Outcome {
     let mut written = BTreeMap::new();
     files(&dir, &dir, &mut written);
     let mut fingerprint = format!("status {:?}\n{}", status.map(|s| s.code()), untimed(command, &stdout));
+    let mut numbers = format!("status {:?}\n{}", status.map(|s| s.code()), text_numbers(&untimed(command, &stdout)));
     let mut files_only = format!("status {:?}\n", status.map(|s| s.code()));
     for (name, bytes) in &written {
+        let computed = match serde_json::from_slice::<serde_json::Value>(bytes) {
+            Ok(mut v) => {
+                without_wall(&mut v);
+                without_echo(&mut v);
+                v.to_string()
+            }
+            Err(_) if name.ends_with(".mcap") => mcap_numbers(&dir.join(name), bytes),
+            Err(_) => match std::str::from_utf8(bytes) {
+                Ok(text) => text_numbers(text),
+                Err(_) => format!("{} bytes, fnv {:016x}", bytes.len(), fnv(bytes)),
+            },
+        };
+        numbers += &format!("file {name}: {computed}\n");
         let text = match serde_json::from_slice::<serde_json::Value>(bytes) {
             Ok(mut v) => {
                 without_wall(&mut v);
@@ -200,9 +284,10 @@ fn go(command: &str, args: &[&str], cache: &Path) -> Outcome {
     // The live view's address and pace are on stderr: the only output of those flags.
     for l in stderr.lines().filter(|l| l.starts_with("live view:") || l.starts_with("run finished")) {
         fingerprint += &format!("stderr {l}\n");
+        numbers += &format!("stderr {l}\n");
     }
     std::fs::remove_dir_all(&dir).ok();
-    Outcome { fingerprint, files: files_only, ok: status.is_some_and(|s| s.success()), stderr }
+    Outcome { numbers, fingerprint, files: files_only, ok: status.is_some_and(|s| s.success()), stderr }
 }
 
 /// What a command reads, made first in the case's folder: a log for `plot`, a comparison's
@@ -260,14 +345,25 @@ fn check(command: &str, cases: &[(&str, Case)], defaults: &[(&'static [&'static 
             Case::Honoured { base, a, b } => {
                 let with = |x: &[&'static str]| base.iter().chain(x).copied().collect::<Vec<&str>>();
                 let (oa, ob) = (go(command, &with(a), &cache), go(command, &with(b), &cache));
-                if oa.fingerprint == ob.fingerprint {
-                    failures.push(format!("{command} {flag}: {:?} and {:?} produce the same output (exit ok: {}; stderr: {})", with(a), with(b), oa.ok, oa.stderr.lines().last().unwrap_or("")));
+                if oa.numbers == ob.numbers {
+                    let only = if oa.fingerprint != ob.fingerprint { " (only what echoes the input differs: the header, a recorded scenario, a hash)" } else { "" };
+                    failures.push(format!("{command} {flag}: {:?} and {:?} compute the same output{only} (exit ok: {}; stderr: {})", with(a), with(b), oa.ok, oa.stderr.lines().last().unwrap_or("")));
                 }
                 table.entry(flag).or_default().push("honoured");
             }
+            Case::Invariant { base, a, b } => {
+                let with = |x: &[&'static str]| base.iter().chain(x).copied().collect::<Vec<&str>>();
+                let (oa, ob) = (go(command, &with(a), &cache), go(command, &with(b), &cache));
+                if !(oa.ok && ob.ok && oa.numbers == ob.numbers) {
+                    failures.push(format!("{command} {flag}: {:?} and {:?} should compute the same output and succeed (exit ok: {} {})", with(a), with(b), oa.ok, ob.ok));
+                }
+                table.entry(flag).or_default().push("honoured (changes no number, by design)");
+            }
             Case::Refused { args } => {
                 let o = go(command, args, &cache);
-                if o.ok || !o.stderr.contains(&format!("{flag} is refused")) && !o.stderr.contains(flag) {
+                // "--flag is refused: why", or a scenario file's field: "--scenario F: its `seed` is refused: why".
+                let named = o.stderr.contains(&format!("{flag} is refused")) || o.stderr.contains(&format!("{flag} ")) && o.stderr.contains("` is refused: ");
+                if o.ok || !named {
                     failures.push(format!("{command} {flag}: {args:?} was not refused by name (exit ok: {}; stderr: {})", o.ok, o.stderr.trim()));
                 }
                 table.entry(flag).or_default().push("refused");
@@ -295,7 +391,7 @@ fn check(command: &str, cases: &[(&str, Case)], defaults: &[(&'static [&'static 
     assert!(failures.is_empty(), "{} of the flag cases failed:\n{}", failures.len(), failures.join("\n"));
 }
 
-use Case::{Honoured as H, Refused as R};
+use Case::{Honoured as H, Invariant as I, Refused as R};
 
 /// The scenario flags, honoured by every command that runs the scenario's controller (`run`).
 const RUN: &[&str] = &["run", "--duration", "0.3", "--no-log", "--metrics", "m.json"];
@@ -330,7 +426,8 @@ fn run_flags() {
         ("--hidden", R { args: &["run", "--duration", "0.2", "--no-log", "--controller", "nnsmc", "--weights", "w.json", "--hidden", "7"] }),
         ("--beta", H { base: RUN, a: &["--beta", "5"], b: &["--beta", "3"] }),
         ("--beta", R { args: &["run", "--duration", "0.2", "--no-log", "--controller", "pid", "--beta", "3"] }),
-        ("--delta", H { base: RUN, a: &["--delta", "0.1"], b: &["--delta", "0.5"] }),
+        // Outside the boundary layer sat(S/delta) is the sign whatever delta: a layer of 5 rad/s holds S.
+        ("--delta", H { base: RUN, a: &["--delta", "0.1"], b: &["--delta", "5"] }),
         ("--delta", R { args: &["run", "--duration", "0.2", "--no-log", "--controller", "stsmc", "--delta", "0.5"] }),
         ("--k", H { base: RUN, a: &["--k", "5"], b: &["--k", "2"] }),
         ("--k", R { args: &["run", "--duration", "0.2", "--no-log", "--controller", "ctc", "--k", "2"] }),
@@ -383,6 +480,7 @@ fn compare_flags() {
     let cases = vec![
         ("--scenario", H { base: CMP, a: &[], b: &["--scenario", "m.toml"] }),
         ("--scenario", R { args: &["compare", "--duration", "0.1", "--seeds", "1", "--no-logs", "--scenario", "s.toml"] }),
+        ("--scenario", H { base: CMP, a: &[], b: &["--scenario", "d.toml"] }),
         ("--urdf", H { base: CMP, a: &[], b: &["--urdf", "urdf/two_link_heavy2.urdf"] }),
         ("--preset", H { base: CMP, a: &["--preset", "paper"], b: &["--preset", "urdf"] }),
         ("--controller", R { args: &["compare", "--duration", "0.1", "--seeds", "1", "--no-logs", "--controller", "pid"] }),
@@ -396,7 +494,7 @@ fn compare_flags() {
         ("--nominal", H { base: CMP, a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", H { base: &["compare", "--urdf", "mesh_arm.urdf", "--duration", "0.02", "--seeds", "2", "--no-figures", "--out", "c"], a: &[], b: &["--package-path", "urdf/arms"] }),
         ("--package-path", R { args: &["compare", "--duration", "0.1", "--seeds", "1", "--no-logs", "--package-path", "urdf/arms"] }),
-        ("--tip", H { base: &["compare", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--no-logs", "--no-figures", "--out", "c"], a: &[], b: &["--tip", "link3"] }),
+        ("--tip", H { base: &["compare", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--no-logs", "--no-figures", "--out", "c"], a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: &["compare", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--no-logs", "--no-figures", "--out", "c"], a: &[], b: &["--root", "link1"] }),
         ("--lock", H { base: &["compare", "--urdf", "a.urdf", "--root", "link1", "--duration", "0.1", "--seeds", "2", "--no-logs", "--no-figures", "--out", "c"], a: &[], b: &["--lock", "joint1=0.5"] }),
         ("--ref-center", H { base: CMP, a: &[], b: &["--ref-center", "1,0"] }),
@@ -449,7 +547,7 @@ fn sweep_flags() {
         ("--nominal", H { base: SWP, a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", H { base: &["sweep", "--urdf", "mesh_arm.urdf", "--controllers", "smc", "--duration", "0.02", "--seeds", "1", "--out", "o", "--logs"], a: &[], b: &["--package-path", "urdf/arms"] }),
         ("--package-path", R { args: &["sweep", "--duration", "0.1", "--seeds", "1", "--package-path", "urdf/arms"] }),
-        ("--tip", H { base: &["sweep", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--out", "o"], a: &[], b: &["--tip", "link3"] }),
+        ("--tip", H { base: &["sweep", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--out", "o"], a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: &["sweep", "--urdf", "a.urdf", "--duration", "0.1", "--seeds", "2", "--out", "o"], a: &[], b: &["--root", "link1"] }),
         ("--lock", H { base: &["sweep", "--urdf", "a.urdf", "--root", "link1", "--duration", "0.1", "--seeds", "2", "--out", "o"], a: &[], b: &["--lock", "joint1=0.5"] }),
         ("--ref-center", H { base: SWP, a: &[], b: &["--ref-center", "1,0"] }),
@@ -474,7 +572,7 @@ fn sweep_flags() {
         ("--controllers", H { base: SWP, a: &[], b: &["--controllers", "smc", "pid"] }),
         ("--seeds", H { base: SWP, a: &[], b: &["--seeds", "3"] }),
         ("--out", H { base: &["sweep", "--duration", "0.1", "--seeds", "2"], a: &["--out", "o"], b: &["--out", "p"] }),
-        ("--jobs", H { base: SWP, a: &["--jobs", "1"], b: &["--jobs", "2"] }),
+        ("--jobs", I { base: SWP, a: &["--jobs", "1"], b: &["--jobs", "2"] }),
         ("--shard", H { base: SWP, a: &[], b: &["--shard", "1/2"] }),
         ("--shard-index", H { base: &["sweep", "--duration", "0.1", "--seeds", "2", "--out", "o", "--shard-count", "2"], a: &["--shard-index", "0"], b: &["--shard-index", "1"] }),
         ("--shard-count", H { base: &["sweep", "--duration", "0.1", "--seeds", "2", "--out", "o", "--shard-index", "0"], a: &["--shard-count", "2"], b: &["--shard-count", "3"] }),
@@ -502,7 +600,7 @@ fn train_flags() {
         ("--meas-noise-qd", H { base: TRN, a: &[], b: &["--meas-noise-qd", "0.01"] }),
         ("--nominal", H { base: TRN, a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", R { args: &["train", "--duration", "0.2", "--package-path", "urdf/arms"] }),
-        ("--tip", H { base: &["train", "--urdf", "a.urdf", "--duration", "0.2", "--episodes", "1", "--out", "w2.json"], a: &[], b: &["--tip", "link3"] }),
+        ("--tip", H { base: &["train", "--urdf", "a.urdf", "--duration", "0.2", "--episodes", "1", "--out", "w2.json"], a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: &["train", "--urdf", "a.urdf", "--duration", "0.2", "--episodes", "1", "--out", "w2.json"], a: &[], b: &["--root", "link1"] }),
         ("--lock", H { base: &["train", "--urdf", "a.urdf", "--root", "link1", "--duration", "0.2", "--episodes", "1", "--out", "w2.json"], a: &[], b: &["--lock", "joint1=0.5"] }),
         ("--ref-center", H { base: TRN, a: &[], b: &["--ref-center", "1,0"] }),
@@ -548,7 +646,7 @@ fn parity_flags() {
         ("--meas-noise-qd", H { base: PAR, a: &[], b: &["--meas-noise-qd", "0.01"] }),
         ("--nominal", H { base: PAR, a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", R { args: &["parity", "--duration", "0.3", "--package-path", "urdf/arms"] }),
-        ("--tip", H { base: &["parity", "--urdf", "a.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--tip", "link3"] }),
+        ("--tip", H { base: &["parity", "--urdf", "a.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: &["parity", "--urdf", "a.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--root", "link1"] }),
         ("--lock", H { base: &["parity", "--urdf", "a.urdf", "--root", "link1", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--lock", "joint1=0.5"] }),
         ("--ref-center", H { base: PAR, a: &[], b: &["--ref-center", "1,0"] }),
@@ -598,7 +696,7 @@ fn bench_flags() {
         ("--meas-noise-qd", H { base: BEN, a: &[], b: &["--meas-noise-qd", "0.01"] }),
         ("--nominal", H { base: &["bench", "--duration", "0.05", "--repeats", "1"], a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", H { base: &["bench", "--urdf", "mesh_arm.urdf", "--duration", "0.05", "--repeats", "1"], a: &[], b: &["--package-path", "urdf/arms"] }),
-        ("--tip", H { base: BEN, a: &[], b: &["--tip", "link3"] }),
+        ("--tip", H { base: BEN, a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: BEN, a: &[], b: &["--root", "link1"] }),
         ("--lock", H { base: &["bench", "--urdf", "a.urdf", "--root", "link1", "--duration", "0.05", "--repeats", "1"], a: &[], b: &["--lock", "joint1=0.5"] }),
         ("--ref-center", H { base: BEN, a: &[], b: &["--ref-center", "0.1"] }),

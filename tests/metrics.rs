@@ -119,3 +119,37 @@ fn the_settling_improvement_is_one_formula_and_not_defined_at_zero() {
     assert_eq!(armlab::metrics::improvement(0.0, 4.0), None);
     assert_eq!(armlab::metrics::improvement(1.0, 0.0), None);
 }
+
+/// The one list of measures (`Measure`) and the metric keys are `Metrics`' own fields: the keys
+/// read off its serialization are the nine written here by hand (what a report's JSON holds and
+/// a failed run's report drops), and each `Measure` reads the field its JSON key names (the
+/// serde derive, an independent reading of the struct), on a `Metrics` whose every field holds
+/// other values.
+#[test]
+fn the_metric_keys_and_measures_are_the_fields_of_metrics() {
+    use armlab::metrics::{Measure, Metrics};
+    let mut keys = Metrics::keys();
+    keys.sort();
+    let mut want = ["ise", "settle_s", "settled", "tv_per_s", "max_abs_tau", "rms_late", "max_abs_e_tail", "tail_s", "saturated_fraction"];
+    want.sort();
+    assert_eq!(keys, want);
+    let m = Metrics {
+        ise: vec![1.0, 2.0],
+        settle_s: vec![3.0, 4.0],
+        settled: vec![true, false],
+        tv_per_s: vec![5.0, 6.0],
+        max_abs_tau: vec![7.0, 8.0],
+        rms_late: vec![9.0, 10.0],
+        max_abs_e_tail: vec![11.0, 12.0],
+        tail_s: 13.0,
+        saturated_fraction: vec![14.0, 15.0],
+    };
+    let json = serde_json::to_value(&m).unwrap();
+    assert_eq!(Measure::ALL.len(), 7, "every per-joint real-valued field");
+    for k in Measure::ALL {
+        let field: Vec<f64> = serde_json::from_value(json[k.key()].clone()).unwrap();
+        assert_eq!(m.get(k), field.as_slice(), "{k}");
+        assert_eq!(k.to_string(), k.key());
+        assert_eq!(serde_json::to_value(k).unwrap(), k.key(), "{k}: its JSON is its key");
+    }
+}

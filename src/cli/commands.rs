@@ -129,6 +129,15 @@ pub fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
     for f in &r.figures {
         println!("  {:<52} {:>10.3} {:>10.3} {:>10.3}  {}", f.name, f.median, f.min, f.max, f.unit);
     }
+    // What was timed, in numbers: the bench's loop on the scenario as given.
+    let all = |v: &[f64]| v.iter().map(|x| format!("{x:.9e}")).collect::<Vec<_>>().join(" / ");
+    println!(
+        "  the timed loop (annsmc, untrained network): ISE {} rad^2 s, max |e| {} {} rad; its MCAP log {} bytes",
+        all(&r.timed.ise),
+        armlab::metrics::tail_label(r.timed.tail_s, s.duration),
+        all(&r.timed.max_abs_e_tail),
+        r.log_bytes
+    );
     println!("  targets:");
     for t in &r.targets {
         println!("  {:<52} {:>10.3}  {:<8} {}", t.what, t.value, t.limit, if t.met { "met" } else { "NOT MET" });
@@ -330,7 +339,7 @@ pub fn cmd_sweep(a: &SweepArgs) -> anyhow::Result<bool> {
     if let Some(w) = &base.weights {
         // A sweep trains each plant's network itself (cached by hash, once across shards);
         // ignoring a given file silently would mislead.
-        bail!("--weights {}: a sweep does not take a weights file: it trains each plant's network once and caches it in <out>/cache/ (use `armlab compare --weights` for a fixed network)", w.display());
+        bail!("--weights is refused ({}): a sweep does not take a weights file: it trains each plant's network once and caches it in <out>/cache/ (use `armlab compare --weights` for a fixed network)", w.display());
     }
     let shard = match (&a.shard, &a.shard_index, &a.shard_count) {
         (Some(t), _, _) => Shard::parse(t)?,

@@ -141,6 +141,16 @@ pub fn scenario_file_keys(s: &ScenarioArgs) -> Vec<String> {
     std::fs::read_to_string(path).ok().and_then(|t| t.parse::<toml::Table>().ok()).map_or_else(Vec::new, |t| t.keys().cloned().collect())
 }
 
+/// The top-level keys of the scenario file of `s` whose values are not the defaults' (a file
+/// written by armlab, `parity --write` or a report's resolved scenario, records every field;
+/// `controller = "smc"` or `seed = 1` there asks for nothing).
+fn scenario_file_changed_keys(s: &ScenarioArgs) -> Vec<String> {
+    let Some(path) = &s.scenario else { return Vec::new() };
+    let Some(table) = std::fs::read_to_string(path).ok().and_then(|t| t.parse::<toml::Table>().ok()) else { return Vec::new() };
+    let defaults = toml::Table::try_from(armlab::Scenario::default()).unwrap_or_default();
+    table.into_iter().filter(|(k, v)| defaults.get(k) != Some(v)).map(|(k, _)| k).collect()
+}
+
 /// The scenario file's fields that `command` does not use, refused like its flags: a
 /// comparison and a sweep run every controller (or `--controllers`) on the seeds 1..=N, so a
 /// file's `controller` or `seed` would be ignored; so would `controller` in `train` and `bench`.
@@ -165,7 +175,7 @@ pub fn check(command: &Command, name: &str, matches: &ArgMatches) -> anyhow::Res
         }
     }
     if let Some((s, command_name, fields)) = file_refusals(command) {
-        let keys = scenario_file_keys(s);
+        let keys = scenario_file_changed_keys(s);
         if let (Some(path), Some((field, why))) = (&s.scenario, fields.iter().find(|(f, _)| keys.iter().any(|k| k == f))) {
             anyhow::bail!("armlab {command_name}: --scenario {}: its `{field}` is refused: {why} (remove it from the file)", path.display());
         }

@@ -160,10 +160,16 @@ impl PairedDifference {
         self.failed == [0, 0] && self.never_settled[0][j] == 0 && self.never_settled[1][j] == 0 && self.ci95[j][1] < 0.0
     }
 
-    /// Why no interval decides the claim: fewer than 2 pairs (`None` when there are enough).
+    /// Why no interval decides the claim: fewer than 2 evaluation seeds (`None` when there are
+    /// enough). The seeds are counted, not the pairs: with K training seeds a pair is (training
+    /// seed, evaluation seed), and K networks on one disturbance seed leave the disturbance's
+    /// variation out of every interval.
     pub fn undecidable(&self) -> Option<String> {
-        let pairs = self.seeds.len();
-        (pairs < 2).then(|| format!("not decided: {pairs} seed{} (2 or more needed)", if pairs == 1 { "" } else { "s" }))
+        let mut seeds = self.seeds.clone();
+        seeds.sort_unstable();
+        seeds.dedup();
+        let n = seeds.len();
+        (n < 2).then(|| format!("not decided: {n} seed{} (2 or more needed)", if n == 1 { "" } else { "s" }))
     }
 
     /// Whether A is below B on every joint.

@@ -136,12 +136,16 @@ impl Summary {
         // One row per joint of each cell, so that a table stays about 120 columns wide at any
         // joint count (a cell of "joint 1 / joint 2 / ..." is 7 intervals wide at 7 joints).
         md += "| plant | controller | runs | failed | joint | ISE (rad² s) | settling (s) | RMS e late (rad) | max abs tau (N m) |\n|---|---|---|---|---|---|---|---|---|\n";
-        let fmt = |s: &MetricSummary, j: usize| {
+        // One completed run has no spread and no interval to show: its value and `n = 1`.
+        let fmt = |s: &MetricSummary, j: usize, n: usize| {
+            if n == 1 {
+                return format!("{} (n = 1)", crate::stats::sig(s.mean[j]));
+            }
             format!("{} ± {} [{}, {}]", crate::stats::sig(s.mean[j]), crate::stats::sig(s.std[j]), crate::stats::sig(s.ci95[j][0]), crate::stats::sig(s.ci95[j][1]))
         };
         let duration = self.study.scenario.duration;
         for c in &self.cells {
-            let m = |k: &str, j: usize| c.metrics.get(k).filter(|s| j < s.mean.len()).map(|s| fmt(s, j)).unwrap_or_default();
+            let m = |k: &str, j: usize| c.metrics.get(k).filter(|s| j < s.mean.len()).map(|s| fmt(s, j, c.runs - c.failed)).unwrap_or_default();
             let joints = c.metrics.get("ise").map_or(0, |s| s.mean.len());
             for j in 0..joints.max(1) {
                 let settle = match c.never_settled.get(j).copied().unwrap_or(0) {
