@@ -12,7 +12,7 @@ use super::pose::Pose;
 use super::tree::Tree;
 use super::types::{Body, Chain, ChainJoint, ChainJointKind, LockedJoint, WeldReason, WeldedLink};
 use super::urdf::{is_movable, type_name, Ctx, TOL};
-use super::weld::{add_inertial, Composite};
+use super::weld::{add_inertial, weld_value, Composite};
 use nalgebra::{Matrix3, Vector3};
 use rapier3d_urdf::urdf_rs;
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -333,22 +333,6 @@ fn unit_axis(j: &urdf_rs::Joint, cx: &Ctx) -> ChainResult<Vector3<f64>> {
         return Err(cx.invalid(format!("joint '{}' <axis>", j.name), "zero-length axis"));
     }
     Ok(a / n)
-}
-
-/// The value a movable joint off the chain is welded at: its lock, or zero clamped into its
-/// limits (with a notice when clamped).
-fn weld_value(j: &urdf_rs::Joint, lock: Option<f64>, notices: &mut Vec<String>) -> f64 {
-    if let Some(v) = lock {
-        return v;
-    }
-    if let Ok(Some((lo, hi))) = urdf_position_limits(j)
-        && !(lo..=hi).contains(&0.0)
-    {
-        let v = 0.0f64.clamp(lo, hi);
-        notices.push(format!("joint '{}' welded at {v} (0 is outside its limits [{lo}, {hi}])", j.name));
-        return v;
-    }
-    0.0
 }
 
 /// The motion of a movable joint at `value` (rad or m), in its joint frame.

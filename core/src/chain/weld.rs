@@ -2,9 +2,11 @@
 //! mass is the mass-weighted mean, and each link's inertia is rotated into the body's axes
 //! (`R I R^T`) and then shifted by the parallel-axis theorem. An inertial is checked first: no
 //! negative mass, a positive semi-definite tensor whose principal moments obey the triangle
-//! inequality.
+//! inequality. A movable joint off the chain is welded at its lock, or at 0, or at its nearer
+//! limit when 0 is outside its range ([`weld_value`]).
 
 use super::error::ChainResult;
+use super::limits::urdf_position_limits;
 use super::pose::Pose;
 use super::types::Body;
 use super::urdf::{Ctx, TOL};
@@ -89,3 +91,18 @@ pub(super) fn add_inertial(link: &urdf_rs::Link, at: &Pose, acc: &mut Composite,
     Ok(())
 }
 
+/// The value a movable joint off the chain is welded at: its lock, or zero clamped into its
+/// limits (with a notice when clamped).
+pub(super) fn weld_value(j: &urdf_rs::Joint, lock: Option<f64>, notices: &mut Vec<String>) -> f64 {
+    if let Some(v) = lock {
+        return v;
+    }
+    if let Ok(Some((lo, hi))) = urdf_position_limits(j)
+        && !(lo..=hi).contains(&0.0)
+    {
+        let v = 0.0f64.clamp(lo, hi);
+        notices.push(format!("joint '{}' welded at {v} (0 is outside its limits [{lo}, {hi}])", j.name));
+        return v;
+    }
+    0.0
+}
