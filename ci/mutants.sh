@@ -13,8 +13,8 @@
 # Every mode builds with the release profile (`cargo test --release`'s: the core optimized,
 # the layer above at opt-level 0), in a copy of the tree with its `target/` copied too (or in
 # place, below), so each mutant rebuilds only what it touches (about 15 s on 2 cores). Results go to
-# `mutants.out/` (caught.txt, missed.txt, unviable.txt, timeout.txt); docs/tests.md has the
-# catch rates. cargo-mutants is installed when missing (`cargo install cargo-mutants --locked`).
+# `mutants-<module>/mutants.out/` (caught.txt, missed.txt, unviable.txt, timeout.txt);
+# docs/tests.md gives the catch rates measured so far. cargo-mutants is installed when missing (`cargo install cargo-mutants --locked`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -26,6 +26,11 @@ declare -A FILES=(
   [nominal]="core/src/controller/nominal.rs"
   [chain-rules]="core/src/chain/weld.rs core/src/chain/limits.rs"
   [claims]="src/compare.rs src/compare/types.rs"
+)
+# Functions of those files outside the module's concern, left out (cargo-mutants' -E regex on a
+# mutant's name): compare.rs's setup, file naming and driver are not its claims code.
+declare -A EXCLUDE=(
+  [claims]=' in (compare_setup|weights_name|log_path_trained|compare)$'
 )
 declare -A GUARDS=(
   [metrics]="metrics determinism claims sweep_settled run_report"
@@ -97,21 +102,24 @@ case $mode in
     [[ -n ${3:-} ]] && shard=(--shard "$3")
     fileargs=()
     for g in ${FILES[$name]}; do fileargs+=(-f "$g"); done
+    [[ -n ${EXCLUDE[$name]:-} ]] && fileargs+=(-E "${EXCLUDE[$name]}")
     mapfile -t extra < <(test_args "${GUARDS[$name]}")
     exec cargo mutants "${common[@]}" "${fileargs[@]}" "${shard[@]}" -o "mutants-$name${3:+-${3/\//of}}" "${extra[@]}"
     ;;
   survivors)
     list=${2:?"usage: ci/mutants.sh survivors mutants.out/missed.txt"}
-    # Each line of missed.txt is `file:line:col: description`; select them by name.
+    # Each line of missed.txt is `file:line:col: description`, the mutant's whole name: each
+    # is selected by it, anchored (the same description elsewhere in the file is not).
     re=()
     while IFS= read -r line; do
       [[ -z $line ]] && continue
-      re+=(-F "$(printf '%s' "${line#*: }" | sed 's/[][\\.^$*+?(){}|/]/\\&/g')")
+      re+=(-F "^$(printf '%s' "$line" | sed 's/[][\\.^$*+?(){}|/]/\\&/g')\$")
     done <"$list"
     files=$(cut -d: -f1 "$list" | sort -u)
     fileargs=()
     for f in $files; do fileargs+=(-f "$f"); done
-    exec cargo mutants "${common[@]}" "${fileargs[@]}" "${re[@]}" -o mutants-survivors
+    # The whole suite per mutant: a longer timeout than a module's guards need.
+    exec cargo mutants "${common[@]}" --timeout 3600 "${fileargs[@]}" "${re[@]}" -o mutants-survivors
     ;;
   *)
     echo "usage: ci/mutants.sh [diff [BASE] | module NAME [k/n] | survivors FILE]" >&2

@@ -158,6 +158,35 @@ fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back
     let back: armlab::compare::CompareReport = serde_json::from_str(&json).expect("report.json reads back");
     assert_eq!(back.claims.len(), r.claims.len());
     assert_eq!(serde_json::to_string(&back).unwrap(), json);
+
+    // The same report at 6 joints (every per-joint summary array widened from 2 to 6 entries,
+    // joint j + 2 a copy of joint j): one row per controller and joint, each table line within
+    // about 120 columns, where one column per joint and measure made 18 columns.
+    let mut wide: serde_json::Value = serde_json::from_str(&json).unwrap();
+    fn widen(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Array(a) if a.len() == 2 && a.iter().all(|x| !x.is_object()) => {
+                let copy = a.clone();
+                a.extend(copy.iter().cloned().chain(copy.iter().cloned()));
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(widen),
+            serde_json::Value::Object(m) => m.values_mut().for_each(widen),
+            _ => {}
+        }
+    }
+    widen(&mut wide["summary"]);
+    let six: armlab::compare::CompareReport = serde_json::from_value(wide).unwrap();
+    assert_eq!(six.get(K::Smc).unwrap().ise.mean.len(), 6);
+    let md6 = armlab::compare::markdown(&six, "test");
+    let table: Vec<&str> = md6.lines().filter(|l| l.starts_with("| ")).collect();
+    let smc: Vec<&str> = md6.lines().skip_while(|l| !l.starts_with("| smc |")).take(6).collect();
+    for (j, row) in smc.iter().enumerate() {
+        assert!(row.starts_with(if j == 0 { "| smc | 1 |" } else { "|  | " }) && row.contains(&format!("| {} | ", j + 1)), "row {}: {row}", j + 1);
+    }
+    assert!(md6.contains("one row per joint"), "the measures' note says how the table reads");
+    let widest = table.iter().map(|l| l.chars().count()).max().unwrap();
+    assert!(widest <= 140, "a 6-joint table line of {widest} characters:\n{}", table.iter().max_by_key(|l| l.len()).unwrap());
+    println!("6 joints: {} table lines, the widest {widest} characters (measured 132)\n{}", table.len(), smc.join("\n"));
     std::fs::remove_dir_all(&dir).ok();
 }
 

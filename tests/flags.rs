@@ -32,12 +32,15 @@ enum Case {
 }
 
 /// Files written into a case's folder before it runs: (name, text).
-const FILES: [(&str, &str); 8] = [
+const FILES: [(&str, &str); 10] = [
     ("s.toml", "seed = 2\nsettle_band = 0.05\n[gains]\ndelta = 0.2\n"),
     ("m.toml", "settle_band = 0.05\n[gains]\ndelta = 0.2\n"),
     // A file that records the defaults of `controller` and `seed` (as armlab's own files do):
     // asks for nothing a comparison ignores, so it is accepted.
     ("d.toml", "controller = \"smc\"\nseed = 1\nsettle_band = 0.05\n"),
+    // Two files that differ in their controller only: parity's law is the file's.
+    ("smc.toml", "controller = \"smc\"\n"),
+    ("pid.toml", "controller = \"pid\"\n"),
     // Outputs already there, of no study: refused without --force.
     ("busy/runs.csv", "not a results file\n"),
     ("busy/report.md", "an old report\n"),
@@ -568,6 +571,10 @@ fn sweep_flags() {
         ("--pid-ki", H { base: &["sweep", "--controllers", "pid", "--duration", "0.1", "--seeds", "1", "--out", "o"], a: &[], b: &["--pid-ki", "100"] }),
         ("--pid-kd", H { base: &["sweep", "--controllers", "pid", "--duration", "0.1", "--seeds", "1", "--out", "o"], a: &[], b: &["--pid-kd", "100"] }),
         ("--stsmc-l", H { base: &["sweep", "--controllers", "stsmc", "--duration", "0.1", "--seeds", "1", "--out", "o"], a: &[], b: &["--stsmc-l", "50"] }),
+        // A gain none of the sweep's controllers reads.
+        ("--pid-kp", R { args: &["sweep", "--controllers", "smc", "annsmc", "--duration", "0.1", "--seeds", "1", "--out", "o", "--pid-kp", "100"] }),
+        ("--stsmc-l", R { args: &["sweep", "--duration", "0.1", "--seeds", "1", "--out", "o", "--stsmc-l", "50"] }),
+        ("--hidden", R { args: &["sweep", "--controllers", "smc", "pid", "--duration", "0.1", "--seeds", "1", "--out", "o", "--hidden", "7"] }),
         ("--arms", H { base: SWP, a: &[], b: &["--arms", "arms.toml"] }),
         ("--controllers", H { base: SWP, a: &[], b: &["--controllers", "smc", "pid"] }),
         ("--seeds", H { base: SWP, a: &[], b: &["--seeds", "3"] }),
@@ -634,6 +641,7 @@ const PAR: &[&str] = &["parity", "--duration", "0.3", "--seeds", "1", "--substep
 fn parity_flags() {
     let cases = vec![
         ("--scenario", H { base: PAR, a: &[], b: &["--scenario", "s.toml"] }),
+        ("--scenario", H { base: PAR, a: &["--scenario", "smc.toml"], b: &["--scenario", "pid.toml"] }),
         ("--urdf", H { base: PAR, a: &[], b: &["--urdf", "urdf/two_link_heavy2.urdf"] }),
         ("--preset", H { base: PAR, a: &[], b: &["--preset", "urdf"] }),
         ("--controller", H { base: PAR, a: &[], b: &["--controller", "pid"] }),

@@ -54,6 +54,12 @@ fn settling_is_the_first_time_after_the_last_sample_outside_the_band() {
     let m = compute(&tape(0.5, &ends_out, &[], &[]), 0.05, 0.0);
     assert_eq!(m.settle_s, [0.0, 1.5], "never settled: the run's length 3 x 0.5 s");
     assert_eq!(m.settled, [true, false]);
+    // On the band's edge is inside it (|e| <= band): joint 1 ends at exactly 0.5 with band 0.5,
+    // out only at step 0, so settled from t = 0.5; joint 2 ends just above it, never settled.
+    let edge = [[1.0, 0.0], [0.5, 0.0], [0.5, 0.0], [-0.5, 0.5 + 1e-12]];
+    let m = compute(&tape(0.5, &edge, &[], &[]), 0.5, 0.0);
+    assert_eq!(m.settle_s, [0.5, 2.0]);
+    assert_eq!(m.settled, [true, false]);
 }
 
 #[test]

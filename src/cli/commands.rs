@@ -147,7 +147,8 @@ pub fn cmd_bench(a: &BenchArgs) -> anyhow::Result<bool> {
 
 pub fn cmd_parity(a: &ParityArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
-    if a.scenario.controller.is_none() {
+    // SMC unless the command line or the scenario file names the law.
+    if a.scenario.controller.is_none() && !super::refuse::scenario_file_keys(&a.scenario).iter().any(|k| k == "controller") {
         s.controller = ControllerKind::Smc;
     }
     let seeds = armlab::parity::seeds(s.seed, a.seeds)?;

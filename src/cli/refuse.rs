@@ -104,6 +104,15 @@ pub fn refused(command: &Command) -> Vec<Refusal> {
             if !a.logs {
                 out.extend(log_only("a sweep writes no logs without --logs"));
             }
+            // A gain that none of the sweep's controllers reads.
+            let cs: Vec<ControllerKind> = if a.controllers.is_empty() { ControllerKind::PAPER.to_vec() } else { a.controllers.clone() };
+            let unused: Vec<Vec<Refusal>> = cs.iter().map(|c| unused_by(*c)).collect();
+            let names: Vec<&str> = cs.iter().map(|c| c.as_str()).collect();
+            for (id, _) in unused.first().cloned().unwrap_or_default() {
+                if id != "weights" && unused.iter().all(|u| u.iter().any(|(f, _)| *f == id)) {
+                    out.push((id, format!("none of the sweep's controllers ({}) uses it", names.join(", "))));
+                }
+            }
         }
         Command::Train(_) => {
             out.push(("controller", "training always runs NNSMC, the offline stage of CONTROL.md section 6".into()));
@@ -118,7 +127,7 @@ pub fn refused(command: &Command) -> Vec<Refusal> {
         }
         Command::Parity(a) => {
             out.push(("plant", "parity runs both plants, the analytic twin and the engine".into()));
-            let c = a.scenario.controller.unwrap_or(ControllerKind::Smc);
+            let c = controller_of(&a.scenario);
             out.extend(unused_by(c).into_iter().filter(|(f, _)| *f != "weights" && *f != "hidden"));
             out.push(("weights", "parity compares plants under a model-based law (smc, ctc, stsmc or pid), with no network".into()));
             out.push(("hidden", "parity compares plants under a model-based law (smc, ctc, stsmc or pid), with no network".into()));

@@ -125,10 +125,9 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
 fn long_table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], n: usize) {
     let duration = r.scenario.duration;
     let tail = r.runs.iter().find(|x| x.ok()).map_or(crate::metrics::DEFAULT_TAIL_S, |x| x.metrics.tail_s);
-    *md += &format!(
-        "| controller | joint | ISE | settling (s) | RMS e late (rad) | max abs e, {} (rad) | chattering TV (N m/s) | max abs tau (N m) | saturated fraction | failed runs |\n|---|---|---|---|---|---|---|---|---|---|\n",
-        crate::metrics::tail_label(tail, duration)
-    );
+    // Short headers (the columns' meanings below the table), so that a row stays about 120
+    // characters wide.
+    *md += "| controller | joint | ISE | settling (s) | RMS late (rad) | max abs e (rad) | TV (N m/s) | max abs tau (N m) | saturated | failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for k in kinds {
         let Some(c) = r.get(*k) else { continue };
         let done = c.runs - c.failed;
@@ -147,7 +146,11 @@ fn long_table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], n: u
             );
         }
     }
-    *md += &format!("\n{}\n\n", spread_note(r, kinds));
+    *md += &format!(
+        "\nRMS late: over the second half; max abs e: over the {}; TV: chattering, the applied torque's total variation per second; saturated: the fraction of steps clipped at the effort limit; failed: runs that did not complete.  \n{}\n\n",
+        crate::metrics::tail_label(tail, duration),
+        spread_note(r, kinds)
+    );
 }
 
 /// What the ± of a table covers.
