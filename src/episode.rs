@@ -46,10 +46,12 @@ fn gone() -> Error {
 
 impl Episode {
     /// Resolves `scenario` for its arm and starts its run, writing its MCAP log to `log` when
-    /// given (replacing a file there); returns the episode and the state at t = 0. The
-    /// scenario's `controller` is only a label: the caller commands the torques.
+    /// given (replacing a file there); returns the episode and the state at t = 0. The caller
+    /// commands the torques, so the run records its controller as
+    /// [`ControllerKind::Custom`](crate::scenario::ControllerKind::Custom), whatever the
+    /// scenario's: a rerun of its report is refused by name, never run with another law.
     pub fn start(scenario: &Scenario, log: Option<PathBuf>) -> Result<(Episode, Observation)> {
-        let setup = Setup::from_scenario(scenario)?;
+        let setup = Setup::from_scenario(scenario)?.with_controller(crate::scenario::ControllerKind::Custom);
         let dof = setup.dof();
         let names = setup.arm.joint_names();
         let (mut remote, link, ended) = pair(setup.trajectory.clone(), dof, setup.scenario.dt);
