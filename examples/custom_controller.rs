@@ -28,10 +28,10 @@ impl Controller for ComputedTorque {
 
     fn control(&mut self, m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
         for i in 0..m.q.len() {
-            out.e[i] = m.q[i] - r.q[i];
+            out.e_measured[i] = m.q[i] - r.q[i];
             out.de[i] = m.qd[i] - r.qd[i];
-            out.s[i] = out.de[i] + out.e[i] * 5.0;
-            self.v[i] = r.qdd[i] - out.de[i] * self.kd - out.e[i] * self.kp;
+            out.s[i] = out.de[i] + out.e_measured[i] * 5.0;
+            self.v[i] = r.qdd[i] - out.de[i] * self.kd - out.e_measured[i] * self.kp;
         }
         out.tau.gemv(1.0, self.nominal.mass_matrix(&m.q), &self.v, 0.0);
         out.tau += self.nominal.bias(&m.q, &m.qd);

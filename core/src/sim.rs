@@ -129,7 +129,7 @@ tape_vectors! {
     "qd_ref" => reference.qd,
     "qdd_ref" => reference.qdd,
     "tau_command" => out.tau,
-    "e_measured" => out.e,
+    "e_measured" => out.e_measured,
     "de" => out.de,
     "s" => out.s,
     "tau_nominal" => out.tau_nominal,
@@ -470,7 +470,7 @@ fn done(tape: Tape, acc: &Accumulator, motion: Motion, failure: Option<Error>) -
 
 /// The length of the first output vector that is not the arm's `n`, if any.
 fn resized(o: &ControlOutput, n: usize) -> Option<usize> {
-    [o.tau.len(), o.e.len(), o.de.len(), o.s.len(), o.tau_nominal.len(), o.tau_switching.len(), o.zeta_hat.len()].into_iter().find(|l| *l != n)
+    [o.tau.len(), o.e_measured.len(), o.de.len(), o.s.len(), o.tau_nominal.len(), o.tau_switching.len(), o.zeta_hat.len()].into_iter().find(|l| *l != n)
 }
 
 fn check_finite(rec: &StepRecord) -> Option<String> {

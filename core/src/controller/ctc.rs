@@ -71,7 +71,7 @@ impl Controller for Ctc {
         for i in 0..m.q.len() {
             let e = m.q[i] - r.q[i];
             let de = m.qd[i] - r.qd[i];
-            out.e[i] = e;
+            out.e_measured[i] = e;
             out.de[i] = de;
             self.v[i] = r.qdd[i] - self.kd[i] * de - self.kp[i] * e;
             // No sliding surface; logged as the PD's own error combination Kd e' + Kp e over Kd.

@@ -41,7 +41,7 @@ pub trait Control {
 /// switching.
 pub(super) fn one_term(m: &Measurement, r: &RefPoint, out: &mut ControlOutput) {
     for i in 0..m.q.len() {
-        out.e[i] = m.q[i] - r.q[i];
+        out.e_measured[i] = m.q[i] - r.q[i];
         out.de[i] = m.qd[i] - r.qd[i];
         out.tau_nominal[i] = out.tau[i];
     }

@@ -34,9 +34,10 @@ impl Measurement {
 pub struct ControlOutput {
     /// Commanded joint torque before saturation (N m).
     pub tau: DVector<f64>,
-    /// Tracking error `e = q - q_d` (rad).
-    pub e: DVector<f64>,
-    /// Its derivative `e' = q' - q_d'` (rad/s).
+    /// The controller's tracking error, from what it measured: `q_measured - q_d` (rad). The
+    /// true error `q - q_d` is the loop's (`StepRecord::error`), what every measure uses.
+    pub e_measured: DVector<f64>,
+    /// Its derivative `e' = q'_measured - q_d'` (rad/s).
     pub de: DVector<f64>,
     /// Sliding variable `S = e' + beta e` (rad/s).
     pub s: DVector<f64>,
@@ -52,7 +53,7 @@ impl ControlOutput {
     /// All zero, for `n` joints.
     pub fn zeros(n: usize) -> Self {
         let z = DVector::zeros(n);
-        ControlOutput { tau: z.clone(), e: z.clone(), de: z.clone(), s: z.clone(), tau_nominal: z.clone(), tau_switching: z.clone(), zeta_hat: z }
+        ControlOutput { tau: z.clone(), e_measured: z.clone(), de: z.clone(), s: z.clone(), tau_nominal: z.clone(), tau_switching: z.clone(), zeta_hat: z }
     }
 
     /// Its joint count.
@@ -173,7 +174,7 @@ pub fn sliding_law(nominal: &mut Nominal, gains: &Sliding, m: &Measurement, r: &
     let (q, qd, rq, rqd, rqdd) = (m.q.as_slice(), &m.qd.as_slice()[..n], &r.q.as_slice()[..n], &r.qd.as_slice()[..n], &r.qdd.as_slice()[..n]);
     let (beta, k, zeta) = (&gains.beta.as_slice()[..n], &gains.k.as_slice()[..n], &zeta_hat.as_slice()[..n]);
     {
-        let (e, de, sv) = (&mut out.e.as_mut_slice()[..n], &mut out.de.as_mut_slice()[..n], &mut out.s.as_mut_slice()[..n]);
+        let (e, de, sv) = (&mut out.e_measured.as_mut_slice()[..n], &mut out.de.as_mut_slice()[..n], &mut out.s.as_mut_slice()[..n]);
         for i in 0..n {
             e[i] = q[i] - rq[i];
             de[i] = qd[i] - rqd[i];

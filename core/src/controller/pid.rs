@@ -118,7 +118,7 @@ impl Controller for Pid {
             let de = m.qd[i] - r.qd[i];
             let feedback = -(self.kp[i] * e + self.ki[i] * self.integral[i] + self.kd[i] * de);
             out.tau[i] = g[i] + feedback;
-            out.e[i] = e;
+            out.e_measured[i] = e;
             out.de[i] = de;
             out.s[i] = de + e * PID_DEFAULT_OMEGA;
             out.tau_nominal[i] = g[i];
@@ -126,7 +126,7 @@ impl Controller for Pid {
             out.zeta_hat[i] = 0.0;
         }
         self.last_cmd.copy_from(&out.tau);
-        self.last_e.copy_from(&out.e);
+        self.last_e.copy_from(&out.e_measured);
     }
 
     fn observe(&mut self, _prev: &Measurement, applied: &DVector<f64>, _next: &Measurement) {

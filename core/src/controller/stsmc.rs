@@ -111,7 +111,7 @@ impl Controller for Stsmc {
             let e = m.q[i] - r.q[i];
             let de = m.qd[i] - r.qd[i];
             let s = de + self.beta[i] * e;
-            out.e[i] = e;
+            out.e_measured[i] = e;
             out.de[i] = de;
             out.s[i] = s;
             out.zeta_hat[i] = 0.0;
