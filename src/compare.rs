@@ -49,14 +49,18 @@ pub struct CompareOptions {
     /// training seed x evaluation seed.
     pub train_seeds: usize,
     /// Weights files for training seeds 2..=K, loaded instead of trained (`rerun`); empty to
-    /// train them. Training seed 1's is the scenario's `weights`.
+    /// train them. Training seed 1's is the scenario's `weights`, or `first_weights`.
     pub more_weights: Vec<PathBuf>,
+    /// Training seed 1's network, loaded instead of trained while the scenario says it is
+    /// trained (`rerun` of a comparison that trained it: the file is what its training wrote,
+    /// so the rerun's runs are the report's experiments, identities included).
+    pub first_weights: Option<PathBuf>,
 }
 
 impl CompareOptions {
     /// The options for `seeds` into `out_dir`: with logs and figures, one training seed.
     pub fn new(seeds: Vec<u64>, out_dir: PathBuf) -> Self {
-        CompareOptions { seeds, out_dir, logs: true, force: false, figures: true, train_seeds: 1, more_weights: Vec::new() }
+        CompareOptions { seeds, out_dir, logs: true, force: false, figures: true, train_seeds: 1, more_weights: Vec::new(), first_weights: None }
     }
 }
 
@@ -150,7 +154,7 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
             let ws = (1..=k_train as u64)
                 .into_par_iter()
                 .map(|t| -> Result<WeightsRef> {
-                    let given = if t == 1 { s.weights.clone() } else { opts.more_weights.get(t as usize - 2).cloned() };
+                    let given = if t == 1 { opts.first_weights.clone().or_else(|| s.weights.clone()) } else { opts.more_weights.get(t as usize - 2).cloned() };
                     if let Some(path) = given {
                         let (file, _) = WeightsFile::load(&path, n)?;
                         file.check_disjoint(&opts.seeds, &path.display().to_string())?;

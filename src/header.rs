@@ -42,7 +42,7 @@ pub fn header(setup: &Setup, asked: &Scenario) -> String {
     let mut lines = chain_lines(&setup.arm.chain, asked);
     lines.extend(setup.preset_summary().lines().map(str::to_string));
     lines.extend(setup.nominal_notice.iter().map(|n| format!("  note: {n}")));
-    lines.push(match crate::identity::of(&setup.scenario) {
+    lines.push(match crate::identity::of_run(&setup.scenario) {
         Ok(id) => format!("experiment identity: {} (the build, the files' bytes and every resolved value)", id.short(16)),
         Err(e) => format!("experiment identity: not available ({e})"),
     });

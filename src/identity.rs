@@ -61,6 +61,20 @@ pub fn of(s: &Scenario) -> Result<Identity> {
     Ok(Identity { hash: hex(&Sha256::digest(content.as_bytes())), content })
 }
 
+/// The identity of one run of resolved scenario `s` ([`of`] of what decides its numbers): a
+/// controller without a network reads no weights file and trains none, so neither is part of
+/// it; a weights file is the network, so the training settings that would have made one are
+/// not. The same network reached two ways (trained in the process, or loaded from the file that
+/// training wrote) is then one experiment, as its numbers are the same.
+pub fn of_run(s: &Scenario) -> Result<Identity> {
+    let projected = match (s.controller.needs_weights(), &s.weights) {
+        (false, _) => Scenario { weights: None, training: Default::default(), ..s.clone() },
+        (true, Some(_)) => Scenario { training: Default::default(), ..s.clone() },
+        (true, None) => s.clone(),
+    };
+    of(&projected)
+}
+
 /// The projection of a resolved scenario that decides its trained network: the run's own
 /// controller, evaluation seed, weights file and log spacing blanked (training runs NNSMC on
 /// its own episode seeds, `TrainingConfig::seed_base + e`, and logs nothing). Every other

@@ -90,8 +90,16 @@ fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usiz
         w.file.save(&p, true)?;
         paths.push(p);
     }
-    let s = Scenario { weights: Some(paths.remove(0)), ..old.scenario.clone() };
+    // A network the comparison trained is loaded from the file its training wrote, and the
+    // scenario still says it is trained (so each run is the report's experiment); a given
+    // one stays given.
+    let first = paths.remove(0);
+    let (s, first_weights) = match old.scenario.weights {
+        None => (old.scenario.clone(), Some(first)),
+        Some(_) => (Scenario { weights: Some(first), ..old.scenario.clone() }, None),
+    };
     let opts = CompareOptions {
+        first_weights,
         logs: false,
         force: true,
         figures: false,
@@ -106,8 +114,16 @@ fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usiz
     })?;
     let identical = old.runs.iter().zip(&new.runs).filter(|(x, y)| same_numbers(x, y)).count();
     let total = old.runs.len().max(new.runs.len());
+    // Each run's identity says whether it is still the report's experiment (as for one run).
+    let recorded = old.runs.iter().filter(|r| !r.identity.is_empty()).count();
+    let other = old.runs.iter().zip(&new.runs).filter(|(x, y)| !x.identity.is_empty() && x.identity != y.identity).count();
+    let identity = match (recorded, other) {
+        (0, _) => String::new(),
+        (n, 0) => format!("; the same experiments ({n} identities match)"),
+        (n, k) => format!("; NOT the report's experiments: {k} of {n} runs' identities differ (a file they read, or the armlab build, has changed)"),
+    };
     let summary = format!(
-        "{} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {identical} of {total} identical to the report",
+        "{} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {identical} of {total} identical to the report{identity}",
         old.runs.len(),
         old.scenario.urdf.display(),
         short_hash(&old.urdf_sha256),

@@ -546,7 +546,7 @@ impl Setup {
             metrics,
             weights_sha256: None,
             scenario: s.clone(),
-            identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
+            identity: crate::identity::of_run(s).map(|i| i.hash).unwrap_or_default(),
             chain: crate::chain::ChainChoice::of(&self.arm.chain),
             warnings,
             preset_why: self.preset_why.clone(),

@@ -156,7 +156,7 @@ fn sweeps_that_would_make_one_step_unstoppable_are_refused_by_name() {
     // 0..=100 stabilization sweeps per substep; 100 itself runs.
     for (field, value) in [("pgs_iterations", 101), ("pgs_iterations", 100_000), ("stabilization_iterations", 101), ("pgs_iterations", 0)] {
         // Refused as the scenario is read (a report's scenario too, on rerun), before any run.
-        let e = scenario("arms/three_link.urdf", &format!("{field} = {value}")).and_then(|s| go(&s)).unwrap_err().to_string();
+        let e = scenario("arms/three_link.urdf", &format!("{field} = {value}")).unwrap_err().to_string();
         assert!(e.contains(&format!("engine.{field}")) && e.contains(&value.to_string()), "{field} = {value}: {e}");
     }
     for field in ["pgs_iterations = 100", "stabilization_iterations = 100", "stabilization_iterations = 0"] {

@@ -66,6 +66,13 @@ fn a_comparison_report_reruns_with_short_hashes_without_panicking() {
     std::fs::write(&report, serde_json::to_string_pretty(&v).unwrap()).unwrap();
     let (code, stdout, err) = armlab(&dir, &["rerun", report.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()]);
     assert!(code == 0 && stdout.contains("sha256 abc12") && stdout.contains("10 of 10 identical"), "exit {code}: {stdout} {err}");
+    // Each run's recorded identity is checked too: the same experiments.
+    assert!(stdout.contains("the same experiments (10 identities match)"), "{stdout}");
+    // A run whose recorded identity is another experiment's is named.
+    v["runs"][0]["identity"] = "0".repeat(64).into();
+    std::fs::write(&report, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let (code, stdout, err) = armlab(&dir, &["rerun", report.to_str().unwrap(), "--out", dir.join("re2").to_str().unwrap()]);
+    assert!(code == 0 && stdout.contains("NOT the report's experiments: 1 of 10 runs' identities differ"), "exit {code}: {stdout} {err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
