@@ -118,8 +118,9 @@ fn track(n: usize, controller: ControllerKind) -> Vec<f64> {
         (1, ControllerKind::Annsmc) => &[2.594e-4],
         (9, ControllerKind::Smc) => &[7.706e-6, 5.073e-5, 1.004e-4, 2.492e-5, 1.067e-4, 9.137e-5, 3.882e-5, 3.290e-4, 9.253e-4],
         (9, ControllerKind::Annsmc) => &[4.124e-6, 8.974e-6, 1.924e-5, 4.841e-6, 2.671e-5, 2.765e-5, 7.433e-6, 3.058e-5, 5.752e-5],
-        _ => &[],
+        _ => panic!("no measured values for {n} joints, {}", controller.as_str()),
     };
+    assert_eq!(measured.len(), late.len(), "{n} joints, {}: a measured value per joint", controller.as_str());
     for (j, (e, m)) in late.iter().zip(measured).enumerate() {
         assert!(*e <= 1.5 * m, "{n} joints, {}: joint {} error {e:.4e} rad after 4 s (measured {m:.4e}, bound {:.4e})", controller.as_str(), j + 1, 1.5 * m);
     }

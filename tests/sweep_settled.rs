@@ -23,11 +23,16 @@ fn tmp(name: &str) -> Scratch {
 
 /// SMC on the paper's arm, seeds 1 and 2, 0.5 s runs, settling band `band` (rad).
 fn sweep(dir: &Path, band: f64) -> (Vec<Vec<String>>, String, serde_json::Value) {
+    sweep_seeds(dir, band, vec![1, 2])
+}
+
+/// [`sweep`] on `seeds`.
+fn sweep_seeds(dir: &Path, band: f64, seeds: Vec<u64>) -> (Vec<Vec<String>>, String, serde_json::Value) {
     let spec = SweepSpec {
         base: Scenario { duration: 0.5, settle_band: band, ..Scenario::default() },
         arms: vec![armlab::sweep::ArmEntry::plain(urdf_path("two_link.urdf"))],
         controllers: vec![ControllerKind::Smc],
-        seeds: vec![1, 2],
+        seeds,
         shard: Shard::ALL,
         jobs: 1,
         out_dir: dir.to_path_buf(),
@@ -81,4 +86,17 @@ fn runs_that_settled_are_averaged_and_marked_settled() {
         assert!(!row.contains("never") && row.contains(&format!(" | {} | ", j + 1)) && row.contains("| 0 ± 0 [0, 0] |"), "joint {}: {row}\n{md}", j + 1);
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn one_seed_is_labelled_n_1_not_a_zero_spread() {
+    // One run per cell: its value and n = 1, never "± 0 [x, x]" (a spread and an interval
+    // that one run does not have).
+    let dir = tmp("one");
+    let (rows, md, _) = sweep_seeds(&dir, 10.0, vec![1]);
+    assert_eq!(rows.len(), 2, "header and one run");
+    let cell: Vec<&str> = md.lines().skip_while(|l| !l.contains("| smc |")).take(2).collect();
+    for (j, row) in cell.iter().enumerate() {
+        assert!(row.contains("(n = 1)") && !row.contains("±"), "joint {}: {row}\n{md}", j + 1);
+    }
 }
