@@ -53,6 +53,8 @@ command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
 # baseline (`cargo test --release` before this), and the timeouts are explicit.
 common=(--workspace --test-workspace true --profile release --no-shuffle --baseline skip --timeout 600 --build-timeout 900)
 if [[ ${ARMLAB_MUTANTS_IN_PLACE:-0} == 1 ]]; then common+=(--in-place); else common+=(--copy-target=true); fi
+# ARMLAB_MUTANTS_LIST=1 lists the mutants a mode would test, and runs nothing.
+if [[ ${ARMLAB_MUTANTS_LIST:-0} == 1 ]]; then common+=(--list); fi
 
 # The guards of the files a diff touches: the union of their modules' targets, or none
 # (the whole suite) when a touched file belongs to no module above.
