@@ -16,7 +16,7 @@
 use crate::chain::{Chain, ChainJointKind};
 use crate::dynamics::{bias, crba, gravity, Data, Model};
 use crate::error::{Error, Result};
-use crate::preset::Preset;
+use crate::preset::{Preset, ResolvedNominal};
 use crate::scenario::NominalSpec;
 use nalgebra::{DMatrix, DVector, Vector2};
 use std::fmt::Write as _;
@@ -125,8 +125,8 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
     let preset = crate::preset::choose(args.preset, &family, &chain.source)?.preset;
     let spec = args.nominal.as_ref().map(|word| crate::preset::nominal_for(&NominalSpec::parse(word), preset));
     let (mass_matrix, bias_v, gravity_v) = match &spec {
-        None | Some(NominalSpec::Urdf) => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
-        Some(NominalSpec::Params(p)) => {
+        None | Some(ResolvedNominal::Urdf) => terms(&Model::from_chain(&chain.without_friction()), &q, &qd),
+        Some(ResolvedNominal::Params(p)) => {
             if let Err(why) = &family {
                 return Err(Error::param("nominal", "paper", format!("the paper's closed form holds only for the paper's two-link family, and {} is not one: {why}", chain.source)));
             }
@@ -139,20 +139,18 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
                 DVector::from_column_slice(p.gravity(&q2).as_slice()),
             )
         }
-        Some(NominalSpec::Path(path)) => {
+        Some(ResolvedNominal::Path(path)) => {
             let nominal = Chain::nominal_of(path, &chain, &locks)?;
             chain.check_nominal(&nominal)?;
             state_notices.extend(chain.nominal_cut_notice(&nominal));
             terms(&Model::from_chain(&nominal.without_friction()), &q, &qd)
         }
-        Some(NominalSpec::Auto) => return Err(Error::param("nominal", "auto", "unresolved (an armlab bug)")),
     };
     let nominal = match &spec {
         None => "true".to_string(),
-        Some(NominalSpec::Params(_)) => "paper".to_string(),
-        Some(NominalSpec::Urdf) => "urdf".to_string(),
-        Some(NominalSpec::Path(p)) => p.display().to_string(),
-        Some(NominalSpec::Auto) => "auto".to_string(),
+        Some(ResolvedNominal::Params(_)) => "paper".to_string(),
+        Some(ResolvedNominal::Urdf) => "urdf".to_string(),
+        Some(ResolvedNominal::Path(p)) => p.display().to_string(),
     };
     Ok(Inspection { chain, nominal, preset, q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
 }

@@ -58,15 +58,39 @@ pub fn choose(asked: Preset, family: &Result<PaperFamily, String>, source: &str)
     }
 }
 
-/// The nominal model a run gives its controller under `preset` (resolved, never `Auto`): the
-/// scenario's `spec`, or for `auto` the paper's closed form under `paper` and the URDF's rigid
-/// bodies under `urdf`. `run` and `inspect --nominal` both take it from here.
-pub fn nominal_for(spec: &crate::scenario::NominalSpec, preset: Preset) -> crate::scenario::NominalSpec {
+/// A nominal model resolved for a run: `auto` cannot be represented.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ResolvedNominal {
+    /// The paper's closed form with these parameters.
+    Params(crate::model::ArmParams),
+    /// The true URDF's rigid bodies, without friction.
+    Urdf,
+    /// Another URDF's (the arm as its maker describes it, without a payload, ...).
+    Path(std::path::PathBuf),
+}
+
+impl ResolvedNominal {
+    /// As the resolved scenario records it.
+    pub fn spec(&self) -> crate::scenario::NominalSpec {
+        use crate::scenario::NominalSpec;
+        match self {
+            ResolvedNominal::Params(p) => NominalSpec::Params(*p),
+            ResolvedNominal::Urdf => NominalSpec::Urdf,
+            ResolvedNominal::Path(p) => NominalSpec::Path(p.clone()),
+        }
+    }
+}
+
+/// The nominal model a run gives its controller under `preset`: the scenario's `spec`, or for
+/// `auto` the paper's closed form under `paper` and the URDF's rigid bodies under `urdf`.
+/// `run` and `inspect --nominal` both take it from here.
+pub fn nominal_for(spec: &crate::scenario::NominalSpec, preset: Preset) -> ResolvedNominal {
     use crate::scenario::NominalSpec;
     match spec {
-        NominalSpec::Auto if preset == Preset::Paper => NominalSpec::Params(crate::model::ArmParams::paper()),
-        NominalSpec::Auto => NominalSpec::Urdf,
-        other => other.clone(),
+        NominalSpec::Auto if preset == Preset::Paper => ResolvedNominal::Params(crate::model::ArmParams::paper()),
+        NominalSpec::Auto | NominalSpec::Urdf => ResolvedNominal::Urdf,
+        NominalSpec::Params(p) => ResolvedNominal::Params(*p),
+        NominalSpec::Path(p) => ResolvedNominal::Path(p.clone()),
     }
 }
 

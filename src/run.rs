@@ -18,8 +18,8 @@ use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
 use crate::metrics::Metrics;
 use crate::plant::{JointState, Plant};
 use crate::reference::{PaperReference, Reference, Sines, Trajectory};
-use crate::preset::Preset;
-use crate::scenario::{ControllerKind, NominalSpec, Scenario};
+use crate::preset::{Preset, ResolvedNominal};
+use crate::scenario::{ControllerKind, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
 use crate::weights::{untrained_network, WeightsFile};
 use nalgebra::DVector;
@@ -187,10 +187,11 @@ impl Setup {
         r.preset = choice.preset;
 
         // What the controller believes.
-        r.nominal = crate::preset::nominal_for(&s.nominal, choice.preset);
+        let resolved = crate::preset::nominal_for(&s.nominal, choice.preset);
+        r.nominal = resolved.spec();
         let mut nominal_notice = None;
-        let nominal = match &r.nominal {
-            NominalSpec::Params(p) => {
+        let nominal = match &resolved {
+            ResolvedNominal::Params(p) => {
                 if let Err(why) = &arm.family {
                     return Err(Error::param(
                         "nominal",
@@ -200,14 +201,13 @@ impl Setup {
                 }
                 Nominal::paper(*p, n)?
             }
-            NominalSpec::Urdf => Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?,
-            NominalSpec::Path(p) => {
+            ResolvedNominal::Urdf => Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?,
+            ResolvedNominal::Path(p) => {
                 let nominal_chain = Chain::nominal_of(p, &arm.chain, &s.locks)?;
                 arm.chain.check_nominal(&nominal_chain)?;
                 nominal_notice = arm.chain.nominal_cut_notice(&nominal_chain);
                 Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?
             }
-            NominalSpec::Auto => unreachable_auto()?,
         };
 
         // The reference, with the arm's defaults: on the paper's family its own (scalar
@@ -580,9 +580,6 @@ impl Setup {
 /// imparts on each joint: its torque is `M_ii(c)` times this.
 pub const DEFAULT_DISTURBANCE_ACCEL: f64 = 1.0;
 
-fn unreachable_auto<T>() -> Result<T> {
-    Err(Error::param("nominal", "auto", "was not resolved"))
-}
 
 impl Setup {
     /// Loads the scenario's arm and resolves the scenario for it.
