@@ -213,11 +213,9 @@ impl Accumulator {
         for j in 0..joints {
             m.ise.push(self.ise[j]);
             m.settled.push(!self.last_e_out[j]);
-            m.settle_s.push(match self.last_out[j] {
-                None => 0.0,
-                Some(k) if k == n - 1 => duration,
-                Some(k) => (k + 1) as f64 * self.dt,
-            });
+            // Settled at the step after the last one outside the band; a run whose last step
+            // is outside gets (n - 1 + 1) dt, its length (`settled` says it never settled).
+            m.settle_s.push(self.last_out[j].map_or(0.0, |k| (k + 1) as f64 * self.dt));
             m.tv_per_s.push(self.tv[j] / duration);
             m.max_abs_tau.push(self.max_tau[j]);
             m.rms_late.push(if self.late_n > 0 { (self.late_sq[j] / self.late_n as f64).sqrt() } else { 0.0 });
