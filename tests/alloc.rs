@@ -14,9 +14,7 @@ use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use armlab::sim::{simulate, NoObserver};
 use std::path::PathBuf;
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 

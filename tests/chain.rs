@@ -11,9 +11,7 @@
 //! - every named error; every shipped arm in urdf/arms loads.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 
 use armlab::chain::{Chain, ChainError, ChainJointKind};
 use armlab::dynamics::{bias, crba, forward_kinematics, gravity, ChainPlant, Data, Model};

@@ -3,9 +3,7 @@
 //! joint of the largest arm, a smaller arm's rows leave the rest empty, and the file reads back.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 

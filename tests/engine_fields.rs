@@ -11,9 +11,7 @@
 //! only `off` must differ. `ccd_substeps` was a field and is refused now (no colliders).
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::chain::Chain;
 use armlab::plant::engine::{EngineConfig, LimitMode};
 use armlab::plant::ChainRapierPlant;

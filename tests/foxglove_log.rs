@@ -7,9 +7,7 @@
 //! topic the shipped layout refers to exists in the log.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::controller::Network;
 use armlab::log::scene::decode_cdr_string;
 use armlab::run::{build_controller, run_with, LogOptions};

@@ -7,9 +7,7 @@
 //! or a named error. (`fuzz/` has a cargo-fuzz target for longer campaigns.)
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::chain::{Chain, ChainError};
 use armlab::plant::engine::EngineConfig;
 use armlab::plant::ChainRapierPlant;

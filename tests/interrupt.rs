@@ -9,9 +9,7 @@
 //! the signal arrives, milliseconds after the line it waits for.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use common::{mcap_has_message, wait_until, Watched};
 use std::path::{Path, PathBuf};
 

@@ -8,9 +8,7 @@
 //! another path and check that every cache still hits (identity is content, not path).
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::parity::first_run::{check, FirstRun};
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use armlab::sweep::{run_shard, training_key, Action, ArmEntry, Shard, SweepSpec};

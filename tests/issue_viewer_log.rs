@@ -11,9 +11,7 @@
 //! logged sample; one Ctrl-C did not end a finished live run.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::controller::Network;

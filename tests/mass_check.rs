@@ -19,9 +19,7 @@ use armlab::Error;
 use std::path::{Path, PathBuf};
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 
 /// Per joint, the largest `|a_ij - m_ij| / sqrt(m_ii m_jj)` (this file's own measure).
 fn per_joint(a: &nalgebra::DMatrix<f64>, m: &nalgebra::DMatrix<f64>) -> Vec<f64> {

@@ -3,9 +3,7 @@
 //! the messages, and the logged values are the tape's. Logging observes only.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::run::{run, run_full, LogOptions, Setup};
 use armlab::scenario::Scenario;
 use foxglove::Decode;

@@ -2,9 +2,7 @@
 //! weight matrices; SGD reduces the loss; the weights file round-trips and refuses bad files.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::controller::nn::{input, Network};
 use armlab::joints::PerJoint;
 use armlab::train::{Provenance, TrainingConfig, WeightsFile};

@@ -8,9 +8,7 @@
 //! ANNSMC-literal, with the printed constants, runs to completion on every variant.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::compare::{compare, CompareOptions};
 use armlab::controller::adaptive::projected_step;
 use armlab::controller::nn::input;

@@ -7,9 +7,7 @@
 //! scenario names the true arm's tip).
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 
 use armlab::chain::{Chain, WeldReason};
 use armlab::run::{run, LogOptions};

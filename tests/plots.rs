@@ -2,9 +2,7 @@
 //! the one taken from the run's tape, and `armlab plot` writes decodable PNG and SVG figures.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::plot::{write_figures, Trace};

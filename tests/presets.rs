@@ -13,9 +13,7 @@
 //! controller, on every shipped arm.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::joints::PerJoint;

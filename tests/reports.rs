@@ -4,9 +4,7 @@
 //! without weights writes the network it trains beside its log, not into the working directory.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 
 use common::CappedOutput;
 use std::path::Path;

@@ -4,9 +4,7 @@
 //! thread count; `armlab rerun` reproduces a report from the report alone.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::compare::{compare, CompareOptions};

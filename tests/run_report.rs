@@ -12,9 +12,7 @@
 //! 100 rad/s^2 asks for 4e-3 N m, far under the friction: it cannot follow.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::run::{run, LogOptions};
 use armlab::scenario::Scenario;
 use common::CappedOutput;

@@ -6,9 +6,7 @@
 #![allow(clippy::needless_range_loop, clippy::manual_clamp)]
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::controller::{Nominal, Smc};
 use armlab::model::ArmParams;
 use armlab::plant::engine::EngineConfig;

@@ -3,9 +3,7 @@
 //! panic on bad input, and writes the metrics JSON with the documented keys.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::scenario::Scenario;

@@ -3,9 +3,7 @@
 //! with an error naming the seed and the file.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::compare::{compare, CompareOptions};
 use armlab::controller::Network;
 use armlab::run::{run, LogOptions};

@@ -5,9 +5,7 @@
 //! options given as flags, an independent path through the command line.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 

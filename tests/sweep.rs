@@ -7,9 +7,7 @@
 //! train each network once.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{merge, ArmEntry, read_csv, run_shard, run_sweep, study_path, summarise, write_csv, Action, FileHeader, Row, Shard, Study, Summary, SweepSpec};
 use common::urdf_path;

@@ -9,9 +9,7 @@
 //! joint 1, and SMC keeps it there) is inside from the first step, so each joint settles at 0.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{run_shard, Shard, SweepSpec};
 use common::urdf_path;

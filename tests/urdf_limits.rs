@@ -5,9 +5,7 @@
 //! `armlab inspect`'s text and JSON, the engine open loop, and a closed-loop run.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 
 use armlab::chain::Chain;
 use armlab::inspect::{run as inspect, InspectArgs};

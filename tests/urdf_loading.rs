@@ -17,9 +17,7 @@
 //!   `auto` preset runs it on the URDF's own defaults.
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use armlab::arm::Arm;
 use armlab::chain::{Chain, ChainError};
 use armlab::preset::{paper_family, Preset};

@@ -21,9 +21,7 @@ use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 
 mod common;
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+use common::scratch::Scratch;
 use common::TestRng;
 
 /// How the jaw hangs off the wrist.

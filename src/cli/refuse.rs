@@ -163,7 +163,11 @@ fn scenario_file_changed_keys(s: &ScenarioArgs) -> Vec<String> {
 /// The scenario file's fields that `command` does not use, refused like its flags: a
 /// comparison and a sweep run every controller (or `--controllers`) on the seeds 1..=N, so a
 /// file's `controller` or `seed` would be ignored; so would `controller` in `train` and `bench`.
-fn file_refusals(command: &Command) -> Option<(&ScenarioArgs, &'static str, Vec<(&'static str, &'static str)>)> {
+/// A subcommand's scenario-file refusals: its scenario arguments, its name, and each refused
+/// field with why.
+type FileRefusals<'a> = (&'a ScenarioArgs, &'static str, Vec<(&'static str, &'static str)>);
+
+fn file_refusals(command: &Command) -> Option<FileRefusals<'_>> {
     let (s, name, fields) = match command {
         Command::Compare(a) => (&a.scenario, "compare", vec![("controller", "compare runs every controller"), ("seed", "compare runs the evaluation seeds 1..=N of --seeds N")]),
         Command::Sweep(a) => (&a.scenario, "sweep", vec![("controller", "a sweep runs the controllers of --controllers"), ("seed", "a sweep runs the evaluation seeds 1..=N of --seeds N")]),
