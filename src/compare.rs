@@ -90,6 +90,9 @@ pub fn compare(s: &Scenario, opts: &CompareOptions, progress: Progress) -> Resul
     if opts.train_seeds == 0 {
         return Err(Error::param("train_seeds", 0, "need at least one training seed"));
     }
+    if let (Some(w), Some(_)) = (&s.weights, &opts.first_weights) {
+        return Err(Error::param("weights", w.display(), "is given twice: as the scenario's weights and as the first training seed's network (give one)"));
+    }
     if opts.train_seeds > 1 && s.weights.is_some() && opts.more_weights.len() + 1 != opts.train_seeds {
         return Err(Error::param(
             "train_seeds",
@@ -123,7 +126,12 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     let first_seed = opts.seeds[0];
     let kin = setup.arm.kinematics();
     let one = |c: ControllerKind, seed: u64, t: u64, net: Option<&Network>, initial: &Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
-        let sc = setup.with_controller(c).with_seed(seed);
+        let mut sc = setup.with_controller(c).with_seed(seed);
+        // A run on training seed t's network records the training that made it, so that its
+        // resolved scenario (and identity) is that network's, not training seed 1's.
+        if c.needs_weights() {
+            sc.scenario.training = setup.scenario.training.for_train_seed(t);
+        }
         let mut ctl = sc.controller(net, initial)?;
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);

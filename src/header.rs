@@ -42,9 +42,15 @@ pub fn header(setup: &Setup, asked: &Scenario) -> String {
     let mut lines = chain_lines(&setup.arm.chain, asked);
     lines.extend(setup.preset_summary().lines().map(str::to_string));
     lines.extend(setup.nominal_notice.iter().map(|n| format!("  note: {n}")));
-    lines.push(match crate::identity::of_run(&setup.scenario) {
+    lines.join("\n")
+}
+
+/// The header's last line: the identity of the experiment about to run (`setup`'s resolved
+/// scenario, [`crate::identity::of`]), printed once every file it reads is known (a run that
+/// trains its network first prints it after the training, when its weights file exists).
+pub fn identity_line(setup: &Setup) -> String {
+    match crate::identity::of(&setup.scenario) {
         Ok(id) => format!("experiment identity: {} (the build, the files' bytes and every resolved value)", id.short(16)),
         Err(e) => format!("experiment identity: not available ({e})"),
-    });
-    lines.join("\n")
+    }
 }

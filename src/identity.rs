@@ -36,6 +36,17 @@ pub fn file_sha256(path: &Path, what: &'static str) -> Result<String> {
     Ok(hex(&Sha256::digest(&bytes)))
 }
 
+/// A weights file by its content: the SHA-256 of its JSON written canonically (keys sorted,
+/// no white space), so that the same network saved again, or reformatted, is the same file. A
+/// file that is not JSON is hashed by its bytes (reading it later says why it is refused).
+fn weights_sha256(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, "reading the weights file (for the experiment's identity)", e))?;
+    Ok(match serde_json::from_slice::<serde_json::Value>(&bytes) {
+        Ok(v) => hex(&Sha256::digest(v.to_string().as_bytes())),
+        Err(_) => hex(&Sha256::digest(&bytes)),
+    })
+}
+
 /// The identity of scenario `s` (resolve it first: `run::Setup::new(..).scenario`, so that a
 /// default filled in and the same value given explicitly are one experiment). Reads the files
 /// it names; a file that cannot be read is an error naming it.
@@ -48,7 +59,7 @@ pub fn of(s: &Scenario) -> Result<Identity> {
         map.insert("nominal".into(), serde_json::json!({ "urdf_sha256": file_sha256(p, "reading the nominal URDF (for the experiment's identity)")? }));
     }
     if let Some(w) = &s.weights {
-        map.insert("weights".into(), serde_json::json!({ "sha256": file_sha256(w, "reading the weights file (for the experiment's identity)")? }));
+        map.insert("weights".into(), serde_json::json!({ "sha256": weights_sha256(w)? }));
     }
     // Where meshes are searched changes only the log's 3D view, never a number.
     map.remove("package_paths");
@@ -59,20 +70,6 @@ pub fn of(s: &Scenario) -> Result<Identity> {
     })
     .to_string();
     Ok(Identity { hash: hex(&Sha256::digest(content.as_bytes())), content })
-}
-
-/// The identity of one run of resolved scenario `s` ([`of`] of what decides its numbers): a
-/// controller without a network reads no weights file and trains none, so neither is part of
-/// it; a weights file is the network, so the training settings that would have made one are
-/// not. The same network reached two ways (trained in the process, or loaded from the file that
-/// training wrote) is then one experiment, as its numbers are the same.
-pub fn of_run(s: &Scenario) -> Result<Identity> {
-    let projected = match (s.controller.needs_weights(), &s.weights) {
-        (false, _) => Scenario { weights: None, training: Default::default(), ..s.clone() },
-        (true, Some(_)) => Scenario { training: Default::default(), ..s.clone() },
-        (true, None) => s.clone(),
-    };
-    of(&projected)
 }
 
 /// The projection of a resolved scenario that decides its trained network: the run's own

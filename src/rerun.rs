@@ -116,11 +116,21 @@ fn rerun_compare(old: &CompareReport, out: &Path, progress: &(dyn Fn(usize, usiz
     let total = old.runs.len().max(new.runs.len());
     // Each run's identity says whether it is still the report's experiment (as for one run).
     let recorded = old.runs.iter().filter(|r| !r.identity.is_empty()).count();
-    let other = old.runs.iter().zip(&new.runs).filter(|(x, y)| !x.identity.is_empty() && x.identity != y.identity).count();
-    let identity = match (recorded, other) {
+    let other: Vec<String> = old
+        .runs
+        .iter()
+        .zip(&new.runs)
+        .filter(|(x, y)| !x.identity.is_empty() && x.identity != y.identity)
+        .map(|(x, _)| format!("{} seed {}{}", x.controller, x.seed, x.train_seed.map_or(String::new(), |t| format!(" (training seed {t})"))))
+        .collect();
+    let identity = match (recorded, other.len()) {
         (0, _) => String::new(),
         (n, 0) => format!("; the same experiments ({n} identities match)"),
-        (n, k) => format!("; NOT the report's experiments: {k} of {n} runs' identities differ (a file they read, or the armlab build, has changed)"),
+        (n, k) => format!(
+            "; NOT the report's experiments: {k} of {n} runs' identities differ (a file they read, or the armlab build, has changed): {}{}",
+            other.iter().take(5).cloned().collect::<Vec<_>>().join(", "),
+            if k > 5 { ", ..." } else { "" }
+        ),
     };
     let summary = format!(
         "{} runs of {} (URDF sha256 {}, weights sha256 {}, seeds {:?}): {identical} of {total} identical to the report{identity}",

@@ -546,7 +546,7 @@ impl Setup {
             metrics,
             weights_sha256: None,
             scenario: s.clone(),
-            identity: crate::identity::of_run(s).map(|i| i.hash).unwrap_or_default(),
+            identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
             chain: crate::chain::ChainChoice::of(&self.arm.chain),
             warnings,
             preset_why: self.preset_why.clone(),
@@ -579,7 +579,6 @@ impl Setup {
 /// The acceleration (rad/s^2) the default disturbance of an arm outside the paper's family
 /// imparts on each joint: its torque is `M_ii(c)` times this.
 pub const DEFAULT_DISTURBANCE_ACCEL: f64 = 1.0;
-
 
 impl Setup {
     /// Loads the scenario's arm and resolves the scenario for it.

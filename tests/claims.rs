@@ -179,10 +179,16 @@ fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back
     assert_eq!(six.get(K::Smc).unwrap().ise.mean.len(), 6);
     let md6 = armlab::compare::markdown(&six, "test");
     let table: Vec<&str> = md6.lines().filter(|l| l.starts_with("| ")).collect();
-    let smc: Vec<&str> = md6.lines().skip_while(|l| !l.starts_with("| smc |")).take(6).collect();
-    for (j, row) in smc.iter().enumerate() {
-        assert!(row.starts_with(if j == 0 { "| smc | 1 |" } else { "|  | " }) && row.contains(&format!("| {} | ", j + 1)), "row {}: {row}", j + 1);
+    for c in &six.summary {
+        let name = c.controller.as_str();
+        let rows: Vec<&str> = md6.lines().skip_while(|l| !l.starts_with(&format!("| {name} |"))).take(6).collect();
+        for (j, row) in rows.iter().enumerate() {
+            let first = format!("| {name} | 1 |");
+            assert!(row.starts_with(if j == 0 { first.as_str() } else { "|  | " }) && row.contains(&format!("| {} | ", j + 1)), "{name} row {}: {row}", j + 1);
+        }
+        assert_eq!(rows.len(), 6, "{name}: one row per joint");
     }
+    let smc: Vec<&str> = md6.lines().skip_while(|l| !l.starts_with("| smc |")).take(6).collect();
     assert!(md6.contains("one row per joint"), "the measures' note says how the table reads");
     let widest = table.iter().map(|l| l.chars().count()).max().unwrap();
     assert!(widest <= 140, "a 6-joint table line of {widest} characters:\n{}", table.iter().max_by_key(|l| l.len()).unwrap());

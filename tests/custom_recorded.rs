@@ -42,7 +42,7 @@ fn a_custom_controllers_report_records_custom_and_its_rerun_is_refused_by_name()
     assert_eq!(r.scenario().controller, ControllerKind::Custom);
     assert_eq!(r.report.scenario.controller, ControllerKind::Custom);
     let e = rerun_error(&dir, &r.report).expect("a custom run's report is not rerun");
-    assert!(e.contains("custom"), "{e}");
+    assert!(e.contains("custom") && e.contains("armlab cannot build it again"), "{e}");
     // A built-in's report reruns.
     let smc = Experiment::new(paper_arm()).controller(ControllerKind::Smc).duration(0.2).run().unwrap();
     assert_eq!(rerun_error(&dir, &smc.report), None);
@@ -64,7 +64,7 @@ fn an_episodes_report_records_custom_and_its_rerun_is_refused_by_name() {
     assert!(result.ok(), "{:?}", result.report.failure);
     assert_eq!(result.report.scenario.controller, ControllerKind::Custom, "the torques were the caller's, not SMC's");
     let e = rerun_error(&dir, &result.report).expect("an episode's report is not rerun");
-    assert!(e.contains("custom"), "{e}");
+    assert!(e.contains("custom") && e.contains("armlab cannot build it again"), "{e}");
 }
 
 #[test]

@@ -150,7 +150,11 @@ fn untimed(command: &str, stdout: &str) -> String {
 
 /// The keys of a JSON output that echo the input (the resolved scenario, the identity, the
 /// command line, content hashes of files that record the scenario), left out of [`numbers`].
-const ECHO_KEYS: &[&str] = &["scenario", "identity", "command", "study", "configuration", "key", "scenario_json", "preset_why"];
+const ECHO_KEYS: &[&str] = &[
+    "scenario", "identity", "command", "study", "configuration", "key", "scenario_json", "preset_why",
+    // A run report's copies of its scenario's values (src/run.rs, RunReport).
+    "seed", "duration_s", "dt_s", "steps", "plant", "urdf", "controller", "chain", "armlab_version",
+];
 
 /// A JSON value without the keys that echo the input ([`ECHO_KEYS`], and every `*sha256*`).
 fn without_echo(v: &mut serde_json::Value) {

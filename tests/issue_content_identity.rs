@@ -129,3 +129,18 @@ fn the_first_run_verdict_is_keyed_on_the_urdf_bytes() {
     assert_ne!(edited, key);
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A weights file is part of the identity by its content: the same JSON reformatted (another
+/// key order, white space) is the same experiment; another network is another.
+#[test]
+fn a_weights_file_counts_by_its_content_not_its_formatting() {
+    let dir = Scratch::new("identity-weights");
+    let (a, b, c) = (dir.join("a.json"), dir.join("b.json"), dir.join("c.json"));
+    std::fs::write(&a, r#"{"wk":[1.0,2.0],"wj":[3.0]}"#).unwrap();
+    std::fs::write(&b, "{\n  \"wj\": [3.0],\n  \"wk\": [1.0, 2.0]\n}\n").unwrap();
+    std::fs::write(&c, r#"{"wk":[1.0,2.5],"wj":[3.0]}"#).unwrap();
+    let urdf = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("urdf/two_link.urdf");
+    let id = |w: &std::path::Path| armlab::identity::of(&armlab::Scenario { urdf: urdf.clone(), weights: Some(w.to_path_buf()), ..Default::default() }).unwrap().hash;
+    assert_eq!(id(&a), id(&b), "reformatted");
+    assert_ne!(id(&a), id(&c), "another network");
+}

@@ -152,6 +152,10 @@ fn the_metric_keys_and_measures_are_the_fields_of_metrics() {
     };
     let json = serde_json::to_value(&m).unwrap();
     assert_eq!(Measure::ALL.len(), 7, "every per-joint real-valued field");
+    let mut distinct: Vec<&str> = Measure::ALL.iter().map(|k| k.key()).collect();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), 7, "each measure once");
     for k in Measure::ALL {
         let field: Vec<f64> = serde_json::from_value(json[k.key()].clone()).unwrap();
         assert_eq!(m.get(k), field.as_slice(), "{k}");

@@ -70,7 +70,7 @@ fn a_comparison_report_reruns_with_short_hashes_without_panicking() {
     v["runs"][0]["identity"] = "0".repeat(64).into();
     std::fs::write(&report, serde_json::to_string_pretty(&v).unwrap()).unwrap();
     let (code, stdout, err) = armlab(&dir, &["rerun", report.to_str().unwrap(), "--out", dir.join("re2").to_str().unwrap()]);
-    assert!(code == 0 && stdout.contains("NOT the report's experiments: 1 of 10 runs' identities differ"), "exit {code}: {stdout} {err}");
+    assert!(code == 0 && stdout.contains("NOT the report's experiments: 1 of 10 runs' identities differ") && stdout.contains(&format!("has changed): {} seed 1", v["runs"][0]["controller"].as_str().unwrap())), "exit {code}: {stdout} {err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

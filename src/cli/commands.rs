@@ -31,12 +31,27 @@ fn first_run_parity(s: &armlab::Scenario) -> Option<String> {
     found.warning(s)
 }
 
-/// The header of a run of `s` (what it chose, before it runs), each line indented by two.
-fn print_header(s: &Scenario) -> anyhow::Result<()> {
+/// The header of a run of `s` (what it chose, before it runs), each line indented by two,
+/// with its identity line unless `identity` is false (`run`, which may train its network
+/// first, prints that with [`print_identity`] once the weights file exists).
+fn print_header_with(s: &Scenario, identity: bool) -> anyhow::Result<()> {
     let setup = armlab::run::Setup::from_scenario(s)?;
     for line in armlab::header::header(&setup, s).lines() {
         println!("  {line}");
     }
+    if identity {
+        println!("  {}", armlab::header::identity_line(&setup));
+    }
+    Ok(())
+}
+
+fn print_header(s: &Scenario) -> anyhow::Result<()> {
+    print_header_with(s, true)
+}
+
+/// The identity line of a run of `s` (see [`print_header_with`]).
+fn print_identity(s: &Scenario) -> anyhow::Result<()> {
+    println!("  {}", armlab::header::identity_line(&armlab::run::Setup::from_scenario(s)?));
     Ok(())
 }
 
@@ -67,7 +82,7 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
     let outputs = armlab::outputs::RunOutputs::resolve(&s, a.out.as_deref(), a.no_log, a.metrics.as_deref(), a.force)?;
     println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", s.controller.as_str(), s.urdf.display(), s.plant.as_str(), s.seed, s.duration, s.dt, s.steps());
-    print_header(&s)?;
+    print_header_with(&s, false)?;
     // The header's last word: whether the engine keeps closed-loop parity on this arm.
     let parity = first_run_parity(&s);
     if let Some(w) = &parity {
@@ -84,6 +99,7 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
             eprintln!("  weights: {}", path.display());
         }
     }
+    print_identity(&s)?;
     let live = super::live::start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
     let mut report = run::run(&s, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?;

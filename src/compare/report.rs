@@ -68,7 +68,7 @@ fn settle_cell(c: &ControllerSummary, j: usize, duration: f64) -> String {
     }
 }
 
-/// Above this many joints a table has one row per joint (about 120 columns at any joint count)
+/// Above this many joints a table has one row per joint (about 130 columns at any joint count)
 /// instead of a column per joint and measure (18 columns at 6 joints).
 const WIDE_MAX_JOINTS: usize = 3;
 
@@ -125,8 +125,8 @@ fn table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], paper_col
 fn long_table(md: &mut String, r: &CompareReport, kinds: &[ControllerKind], n: usize) {
     let duration = r.scenario.duration;
     let tail = r.runs.iter().find(|x| x.ok()).map_or(crate::metrics::DEFAULT_TAIL_S, |x| x.metrics.tail_s);
-    // Short headers (the columns' meanings below the table), so that a row stays about 120
-    // characters wide.
+    // Short headers (the columns' meanings below the table), so that a row stays about 130
+    // characters wide (132 at 6 joints, tests/claims.rs).
     *md += "| controller | joint | ISE | settling (s) | RMS late (rad) | max abs e (rad) | TV (N m/s) | max abs tau (N m) | saturated | failed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for k in kinds {
         let Some(c) = r.get(*k) else { continue };
