@@ -163,3 +163,16 @@ fn the_metric_keys_and_measures_are_the_fields_of_metrics() {
         assert_eq!(serde_json::to_value(k).unwrap(), k.key(), "{k}: its JSON is its key");
     }
 }
+
+/// A run stopped before its second half (a failure: its measures are partial and not reported
+/// as results) has no late samples: its RMS over the second half is 0, not 0/0.
+#[test]
+fn a_run_stopped_before_its_second_half_has_a_late_rms_of_zero() {
+    let mut acc = armlab::metrics::Accumulator::new(2, 0.5, 10, 1.0, 1.0);
+    for _ in 0..3 {
+        acc.push(&[0.5, -0.25], &[1.0, 1.0], &[false, false]);
+    }
+    let m = acc.finish();
+    assert_eq!(m.rms_late, [0.0, 0.0]);
+    assert_eq!(m.ise, [3.0 * 0.25 * 0.5, 3.0 * 0.0625 * 0.5]);
+}
