@@ -230,7 +230,9 @@ impl Accumulator {
 /// run was no longer than the window asked for.
 pub fn tail_label(tail_s: f64, duration: f64) -> String {
     let t = (tail_s * 1e9).round() / 1e9;
-    if tail_s >= duration - 1e-9 * duration.max(1.0) {
+    // The window used is the run's length itself when the run was shorter (`Accumulator`), so
+    // a relative 1e-9 only absorbs the rounding of a window given as a decimal.
+    if tail_s >= duration * (1.0 - 1e-9) {
         format!("last {t} s (the whole run)")
     } else {
         format!("last {t} s")
