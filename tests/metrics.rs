@@ -176,3 +176,13 @@ fn a_run_stopped_before_its_second_half_has_a_late_rms_of_zero() {
     assert_eq!(m.rms_late, [0.0, 0.0]);
     assert_eq!(m.ise, [3.0 * 0.25 * 0.5, 3.0 * 0.0625 * 0.5]);
 }
+
+/// The one wording of a settling cell whose runs never settled: "(never)" for the one run of
+/// a cell, "(k of n never)" otherwise, with T to 4 significant digits.
+#[test]
+fn a_never_settled_cell_says_how_many_of_how_many() {
+    use armlab::metrics::never_settled_text;
+    assert_eq!(never_settled_text(20.0, 1, 1), "> 20.00 (never)");
+    assert_eq!(never_settled_text(20.0, 1, 3), "> 20.00 (1 of 3 never)");
+    assert_eq!(never_settled_text(0.5, 3, 3), "> 0.5000 (3 of 3 never)");
+}
