@@ -390,8 +390,12 @@ fn check(command: &str, cases: &[(&str, Case)], defaults: &[(&'static [&'static 
         }
     }
     for (flag, kinds) in &table {
-        let mut k = kinds.clone();
-        k.dedup();
+        let mut k: Vec<&str> = Vec::new();
+        for x in kinds {
+            if !k.contains(x) {
+                k.push(x);
+            }
+        }
         eprintln!("armlab {command} {flag}: {}", k.join(" or "));
     }
     std::fs::remove_dir_all(&cache).ok();
