@@ -213,3 +213,19 @@ fn three_networks_on_one_seed_do_not_decide_a_claim() {
     assert_eq!(d.per_seed[0], vec![-4.0, -3.0, -2.0]);
     assert_eq!(d.undecidable().as_deref(), Some("not decided: 1 seed (2 or more needed)"));
 }
+
+/// A pair in which either run failed is no pair: its partial measures enter no difference (the
+/// failure is counted instead, and no claim on it is ticked).
+#[test]
+fn a_failed_run_leaves_its_pair_out_of_the_differences() {
+    let seeds = [1, 2, 3];
+    let mut runs = Vec::new();
+    for &k in &seeds {
+        runs.push(report(K::Annsmc, k, [1.0, 1.0], Some([1.0, 1.0]), k == 2));
+        runs.push(report(K::Nnsmc, k, [3.0, 2.0 + k as f64], Some([2.0, 2.0]), false));
+    }
+    let d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, armlab::metrics::Measure::Ise, 2);
+    assert_eq!(d.seeds, vec![1, 3], "seed 2's pair is left out");
+    assert_eq!(d.per_seed[1], vec![-2.0, -4.0]);
+    assert_eq!(d.failed, [1, 0]);
+}
