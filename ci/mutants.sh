@@ -28,9 +28,10 @@ declare -A FILES=(
   [claims]="src/compare.rs src/compare/types.rs"
 )
 # Functions of those files outside the module's concern, left out (cargo-mutants' -E regex on a
-# mutant's name): compare.rs's setup, file naming and driver are not its claims code.
+# mutant's name: `... in FN` for a mutant inside a function, `replace FN -> ...` for one of its
+# whole body): compare.rs's setup, file naming, messages and driver are not its claims code.
 declare -A EXCLUDE=(
-  [claims]=' in (compare_setup|weights_name|log_path_trained|compare)$'
+  [claims]='(in|replace) (compare_setup|weights_name|log_path|log_path_trained|logs_note|compare)\b'
 )
 declare -A GUARDS=(
   [metrics]="metrics determinism claims sweep_settled run_report"
