@@ -233,3 +233,25 @@ fn a_failed_run_leaves_its_pair_out_of_the_differences() {
     assert_eq!(d.per_seed[1], vec![-2.0, -4.0]);
     assert_eq!(d.failed, [1, 0]);
 }
+
+/// A summary's mean ± standard deviation are those of its runs' values, computed here from the
+/// runs alone: over two seeds the sample standard deviation is |a - b| / sqrt(2).
+#[test]
+fn a_summary_is_the_mean_and_sample_sd_of_its_runs() {
+    let dir = Scratch::new("claims-summary");
+    let s = Scenario { duration: 0.3, ..Scenario::default() };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1, 2], dir.to_path_buf()) };
+    let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
+    for k in [K::Smc, K::Annsmc, K::Pid] {
+        let c = r.get(k).unwrap();
+        let runs: Vec<&RunReport> = r.runs.iter().filter(|x| x.scenario.controller == k).collect();
+        assert_eq!(runs.len(), 2, "{k}");
+        for j in 0..2 {
+            let (a, b) = (runs[0].metrics.ise[j], runs[1].metrics.ise[j]);
+            assert!(a != b, "{k} joint {}: two seeds, two values", j + 1);
+            assert!((c.ise.mean[j] - (a + b) / 2.0).abs() <= 1e-15 * a.abs().max(b.abs()), "{k} joint {}: mean {} of {a}, {b}", j + 1, c.ise.mean[j]);
+            let sd = (a - b).abs() / 2f64.sqrt();
+            assert!((c.ise.std[j] - sd).abs() <= 1e-12 * sd, "{k} joint {}: sd {} for {sd}", j + 1, c.ise.std[j]);
+        }
+    }
+}
