@@ -255,3 +255,22 @@ fn a_summary_is_the_mean_and_sample_sd_of_its_runs() {
         }
     }
 }
+
+/// The decision's two edges: two seeds are enough to decide (one is not), and an interval whose
+/// upper end is exactly 0 does not put A below B (the margin is strict).
+#[test]
+fn two_seeds_decide_and_an_interval_touching_zero_does_not() {
+    let seeds = [1, 2];
+    let mut runs = Vec::new();
+    for (i, &k) in seeds.iter().enumerate() {
+        runs.push(report(K::Annsmc, k, [1.0, 1.0], Some([1.0, 1.0]), false));
+        runs.push(report(K::Nnsmc, k, [2.0 + i as f64, 3.0], Some([2.0, 2.0]), false));
+    }
+    let mut d = paired(&runs, &seeds, K::Annsmc, K::Nnsmc, armlab::metrics::Measure::Ise, 2);
+    assert_eq!(d.undecidable(), None, "two seeds");
+    assert!(d.a_below(1), "joint 2: differences -2, -2: an interval of zero width below 0: {:?}", d.ci95[1]);
+    d.ci95[1] = [-1.0, 0.0];
+    assert!(!d.a_below(1), "an upper end of exactly 0 is not below 0");
+    d.ci95[1] = [-1.0, -1e-300];
+    assert!(d.a_below(1));
+}
