@@ -155,6 +155,10 @@ fn one_seed_is_labelled_n_1_its_claims_are_not_decided_and_the_report_reads_back
     assert!(md.contains("no 95% CI with one seed") && md.contains("per seed ["), "the means and per-seed differences stay");
     // The JSON (its intervals NaN, written as null) reads back as the same report.
     let json = serde_json::to_string(&r).unwrap();
+    // One run has no spread to estimate: 0 (the tables print `n = 1` instead).
+    for c in &r.summary {
+        assert!(c.ise.std.iter().chain(&c.settle_s.std).all(|x| *x == 0.0), "{}: {:?}", c.controller, c.ise.std);
+    }
     // A finite mean is a JSON number, a NaN interval (one seed) is null.
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["summary"][0]["ise"]["mean"][0].as_f64(), Some(r.summary[0].ise.mean[0]), "{}", v["summary"][0]["ise"]);

@@ -121,6 +121,7 @@ fn a_controller_with_no_completed_run_is_not_defined_anywhere_in_the_report() {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let ann = v["summary"].as_array().unwrap().iter().find(|c| c["controller"] == "annsmc").unwrap();
     assert!(ann["ise"]["mean"].as_array().unwrap().iter().all(|m| m.is_null()), "{}", ann["ise"]);
+    assert!(ann["ise"]["std"].as_array().unwrap().iter().all(|m| m.is_null()), "a spread of no run is not defined either: {}", ann["ise"]);
     assert!(v["annsmc_vs_nnsmc_ise_reduction"].as_array().unwrap().iter().all(|m| m.is_null()));
     // The controllers that completed still have their numbers.
     let smc = md.lines().find(|l| l.starts_with("| smc |")).unwrap();
