@@ -61,6 +61,8 @@ fn a_comparison_report_reruns_with_short_hashes_without_panicking() {
     // panicked here, exit 101).
     v["urdf_sha256"] = "abc12".into();
     v["weights"]["sha256"] = "ff".into();
+    // A report written before `train_seeds` existed: one training seed.
+    v.as_object_mut().unwrap().remove("train_seeds");
     std::fs::write(&report, serde_json::to_string_pretty(&v).unwrap()).unwrap();
     let (code, stdout, err) = armlab(&dir, &["rerun", report.to_str().unwrap(), "--out", dir.join("re").to_str().unwrap()]);
     assert!(code == 0 && stdout.contains("sha256 abc12") && stdout.contains("10 of 10 identical"), "exit {code}: {stdout} {err}");
