@@ -143,19 +143,22 @@ pub fn refused(command: &Command) -> Vec<Refusal> {
     out
 }
 
-/// The top-level keys of the scenario file of `s` (`--scenario`), empty without one (or when
-/// it does not parse: reading it later says why).
+/// The scenario file of `s` (`--scenario`) as a TOML table: `None` without one, or when it
+/// does not parse (reading it later says why).
+fn scenario_file_table(s: &ScenarioArgs) -> Option<toml::Table> {
+    std::fs::read_to_string(s.scenario.as_ref()?).ok()?.parse::<toml::Table>().ok()
+}
+
+/// The top-level keys of the scenario file of `s`, empty without one.
 pub fn scenario_file_keys(s: &ScenarioArgs) -> Vec<String> {
-    let Some(path) = &s.scenario else { return Vec::new() };
-    std::fs::read_to_string(path).ok().and_then(|t| t.parse::<toml::Table>().ok()).map_or_else(Vec::new, |t| t.keys().cloned().collect())
+    scenario_file_table(s).map_or_else(Vec::new, |t| t.keys().cloned().collect())
 }
 
 /// The top-level keys of the scenario file of `s` whose values are not the defaults' (a file
 /// written by armlab, `parity --write` or a report's resolved scenario, records every field;
 /// `controller = "smc"` or `seed = 1` there asks for nothing).
 fn scenario_file_changed_keys(s: &ScenarioArgs) -> Vec<String> {
-    let Some(path) = &s.scenario else { return Vec::new() };
-    let Some(table) = std::fs::read_to_string(path).ok().and_then(|t| t.parse::<toml::Table>().ok()) else { return Vec::new() };
+    let Some(table) = scenario_file_table(s) else { return Vec::new() };
     let defaults = toml::Table::try_from(armlab::Scenario::default()).unwrap_or_default();
     table.into_iter().filter(|(k, v)| defaults.get(k) != Some(v)).map(|(k, _)| k).collect()
 }
