@@ -31,9 +31,14 @@ class Tape:
 
 @dataclass(frozen=True)
 class RunResult(Tape):
-    """One run: its measures, its resolved scenario and its tape (every step; ``e`` is the
-    error the controller saw, with its measurement noise if the scenario has any)."""
+    """One run: its measures, its resolved scenario and its tape (every step). ``e`` is the true
+    error ``q - q_ref``; ``e_measured`` is the error the controller saw, ``q_measured - q_ref``,
+    with its measurement noise if the scenario has any (docs/cli.md, "True and measured
+    signals")."""
 
+    e_measured: np.ndarray
+    """The controller's error, ``q_measured - q_ref`` (steps, joints); equal to ``e`` without
+    measurement noise."""
     metrics: Dict[str, Any]
     """The measures (``ise``, ``settle_s``, ``tv_per_s``, ...; one value per joint each). For a
     run that stopped early they cover the steps it ran."""
@@ -56,8 +61,7 @@ class RunResult(Tape):
 @dataclass(frozen=True)
 class LogData(Tape):
     """A run's MCAP log read back: the samples it holds (one every ``scenario["log_every"]``
-    steps). ``e`` is the true error ``q - q_ref`` (the run's ``e`` when the scenario has no
-    measurement noise)."""
+    steps). ``e`` is the true error ``q - q_ref``, as in the run's tape."""
 
     controller: str
     scenario: Dict[str, Any]

@@ -13,7 +13,9 @@ import pytest
 import armlab
 from conftest import PAPER_ARM, THREE_LINK
 
+# The arrays a log holds; a run's tape has these and `e_measured`.
 ARRAYS = ("q", "qd", "q_ref", "qd_ref", "tau", "e")
+RUN_ARRAYS = (*ARRAYS, "e_measured")
 
 
 def test_the_tape_is_float64_arrays_of_steps_by_joints() -> None:
@@ -23,12 +25,13 @@ def test_the_tape_is_float64_arrays_of_steps_by_joints() -> None:
     assert r.t.shape == (250,) and r.t.dtype == np.float64
     # t = step * dt, written out by hand.
     assert np.array_equal(r.t, np.arange(250) * 0.001)
-    for name in ARRAYS:
+    for name in RUN_ARRAYS:
         a = getattr(r, name)
         assert a.shape == (250, 3), name
         assert a.dtype == np.float64, name
         assert a.flags["C_CONTIGUOUS"], name
-    assert np.array_equal(r.e, r.q - r.q_ref), "e = q - q_ref (no measurement noise)"
+    assert np.array_equal(r.e, r.q - r.q_ref), "e = q - q_ref"
+    assert np.array_equal(r.e_measured, r.e), "without measurement noise the controller sees e"
     assert len(r.metrics["ise"]) == 3
     assert r.scenario["preset"] == "urdf" and r.scenario["duration"] == 0.25
     # ISE = sum over steps of e^2 dt (CONTROL.md's rectangle rule), from the tape by numpy.
@@ -40,10 +43,20 @@ def test_the_same_seed_gives_the_same_bits_and_another_seed_other_noise() -> Non
     a = armlab.run(urdf=PAPER_ARM, seed=3, duration=0.3)
     b = armlab.run(urdf=PAPER_ARM, seed=3, duration=0.3)
     c = armlab.run(urdf=PAPER_ARM, seed=4, duration=0.3)
-    for name in ARRAYS:
+    for name in RUN_ARRAYS:
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert a.metrics == b.metrics
     assert not np.array_equal(a.q, c.q), "the disturbance is drawn from the seed"
+
+
+def test_under_measurement_noise_e_is_the_true_error_and_e_measured_the_controllers() -> None:
+    r = armlab.run(urdf=PAPER_ARM, controller="smc", seed=2, duration=0.5, meas_noise_q=0.01)
+    assert np.array_equal(r.e, r.q - r.q_ref), "e is the true error, q - q_ref"
+    noise = r.e_measured - r.e
+    # The noise is white with sigma 0.01 rad on q: its sample standard deviation over
+    # 500 steps x 2 joints is within 10% of it (chi-square, 1000 samples: +-4.5% at 3 sigma).
+    assert abs(noise.std() / 0.01 - 1.0) < 0.1, noise.std()
+    assert abs(noise.mean()) < 0.01 * 4 / np.sqrt(noise.size), noise.mean()
 
 
 def cli_metrics(cli: Path, tmp_path: Path, *args: str) -> dict:
