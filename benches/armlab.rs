@@ -11,11 +11,12 @@ use armlab::arm::Arm;
 use armlab::plant::engine::EngineConfig;
 use armlab::plant::{build_chain_plant, JointState, PlantKind};
 use armlab::reference::PaperReference;
-use armlab::run::{build_controller, LogOptions, Setup};
+use armlab::execute::{controller, execute, Driver};
+use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario, TrainingConfig};
 use armlab::sim::{Observer, StepRecord};
 use armlab::sweep::{run_sweep, Shard, SweepSpec};
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::DVector;
 use std::hint::black_box;
 use std::time::Duration;
@@ -64,7 +65,7 @@ fn controller_step(c: &mut Criterion) {
     let mut out = ControlOutput::zeros(2);
     for kind in ControllerKind::ALL {
         let s = Scenario { controller: kind, ..Scenario::default() };
-        let mut ctl = build_controller(&s, Some(&net())).unwrap();
+        let mut ctl = controller(&setup(&s), kind.needs_weights().then(net).as_ref()).unwrap();
         c.bench_function(&format!("controller step ({})", kind.as_str()), |b| {
             b.iter(|| {
                 ctl.control(black_box(&m), black_box(&r), &mut out);
@@ -91,7 +92,7 @@ fn logging(c: &mut Criterion) {
     std::fs::create_dir_all(&dir).unwrap();
     for log_every in [1usize, 20] {
         let s = Scenario { controller: ControllerKind::Annsmc, log_every, ..Scenario::default() };
-        let ctl = build_controller(&s, Some(&net())).unwrap();
+        let ctl = controller(&setup(&s), Some(&net())).unwrap();
         let info = setup(&s).run_info(ctl.as_ref());
         let writer = LogWriter::create(&dir.join(format!("log{log_every}.mcap")), DEFAULT_T0_NS, true).unwrap();
         let mut logger = RunLogger::create(writer, info, s.dt).unwrap();
@@ -99,8 +100,7 @@ fn logging(c: &mut Criterion) {
         // flags, disturbances, gaps), replayed in a cycle with a running step counter.
         let tape = {
             let short = Scenario { duration: 1.0, ..s.clone() };
-            let mut c = build_controller(&short, Some(&net())).unwrap();
-            setup(&short).run(c.as_mut(), &LogOptions::default()).unwrap().tape
+            execute(&setup(&short), Driver::Network(&net()), &LogOptions::default()).unwrap().tape
         };
         let mut k = 0usize;
         let mut rec = StepRecord::zeros(2);
@@ -127,22 +127,16 @@ fn closed_loop(c: &mut Criterion) {
     let short = setup(&s);
     for (name, log) in [("annsmc 2 s, no log", None), ("annsmc 2 s, MCAP log", Some(dir.join("loop.mcap")))] {
         g.bench_function(name, |b| {
-            b.iter_batched(
-                || build_controller(&s, Some(&net())).unwrap(),
-                |mut ctl| short.run(ctl.as_mut(), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps,
-                BatchSize::LargeInput,
-            )
+            let net = net();
+            b.iter(|| execute(&short, Driver::Network(&net), &LogOptions { mcap: log.clone(), force: true, ..Default::default() }).unwrap().report.steps)
         });
     }
     let paper = Scenario { controller: ControllerKind::Annsmc, ..Scenario::default() };
     g.throughput(Throughput::Elements(paper.steps() as u64));
     let full = setup(&paper);
     g.bench_function("paper run 20 s end to end (annsmc, MCAP log)", |b| {
-        b.iter_batched(
-            || build_controller(&paper, Some(&net())).unwrap(),
-            |mut ctl| full.run(ctl.as_mut(), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps,
-            BatchSize::LargeInput,
-        )
+        let net = net();
+        b.iter(|| execute(&full, Driver::Network(&net), &LogOptions { mcap: Some(dir.join("paper.mcap")), force: true, ..Default::default() }).unwrap().report.steps)
     });
     g.finish();
 }

@@ -1,5 +1,5 @@
 //! Plugging your own controller into the testbed: implement `Controller` and hand it to
-//! `Setup::run`. Here a computed-torque PD law on the controller's nominal model (the paper's
+//! the executor (`armlab::execute::execute` with `Driver::Custom`, which records the run as `custom`). Here a computed-torque PD law on the controller's nominal model (the paper's
 //! closed form on its arm, the URDF's rigid bodies on any other), on the true (rapier,
 //! friction, disturbance) arm, compared with the shipped SMC. The law is written once for any
 //! joint count; its vectors are sized once, for the arm.
@@ -8,7 +8,8 @@
 
 use armlab::controller::{ControlOutput, Controller, Measurement, Nominal};
 use armlab::reference::RefPoint;
-use armlab::run::{run, LogOptions, Setup};
+use armlab::run::{LogOptions, Setup};
+use armlab::execute::run;
 use armlab::scenario::Scenario;
 use nalgebra::DVector;
 
@@ -43,7 +44,7 @@ fn compare_on(s: &Scenario) -> armlab::Result<()> {
     let setup = Setup::from_scenario(s)?;
     let n = setup.dof();
     let mut ct = ComputedTorque { nominal: setup.nominal.clone(), kp: 100.0, kd: 20.0, v: DVector::zeros(n) };
-    let mine = setup.run(&mut ct, &LogOptions { mcap: Some("runs/computed-torque.mcap".into()), force: true, ..Default::default() })?;
+    let mine = armlab::execute::execute(&setup, armlab::execute::Driver::Custom(&mut ct), &LogOptions { mcap: Some("runs/computed-torque.mcap".into()), force: true, ..Default::default() })?;
     let smc = run(s, &LogOptions::default())?;
     println!("{} ({n} joints)", setup.arm.source);
     for r in [&mine.report, &smc] {

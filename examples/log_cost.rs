@@ -70,8 +70,7 @@ fn measure(s: &Scenario, repeats: usize, only: Option<usize>) -> armlab::Result<
     ];
     let mut us: Vec<Vec<f64>> = vec![Vec::new(); variants.len()];
     let mut plant_us = Vec::new();
-    let mut c = setup.controller(Some(&net), &net)?;
-    let taped = setup.run(c.as_mut(), &LogOptions::default())?;
+    let taped = armlab::execute::execute(&setup, armlab::execute::Driver::Network(&net), &LogOptions::default())?;
     let torques: Vec<_> = taped.tape.records().map(|r| &r.tau + &r.disturbance).collect();
     for _ in 0..repeats {
         let mut plant = setup.plant()?;
@@ -86,9 +85,8 @@ fn measure(s: &Scenario, repeats: usize, only: Option<usize>) -> armlab::Result<
                 us[k].push(f64::NAN);
                 continue;
             }
-            let mut c = setup.controller(Some(&net), &net)?;
             let t = Instant::now();
-            setup.run(c.as_mut(), opts)?;
+            armlab::execute::execute(&setup, armlab::execute::Driver::Network(&net), opts)?;
             us[k].push(t.elapsed().as_secs_f64() * 1e6 / s.steps() as f64);
         }
     }

@@ -175,7 +175,7 @@ fn main() -> anyhow::Result<()> {
         let base = Scenario { urdf: case.urdf.into(), log_every: 10, seed: 1, ..Scenario::default() };
         if !weights.contains_key(case.urdf) {
             eprintln!("training on {}", case.urdf);
-            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?.network("trained", 2)?);
+            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?);
         }
         let mut s = Scenario { controller: case.controller, seed: case.seed, ..base };
         s.adaptive.eta2 = case.eta2;
@@ -192,8 +192,11 @@ fn main() -> anyhow::Result<()> {
         let setup = Setup::from_scenario(&s)?;
         let arm = &setup.arm;
         let path = out.join(format!("{stem}-{}-eta2-{}-seed{}.mcap", case.controller.as_str(), case.eta2, case.seed));
-        let mut c = setup.controller(weights.get(case.urdf), &setup.untrained_network()?)?;
-        let report = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
+        let driver = match weights.get(case.urdf) {
+            Some(file) if case.controller.needs_weights() => armlab::execute::Driver::Weights(file, case.urdf),
+            _ => armlab::execute::Driver::BuiltIn,
+        };
+        let report = armlab::execute::execute(&setup, driver, &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, ..Default::default() })?.report;
         let f = analyse(&path)?;
         eprintln!("{}: {} (RMS late from the run {:?})", path.display(), report.status, report.metrics.rms_late);
         md += &format!(

@@ -8,6 +8,7 @@
 pub use crate::controller::custom::{Control, Target};
 use crate::controller::custom::Custom;
 use crate::error::Result;
+use crate::execute::{execute, Driver};
 use crate::metrics::Metrics;
 use crate::plant::PlantKind;
 use crate::preset::Preset;
@@ -124,21 +125,17 @@ impl Experiment {
 fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>, log: &LogOptions) -> Result<(RunReport, crate::sim::Tape)> {
     let out = match custom {
         Some(user) => {
-            // The report and its resolved scenario say what ran: the user's own law.
-            let s = Scenario { controller: ControllerKind::Custom, weights: None, ..s.clone() };
-            let setup = Setup::new(&s, arm)?;
-            let mut c = Custom::new(user);
-            setup.run(&mut c, log)?
+            // The report and its resolved scenario say what ran: the user's own law (the
+            // executor records it as `custom`).
+            let setup = Setup::new(&Scenario { weights: None, ..s.clone() }, arm)?;
+            execute(&setup, Driver::Custom(&mut Custom::new(user)), log)?
         }
         None if s.controller.needs_weights() && s.weights.is_none() => {
             let setup = Setup::new(s, arm)?;
             let file = crate::train::train_setup(&setup, &s.training, &mut |_, _| {})?;
-            let mut c = setup.controller_from_file(&file, "the network trained for this run")?;
-            let mut out = setup.run(c.as_mut(), log)?;
-            out.report.weights_sha256 = Some(file.hash());
-            out
+            execute(&setup, Driver::Weights(&file, "the network trained for this run"), log)?
         }
-        None => crate::run::run_full(s, log)?,
+        None => crate::execute::run_resolved(&Setup::new(s, arm)?, log)?,
     };
     Ok((out.report, out.tape))
 }

@@ -96,8 +96,9 @@ pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) 
     let log_path = scratch.join("armlab-bench.mcap");
     let (mut plant_us, mut loop_us, mut logged_us, mut run_s) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     // The closed loop's own torques, once (a run that keeps its tape).
-    let mut c = ann.controller(Some(&net), &net)?;
-    let taped = ann.run(c.as_mut(), &LogOptions::default())?;
+    // Through the executor, as every run (building the controller is part of each timed run).
+    let run = |log: &LogOptions| crate::execute::execute(&ann, crate::execute::Driver::Network(&net), log);
+    let taped = run(&LogOptions::default())?;
     let torques: Vec<DVector<f64>> = taped.tape.records().map(|r| &r.tau + &r.disturbance).collect();
     for _ in 0..repeats.max(1) {
         let mut plant = setup.plant()?;
@@ -111,13 +112,11 @@ pub fn arm_figures(s: &Scenario, setup: &Setup, repeats: usize, scratch: &Path) 
         plant_us.push(t * 1e6 / torques.len().max(1) as f64);
 
         // As `armlab run` runs: the measures step by step, no tape kept.
-        let mut c = ann.controller(Some(&net), &net)?;
-        let (t, out) = time(|| ann.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }))?;
+        let (t, out) = time(|| run(&LogOptions { record_tape: false, ..Default::default() }))?;
         loop_us.push(t * 1e6 / out.report.steps.max(1) as f64);
 
-        let mut c = ann.controller(Some(&net), &net)?;
         let log = LogOptions { mcap: Some(log_path.clone()), force: true, record_tape: false, live: None };
-        let (t, out) = time(|| ann.run(c.as_mut(), &log))?;
+        let (t, out) = time(|| run(&log))?;
         logged_us.push(t * 1e6 / out.report.steps.max(1) as f64);
         run_s.push(t);
     }

@@ -14,7 +14,6 @@
 //! the network trains); results are collected in job order, so the report does not depend on
 //! the number of threads.
 
-use crate::controller::Network;
 use crate::error::{Error, Result};
 use crate::metrics::{self, Measure};
 use crate::stats;
@@ -125,14 +124,13 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     let done = std::sync::atomic::AtomicUsize::new(0);
     let first_seed = opts.seeds[0];
     let kin = setup.arm.kinematics();
-    let one = |c: ControllerKind, seed: u64, t: u64, net: Option<&Network>, initial: &Network| -> Result<(RunReport, Option<crate::plot::Trace>)> {
+    let one = |c: ControllerKind, seed: u64, t: u64, weights: Option<&WeightsRef>| -> Result<(RunReport, Option<crate::plot::Trace>)> {
         let mut sc = setup.with_controller(c).with_seed(seed);
         // A run on training seed t's network records the training that made it, so that its
         // resolved scenario (and identity) is that network's, not training seed 1's.
         if c.needs_weights() {
             sc.scenario.training = setup.scenario.training.for_train_seed(t);
         }
-        let mut ctl = sc.controller(net, initial)?;
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);
         let log = LogOptions {
@@ -141,7 +139,11 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
             live: None,
             record_tape: traced && opts.figures,
         };
-        let out = sc.run(ctl.as_mut(), &log)?;
+        let driver = match weights {
+            Some(w) => crate::execute::Driver::Weights(&w.file, &w.path),
+            None => crate::execute::Driver::BuiltIn,
+        };
+        let out = crate::execute::execute(&sc, driver, &log)?;
         // Progress counts completed runs only (an interrupted one is not done).
         if out.report.status != "interrupted" {
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -153,7 +155,6 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
 
     // The controllers without a network run while it trains.
     let (plain, neural): (Vec<usize>, Vec<usize>) = (0..jobs.len()).partition(|&i| !jobs[i].0.needs_weights());
-    let untrained = setup.untrained_network()?;
     let n = setup.dof();
     let t_train = Instant::now();
     let trained_episodes = std::sync::atomic::AtomicUsize::new(0);
@@ -181,7 +182,7 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
                 .collect::<Result<Vec<_>>>()?;
             Ok((ws, t_train.elapsed().as_secs_f64()))
         },
-        || plain.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, 1, None, &untrained)).collect::<Vec<_>>(),
+        || plain.par_iter().map(|&i| one(jobs[i].0, jobs[i].1, 1, None)).collect::<Vec<_>>(),
     );
     let (all_weights, training_wall_s) = weights?;
     if let Some(partial) = all_weights.iter().find(|w| w.file.provenance.partial) {
@@ -197,13 +198,11 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     }
     let weights = all_weights[0].clone();
     let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
-    let nets = all_weights.iter().map(|w| Ok((w.file.network(&w.path, n)?, w.file.initial_network(n)?))).collect::<Result<Vec<_>>>()?;
     let neural_runs: Vec<_> = neural
         .par_iter()
         .map(|&i| {
             let (c, seed, t) = jobs[i];
-            let (net, initial) = &nets[t as usize - 1];
-            one(c, seed, t, Some(net), initial)
+            one(c, seed, t, Some(&all_weights[t as usize - 1]))
         })
         .collect();
 
@@ -215,8 +214,8 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
     let mut traces = Vec::new();
     for (slot, &(c, _, t)) in slots.into_iter().zip(&jobs) {
         let (mut report, trace) = slot.ok_or_else(|| Error::param("runs", "?", "comparison lost a run"))??;
+        // The executor recorded the network's hash; the training seed is compare's.
         if c.needs_weights() {
-            report.weights_sha256 = Some(all_weights[t as usize - 1].sha256.clone());
             report.train_seed = (k_train > 1).then_some(t);
         }
         runs.push(report);

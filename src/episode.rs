@@ -4,7 +4,7 @@
 //! the URDF's effort limits, the divergence checks, the measures and the MCAP log
 //! (CONTROL.md section 2: measure -> control -> saturate -> disturb -> step -> record).
 //!
-//! [`Episode::start`] runs [`Setup::run`] on a thread of its own with a controller whose
+//! [`Episode::start`] runs the executor ([`crate::execute::execute`], as [`crate::execute::Driver::Custom`]) on a thread of its own with a controller whose
 //! command comes over a channel (`controller::remote`, in the core: the per-step hand-off): [`Episode::step`] sends one torque per joint and waits for the
 //! state the plant reached. The loop is the one every run takes, so an episode driven with the
 //! torques of a controller gives that controller's run, step for step (tests/episode.rs). An
@@ -51,7 +51,8 @@ impl Episode {
     /// [`ControllerKind::Custom`](crate::scenario::ControllerKind::Custom), whatever the
     /// scenario's: a rerun of its report is refused by name, never run with another law.
     pub fn start(scenario: &Scenario, log: Option<PathBuf>) -> Result<(Episode, Observation)> {
-        let setup = Setup::from_scenario(scenario)?.with_controller(crate::scenario::ControllerKind::Custom);
+        // The executor records the remote commands as the `custom` controller.
+        let setup = Setup::from_scenario(scenario)?;
         let dof = setup.dof();
         let names = setup.arm.joint_names();
         let (mut remote, link, ended) = pair(setup.trajectory.clone(), dof, setup.scenario.dt);
@@ -59,7 +60,7 @@ impl Episode {
         let worker = std::thread::Builder::new()
             .name("armlab-episode".into())
             .spawn(move || {
-                let out = setup.run(&mut remote, &opts).map(|o| RunResult::new(o.report, o.tape, names));
+                let out = crate::execute::execute(&setup, crate::execute::Driver::Custom(&mut remote), &opts).map(|o| RunResult::new(o.report, o.tape, names));
                 let _ = ended.send(crate::controller::remote::Shown::Ended);
                 out
             })

@@ -64,7 +64,8 @@
 //! 5. `sim`: measure -> control -> saturate -> disturb -> step -> record, into a `sim::Tape`,
 //!    watched by the MCAP `log`ger; `metrics`: pure functions of the tape.
 //!
-//! `scenario::Scenario` describes a run completely; `run::run` executes one.
+//! `scenario::Scenario` describes a run completely; `run::Setup` is it resolved for its arm, and
+//! `execute::execute` runs a `Setup` (the one executor, with the run's guards).
 //!
 //! ## Sign conventions
 //! z up, gravity (0, 0, -9.81); on the paper's arm links extend along +x of their frame and the
@@ -89,6 +90,8 @@ pub mod bench;
 pub mod compare;
 #[doc(hidden)]
 pub mod episode;
+#[doc(hidden)]
+pub mod execute;
 #[doc(hidden)]
 pub mod header;
 #[doc(hidden)]

@@ -166,7 +166,7 @@ pub fn with_substeps(s: &Scenario, preset: Preset, substeps: usize) -> Scenario 
 }
 
 fn closed_loop(s: &Scenario) -> Result<RunReport> {
-    crate::run::run(s, &LogOptions { record_tape: false, ..Default::default() })
+    crate::execute::run(s, &LogOptions { record_tape: false, ..Default::default() })
 }
 
 fn us_per_step(r: &RunReport) -> f64 {

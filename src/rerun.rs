@@ -6,7 +6,8 @@
 use crate::compare::{compare, CompareOptions, CompareReport, COMPARE_REPORT_KIND};
 use crate::arm::short_hash;
 use crate::error::{Error, Result};
-use crate::run::{run, LogOptions, RunReport, RUN_REPORT_KIND};
+use crate::run::{LogOptions, RunReport, RUN_REPORT_KIND};
+use crate::execute::run;
 use crate::scenario::Scenario;
 use std::path::Path;
 

@@ -1,8 +1,10 @@
-//! One run from a [`Scenario`]: load the arm ([`Arm`]), resolve the scenario for its joint count
-//! ([`Setup`]: the nominal model, gains, reference and initial state, sized for its joints),
-//! build the plant and the controller, run the loop with the logger watching, compute the
-//! measures, finalize the log. A run that fails part way (divergence, a log write error) still
-//! returns its report, with the failure stated and the log finalized with every step up to it.
+//! One run's resolution and loop: a [`Scenario`] resolved for its arm ([`Arm`]) into a
+//! [`Setup`] (the nominal model, gains, reference, initial state, disturbance and engine, sized
+//! for its joints, and the resolved scenario that records them), and the loop a `Setup` runs
+//! with the logger watching, the measures computed and the log finalized, into a
+//! [`RunReport`]. A run that fails part way (divergence, a log write error) still returns its
+//! report, with the failure stated and the log finalized with every step up to it. The
+//! executor ([`crate::execute`]) builds the controller and runs the loop, after its guards.
 //!
 //! The joint count is a run-time value, known once the URDF is read: one joint or many, the
 //! same code (every per-joint vector is sized once per run).
@@ -10,7 +12,7 @@
 use crate::arm::Arm;
 use crate::chain::Chain;
 use crate::controller::nominal::Nominal;
-use crate::controller::{Annsmc, Controller, Ctc, Network, NnSmc, Pid, Sliding, Smc, Stsmc};
+use crate::controller::{Controller, Network, Sliding};
 use crate::dynamics::Model;
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
@@ -21,7 +23,7 @@ use crate::reference::{PaperReference, Reference, Sines, Trajectory};
 use crate::preset::{Preset, ResolvedNominal};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
-use crate::weights::{untrained_network, WeightsFile};
+use crate::weights::untrained_network;
 use nalgebra::DVector;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -371,56 +373,6 @@ impl Setup {
         self.effort.len()
     }
 
-    /// Builds the controller the scenario names; the neural ones need `weights`.
-    /// `annsmc-untrained` starts from `initial` (a loaded weights file's initial network, from
-    /// its provenance, or [`Setup::untrained_network`]).
-    pub fn controller(&self, weights: Option<&Network>, initial: &Network) -> Result<Box<dyn Controller>> {
-        let s = &self.scenario;
-        let need = || {
-            weights.cloned().ok_or_else(|| {
-                Error::param("weights", "none", format!("controller {} needs network weights (train them first)", s.controller.as_str()))
-            })
-        };
-        let (nom, g, dt) = (self.nominal.clone(), self.gains.clone(), s.dt);
-        if let Some(w) = weights
-            && w.dof() != self.dof()
-        {
-            return Err(Error::param("weights", format!("a network of {} outputs", w.dof()), format!("does not fit an arm of {} joints", self.dof())));
-        }
-        let center = self.trajectory.center();
-        Ok(match s.controller {
-            ControllerKind::Smc => Box::new(Smc::new(nom, g)),
-            ControllerKind::Nnsmc => Box::new(NnSmc::frozen(nom, g, need()?)),
-            ControllerKind::Annsmc => Box::new(Annsmc::new(nom, g, s.adaptive, need()?, dt)),
-            ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(nom, g, s.adaptive, need()?, dt)),
-            ControllerKind::Ctc => Box::new(Ctc::new(nom, &s.ctc)?),
-            ControllerKind::Pid => Box::new(Pid::new(nom, &s.pid, &center, dt)?),
-            ControllerKind::Stsmc => Box::new(Stsmc::new(nom, &g, &s.stsmc, dt)?),
-            ControllerKind::AnnsmcUntrained => Box::new(Annsmc::untrained(nom, g, s.adaptive, &need()?, initial.clone(), dt)),
-            ControllerKind::AnnsmcPrintedBounds => Box::new(Annsmc::printed_bounds(nom, g, s.adaptive, need()?, dt)),
-            ControllerKind::AnnsmcWkOnly => Box::new(Annsmc::wk_only(nom, g, s.adaptive, need()?, dt)),
-            ControllerKind::Custom => {
-                return Err(Error::param(
-                    "controller",
-                    "custom",
-                    "is a user's own controller (a `Control` given to `Experiment::custom`): armlab cannot build it again; run it with `Experiment::custom` (a rerun of its report is refused)",
-                ))
-            }
-        })
-    }
-
-    /// The scenario's neural controller with the network of `file` (`what` names it in
-    /// errors), after the executor's guards: the run's seed is none of the file's training
-    /// episode seeds, and the network fits the arm. Every entry point that runs a network it
-    /// holds as a weights file (a run, the library's [`crate::Experiment`], a trained-in-memory
-    /// network) builds it here.
-    pub fn controller_from_file(&self, file: &WeightsFile, what: &str) -> Result<Box<dyn Controller>> {
-        file.check_disjoint(&[self.scenario.seed], what)?;
-        let n = self.dof();
-        let net = file.network(what, n)?;
-        self.controller(Some(&net), &file.initial_network(n)?)
-    }
-
     /// The arm's mesh visuals, loaded for the log, and a warning per mesh that could not be
     /// found or read (`package://` through the scenario's package paths, `ROS_PACKAGE_PATH` and
     /// the folders above the URDF).
@@ -471,9 +423,10 @@ impl Setup {
         }
     }
 
-    /// Runs the closed loop with `controller` (the scenario's `controller` field is then only a
-    /// label when it differs).
-    pub fn run(&self, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
+    /// Runs the closed loop with `controller`, unguarded: only the executor
+    /// ([`crate::execute::execute`], which builds the controller the scenario names or records
+    /// another as `custom`) and the offline training stage (on its own training seeds) call it.
+    pub(crate) fn run_loop(&self, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
         let s = &self.scenario;
         let mut plant = self.plant()?;
         let cfg = self.loop_config(log.record_tape);
@@ -587,13 +540,6 @@ impl Setup {
     }
 }
 
-/// The controller scenario `s` names, with `weights` for the neural ones (`annsmc-untrained`
-/// starts from the untrained network of `s.training`).
-pub fn build_controller(s: &Scenario, weights: Option<&Network>) -> Result<Box<dyn Controller>> {
-    let setup = Setup::from_scenario(s)?;
-    setup.controller(weights, &setup.untrained_network()?)
-}
-
 /// Records in the resolved scenario what the chain chose, so that a rerun reads the same chain
 /// whatever a later armlab's defaults: the root when it is not the URDF's, the tip, and every
 /// welded joint's value (the automatic ones included) as `locks`.
@@ -606,32 +552,4 @@ fn record_chain_choice(r: &mut Scenario, chain: &Chain) {
 /// Loads the scenario's arm (its URDF, root, tip and locks).
 pub fn load_arm(s: &Scenario) -> Result<Arm> {
     Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)
-}
-
-/// Runs a scenario with its controller, keeping the tape; neural controllers load `s.weights`
-/// (a warning in the report says so when they were trained on another arm).
-pub fn run_full(s: &Scenario, log: &LogOptions) -> Result<RunOutput> {
-    let setup = Setup::new(s, load_arm(s)?)?;
-    let (mut c, warning, hash) = match (&s.weights, s.controller.needs_weights()) {
-        (Some(path), true) => {
-            let (file, _) = WeightsFile::load(path, setup.dof())?;
-            let c = setup.controller_from_file(&file, &path.display().to_string())?;
-            (c, file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", path.display())), Some(file.hash()))
-        }
-        _ => (setup.controller(None, &setup.untrained_network()?)?, None, None),
-    };
-    let mut out = setup.run(c.as_mut(), log)?;
-    out.report.warnings.extend(warning);
-    out.report.weights_sha256 = hash;
-    Ok(out)
-}
-
-/// Runs a scenario on whatever arm its URDF describes and returns the report.
-pub fn run(s: &Scenario, log: &LogOptions) -> Result<RunReport> {
-    run_full(s, log).map(|o| o.report)
-}
-
-/// Runs a scenario with any controller.
-pub fn run_with(s: &Scenario, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-    Setup::new(s, load_arm(s)?)?.run(controller, log)
 }

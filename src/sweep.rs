@@ -96,9 +96,11 @@ struct Rows {
 /// One run of a sweep.
 fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOptions) -> Result<crate::run::RunReport> {
     let setup = Setup::new(s, arm.clone())?;
-    let net = weights.map(|w| w.network(&arm.source, setup.dof())).transpose()?;
-    let mut c = setup.controller(net.as_ref(), &setup.untrained_network()?)?;
-    Ok(setup.run(c.as_mut(), log)?.report)
+    let driver = match weights {
+        Some(w) => crate::execute::Driver::Weights(w, &arm.source),
+        None => crate::execute::Driver::BuiltIn,
+    };
+    Ok(crate::execute::execute(&setup, driver, log)?.report)
 }
 
 fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, progress: &(dyn Fn(Event) + Sync)) -> Result<Rows> {

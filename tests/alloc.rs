@@ -36,7 +36,7 @@ fn allocations(file: &str, nominal: NominalSpec, kind: ControllerKind, steps: us
     let mut plant = setup.plant().unwrap();
     assert_eq!(plant.name(), "analytic");
     let net = Network::random(n, 1, 0.5, 0.5, s.training.hidden_for(n)).unwrap();
-    let mut c = setup.controller(Some(&net), &setup.untrained_network().unwrap()).unwrap();
+    let mut c = armlab::execute::controller(&setup, kind.needs_weights().then_some(&net)).unwrap();
     let mut cfg = setup.loop_config(true);
     cfg.steps = steps;
     let (out, allocs) = counting_alloc::counted(|| simulate(plant.as_mut(), c.as_mut(), &cfg, &mut NoObserver));
@@ -124,7 +124,7 @@ fn the_count_sees_an_allocation_per_step() {
     let setup = Setup::from_scenario(&s).unwrap();
     let count = |steps: usize| {
         let mut plant = setup.plant().unwrap();
-        let mut c = Allocating(setup.controller(None, &setup.untrained_network().unwrap()).unwrap());
+        let mut c = Allocating(armlab::execute::controller(&setup, None).unwrap());
         let mut cfg = setup.loop_config(true);
         cfg.steps = steps;
         counting_alloc::counted(|| simulate(plant.as_mut(), &mut c, &cfg, &mut NoObserver).steps).1
@@ -160,8 +160,7 @@ fn the_logged_loop_does_not_allocate_per_step() {
             // Initial weights per arm such that no event (saturation) comes after 2 s.
             let std = if file.ends_with("panda.urdf") { 0.1 } else { 0.5 };
             let net = Network::random(n, 1, std, std, s.training.hidden_for(n)).unwrap();
-            let mut c = setup.controller(Some(&net), &setup.untrained_network().unwrap()).unwrap();
-            let (report, allocs) = counting_alloc::counted(|| setup.run(c.as_mut(), &opts).unwrap().report);
+            let (report, allocs) = counting_alloc::counted(|| armlab::execute::execute(&setup, armlab::execute::Driver::Network(&net), &opts).unwrap().report);
             assert!(report.ok(), "{file}: {:?}", report.failure);
             let messages = armlab::log::read::read_validated(&path).unwrap();
             let events = messages.iter().filter(|m| m.channel.topic == "/log").count();

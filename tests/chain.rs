@@ -151,8 +151,7 @@ fn a_fixed_tool_link_and_its_hand_merge_give_the_same_run() {
         let s = Scenario { urdf: urdf.clone(), plant, controller: ControllerKind::Smc, duration: 3.0, ..Scenario::default() };
         let setup = Setup::from_scenario(&s).unwrap();
         assert_eq!(setup.dof(), 2);
-        let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-        let out = setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { record_tape: false, ..Default::default() }).unwrap();
         assert!(out.report.ok(), "{:?}", out.report.failure);
         out.report.metrics.ise
     };

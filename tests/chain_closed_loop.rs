@@ -38,12 +38,12 @@ fn arm(name: &str) -> PathBuf {
 fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
     let setup = Setup::from_scenario(s).unwrap();
     assert_eq!(setup.dof(), n, "{}: joints", s.urdf.display());
-    let net = s.controller.needs_weights().then(|| {
-        let w = armlab::train::train_setup(&setup, &s.training, &mut |_, _| {}).unwrap();
-        w.network("trained", n).unwrap()
-    });
-    let mut c = setup.controller(net.as_ref(), &setup.untrained_network().unwrap()).unwrap();
-    let out = setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+    let trained = s.controller.needs_weights().then(|| armlab::train::train_setup(&setup, &s.training, &mut |_, _| {}).unwrap());
+    let driver = match &trained {
+        Some(w) => armlab::execute::Driver::Weights(w, "trained"),
+        None => armlab::execute::Driver::BuiltIn,
+    };
+    let out = armlab::execute::execute(&setup, driver, &LogOptions { record_tape: false, ..Default::default() }).unwrap();
     assert!(out.report.ok(), "{}: {:?}", s.urdf.display(), out.report.failure);
     out.report.metrics
 }

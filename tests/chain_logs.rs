@@ -45,10 +45,9 @@ fn log_locked(n: usize, urdf: &Path, tip: Option<&str>, locks: &[(&str, f64)], n
     };
     let setup = Setup::from_scenario(&s).unwrap();
     assert_eq!(setup.dof(), n, "{name}: joints");
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let dir = tmp(name);
     let path = dir.join(format!("{name}.mcap"));
-    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
     assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
     let mut by_topic: BTreeMap<String, Vec<mcap::Message<'static>>> = BTreeMap::new();
     for m in read_validated(&path).unwrap() {
@@ -367,10 +366,9 @@ fn a_joint_at_its_position_limit_is_a_log_event() {
     };
     let setup = Setup::from_scenario(&s).unwrap();
     assert_eq!(setup.dof(), 3);
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let dir = tmp("at_limit");
     let path = dir.join("at_limit.mcap");
-    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: true, live: None }).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { mcap: Some(path.clone()), force: true, record_tape: true, live: None }).unwrap();
     assert!(out.report.ok());
     let first = out.tape.get(0);
     assert!(first.at_limit[2] && !first.at_limit[0], "the first step is at joint 3's limit only");
@@ -400,10 +398,9 @@ fn heavy_topics_have_their_rates_at_any_log_every() {
         assert_eq!(setup.dof(), 3);
         let net = setup.untrained_network().unwrap();
         assert_eq!(net.wj.len() + net.wk.len(), 70);
-        let mut c = setup.controller(Some(&net), &net).unwrap();
         let dir = tmp(&format!("rates-{log_every}"));
         let path = dir.join(format!("rates-{log_every}.mcap"));
-        let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
+        let out = armlab::execute::execute(&setup, armlab::execute::Driver::Network(&net), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
         assert!(out.report.ok());
         let msgs = read_validated(&path).unwrap();
         let steps = |topic: &str| -> Vec<u64> {

@@ -5,7 +5,8 @@
 //! checked against hand computations in `metrics.rs`.)
 
 mod common;
-use armlab::run::{run_full, LogOptions, RunOutput};
+use armlab::run::{LogOptions, RunOutput};
+use armlab::execute::run_full;
 use armlab::scenario::{MeasurementNoise, Scenario};
 
 fn go(s: &Scenario) -> RunOutput {
@@ -74,10 +75,10 @@ fn the_reports_measures_are_the_tapes() {
     for controller in [armlab::scenario::ControllerKind::Smc, armlab::scenario::ControllerKind::Annsmc] {
         let s = Scenario { controller, ..short(11) };
         let net = armlab::controller::Network::random(2, 3, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
-        let mut a = armlab::run::build_controller(&s, Some(&net)).unwrap();
-        let mut b = armlab::run::build_controller(&s, Some(&net)).unwrap();
-        let kept = armlab::run::run_with(&s, a.as_mut(), &LogOptions::default()).unwrap();
-        let streamed = armlab::run::run_with(&s, b.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        let setup = armlab::run::Setup::from_scenario(&s).unwrap();
+        let driver = || if controller.needs_weights() { armlab::execute::Driver::Network(&net) } else { armlab::execute::Driver::BuiltIn };
+        let kept = armlab::execute::execute(&setup, driver(), &LogOptions::default()).unwrap();
+        let streamed = armlab::execute::execute(&setup, driver(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
         assert!(kept.report.failure.is_none(), "{:?}", kept.report.failure);
         assert_eq!(kept.tape.len(), s.steps());
         let from_tape = kept.tape.metrics(s.settle_band, armlab::metrics::DEFAULT_TAIL_S);

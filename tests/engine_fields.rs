@@ -90,7 +90,7 @@ fn scenario(urdf: &str, engine: &str) -> armlab::Result<armlab::Scenario> {
 }
 
 fn go(s: &armlab::Scenario) -> armlab::Result<armlab::run::RunReport> {
-    armlab::run::run(s, &armlab::run::LogOptions { record_tape: false, ..Default::default() })
+    armlab::execute::run(s, &armlab::run::LogOptions { record_tape: false, ..Default::default() })
 }
 
 #[test]

@@ -136,10 +136,19 @@ fn untimed(command: &str, stdout: &str) -> String {
                 }
             }
         }
-        if command == "parity" && (l.contains("us/step") || l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit())) {
-            // A candidate's row ends in its us/step.
-            if let Some(i) = l.trim_end().rfind(' ') {
-                l.truncate(i);
+        if command == "parity" {
+            if let Some(i) = l.find(" us/step") {
+                // "analytic RK4 plant: 2.31 us/step": the number before the unit is a timing
+                // (the table's header names the unit with no number before it).
+                let j = l[..i].rfind(' ').map_or(0, |j| j + 1);
+                if l[j..i].parse::<f64>().is_ok() {
+                    l = format!("{}<time>{}", &l[..j], &l[i..]);
+                }
+            } else if l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit()) {
+                // A candidate's row ends in its us/step.
+                if let Some(i) = l.trim_end().rfind(' ') {
+                    l.truncate(i);
+                }
             }
         }
         out += &l;
@@ -660,7 +669,8 @@ fn parity_flags() {
         ("--noise", H { base: PAR, a: &[], b: &["--noise", "0.5"] }),
         ("--meas-noise-q", H { base: PAR, a: &[], b: &["--meas-noise-q", "0.01"] }),
         ("--meas-noise-qd", H { base: PAR, a: &[], b: &["--meas-noise-qd", "0.01"] }),
-        ("--nominal", H { base: PAR, a: &[], b: &["--nominal", "urdf"] }),
+        // The paper's arm is its own URDF's model: another arm tells the two nominals apart.
+        ("--nominal", H { base: &["parity", "--urdf", "urdf/two_link_heavy2.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2,6"], a: &[], b: &["--nominal", "urdf"] }),
         ("--package-path", R { args: &["parity", "--duration", "0.3", "--package-path", "urdf/arms"] }),
         ("--tip", H { base: &["parity", "--urdf", "a.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--tip", "link2"] }),
         ("--root", H { base: &["parity", "--urdf", "a.urdf", "--duration", "0.3", "--seeds", "1", "--substeps", "2"], a: &[], b: &["--root", "link1"] }),
@@ -671,7 +681,9 @@ fn parity_flags() {
         ("--ref-phase", H { base: PAR, a: &[], b: &["--ref-phase", "0.3"] }),
         ("--hidden", R { args: &["parity", "--duration", "0.3", "--hidden", "7"] }),
         ("--beta", H { base: PAR, a: &[], b: &["--beta", "3"] }),
-        ("--delta", H { base: PAR, a: &[], b: &["--delta", "0.5"] }),
+        // Outside the boundary layer sat(S/delta) is the sign whatever delta (0.3 s of the
+        // paper's start stays outside 0.5 rad/s): a layer of 5 rad/s holds S.
+        ("--delta", H { base: PAR, a: &[], b: &["--delta", "5"] }),
         ("--k", H { base: PAR, a: &[], b: &["--k", "2"] }),
         ("--weights", R { args: &["parity", "--duration", "0.3", "--weights", "w.json"] }),
         ("--log-every", R { args: &["parity", "--duration", "0.3", "--log-every", "5"] }),
@@ -687,7 +699,8 @@ fn parity_flags() {
         ("--stsmc-l", R { args: &["parity", "--duration", "0.3", "--stsmc-l", "50"] }),
         ("--seeds", H { base: PAR, a: &[], b: &["--seeds", "2"] }),
         ("--substeps", H { base: PAR, a: &[], b: &["--substeps", "1,6"] }),
-        ("--tolerance", H { base: PAR, a: &[], b: &["--tolerance", "0.5"] }),
+        // 2 substeps miss by 0.21% and 6 by 0.10% at this scenario: 0.15% tells them apart.
+        ("--tolerance", H { base: PAR, a: &[], b: &["--tolerance", "0.0015"] }),
         ("--write", H { base: PAR, a: &[], b: &["--write", "p.toml"] }),
         ("--force", H { base: &["parity", "--duration", "0.3", "--seeds", "1", "--substeps", "6", "--write", "s.toml"], a: &[], b: &["--force"] }),
     ];
@@ -766,4 +779,16 @@ fn merge_plot_rerun_inspect_layout_flags() {
         ("--out", H { base: &["layout", "--urdf", "a.urdf"], a: &[], b: &["--out", "l.json"] }),
         ("--force", H { base: &["layout", "--urdf", "a.urdf", "--out", "s.toml"], a: &[], b: &["--force"] }),
     ], &[(&["layout", "--urdf", "a.urdf"], &["--out", "armlab-layout.json"])]);
+}
+
+/// The comparison leaves out parity's timings, and only them: a flag honoured by timing noise
+/// alone would pass the table above (the analytic plant's line kept its number once).
+#[test]
+fn parity_timings_are_left_out_and_its_numbers_kept() {
+    let a = "  analytic RK4 plant: 2.31 us/step\n  substeps   worst |r-1|  us/step\n         2         0.21%   0.9998 0.9979    7.09\n";
+    let b = "  analytic RK4 plant: 1.42 us/step\n  substeps   worst |r-1|  us/step\n         2         0.21%   0.9998 0.9979    5.30\n";
+    assert_eq!(untimed("parity", a), untimed("parity", b));
+    assert!(untimed("parity", a).contains("analytic RK4 plant: <time> us/step"), "{}", untimed("parity", a));
+    let c = b.replace("0.9979", "0.9978");
+    assert_ne!(untimed("parity", a), untimed("parity", &c));
 }

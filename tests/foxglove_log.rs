@@ -10,7 +10,7 @@ mod common;
 use common::scratch::Scratch;
 use armlab::controller::Network;
 use armlab::log::scene::decode_cdr_string;
-use armlab::run::{build_controller, run_with, LogOptions};
+use armlab::run::{LogOptions, Setup};
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::model::ArmParams;
 use common::urdf_path;
@@ -45,8 +45,7 @@ fn logged_run(urdf: &str, name: &str) -> (std::path::PathBuf, armlab::run::RunOu
     let path = dir.join("run.mcap");
     let s = Scenario { urdf: urdf_path(urdf), duration: 2.0, controller: ControllerKind::Annsmc, ..Scenario::default() };
     let net = Network::random(2, 2, 0.5, 0.5, s.training.hidden_for(2)).unwrap();
-    let mut c = build_controller(&s, Some(&net)).unwrap();
-    let out = run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let out = armlab::execute::execute(&Setup::from_scenario(&s).unwrap(), armlab::execute::Driver::Network(&net), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, out, s, dir)
 }
 

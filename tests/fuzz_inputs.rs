@@ -202,11 +202,7 @@ fn urdf_case(i: usize, text: &str, dir: &std::path::Path) -> Result<Outcome, Str
         Err(e) if e.to_string().is_empty() => return fail(format!("an empty error: {e:?}")),
         Err(_) => Outcome::SetupRefused,
         Ok(setup) => {
-            let mut c = match setup.controller(None, &setup.untrained_network().unwrap()) {
-                Ok(c) => c,
-                Err(e) => return fail(format!("SMC refused: {e}")),
-            };
-            match setup.run(c.as_mut(), &armlab::run::LogOptions { record_tape: false, ..Default::default() }) {
+            match armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &armlab::run::LogOptions { record_tape: false, ..Default::default() }) {
                 Ok(out) if out.report.ok() && out.report.steps == 5 => Outcome::Ran,
                 Ok(out) if out.report.failure.as_deref().is_some_and(|f| !f.is_empty()) => Outcome::Ran,
                 Ok(out) => return fail(format!("a report neither complete nor failed by name: status {}, {} steps", out.report.status, out.report.steps)),

@@ -16,7 +16,8 @@ use common::scratch::Scratch;
 use common::CappedOutput;
 use armlab::controller::Network;
 use armlab::log::events::DEFAULT_HOLD_S;
-use armlab::run::{build_controller, run, run_with, LogOptions};
+use armlab::run::{LogOptions, Setup};
+use armlab::execute::run;
 use armlab::scenario::{ControllerKind, Scenario};
 use common::urdf_path;
 use foxglove::messages::{FrameTransforms, Log, SceneUpdate};
@@ -36,8 +37,8 @@ fn logged(controller: ControllerKind, duration: f64, name: &str) -> (PathBuf, Sc
     let path = dir.join("run.mcap");
     let s = Scenario { duration, controller, ..Scenario::default() };
     let net = Network::random(2, 3, 0.5, 1.0, s.training.hidden_for(2)).unwrap();
-    let mut c = build_controller(&s, Some(&net)).unwrap();
-    run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let driver = if controller.needs_weights() { armlab::execute::Driver::Network(&net) } else { armlab::execute::Driver::BuiltIn };
+    armlab::execute::execute(&Setup::from_scenario(&s).unwrap(), driver, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     (path, s, dir)
 }
 
@@ -237,8 +238,7 @@ fn torque_saturation_is_reported_as_episodes() {
     let s = Scenario { duration, controller: ControllerKind::Smc, urdf, ..Scenario::default() };
     let setup = armlab::run::Setup::from_scenario(&s).unwrap();
     assert!(setup.arm.is_paper_family(), "precondition: still the paper's family");
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     assert!(out.report.metrics.saturated_fraction[0] > 0.5, "precondition: {:?}", out.report.metrics.saturated_fraction);
     let events: Vec<(i32, String)> = messages(&path)
         .iter()

@@ -9,7 +9,8 @@
 mod common;
 use armlab::log::live::LiveServer;
 use armlab::log::LiveTarget;
-use armlab::run::{run, LogOptions};
+use armlab::run::LogOptions;
+use armlab::execute::run;
 use armlab::scenario::Scenario;
 use std::sync::Arc;
 use common::{wait_until, WAIT_CAP};

@@ -68,8 +68,7 @@ fn the_check_refuses_a_perturbed_plant_and_names_the_joint() {
         assert!(d[expected] > 0.01, "the scaled link {link} changes M by {:.3e} only", d[expected]);
         let mut setup = base.clone();
         setup.engine_perturbation = Some((joint, factor));
-        let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-        let err = match setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }) {
+        let err = match armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { record_tape: false, ..Default::default() }) {
             Err(e) => e,
             Ok(_) => panic!("a plant with link {link} scaled by {factor} ran"),
         };
@@ -85,8 +84,7 @@ fn the_check_refuses_a_perturbed_plant_and_names_the_joint() {
     // joint).
     assert_ne!(named[0], named[1]);
     // Unperturbed, the same setup runs.
-    let mut c = base.controller(None, &base.untrained_network().unwrap()).unwrap();
-    assert!(base.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap().report.ok());
+    assert!(armlab::execute::execute(&base, armlab::execute::Driver::BuiltIn, &LogOptions { record_tape: false, ..Default::default() }).unwrap().report.ok());
 }
 
 /// Every URDF under `dir` (recursively).

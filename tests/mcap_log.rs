@@ -4,7 +4,8 @@
 
 mod common;
 use common::scratch::Scratch;
-use armlab::run::{run, run_full, LogOptions, Setup};
+use armlab::run::{LogOptions, Setup};
+use armlab::execute::{run, run_full};
 use armlab::scenario::Scenario;
 use foxglove::Decode;
 use std::collections::BTreeMap;
@@ -122,8 +123,9 @@ fn logging_observes_only() {
     let nominal = armlab::controller::Nominal::paper(armlab::model::ArmParams::paper(), 2).unwrap();
     let mut a = armlab::controller::Annsmc::new(nominal, s.gains.resolve(2).unwrap(), s.adaptive, net.clone(), s.dt);
     let mut b = a.clone();
-    let with = armlab::run::run_with(&s, &mut a, &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
-    let without = armlab::run::run_with(&s, &mut b, &LogOptions::default()).unwrap();
+    let setup = armlab::run::Setup::from_scenario(&s).unwrap();
+    let with = armlab::execute::execute(&setup, armlab::execute::Driver::Custom(&mut a), &LogOptions { mcap: Some(dir.join("a.mcap")), force: true, ..Default::default() }).unwrap();
+    let without = armlab::execute::execute(&setup, armlab::execute::Driver::Custom(&mut b), &LogOptions::default()).unwrap();
     assert_eq!(with.tape, without.tape);
     assert_eq!(with.report.metrics, without.report.metrics);
     assert_eq!(a.network(), b.network());
@@ -149,8 +151,7 @@ fn neural_controller_logs_nn_state() {
     let path = dir.join("ann.mcap");
     let s = Scenario { duration: 1.0, controller: armlab::scenario::ControllerKind::Annsmc, ..Scenario::default() };
     let net = armlab::controller::Network::random(2, 4, 0.5, 0.1, 5).unwrap();
-    let mut c = armlab::run::build_controller(&s, Some(&net)).unwrap();
-    let out = armlab::run::run_with(&s, c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
+    let out = armlab::execute::execute(&armlab::run::Setup::from_scenario(&s).unwrap(), armlab::execute::Driver::Network(&net), &LogOptions { mcap: Some(path.clone()), force: true, ..Default::default() }).unwrap();
     let msgs = read_all(&path);
     let nn: Vec<_> = msgs.iter().filter(|m| m.channel.topic == "/nn/state").collect();
     assert_eq!(nn.len(), 50, "one per logged sample (log_every = 20): 50 Hz over 1 s");
@@ -222,8 +223,7 @@ fn the_log_thread_writes_the_same_bytes_as_the_inline_sink() {
             let report = {
                 let setup = Setup::from_scenario(&s).unwrap();
                 let net = setup.untrained_network().unwrap();
-                let mut c = setup.controller(Some(&net), &net).unwrap();
-                setup.run(c.as_mut(), &opts).map(|o| o.report)
+                armlab::execute::execute(&setup, armlab::execute::Driver::Network(&net), &opts).map(|o| o.report)
             }
             .unwrap();
             assert!(report.ok(), "{name}");

@@ -24,8 +24,7 @@ use nalgebra::DMatrix;
 fn fit_loss(net: &Network, driver: &Network, s: &Scenario) -> f64 {
     let sc = Scenario { controller: ControllerKind::Nnsmc, ..s.clone() };
     let setup = Setup::from_scenario(&sc).unwrap();
-    let mut c = setup.controller(Some(driver), &setup.untrained_network().unwrap()).unwrap();
-    let out = setup.run(c.as_mut(), &LogOptions::default()).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::Network(driver), &LogOptions::default()).unwrap();
     let recs: Vec<_> = out.tape.records().collect();
     recs.iter().map(|r| (net.forward(&input(&r.measured.q, &r.measured.qd)).0 - &r.zeta_measured).norm_squared()).sum::<f64>()
         / recs.len() as f64
@@ -214,9 +213,9 @@ fn annsmc_meets_tracking_bounds_on_every_urdf_and_literal_completes() {
     }
 }
 
-/// Runs `sc` with `c`, without a tape.
-fn run_with(sc: &Scenario, c: &mut dyn armlab::controller::Controller) -> armlab::run::RunOutput {
-    armlab::run::run_with(sc, c, &LogOptions { record_tape: false, ..Default::default() }).unwrap()
+/// Runs `sc` with its neural controller on `net`, without a tape.
+fn run_with(sc: &Scenario, net: &Network) -> armlab::run::RunOutput {
+    armlab::execute::execute(&Setup::from_scenario(sc).unwrap(), armlab::execute::Driver::Network(net), &LogOptions { record_tape: false, ..Default::default() }).unwrap()
 }
 
 fn check_variant(ex: &Expect) -> String {
@@ -229,8 +228,7 @@ fn check_variant(ex: &Expect) -> String {
         if let Some(eta2) = ex.eta2 {
             sc.adaptive.eta2 = eta2;
         }
-        let mut c = armlab::run::build_controller(&sc, Some(&net)).unwrap();
-        let out = run_with(&sc, c.as_mut());
+        let out = run_with(&sc, &net);
         assert!(out.report.failure.is_none(), "{} seed {seed}: annsmc failed: {:?}", ex.file, out.report.failure);
         let m = &out.report.metrics;
         for j in 0..2 {
@@ -249,8 +247,7 @@ fn check_variant(ex: &Expect) -> String {
     // reported, not bounded; they must run to completion.
     let lit = Scenario { controller: ControllerKind::AnnsmcLiteral, seed: 1, adaptive: armlab::controller::AdaptiveConfig::default(), ..s.clone() };
     assert_eq!(lit.adaptive.eta2, 1.5);
-    let mut c = armlab::run::build_controller(&lit, Some(&net)).unwrap();
-    let lout = run_with(&lit, c.as_mut());
+    let lout = run_with(&lit, &net);
     assert!(lout.report.failure.is_none(), "{}: annsmc-literal failed: {:?}", ex.file, lout.report.failure);
     assert_eq!(lout.report.steps, 20_000);
     format!(

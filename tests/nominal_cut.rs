@@ -41,8 +41,7 @@ fn a_longer_nominal_is_cut_at_the_true_tip_with_a_notice() {
     }
     let header = armlab::header::header(&setup, &s);
     assert!(header.contains(&notice), "{header}");
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let out = setup.run(c.as_mut(), &LogOptions::default()).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions::default()).unwrap();
     assert!(out.report.warnings.contains(&notice), "{:?}", out.report.warnings);
 
     // The nominal's welded third link is in its model: its mass matrix is three_link's at

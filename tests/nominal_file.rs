@@ -10,7 +10,8 @@ mod common;
 use common::scratch::Scratch;
 
 use armlab::chain::{Chain, WeldReason};
-use armlab::run::{run, LogOptions};
+use armlab::run::LogOptions;
+use armlab::execute::run;
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use std::path::PathBuf;
 

@@ -135,7 +135,7 @@ fn closed_loop_smc_agrees_on_both_plants() {
         s.plant = kind;
         let setup = Setup::from_scenario(&s).unwrap();
         let mut c = Smc::new(Nominal::paper(ArmParams::paper(), 2).unwrap(), SlidingGains::default().resolve(2).unwrap());
-        results.push(setup.run(&mut c, &LogOptions::default()).unwrap());
+        results.push(armlab::execute::execute(&setup, armlab::execute::Driver::Custom(&mut c), &LogOptions::default()).unwrap());
     }
     let (a, b) = (results[0].tape.records(), results[1].tape.records());
     let worst = a

@@ -89,9 +89,9 @@ fn the_written_scenario_reruns_the_chosen_candidate_bit_for_bit() {
         // A plain run of the file at each seed gives the candidate's ISE, bit for bit, and the
         // same run on the analytic plant gives the study's reference.
         for (i, seed) in [1u64, 2].into_iter().enumerate() {
-            let r = armlab::run::run(&Scenario { seed, ..back.clone() }, &LogOptions::default()).unwrap();
+            let r = armlab::execute::run(&Scenario { seed, ..back.clone() }, &LogOptions::default()).unwrap();
             assert_eq!(r.metrics.ise, c.ise[i], "{} substeps, seed {seed}", c.substeps);
-            let a = armlab::run::run(&Scenario { seed, plant: PlantKind::Analytic, ..back.clone() }, &LogOptions::default()).unwrap();
+            let a = armlab::execute::run(&Scenario { seed, plant: PlantKind::Analytic, ..back.clone() }, &LogOptions::default()).unwrap();
             assert_eq!(a.metrics.ise, st.analytic_ise[i], "seed {seed}");
         }
     }
@@ -114,7 +114,7 @@ fn the_papers_preset_varies_its_engines_solver_iterations() {
         assert!(c.open_loop.is_some());
     }
     // At 6 substeps it is the default run of the paper's arm, bit for bit.
-    let plain = armlab::run::run(&s, &LogOptions::default()).unwrap();
+    let plain = armlab::execute::run(&s, &LogOptions::default()).unwrap();
     assert_eq!(st.candidates.iter().find(|c| c.substeps == 6).unwrap().ise[0], plain.metrics.ise);
 }
 

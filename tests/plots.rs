@@ -6,7 +6,8 @@ use common::scratch::Scratch;
 #[allow(unused_imports)]
 use common::CappedOutput;
 use armlab::plot::{write_figures, Trace};
-use armlab::run::{load_arm, run_full, LogOptions};
+use armlab::run::{load_arm, LogOptions};
+use armlab::execute::run_full;
 use armlab::scenario::Scenario;
 use std::process::Command;
 

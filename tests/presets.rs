@@ -20,7 +20,8 @@ use armlab::joints::PerJoint;
 use armlab::plant::engine::EngineConfig;
 use armlab::preset::Preset;
 use armlab::reference::{PaperReference, Reference};
-use armlab::run::{run, LogOptions, RunReport, Setup};
+use armlab::run::{LogOptions, RunReport, Setup};
+use armlab::execute::run;
 use armlab::scenario::{ControllerKind, NominalSpec, Scenario};
 use common::urdf_path;
 

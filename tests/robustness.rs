@@ -10,7 +10,8 @@ use common::CappedOutput;
 use armlab::compare::{compare, CompareOptions};
 use armlab::controller::{ControlOutput, Controller, Measurement};
 use armlab::reference::RefPoint;
-use armlab::run::{run, run_with, LogOptions};
+use armlab::run::{LogOptions, Setup};
+use armlab::execute::run;
 use armlab::scenario::{ControllerKind, Scenario};
 use armlab::sweep::{run_sweep, Shard, SweepSpec};
 use common::urdf_path;
@@ -65,7 +66,7 @@ impl Controller for NanController {
 #[test]
 fn non_finite_command_is_a_named_divergence() {
     let s = Scenario { duration: 2.0, ..Scenario::default() };
-    let out = run_with(&s, &mut NanController, &LogOptions::default()).unwrap();
+    let out = armlab::execute::execute(&Setup::from_scenario(&s).unwrap(), armlab::execute::Driver::Custom(&mut NanController), &LogOptions::default()).unwrap();
     assert_eq!(out.report.status, "diverged");
     let f = out.report.failure.unwrap();
     assert!(f.contains("non-finite torque") && f.contains("t = 0.501"), "{f}");

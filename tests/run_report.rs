@@ -13,7 +13,8 @@
 
 mod common;
 use common::scratch::Scratch;
-use armlab::run::{run, LogOptions};
+use armlab::run::LogOptions;
+use armlab::execute::run;
 use armlab::scenario::Scenario;
 use common::CappedOutput;
 use foxglove::messages::Log;

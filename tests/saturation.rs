@@ -115,8 +115,7 @@ fn the_urdf_effort_limit_reaches_the_loop_through_run() {
     assert!(arm.is_paper_family(), "still the paper's family: the paper's nominal model and reference");
     let s = Scenario { urdf: path.clone(), duration: 1.0, ..Scenario::default() };
     let setup = armlab::run::Setup::new(&s, arm).unwrap();
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-    let out = setup.run(c.as_mut(), &armlab::run::LogOptions::default()).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &armlab::run::LogOptions::default()).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     let m = &out.report.metrics;
     // SMC asks for ~22 N m at the shoulder against gravity alone: clipped at 3.

@@ -281,7 +281,7 @@ fn not_the_family(n: usize, label: &str, text: &str, needles: &[&str]) {
     assert_eq!(setup.dof(), n, "{label}");
     assert_eq!(setup.scenario.preset, Preset::Urdf, "{label}");
     assert!(setup.preset_why.contains(&why), "{label}: {}", setup.preset_why);
-    let out = armlab::run::run_full(&s, &LogOptions::default()).unwrap_or_else(|e| panic!("{label}: run: {e}"));
+    let out = armlab::execute::run_full(&s, &LogOptions::default()).unwrap_or_else(|e| panic!("{label}: run: {e}"));
     assert_eq!(out.report.steps, 20, "{label}");
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
 }
@@ -380,12 +380,12 @@ fn a_joint_without_an_effort_limit_is_driven_unsaturated_and_said_so() {
     let (arm, path, _dir) = common::arm_from_text(&text, "three_link_no_limit.urdf");
     assert!(arm.chain.notices.iter().any(|n| n.contains("joint 'joint1' has no effort limit")), "{:?}", arm.chain.notices);
     let s = armlab::Scenario { urdf: path.clone(), controller: armlab::ControllerKind::Smc, duration: 2.0, ..armlab::Scenario::default() };
-    let r = armlab::run::run(&s, &armlab::run::LogOptions { record_tape: false, ..Default::default() }).unwrap();
+    let r = armlab::execute::run(&s, &armlab::run::LogOptions { record_tape: false, ..Default::default() }).unwrap();
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
     assert!(r.ok(), "{:?}", r.failure);
     assert!(r.metrics.max_abs_tau[0] > 1.0 && r.metrics.saturated_fraction[0] == 0.0, "joint1: max |tau| {}, saturated {}", r.metrics.max_abs_tau[0], r.metrics.saturated_fraction[0]);
     assert!(r.warnings.iter().any(|w| w.contains("joint1") && w.contains("no effort limit")), "{:?}", r.warnings);
     // The shipped arms all state their efforts: no such warning.
-    let paper = armlab::run::run(&armlab::Scenario { duration: 0.1, ..armlab::Scenario::default() }, &armlab::run::LogOptions::default()).unwrap();
+    let paper = armlab::execute::run(&armlab::Scenario { duration: 0.1, ..armlab::Scenario::default() }, &armlab::run::LogOptions::default()).unwrap();
     assert!(paper.warnings.is_empty(), "{:?}", paper.warnings);
 }

@@ -149,8 +149,7 @@ fn ise_ratios(jaw: Jaw) -> Vec<f64> {
     let s = Scenario { urdf: path, tip: tip(jaw).map(String::from), controller: ControllerKind::Smc, duration: 5.0, engine, ..Scenario::default() };
     let run = |s: &Scenario| {
         let setup = Setup::from_scenario(s).unwrap();
-        let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
-        let out = setup.run(c.as_mut(), &LogOptions { record_tape: false, ..Default::default() }).unwrap();
+        let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { record_tape: false, ..Default::default() }).unwrap();
         assert!(out.report.ok(), "{jaw:?}: {:?}", out.report.failure);
         out.report.metrics
     };

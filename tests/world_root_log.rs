@@ -40,10 +40,9 @@ const WORLD_ROOTED: &str = r#"<?xml version="1.0"?>
 fn transforms_of(urdf: &Path, tip: Option<&str>, name: &str) -> BTreeMap<String, Vec<(String, String)>> {
     let s = Scenario { urdf: urdf.to_path_buf(), tip: tip.map(String::from), controller: ControllerKind::Smc, duration: 1.0, log_every: 1, ..Scenario::default() };
     let setup = Setup::from_scenario(&s).unwrap();
-    let mut c = setup.controller(None, &setup.untrained_network().unwrap()).unwrap();
     let dir = Scratch::new(&format!("world-root-{name}"));
     let path = dir.join(format!("{name}.mcap"));
-    let out = setup.run(c.as_mut(), &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
+    let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions { mcap: Some(path.clone()), force: true, record_tape: false, live: None }).unwrap();
     assert!(out.report.ok(), "{name}: {:?}", out.report.failure);
     let mut by_topic: BTreeMap<String, Vec<(String, String)>> = BTreeMap::new();
     let mut messages = 0;

@@ -4,7 +4,7 @@
 use super::args::*;
 use super::progress::Progress;
 use anyhow::{bail, Context};
-use armlab::run::{self, LogOptions, RunReport};
+use armlab::run::{LogOptions, RunReport};
 use armlab::scenario::{ControllerKind, Scenario};
 
 pub fn cmd_layout(a: &LayoutArgs) -> anyhow::Result<bool> {
@@ -33,8 +33,8 @@ fn first_run_parity(s: &armlab::Scenario) -> Option<String> {
 
 /// The header of a run of `s` (what it chose, before it runs), each line indented by two,
 /// with its identity line unless `identity` is false (`run`, which may train its network
-/// first, prints that with [`print_identity`] once the weights file exists).
-fn print_header_with(s: &Scenario, identity: bool) -> anyhow::Result<()> {
+/// first, prints that once the weights file exists); returns `s` resolved.
+fn print_header_with(s: &Scenario, identity: bool) -> anyhow::Result<armlab::run::Setup> {
     let setup = armlab::run::Setup::from_scenario(s)?;
     for line in armlab::header::header(&setup, s).lines() {
         println!("  {line}");
@@ -42,17 +42,11 @@ fn print_header_with(s: &Scenario, identity: bool) -> anyhow::Result<()> {
     if identity {
         println!("  {}", armlab::header::identity_line(&setup));
     }
-    Ok(())
+    Ok(setup)
 }
 
 fn print_header(s: &Scenario) -> anyhow::Result<()> {
-    print_header_with(s, true)
-}
-
-/// The identity line of a run of `s` (see [`print_header_with`]).
-fn print_identity(s: &Scenario) -> anyhow::Result<()> {
-    println!("  {}", armlab::header::identity_line(&armlab::run::Setup::from_scenario(s)?));
-    Ok(())
+    print_header_with(s, true).map(|_| ())
 }
 
 fn print_report(r: &RunReport) {
@@ -82,7 +76,7 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let mut s = a.scenario.resolve()?;
     let outputs = armlab::outputs::RunOutputs::resolve(&s, a.out.as_deref(), a.no_log, a.metrics.as_deref(), a.force)?;
     println!("armlab run: {} on {} ({} plant), seed {}, {} s at dt = {} s, {} steps", s.controller.as_str(), s.urdf.display(), s.plant.as_str(), s.seed, s.duration, s.dt, s.steps());
-    print_header_with(&s, false)?;
+    let mut setup = print_header_with(&s, false)?;
     // The header's last word: whether the engine keeps closed-loop parity on this arm.
     let parity = first_run_parity(&s);
     if let Some(w) = &parity {
@@ -98,11 +92,13 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         if let Some(path) = path? {
             eprintln!("  weights: {}", path.display());
         }
+        // The scenario now names its weights file: resolved again, once.
+        setup = armlab::run::Setup::from_scenario(&s)?;
     }
-    print_identity(&s)?;
+    println!("  {}", armlab::header::identity_line(&setup));
     let live = super::live::start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
-    let mut report = run::run(&s, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?;
+    let mut report = armlab::execute::run_resolved(&setup, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?.report;
     for w in &report.warnings {
         eprintln!("armlab: warning: {w}");
     }
