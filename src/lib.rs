@@ -64,7 +64,7 @@
 //! 5. `sim`: measure -> control -> saturate -> disturb -> step -> record, into a `sim::Tape`,
 //!    watched by the MCAP `log`ger; `metrics`: pure functions of the tape.
 //!
-//! `scenario::Scenario` describes a run completely; `run::Setup` is it resolved for its arm, and
+//! `scenario::Scenario` describes a run completely; `resolve::Setup` is it resolved for its arm, and
 //! `execute::execute` runs a `Setup` (the one executor, with the run's guards).
 //!
 //! ## Sign conventions
@@ -110,6 +110,8 @@ pub mod outputs;
 pub mod preset;
 #[doc(hidden)]
 pub mod rerun;
+#[doc(hidden)]
+pub mod resolve;
 #[doc(hidden)]
 pub mod run;
 #[doc(hidden)]

@@ -1,0 +1,297 @@
+//! The resolver: a [`Scenario`] resolved once for its arm into a [`Setup`], the one type that
+//! holds every value a run uses, typed and sized for the arm's joints: the preset and why, the
+//! nominal model the controller believes (the paper's closed form, eqs. 1-4, or the chain's
+//! recursive algorithms), the reference (the paper's sines or per-joint ones) and initial
+//! state, the sliding gains (eqs. 8-13), the disturbance, the engine, the limits; and the
+//! resolved scenario, every default filled in, that the report records and the identity hashes.
+//! [`Setup::new`] is the resolver, one step per value; the executor (`crate::execute`) runs a
+//! `Setup`, and `crate::run` holds its loop.
+
+use crate::arm::Arm;
+use crate::chain::Chain;
+use crate::controller::nominal::Nominal;
+use crate::controller::{Network, Sliding};
+use crate::dynamics::Model;
+use crate::error::{Error, Result};
+use crate::joints::PerJoint;
+use crate::plant::JointState;
+use crate::preset::{Choice, Preset, ResolvedNominal};
+use crate::reference::{PaperReference, Reference, Sines, Trajectory};
+use crate::scenario::{ControllerKind, Scenario};
+use crate::weights::untrained_network;
+use nalgebra::DVector;
+
+/// A scenario resolved for an arm: everything a run needs, typed and sized for its joints. `scenario` is
+/// the resolved form (every per-joint value explicit, the arm's defaults filled in), which the
+/// report records so that a rerun does not depend on the defaults of a later armlab.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub scenario: Scenario,
+    /// Why the scenario's preset is the one it is (see [`crate::preset::choose`]).
+    pub preset_why: String,
+    pub arm: Arm,
+    pub nominal: Nominal,
+    pub gains: Sliding,
+    pub trajectory: Trajectory,
+    pub initial: JointState,
+    pub effort: DVector<f64>,
+    pub limits: Vec<Option<(f64, f64)>>,
+    /// Disturbance amplitude per joint (N m or N).
+    pub disturbance: DVector<f64>,
+    /// Test hook (issue 22): (chain joint, factor) scales that joint's body in the engine, so
+    /// that a test can show the start-of-run mass-matrix check refusing the run. `None` in
+    /// every real run.
+    #[doc(hidden)]
+    pub engine_perturbation: Option<(usize, f64)>,
+    /// What the singular-reference rule did or found (`crate::singular`), for the report.
+    pub reference_notice: Option<String>,
+    /// What a nominal file longer than the true arm lost at the true tip
+    /// ([`Chain::nominal_cut_notice`]), for the header and the report.
+    pub nominal_notice: Option<String>,
+}
+
+impl Setup {
+    /// Resolves `s` for `arm`, one value at a time (each step records what it chose in the
+    /// resolved scenario). Errors name the field: a per-joint value of the wrong count, the
+    /// paper's model or reference on another arm, a nominal URDF whose chain differs, a
+    /// reference or an initial position outside the limits, an engine field that cannot act.
+    pub fn new(s: &Scenario, arm: Arm) -> Result<Self> {
+        s.validate()?;
+        let mut r = s.clone();
+        // The preset: a fact of the scenario (or, for `auto`, of the arm), never of the flags.
+        let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
+        r.preset = choice.preset;
+        let (nominal, nominal_notice) = resolve_nominal(s, &arm, choice.preset, &mut r)?;
+        let limits = arm.limits();
+        let (trajectory, reference_notice) = resolve_reference(s, &arm, &choice, &limits, &mut r)?;
+        let initial = resolve_initial(s, &arm, &choice, &trajectory, &limits, &mut r)?;
+        let gains = resolve_gains(s, arm.dof(), &nominal, &trajectory, &mut r)?;
+        let disturbance = resolve_disturbance(s, &arm, &choice, &trajectory, &mut r)?;
+        resolve_engine(s, &arm, &choice, &limits, &mut r)?;
+        record_chain_choice(&mut r, &arm.chain);
+        let effort = DVector::from_column_slice(&arm.effort());
+        Ok(Setup {
+            preset_why: choice.why,
+            disturbance,
+            scenario: r,
+            limits,
+            arm,
+            nominal,
+            gains,
+            trajectory,
+            initial,
+            effort,
+            engine_perturbation: None,
+            reference_notice,
+            nominal_notice,
+        })
+    }
+
+    /// Loads the scenario's arm and resolves the scenario for it.
+    pub fn from_scenario(s: &Scenario) -> Result<Self> {
+        Setup::new(s, load_arm(s)?)
+    }
+
+    /// The preset this run uses, why, and every value it set (for the run's header).
+    pub fn preset_summary(&self) -> String {
+        // The disturbance per joint, as the loop applies it (a scalar scenario value is one
+        // amplitude for every joint).
+        let s = Scenario { disturbance: Some(PerJoint::each(self.disturbance.as_slice().to_vec())), ..self.scenario.clone() };
+        crate::preset::describe(&s, &self.preset_why)
+    }
+
+    /// The network before any training episode (what `annsmc-untrained` starts from).
+    pub fn untrained_network(&self) -> Result<Network> {
+        untrained_network(self.dof(), &self.scenario.training)
+    }
+
+    /// The arm's joint count.
+    pub fn dof(&self) -> usize {
+        self.effort.len()
+    }
+
+    /// The disturbance amplitudes as the resolved scenario writes them.
+    pub fn disturbance_spec(&self) -> PerJoint {
+        self.scenario.disturbance.clone().unwrap_or_else(|| PerJoint::each(self.disturbance.as_slice().to_vec()))
+    }
+
+    /// The same setup with another seed (training episodes, seed sweeps).
+    pub fn with_seed(&self, seed: u64) -> Setup {
+        let mut s = self.clone();
+        s.scenario.seed = seed;
+        s
+    }
+
+    /// The same setup with another controller.
+    pub fn with_controller(&self, c: ControllerKind) -> Setup {
+        let mut s = self.clone();
+        s.scenario.controller = c;
+        s
+    }
+}
+
+/// What the controller believes: the paper's closed form (its family only), the arm's own
+/// URDF without friction, or a nominal file's chain (checked against the arm's, and cut at
+/// the true tip with a notice when it is longer).
+fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Preset, r: &mut Scenario) -> Result<(Nominal, Option<String>)> {
+    let n = arm.dof();
+    let resolved = crate::preset::nominal_for(&s.nominal, preset);
+    r.nominal = resolved.spec();
+    Ok(match &resolved {
+        ResolvedNominal::Params(p) => {
+            if let Err(why) = &arm.family {
+                return Err(Error::param(
+                    "nominal",
+                    "paper",
+                    format!("the paper's closed form is valid only for its planar two-link family, and {} is not one: {why} (use --nominal urdf or a URDF path)", arm.source),
+                ));
+            }
+            (Nominal::paper(*p, n)?, None)
+        }
+        ResolvedNominal::Urdf => (Nominal::chain_for(Model::from_chain(&arm.chain.without_friction()), n)?, None),
+        ResolvedNominal::Path(p) => {
+            let nominal_chain = Chain::nominal_of(p, &arm.chain, &s.locks)?;
+            arm.chain.check_nominal(&nominal_chain)?;
+            let notice = arm.chain.nominal_cut_notice(&nominal_chain);
+            (Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?, notice)
+        }
+    })
+}
+
+/// The reference, with the arm's defaults: on the paper's family its own (scalar amplitude and
+/// frequency alone keep the paper's form), on any other arm per-joint sines inside the limits,
+/// their default centres off aligned joint axes (`crate::singular`; given ones are kept).
+/// Checked against the limits over the run; every per-joint value recorded explicitly.
+fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<(Trajectory, Option<String>)> {
+    let n = arm.dof();
+    let paper = choice.preset == Preset::Paper;
+    let mut reference = match &s.reference {
+        None if paper => Reference::Paper(PaperReference::default()),
+        None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
+        Some(Reference::Sines(sines)) if paper && sines.is_paper_form() => {
+            let p = PaperReference::default();
+            let one = |v: &Option<PerJoint>, d: f64| v.as_ref().map_or(d, |x| x.get(0));
+            Reference::Paper(PaperReference { amplitude: one(&sines.amplitude, p.amplitude), omega: one(&sines.omega, p.omega), ..p })
+        }
+        Some(Reference::Sines(sines)) if paper => Reference::Sines(sines.or(&Sines::paper())),
+        Some(Reference::Sines(sines)) => Reference::Sines(sines.or(&Sines::default()).defaults_for(&arm.joint_ranges())),
+        Some(other) => other.clone(),
+    };
+    let centre_given = matches!(&s.reference, Some(Reference::Sines(x)) if x.center.is_some());
+    let notice = match &mut reference {
+        Reference::Sines(sines) if !paper => crate::singular::apply(sines, !centre_given, &arm.chain),
+        _ => None,
+    };
+    let trajectory = reference.trajectory(n)?;
+    let names = arm.joint_names();
+    let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    trajectory.check_limits(limits, &name_refs, s.duration, s.dt)?;
+    r.reference = Some(match &reference {
+        Reference::Sines(sn) => {
+            let full = |v: &PerJoint, f: &str| v.for_joints(n, f);
+            let get = |v: &Option<PerJoint>, d: f64| v.clone().unwrap_or(PerJoint::all(d));
+            Reference::Sines(Sines {
+                center: Some(full(&get(&sn.center, 0.0), "reference.center")?),
+                amplitude: Some(full(&get(&sn.amplitude, 0.0), "reference.amplitude")?),
+                omega: Some(full(&get(&sn.omega, crate::reference::DEFAULT_OMEGA), "reference.omega")?),
+                phase: Some(full(&get(&sn.phase, 0.0), "reference.phase")?),
+            })
+        }
+        other => other.clone(),
+    });
+    Ok((trajectory, notice))
+}
+
+/// The initial state: the paper starts at rest at 0; any other arm at rest at the reference's
+/// centres. A given position outside a joint's limits is refused.
+fn resolve_initial(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<JointState> {
+    let n = arm.dof();
+    let q0 = match &s.initial.q {
+        Some(q) => q.vector(n, "initial.q")?,
+        None if choice.preset == Preset::Paper => DVector::zeros(n),
+        None => trajectory.center(),
+    };
+    let qd0 = s.initial.qd.vector(n, "initial.qd")?;
+    let names = arm.joint_names();
+    for (i, lim) in limits.iter().enumerate() {
+        if let Some((lo, hi)) = lim
+            && !(q0[i] >= *lo && q0[i] <= *hi)
+        {
+            return Err(Error::param("initial.q", q0[i], format!("is outside joint '{}' limits [{lo}, {hi}]", names[i])));
+        }
+    }
+    r.initial.q = Some(PerJoint::each(q0.as_slice().to_vec()));
+    r.initial.qd = PerJoint::each(qd0.as_slice().to_vec());
+    Ok(JointState { q: q0, qd: qd0 })
+}
+
+/// Per-joint gains, explicit: the sliding gains (eqs. 8-13), the baselines' (CTC, STSMC), the
+/// PID's placed on the nominal inertia at the reference's centre; and the network's width as
+/// trained (`2n + 1` when not given; a weights file brings its own, so the scenario's stays as
+/// given).
+fn resolve_gains(s: &Scenario, n: usize, nominal: &Nominal, trajectory: &Trajectory, r: &mut Scenario) -> Result<Sliding> {
+    let gains = s.gains.resolve(n)?;
+    if s.weights.is_none() {
+        r.training.hidden = Some(s.training.hidden_for(n));
+    }
+    r.gains.beta = s.gains.beta.for_joints(n, "gains.beta")?;
+    r.gains.k = s.gains.k.for_joints(n, "gains.k")?;
+    r.ctc.omega = s.ctc.omega.for_joints(n, "ctc.omega")?;
+    r.stsmc.l = s.stsmc.l.for_joints(n, "stsmc.l")?;
+    let mut nominal_for_pid = nominal.clone();
+    let pid = s.pid.resolve(&mut nominal_for_pid, &trajectory.center());
+    r.pid = crate::controller::PidGains {
+        kp: pid.kp.map(|v| v.for_joints(n, "pid.kp")).transpose()?,
+        ki: pid.ki.map(|v| v.for_joints(n, "pid.ki")).transpose()?,
+        kd: pid.kd.map(|v| v.for_joints(n, "pid.kd")).transpose()?,
+    };
+    Ok(gains)
+}
+
+/// The disturbance amplitude per joint: the paper's 1 N m on its family,
+/// `M_ii(c)` x [`DEFAULT_DISTURBANCE_ACCEL`] at the reference's centre `c` otherwise.
+fn resolve_disturbance(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory, r: &mut Scenario) -> Result<DVector<f64>> {
+    let n = arm.dof();
+    let spec = match &s.disturbance {
+        Some(d) => d.clone(),
+        None if choice.preset == Preset::Paper => PerJoint::all(1.0),
+        None => {
+            let model = Model::from_chain(&arm.chain);
+            let mut data = crate::dynamics::Data::new(&model);
+            let m = crate::dynamics::crba(&model, &mut data, trajectory.center().as_slice());
+            PerJoint::each((0..n).map(|i| m[(i, i)] * DEFAULT_DISTURBANCE_ACCEL).collect::<Vec<_>>())
+        }
+    };
+    let v = spec.vector(n, "disturbance")?;
+    r.disturbance = Some(spec);
+    Ok(v)
+}
+
+/// The engine, field by field over the preset's; a changed field that cannot act on this arm
+/// is refused, never recorded and ignored.
+fn resolve_engine(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<()> {
+    let base = choice.preset.engine();
+    if let Some(spec) = &s.engine {
+        spec.check_applies(&base, limits.iter().any(Option::is_some), &arm.source)?;
+    }
+    r.engine = Some(s.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base)).into());
+    Ok(())
+}
+
+/// The acceleration (rad/s^2) the default disturbance of an arm outside the paper's family
+/// imparts on each joint: its torque is `M_ii(c)` times this.
+pub const DEFAULT_DISTURBANCE_ACCEL: f64 = 1.0;
+
+/// Records in the resolved scenario what the chain chose, so that a rerun reads the same chain
+/// whatever a later armlab's defaults: the root when it is not the URDF's, the tip, and every
+/// welded joint's value (the automatic ones included) as `locks`.
+fn record_chain_choice(r: &mut Scenario, chain: &Chain) {
+    r.root = (chain.chain_root != chain.root).then(|| chain.chain_root.clone());
+    r.tip = Some(chain.tip.clone());
+    r.locks = chain.lock_values();
+}
+
+/// Loads the scenario's arm (its URDF, root, tip and locks).
+pub fn load_arm(s: &Scenario) -> Result<Arm> {
+    Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)
+}
