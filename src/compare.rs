@@ -130,6 +130,9 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         // resolved scenario (and identity) is that network's, not training seed 1's.
         if c.needs_weights() {
             sc.scenario.training = setup.scenario.training.for_train_seed(t);
+        } else {
+            // A controller without a network reads no weights file: its experiment names none.
+            sc.scenario.weights = None;
         }
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);
@@ -166,6 +169,8 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
                     let given = if t == 1 { opts.first_weights.clone().or_else(|| s.weights.clone()) } else { opts.more_weights.get(t as usize - 2).cloned() };
                     if let Some(path) = given {
                         let (file, _) = WeightsFile::load(&path, n)?;
+                        // The executor refuses each run on a training seed; refused here first,
+                        // for all the seeds at once, before any run starts.
                         file.check_disjoint(&opts.seeds, &path.display().to_string())?;
                         return Ok(WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file });
                     }

@@ -1,9 +1,10 @@
 //! The executor: the one function that runs a resolved experiment ([`Setup`]) and the one
-//! place its guards live. Every entry point that evaluates a controller comes here: `armlab
-//! run` and `rerun` (through [`run_full`]), compare's and sweep's runs, the
-//! library's [`crate::Experiment`] (and so Python's `armlab.run`), and [`crate::Episode`] (and
-//! so the Gymnasium environment). Only the offline training stage runs the loop itself, on its
-//! own training seeds.
+//! place its guards live. Every run comes here: `armlab run` (through [`run_resolved`]) and
+//! `rerun` (through [`run`]), compare's and sweep's runs, the library's [`crate::Experiment`]
+//! (and so Python's `armlab.run`), [`crate::Episode`] (and so the Gymnasium environment), and
+//! the offline training stage's episodes (its learning controller, recorded as `custom`). The
+//! loop itself ([`run_loop`]: plant, log, `sim`'s closed loop of CONTROL.md section 2, measures,
+//! report) is private to this module.
 //!
 //! The guards, once: a neural controller's network fits the arm and was trained on none of
 //! the run's seeds (the evaluation seed is disjoint from the training episodes' seeds, CONTROL.md
@@ -14,7 +15,11 @@
 
 use crate::controller::{Annsmc, Controller, Ctc, Network, NnSmc, Pid, Smc, Stsmc};
 use crate::error::{Error, Result};
-use crate::run::{LogOptions, RunOutput, RunReport, Setup};
+use crate::log::{RunLogger, DEFAULT_T0_NS};
+use crate::run::{LogOptions, RunOutput, RunReport, Setup, RUN_REPORT_KIND};
+use crate::sim::{self, NoObserver, Observer};
+use std::path::PathBuf;
+use std::time::Instant;
 use crate::scenario::Scenario;
 use crate::scenario::ControllerKind;
 use crate::weights::WeightsFile;
@@ -31,13 +36,17 @@ pub enum Driver<'a> {
     /// The scenario's neural controller on a network held in memory, without the record of its
     /// training (random or freshly initialised weights in benchmarks, a test's own network):
     /// the caller vouches that it was trained on none of the run's seeds. `annsmc-untrained`
-    /// starts from it too. Every command-line and library run holds its network as a weights
-    /// file ([`Driver::Weights`]).
+    /// starts from it too; the report says so ([`NETWORK_UNCHECKED`]). Every command-line and
+    /// library run but `armlab bench` (random weights) holds its network as a weights file
+    /// ([`Driver::Weights`]).
     Network(&'a Network),
     /// A controller armlab did not build from the scenario (a user's `Control`, a test's
     /// controller, an episode's remote commands): the run records its controller as `custom`.
     Custom(&'a mut dyn Controller),
 }
+
+/// The warning of a run on a network held in memory ([`Driver::Network`]).
+pub const NETWORK_UNCHECKED: &str = "the network was given in memory, without the record of its training: its training seeds were not checked against the run's seed, and no weights file is recorded (a rerun of this report trains its own network)";
 
 /// Runs `setup` with `driver`, after the guards (module note). A run that fails part way still
 /// returns its report, the failure stated and its log finalized.
@@ -45,24 +54,112 @@ pub fn execute(setup: &Setup, driver: Driver, log: &LogOptions) -> Result<RunOut
     match driver {
         Driver::BuiltIn => {
             let mut c = build(setup, None)?;
-            setup.run_loop(c.as_mut(), log)
+            run_loop(setup, c.as_mut(), log)
         }
         Driver::Weights(file, what) => {
             file.check_disjoint(&[setup.scenario.seed], what)?;
             let n = setup.dof();
             let (net, initial) = (file.network(what, n)?, file.initial_network(n)?);
             let mut c = build(setup, Some((&net, &initial)))?;
-            let mut out = setup.run_loop(c.as_mut(), log)?;
+            let mut out = run_loop(setup, c.as_mut(), log)?;
             out.report.warnings.extend(file.mismatch_warning(&setup.arm).map(|w| format!("{what}: {w}")));
             out.report.weights_sha256 = Some(file.hash());
             Ok(out)
         }
         Driver::Network(net) => {
             let mut c = build(setup, Some((net, net)))?;
-            setup.run_loop(c.as_mut(), log)
+            let mut out = run_loop(setup, c.as_mut(), log)?;
+            out.report.warnings.push(NETWORK_UNCHECKED.to_string());
+            Ok(out)
         }
-        Driver::Custom(c) => setup.with_controller(ControllerKind::Custom).run_loop(c, log),
+        Driver::Custom(c) => run_loop(&setup.with_controller(ControllerKind::Custom), c, log),
     }
+}
+
+/// The closed loop of `setup` with `controller`, unguarded: [`execute`] alone calls it, after
+/// its guards. The plant is built (and checked), the log created, the loop run, the measures
+/// computed, the log finalized, and the report made.
+fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
+    let s = &setup.scenario;
+    let mut plant = setup.plant()?;
+    let cfg = setup.loop_config(log.record_tape);
+    let mut warnings = setup.arm.run_warnings();
+    warnings.extend(setup.reference_notice.clone());
+    warnings.extend(setup.nominal_notice.clone());
+    let mut logger = if log.mcap.is_some() || log.live.is_some() {
+        let mut info = setup.run_info(controller);
+        let (meshes, problems) = setup.meshes();
+        info.meshes = meshes;
+        warnings.extend(problems);
+        let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
+        if let Some(path) = &log.mcap {
+            // Compression and I/O on a thread of their own, beside the loop.
+            let file = crate::log::McapSink::create(path, log.force)?;
+            sinks.push(Box::new(crate::log::BackgroundSink::spawn(Box::new(file), path)?));
+        }
+        if let Some(live) = &log.live {
+            sinks.push(live.sink(controller.name())?);
+        }
+        let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
+        let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
+        Some(RunLogger::create(writer, info, s.dt)?)
+    } else {
+        None
+    };
+
+    let start = Instant::now();
+    let outcome = match logger.as_mut() {
+        Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer),
+        None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+
+    let metrics = outcome.metrics.clone();
+    let failure = outcome.failure.as_ref().map(Error::to_string);
+    // A joint that did not follow its reference (a completed run only: a run that stopped
+    // early says why it stopped).
+    let not_following = match &outcome.failure {
+        None => crate::following::warnings(&outcome.motion, &crate::following::JointFacts::of_chain(&setup.arm.chain)),
+        Some(_) => Vec::new(),
+    };
+    warnings.extend(not_following.iter().cloned());
+    let status = match &outcome.failure {
+        None => "ok",
+        Some(Error::Diverged { .. }) => "diverged",
+        Some(Error::Interrupted { .. }) => "interrupted",
+        Some(_) => "failed",
+    };
+    // A log that failed during the run fails again here: the first error is the cause.
+    if let Some(Err(e)) = logger.map(|l| l.finish(Some(&metrics), failure.as_deref(), &not_following)) {
+        return Err(match outcome.failure {
+            Some(first @ Error::Log { .. }) => first,
+            _ => e,
+        });
+    }
+    let report = RunReport {
+        kind: RUN_REPORT_KIND.to_string(),
+        armlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        controller: controller.name().to_string(),
+        urdf: setup.arm.source.clone(),
+        urdf_sha256: setup.arm.hash(),
+        plant: s.plant.as_str().to_string(),
+        seed: s.seed,
+        duration_s: s.duration,
+        dt_s: s.dt,
+        steps: outcome.steps,
+        status: status.to_string(),
+        failure,
+        metrics,
+        weights_sha256: None,
+        scenario: s.clone(),
+        identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
+        chain: crate::chain::ChainChoice::of(&setup.arm.chain),
+        warnings,
+        preset_why: setup.preset_why.clone(),
+        train_seed: None,
+        wall_s,
+    };
+    Ok(RunOutput { report, tape: outcome.tape })
 }
 
 /// The controller the scenario names, built as the executor builds it, with `network` for the
@@ -118,15 +215,21 @@ fn build(setup: &Setup, network: Option<(&Network, &Network)>) -> Result<Box<dyn
 
 /// Runs a resolved setup with the scenario's controller, through the executor: a neural one
 /// on the weights file the scenario names (a warning in the report says so when it was trained
-/// on another arm).
+/// on another arm). A weights file named for a controller without a network is refused, not
+/// ignored.
 pub fn run_resolved(setup: &Setup, log: &LogOptions) -> Result<RunOutput> {
     let s = &setup.scenario;
-    match (&s.weights, s.controller.needs_weights()) {
-        (Some(path), true) => {
+    match &s.weights {
+        Some(path) if !s.controller.needs_weights() => Err(Error::param(
+            "weights",
+            path.display(),
+            format!("is given to controller {}, which has no network: leave weights out, or choose a neural controller", s.controller.as_str()),
+        )),
+        Some(path) => {
             let (file, _) = WeightsFile::load(path, setup.dof())?;
             execute(setup, Driver::Weights(&file, &path.display().to_string()), log)
         }
-        _ => execute(setup, Driver::BuiltIn, log),
+        None => execute(setup, Driver::BuiltIn, log),
     }
 }
 

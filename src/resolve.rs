@@ -100,7 +100,8 @@ impl Setup {
         crate::preset::describe(&s, &self.preset_why)
     }
 
-    /// The network before any training episode (what `annsmc-untrained` starts from).
+    /// The network before any training episode, as the training stage initialises it (its
+    /// weights file's `initial_network` is this one).
     pub fn untrained_network(&self) -> Result<Network> {
         untrained_network(self.dof(), &self.scenario.training)
     }

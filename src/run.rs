@@ -1,24 +1,22 @@
-//! One run's loop: a resolved experiment ([`Setup`], from `crate::resolve`) builds its plant
-//! (the chain's rapier engine, checked against the model, or its analytic twin) and runs the
-//! closed loop (`sim`) with the logger watching; the measures are computed and the log
-//! finalized, into a [`RunReport`]. A run that fails part way (divergence, a log write error)
-//! still returns its report, with the failure stated and the log finalized with every step up
-//! to it. The executor (`crate::execute`) builds the controller and calls the loop, after its
-//! guards.
+//! What a run is given and what it returns: where it logs ([`LogOptions`]), its report
+//! ([`RunReport`], the measures with everything that decided them) and its tape
+//! ([`RunOutput`]); and what the loop takes from a resolved experiment ([`Setup`], from
+//! `crate::resolve`): its plant (the chain's rapier engine, checked against the model, or its
+//! analytic twin), the loop's settings, the log's facts and the arm's meshes. The executor
+//! (`crate::execute`) runs the loop.
 //!
 //! The joint count is a run-time value, known once the URDF is read: one joint or many, the
 //! same code (every per-joint vector is sized once per run).
 
 use crate::controller::Controller;
-use crate::error::{Error, Result};
-use crate::log::{RunInfo, RunLogger, DEFAULT_T0_NS};
+use crate::error::Result;
+use crate::log::{RunInfo, DEFAULT_T0_NS};
 use crate::metrics::Metrics;
 use crate::plant::Plant;
 use crate::preset::Preset;
 use crate::scenario::Scenario;
-use crate::sim::{self, LoopConfig, NoObserver, Observer, Tape};
+use crate::sim::{LoopConfig, Tape};
 use std::path::PathBuf;
-use std::time::Instant;
 
 pub use crate::resolve::{load_arm, Setup, DEFAULT_DISTURBANCE_ACCEL};
 
@@ -82,7 +80,7 @@ pub struct RunReport {
     /// written to its JSON (see [`RunReport::to_json`]).
     #[serde(flatten, default)]
     pub metrics: Metrics,
-    /// SHA-256 of the weights file the controller started from (set by [`run`] and `compare`).
+    /// SHA-256 of the weights file the controller started from (set by the executor, `crate::execute`, for a run on a weights file).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights_sha256: Option<String>,
     /// The comparison's training seed (1..=K) whose network the controller used, when the
@@ -218,90 +216,5 @@ impl Setup {
         }
     }
 
-    /// Runs the closed loop with `controller`, unguarded: only the executor
-    /// ([`crate::execute::execute`], which builds the controller the scenario names or records
-    /// another as `custom`) and the offline training stage (on its own training seeds) call it.
-    pub(crate) fn run_loop(&self, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-        let s = &self.scenario;
-        let mut plant = self.plant()?;
-        let cfg = self.loop_config(log.record_tape);
-        let mut warnings = self.arm.run_warnings();
-        warnings.extend(self.reference_notice.clone());
-        warnings.extend(self.nominal_notice.clone());
-        let mut logger = if log.mcap.is_some() || log.live.is_some() {
-            let mut info = self.run_info(controller);
-            let (meshes, problems) = self.meshes();
-            info.meshes = meshes;
-            warnings.extend(problems);
-            let mut sinks: Vec<Box<dyn crate::log::Sink>> = Vec::new();
-            if let Some(path) = &log.mcap {
-                // Compression and I/O on a thread of their own, beside the loop.
-                let file = crate::log::McapSink::create(path, log.force)?;
-                sinks.push(Box::new(crate::log::BackgroundSink::spawn(Box::new(file), path)?));
-            }
-            if let Some(live) = &log.live {
-                sinks.push(live.sink(controller.name())?);
-            }
-            let label = log.mcap.clone().unwrap_or_else(|| PathBuf::from("live view"));
-            let writer = crate::log::LogWriter::new(sinks, DEFAULT_T0_NS, label);
-            Some(RunLogger::create(writer, info, s.dt)?)
-        } else {
-            None
-        };
-
-        let start = Instant::now();
-        let outcome = match logger.as_mut() {
-            Some(l) => sim::simulate(plant.as_mut(), controller, &cfg, l as &mut dyn Observer),
-            None => sim::simulate(plant.as_mut(), controller, &cfg, &mut NoObserver),
-        };
-        let wall_s = start.elapsed().as_secs_f64();
-
-        let metrics = outcome.metrics.clone();
-        let failure = outcome.failure.as_ref().map(Error::to_string);
-        // A joint that did not follow its reference (a completed run only: a run that stopped
-        // early says why it stopped).
-        let not_following = match &outcome.failure {
-            None => crate::following::warnings(&outcome.motion, &crate::following::JointFacts::of_chain(&self.arm.chain)),
-            Some(_) => Vec::new(),
-        };
-        warnings.extend(not_following.iter().cloned());
-        let status = match &outcome.failure {
-            None => "ok",
-            Some(Error::Diverged { .. }) => "diverged",
-            Some(Error::Interrupted { .. }) => "interrupted",
-            Some(_) => "failed",
-        };
-        // A log that failed during the run fails again here: the first error is the cause.
-        if let Some(Err(e)) = logger.map(|l| l.finish(Some(&metrics), failure.as_deref(), &not_following)) {
-            return Err(match outcome.failure {
-                Some(first @ Error::Log { .. }) => first,
-                _ => e,
-            });
-        }
-        let report = RunReport {
-            kind: RUN_REPORT_KIND.to_string(),
-            armlab_version: env!("CARGO_PKG_VERSION").to_string(),
-            controller: controller.name().to_string(),
-            urdf: self.arm.source.clone(),
-            urdf_sha256: self.arm.hash(),
-            plant: s.plant.as_str().to_string(),
-            seed: s.seed,
-            duration_s: s.duration,
-            dt_s: s.dt,
-            steps: outcome.steps,
-            status: status.to_string(),
-            failure,
-            metrics,
-            weights_sha256: None,
-            scenario: s.clone(),
-            identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
-            chain: crate::chain::ChainChoice::of(&self.arm.chain),
-            warnings,
-            preset_why: self.preset_why.clone(),
-            train_seed: None,
-            wall_s,
-        };
-        Ok(RunOutput { report, tape: outcome.tape })
-    }
 
 }

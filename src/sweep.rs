@@ -93,11 +93,11 @@ struct Rows {
     cached: usize,
 }
 
-/// One run of a sweep.
-fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&WeightsFile>, log: &LogOptions) -> Result<crate::run::RunReport> {
+/// One run of a sweep; a neural controller's network is a weights file and its name.
+fn sweep_run(s: &Scenario, arm: &Arm, weights: Option<&(WeightsFile, String)>, log: &LogOptions) -> Result<crate::run::RunReport> {
     let setup = Setup::new(s, arm.clone())?;
     let driver = match weights {
-        Some(w) => crate::execute::Driver::Weights(w, &arm.source),
+        Some((w, name)) => crate::execute::Driver::Weights(w, name),
         None => crate::execute::Driver::BuiltIn,
     };
     Ok(crate::execute::execute(&setup, driver, log)?.report)
@@ -133,7 +133,11 @@ fn sweep_rows(spec: &SweepSpec, study: &Study, arms: &[Arm], log_force: bool, pr
             .collect::<Result<_>>()?;
         let trained = nets.iter().filter(|n| n.2 == Source::Trained).count();
         let cached = nets.len() - trained;
-        let nets: BTreeMap<usize, WeightsFile> = nets.into_iter().map(|(k, n, _)| (k, n)).collect();
+        // Each network with the name of its cache file (what a refusal of it names).
+        let nets: BTreeMap<usize, (WeightsFile, String)> = nets
+            .into_iter()
+            .map(|(k, n, _)| Ok((k, (n, cache::weights_path(&cache, &arms[k], &scenarios[k])?.display().to_string()))))
+            .collect::<Result<_>>()?;
         let done = std::sync::atomic::AtomicUsize::new(0);
         let rows = mine
             .par_iter()

@@ -44,9 +44,9 @@ pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut
     let mut losses = Vec::with_capacity(cfg.episodes);
     for episode in 0..cfg.episodes {
         let seed = cfg.seed_base + episode as u64;
-        // A training episode on its own seed: the one run outside the executor (whose guard
-        // keeps evaluation off these seeds).
-        let out = episode_setup.with_seed(seed).run_loop(&mut ctl, &LogOptions::default())?;
+        // A training episode on its own seed, with the learning controller the executor did
+        // not build (so recorded as custom; the report is not kept).
+        let out = crate::execute::execute(&episode_setup.with_seed(seed), crate::execute::Driver::Custom(&mut ctl), &LogOptions::default())?;
         if out.report.status == "interrupted" {
             if episode == 0 {
                 let t = out.report.steps as f64 * s.dt;

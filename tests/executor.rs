@@ -1,9 +1,10 @@
 //! The executor's guards (issue 31, item 1: `src/execute.rs`), on the executor itself and on
 //! the entry points that go through it: an evaluation seed among the network's training seeds
-//! is refused (by `execute`, by a sweep, by a comparison), a network that does not fit the arm
-//! or is given to a controller without one is refused, a neural controller is not run without
-//! a network, a weights file's hash is recorded, and a controller armlab did not build is
-//! recorded as `custom`.
+//! is refused (by `execute`; a sweep refuses it before any run), a network that does not fit
+//! the arm or is given to a controller without one is refused (a scenario's weights file for
+//! SMC too), a neural controller is not run without a network, a weights file's hash is
+//! recorded (in a comparison's run reports too), a network held in memory is said to be
+//! unchecked, and a controller armlab did not build is recorded as `custom`.
 
 #[path = "support/scratch.rs"]
 mod scratch;
@@ -100,11 +101,54 @@ fn a_controller_armlab_did_not_build_is_recorded_as_custom() {
     let out = execute(&setup, Driver::Custom(outside.as_mut()), &quiet()).unwrap();
     let built = execute(&setup, Driver::BuiltIn, &quiet()).unwrap();
     assert_eq!(out.report.metrics, built.report.metrics);
+    // The kind recorded is custom (what a rerun reads); the name is the controller's own.
     assert_eq!(out.report.scenario.controller, ControllerKind::Custom);
+    assert_eq!(out.report.controller, "smc");
     assert_eq!(built.report.scenario.controller, ControllerKind::Smc);
-    assert_ne!(out.report.identity, built.report.identity, "another experiment, another identity");
 }
 
+#[test]
+fn a_weights_file_for_a_controller_without_a_network_is_refused_not_ignored() {
+    let dir = Scratch::new("executor-smc-weights");
+    let s = short(ControllerKind::Nnsmc, 1);
+    let path = dir.join("w.json");
+    trained(&s).save(&path, true).unwrap();
+    let smc = Scenario { controller: ControllerKind::Smc, weights: Some(path.clone()), ..s.clone() };
+    let e = refused(armlab::execute::run(&smc, &quiet()), "SMC reads no network");
+    assert!(e.contains("w.json") && e.contains("controller smc, which has no network"), "{e}");
+    // The same file for NNSMC runs, and its hash is recorded.
+    let nn = armlab::execute::run(&Scenario { weights: Some(path), ..s }, &quiet()).unwrap();
+    assert!(nn.ok() && nn.weights_sha256.is_some(), "{:?}", nn.failure);
+}
+
+#[test]
+fn a_network_held_in_memory_runs_and_its_report_says_its_seeds_were_not_checked() {
+    let setup = Setup::from_scenario(&short(ControllerKind::Annsmc, 1)).unwrap();
+    let net = Network::random(2, 1, 0.5, 0.5, 5).unwrap();
+    let out = execute(&setup, Driver::Network(&net), &quiet()).unwrap();
+    assert!(out.report.ok(), "{:?}", out.report.failure);
+    assert!(out.report.warnings.iter().any(|w| w == armlab::execute::NETWORK_UNCHECKED), "{:?}", out.report.warnings);
+    assert_eq!(out.report.weights_sha256, None);
+}
+
+#[test]
+fn a_comparisons_neural_runs_record_their_networks_hash() {
+    let dir = Scratch::new("executor-compare");
+    let s = Scenario { duration: 0.1, training: TrainingConfig { episodes: 1, ..TrainingConfig::default() }, ..Scenario::default() };
+    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1], dir.to_path_buf()) };
+    let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
+    // The hash of the file the comparison wrote, read back and hashed here.
+    let (file, _) = WeightsFile::load(&dir.join("weights.json"), 2).unwrap();
+    assert_eq!(r.weights.sha256, file.hash());
+    for run in &r.runs {
+        let want = run.scenario.controller.needs_weights().then(|| file.hash());
+        assert_eq!(run.weights_sha256, want, "{}", run.controller);
+    }
+    assert_eq!(r.runs.iter().filter(|r| r.weights_sha256.is_some()).count(), 6, "the six controllers with a network (NNSMC and the five ANNSMCs)");
+}
+
+/// The sweep's early refusal: before any run, the cached network's training seeds against all
+/// the evaluation seeds (the executor would refuse each such run again).
 #[test]
 fn a_sweep_refuses_a_training_seed_among_its_evaluation_seeds() {
     let dir = Scratch::new("executor-sweep");

@@ -46,8 +46,11 @@ fn run_refuses_a_seed_the_weights_were_trained_on() {
     assert!(e.contains("`seed` = 5") && e.contains("w.json") && e.contains("[2, 5]"), "{e}");
     // A disjoint seed runs.
     assert!(run(&Scenario { seed: 3, ..s.clone() }, &LogOptions::default()).is_ok());
-    // SMC does not load the weights: nothing to check.
-    assert!(run(&Scenario { controller: ControllerKind::Smc, ..s }, &LogOptions::default()).is_ok());
+    // SMC reads no network: a weights file given to it is refused by name, not ignored, and
+    // without one it runs on seed 5.
+    let e = run(&Scenario { controller: ControllerKind::Smc, ..s.clone() }, &LogOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("controller smc, which has no network") && e.contains("w.json"), "{e}");
+    assert!(run(&Scenario { controller: ControllerKind::Smc, weights: None, ..s }, &LogOptions::default()).is_ok());
     std::fs::remove_dir_all(&d).ok();
 }
 

@@ -19,7 +19,7 @@ use std::time::Duration;
 
 /// The result as a dict: `metrics`, `scenario`, `report` (the run's JSON report), `ok`,
 /// `status`, `failure`, `joint_names`, and the tape's arrays `t` (steps,), `q`, `qd`, `q_ref`,
-/// `qd_ref`, `tau`, `e` (steps, joints).
+/// `qd_ref`, `tau`, `e` (the true error), `e_measured` (the controller's) (steps, joints).
 pub fn result_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("metrics", json(py, r.metrics())?)?;

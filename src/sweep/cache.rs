@@ -28,7 +28,13 @@ pub enum Source {
     Cached,
 }
 
-/// Loads cached weights, refused when their recorded episode seeds meet the evaluation `seeds`.
+/// The cache file of the network trained for `s` on `arm`: named by its training key.
+pub fn weights_path(cache_dir: &Path, arm: &Arm, s: &Scenario) -> Result<std::path::PathBuf> {
+    Ok(cache_dir.join(format!("weights-{}.json", training_key(arm, s)?)))
+}
+
+/// Loads cached weights, refused when their recorded episode seeds meet the evaluation `seeds`
+/// (the executor refuses each run on a training seed; refused here first, before any run).
 fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<WeightsFile> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading weights", e))?;
     let file: WeightsFile = serde_json::from_str(&text)
@@ -42,7 +48,7 @@ fn load_disjoint(path: &Path, seeds: &[u64]) -> Result<WeightsFile> {
 /// refused when their recorded episode seeds meet the evaluation `seeds`. `progress(episode,
 /// loss)` after each training episode (never called for cached weights).
 pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds: &[u64], progress: &mut dyn FnMut(usize, f64)) -> Result<(WeightsFile, Source)> {
-    let path = cache_dir.join(format!("weights-{}.json", training_key(arm, s)?));
+    let path = weights_path(cache_dir, arm, s)?;
     if path.is_file() {
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }
