@@ -81,10 +81,10 @@ impl RunOutputs {
         }
     }
 
-    /// When `s`'s controller needs a network and `s` names none: trains one on `s`'s arm
-    /// (`progress(episode, loss)` after each episode), writes it to [`RunOutputs::weights`] and
-    /// points `s` at it; returns that path. Nothing otherwise.
-    pub fn ensure_weights(&self, s: &mut Scenario, progress: &mut dyn FnMut(usize, f64)) -> Result<Option<PathBuf>> {
+    /// When `s`'s controller needs a network and `s` names none: trains one on `setup` (`s`
+    /// resolved; `progress(episode, loss)` after each episode), writes it to
+    /// [`RunOutputs::weights`] and points `s` at it; returns that path. Nothing otherwise.
+    pub fn ensure_weights(&self, setup: &crate::run::Setup, s: &mut Scenario, progress: &mut dyn FnMut(usize, f64)) -> Result<Option<PathBuf>> {
         if !s.controller.needs_weights() || s.weights.is_some() {
             return Ok(None);
         }
@@ -93,7 +93,7 @@ impl RunOutputs {
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating the weights' folder", e))?;
         }
         check_output_path(&path, self.force)?;
-        let w: WeightsFile = crate::train::train(s, &s.training, progress)?;
+        let w: WeightsFile = crate::train::train_setup(setup, &s.training, progress)?;
         w.save(&path, self.force)?;
         s.weights = Some(path.clone());
         Ok(Some(path))

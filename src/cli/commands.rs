@@ -87,7 +87,7 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
         let n = s.training.episodes;
         let p = Progress::new("run", "training episode", "training", n);
         p.start(&format!("{n} episodes of {} s on {}", s.training.episode_length(s.duration), s.urdf.display()));
-        let path = outputs.ensure_weights(&mut s, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
+        let path = outputs.ensure_weights(&setup, &mut s, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
         p.finish();
         if let Some(path) = path? {
             eprintln!("  weights: {}", path.display());
