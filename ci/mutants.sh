@@ -33,13 +33,15 @@ declare -A FILES=(
 declare -A EXCLUDE=(
   [claims]='(in|replace) (compare_setup|weights_name|log_path|log_path_trained|logs_note|compare)\b'
 )
+# `lib` is every package's own unit tests (`cargo test --lib`: the core's `#[cfg(test)]`
+# modules, beside the code they test).
 declare -A GUARDS=(
-  [metrics]="metrics determinism claims sweep_settled run_report"
-  [stats]="claims train_seeds sweep"
-  [dynamics]="dynamics model arm_dynamics parity chain_engine_parity dynamics_alloc"
-  [nominal]="model smc chain_closed_loop nominal_file presets"
-  [chain-rules]="chain chain_root chain_gripper chain_tip urdf_limits"
-  [claims]="claims train_seeds reports"
+  [metrics]="lib metrics determinism claims sweep_settled run_report"
+  [stats]="lib claims train_seeds sweep"
+  [dynamics]="lib dynamics model arm_dynamics parity chain_engine_parity dynamics_alloc"
+  [nominal]="lib model smc chain_closed_loop nominal_file presets"
+  [chain-rules]="lib chain chain_root chain_gripper chain_tip urdf_limits"
+  [claims]="lib claims train_seeds reports"
 )
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
@@ -80,7 +82,9 @@ guards_of_files() {
 # and its `--no-run` build would link them all).
 test_args() {
   local t
-  for t in $1; do printf '%s\n' --cargo-arg=--test "--cargo-arg=$t"; done
+  for t in $1; do
+    if [[ $t == lib ]]; then printf '%s\n' --cargo-arg=--lib; else printf '%s\n' --cargo-arg=--test "--cargo-arg=$t"; fi
+  done
   return 0
 }
 
