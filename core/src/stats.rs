@@ -79,7 +79,8 @@ pub fn ci95(values: &[f64]) -> [f64; 2] {
 /// random-effects variance is not subtracted, so the variance cannot come out negative). The
 /// degrees of freedom are Satterthwaite's, rounded down; the critical value is [`t975`]. With
 /// one row it is the Student-t interval of the column means (`s_c^2 / C`, C - 1 degrees of
-/// freedom); NaN when neither source has two levels. Returns `[low, high]` and the degrees of
+/// freedom), and with one column that of the row means (R - 1); NaN when neither source has
+/// two levels. Returns `[low, high]` and the degrees of
 /// freedom used.
 pub fn crossed_ci95(cells: &[Vec<f64>]) -> ([f64; 2], usize) {
     let rows = cells.len();
@@ -92,15 +93,22 @@ pub fn crossed_ci95(cells: &[Vec<f64>]) -> ([f64; 2], usize) {
     let m = mean(&row_means);
     let part = |means: &[f64]| if means.len() > 1 { sample_sd(means).powi(2) / means.len() as f64 } else { 0.0 };
     let (a, b) = (part(&row_means), part(&col_means));
-    let df_of = |x: f64, n: usize| if n > 1 { x * x / (n - 1) as f64 } else { 0.0 };
-    let denom = df_of(a, rows) + df_of(b, cols);
-    let df = if rows < 2 && cols < 2 {
-        0
-    } else if denom > 0.0 {
-        ((a + b).powi(2) / denom).floor() as usize
-    } else {
-        // No spread at all: the levels available.
-        (rows - 1).max(cols - 1)
+    let df = match (rows, cols) {
+        (1, 1) => 0,
+        // One level of a source: the other's Student-t degrees of freedom. (Satterthwaite's
+        // ratio is that number in exact arithmetic, but in floating point it can fall just
+        // below it, and its floor then loses one.)
+        (1, c) => c - 1,
+        (r, 1) => r - 1,
+        (r, c) => {
+            let denom = a * a / (r - 1) as f64 + b * b / (c - 1) as f64;
+            if denom > 0.0 {
+                ((a + b).powi(2) / denom).floor() as usize
+            } else {
+                // No spread at all: the levels available.
+                (r - 1).max(c - 1)
+            }
+        }
     };
     if df == 0 {
         return ([f64::NAN; 2], 0);
@@ -220,5 +228,37 @@ mod tests {
         assert!(close(p.ci95[0], -1.484_338, 1e-6) && close(p.ci95[1], 3.484_338, 1e-6), "{:?}", p.ci95);
         let none = paired(&[], &[]);
         assert!(none.differences.is_empty() && none.mean.is_nan() && none.ci95.iter().all(|v| v.is_nan()));
+    }
+
+    #[test]
+    fn a_crossed_sample_without_cells_or_with_ragged_rows_has_no_interval() {
+        // No row; two rows of no column; rows of different lengths: no interval, 0 degrees of
+        // freedom (not the levels of an empty source: `cols - 1` of 0 columns).
+        for cells in [vec![], vec![vec![], vec![]], vec![vec![1.0, 2.0], vec![3.0]]] {
+            let (ci, df) = crossed_ci95(&cells);
+            assert!(ci.iter().all(|v| v.is_nan()) && df == 0, "{cells:?}: {ci:?}, df {df}");
+        }
+        // One training seed: the Student-t interval of the evaluation seeds' values, by hand
+        // (1, 2, 3: [-0.484338, 4.484338], df 2, as interval_of_three_values).
+        let (ci, df) = crossed_ci95(&[vec![1.0, 2.0, 3.0]]);
+        assert!(df == 2 && close(ci[0], -0.484_338, 1e-6) && close(ci[1], 4.484_338, 1e-6), "{ci:?}, df {df}");
+    }
+
+    #[test]
+    fn one_level_of_a_source_gives_the_others_levels_minus_one_degrees_of_freedom() {
+        // Eight training seeds, one evaluation seed: R - 1 = 7 degrees of freedom exactly.
+        // Satterthwaite's ratio is then s^4 / (s^4 / 7) = 7 in exact arithmetic; in floating
+        // point it came out below 7 for these values (found by a search: 4,592 of 320,000 such
+        // samples of 2 to 9 rows), and its floor gave 6.
+        let cells: Vec<Vec<f64>> = (0..8).map(|i| vec![((i as f64 + 1.0) * 0.136).sin() * 3.7]).collect();
+        assert_eq!(crossed_ci95(&cells).1, 7, "{cells:?}");
+        let row: Vec<f64> = cells.iter().map(|c| c[0]).collect();
+        assert_eq!(crossed_ci95(&[row]).1, 7);
+        for r in 2..8 {
+            let cells: Vec<Vec<f64>> = (0..r).map(|i| vec![(i as f64 * 0.37).sin()]).collect();
+            assert_eq!(crossed_ci95(&cells).1, r - 1, "{r} rows of one column");
+            let row: Vec<f64> = (0..r).map(|i| (i as f64 * 1.3).cos()).collect();
+            assert_eq!(crossed_ci95(&[row]).1, r - 1, "one row of {r} columns");
+        }
     }
 }
