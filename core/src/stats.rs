@@ -245,6 +245,30 @@ mod tests {
     }
 
     #[test]
+    fn a_crossed_sample_without_spread_has_a_zero_width_interval_on_the_levels_available() {
+        // 2 training seeds x 3 evaluation seeds, every cell -1.5: no variance from either
+        // source; the interval is [-1.5, -1.5] with max(R - 1, C - 1) = 2 degrees of freedom.
+        let (ci, df) = crossed_ci95(&[vec![-1.5; 3], vec![-1.5; 3]]);
+        assert_eq!((ci, df), ([-1.5, -1.5], 2));
+        // 3 x 2: max(2, 1) = 2 again, now from the rows.
+        assert_eq!(crossed_ci95(&[vec![0.25; 2], vec![0.25; 2], vec![0.25; 2]]), ([0.25, 0.25], 2));
+    }
+
+    #[test]
+    fn a_crossed_sample_by_hand() {
+        // Rows (training seeds) 1, 2 x columns (evaluation seeds) 1, 2, 3:
+        //   [1, 2, 3]
+        //   [3, 4, 8]   row means 2, 5; column means 2, 3, 5.5; grand mean 3.5.
+        // s_r^2 = ((2-3.5)^2 + (5-3.5)^2) / 1 = 4.5, over R = 2: a = 2.25.
+        // s_c^2 = ((2-3.5)^2 + (3-3.5)^2 + (5.5-3.5)^2) / 2 = 3.25, over C = 3: b = 1.083333.
+        // Satterthwaite: (a + b)^2 / (a^2 / 1 + b^2 / 2) = 11.111111 / 5.649306 = 1.9668: df 1.
+        // Half-width t(1) sqrt(a + b) = 12.706 x 1.825742 = 23.197876.
+        let (ci, df) = crossed_ci95(&[vec![1.0, 2.0, 3.0], vec![3.0, 4.0, 8.0]]);
+        assert_eq!(df, 1);
+        assert!(close(ci[0], 3.5 - 23.197_876, 1e-5) && close(ci[1], 3.5 + 23.197_876, 1e-5), "{ci:?}");
+    }
+
+    #[test]
     fn one_level_of_a_source_gives_the_others_levels_minus_one_degrees_of_freedom() {
         // Eight training seeds, one evaluation seed: R - 1 = 7 degrees of freedom exactly.
         // Satterthwaite's ratio is then s^4 / (s^4 / 7) = 7 in exact arithmetic; in floating
