@@ -266,6 +266,13 @@ mod tests {
         let (ci, df) = crossed_ci95(&[vec![1.0, 2.0, 3.0], vec![3.0, 4.0, 8.0]]);
         assert_eq!(df, 1);
         assert!(close(ci[0], 3.5 - 23.197_876, 1e-5) && close(ci[1], 3.5 + 23.197_876, 1e-5), "{ci:?}");
+        // [0, 10, 20] / [1, 11, 21]: row means 10, 11 (s_r^2 = 0.5, a = 0.25); column means
+        // 0.5, 10.5, 20.5 (s_c^2 = 100, b = 33.333333); grand mean 10.5. Satterthwaite:
+        // 33.583333^2 / (0.0625 + 1111.111111 / 2) = 2.0299: df 2 (the columns' term weighs
+        // in). Half-width t(2) sqrt(a + b) = 4.303 x 5.795113 = 24.936371.
+        let (ci, df) = crossed_ci95(&[vec![0.0, 10.0, 20.0], vec![1.0, 11.0, 21.0]]);
+        assert_eq!(df, 2);
+        assert!(close(ci[0], 10.5 - 24.936_371, 1e-5) && close(ci[1], 10.5 + 24.936_371, 1e-5), "{ci:?}");
     }
 
     #[test]
