@@ -129,10 +129,10 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         // A run on training seed t's network records the training that made it, so that its
         // resolved scenario (and identity) is that network's, not training seed 1's.
         if c.needs_weights() {
-            sc.scenario.training = setup.scenario.training.for_train_seed(t);
+            sc.resolved.training = setup.resolved.training.for_train_seed(t);
         } else {
             // A controller without a network reads no weights file: its experiment names none.
-            sc.scenario.weights = None;
+            sc.resolved.weights = None;
         }
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);
@@ -263,7 +263,7 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         kind: COMPARE_REPORT_KIND.into(),
         armlab_version: env!("CARGO_PKG_VERSION").into(),
         urdf_sha256: setup.arm.hash(),
-        scenario: setup.scenario.clone(),
+        scenario: setup.scenario(),
         seeds: opts.seeds.clone(),
         train_seeds: k_train,
         weights,

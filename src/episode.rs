@@ -55,7 +55,7 @@ impl Episode {
         let setup = Setup::from_scenario(scenario)?;
         let dof = setup.dof();
         let names = setup.arm.joint_names();
-        let (mut remote, link, ended) = pair(setup.trajectory.clone(), dof, setup.scenario.dt);
+        let (mut remote, link, ended) = pair(setup.trajectory.clone(), dof, setup.resolved.dt);
         let opts = LogOptions { mcap: log, force: true, live: None, record_tape: true };
         let worker = std::thread::Builder::new()
             .name("armlab-episode".into())

@@ -57,7 +57,7 @@ pub fn execute(setup: &Setup, driver: Driver, log: &LogOptions) -> Result<RunOut
             run_loop(setup, c.as_mut(), log)
         }
         Driver::Weights(file, what) => {
-            file.check_disjoint(&[setup.scenario.seed], what)?;
+            file.check_disjoint(&[setup.resolved.seed], what)?;
             let n = setup.dof();
             let (net, initial) = (file.network(what, n)?, file.initial_network(n)?);
             let mut c = build(setup, Some((&net, &initial)))?;
@@ -80,7 +80,7 @@ pub fn execute(setup: &Setup, driver: Driver, log: &LogOptions) -> Result<RunOut
 /// its guards. The plant is built (and checked), the log created, the loop run, the measures
 /// computed, the log finalized, and the report made.
 fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) -> Result<RunOutput> {
-    let s = &setup.scenario;
+    let s = &setup.resolved;
     let mut plant = setup.plant()?;
     let cfg = setup.loop_config(log.record_tape);
     let mut warnings = setup.arm.run_warnings();
@@ -136,6 +136,7 @@ fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) ->
             _ => e,
         });
     }
+    let recorded = setup.scenario();
     let report = RunReport {
         kind: RUN_REPORT_KIND.to_string(),
         armlab_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -151,8 +152,8 @@ fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) ->
         failure,
         metrics,
         weights_sha256: None,
-        scenario: s.clone(),
-        identity: crate::identity::of(s).map(|i| i.hash).unwrap_or_default(),
+        identity: crate::identity::of(&recorded).map(|i| i.hash).unwrap_or_default(),
+        scenario: recorded,
         chain: crate::chain::ChainChoice::of(&setup.arm.chain),
         warnings,
         preset_why: setup.preset_why.clone(),
@@ -172,7 +173,7 @@ pub fn controller(setup: &Setup, network: Option<&Network>) -> Result<Box<dyn Co
 /// The controller the scenario names, with `network` (the network, and the initial one that
 /// `annsmc-untrained` starts from) for the neural ones.
 fn build(setup: &Setup, network: Option<(&Network, &Network)>) -> Result<Box<dyn Controller>> {
-    let s = &setup.scenario;
+    let s = &setup.resolved;
     let kind = s.controller;
     if let Some((w, _)) = network {
         if !kind.needs_weights() {
@@ -195,7 +196,7 @@ fn build(setup: &Setup, network: Option<(&Network, &Network)>) -> Result<Box<dyn
         ControllerKind::Annsmc => Box::new(Annsmc::new(nom, g, s.adaptive, need()?.0, dt)),
         ControllerKind::AnnsmcLiteral => Box::new(Annsmc::literal(nom, g, s.adaptive, need()?.0, dt)),
         ControllerKind::Ctc => Box::new(Ctc::new(nom, &s.ctc)?),
-        ControllerKind::Pid => Box::new(Pid::new(nom, &s.pid, &center, dt)?),
+        ControllerKind::Pid => Box::new(Pid::new(nom, &s.pid.gains(), &center, dt)?),
         ControllerKind::Stsmc => Box::new(Stsmc::new(nom, &g, &s.stsmc, dt)?),
         ControllerKind::AnnsmcUntrained => {
             let (w, initial) = need()?;
@@ -218,7 +219,7 @@ fn build(setup: &Setup, network: Option<(&Network, &Network)>) -> Result<Box<dyn
 /// on another arm). A weights file named for a controller without a network is refused, not
 /// ignored.
 pub fn run_resolved(setup: &Setup, log: &LogOptions) -> Result<RunOutput> {
-    let s = &setup.scenario;
+    let s = &setup.resolved;
     match &s.weights {
         Some(path) if !s.controller.needs_weights() => Err(Error::param(
             "weights",

@@ -49,7 +49,7 @@ pub fn header(setup: &Setup, asked: &Scenario) -> String {
 /// scenario, [`crate::identity::of`]), printed once every file it reads is known (a run that
 /// trains its network first prints it after the training, when its weights file exists).
 pub fn identity_line(setup: &Setup) -> String {
-    match crate::identity::of(&setup.scenario) {
+    match crate::identity::of(&setup.scenario()) {
         Ok(id) => format!("experiment identity: {} (the build, the files' bytes and every resolved value)", id.short(16)),
         Err(e) => format!("experiment identity: not available ({e})"),
     }

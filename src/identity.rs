@@ -47,7 +47,7 @@ fn weights_sha256(path: &Path) -> Result<String> {
     })
 }
 
-/// The identity of scenario `s` (resolve it first: `run::Setup::new(..).scenario`, so that a
+/// The identity of scenario `s` (resolve it first: `run::Setup::new(..).scenario()`, so that a
 /// default filled in and the same value given explicitly are one experiment). Reads the files
 /// it names; a file that cannot be read is an error naming it.
 pub fn of(s: &Scenario) -> Result<Identity> {

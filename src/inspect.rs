@@ -152,7 +152,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
         Some(ResolvedNominal::Urdf) => "urdf".to_string(),
         Some(ResolvedNominal::Path(p)) => p.display().to_string(),
     };
-    Ok(Inspection { chain, nominal, preset, q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
+    Ok(Inspection { chain, nominal, preset: preset.preset(), q, qd, mass_matrix, bias: bias_v, gravity: gravity_v, state_notices })
 }
 
 fn terms(model: &Model, q: &[f64], qd: &[f64]) -> (DMatrix<f64>, DVector<f64>, DVector<f64>) {

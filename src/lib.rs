@@ -113,6 +113,8 @@ pub mod rerun;
 #[doc(hidden)]
 pub mod resolve;
 #[doc(hidden)]
+pub mod resolved;
+#[doc(hidden)]
 pub mod run;
 #[doc(hidden)]
 pub mod scenario;

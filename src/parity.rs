@@ -245,7 +245,7 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     let arm = crate::run::load_arm(s)?;
     let dof = arm.dof();
     let causes = Causes::of(&crate::run::Setup::new(s, arm.clone())?);
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source)?.preset;
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source)?.preset.preset();
     let mut analytic_ise = Vec::new();
     let mut analytic_us = Vec::new();
     for &seed in seeds {

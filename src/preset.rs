@@ -32,10 +32,35 @@ pub struct PaperFamily {
     pub tip_reach: f64,
 }
 
+/// The preset a run uses: `auto` resolved to the one it chose, so that a resolved
+/// experiment cannot hold `auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Applied {
+    /// The paper's setup (its two-link family only).
+    Paper,
+    /// The URDF's own defaults.
+    Urdf,
+}
+
+impl Applied {
+    /// As the scenario's field writes it (a resolved scenario records it).
+    pub fn preset(self) -> Preset {
+        match self {
+            Applied::Paper => Preset::Paper,
+            Applied::Urdf => Preset::Urdf,
+        }
+    }
+
+    /// The engine configuration this preset gives when the scenario names none.
+    pub fn engine(self) -> crate::plant::engine::EngineConfig {
+        self.preset().engine()
+    }
+}
+
 /// The preset a run uses, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Choice {
-    pub preset: Preset,
+    pub preset: Applied,
     /// Why (for the run's header): "chosen: ..." for `auto`, "as the scenario asks" otherwise.
     pub why: String,
 }
@@ -45,16 +70,17 @@ pub struct Choice {
 pub fn choose(asked: Preset, family: &Result<PaperFamily, String>, source: &str) -> crate::error::Result<Choice> {
     match (asked, family) {
         (Preset::Auto, Ok(_)) => Ok(Choice {
-            preset: Preset::Paper,
+            preset: Applied::Paper,
             why: format!("chosen because {source} is the paper's planar two-link arm (preset = \"urdf\" or --preset urdf gives the URDF's own defaults)"),
         }),
-        (Preset::Auto, Err(why)) => Ok(Choice { preset: Preset::Urdf, why: format!("chosen because the arm is not of the paper's family: {why}") }),
+        (Preset::Auto, Err(why)) => Ok(Choice { preset: Applied::Urdf, why: format!("chosen because the arm is not of the paper's family: {why}") }),
         (Preset::Paper, Err(why)) => Err(crate::error::Error::param(
             "preset",
             "paper",
             format!("the paper's setup (its closed-form model) describes only its planar two-link family, and {source} is not one: {why}; use preset = \"urdf\""),
         )),
-        (p, _) => Ok(Choice { preset: p, why: "as the scenario asks".into() }),
+        (Preset::Paper, Ok(_)) => Ok(Choice { preset: Applied::Paper, why: "as the scenario asks".into() }),
+        (Preset::Urdf, _) => Ok(Choice { preset: Applied::Urdf, why: "as the scenario asks".into() }),
     }
 }
 
@@ -84,10 +110,10 @@ impl ResolvedNominal {
 /// The nominal model a run gives its controller under `preset`: the scenario's `spec`, or for
 /// `auto` the paper's closed form under `paper` and the URDF's rigid bodies under `urdf`.
 /// `run` and `inspect --nominal` both take it from here.
-pub fn nominal_for(spec: &crate::scenario::NominalSpec, preset: Preset) -> ResolvedNominal {
+pub fn nominal_for(spec: &crate::scenario::NominalSpec, preset: Applied) -> ResolvedNominal {
     use crate::scenario::NominalSpec;
     match spec {
-        NominalSpec::Auto if preset == Preset::Paper => ResolvedNominal::Params(crate::model::ArmParams::paper()),
+        NominalSpec::Auto if preset == Applied::Paper => ResolvedNominal::Params(crate::model::ArmParams::paper()),
         NominalSpec::Auto | NominalSpec::Urdf => ResolvedNominal::Urdf,
         NominalSpec::Params(p) => ResolvedNominal::Params(*p),
         NominalSpec::Path(p) => ResolvedNominal::Path(p.clone()),

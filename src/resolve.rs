@@ -3,21 +3,24 @@
 //! nominal model the controller believes (the paper's closed form, eqs. 1-4, or the chain's
 //! recursive algorithms), the reference (the paper's sines or per-joint ones) and initial
 //! state, the sliding gains (eqs. 8-13), the disturbance, the engine, the limits; and the
-//! resolved scenario, every default filled in, that the report records and the identity hashes.
+//! experiment's values as a [`Resolved`], in which no default is left open, whose record is the
+//! scenario the report records and the identity hashes.
 //! [`Setup::new`] is the resolver, one step per value; the executor (`crate::execute`) runs a
 //! `Setup`, and `crate::run` holds its loop.
 
 use crate::arm::Arm;
 use crate::chain::Chain;
 use crate::controller::nominal::Nominal;
-use crate::controller::{Network, Sliding};
+use crate::controller::{CtcGains, Network, Sliding, SlidingGains, StsmcGains};
 use crate::dynamics::Model;
 use crate::error::{Error, Result};
 use crate::joints::PerJoint;
 use crate::plant::JointState;
-use crate::preset::{Choice, Preset, ResolvedNominal};
+use crate::plant::engine::EngineConfig;
+use crate::preset::{Applied, Choice, ResolvedNominal};
+use crate::resolved::{Pid, Resolved};
 use crate::reference::{PaperReference, Reference, Sines, Trajectory};
-use crate::scenario::{ControllerKind, Scenario};
+use crate::scenario::{ControllerKind, Scenario, TrainingConfig};
 use crate::weights::untrained_network;
 use nalgebra::DVector;
 
@@ -26,7 +29,9 @@ use nalgebra::DVector;
 /// report records so that a rerun does not depend on the defaults of a later armlab.
 #[derive(Debug, Clone)]
 pub struct Setup {
-    pub scenario: Scenario,
+    /// Every value of the experiment, resolved (its [`Resolved::record`] is the scenario the
+    /// report records and the identity hashes).
+    pub resolved: Resolved,
     /// Why the scenario's preset is the one it is (see [`crate::preset::choose`]).
     pub preset_why: String,
     pub arm: Arm,
@@ -51,29 +56,60 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// Resolves `s` for `arm`, one value at a time (each step records what it chose in the
-    /// resolved scenario). Errors name the field: a per-joint value of the wrong count, the
-    /// paper's model or reference on another arm, a nominal URDF whose chain differs, a
-    /// reference or an initial position outside the limits, an engine field that cannot act.
+    /// Resolves `s` for `arm`, one value at a time. Errors name the field: a per-joint value of
+    /// the wrong count, the paper's model or reference on another arm, a nominal URDF whose
+    /// chain differs, a reference or an initial position outside the limits, an engine field
+    /// that cannot act.
     pub fn new(s: &Scenario, arm: Arm) -> Result<Self> {
         s.validate()?;
-        let mut r = s.clone();
         // The preset: a fact of the scenario (or, for `auto`, of the arm), never of the flags.
         let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
-        r.preset = choice.preset;
-        let (nominal, nominal_notice) = resolve_nominal(s, &arm, choice.preset, &mut r)?;
+        let (nominal, resolved_nominal, nominal_notice) = resolve_nominal(s, &arm, choice.preset)?;
         let limits = arm.limits();
-        let (trajectory, reference_notice) = resolve_reference(s, &arm, &choice, &limits, &mut r)?;
-        let initial = resolve_initial(s, &arm, &choice, &trajectory, &limits, &mut r)?;
-        let gains = resolve_gains(s, arm.dof(), &nominal, &trajectory, &mut r)?;
-        let disturbance = resolve_disturbance(s, &arm, &choice, &trajectory, &mut r)?;
-        resolve_engine(s, &arm, &choice, &limits, &mut r)?;
-        record_chain_choice(&mut r, &arm.chain);
+        let (trajectory, reference, reference_notice) = resolve_reference(s, &arm, &choice, &limits)?;
+        let initial = resolve_initial(s, &arm, &choice, &trajectory, &limits)?;
+        let (gains, g) = resolve_gains(s, arm.dof(), &nominal, &trajectory)?;
+        let (disturbance, disturbance_spec) = resolve_disturbance(s, &arm, &choice, &trajectory)?;
+        let engine = resolve_engine(s, &arm, &choice, &limits)?;
+        let chain = &arm.chain;
+        let resolved = Resolved {
+            urdf: s.urdf.clone(),
+            preset: choice.preset,
+            plant: s.plant,
+            controller: s.controller,
+            gains: g.sliding,
+            dt: s.dt,
+            duration: s.duration,
+            seed: s.seed,
+            disturbance: disturbance_spec,
+            measurement_noise: s.measurement_noise,
+            initial_q: PerJoint::each(initial.q.as_slice().to_vec()),
+            initial_qd: PerJoint::each(initial.qd.as_slice().to_vec()),
+            reference,
+            nominal: resolved_nominal,
+            // What the chain chose, so that a rerun reads the same chain whatever a later
+            // armlab's defaults: the root when it is not the URDF's, the tip, and every welded
+            // joint's value (the automatic ones included).
+            root: (chain.chain_root != chain.root).then(|| chain.chain_root.clone()),
+            tip: chain.tip.clone(),
+            locks: chain.lock_values(),
+            package_paths: s.package_paths.clone(),
+            settle_band: s.settle_band,
+            max_velocity: s.max_velocity,
+            engine,
+            log_every: s.log_every,
+            weights: s.weights.clone(),
+            training: TrainingConfig { hidden: g.hidden, ..s.training },
+            adaptive: s.adaptive,
+            ctc: g.ctc,
+            pid: g.pid,
+            stsmc: g.stsmc,
+        };
         let effort = DVector::from_column_slice(&arm.effort());
         Ok(Setup {
+            resolved,
             preset_why: choice.why,
             disturbance,
-            scenario: r,
             limits,
             arm,
             nominal,
@@ -87,6 +123,11 @@ impl Setup {
         })
     }
 
+    /// The scenario this setup records: every value explicit (the report's, the identity's).
+    pub fn scenario(&self) -> Scenario {
+        self.resolved.record()
+    }
+
     /// Loads the scenario's arm and resolves the scenario for it.
     pub fn from_scenario(s: &Scenario) -> Result<Self> {
         Setup::new(s, load_arm(s)?)
@@ -96,14 +137,14 @@ impl Setup {
     pub fn preset_summary(&self) -> String {
         // The disturbance per joint, as the loop applies it (a scalar scenario value is one
         // amplitude for every joint).
-        let s = Scenario { disturbance: Some(PerJoint::each(self.disturbance.as_slice().to_vec())), ..self.scenario.clone() };
+        let s = Scenario { disturbance: Some(PerJoint::each(self.disturbance.as_slice().to_vec())), ..self.scenario() };
         crate::preset::describe(&s, &self.preset_why)
     }
 
     /// The network before any training episode, as the training stage initialises it (its
     /// weights file's `initial_network` is this one).
     pub fn untrained_network(&self) -> Result<Network> {
-        untrained_network(self.dof(), &self.scenario.training)
+        untrained_network(self.dof(), &self.resolved.training)
     }
 
     /// The arm's joint count.
@@ -113,20 +154,20 @@ impl Setup {
 
     /// The disturbance amplitudes as the resolved scenario writes them.
     pub fn disturbance_spec(&self) -> PerJoint {
-        self.scenario.disturbance.clone().unwrap_or_else(|| PerJoint::each(self.disturbance.as_slice().to_vec()))
+        self.resolved.disturbance.clone()
     }
 
     /// The same setup with another seed (training episodes, seed sweeps).
     pub fn with_seed(&self, seed: u64) -> Setup {
         let mut s = self.clone();
-        s.scenario.seed = seed;
+        s.resolved.seed = seed;
         s
     }
 
     /// The same setup with another controller.
     pub fn with_controller(&self, c: ControllerKind) -> Setup {
         let mut s = self.clone();
-        s.scenario.controller = c;
+        s.resolved.controller = c;
         s
     }
 }
@@ -134,11 +175,10 @@ impl Setup {
 /// What the controller believes: the paper's closed form (its family only), the arm's own
 /// URDF without friction, or a nominal file's chain (checked against the arm's, and cut at
 /// the true tip with a notice when it is longer).
-fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Preset, r: &mut Scenario) -> Result<(Nominal, Option<String>)> {
+fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Applied) -> Result<(Nominal, ResolvedNominal, Option<String>)> {
     let n = arm.dof();
     let resolved = crate::preset::nominal_for(&s.nominal, preset);
-    r.nominal = resolved.spec();
-    Ok(match &resolved {
+    let (nominal, notice) = match &resolved {
         ResolvedNominal::Params(p) => {
             if let Err(why) = &arm.family {
                 return Err(Error::param(
@@ -156,16 +196,17 @@ fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Preset, r: &mut Scenario) ->
             let notice = arm.chain.nominal_cut_notice(&nominal_chain);
             (Nominal::chain_for(Model::from_chain(&nominal_chain.without_friction()), n)?, notice)
         }
-    })
+    };
+    Ok((nominal, resolved, notice))
 }
 
 /// The reference, with the arm's defaults: on the paper's family its own (scalar amplitude and
 /// frequency alone keep the paper's form), on any other arm per-joint sines inside the limits,
 /// their default centres off aligned joint axes (`crate::singular`; given ones are kept).
 /// Checked against the limits over the run; every per-joint value recorded explicitly.
-fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<(Trajectory, Option<String>)> {
+fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<(Trajectory, Reference, Option<String>)> {
     let n = arm.dof();
-    let paper = choice.preset == Preset::Paper;
+    let paper = choice.preset == Applied::Paper;
     let mut reference = match &s.reference {
         None if paper => Reference::Paper(PaperReference::default()),
         None => Reference::Sines(Sines::default().defaults_for(&arm.joint_ranges())),
@@ -187,7 +228,7 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
     let names = arm.joint_names();
     let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
     trajectory.check_limits(limits, &name_refs, s.duration, s.dt)?;
-    r.reference = Some(match &reference {
+    let recorded = match &reference {
         Reference::Sines(sn) => {
             let full = |v: &PerJoint, f: &str| v.for_joints(n, f);
             let get = |v: &Option<PerJoint>, d: f64| v.clone().unwrap_or(PerJoint::all(d));
@@ -199,17 +240,17 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
             })
         }
         other => other.clone(),
-    });
-    Ok((trajectory, notice))
+    };
+    Ok((trajectory, recorded, notice))
 }
 
 /// The initial state: the paper starts at rest at 0; any other arm at rest at the reference's
 /// centres. A given position outside a joint's limits is refused.
-fn resolve_initial(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<JointState> {
+fn resolve_initial(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory, limits: &[Option<(f64, f64)>]) -> Result<JointState> {
     let n = arm.dof();
     let q0 = match &s.initial.q {
         Some(q) => q.vector(n, "initial.q")?,
-        None if choice.preset == Preset::Paper => DVector::zeros(n),
+        None if choice.preset == Applied::Paper => DVector::zeros(n),
         None => trajectory.center(),
     };
     let qd0 = s.initial.qd.vector(n, "initial.qd")?;
@@ -221,8 +262,6 @@ fn resolve_initial(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajec
             return Err(Error::param("initial.q", q0[i], format!("is outside joint '{}' limits [{lo}, {hi}]", names[i])));
         }
     }
-    r.initial.q = Some(PerJoint::each(q0.as_slice().to_vec()));
-    r.initial.qd = PerJoint::each(qd0.as_slice().to_vec());
     Ok(JointState { q: q0, qd: qd0 })
 }
 
@@ -230,32 +269,35 @@ fn resolve_initial(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajec
 /// PID's placed on the nominal inertia at the reference's centre; and the network's width as
 /// trained (`2n + 1` when not given; a weights file brings its own, so the scenario's stays as
 /// given).
-fn resolve_gains(s: &Scenario, n: usize, nominal: &Nominal, trajectory: &Trajectory, r: &mut Scenario) -> Result<Sliding> {
+fn resolve_gains(s: &Scenario, n: usize, nominal: &Nominal, trajectory: &Trajectory) -> Result<(Sliding, Gains)> {
     let gains = s.gains.resolve(n)?;
-    if s.weights.is_none() {
-        r.training.hidden = Some(s.training.hidden_for(n));
-    }
-    r.gains.beta = s.gains.beta.for_joints(n, "gains.beta")?;
-    r.gains.k = s.gains.k.for_joints(n, "gains.k")?;
-    r.ctc.omega = s.ctc.omega.for_joints(n, "ctc.omega")?;
-    r.stsmc.l = s.stsmc.l.for_joints(n, "stsmc.l")?;
+    let sliding = SlidingGains { beta: s.gains.beta.for_joints(n, "gains.beta")?, k: s.gains.k.for_joints(n, "gains.k")?, ..s.gains.clone() };
+    let ctc = CtcGains { omega: s.ctc.omega.for_joints(n, "ctc.omega")? };
+    let stsmc = StsmcGains { l: s.stsmc.l.for_joints(n, "stsmc.l")?, ..s.stsmc.clone() };
     let mut nominal_for_pid = nominal.clone();
-    let pid = s.pid.resolve(&mut nominal_for_pid, &trajectory.center());
-    r.pid = crate::controller::PidGains {
-        kp: pid.kp.map(|v| v.for_joints(n, "pid.kp")).transpose()?,
-        ki: pid.ki.map(|v| v.for_joints(n, "pid.ki")).transpose()?,
-        kd: pid.kd.map(|v| v.for_joints(n, "pid.kd")).transpose()?,
-    };
-    Ok(gains)
+    let placed = s.pid.resolve(&mut nominal_for_pid, &trajectory.center());
+    let each = |g: Option<PerJoint>, f: &str| g.ok_or_else(|| Error::param(f, "none", "was not placed on the nominal inertia"))?.for_joints(n, f);
+    let pid = Pid { kp: each(placed.kp, "pid.kp")?, ki: each(placed.ki, "pid.ki")?, kd: each(placed.kd, "pid.kd")? };
+    let hidden = if s.weights.is_none() { Some(s.training.hidden_for(n)) } else { s.training.hidden };
+    Ok((gains, Gains { sliding, ctc, stsmc, pid, hidden }))
+}
+
+/// The gains of [`resolve_gains`], per joint, and the network's width.
+struct Gains {
+    sliding: SlidingGains,
+    ctc: CtcGains,
+    stsmc: StsmcGains,
+    pid: Pid,
+    hidden: Option<usize>,
 }
 
 /// The disturbance amplitude per joint: the paper's 1 N m on its family,
 /// `M_ii(c)` x [`DEFAULT_DISTURBANCE_ACCEL`] at the reference's centre `c` otherwise.
-fn resolve_disturbance(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory, r: &mut Scenario) -> Result<DVector<f64>> {
+fn resolve_disturbance(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Trajectory) -> Result<(DVector<f64>, PerJoint)> {
     let n = arm.dof();
     let spec = match &s.disturbance {
         Some(d) => d.clone(),
-        None if choice.preset == Preset::Paper => PerJoint::all(1.0),
+        None if choice.preset == Applied::Paper => PerJoint::all(1.0),
         None => {
             let model = Model::from_chain(&arm.chain);
             let mut data = crate::dynamics::Data::new(&model);
@@ -264,33 +306,22 @@ fn resolve_disturbance(s: &Scenario, arm: &Arm, choice: &Choice, trajectory: &Tr
         }
     };
     let v = spec.vector(n, "disturbance")?;
-    r.disturbance = Some(spec);
-    Ok(v)
+    Ok((v, spec))
 }
 
 /// The engine, field by field over the preset's; a changed field that cannot act on this arm
 /// is refused, never recorded and ignored.
-fn resolve_engine(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>], r: &mut Scenario) -> Result<()> {
+fn resolve_engine(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<EngineConfig> {
     let base = choice.preset.engine();
     if let Some(spec) = &s.engine {
         spec.check_applies(&base, limits.iter().any(Option::is_some), &arm.source)?;
     }
-    r.engine = Some(s.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base)).into());
-    Ok(())
+    Ok(s.engine.as_ref().map_or_else(|| base.clone(), |e| e.over(&base)))
 }
 
 /// The acceleration (rad/s^2) the default disturbance of an arm outside the paper's family
 /// imparts on each joint: its torque is `M_ii(c)` times this.
 pub const DEFAULT_DISTURBANCE_ACCEL: f64 = 1.0;
-
-/// Records in the resolved scenario what the chain chose, so that a rerun reads the same chain
-/// whatever a later armlab's defaults: the root when it is not the URDF's, the tip, and every
-/// welded joint's value (the automatic ones included) as `locks`.
-fn record_chain_choice(r: &mut Scenario, chain: &Chain) {
-    r.root = (chain.chain_root != chain.root).then(|| chain.chain_root.clone());
-    r.tip = Some(chain.tip.clone());
-    r.locks = chain.lock_values();
-}
 
 /// Loads the scenario's arm (its URDF, root, tip and locks).
 pub fn load_arm(s: &Scenario) -> Result<Arm> {

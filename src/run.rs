@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::log::{RunInfo, DEFAULT_T0_NS};
 use crate::metrics::Metrics;
 use crate::plant::Plant;
-use crate::preset::Preset;
+use crate::preset::Applied;
 use crate::scenario::Scenario;
 use crate::sim::{LoopConfig, Tape};
 use std::path::PathBuf;
@@ -141,15 +141,14 @@ impl Setup {
     /// its mass matrix at the initial state against the chain's model
     /// (`plant::mass_check`), an error naming the worst joint when it is not the URDF's arm.
     pub fn plant(&self) -> Result<Box<dyn Plant>> {
-        let s = &self.scenario;
-        let engine = s.engine_config();
+        let s = &self.resolved;
         let q0 = self.initial.q.as_slice();
-        crate::plant::build_checked_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &engine, q0, self.engine_perturbation)
+        crate::plant::build_checked_plant(s.plant, &self.arm.text, &self.arm.chain, s.dt, &s.engine, q0, self.engine_perturbation)
     }
 
     /// The loop's settings.
     pub fn loop_config(&self, record_tape: bool) -> LoopConfig {
-        let s = &self.scenario;
+        let s = &self.resolved;
         LoopConfig {
             steps: s.steps(),
             seed: s.seed,
@@ -171,7 +170,7 @@ impl Setup {
     /// the folders above the URDF).
     pub fn meshes(&self) -> (Vec<crate::mesh::LinkMesh>, Vec<String>) {
         let ros = std::env::var("ROS_PACKAGE_PATH").ok();
-        let search = crate::mesh::PackageSearch::new(&self.scenario.urdf, &self.scenario.package_paths, ros.as_deref());
+        let search = crate::mesh::PackageSearch::new(&self.resolved.urdf, &self.resolved.package_paths, ros.as_deref());
         let (meshes, problems) = crate::mesh::visual_meshes(&self.arm.robot, &search);
         (meshes, problems.iter().map(|p| format!("{p} (the run goes on; the 3D view lacks it)")).collect())
     }
@@ -194,18 +193,18 @@ impl Setup {
 
     /// The provenance and layout facts a run's log needs.
     pub fn run_info(&self, controller: &dyn Controller) -> RunInfo {
-        let s = &self.scenario;
+        let s = &self.resolved;
         let nn = controller.network().map(crate::log::NnState::of);
         RunInfo {
             meshes: Vec::new(),
-            paper_family: self.scenario.preset == Preset::Paper,
+            paper_family: s.preset == Applied::Paper,
             viewer_urdf: self.viewer_urdf(),
             controller: controller.name().to_string(),
             joint_names: self.arm.joint_names(),
             urdf_path: self.arm.source.clone(),
             urdf_text: self.arm.text.clone(),
             urdf_hash: self.arm.hash(),
-            scenario_json: serde_json::to_string(s).unwrap_or_default(),
+            scenario_json: serde_json::to_string(&self.scenario()).unwrap_or_default(),
             t0_ns: DEFAULT_T0_NS,
             has_nn: nn.is_some(),
             nn_weights: nn.map_or(0, |s| s.wj.len() + s.wk.len()),

@@ -321,6 +321,11 @@ impl Default for InitialState {
     }
 }
 
+/// The steps of a run of `duration` seconds at step `dt` (a whole number: `validate` checks).
+pub fn steps(duration: f64, dt: f64) -> usize {
+    (duration / dt).round() as usize
+}
+
 /// Everything that determines a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -464,7 +469,7 @@ impl Scenario {
 
     /// The number of control steps.
     pub fn steps(&self) -> usize {
-        (self.duration / self.dt).round() as usize
+        steps(self.duration, self.dt)
     }
 
     /// Checks every field's domain; the error names the field and the value.

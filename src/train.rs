@@ -27,7 +27,7 @@ pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize,
 /// The offline stage on a resolved setup.
 pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
     cfg.validate()?;
-    let s = &setup.scenario;
+    let s = &setup.resolved;
     let length = cfg.episode_length(s.duration);
     let mut episode_setup = setup.clone();
     if length != s.duration {
@@ -35,7 +35,7 @@ pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut
         let names = setup.arm.joint_names();
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         setup.trajectory.check_limits(&setup.limits, &names, length, s.dt)?;
-        episode_setup.scenario.duration = length;
+        episode_setup.resolved.duration = length;
     }
     // The one definition of the initial weights, which `annsmc-untrained` also uses.
     let net = untrained_network(setup.dof(), cfg)?;

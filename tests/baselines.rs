@@ -83,7 +83,7 @@ fn pid_default_gains_are_the_stated_pole_placement() {
     let placed = PidGains::default().resolve(&mut paper_nominal(), &dv(PI / 2.0, 0.0));
     // And a run of the paper scenario records the same placement in its resolved scenario.
     let s = Scenario { controller: ControllerKind::Pid, ..Scenario::default() };
-    let recorded = Setup::from_scenario(&s).unwrap().scenario.pid;
+    let recorded = Setup::from_scenario(&s).unwrap().scenario().pid;
     for g in [&placed, &recorded] {
         let (kp, ki, kd) = (two(&g.kp), two(&g.ki), two(&g.kd));
         for j in 0..2 {
@@ -167,7 +167,7 @@ fn baseline_gains_are_in_the_scenario_toml() {
     assert_eq!(s.ctc.omega, PerJoint::each([3.0, 4.0]));
     assert_eq!(s.stsmc.l, PerJoint::each([5.0, 6.0]));
     // The absent PID gains are then placed (Ki = 125 m_i), the given one kept.
-    let resolved = Setup::from_scenario(&s).unwrap().scenario.pid;
+    let resolved = Setup::from_scenario(&s).unwrap().scenario().pid;
     assert_eq!(two(&resolved.kp), vec![1.0, 2.0]);
     let ki = two(&resolved.ki);
     assert!((ki[0] - 125.0 * 8.0 / 3.0).abs() < 1e-9 && (ki[1] - 125.0 / 3.0).abs() < 1e-9, "ki {ki:?}");

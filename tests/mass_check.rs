@@ -113,7 +113,7 @@ fn every_shipped_arm_passes_the_check() {
         // As a run builds it (the check inside), then the measure itself, for the record.
         setup.plant().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let chain = &setup.arm.chain;
-        let mut engine = ChainRapierPlant::with_config(&setup.arm.text, chain, s.dt, &setup.scenario.engine_config()).unwrap();
+        let mut engine = ChainRapierPlant::with_config(&setup.arm.text, chain, s.dt, &setup.resolved.engine).unwrap();
         let found = mass_check::check(&mut engine, chain, setup.initial.q.as_slice()).unwrap();
         // Which links the engine takes from armlab's decomposition (the loader misreads them).
         let mut robot = setup.arm.robot.clone();
@@ -164,7 +164,7 @@ fn a_zero_principal_moment_keeps_the_others() {
     let s = Scenario { urdf: path.clone(), ..Scenario::default() };
     let setup = Setup::from_scenario(&s).unwrap();
     let chain = &setup.arm.chain;
-    let mut engine = ChainRapierPlant::with_config(&setup.arm.text, chain, s.dt, &setup.scenario.engine_config()).unwrap();
+    let mut engine = ChainRapierPlant::with_config(&setup.arm.text, chain, s.dt, &setup.resolved.engine).unwrap();
     let model = Model::from_chain(chain);
     let mut data = Data::new(&model);
     for q in [[0.0, 0.0], [0.7, -1.2], [-2.0, 2.5]] {

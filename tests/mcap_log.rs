@@ -105,7 +105,7 @@ fn log_reads_back_and_decodes() {
     assert_eq!(meta.metadata["urdf_sha256"], out.report.urdf_sha256);
     let scenario: Scenario = serde_json::from_str(&meta.metadata["scenario"]).unwrap();
     assert_eq!(scenario, out.report.scenario, "the metadata holds the scenario of the report");
-    assert_eq!(scenario, Setup::from_scenario(&s).unwrap().scenario, "the metadata holds the resolved scenario");
+    assert_eq!(scenario, Setup::from_scenario(&s).unwrap().scenario(), "the metadata holds the resolved scenario");
     assert_eq!((scenario.duration, scenario.log_every, scenario.seed), (s.duration, s.log_every, s.seed));
     let att = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
     assert!(std::str::from_utf8(&att.data).unwrap().contains("<robot"));

@@ -72,7 +72,7 @@ fn the_pandas_joint_2_centre_moves_off_the_alignment_of_joints_1_and_3() {
         assert!(n.contains(word), "the notice lacks {word}: {n}");
     }
     // The resolved scenario records the moved centre, so a rerun starts there too.
-    let Some(Reference::Sines(r)) = &s.scenario.reference else { panic!("sines") };
+    let Some(Reference::Sines(r)) = &s.scenario().reference else { panic!("sines") };
     assert_eq!(r.center.as_ref().unwrap().values()[1], 1.0);
     // The initial state is the (moved) centre.
     assert_eq!(s.initial.q, c);

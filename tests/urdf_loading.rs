@@ -279,7 +279,7 @@ fn not_the_family(n: usize, label: &str, text: &str, needles: &[&str]) {
     assert!(msg.contains("preset") && msg.contains(label) && msg.contains(&why), "{label}: {msg}");
     let setup = Setup::new(&s, arm).unwrap_or_else(|e| panic!("{label}: auto: {e}"));
     assert_eq!(setup.dof(), n, "{label}");
-    assert_eq!(setup.scenario.preset, Preset::Urdf, "{label}");
+    assert_eq!(setup.scenario().preset, Preset::Urdf, "{label}");
     assert!(setup.preset_why.contains(&why), "{label}: {}", setup.preset_why);
     let out = armlab::execute::run_full(&s, &LogOptions::default()).unwrap_or_else(|e| panic!("{label}: run: {e}"));
     assert_eq!(out.report.steps, 20, "{label}");

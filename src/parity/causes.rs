@@ -31,7 +31,7 @@ impl Causes {
     pub fn of(setup: &Setup) -> Causes {
         let chain = &setup.arm.chain;
         let friction = chain.joints.iter().filter(|j| j.friction > 0.0).map(|j| (j.name.clone(), j.friction)).collect();
-        let duration = setup.scenario.duration;
+        let duration = setup.resolved.duration;
         let mut gap = vec![f64::INFINITY; chain.dof()];
         for k in 0..=SAMPLES {
             let r = setup.trajectory.at(duration * k as f64 / SAMPLES as f64);

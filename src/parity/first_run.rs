@@ -54,7 +54,7 @@ impl Verdict {
 
 /// The preset a run of `s` on `arm` takes, and its engine configuration.
 fn engine_of(s: &Scenario, arm: &Arm) -> (crate::scenario::Preset, crate::plant::engine::EngineConfig) {
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset).unwrap_or(s.preset);
+    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset.preset()).unwrap_or(s.preset);
     (preset, Scenario { preset, ..s.clone() }.engine_config())
 }
 
@@ -162,7 +162,7 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
     // The key is the identity of the probe's resolved scenario (the build, the URDF's and a
     // nominal URDF's bytes, the engine, dt, root, tip, locks, preset: everything the check's
     // numbers depend on), never a path.
-    let key = match crate::run::Setup::new(&probe(s), arm.clone()).and_then(|setup| crate::identity::of(&setup.scenario)) {
+    let key = match crate::run::Setup::new(&probe(s), arm.clone()).and_then(|setup| crate::identity::of(&setup.scenario())) {
         Ok(id) => id.hash,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
     };

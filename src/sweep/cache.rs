@@ -15,7 +15,7 @@ use std::path::Path;
 /// `s` resolved for `arm` (the build, the URDF's and a nominal URDF's bytes, every resolved
 /// value but the run's controller, seed, weights file and log spacing), in 16 hex digits.
 pub fn training_key(arm: &Arm, s: &Scenario) -> Result<String> {
-    let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario;
+    let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario();
     Ok(crate::identity::of(&crate::identity::training(&resolved))?.short(16).to_string())
 }
 

@@ -97,7 +97,7 @@ impl Study {
             let arm = Arm::load_rooted(&s.urdf, s.root.as_deref(), s.tip.as_deref(), &s.locks)?;
             let options = serde_json::to_string(&e.options).unwrap_or_default();
             if !arms.iter().any(|(_, o, _, a)| a.source == arm.source && *o == options) {
-                let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario;
+                let resolved = crate::run::Setup::new(&Scenario { weights: None, ..s.clone() }, arm.clone())?.scenario();
                 let identity = crate::identity::of(&crate::identity::training(&resolved))?.hash;
                 let plant = Plant { sha256: arm.hash(), urdf: arm.source.clone(), options: e.options.clone(), identity };
                 arms.push((arm.hash(), options, plant, arm));
