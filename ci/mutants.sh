@@ -7,8 +7,9 @@
 #                                        against the tests that guard the files it touches
 #   ci/mutants.sh module NAME [k/n]      a whole module (shard k of n), against its guards:
 #                                        NAME is one of the keys of GUARDS below
-#   ci/mutants.sh survivors FILE         each mutant named in FILE (a `missed.txt` of a run)
-#                                        against the whole suite
+#   ci/mutants.sh survivors FILE [NAME]  each mutant named in FILE (a `missed.txt` of a run)
+#                                        against the whole suite, or against module NAME's
+#                                        guards (a second pass over a module's survivors)
 #
 # Every mode builds with the release profile (`cargo test --release`'s: the core optimized,
 # the layer above at opt-level 0), in a copy of the tree with its `target/` copied too (or in
@@ -26,6 +27,7 @@ declare -A FILES=(
   [nominal]="core/src/controller/nominal.rs"
   [chain-rules]="core/src/chain/weld.rs core/src/chain/limits.rs"
   [claims]="src/compare.rs src/compare/types.rs"
+  [resolver]="src/resolve.rs src/resolved.rs src/preset.rs"
 )
 # Functions of those files outside the module's concern, left out (cargo-mutants' -E regex on a
 # mutant's name: `... in FN` for a mutant inside a function, `replace FN -> ...` for one of its
@@ -42,6 +44,7 @@ declare -A GUARDS=(
   [nominal]="lib model smc chain_closed_loop nominal_file presets"
   [chain-rules]="lib chain chain_root chain_gripper chain_tip urdf_limits"
   [claims]="lib claims train_seeds reports"
+  [resolver]="lib resolved presets executor baselines singular_reference engine_fields nominal_file chain_root"
 )
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
@@ -114,7 +117,9 @@ case $mode in
     exec cargo mutants "${common[@]}" "${fileargs[@]}" "${shard[@]}" -o "mutants-$name${3:+-${3/\//of}}" "${extra[@]}"
     ;;
   survivors)
-    list=${2:?"usage: ci/mutants.sh survivors mutants.out/missed.txt"}
+    list=${2:?"usage: ci/mutants.sh survivors mutants.out/missed.txt [NAME]"}
+    name=${3:-}
+    [[ -z $name || -n ${FILES[$name]:-} ]] || { echo "ci/mutants.sh: no module '$name' (one of: ${!FILES[*]})" >&2; exit 2; }
     # Each line of missed.txt is `file:line:col: description`, the mutant's whole name: each
     # is selected by it, anchored (the same description elsewhere in the file is not).
     re=()
@@ -125,11 +130,15 @@ case $mode in
     files=$(cut -d: -f1 "$list" | sort -u)
     fileargs=()
     for f in $files; do fileargs+=(-f "$f"); done
+    if [[ -n $name ]]; then
+      mapfile -t extra < <(test_args "${GUARDS[$name]}")
+      exec cargo mutants "${common[@]}" "${fileargs[@]}" "${re[@]}" -o "mutants-survivors-$name" "${extra[@]}"
+    fi
     # The whole suite per mutant: a longer timeout than a module's guards need.
     exec cargo mutants "${common[@]}" --timeout 3600 "${fileargs[@]}" "${re[@]}" -o mutants-survivors
     ;;
   *)
-    echo "usage: ci/mutants.sh [diff [BASE] | module NAME [k/n] | survivors FILE]" >&2
+    echo "usage: ci/mutants.sh [diff [BASE] | module NAME [k/n] | survivors FILE [NAME]]" >&2
     exit 2
     ;;
 esac

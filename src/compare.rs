@@ -131,8 +131,11 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         if c.needs_weights() {
             sc.resolved.training = setup.resolved.training.for_train_seed(t);
         } else {
-            // A controller without a network reads no weights file: its experiment names none.
+            // A controller without a network reads no weights file: its experiment names none,
+            // and records the width a run without a weights file trains, as resolving its
+            // record again gives (its identity is then that record's).
             sc.resolved.weights = None;
+            sc.resolved.training.hidden = Some(sc.resolved.training.hidden_for(setup.dof()));
         }
         // Only the figures' seed of the paper's controllers needs its steps kept.
         let traced = seed == first_seed && t == 1 && ControllerKind::PAPER.contains(&c);

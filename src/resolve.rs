@@ -18,15 +18,18 @@ use crate::joints::PerJoint;
 use crate::plant::JointState;
 use crate::plant::engine::EngineConfig;
 use crate::preset::{Applied, Choice, ResolvedNominal};
-use crate::resolved::{Pid, Resolved};
+use crate::resolved::{PidPlaced, Resolved};
 use crate::reference::{PaperReference, Reference, Sines, Trajectory};
 use crate::scenario::{ControllerKind, Scenario, TrainingConfig};
 use crate::weights::untrained_network;
 use nalgebra::DVector;
 
-/// A scenario resolved for an arm: everything a run needs, typed and sized for its joints. `scenario` is
-/// the resolved form (every per-joint value explicit, the arm's defaults filled in), which the
-/// report records so that a rerun does not depend on the defaults of a later armlab.
+/// A scenario resolved for an arm: everything a run needs, typed and sized for its joints.
+/// `resolved` holds every value as chosen; its record ([`Setup::scenario`]: every per-joint value
+/// explicit, the arm's defaults filled in) is what the report records, so that a rerun does not
+/// depend on the defaults of a later armlab. The loop's vectors (`initial`, `disturbance`,
+/// `trajectory`, `gains`, `nominal`) are built from the same values once; change a run's values
+/// through [`Setup::with_seed`] and [`Setup::with_controller`], which touch neither.
 #[derive(Debug, Clone)]
 pub struct Setup {
     /// Every value of the experiment, resolved (its [`Resolved::record`] is the scenario the
@@ -277,7 +280,7 @@ fn resolve_gains(s: &Scenario, n: usize, nominal: &Nominal, trajectory: &Traject
     let mut nominal_for_pid = nominal.clone();
     let placed = s.pid.resolve(&mut nominal_for_pid, &trajectory.center());
     let each = |g: Option<PerJoint>, f: &str| g.ok_or_else(|| Error::param(f, "none", "was not placed on the nominal inertia"))?.for_joints(n, f);
-    let pid = Pid { kp: each(placed.kp, "pid.kp")?, ki: each(placed.ki, "pid.ki")?, kd: each(placed.kd, "pid.kd")? };
+    let pid = PidPlaced { kp: each(placed.kp, "pid.kp")?, ki: each(placed.ki, "pid.ki")?, kd: each(placed.kd, "pid.kd")? };
     let hidden = if s.weights.is_none() { Some(s.training.hidden_for(n)) } else { s.training.hidden };
     Ok((gains, Gains { sliding, ctc, stsmc, pid, hidden }))
 }
@@ -287,7 +290,7 @@ struct Gains {
     sliding: SlidingGains,
     ctc: CtcGains,
     stsmc: StsmcGains,
-    pid: Pid,
+    pid: PidPlaced,
     hidden: Option<usize>,
 }
 

@@ -1,10 +1,13 @@
-//! The resolved experiment's values: a [`Scenario`] with every choice made for its arm, in a
-//! type where a value left to a default cannot be written. The preset is `paper` or `urdf`
-//! (never `auto`), the nominal model one of the three it resolves to, the engine a full
-//! configuration, the reference, initial state, disturbance and the PID's gains explicit per
-//! joint, the chain's tip named. [`crate::resolve`] builds it, once per run; [`Resolved::record`]
-//! writes it back as the scenario a report records and an identity hashes (a rerun reads that
-//! record as it reads any scenario file). (Bookkeeping; the gains are eqs. 8-13's.)
+//! The resolved experiment's values: a [`Scenario`] with every choice made for its arm. Where the
+//! scenario's type leaves a choice open, this one cannot: the preset is `paper` or `urdf` (never
+//! `auto`), the nominal model one of the three it resolves to (never `auto`), the engine a full
+//! configuration (not fields over a preset's), the initial state, the reference and the PID's
+//! gains given (not absent), the chain's tip named. What the type does not enforce, the resolver
+//! does, and tests/resolved.rs checks: per-joint values written one per joint (a `PerJoint` can
+//! hold one value for all), the sines' four fields all given. [`crate::resolve`] builds it, once
+//! per run; [`Resolved::record`] writes it back as the scenario a report records and an identity
+//! hashes (a rerun reads that record as it reads any scenario file). (Bookkeeping; the gains
+//! are eqs. 8-13's.)
 
 use crate::controller::{AdaptiveConfig, CtcGains, PidGains, SlidingGains, StsmcGains};
 use crate::joints::PerJoint;
@@ -16,9 +19,11 @@ use crate::scenario::{ControllerKind, InitialState, MeasurementNoise, Scenario, 
 use std::path::PathBuf;
 
 /// Every value a run uses, resolved for its arm (see the module note). The fields that stay
-/// optional are choices, not defaults left open: `root` absent is the URDF's own root,
-/// `weights` absent trains the network first, and in `training` an absent `episode_s` is the
-/// run's duration and an absent `hidden` the weights file's width.
+/// optional say something definite: `root` absent is the URDF's own root; `weights` absent is
+/// a run whose network, if it has one, is handed to the executor (trained first by the caller,
+/// as `run`, `compare` and `Experiment` do) or a controller without one; in `training`, an
+/// absent `hidden` is the weights file's width (given only with a weights file), and an absent
+/// `episode_s` the run's duration (kept as written, so that reports stay byte-identical).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Resolved {
     pub urdf: PathBuf,
@@ -30,8 +35,8 @@ pub struct Resolved {
     pub dt: f64,
     pub duration: f64,
     pub seed: u64,
-    /// Disturbance amplitude per joint (N m or N), as the scenario gives it (a scalar stays one
-    /// value for every joint).
+    /// Disturbance amplitude (N m or N), as given or defaulted: the paper's preset writes its
+    /// scalar 1 N m (one value for every joint), any other arm one value per joint.
     pub disturbance: PerJoint,
     pub measurement_noise: MeasurementNoise,
     /// Initial positions and velocities, one per joint.
@@ -54,19 +59,19 @@ pub struct Resolved {
     pub training: TrainingConfig,
     pub adaptive: AdaptiveConfig,
     pub ctc: CtcGains,
-    pub pid: Pid,
+    pub pid: PidPlaced,
     pub stsmc: StsmcGains,
 }
 
 /// The PID baseline's gains, every one given or placed on the nominal inertia.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Pid {
+pub struct PidPlaced {
     pub kp: PerJoint,
     pub ki: PerJoint,
     pub kd: PerJoint,
 }
 
-impl Pid {
+impl PidPlaced {
     /// As the controller and the scenario take them.
     pub fn gains(&self) -> PidGains {
         PidGains { kp: Some(self.kp.clone()), ki: Some(self.ki.clone()), kd: Some(self.kd.clone()) }

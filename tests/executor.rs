@@ -9,6 +9,7 @@
 #[path = "support/scratch.rs"]
 mod scratch;
 
+use armlab::compare::CompareOptions;
 use armlab::controller::Network;
 use armlab::execute::{execute, Driver};
 use armlab::run::{LogOptions, Setup};
@@ -135,7 +136,7 @@ fn a_network_held_in_memory_runs_and_its_report_says_its_seeds_were_not_checked(
 fn a_comparisons_neural_runs_record_their_networks_hash() {
     let dir = Scratch::new("executor-compare");
     let s = Scenario { duration: 0.1, training: TrainingConfig { episodes: 1, ..TrainingConfig::default() }, ..Scenario::default() };
-    let opts = armlab::compare::CompareOptions { logs: false, force: true, figures: false, ..armlab::compare::CompareOptions::new(vec![1], dir.to_path_buf()) };
+    let opts = CompareOptions { logs: false, force: true, figures: false, ..CompareOptions::new(vec![1], dir.to_path_buf()) };
     let r = armlab::compare::compare(&s, &opts, &|_, _, _| {}).unwrap();
     // The hash of the file the comparison wrote, read back and hashed here.
     let (file, _) = WeightsFile::load(&dir.join("weights.json"), 2).unwrap();
@@ -145,6 +146,16 @@ fn a_comparisons_neural_runs_record_their_networks_hash() {
         assert_eq!(run.weights_sha256, want, "{}", run.controller);
     }
     assert_eq!(r.runs.iter().filter(|r| r.weights_sha256.is_some()).count(), 6, "the six controllers with a network (NNSMC and the five ANNSMCs)");
+    // Again on that file, given: every run's recorded scenario, resolved again, is the same
+    // experiment (its identity the run's), the controllers without a network included (they
+    // read no file, and record the width a run without one trains).
+    let given = Scenario { weights: Some(dir.join("weights.json")), ..s };
+    let again = armlab::compare::compare(&given, &CompareOptions { out_dir: dir.join("given"), ..opts }, &|_, _, _| {}).unwrap();
+    for run in &again.runs {
+        let re = Setup::from_scenario(&run.scenario).unwrap().scenario();
+        assert_eq!(re, run.scenario, "{}: the record resolves to itself", run.controller);
+        assert_eq!(armlab::identity::of(&re).unwrap().hash, run.identity, "{}: and to its identity", run.controller);
+    }
 }
 
 /// The sweep's early refusal: before any run, the cached network's training seeds against all
