@@ -244,8 +244,9 @@ pub fn study(s: &Scenario, seeds: &[u64], substeps: &[usize], tolerance: f64) ->
     s.validate()?;
     let arm = crate::run::load_arm(s)?;
     let dof = arm.dof();
-    let causes = Causes::of(&crate::run::Setup::new(s, arm.clone())?);
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source)?.preset.preset();
+    let setup = crate::run::Setup::new(s, arm.clone())?;
+    let causes = Causes::of(&setup);
+    let preset = setup.resolved.preset.preset();
     let mut analytic_ise = Vec::new();
     let mut analytic_us = Vec::new();
     for &seed in seeds {

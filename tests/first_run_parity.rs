@@ -75,8 +75,7 @@ fn a_configuration_that_keeps_parity_warns_of_nothing_and_each_part_of_the_key_c
     // The analytic plant has no engine to check.
     assert_eq!(check(&Scenario { plant: armlab::PlantKind::Analytic, ..paper.clone() }, Some(dir)), FirstRun::NoEngine);
     // Another dt, engine, tip or lock is another configuration: another key.
-    let arm = |s: &Scenario| armlab::arm::Arm::load(&s.urdf, s.tip.as_deref(), &s.locks).unwrap();
-    let key = |s: &Scenario| configuration(s, &arm(s));
+    let key = |s: &Scenario| configuration(&armlab::run::Setup::from_scenario(&armlab::parity::first_run::probe(s)).unwrap());
     let base = scenario("urdf/arms/three_link.urdf");
     let variants = [
         Scenario { dt: 5e-4, ..base.clone() },

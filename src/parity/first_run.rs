@@ -11,7 +11,7 @@
 //! unchanged (the check's runs are separate, and no number of the run depends on them).
 
 use super::{percent, study, DEFAULT_TOLERANCE};
-use crate::arm::Arm;
+use crate::resolve::Setup;
 use crate::plant::PlantKind;
 use crate::scenario::{ControllerKind, Scenario};
 use std::path::{Path, PathBuf};
@@ -52,11 +52,6 @@ impl Verdict {
     }
 }
 
-/// The preset a run of `s` on `arm` takes, and its engine configuration.
-fn engine_of(s: &Scenario, arm: &Arm) -> (crate::scenario::Preset, crate::plant::engine::EngineConfig) {
-    let preset = crate::preset::choose(s.preset, &arm.family, &arm.source).map(|c| c.preset.preset()).unwrap_or(s.preset);
-    (preset, Scenario { preset, ..s.clone() }.engine_config())
-}
 
 /// What the check found for a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -129,20 +124,21 @@ pub fn probe(s: &Scenario) -> Scenario {
     }
 }
 
-/// The configuration of `s` on `arm`, in words (for the verdict file's reader; the cache key is
-/// the probe's identity).
-pub fn configuration(s: &Scenario, arm: &Arm) -> String {
-    let (preset, engine) = engine_of(s, arm);
-    let locks: Vec<String> = arm.chain.lock_values().iter().map(|(j, v)| format!("{j}={v}")).collect();
-    let nominal = serde_json::to_string(&s.nominal).unwrap_or_default();
+/// The configuration of a probe's resolved `setup` ([`probe`]), in words (for the verdict file's
+/// reader; the cache key is the probe's identity).
+pub fn configuration(setup: &Setup) -> String {
+    let (r, arm) = (&setup.resolved, &setup.arm);
+    let engine = &r.engine;
+    let locks: Vec<String> = r.locks.iter().map(|(j, v)| format!("{j}={v}")).collect();
+    let nominal = serde_json::to_string(&r.nominal.spec()).unwrap_or_default();
     format!(
         "urdf sha256 {}, root {}, tip {}, locks [{}], preset {}, nominal {nominal}, engine {engine:?}, dt {} s, armlab {} build {}",
         arm.hash(),
         arm.chain.chain_root,
         arm.chain.tip,
         locks.join(", "),
-        preset.as_str(),
-        s.dt,
+        r.preset.preset().as_str(),
+        r.dt,
         env!("CARGO_PKG_VERSION"),
         env!("ARMLAB_BUILD")
     )
@@ -158,11 +154,15 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
         Ok(a) => a,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
     };
-    let configuration = configuration(s, &arm);
+    let setup = match Setup::new(&probe(s), arm) {
+        Ok(setup) => setup,
+        Err(e) => return FirstRun::NotChecked(e.to_string()),
+    };
+    let configuration = configuration(&setup);
     // The key is the identity of the probe's resolved scenario (the build, the URDF's and a
     // nominal URDF's bytes, the engine, dt, root, tip, locks, preset: everything the check's
     // numbers depend on), never a path.
-    let key = match crate::run::Setup::new(&probe(s), arm.clone()).and_then(|setup| crate::identity::of(&setup.scenario())) {
+    let key = match crate::identity::of(&setup.scenario()) {
         Ok(id) => id.hash,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
     };
@@ -175,7 +175,7 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
         return FirstRun::Checked { verdict, cached: true, file: file.clone() };
     }
     let probe = probe(s);
-    let substeps = engine_of(s, &arm).1.solver_iterations;
+    let substeps = setup.resolved.engine.solver_iterations;
     let st = match study(&probe, &[probe.seed], &[substeps], DEFAULT_TOLERANCE) {
         Ok(st) => st,
         Err(e) => return FirstRun::NotChecked(e.to_string()),
@@ -187,7 +187,7 @@ pub fn check(s: &Scenario, dir: Option<&Path>) -> FirstRun {
         configuration,
         substeps,
         ratios: c.ratios(&st.analytic_ise),
-        joints: arm.joint_names(),
+        joints: setup.arm.joint_names(),
         tolerance: st.tolerance,
         kept,
         why: if kept { String::new() } else { st.why_no_parity() },

@@ -106,3 +106,33 @@ pub(super) fn weld_value(j: &urdf_rs::Joint, lock: Option<f64>, notices: &mut Ve
     }
     0.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_point_masses_weld_into_their_centre_and_its_inertia() {
+        // 1 kg at x = 1 and 3 kg at x = -1, no inertia of their own: by hand, 4 kg at x = -0.5,
+        // and about that point Iyy = Izz = 1 (1.5)^2 + 3 (0.5)^2 = 3, Ixx = 0.
+        let mut c = Composite::empty();
+        c.add(1.0, Vector3::new(1.0, 0.0, 0.0), Matrix3::zeros());
+        c.add(3.0, Vector3::new(-1.0, 0.0, 0.0), Matrix3::zeros());
+        let b = c.body("l");
+        assert_eq!(b.mass, 4.0);
+        assert!((b.com - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-15, "{}", b.com);
+        assert!((b.inertia - Matrix3::from_diagonal(&Vector3::new(0.0, 3.0, 3.0))).norm() < 1e-12, "{}", b.inertia);
+    }
+
+    #[test]
+    fn a_body_of_at_most_the_tolerance_is_massless_and_has_no_centre() {
+        // A mass of exactly TOL at x = 1 has no centre of mass (the zero vector, as for no mass
+        // at all), and keeps the inertia it was given about the frame's origin.
+        let mut c = Composite::empty();
+        c.add(TOL, Vector3::new(1.0, 0.0, 0.0), Matrix3::zeros());
+        let b = c.body("l");
+        assert_eq!(b.com, Vector3::zeros());
+        assert_eq!(b.inertia, Matrix3::from_diagonal(&Vector3::new(0.0, TOL, TOL)));
+        assert_eq!(Composite::empty().body("l").com, Vector3::zeros());
+    }
+}
