@@ -2,8 +2,9 @@
 # Mutation testing with cargo-mutants (issue 31, item 5): does a test fail when a number's
 # code is wrong?
 #
-#   ci/mutants.sh [diff] [BASE]          the mutants of the lines changed since BASE (default
-#                                        HEAD~1; `git diff BASE` is what is mutated), each
+#   ci/mutants.sh [diff] [BASE] [PATH...]  the mutants of the lines changed since BASE
+#                                        (default HEAD~1; `git diff BASE` is what is mutated),
+#                                        in the PATHs given (default every Rust file), each
 #                                        against the tests that guard the files it touches
 #   ci/mutants.sh module NAME [k/n]      a whole module (shard k of n), against its guards:
 #                                        NAME is one of the keys of GUARDS below
@@ -95,9 +96,11 @@ mode=${1:-diff}
 case $mode in
   diff)
     base=${2:-HEAD~1}
+    paths=("${@:3}")
+    [[ ${#paths[@]} -gt 0 ]] || paths=('*.rs')
     diff=$(mktemp)
-    git diff "$base" -- '*.rs' >"$diff"
-    files=$(git diff --name-only "$base" -- 'src/*.rs' 'core/src/*.rs' | grep -v '^src/main.rs$' || true)
+    git diff "$base" -- "${paths[@]}" >"$diff"
+    files=$(git diff --name-only "$base" -- "${paths[@]}" | grep -E '^(src|core/src)/.*\.rs$' | grep -v '^src/main.rs$' || true)
     if [[ -z $files ]]; then echo "ci/mutants.sh: no Rust source changed since $base"; exit 0; fi
     guards=$(guards_of_files $files)
     echo "ci/mutants.sh: the lines changed since $base in: $files"

@@ -175,7 +175,7 @@ fn main() -> anyhow::Result<()> {
         let base = Scenario { urdf: case.urdf.into(), log_every: 10, seed: 1, ..Scenario::default() };
         if !weights.contains_key(case.urdf) {
             eprintln!("training on {}", case.urdf);
-            weights.insert(case.urdf, train(&base, &base.training, &mut |_, _| {})?);
+            weights.insert(case.urdf, train(&base, &mut |_, _| {})?);
         }
         let mut s = Scenario { controller: case.controller, seed: case.seed, ..base };
         s.adaptive.eta2 = case.eta2;

@@ -132,7 +132,7 @@ fn run_arm(s: &Scenario, arm: crate::arm::Arm, custom: Option<&mut dyn Control>,
         }
         None if s.controller.needs_weights() && s.weights.is_none() => {
             let setup = Setup::new(s, arm)?;
-            let file = crate::train::train_setup(&setup, &s.training, &mut |_, _| {})?;
+            let file = crate::train::train_setup(&setup, &mut |_, _| {})?;
             execute(&setup, Driver::Weights(&file, "the network trained for this run"), log)?
         }
         None => crate::execute::run_resolved(&Setup::new(s, arm)?, log)?,

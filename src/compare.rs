@@ -178,8 +178,10 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
                         return Ok(WeightsRef { path: path.display().to_string(), sha256: file.hash(), trained_here: false, file });
                     }
                     let total = s.training.episodes * k_train;
-                    let cfg = s.training.for_train_seed(t);
-                    let file = train_setup(setup, &cfg, &mut |_, _| {
+                    // Training seed t's plan, as its runs record it.
+                    let mut seeded = setup.clone();
+                    seeded.resolved.training = setup.resolved.training.for_train_seed(t);
+                    let file = train_setup(&seeded, &mut |_, _| {
                         let e = trained_episodes.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                         progress("training", e, total)
                     })?;

@@ -93,7 +93,7 @@ impl RunOutputs {
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, "creating the weights' folder", e))?;
         }
         check_output_path(&path, self.force)?;
-        let w: WeightsFile = crate::train::train_setup(setup, &s.training, progress)?;
+        let w: WeightsFile = crate::train::train_setup(setup, progress)?;
         w.save(&path, self.force)?;
         s.weights = Some(path.clone());
         Ok(Some(path))

@@ -28,8 +28,9 @@ use nalgebra::DVector;
 /// `resolved` holds every value as chosen; its record ([`Setup::scenario`]: every per-joint value
 /// explicit, the arm's defaults filled in) is what the report records, so that a rerun does not
 /// depend on the defaults of a later armlab. The loop's vectors (`initial`, `disturbance`,
-/// `trajectory`, `gains`, `nominal`) are built from the same values once; change a run's values
-/// through [`Setup::with_seed`] and [`Setup::with_controller`], which touch neither.
+/// `trajectory`, `gains`, `nominal`) are built from the same values once: change in `resolved`
+/// only what they do not hold (the seed and the controller, as [`Setup::with_seed`] and
+/// [`Setup::with_controller`] do; the training plan, the weights file, the duration).
 #[derive(Debug, Clone)]
 pub struct Setup {
     /// Every value of the experiment, resolved (its [`Resolved::record`] is the scenario the

@@ -16,16 +16,17 @@ use crate::scenario::Scenario;
 pub use crate::scenario::TrainingConfig;
 pub use crate::weights::{untrained_network, Provenance, WeightsFile, WEIGHTS_FORMAT, WEIGHTS_VERSION};
 
-/// Runs the offline stage on scenario `s`'s arm and plant. `progress(episode, loss)` is called
-/// after each episode.
-pub fn train(s: &Scenario, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
-    cfg.validate()?;
+/// Runs the offline stage of scenario `s` (its `training`) on its arm and plant.
+/// `progress(episode, loss)` is called after each episode.
+pub fn train(s: &Scenario, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
     let arm = run::load_arm(s)?;
-    train_setup(&Setup::new(s, arm)?, cfg, progress)
+    train_setup(&Setup::new(s, arm)?, progress)
 }
 
-/// The offline stage on a resolved setup.
-pub fn train_setup(setup: &Setup, cfg: &TrainingConfig, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
+/// The offline stage on a resolved setup: its training plan (`resolved.training`: episodes,
+/// seeds, learning rate, the network's initial weights).
+pub fn train_setup(setup: &Setup, progress: &mut dyn FnMut(usize, f64)) -> Result<WeightsFile> {
+    let cfg = &setup.resolved.training;
     cfg.validate()?;
     let s = &setup.resolved;
     let length = cfg.episode_length(s.duration);

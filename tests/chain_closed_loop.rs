@@ -38,7 +38,7 @@ fn arm(name: &str) -> PathBuf {
 fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
     let setup = Setup::from_scenario(s).unwrap();
     assert_eq!(setup.dof(), n, "{}: joints", s.urdf.display());
-    let trained = s.controller.needs_weights().then(|| armlab::train::train_setup(&setup, &s.training, &mut |_, _| {}).unwrap());
+    let trained = s.controller.needs_weights().then(|| armlab::train::train_setup(&setup, &mut |_, _| {}).unwrap());
     let driver = match &trained {
         Some(w) => armlab::execute::Driver::Weights(w, "trained"),
         None => armlab::execute::Driver::BuiltIn,

@@ -30,7 +30,7 @@ fn short(controller: ControllerKind, seed: u64) -> Scenario {
 }
 
 fn trained(s: &Scenario) -> WeightsFile {
-    armlab::train::train(s, &s.training, &mut |_, _| {}).unwrap()
+    armlab::train::train(s, &mut |_, _| {}).unwrap()
 }
 
 /// The error of a run that must be refused (`why` says why it must).

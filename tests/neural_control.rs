@@ -39,16 +39,16 @@ fn training_improves_the_held_out_fit_of_the_model_gap() {
     // (evaluation seed 7), the trained network must predict the measured gap far better than
     // its initialisation.
     let s = Scenario::default();
-    let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
+    let w = train(&s, &mut |_, _| {}).unwrap();
     println!("loss per episode {:?}", w.provenance.loss_per_episode);
     assert_eq!(w.provenance.loss_per_episode.len(), 5);
     let init = w.initial_network(2).unwrap();
     // Training starts from exactly the weights the file's provenance gives back (what
     // `annsmc-untrained` runs): with a step too small to change any weight, one episode
     // returns them unchanged.
-    let still = Scenario { duration: 0.2, ..s.clone() };
     let cfg = armlab::train::TrainingConfig { episodes: 1, learning_rate: 1e-300, ..s.training };
-    let w0 = train(&still, &cfg, &mut |_, _| {}).unwrap();
+    let still = Scenario { duration: 0.2, training: cfg, ..s.clone() };
+    let w0 = train(&still, &mut |_, _| {}).unwrap();
     assert_eq!(w0.network("w0", 2).unwrap(), w0.initial_network(2).unwrap(), "training starts from the provenance's initial weights");
     assert_eq!(w0.initial_network(2).unwrap(), init, "the same initial weights for the same init seed");
     let trained = w.network("trained", 2).unwrap();
@@ -220,7 +220,7 @@ fn run_with(sc: &Scenario, net: &Network) -> armlab::run::RunOutput {
 
 fn check_variant(ex: &Expect) -> String {
     let s = Scenario { urdf: urdf_path(ex.file), ..Scenario::default() };
-    let w = train(&s, &s.training, &mut |_, _| {}).unwrap();
+    let w = train(&s, &mut |_, _| {}).unwrap();
     let net = w.network("trained", 2).unwrap();
     let mut line = format!("{}:", ex.file);
     for &seed in ex.seeds {

@@ -24,19 +24,19 @@ fn training_episodes_have_their_own_length() {
     let mut s = Scenario { urdf: urdf_path("two_link.urdf"), duration: 1.0, controller: ControllerKind::Nnsmc, ..Scenario::default() };
     s.training = TrainingConfig { episodes: 2, episode_s: Some(0.25), ..TrainingConfig::default() };
     s.validate().unwrap();
-    let w = armlab::train::train(&s, &s.training, &mut |_, _| {}).unwrap();
+    let w = armlab::train::train(&s, &mut |_, _| {}).unwrap();
     assert_eq!(w.provenance.duration, 0.25);
     assert_eq!(w.provenance.training.episode_s, Some(0.25));
     assert_eq!(w.provenance.loss_per_episode.len(), 2);
     // The same training as a 0.25 s scenario without the field: the same network, bit for bit
     // (the episodes are the same 250 steps on the same seeds).
     let short = Scenario { duration: 0.25, training: TrainingConfig { episode_s: None, ..s.training }, ..s.clone() };
-    let direct = armlab::train::train(&short, &short.training, &mut |_, _| {}).unwrap();
+    let direct = armlab::train::train(&short, &mut |_, _| {}).unwrap();
     assert_eq!(w.provenance.loss_per_episode, direct.provenance.loss_per_episode);
     assert_eq!((&w.wj, &w.wk), (&direct.wj, &direct.wk));
     // Absent, the episodes are the run's length (what training did before the field).
     let default = Scenario { training: TrainingConfig { episodes: 1, ..TrainingConfig::default() }, ..s.clone() };
-    assert_eq!(armlab::train::train(&default, &default.training, &mut |_, _| {}).unwrap().provenance.duration, 1.0);
+    assert_eq!(armlab::train::train(&default, &mut |_, _| {}).unwrap().provenance.duration, 1.0);
     // A length that is not a whole number of steps is refused by name.
     let bad = Scenario { training: TrainingConfig { episode_s: Some(0.0005), ..s.training }, ..s.clone() };
     let e = bad.validate().unwrap_err().to_string();

@@ -233,7 +233,7 @@ fn train_with_bar(command: &'static str, s: &Scenario) -> anyhow::Result<armlab:
     let n = s.training.episodes;
     let p = Progress::new(command, "training episode", "training", n);
     p.start(&format!("{n} episodes of {} s on {}", s.training.episode_length(s.duration), s.urdf.display()));
-    let w = armlab::train::train(s, &s.training, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
+    let w = armlab::train::train(s, &mut |e, loss| p.step(e + 1, n, &format!("loss {loss:.4}")));
     p.finish();
     Ok(w?)
 }

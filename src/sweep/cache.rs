@@ -78,7 +78,7 @@ pub fn weights(arm_path: &Path, arm: &Arm, s: &Scenario, cache_dir: &Path, seeds
         return Ok((load_disjoint(&path, seeds)?, Source::Cached));
     }
     let sc = Scenario { urdf: arm_path.to_path_buf(), ..s.clone() };
-    let w = train(&sc, &s.training, progress)?;
+    let w = train(&sc, progress)?;
     if w.provenance.partial {
         // Interrupted: weights of fewer episodes must not be cached as the study's.
         let n = w.provenance.loss_per_episode.len();
