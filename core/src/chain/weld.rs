@@ -135,4 +135,37 @@ mod tests {
         assert_eq!(b.inertia, Matrix3::from_diagonal(&Vector3::new(0.0, TOL, TOL)));
         assert_eq!(Composite::empty().body("l").com, Vector3::zeros());
     }
+
+    /// A link of 1 kg with inertia tensor `(ixx, iyy, izz, ixy)` (the others 0).
+    fn link(ixx: f64, iyy: f64, izz: f64, ixy: f64) -> urdf_rs::Link {
+        let xml = format!(
+            r#"<robot name="r"><link name="l"><inertial><mass value="1"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{izz}" ixy="{ixy}" ixz="0" iyz="0"/></inertial></link></robot>"#
+        );
+        urdf_rs::read_from_string(&xml).unwrap().links.remove(0)
+    }
+
+    fn weld(l: &urdf_rs::Link) -> ChainResult<Composite> {
+        let mut acc = Composite::empty();
+        add_inertial(l, &Pose::from_xyz_rpy([0.0; 3], [0.0; 3]), &mut acc, &Ctx { file: "f.urdf" })?;
+        Ok(acc)
+    }
+
+    #[test]
+    fn a_tensor_with_a_negative_moment_is_named_not_positive_semi_definite() {
+        // ixy = 5 with ixx = iyy = 1e-4: moments 1e-4 -+ 5, one negative (it breaks the triangle
+        // inequality too; the first reason given is the sign).
+        let e = weld(&link(1e-4, 1e-4, 1e-4, 5.0)).err().expect("refused").to_string();
+        assert!(e.contains("link 'l' <inertial>") && e.contains("not positive semi-definite"), "{e}");
+    }
+
+    #[test]
+    fn a_negative_moment_within_roundoff_of_the_tensors_scale_is_accepted() {
+        // The tolerance is 1e-12 of the largest entry (at least 1): at entries of 100 a moment
+        // of -1e-11 is roundoff (the bound is -1e-10); at entries of at most 1, a moment of
+        // exactly -1e-12 is still accepted, and -2e-12 is not.
+        assert!(weld(&link(100.0, 100.0, -1e-11, 0.0)).is_ok());
+        assert!(weld(&link(0.5, 0.5, -1e-12, 0.0)).is_ok());
+        let e = weld(&link(0.5, 0.5, -2e-12, 0.0)).err().expect("refused").to_string();
+        assert!(e.contains("not positive semi-definite"), "{e}");
+    }
 }
