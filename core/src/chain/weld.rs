@@ -168,4 +168,15 @@ mod tests {
         let e = weld(&link(0.5, 0.5, -2e-12, 0.0)).err().expect("refused").to_string();
         assert!(e.contains("not positive semi-definite"), "{e}");
     }
+
+    #[test]
+    fn moments_that_break_the_triangle_inequality_beyond_roundoff_are_refused() {
+        // 1 + 1 < 3: no rigid body's.
+        let e = weld(&link(1.0, 1.0, 3.0, 0.0)).err().expect("refused").to_string();
+        assert!(e.contains("break the triangle inequality"), "{e}");
+        // The slack is 1e-9 of the largest entry (at least 1): at entries of 100, izz = 200 + 1e-8
+        // is within it (1e-7), 200 + 1e-6 is not.
+        assert!(weld(&link(100.0, 100.0, 200.0 + 1e-8, 0.0)).is_ok());
+        assert!(weld(&link(100.0, 100.0, 200.0 + 1e-6, 0.0)).is_err());
+    }
 }
