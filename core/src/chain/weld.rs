@@ -171,9 +171,11 @@ mod tests {
 
     #[test]
     fn moments_that_break_the_triangle_inequality_beyond_roundoff_are_refused() {
-        // 1 + 1 < 3: no rigid body's.
-        let e = weld(&link(1.0, 1.0, 3.0, 0.0)).err().expect("refused").to_string();
-        assert!(e.contains("break the triangle inequality"), "{e}");
+        // 1 + 1 < 3: no rigid body's, whichever axis has the large moment.
+        for (ixx, iyy, izz) in [(1.0, 1.0, 3.0), (1.0, 3.0, 1.0), (3.0, 1.0, 1.0)] {
+            let e = weld(&link(ixx, iyy, izz, 0.0)).err().expect("refused").to_string();
+            assert!(e.contains("break the triangle inequality"), "({ixx}, {iyy}, {izz}): {e}");
+        }
         // The slack is 1e-9 of the largest entry (at least 1): at entries of 100, izz = 200 + 1e-8
         // is within it (1e-7), 200 + 1e-6 is not.
         assert!(weld(&link(100.0, 100.0, 200.0 + 1e-8, 0.0)).is_ok());
