@@ -138,10 +138,30 @@ mod tests {
 
     /// A link of 1 kg with inertia tensor `(ixx, iyy, izz, ixy)` (the others 0).
     fn link(ixx: f64, iyy: f64, izz: f64, ixy: f64) -> urdf_rs::Link {
+        link_of(1.0, ixx, iyy, izz, ixy)
+    }
+
+    /// A link of `m` kg, its centre of mass at x = 1, with inertia tensor `(ixx, iyy, izz, ixy)`.
+    fn link_of(m: f64, ixx: f64, iyy: f64, izz: f64, ixy: f64) -> urdf_rs::Link {
         let xml = format!(
-            r#"<robot name="r"><link name="l"><inertial><mass value="1"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{izz}" ixy="{ixy}" ixz="0" iyz="0"/></inertial></link></robot>"#
+            r#"<robot name="r"><link name="l"><inertial><origin xyz="1 0 0"/><mass value="{m}"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{izz}" ixy="{ixy}" ixz="0" iyz="0"/></inertial></link></robot>"#
         );
         urdf_rs::read_from_string(&xml).unwrap().links.remove(0)
+    }
+
+    #[test]
+    fn a_point_mass_and_a_massless_inertia_each_weld_in() {
+        // 2 kg at x = 1 with no inertia of its own: the mass and its centre kept, and about it
+        // no inertia (parallel axis undone).
+        let b = weld(&link_of(2.0, 0.0, 0.0, 0.0, 0.0)).unwrap().body("l");
+        assert_eq!(b.mass, 2.0);
+        assert!((b.com - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15 && b.inertia.norm() < 1e-12, "{b:?}");
+        // No mass, an inertia of 1 on each axis: the inertia kept.
+        let b = weld(&link_of(0.0, 1.0, 1.0, 1.0, 0.0)).unwrap().body("l");
+        assert_eq!((b.mass, b.inertia), (0.0, Matrix3::identity()));
+        // Neither: nothing welded in.
+        let b = weld(&link_of(0.0, 0.0, 0.0, 0.0, 0.0)).unwrap().body("l");
+        assert_eq!((b.mass, b.inertia), (0.0, Matrix3::zeros()));
     }
 
     fn weld(l: &urdf_rs::Link) -> ChainResult<Composite> {
