@@ -45,7 +45,7 @@ declare -A GUARDS=(
   [nominal]="lib model smc chain_closed_loop nominal_file presets"
   [chain-rules]="lib chain chain_root chain_gripper chain_tip urdf_limits"
   [claims]="lib claims train_seeds reports"
-  [resolver]="lib resolved presets executor baselines singular_reference engine_fields nominal_file chain_root"
+  [resolver]="lib resolved presets executor baselines singular_reference engine_fields nominal_file chain_root run_report"
 )
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked
