@@ -259,3 +259,39 @@ fn the_shipped_panda_hand_defaults_to_the_seven_arm_joints_and_its_tcp() {
     let named = Chain::from_file(common::urdf_path("arms/panda_hand.urdf"), Some("panda_hand_tcp"), &[]).unwrap();
     assert_eq!((&named.joints, &named.base, &named.welded), (&c.joints, &c.base, &c.welded));
 }
+
+/// A finger robot (issue 32, item 3): three revolute joints, every joint and link named
+/// `finger_*`. Its last joint used to be read as a lone jaw and locked, so the default chain
+/// had 2 of its 3 joints. A chain whose joints would all be jaws is the arm itself.
+fn finger_robot(first_joint: &str, first_link: &str) -> String {
+    let link = |name: &str| format!(r#"<link name="{name}">{FINGER}</link>"#);
+    let joint = |name: &str, parent: &str, child: &str| {
+        format!(r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="0 0 0.04"/><axis xyz="0 1 0"/><limit lower="-0.3" upper="1.6" effort="1" velocity="3"/></joint>"#)
+    };
+    format!(
+        r#"<robot name="finger"><link name="palm"/>{}{}{}{}{}{}</robot>"#,
+        link(first_link),
+        joint(first_joint, "palm", first_link),
+        link("finger_middle"),
+        joint("finger_joint_2", first_link, "finger_middle"),
+        link("finger_distal"),
+        joint("finger_joint_3", "finger_middle", "finger_distal"),
+    )
+}
+
+#[test]
+fn a_finger_robot_whose_joints_are_all_named_as_a_grippers_is_the_chain_itself() {
+    let c = Chain::from_urdf_str(&finger_robot("finger_joint_1", "finger_proximal"), "finger.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names(), ["finger_joint_1", "finger_joint_2", "finger_joint_3"]);
+    assert_eq!(c.tip, "finger_distal");
+    assert!(c.locked.is_empty(), "{:?}", c.locked);
+    assert!(c.tip_choice.is_none(), "{:?}", c.tip_choice);
+    // The moved link's name is enough ("base_joint" moving "finger_proximal"). One trunk joint
+    // not named as a gripper's at all ("base_joint" moving "base_link"): the last joint is a
+    // lone jaw again, locked at 0, as on the hobby arm above.
+    let c = Chain::from_urdf_str(&finger_robot("base_joint", "finger_proximal"), "finger.urdf", None, &[]).unwrap();
+    assert_eq!(c.dof(), 3);
+    let c = Chain::from_urdf_str(&finger_robot("base_joint", "base_link"), "finger.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names(), ["base_joint", "finger_joint_2"]);
+    assert_eq!(c.locked, [LockedJoint { joint: "finger_joint_3".into(), value: 0.0, reason: WeldReason::GripperBranch }]);
+}

@@ -14,7 +14,8 @@
 //!   (fingers), or one does and a link of the body is named as a tool frame (a jaw beside a
 //!   TCP), or one does with a single movable joint, no tool frame lies below it, and the
 //!   joint or the link it moves is named as a gripper's ([`GRIPPER_JOINT_WORDS`],
-//!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link). The chain
+//!   [`JAW_WORDS`]: a lone jaw, as on hobby arms whose fixed jaw is the wrist link; not when
+//!   every trunk joint is named so too, a finger robot whose chain is the finger). The chain
 //!   is the trunk; its tip is the body's best tool frame, else (a lone jaw) its one fixed leaf
 //!   frame, else the link the first branch leaves from; every joint of the branches is welded ("gripper branch");
 //! - one branch (not a jaw): the walk follows it;
@@ -160,7 +161,14 @@ impl Tree<'_> {
         if reach[child] > 0 || (0..self.robot.links.len()).any(|l| self.is_below(l, child) && tool_frame_rank(self.name(l)) < TOOL_FRAME_NONE) {
             return None;
         }
-        let (joint, link) = (self.joint_name(j), self.name(child));
+        self.gripper_named(j)
+    }
+
+    /// Whether movable joint `j` is named as a gripper's: the joint carries a gripper joint word
+    /// ([`GRIPPER_JOINT_WORDS`]) or the link it moves a jaw word ([`JAW_WORDS`]). Returns the
+    /// name and its word.
+    fn gripper_named(&self, j: usize) -> Option<(String, &'static str)> {
+        let (joint, link) = (self.joint_name(j), self.name(self.child(j)));
         word_in(joint, &GRIPPER_JOINT_WORDS).map(|w| (joint.to_string(), w)).or_else(|| word_in(link, &JAW_WORDS).map(|w| (link.to_string(), w)))
     }
 
@@ -193,8 +201,11 @@ impl Tree<'_> {
                 let frame = (named.is_some() && leaves.len() == 1).then(|| leaves[0]);
                 Ok((tool.or(frame).unwrap_or(hand), None, Some(Gripper { hand, joints, named })))
             };
-            // A lone short branch without a tool frame beside it: a jaw only by its name.
+            // A lone short branch without a tool frame beside it: a jaw only by its name, and
+            // not when every joint of the trunk is named as a gripper's too (a finger robot:
+            // a chain whose joints would all be jaws is the arm itself).
             let jaw = if exits.len() == 1 && short && tool.is_none() { self.named_jaw(exits[0], reach) } else { None };
+            let jaw = jaw.filter(|_| !self.movable_between(root, self.parent(exits[0])).iter().all(|&j| self.gripper_named(j).is_some()));
             match exits.len() {
                 0 => return Ok(self.tied_leaves(&body, trunk)),
                 1 if short && tool.is_some() => return gripper(tool, None),
