@@ -45,15 +45,15 @@ impl Arm {
         Ok(Arm { source, text, robot, chain, family })
     }
 
-    /// The chain's notices that a run's report carries as warnings: the default tip chosen
-    /// among tied leaves or before a gripper (the tip the log tracks), a base link's inertial
-    /// left out (`Chain::warnings`), a joint whose range is read as no position
-    /// limit, a joint without an effort limit (each changes what the run does). A velocity
-    /// limit changes nothing in a run (no part of it reads one), so its notice stays the
-    /// chain's.
-    pub fn run_warnings(&self) -> Vec<String> {
+    /// The chain's notices that a run's report carries (issue 32, item 4: information, a
+    /// default the run took, not a sign that a number is wrong): the default tip chosen among
+    /// tied leaves or before a gripper (the tip the log tracks), a joint whose range is read as
+    /// no position limit, a joint without an effort limit (each decides what the run does). A
+    /// velocity limit changes nothing in a run (no part of it reads one), so its notice stays
+    /// the chain's.
+    pub fn run_notices(&self) -> Vec<String> {
         use crate::chain::{no_effort_limit_notice, no_position_limit_notice};
-        let mut out: Vec<String> = self.chain.tip_choice.iter().chain(&self.chain.warnings).map(|n| format!("{}: {n}", self.source)).collect();
+        let mut out: Vec<String> = self.chain.tip_choice.iter().map(|n| format!("{}: {n}", self.source)).collect();
         for j in &self.chain.joints {
             if j.limits_ignored() {
                 out.push(format!("{}: {}", self.source, no_position_limit_notice(&j.name)));
@@ -63,6 +63,12 @@ impl Arm {
             }
         }
         out
+    }
+
+    /// The chain's warnings that a run's report carries: a base link's inertial that no body
+    /// could have, left out (`Chain::warnings`: the file is wrong there, though the run is not).
+    pub fn run_warnings(&self) -> Vec<String> {
+        self.chain.warnings.iter().map(|n| format!("{}: {n}", self.source)).collect()
     }
 
     /// Actuated joints.

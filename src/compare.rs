@@ -207,7 +207,8 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         return Err(Error::InterruptedEarly { what });
     }
     let weights = all_weights[0].clone();
-    let warnings: Vec<String> = weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)).into_iter().collect();
+    let mut warnings = setup.warnings();
+    warnings.extend(weights.file.mismatch_warning(&setup.arm).map(|w| format!("{}: {w}", weights.path)));
     let neural_runs: Vec<_> = neural
         .par_iter()
         .map(|&i| {
@@ -278,6 +279,7 @@ fn compare_setup(setup: &Setup, s: &Scenario, opts: &CompareOptions, progress: P
         annsmc_vs_nnsmc_settling_improvement: improvement,
         annsmc_vs_nnsmc_ise_reduction: ise_reduction,
         claims,
+        notices: setup.notices(),
         warnings,
         partial: runs.iter().any(|r| !r.ok()),
         runs,

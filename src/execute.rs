@@ -83,9 +83,10 @@ fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) ->
     let s = &setup.resolved;
     let mut plant = setup.plant()?;
     let cfg = setup.loop_config(log.record_tape);
-    let mut warnings = setup.arm.run_warnings();
-    warnings.extend(setup.reference_notice.clone());
-    warnings.extend(setup.nominal_notice.clone());
+    // Two levels (issue 32, item 4): notices say which default the run took, warnings that
+    // something may be wrong with what it measures.
+    let notices = setup.notices();
+    let mut warnings = setup.warnings();
     let mut logger = if log.mcap.is_some() || log.live.is_some() {
         let mut info = setup.run_info(controller);
         let (meshes, problems) = setup.meshes();
@@ -155,6 +156,7 @@ fn run_loop(setup: &Setup, controller: &mut dyn Controller, log: &LogOptions) ->
         identity: crate::identity::of(&recorded).map(|i| i.hash).unwrap_or_default(),
         scenario: recorded,
         chain: crate::chain::ChainChoice::of(&setup.arm.chain),
+        notices,
         warnings,
         preset_why: setup.preset_why.clone(),
         train_seed: None,

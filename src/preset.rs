@@ -128,7 +128,12 @@ const TOL: f64 = 1e-9;
 /// the links' x axes, and the chain through both joints. `Err` says what differs.
 pub fn paper_family(robot: &urdf_rs::Robot, chain: &Chain) -> Result<PaperFamily, String> {
     if robot.joints.len() != 2 || robot.links.len() != 3 {
-        return Err(format!("it has {} joints and {} links (the family has 2 and 3)", robot.joints.len(), robot.links.len()));
+        let movable = robot.joints.iter().filter(|j| !matches!(j.joint_type, urdf_rs::JointType::Fixed)).count();
+        return Err(format!(
+            "it has {movable} movable joint(s) ({} joint(s) and {} link(s) in all, fixed joints counted; the family has 2 revolute joints and 3 links)",
+            robot.joints.len(),
+            robot.links.len()
+        ));
     }
     if chain.joints.len() != 2 {
         return Err(format!("its chain to tip '{}' has {} joint(s), not 2", chain.tip, chain.joints.len()));

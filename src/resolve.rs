@@ -52,8 +52,12 @@ pub struct Setup {
     /// every real run.
     #[doc(hidden)]
     pub engine_perturbation: Option<(usize, f64)>,
-    /// What the singular-reference rule did or found (`crate::singular`), for the report.
+    /// What the singular-reference rule did (`crate::singular`: default centres moved off
+    /// aligned axes), for the report's notices.
     pub reference_notice: Option<String>,
+    /// What it found and could not part (given centres on aligned axes, or a pair no joint
+    /// between can part), for the report's warnings.
+    pub reference_warning: Option<String>,
     /// What a nominal file longer than the true arm lost at the true tip
     /// ([`Chain::nominal_cut_notice`]), for the header and the report.
     pub nominal_notice: Option<String>,
@@ -70,7 +74,7 @@ impl Setup {
         let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
         let (nominal, resolved_nominal, nominal_notice) = resolve_nominal(s, &arm, choice.preset)?;
         let limits = arm.limits();
-        let (trajectory, reference, reference_notice) = resolve_reference(s, &arm, &choice, &limits)?;
+        let (trajectory, reference, singular) = resolve_reference(s, &arm, &choice, &limits)?;
         let initial = resolve_initial(s, &arm, &choice, &trajectory, &limits)?;
         let (gains, g) = resolve_gains(s, arm.dof(), &nominal, &trajectory)?;
         let (disturbance, disturbance_spec) = resolve_disturbance(s, &arm, &choice, &trajectory)?;
@@ -122,7 +126,8 @@ impl Setup {
             initial,
             effort,
             engine_perturbation: None,
-            reference_notice,
+            reference_notice: singular.notice,
+            reference_warning: singular.warning,
             nominal_notice,
         })
     }
@@ -208,7 +213,7 @@ fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Applied) -> Result<(Nominal,
 /// frequency alone keep the paper's form), on any other arm per-joint sines inside the limits,
 /// their default centres off aligned joint axes (`crate::singular`; given ones are kept).
 /// Checked against the limits over the run; every per-joint value recorded explicitly.
-fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<(Trajectory, Reference, Option<String>)> {
+fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<(Trajectory, Reference, crate::singular::Findings)> {
     let n = arm.dof();
     let paper = choice.preset == Applied::Paper;
     let mut reference = match &s.reference {
@@ -224,9 +229,9 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
         Some(other) => other.clone(),
     };
     let centre_given = matches!(&s.reference, Some(Reference::Sines(x)) if x.center.is_some());
-    let notice = match &mut reference {
+    let findings = match &mut reference {
         Reference::Sines(sines) if !paper => crate::singular::apply(sines, !centre_given, &arm.chain),
-        _ => None,
+        _ => crate::singular::Findings::default(),
     };
     let trajectory = reference.trajectory(n)?;
     let names = arm.joint_names();
@@ -245,7 +250,7 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
         }
         other => other.clone(),
     };
-    Ok((trajectory, recorded, notice))
+    Ok((trajectory, recorded, findings))
 }
 
 /// The initial state: the paper starts at rest at 0; any other arm at rest at the reference's

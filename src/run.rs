@@ -97,7 +97,14 @@ pub struct RunReport {
     /// records the same root, tip and values as `root`, `tip` and `locks`).
     #[serde(default)]
     pub chain: crate::chain::ChainChoice,
-    /// Things the user should know about this run (e.g. weights trained on another arm).
+    /// Information: which default the run took where the scenario left a choice open (the tip
+    /// among tied leaves or before a gripper, a joint read as unlimited, the reference centres
+    /// moved off a singularity, a nominal file cut at the true tip). Nothing here is a fault.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notices: Vec<String>,
+    /// What may be wrong with what the run measured: a joint that does not follow its
+    /// reference, weights trained on another arm, a mesh not found, an inertia no body could
+    /// have (left out on the fixed base), the engine's parity missed on this arm.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
     /// Why the run's preset is the one `scenario.preset` records (e.g. chosen by `auto`).
@@ -163,6 +170,24 @@ impl Setup {
             settle_band: s.settle_band,
             record_tape,
         }
+    }
+
+    /// The run's notices (issue 32, item 4): the chain's ([`crate::arm::Arm::run_notices`]),
+    /// the singular-reference rule's and the nominal file's cut; the same for every run of the
+    /// setup, so a comparison reports them once.
+    pub fn notices(&self) -> Vec<String> {
+        let mut out = self.arm.run_notices();
+        out.extend(self.reference_notice.clone());
+        out.extend(self.nominal_notice.clone());
+        out
+    }
+
+    /// The setup's own warnings, before any run: the chain's ([`crate::arm::Arm::run_warnings`])
+    /// and a singular reference the rule could not part; each of its runs carries them.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = self.arm.run_warnings();
+        out.extend(self.reference_warning.clone());
+        out
     }
 
     /// The arm's mesh visuals, loaded for the log, and a warning per mesh that could not be

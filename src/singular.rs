@@ -149,12 +149,21 @@ pub fn jacobian(chain: &Chain, model: &Model, q: &[f64]) -> DMatrix<f64> {
     jac
 }
 
-/// The report line of the rule's outcome on `chain`, from `before` (the centres first chosen)
-/// to `after`; names the pairs and, when centres moved, the conditioning before and after.
-pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> Option<String> {
+/// What the rule did, a notice (the default it took), and what it found and could not part,
+/// a warning (a singular reference: the run's numbers are of a degenerate configuration).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Findings {
+    pub notice: Option<String>,
+    pub warning: Option<String>,
+}
+
+/// The report lines of the rule's outcome on `chain`, from `before` (the centres first chosen)
+/// to `after`: the notice names the pairs parted and the conditioning before and after, the
+/// warning the pairs left on one line.
+pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> Findings {
     let name = |i: usize| chain.joints[i].name.as_str();
     let fmt = |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "));
-    let mut parts = Vec::new();
+    let mut findings = Findings::default();
     if !out.moves.is_empty() {
         let what: Vec<String> = out
             .moves
@@ -175,22 +184,24 @@ pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> 
                 )
             })
             .collect();
-        parts.push(format!(
+        findings.notice = Some(format!(
             "reference centres moved off aligned joint axes (the rule of src/singular.rs): {}; centres {} -> {}",
             what.join("; "),
             fmt(before),
             fmt(&out.centres),
         ));
     }
+    let mut left = Vec::new();
     for (i, k) in &out.left {
-        parts.push(format!(
+        left.push(format!(
             "joints '{}' and '{}' are collinear at the reference's centres {} (a singular configuration: the Jacobian loses a rank) and no joint between them can part them; choose other centres with --ref-center",
             name(*i),
             name(*k),
             fmt(&out.centres)
         ));
     }
-    (!parts.is_empty()).then(|| parts.join("; "))
+    findings.warning = (!left.is_empty()).then(|| left.join("; "));
+    findings
 }
 
 /// A warning when the user's `centres` put two joints' axes on one line (the rule moves only
@@ -205,15 +216,15 @@ pub fn warn_given(chain: &Chain, model: &Model, centres: &DVector<f64>) -> Optio
 }
 
 /// The rule applied to a reference resolved for `chain`: default centres (`defaulted`) are
-/// moved, given ones only warned about. The line for the run's report, if any.
-pub fn apply(sines: &mut crate::reference::Sines, defaulted: bool, chain: &Chain) -> Option<String> {
+/// moved, given ones only warned about. The lines for the run's report.
+pub fn apply(sines: &mut crate::reference::Sines, defaulted: bool, chain: &Chain) -> Findings {
     let n = chain.dof();
     let model = Model::from_chain(chain);
-    let centres = sines.center.as_ref()?.vector(n, "reference.center").ok()?;
+    let Some(centres) = sines.center.as_ref().and_then(|c| c.vector(n, "reference.center").ok()) else { return Findings::default() };
     if !defaulted {
-        return warn_given(chain, &model, &centres);
+        return Findings { notice: None, warning: warn_given(chain, &model, &centres) };
     }
-    let amplitudes = sines.amplitude.as_ref()?.vector(n, "reference.amplitude").ok()?;
+    let Some(amplitudes) = sines.amplitude.as_ref().and_then(|a| a.vector(n, "reference.amplitude").ok()) else { return Findings::default() };
     let out = move_off_alignment(&model, centres.as_slice(), amplitudes.as_slice());
     if !out.moves.is_empty() {
         sines.center = Some(crate::joints::PerJoint::each(out.centres.clone()));

@@ -129,6 +129,6 @@ fn an_arm_of_one_joint_runs_and_its_paper_preset_is_refused() {
     assert_eq!(m["ise"].as_array().map(Vec::len), Some(1), "one joint's measures: {m}");
     // The paper's preset is its two-link family's: asked for here, it is refused, saying why.
     let (code, err) = armlab(&["run", "--urdf", p.to_str().unwrap(), "--no-log", "--duration", "0.01", "--preset", "paper"]);
-    assert!(code != 0 && code != 101 && err.contains("pendulum.urdf") && err.contains("1 joints and 2 links"), "exit {code}: {err}");
+    assert!(code != 0 && code != 101 && err.contains("pendulum.urdf") && err.contains("1 movable joint(s) (1 joint(s) and 2 link(s) in all"), "exit {code}: {err}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -119,7 +119,9 @@ fn inspect_and_a_run_take_the_chosen_tip() {
     let r = Experiment::from_scenario(s).run().unwrap();
     assert!(r.ok(), "{:?}", r.report.failure);
     assert_eq!(r.joint_names, (1..=6).map(|i| format!("joint{i}")).collect::<Vec<_>>());
-    let w: Vec<&String> = r.report.warnings.iter().filter(|w| w.contains("tip 'tool0' chosen among leaves ee_link, tool0")).collect();
-    assert_eq!(w.len(), 1, "the run says which tip it tracks: {:?}", r.report.warnings);
+    let w: Vec<&String> = r.report.notices.iter().filter(|w| w.contains("tip 'tool0' chosen among leaves ee_link, tool0")).collect();
+    assert_eq!(w.len(), 1, "the run says which tip it tracks: {:?}", r.report.notices);
+    // A notice, not a warning (issue 32, item 4): the dynamics do not depend on the choice.
+    assert!(r.report.warnings.iter().all(|w| !w.contains("chosen among leaves")), "{:?}", r.report.warnings);
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
 }

@@ -37,6 +37,7 @@ fn report(c: K, seed: u64, ise: [f64; 2], settle: Option<[f64; 2]>, failed: bool
         scenario: Scenario { controller: c, ..Scenario::default() },
         identity: String::new(),
         chain: Default::default(),
+        notices: Vec::new(),
         warnings: Vec::new(),
         wall_s: 0.0,
     }

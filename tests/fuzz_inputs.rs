@@ -193,8 +193,8 @@ fn urdf_case(i: usize, text: &str, dir: &std::path::Path) -> Result<Outcome, Str
         if effort[j].is_nan() || effort[j] <= 0.0 {
             return fail(format!("joint '{}' is never driven: the run clips its torque at {} (chain effort {})", joint.name, effort[j], joint.effort));
         }
-        if joint.effort == 0.0 && !arm.run_warnings().iter().any(|w| w.contains(&format!("'{}'", joint.name))) {
-            return fail(format!("joint '{}' has no effort limit and the run does not warn of it: {:?}", joint.name, arm.run_warnings()));
+        if joint.effort == 0.0 && !arm.run_notices().iter().any(|w| w.contains(&format!("'{}'", joint.name))) {
+            return fail(format!("joint '{}' has no effort limit and the run does not say so: {:?}", joint.name, arm.run_notices()));
         }
     }
     let s = Scenario { urdf: path.clone(), duration: 0.005, ..Scenario::default() };

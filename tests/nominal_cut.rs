@@ -42,7 +42,7 @@ fn a_longer_nominal_is_cut_at_the_true_tip_with_a_notice() {
     let header = armlab::header::header(&setup, &s);
     assert!(header.contains(&notice), "{header}");
     let out = armlab::execute::execute(&setup, armlab::execute::Driver::BuiltIn, &LogOptions::default()).unwrap();
-    assert!(out.report.warnings.contains(&notice), "{:?}", out.report.warnings);
+    assert!(out.report.notices.contains(&notice) && !out.report.warnings.contains(&notice), "{:?} {:?}", out.report.notices, out.report.warnings);
 
     // The nominal's welded third link is in its model: its mass matrix is three_link's at
     // q3 = 0 (the upper-left 2x2 of the 3-joint model, read by CRBA from the whole file).

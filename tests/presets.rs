@@ -116,7 +116,11 @@ fn the_cli_tip_flag_is_a_no_op_on_the_papers_arm() {
 #[test]
 fn the_papers_preset_on_another_arm_is_refused_with_the_reason() {
     let e = run(&Scenario { preset: Preset::Paper, ..quick("arms/three_link.urdf", ControllerKind::Smc) }, &LogOptions::default()).unwrap_err().to_string();
-    assert!(e.contains("preset") && e.contains("paper") && e.contains("3 joints and 4 links"), "{e}");
+    assert!(e.contains("preset") && e.contains("paper") && e.contains("3 movable joint(s) (3 joint(s) and 4 link(s) in all"), "{e}");
+    // The reason counts movable joints (issue 32, item 4): the shipped UR5 has 6, beside its 3
+    // fixed joints (base, flange, tool0) and 10 links.
+    let e = run(&Scenario { preset: Preset::Paper, ..quick("arms/ur5.urdf", ControllerKind::Smc) }, &LogOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("6 movable joint(s) (9 joint(s) and 10 link(s) in all"), "{e}");
     // A two-link arm whose chain is cut at link 1 is not the family either: it runs as a
     // one-joint arm, and the paper's preset on it is refused with the reason.
     let cut = Scenario { tip: Some("link1".into()), ..quick("two_link.urdf", ControllerKind::Smc) };

@@ -178,3 +178,27 @@ fn the_resolved_scenario_has_one_engine_field_and_every_choice_and_reruns() {
     assert!(!ok && err.contains("old.toml") && err.contains("`[engine] solver_iterations`"), "{out}{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Two levels (issue 32, item 4): a default the run took is a notice (`armlab: notice:` and the
+/// JSON's `notices`), never a warning, so that a script counting warnings counts faults only.
+/// The shipped Panda hand's default chain locks its two fingers (a gripper branch).
+#[test]
+fn a_default_the_run_took_is_a_notice_not_a_warning() {
+    let dir = tmp("notices");
+    let m = dir.join("m.json");
+    let urdf = common::urdf_path("arms/panda_hand.urdf");
+    let o = Command::new(env!("CARGO_BIN_EXE_armlab"))
+        .current_dir(&*dir)
+        .env("ARMLAB_CACHE_DIR", dir.join("cache"))
+        .args(["run", "--urdf", urdf.to_str().unwrap(), "--controller", "smc", "--duration", "0.05", "--no-log", "--metrics", m.to_str().unwrap()])
+        .stdin(Stdio::null())
+        .output_capped();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let notice = err.lines().find(|l| l.contains("read as a gripper")).unwrap_or_else(|| panic!("no gripper notice in:\n{err}"));
+    assert!(notice.starts_with("armlab: notice: ") && notice.contains("panda_finger_joint1"), "{notice}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    let listed = |key: &str| json[key].as_array().map_or(Vec::new(), |a| a.iter().map(|v| v.as_str().unwrap().to_string()).collect::<Vec<_>>());
+    assert!(listed("notices").iter().any(|n| n.contains("read as a gripper")), "{json}");
+    assert!(listed("warnings").iter().all(|w| !w.contains("read as a gripper")), "{json}");
+}

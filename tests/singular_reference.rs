@@ -86,7 +86,7 @@ fn arms_without_aligned_axes_keep_their_range_centres() {
         let ranges: Vec<f64> = s.arm.limits().iter().map(|l| l.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi))).collect();
         assert_eq!(s.trajectory.center(), DVector::from_vec(ranges), "{name}");
         assert_eq!(s.trajectory.center().len(), n);
-        assert!(s.reference_notice.is_none(), "{name}: {:?}", s.reference_notice);
+        assert!(s.reference_notice.is_none() && s.reference_warning.is_none(), "{name}: {:?} {:?}", s.reference_notice, s.reference_warning);
     }
 }
 
@@ -96,7 +96,8 @@ fn given_centres_on_an_alignment_are_kept_with_a_warning() {
     let r = Reference::Sines(Sines { center: Some(PerJoint::each(given.clone())), ..Sines::default() });
     let s = setup("arms/panda.urdf", Some(r));
     assert_eq!(s.trajectory.center().as_slice(), given.as_slice());
-    let n = s.reference_notice.as_deref().expect("a warning");
+    let n = s.reference_warning.as_deref().expect("a warning");
+    assert!(s.reference_notice.is_none(), "{:?}", s.reference_notice);
     assert!(n.contains("'panda_joint1' and 'panda_joint3' are collinear at the reference's given centres"), "{n}");
 }
 

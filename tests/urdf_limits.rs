@@ -183,7 +183,8 @@ fn a_run_on_the_double_pendulum_moves_and_tracks_each_joint() {
             assert!(late < 0.02, "{limits:?}: joint{} |e| {late} rad over the last 2 s", j + 1);
         }
         for name in ["joint1", "joint2"] {
-            assert!(r.report.warnings.iter().any(|w| w.contains(&format!("joint '{name}' has equal lower and upper limits"))), "{:?}", r.report.warnings);
+            assert!(r.report.notices.iter().any(|w| w.contains(&format!("joint '{name}' has equal lower and upper limits"))), "{:?}", r.report.notices);
+            assert!(r.report.warnings.iter().all(|w| !w.contains("equal lower and upper limits")), "a notice, not a warning: {:?}", r.report.warnings);
         }
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -288,7 +288,7 @@ fn not_the_family(n: usize, label: &str, text: &str, needles: &[&str]) {
 
 #[test]
 fn other_joints_are_not_the_family() {
-    not_the_family(3, "three_joints.urdf", &paper_text().replace("</robot>", THIRD_LINK), &["3 joints and 4 links"]);
+    not_the_family(3, "three_joints.urdf", &paper_text().replace("</robot>", THIRD_LINK), &["3 movable joint(s) (3 joint(s) and 4 link(s) in all"]);
     let prismatic = paper_text_with(r#"name="joint2" type="continuous""#, r#"name="joint2" type="prismatic""#).replacen(
         r#"<limit effort="100" velocity="30"/>
     <dynamics damping="0.5" friction="0.3"/>
@@ -384,8 +384,9 @@ fn a_joint_without_an_effort_limit_is_driven_unsaturated_and_said_so() {
     std::fs::remove_dir_all(path.parent().unwrap()).ok();
     assert!(r.ok(), "{:?}", r.failure);
     assert!(r.metrics.max_abs_tau[0] > 1.0 && r.metrics.saturated_fraction[0] == 0.0, "joint1: max |tau| {}, saturated {}", r.metrics.max_abs_tau[0], r.metrics.saturated_fraction[0]);
-    assert!(r.warnings.iter().any(|w| w.contains("joint1") && w.contains("no effort limit")), "{:?}", r.warnings);
-    // The shipped arms all state their efforts: no such warning.
+    assert!(r.notices.iter().any(|w| w.contains("joint1") && w.contains("no effort limit")), "{:?}", r.notices);
+    assert!(r.warnings.iter().all(|w| !w.contains("no effort limit")), "a notice, not a warning: {:?}", r.warnings);
+    // The shipped arms all state their efforts: no such notice, and nothing else either.
     let paper = armlab::execute::run(&armlab::Scenario { duration: 0.1, ..armlab::Scenario::default() }, &armlab::run::LogOptions::default()).unwrap();
-    assert!(paper.warnings.is_empty(), "{:?}", paper.warnings);
+    assert!(paper.warnings.is_empty() && paper.notices.is_empty(), "{:?} {:?}", paper.warnings, paper.notices);
 }

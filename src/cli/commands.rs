@@ -99,6 +99,9 @@ pub fn cmd_run(a: &RunArgs) -> anyhow::Result<bool> {
     let live = super::live::start_live(a)?;
     let live_target = live.clone().map(|l| l as std::sync::Arc<dyn armlab::log::LiveTarget>);
     let mut report = armlab::execute::run_resolved(&setup, &LogOptions { mcap: outputs.mcap.clone(), force: outputs.force, live: live_target, record_tape: false })?.report;
+    for n in &report.notices {
+        eprintln!("armlab: notice: {n}");
+    }
     for w in &report.warnings {
         eprintln!("armlab: warning: {w}");
     }

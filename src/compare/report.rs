@@ -229,6 +229,9 @@ pub fn markdown(r: &CompareReport, command: &str) -> String {
         let more: Vec<String> = r.more_weights.iter().enumerate().map(|(i, w)| format!("training seed {}: `{}` (sha256 `{}`)", i + 2, w.path, short_hash(&w.sha256))).collect();
         md += &format!("Training seeds: {} networks, one per training seed (training seed 1 above); {}.\n\n", r.train_seeds, more.join(", "));
     }
+    for n in &r.notices {
+        md += &format!("Notice: {n}\n\n");
+    }
     for w in &r.warnings {
         md += &format!("**Warning:** {w}\n\n");
     }

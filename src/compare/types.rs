@@ -206,6 +206,10 @@ pub struct CompareReport {
     /// `None` when either has no completed run (or NNSMC's mean ISE is 0).
     pub annsmc_vs_nnsmc_ise_reduction: Vec<Option<f64>>,
     pub claims: Vec<Claim>,
+    /// The setup's notices, the same for each of its runs (`Setup::notices`: which default
+    /// the comparison took, not a fault).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notices: Vec<String>,
     /// E.g. weights trained on another arm.
     #[serde(default)]
     pub warnings: Vec<String>,
