@@ -295,3 +295,86 @@ fn a_finger_robot_whose_joints_are_all_named_as_a_grippers_is_the_chain_itself()
     assert_eq!(c.joint_names(), ["base_joint", "finger_joint_2"]);
     assert_eq!(c.locked, [LockedJoint { joint: "finger_joint_3".into(), value: 0.0, reason: WeldReason::GripperBranch }]);
 }
+
+/// A humanoid (issue 32, item 3): legs from the pelvis, a waist joint to the torso, and on the
+/// torso two arms, each with a two-finger gripper and a TCP frame, and a two-joint head.
+/// `bad` is the inertial of the right arm's first link.
+fn humanoid(bad: &str) -> String {
+    let inertial = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+    let joint = |name: &str, parent: &str, child: &str| {
+        format!("  <joint name=\"{name}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"0 0.1 0.2\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2\" upper=\"2\" effort=\"50\" velocity=\"1\"/></joint>\n")
+    };
+    let link = |name: &str, inertial: &str| format!("  <link name=\"{name}\">{inertial}</link>\n");
+    let fixed = |name: &str, parent: &str, child: &str| format!("  <link name=\"{child}\"/>\n  <joint name=\"{name}\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"0 0 0.05\"/></joint>\n");
+    let mut s = String::from("<robot name=\"humanoid\">\n");
+    s += &link("pelvis", inertial);
+    for side in ["l", "r"] {
+        let mut parent = "pelvis".to_string();
+        for i in 1..=3 {
+            s += &link(&format!("{side}_leg{i}"), inertial);
+            s += &joint(&format!("{side}_leg_j{i}"), &parent, &format!("{side}_leg{i}"));
+            parent = format!("{side}_leg{i}");
+        }
+        s += &fixed(&format!("{side}_ankle"), &parent, &format!("{side}_foot"));
+    }
+    s += &link("torso", inertial);
+    s += &joint("waist", "pelvis", "torso");
+    for side in ["l", "r"] {
+        let mut parent = "torso".to_string();
+        for i in 1..=3 {
+            let first_bad = side == "r" && i == 1;
+            s += &link(&format!("{side}_arm{i}"), if first_bad { bad } else { inertial });
+            s += &joint(&format!("{side}_arm_j{i}"), &parent, &format!("{side}_arm{i}"));
+            parent = format!("{side}_arm{i}");
+        }
+        s += &link(&format!("{side}_hand"), inertial);
+        s += &format!("  <joint name=\"{side}_wrist_mount\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{side}_hand\"/></joint>\n");
+        s += &fixed(&format!("{side}_tcp_joint"), &format!("{side}_hand"), &format!("{side}_gripper"));
+        for f in ["a", "b"] {
+            s += &format!("  <link name=\"{side}_finger_{f}\">{FINGER}</link>\n  <joint name=\"{side}_finger_{f}_joint\" type=\"prismatic\"><parent link=\"{side}_hand\"/><child link=\"{side}_finger_{f}\"/><axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"0.04\" effort=\"20\" velocity=\"0.2\"/></joint>\n");
+        }
+    }
+    s += &link("neck", inertial);
+    s += &joint("neck_pan", "torso", "neck");
+    s += &link("head", inertial);
+    s += &joint("neck_tilt", "neck", "head");
+    s + "</robot>\n"
+}
+
+const GOOD: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+/// 1 + 1 < 3: no rigid body's inertia.
+const BAD: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.03"/></inertial>"#;
+
+#[test]
+fn a_humanoids_ambiguous_tip_lists_every_arm_each_ending_before_its_gripper() {
+    let e = Chain::from_urdf_str(&humanoid(GOOD), "humanoid.urdf", None, &[]).unwrap_err();
+    let ChainError::AmbiguousTip { at, candidates, chains, .. } = &e else { panic!("expected the arms' error, got {e:?}") };
+    assert_eq!(at, "pelvis");
+    // Both legs, and below the waist both arms (to the hand a gripper's fingers leave, its
+    // frame `*_gripper` not named as a tool frame; not into a finger) and the head.
+    assert_eq!(candidates, &["l_foot", "r_foot", "l_hand", "r_hand", "head"]);
+    assert_eq!(chains[2], ["waist", "l_arm_j1", "l_arm_j2", "l_arm_j3"]);
+    assert_eq!(chains[3], ["waist", "r_arm_j1", "r_arm_j2", "r_arm_j3"]);
+    assert_eq!(chains[4], ["waist", "neck_pan", "neck_tilt"]);
+    assert_eq!(chains[0], ["l_leg_j1", "l_leg_j2", "l_leg_j3"]);
+    // Each candidate is a tip the user can name: its chain is the one listed.
+    for (tip, chain) in candidates.iter().zip(chains) {
+        let c = Chain::from_urdf_str(&humanoid(GOOD), "humanoid.urdf", Some(tip), &[]).unwrap();
+        assert_eq!(&c.joint_names(), chain, "--tip {tip}");
+    }
+}
+
+#[test]
+fn a_bad_inertia_on_another_arm_of_a_moving_torso_is_refused_with_the_root_that_accepts_it() {
+    let e = Chain::from_urdf_str(&humanoid(BAD), "humanoid.urdf", Some("l_gripper"), &[]).unwrap_err().to_string();
+    for part in ["link 'r_arm1' <inertial>", "triangle inequality", "link 'r_arm1' is off the chain, welded to the moving body of joint 'waist'", "--root torso", "3 movable joint(s) from there to tip 'l_gripper'", "accepted with a warning"] {
+        assert!(e.contains(part), "{part:?} not in: {e}");
+    }
+    // As it says: from the torso, the right arm is part of the fixed base, and a warning.
+    let c = armlab::chain::Chain::from_urdf_str_rooted(&humanoid(BAD), "humanoid.urdf", Some("torso"), Some("l_gripper"), &[]).unwrap();
+    assert_eq!(c.joint_names(), ["l_arm_j1", "l_arm_j2", "l_arm_j3"]);
+    assert!(c.warnings.len() == 1 && c.warnings[0].contains("link 'r_arm1'") && c.warnings[0].contains("welded to the fixed base"), "{:?}", c.warnings);
+    // On the arm's own chain (--tip r_gripper) the link is a chain body: refused, with no root to suggest.
+    let e = Chain::from_urdf_str(&humanoid(BAD), "humanoid.urdf", Some("r_gripper"), &[]).unwrap_err().to_string();
+    assert!(e.contains("triangle inequality") && !e.contains("--root"), "{e}");
+}

@@ -158,7 +158,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
                 };
                 let at = origin.compose(&motion);
                 match body {
-                    Some(k) => add_inertial(&robot.links[c], &at, &mut bodies[k], &cx)?,
+                    Some(k) => add_inertial(&robot.links[c], &at, &mut bodies[k], &cx).map_err(|e| on_moving_body(e, &tree, c, &joints[k].name, sel.tip))?,
                     None => add_to_base(&robot.links[c], &at, &mut base, &mut warnings, &cx)?,
                 }
                 welded.push(WeldedLink { link: j.child.link.clone(), body, pose: at });
@@ -208,6 +208,32 @@ fn add_to_base(link: &urdf_rs::Link, at: &Pose, base: &mut Composite, warnings: 
         warnings.push(format!("{e}: accepted, since link '{}' is welded to the fixed base, where it cannot affect the dynamics (its inertial is left out of the base)", link.name));
     }
     Ok(())
+}
+
+/// An inertial no body could have, on link `c` welded to the moving body of chain joint
+/// `joint`: the error says that the link moves with the chain, where its inertial changes the
+/// dynamics, and, when it hangs off the chain at a link with movable joints still between it
+/// and the tip (another arm on a humanoid's torso), that starting the chain there (`--root`)
+/// makes it part of the fixed base, where it is accepted with a warning (issue 32, item 3).
+fn on_moving_body(e: ChainError, tree: &Tree, c: usize, joint: &str, tip: usize) -> ChainError {
+    let ChainError::Invalid { file, element, reason } = e else { return e };
+    let tip_path = tree.path_to(tip);
+    let Some(off) = tree.path_to(c).into_iter().find(|j| !tip_path.contains(j)) else {
+        return ChainError::Invalid { file, element, reason };
+    };
+    let at = tree.parent(off);
+    let left = tree.movable_between(at, tip).len();
+    let link = tree.name(c);
+    let how = if left > 0 {
+        format!(
+            "; link '{link}' is off the chain, welded to the moving body of joint '{joint}', where its inertial changes the dynamics, so it is refused; --root {} starts the chain where its branch leaves (keeping the {left} movable joint(s) from there to tip '{}'), which makes the link part of the fixed base, where it is accepted with a warning",
+            tree.name(at),
+            tree.name(tip)
+        )
+    } else {
+        format!("; link '{link}' is welded to the moving body of joint '{joint}', where its inertial changes the dynamics, so it is refused")
+    };
+    ChainError::Invalid { file, element, reason: reason + &how }
 }
 
 /// The notice of a chain started below the URDF's root (`None` when it is not).

@@ -227,19 +227,25 @@ impl Tree<'_> {
         }
     }
 
-    /// The error listing each arm's tip (its own default, else its deepest leaf, the first in
-    /// document order) and the movable joints from the root to it; it names the link the
-    /// first arm leaves from.
+    /// The error listing every arm's tip (its own default: a gripper's arm ends before the
+    /// gripper) and the movable joints from the root to it; it names the link the first arm
+    /// leaves from. An arm that branches again into arms (a humanoid's torso into two arms and
+    /// a head) lists each of those (issue 32, item 3), not only the first.
     fn arms_error(&self, root: usize, arms: &[usize], trunk: usize, reach: &[usize], cx: &Ctx) -> ChainError {
         let tips: Vec<usize> = arms
             .iter()
-            .map(|&j| {
+            .flat_map(|&j| {
                 let c = self.child(j);
-                self.walk(root, c, trunk + 1, reach, cx).map(|w| w.0).unwrap_or_else(|_| {
-                    let leaves: Vec<usize> = self.leaves().into_iter().filter(|&l| self.is_below(l, c)).collect();
-                    let deepest = leaves.iter().map(|&l| self.movable_between(c, l).len()).max().unwrap_or(0);
-                    leaves.into_iter().find(|&l| self.movable_between(c, l).len() == deepest).unwrap_or(c)
-                })
+                match self.walk(root, c, trunk + 1, reach, cx) {
+                    Ok(w) => vec![w.0],
+                    Err(ChainError::AmbiguousTip { candidates, .. }) => candidates.iter().map(|t| self.link_index[t.as_str()]).collect(),
+                    // Not reached (a walk fails only on arms), kept total: the deepest leaf.
+                    Err(_) => {
+                        let leaves: Vec<usize> = self.leaves().into_iter().filter(|&l| self.is_below(l, c)).collect();
+                        let deepest = leaves.iter().map(|&l| self.movable_between(c, l).len()).max().unwrap_or(0);
+                        vec![leaves.into_iter().find(|&l| self.movable_between(c, l).len() == deepest).unwrap_or(c)]
+                    }
+                }
             })
             .collect();
         ChainError::AmbiguousTip {

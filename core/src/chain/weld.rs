@@ -174,7 +174,7 @@ mod tests {
     fn a_tensor_with_a_negative_moment_is_named_not_positive_semi_definite() {
         // ixy = 5 with ixx = iyy = 1e-4: moments 1e-4 -+ 5, one negative (it breaks the triangle
         // inequality too; the first reason given is the sign).
-        let e = weld(&link(1e-4, 1e-4, 1e-4, 5.0)).err().expect("refused").to_string();
+        let e = weld(&link(1e-4, 1e-4, 1e-4, 5.0)).expect_err("refused").to_string();
         assert!(e.contains("link 'l' <inertial>") && e.contains("not positive semi-definite"), "{e}");
     }
 
@@ -185,7 +185,7 @@ mod tests {
         // exactly -1e-12 is still accepted, and -2e-12 is not.
         assert!(weld(&link(100.0, 100.0, -1e-11, 0.0)).is_ok());
         assert!(weld(&link(0.5, 0.5, -1e-12, 0.0)).is_ok());
-        let e = weld(&link(0.5, 0.5, -2e-12, 0.0)).err().expect("refused").to_string();
+        let e = weld(&link(0.5, 0.5, -2e-12, 0.0)).expect_err("refused").to_string();
         assert!(e.contains("not positive semi-definite"), "{e}");
     }
 
@@ -193,7 +193,7 @@ mod tests {
     fn moments_that_break_the_triangle_inequality_beyond_roundoff_are_refused() {
         // 1 + 1 < 3: no rigid body's, whichever axis has the large moment.
         for (ixx, iyy, izz) in [(1.0, 1.0, 3.0), (1.0, 3.0, 1.0), (3.0, 1.0, 1.0)] {
-            let e = weld(&link(ixx, iyy, izz, 0.0)).err().expect("refused").to_string();
+            let e = weld(&link(ixx, iyy, izz, 0.0)).expect_err("refused").to_string();
             assert!(e.contains("break the triangle inequality"), "({ixx}, {iyy}, {izz}): {e}");
         }
         // The slack is 1e-9 of the largest entry (at least 1): at entries of 100, izz = 200 + 1e-8
