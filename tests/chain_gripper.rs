@@ -378,3 +378,38 @@ fn a_bad_inertia_on_another_arm_of_a_moving_torso_is_refused_with_the_root_that_
     let e = Chain::from_urdf_str(&humanoid(BAD), "humanoid.urdf", Some("r_gripper"), &[]).unwrap_err().to_string();
     assert!(e.contains("triangle inequality") && !e.contains("--root"), "{e}");
 }
+
+/// `<mimic>` (issue 32, item 3): the notice says what armlab does with each mimic joint, not
+/// that all are "treated as an independent joint": a fixed joint's mimic moves nothing, a chain
+/// joint is actuated on its own, a welded joint sits at its weld value (and the notice gives
+/// the mimic rule's value, multiplier * followed + offset, where it differs).
+#[test]
+fn each_mimic_joint_is_said_to_be_fixed_actuated_alone_or_welded() {
+    let gripper = r#"  <link name="hand"><inertial><mass value="0.6"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <joint name="hand_joint" type="fixed"><parent link="link3"/><child link="hand"/><origin xyz="0 0 0.1"/><mimic joint="joint1"/></joint>
+  <link name="hand_tcp"/>
+  <joint name="tcp_joint" type="fixed"><parent link="hand"/><child link="hand_tcp"/><origin xyz="0 0 0.1"/></joint>
+  <link name="finger_a">FINGER</link>
+  <joint name="finger_a_joint" type="prismatic"><parent link="hand"/><child link="finger_a"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>
+  <link name="finger_b">FINGER</link>
+  <joint name="finger_b_joint" type="prismatic"><parent link="hand"/><child link="finger_b"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/><mimic joint="finger_a_joint" multiplier="-1" offset="0.01"/></joint>
+"#
+    .replace("FINGER", FINGER);
+    let text = arm(3, &gripper).replacen(r#"<joint name="joint3" type="revolute">"#, r#"<joint name="joint3" type="revolute"><mimic joint="joint2" multiplier="2"/>"#, 1);
+    let c = Chain::from_urdf_str(&text, "mimic.urdf", None, &[]).unwrap();
+    assert_eq!(c.joint_names(), ["joint1", "joint2", "joint3"]);
+    let n = c.notices.iter().find(|n| n.contains("<mimic>")).unwrap_or_else(|| panic!("no mimic notice: {:?}", c.notices));
+    for part in [
+        "'hand_joint' (follows 'joint1') is a fixed joint: its <mimic> moves nothing",
+        "'joint3' (follows 'joint2') is a chain joint, actuated on its own: armlab does not couple it to 'joint2'",
+        // finger_a welded at 0 (its range holds 0): -1 * 0 + 0.01.
+        "'finger_b_joint' (follows 'finger_a_joint') is welded at 0; its <mimic> would put it at 0.01 (--lock finger_b_joint=0.01 for that)",
+    ] {
+        assert!(n.contains(part), "{part:?} not in: {n}");
+    }
+    assert!(!n.contains("independent"), "{n}");
+    // Locked as the rule says: the notice says they agree.
+    let c = Chain::from_urdf_str(&text, "mimic.urdf", None, &[("finger_a_joint".into(), 0.005), ("finger_b_joint".into(), 0.005)]).unwrap();
+    let n = c.notices.iter().find(|n| n.contains("<mimic>")).unwrap();
+    assert!(n.contains("'finger_b_joint' (follows 'finger_a_joint') is welded at 0.005, the value its <mimic> gives too"), "{n}");
+}

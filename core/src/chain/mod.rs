@@ -20,7 +20,8 @@
 //! - movable joints off the chain or beyond the tip are welded at zero (clamped into their
 //!   limits) or at a `locks` value, so a gripper becomes payload;
 //! - any unit axis (normalized; default `1 0 0`) and any origin rpy (`Rz Ry Rx`);
-//! - `<mimic>`, `<transmission>` and `<gazebo>` are ignored with a one-line notice naming them;
+//! - `<transmission>` and `<gazebo>` are ignored with a one-line notice naming them; a
+//!   `<mimic>` joint's notice says what armlab does with it (fixed, actuated alone, welded);
 //!   mesh visuals are accepted without their files (the dynamics does not need them). Notices
 //!   are returned as data ([`Chain::notices`]); the library prints nothing.
 //!

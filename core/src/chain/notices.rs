@@ -2,20 +2,44 @@
 //! `<transmission>`, `<gazebo>`), and the mesh files that are not loaded (the dynamics does not
 //! need them).
 
+use super::types::LockedJoint;
 use rapier3d_urdf::urdf_rs;
 use std::path::Path;
 
-/// Notices for what the URDF states and armlab ignores: `<mimic>`, `<transmission>`, `<gazebo>`.
-pub(super) fn ignored_notices(text: &str, robot: &urdf_rs::Robot) -> Vec<String> {
-    let mut out = Vec::new();
-    let mimic: Vec<String> = robot
+/// The notice of the URDF's `<mimic>` joints, saying what armlab does with each (issue 32,
+/// item 3): a fixed joint's mimic moves nothing; a joint on the chain (`chain`: its joints'
+/// names) is actuated on its own, not coupled; a welded joint sits at its weld value, and the
+/// notice gives the value its mimic rule (`multiplier * followed + offset`) would give where
+/// that differs.
+pub(super) fn mimic_notice(robot: &urdf_rs::Robot, chain: &[&str], locked: &[LockedJoint]) -> Option<String> {
+    let welded = |name: &str| locked.iter().find(|l| l.joint == name).map(|l| l.value);
+    let each: Vec<String> = robot
         .joints
         .iter()
-        .filter_map(|j| j.mimic.as_ref().map(|m| format!("{} (follows {})", j.name, m.joint)))
+        .filter_map(|j| {
+            let m = j.mimic.as_ref()?;
+            let f = &m.joint;
+            Some(if j.joint_type == urdf_rs::JointType::Fixed {
+                format!("'{}' (follows '{f}') is a fixed joint: its <mimic> moves nothing", j.name)
+            } else if chain.contains(&j.name.as_str()) {
+                format!("'{}' (follows '{f}') is a chain joint, actuated on its own: armlab does not couple it to '{f}'", j.name)
+            } else {
+                let v = welded(&j.name).unwrap_or(0.0);
+                let rule = welded(f).map(|vf| m.multiplier.unwrap_or(1.0) * vf + m.offset.unwrap_or(0.0));
+                match rule {
+                    Some(r) if (r - v).abs() <= 1e-12 => format!("'{}' (follows '{f}') is welded at {v}, the value its <mimic> gives too", j.name),
+                    Some(r) => format!("'{}' (follows '{f}') is welded at {v}; its <mimic> would put it at {r} (--lock {}={r} for that)", j.name, j.name),
+                    None => format!("'{}' (follows '{f}', a chain joint) is welded at {v}; its <mimic> would move it with '{f}', which armlab does not do", j.name),
+                }
+            })
+        })
         .collect();
-    if !mimic.is_empty() {
-        out.push(format!("ignored <mimic> on joint(s) {}: each is treated as an independent joint", mimic.join(", ")));
-    }
+    (!each.is_empty()).then(|| format!("<mimic> joint(s), read as follows: {}", each.join("; ")))
+}
+
+/// Notices for what the URDF states and armlab ignores: `<transmission>`, `<gazebo>`.
+pub(super) fn ignored_notices(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
     let text = strip_comments(text);
     for tag in ["transmission", "gazebo"] {
         let names = blocks(&text, tag);

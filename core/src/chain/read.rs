@@ -7,7 +7,7 @@
 
 use super::error::{ChainError, ChainResult};
 use super::limits::{equal_limits, no_effort_limit_notice, no_position_limit_notice, no_velocity_limit_notice, urdf_position_limits};
-use super::notices::{ignored_notices, mesh_notice};
+use super::notices::{ignored_notices, mesh_notice, mimic_notice};
 use super::pose::Pose;
 use super::tree::Tree;
 use super::types::{Body, Chain, ChainJoint, ChainJointKind, LockedJoint, WeldReason, WeldedLink};
@@ -182,7 +182,9 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
     let mut front: Vec<String> = root_notice(&chain_root, &robot.links[tree.root].name, &above_root).into_iter().collect();
     front.extend(tip_choice.iter().cloned());
     notices.splice(0..0, front);
-    notices.extend(ignored_notices(text, &robot));
+    let chain_names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+    notices.extend(mimic_notice(&robot, &chain_names, &locked));
+    notices.extend(ignored_notices(text));
     notices.extend(mesh_notice(&robot, mesh_dir));
     Ok(Chain {
         source: file.into(),
