@@ -40,7 +40,7 @@ impl Arm {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, "reading URDF", e))?;
         let chain = Chain::from_file_rooted(path, root, tip, locks)?;
         let source = path.display().to_string();
-        let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::UrdfParse { file: source.clone(), reason: e.to_string() })?;
+        let robot = crate::chain::read_urdf(&text).map_err(|reason| Error::UrdfParse { file: source.clone(), reason })?.0;
         let family = crate::preset::paper_family(&robot, &chain);
         Ok(Arm { source, text, robot, chain, family })
     }

@@ -119,8 +119,7 @@ pub fn inspect(args: &InspectArgs) -> Result<Inspection> {
         }
     }
     let text = std::fs::read_to_string(&args.urdf).map_err(|e| Error::io(&args.urdf, "reading URDF", e))?;
-    let robot = rapier3d_urdf::urdf_rs::read_from_string(&text)
-        .map_err(|e| Error::UrdfParse { file: args.urdf.display().to_string(), reason: e.to_string() })?;
+    let robot = crate::chain::read_urdf(&text).map_err(|reason| Error::UrdfParse { file: args.urdf.display().to_string(), reason })?.0;
     let family = crate::preset::paper_family(&robot, &chain);
     let preset = crate::preset::choose(args.preset, &family, &chain.source)?.preset;
     let spec = args.nominal.as_ref().map(|word| crate::preset::nominal_for(&NominalSpec::parse(word), preset));

@@ -390,3 +390,32 @@ fn a_joint_without_an_effort_limit_is_driven_unsaturated_and_said_so() {
     let paper = armlab::execute::run(&armlab::Scenario { duration: 0.1, ..armlab::Scenario::default() }, &armlab::run::LogOptions::default()).unwrap();
     assert!(paper.warnings.is_empty() && paper.notices.is_empty(), "{:?} {:?}", paper.warnings, paper.notices);
 }
+
+/// A `<texture/>` without a filename in a visual's material (issue 32, item 3): urdf-rs
+/// refused the file ("missing field `filename`", naming neither the element nor a line),
+/// Pinocchio loads it. A visual's material cannot change the dynamics: the arm loads with a
+/// notice naming the line, its dynamics the file's without the texture, and it runs.
+#[test]
+fn a_texture_without_a_filename_is_a_notice_and_the_arm_runs() {
+    let text = common::paper_text_with(r#"<color rgba="0.2 0.45 0.8 1"/></material>"#, r#"<color rgba="0.2 0.45 0.8 1"/><texture/></material>"#);
+    assert!(text.contains("<texture/>"));
+    let (arm, path, _dir) = common::arm_from_text(&text, "textured.urdf");
+    let n = arm.chain.notices.iter().find(|n| n.contains("<texture>")).unwrap_or_else(|| panic!("no notice: {:?}", arm.chain.notices));
+    assert!(n.contains("without a filename at line(s) 20 left out"), "{n}");
+    let plain = common::arm("two_link.urdf");
+    assert_eq!(format!("{:?}", arm.chain.joints), format!("{:?}", plain.chain.joints), "the same dynamics");
+    assert!(arm.is_paper_family(), "{:?}", arm.family);
+    let s = armlab::Scenario { urdf: path, controller: armlab::ControllerKind::Smc, duration: 0.2, ..armlab::Scenario::default() };
+    let r = armlab::execute::run(&s, &armlab::run::LogOptions::default()).unwrap();
+    assert!(r.ok(), "{:?}", r.failure);
+}
+
+/// An error in a part armlab reads names the element and its line.
+#[test]
+fn an_unreadable_link_is_named_with_its_line() {
+    let text = common::paper_text_with(r#"<mass value="1.0"/>"#, "<mass/>");
+    assert!(text.contains("<mass/>"), "the paper's links state mass 1.0");
+    let line = text.lines().position(|l| l.contains("<link name=\"link1\"")).unwrap() + 1;
+    let e = armlab::chain::Chain::from_urdf_str(&text, "bad.urdf", None, &[]).unwrap_err().to_string();
+    assert!(e.contains(&format!("bad.urdf: not a valid URDF: line {line}, <link name=\"link1\">: ")), "{e}");
+}

@@ -31,6 +31,7 @@ mod choice;
 mod error;
 mod limits;
 mod notices;
+mod parse;
 mod pose;
 mod read;
 mod select;
@@ -41,6 +42,7 @@ mod weld;
 
 pub use choice::ChainChoice;
 pub use error::{ChainError, ChainResult};
+pub use parse::read_urdf;
 pub use pose::{axis_angle, rpy_matrix, Pose};
 pub use select::GRIPPER_MAX;
 pub use types::{Body, Chain, ChainJoint, ChainJointKind, LockedJoint, WeldReason, WeldedLink};

@@ -74,7 +74,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
     if !text.contains("<robot") {
         return Err(ChainError::Parse { file: file.into(), reason: "no <robot> element".into() });
     }
-    let robot = urdf_rs::read_from_string(text).map_err(|e| ChainError::Parse { file: file.into(), reason: e.to_string() })?;
+    let (robot, read_notices) = super::parse::read_urdf(text).map_err(|reason| ChainError::Parse { file: file.into(), reason })?;
     check_values(&robot, &cx)?;
     let tree = Tree::new(&robot, &cx)?;
     let kept: Vec<(String, f64)>;
@@ -184,6 +184,7 @@ fn build(text: &str, file: &str, mesh_dir: Option<&Path>, select: Select) -> Cha
     notices.splice(0..0, front);
     let chain_names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
     notices.extend(mimic_notice(&robot, &chain_names, &locked));
+    notices.extend(read_notices);
     notices.extend(ignored_notices(text));
     notices.extend(mesh_notice(&robot, mesh_dir));
     Ok(Chain {

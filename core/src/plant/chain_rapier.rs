@@ -73,7 +73,7 @@ impl ChainRapierPlant {
         }
         config.validate()?;
         let engine_err = |reason: String| Error::Engine { file: chain.source.clone(), reason };
-        let mut robot = urdf_rs::read_from_string(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?;
+        let mut robot = crate::chain::read_urdf(urdf_text).map_err(|e| engine_err(format!("URDF: {e}")))?.0;
         weld_locked(&mut robot, chain);
         if let Some((element, what, x)) = super::engine::beyond_f32(&robot) {
             return Err(engine_err(format!("{element}: {what} {x:e} is beyond the engine's f32 range (|x| <= {:e})", f32::MAX)));
