@@ -75,8 +75,9 @@ fn parity(n: usize, s: Scenario) {
 
 #[test]
 fn smc_on_the_engine_matches_the_analytic_plant_within_2_percent_three_link() {
-    // Measured 1.86% on joint 3: the floor of the dry-friction models (rapier's exact Coulomb,
-    // the RK4's tanh), which stays at 1.82% at 6 substeps.
+    // Measured 1.86% on joint 3 with the RK4 plant's former tanh friction (a floor: 1.82% at 6
+    // substeps); with its exact Coulomb friction (issue 32) 0.57% at seed 1, worst 1.01% over
+    // seeds 1-3 at 1 substep, 0.18% at 6.
     parity(3, scenario("three_link", ControllerKind::Smc));
 }
 

@@ -3,7 +3,8 @@
 //! own recursive algorithms (an independent implementation of the same rigid-body model):
 //! the engine's mass matrix against CRBA at random configurations within the limits, and an
 //! open-loop run under sinusoidal torques against the RK4 plant. Dry friction is set to zero
-//! here (the engine's is exact Coulomb, the RK4 plant's a tanh regularization); damping stays.
+//! here (an open-loop comparison of the integrators; both plants' friction is exact Coulomb,
+//! checked in closed loop by `chain_closed_loop.rs` and `coulomb_twin.rs`); damping stays.
 
 use armlab::chain::{Chain, ChainJointKind};
 use armlab::dynamics::{crba, ChainPlant, Data, Model};

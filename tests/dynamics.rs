@@ -304,28 +304,43 @@ fn reproduces_the_papers_closed_form_to_1e_12() {
     }
 }
 
-/// The chain plant on the paper's arm (with its friction) against RK4 of the paper's closed
-/// form with the same friction model (`common::ClosedForm`: core/src/model.rs, no recursive
-/// algorithm), its parameters, damping and friction written here from the URDF's comment.
+/// The chain plant on the paper's arm against RK4 of the paper's closed form
+/// (`common::ClosedForm`: core/src/model.rs, no recursive algorithm), its parameters, damping
+/// and friction written here from the URDF's comment: without dry friction, and with it while
+/// both joints slide one way (no stop, so exact Coulomb friction is the sharp `-fc sign(q')`
+/// of the twin). Sticking is tested by hand beside the plant (`dynamics/plant.rs`).
 #[test]
 fn chain_plant_matches_the_closed_form_twin() {
-    assert_eq!(common::COULOMB_V0, armlab::dynamics::DRY_FRICTION_V0, "the twin regularises dry friction as the chain plant does");
     let file = root().join("urdf/two_link.urdf");
     let chain = Chain::from_file(&file, None, &[]).unwrap();
-    let mut twin = common::ClosedForm::new(ArmParams::paper(), [0.5; 2], [0.3; 2], 1e-3);
-    let mut plant = ChainPlant::new(Model::from_chain(&chain), 1e-3);
     let (q0, qd0) = (Vector2::new(0.4, -0.7), Vector2::new(0.5, 1.0));
-    twin.set_state(&JointState { q: DVector::from_column_slice(q0.as_slice()), qd: DVector::from_column_slice(qd0.as_slice()) });
-    plant.set_state(q0.as_slice(), qd0.as_slice());
-    for k in 0..2000 {
-        let t = k as f64 * 1e-3;
-        let tau = Vector2::new(15.0 * (2.0 * t).sin(), 4.0 * (3.0 * t).cos());
-        twin.step(&DVector::from_column_slice(tau.as_slice()));
-        plant.step(tau.as_slice()).unwrap();
+    type Case = (&'static str, [f64; 2], usize, fn(f64) -> Vector2<f64>);
+    let cases: [Case; 2] = [
+        ("no dry friction", [0.0; 2], 2000, |t| Vector2::new(15.0 * (2.0 * t).sin(), 4.0 * (3.0 * t).cos())),
+        // Above gravity's largest torques (14.7 and 4.9 N m): both joints keep turning forward
+        // for 0.5 s (joint 2 stops at 0.54 s, as joint 1 spins up).
+        ("sliding", [0.3; 2], 500, |t| Vector2::new(30.0 + 5.0 * (2.0 * t).sin(), 10.0 + 2.0 * (3.0 * t).cos())),
+    ];
+    for (what, friction, steps, torque) in cases {
+        let mut twin = common::ClosedForm::new(ArmParams::paper(), [0.5; 2], friction, 1e-3);
+        twin.coulomb_v0 = 0.0;
+        let mut model = Model::from_chain(&chain);
+        model.friction = friction.to_vec();
+        let mut plant = ChainPlant::new(model, 1e-3);
+        twin.set_state(&JointState { q: DVector::from_column_slice(q0.as_slice()), qd: DVector::from_column_slice(qd0.as_slice()) });
+        plant.set_state(q0.as_slice(), qd0.as_slice());
+        for k in 0..steps {
+            let tau = torque(k as f64 * 1e-3);
+            twin.step(&DVector::from_column_slice(tau.as_slice()));
+            plant.step(tau.as_slice()).unwrap();
+            if friction[0] > 0.0 {
+                assert!(plant.qd()[0] > 0.0 && plant.qd()[1] > 0.0, "{what}: a joint stopped at step {k}: {}", plant.qd());
+            }
+        }
+        let s = twin.state();
+        let dq = (plant.q()[0] - s.q[0]).abs().max((plant.q()[1] - s.q[1]).abs());
+        let dv = (plant.qd()[0] - s.qd[0]).abs().max((plant.qd()[1] - s.qd[1]).abs());
+        println!("{what}: chain plant vs closed-form twin after {steps} steps: |dq| = {dq:.1e} rad, |dqd| = {dv:.1e} rad/s");
+        assert!(dq <= 1e-9 && dv <= 1e-8, "{what}: after {steps} steps: |dq| = {dq:e} rad, |dqd| = {dv:e} rad/s");
     }
-    let s = twin.state();
-    let dq = (plant.q()[0] - s.q[0]).abs().max((plant.q()[1] - s.q[1]).abs());
-    let dv = (plant.qd()[0] - s.qd[0]).abs().max((plant.qd()[1] - s.qd[1]).abs());
-    println!("chain plant vs closed-form twin after 2 s: |dq| = {dq:.1e} rad, |dqd| = {dv:.1e} rad/s");
-    assert!(dq <= 1e-9 && dv <= 1e-8, "after 2 s: |dq| = {dq:e} rad, |dqd| = {dv:e} rad/s");
 }

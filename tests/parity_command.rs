@@ -187,10 +187,11 @@ fn the_command_writes_the_chosen_scenario_or_nothing() {
     let (ok, text) = armlab(&[&base[..], &["--tolerance", "1e-12", "--write", none.to_str().unwrap()]].concat());
     assert!(!ok && text.contains("no candidate keeps parity"), "{text}");
     assert!(!none.exists());
-    // Over 20 s three_link's gap is its friction models': it does not shrink from 1 to 2
-    // substeps (1.72% and 1.86% at seed 1, BENCHMARKS.md), and the message says so.
+    // Over 20 s three_link's gap shrinks with the substeps since the analytic plant's friction
+    // is exact Coulomb (issue 32: 0.57% at 1, 0.30% at 2 at seed 1, measured; with the tanh
+    // friction it stayed at 1.72% and 1.86%, "does not shrink"): at 1% one substep keeps it.
     let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/three_link.urdf", "--seeds", "1", "--substeps", "1,2", "--tolerance", "0.01"]);
-    assert!(!ok && text.contains("does not shrink with the substeps"), "{text}");
+    assert!(ok && text.contains("chosen: 1 substep(s), worst 0.57%") && !text.contains("does not shrink"), "{text}");
     // At dt = 10 ms the Panda's gap is the engine's integration: 108% at 1 substep, 42% at 2
     // (measured), so the message asks for more substeps.
     let (ok, text) = armlab(&["parity", "--urdf", "urdf/arms/panda.urdf", "--dt", "0.01", "--duration", "5", "--seeds", "1", "--substeps", "1,2"]);

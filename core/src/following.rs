@@ -7,10 +7,8 @@
 //! [`HELD_MIN_SHARE`] of the largest command on a joint that stood still, away from its limits
 //! and unclipped, on at least [`HELD_FRACTION`] of the steps (the command can exceed the
 //! friction and still not overcome it, when most of it holds the arm against gravity), the
-//! effort limit, a position limit. The stillness is the engine's exact Coulomb friction
-//! sticking; the analytic twin's regularized friction (tanh, `DRY_FRICTION_V0` = 1e-3 rad/s)
-//! lets a held joint creep at about that speed, so there the cause can go unnamed (three_link's
-//! joint 3 under SMC: named on the engine, "no cause visible" on the twin). No paper equation:
+//! effort limit, a position limit. The stillness is exact Coulomb friction sticking, on the
+//! engine and (since issue 32) on the analytic twin alike. No paper equation:
 //! a check on the run, beside the measures (`metrics`), computed step by step so that a run
 //! need not keep its tape.
 

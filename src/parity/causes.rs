@@ -1,6 +1,7 @@
 //! What `armlab parity` can see on an arm that makes its two plants differ beyond the
-//! engine's integration (issue 22, item 1): dry friction (rapier's is exact Coulomb, the RK4
-//! plant's a tanh), a joint whose reference comes near a position limit (rapier enforces
+//! engine's integration (issue 22, item 1): dry friction (both plants' is exact Coulomb since
+//! issue 32, but a stick-slip cycle is sensitive to when each resolves its events: rapier per
+//! substep, the RK4 plant to a tenth of its step), a joint whose reference comes near a position limit (rapier enforces
 //! limits, the RK4 plant does not), links with mass welded to a moving body (the engine
 //! carries each as a locked body, the model as a composite inertia). The diagnosis of a gap
 //! that does not shrink with the substeps names only those the arm has
@@ -64,7 +65,7 @@ impl Causes {
         let names = |v: &[(String, f64)], unit: &str| v.iter().map(|(n, x)| format!("'{n}' ({x:.3} {unit})")).collect::<Vec<_>>().join(", ");
         let mut parts = Vec::new();
         if !self.friction.is_empty() {
-            parts.push(format!("dry friction on {} (rapier's exact Coulomb against the RK4 plant's tanh)", names(&self.friction, "N m or N")));
+            parts.push(format!("dry friction on {} (both plants stick and slip, each resolving the events at its own time step: a stick-slip cycle magnifies the difference)", names(&self.friction, "N m or N")));
         }
         if !self.near_limit.is_empty() {
             parts.push(format!(

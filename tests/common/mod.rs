@@ -104,7 +104,7 @@ pub fn params_close(a: &ArmParams, b: &ArmParams) -> bool {
 }
 
 /// Velocity scale of [`ClosedForm`]'s regularised dry friction (rad/s), as in the chain's
-/// analytic plant (`armlab::dynamics::DRY_FRICTION_V0`; `tests/dynamics.rs` checks they agree).
+/// analytic plant before its exact Coulomb friction (`armlab::dynamics::DRY_FRICTION_V0`).
 pub const COULOMB_V0: f64 = 1e-3;
 
 /// Classic RK4 of the paper's closed form (eq. 1, `ArmParams` of core/src/model.rs) with viscous
@@ -119,15 +119,19 @@ pub struct ClosedForm {
     /// Positions and velocities.
     pub q: Vector2<f64>,
     pub qd: Vector2<f64>,
+    /// The dry friction's velocity scale: `fc tanh(q'/v0)`, or with 0 the sharp `fc sign(q')`
+    /// (0 at rest, no sticking: the chain plant's exact Coulomb friction while no joint stops).
+    pub coulomb_v0: f64,
 }
 
 impl ClosedForm {
     pub fn new(params: ArmParams, damping: [f64; 2], friction: [f64; 2], dt: f64) -> Self {
-        ClosedForm { params, damping: damping.into(), friction: friction.into(), dt, q: Vector2::zeros(), qd: Vector2::zeros() }
+        ClosedForm { params, damping: damping.into(), friction: friction.into(), dt, q: Vector2::zeros(), qd: Vector2::zeros(), coulomb_v0: COULOMB_V0 }
     }
 
     fn accel(&self, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
-        let fric = self.damping.component_mul(qd) + self.friction.component_mul(&qd.map(|v| (v / COULOMB_V0).tanh()));
+        let v0 = self.coulomb_v0;
+        let fric = self.damping.component_mul(qd) + self.friction.component_mul(&qd.map(|v| if v0 > 0.0 { (v / v0).tanh() } else if v == 0.0 { 0.0 } else { v.signum() }));
         self.params.forward_dynamics(q, qd, &(tau - fric)).unwrap_or_else(|| Vector2::repeat(f64::NAN))
     }
 }

@@ -221,6 +221,37 @@ mod tests {
     }
 
     #[test]
+    fn only_the_paper_form_has_the_papers_parameters() {
+        let p = ArmParams::paper();
+        assert_eq!(Nominal::paper(p, 2).unwrap().paper_params(), Some(&p));
+        let chain = crate::chain::Chain::from_urdf_str(PENDULUM, "p.urdf", None, &[]).unwrap();
+        assert_eq!(Nominal::chain(Model::from_chain(&chain)).paper_params(), None);
+    }
+
+    /// One revolute joint about -y carrying 1 kg at x = 0.5 m.
+    const PENDULUM: &str = r#"<robot name="p"><link name="base"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="bob"/><axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+      <link name="bob"><inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+    </robot>"#;
+
+    #[test]
+    fn a_mass_matrix_that_is_not_positive_definite_is_inverted_not_factored() {
+        // A degenerate model (no URDF gives one: the loader refuses negative masses): the bob's
+        // mass made -2 kg, so M = -2 * 0.5^2 = -0.5 kg m^2 and Cholesky fails. f = -M^-1 b with
+        // b = G = m g l cos(q) about -y (lifting is positive): -2 * 9.81 * 0.5 * cos(0.3).
+        let chain = crate::chain::Chain::from_urdf_str(PENDULUM, "p.urdf", None, &[]).unwrap();
+        let mut model = Model::from_chain(&chain);
+        model.inertia[0] = crate::dynamics::spatial::RigidInertia::from_com(-2.0, &nalgebra::Vector3::new(0.5, 0.0, 0.0), &nalgebra::Matrix3::zeros());
+        let mut n = Nominal::chain(model);
+        let (q, qd) = (DVector::from_element(1, 0.3), DVector::from_element(1, 0.0));
+        let (m, f) = n.mass_and_f(&q, &qd);
+        let (m, f) = (m[(0, 0)], f[0]);
+        let g = -2.0 * crate::model::GRAVITY * 0.5 * 0.3f64.cos();
+        assert!((m + 0.5).abs() < 1e-12, "M {m}");
+        assert!((f - (-g / -0.5)).abs() < 1e-9, "f {f}, expected {}", -g / -0.5);
+    }
+
+    #[test]
     fn paper_values_are_the_closed_forms_bits() {
         let p = ArmParams::paper();
         let mut n = Nominal::paper(p, 2).unwrap();

@@ -151,11 +151,44 @@ pub fn forward_dynamics<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[
     Ok(&data.qdd)
 }
 
+/// Forward dynamics with the joints in `held` at rest and not accelerating (joints stuck by
+/// their dry friction, `dynamics/plant.rs`): `q''_h = 0`, and the others' from the reduced
+/// system `M_ff q''_f = (tau - Vm q' - G)_f` (the held rows and columns of M replaced by the
+/// identity's). `data.mass` and `data.bias` stay the full ones, for the torques that hold the
+/// held joints: `M q'' + b - tau` on their rows. With nothing held it is [`forward_dynamics`].
+pub fn forward_dynamics_held<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64], tau: &[f64], held: &[bool]) -> Result<&'d DVector<f64>, NotPositiveDefinite> {
+    check_len(model, "tau", tau);
+    assert_eq!(held.len(), model.nv(), "held has {} entries, the model has {} joints", held.len(), model.nv());
+    mass_and_bias(model, data, q, qd);
+    let n = model.nv();
+    data.chol.copy_from(&data.mass);
+    for i in 0..n {
+        data.qdd[i] = if held[i] { 0.0 } else { tau[i] - data.bias[i] };
+        if held[i] {
+            for k in 0..n {
+                data.chol[(i, k)] = 0.0;
+                data.chol[(k, i)] = 0.0;
+            }
+            data.chol[(i, i)] = 1.0;
+        }
+    }
+    factor_in_place(&mut data.chol)?;
+    cholesky_solve(&data.chol, &mut data.qdd);
+    Ok(&data.qdd)
+}
+
 /// `L L^T = a`, L written into the lower triangle of `l`.
 fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
-    let n = a.nrows();
+    l.copy_from(a);
+    factor_in_place(l)
+}
+
+/// `L L^T = a` in place: `a`'s lower triangle is read and overwritten by L, each entry read
+/// once before it is written (the same arithmetic as reading from a copy).
+fn factor_in_place(l: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
+    let n = l.nrows();
     for j in 0..n {
-        let mut d = a[(j, j)];
+        let mut d = l[(j, j)];
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
@@ -165,7 +198,7 @@ fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<(), NotPo
         let ljj = d.sqrt();
         l[(j, j)] = ljj;
         for i in j + 1..n {
-            let mut s = a[(i, j)];
+            let mut s = l[(i, j)];
             for k in 0..j {
                 s -= l[(i, k)] * l[(j, k)];
             }

@@ -17,6 +17,6 @@ mod model;
 mod plant;
 pub mod spatial;
 
-pub use algorithms::{bias, crba, forward_dynamics, forward_kinematics, gravity, kinetic_energy, mass_and_bias, potential_energy, rnea, NotPositiveDefinite};
+pub use algorithms::{bias, crba, forward_dynamics, forward_dynamics_held, forward_kinematics, gravity, kinetic_energy, mass_and_bias, potential_energy, rnea, NotPositiveDefinite};
 pub use model::{Data, JointType, Model, GRAVITY};
 pub use plant::{ChainPlant, DRY_FRICTION_V0};

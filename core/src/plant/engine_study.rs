@@ -1,16 +1,16 @@
 //! The engine's cost and accuracy by configuration (issue 12): for a chain, per
 //! [`EngineConfig`], the median cost of one [`ChainRapierPlant`] step, and the open-loop error
 //! of the engine against the chain's RK4 twin ([`ChainPlant`]: the recursive algorithms of the
-//! same rigid-body model, `M(q) q'' = tau - Vm q' - G - F q' - fc tanh(q'/v0)`, eq. 1 for n
-//! joints) under one fixed, smooth torque profile.
+//! same rigid-body model, `M(q) q'' = tau - Vm q' - G - F q' + f` with exact Coulomb friction
+//! `f`, eq. 1 for n joints) under one fixed, smooth torque profile.
 //!
 //! Apples to apples: both plants are built from the same chain (masses, inertias, axes,
 //! viscous damping `F`), the same gravity (`crate::model::GRAVITY` along -z, both), the same
 //! start (at rest, the engine's read-back start compared with the one asked for) and the same
-//! torques held over each step. The engine's dry friction is exact Coulomb (rapier's
-//! `frictionloss` rows), the RK4 plant's the tanh regularization; no regularization makes those
-//! two the same near zero speed, so the study chain has its dry friction set to zero on both
-//! sides ([`study_chain`]), damping kept. The engine integrates semi-implicitly (damping and
+//! torques held over each step. Both plants' dry friction is exact Coulomb (rapier's
+//! `frictionloss` rows, the RK4 plant's stick/slip), but their stick/slip events fall at their
+//! own time steps, which an open-loop error would mix with the integration's: the study chain
+//! has its dry friction set to zero on both sides ([`study_chain`]), damping kept. The engine integrates semi-implicitly (damping and
 //! Coriolis implicit, one mass matrix per substep), the RK4 plant explicitly at the same `dt`:
 //! the difference is the engine's discretization error (RK4's is orders of magnitude smaller).
 //!
