@@ -699,8 +699,9 @@ fn parity_flags() {
         ("--stsmc-l", R { args: &["parity", "--duration", "0.3", "--stsmc-l", "50"] }),
         ("--seeds", H { base: PAR, a: &[], b: &["--seeds", "2"] }),
         ("--substeps", H { base: PAR, a: &[], b: &["--substeps", "1,6"] }),
-        // 2 substeps miss by 0.21% and 6 by 0.10% at this scenario: 0.15% tells them apart.
-        ("--tolerance", H { base: PAR, a: &[], b: &["--tolerance", "0.0015"] }),
+        // 2 substeps miss by 0.03% and 6 by 0.11% at this scenario (the analytic plant's exact
+        // Coulomb friction, issue 32; 0.21% and 0.10% with its tanh): at 0.05% only 2 keeps it.
+        ("--tolerance", H { base: PAR, a: &[], b: &["--tolerance", "0.0005"] }),
         ("--write", H { base: PAR, a: &[], b: &["--write", "p.toml"] }),
         ("--force", H { base: &["parity", "--duration", "0.3", "--seeds", "1", "--substeps", "6", "--write", "s.toml"], a: &[], b: &["--force"] }),
     ];
