@@ -136,7 +136,16 @@ impl Study {
             format!("; the engine's runs stopped early at {most} substep(s) (see the table): the closed loop does not hold on the engine at this dt; try more substeps{suggestion} or a smaller --dt")
         } else if worst.len() < 2 {
             let ks = distinct(&[most, (2 * most).min(MAX_SUBSTEPS), (4 * most).min(MAX_SUBSTEPS)]);
-            format!("; one candidate says nothing of the trend: try several (e.g. --substeps {})", ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","))
+            let friction = if self.causes.friction.is_empty() {
+                String::new()
+            } else {
+                let names: Vec<String> = self.causes.friction.iter().map(|(n, f)| format!("'{n}' ({f} N m or N)")).collect();
+                format!(
+                    "; the arm has dry friction on {}: both plants stick and slip, each at its own time step, and a stick-slip cycle magnifies the difference, which more substeps shrink",
+                    names.join(", ")
+                )
+            };
+            format!("; one candidate says nothing of the trend: try several (e.g. --substeps {}){friction}", ks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(","))
         } else if first.is_finite() && last < 0.75 * first {
             format!("; the gap shrinks with the substeps (the engine's integration): try more{suggestion}")
         } else if first.is_finite() {

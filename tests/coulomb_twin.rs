@@ -14,32 +14,10 @@ use armlab::reference::Reference;
 use armlab::run::{LogOptions, Setup};
 use armlab::scenario::Scenario;
 
-const HELD: &str = r#"<robot name="held">
-  <link name="base_link"/>
-  <joint name="j1" type="revolute">
-    <parent link="base_link"/><child link="link1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="50" velocity="10"/>
-    <dynamics damping="0.1" friction="0"/>
-  </joint>
-  <link name="link1">
-    <inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.0208" iyz="0" izz="0.0208"/></inertial>
-  </link>
-  <joint name="j2" type="revolute">
-    <parent link="link1"/><child link="link2"/>
-    <origin xyz="0.5 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="50" velocity="10"/>
-    <dynamics damping="0" friction="1"/>
-  </joint>
-  <link name="link2">
-    <inertial><origin xyz="0.05 0 0"/><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-  </link>
-</robot>
-"#;
 
 #[test]
 fn a_joint_its_friction_holds_has_the_closed_form_ise_on_the_twin_and_on_the_engine() {
-    let (_arm, path, _dir) = common::arm_from_text(HELD, "held.urdf");
+    let (_arm, path, _dir) = common::arm_from_text(common::HELD_BY_FRICTION, "held.urdf");
     let s = Scenario { urdf: path, plant: PlantKind::Analytic, ..Scenario::default() };
     let setup = Setup::from_scenario(&s).unwrap();
     let Some(Reference::Sines(r)) = &setup.scenario().reference else { panic!("sines") };

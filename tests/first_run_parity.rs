@@ -4,9 +4,8 @@
 //! come from the arms' parity studies (BENCHMARKS.md, issue 22): the paper arm at its six
 //! iterations keeps parity to 0.01%, the Panda at one substep misses it by far more than 2%.
 
-#[path = "support/scratch.rs"]
-mod scratch;
-use scratch::Scratch;
+mod common;
+use common::scratch::Scratch;
 use armlab::parity::first_run::{check, configuration, FirstRun};
 use armlab::parity::with_substeps;
 use armlab::{Preset, Scenario};
@@ -129,4 +128,32 @@ fn the_run_command_checks_the_first_run_only_and_records_a_miss_in_the_report() 
     let warnings = report["warnings"].as_array().unwrap();
     assert!(warnings.iter().any(|w| w.as_str().unwrap().contains("armlab parity")), "{warnings:?}");
     assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+}
+
+/// Friction arms are judged, not skipped, and a miss names the friction (issue 32, item 1).
+/// Measured with the twin's former tanh friction: a light joint held by 1 N m (the arm of
+/// `coulomb_twin.rs`) missed by 97.85% (the twin let it creep), three_link with 1 N m on every
+/// joint by 32.01%. With exact Coulomb friction the held arm keeps parity (0.46%), and the
+/// three_link variant misses only just, 2.20% at 3 substeps over the check's 2 s (`armlab
+/// parity` keeps it at 3: 1.30% over 20 s, shrinking with the substeps).
+#[test]
+fn friction_arms_are_judged_and_a_miss_names_the_friction() {
+    let cache = scratch("friction-cache");
+    let dir = scratch("friction-arms");
+    let three = std::fs::read_to_string(root().join("urdf/arms/three_link.urdf")).unwrap().replace("friction=\"0.1\"", "friction=\"1\"");
+    let verdict = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let s = Scenario { urdf: path, ..Scenario::default() };
+        match check(&s, Some(cache.path())) {
+            FirstRun::Checked { verdict, .. } => (verdict.worst().map(|(_, r)| (r - 1.0).abs()).unwrap(), verdict.kept, FirstRun::Checked { verdict, cached: false, file: None }.warning(&s)),
+            other => panic!("{name}: not checked: {other:?}"),
+        }
+    };
+    let (worst, kept, warning) = verdict("held.urdf", common::HELD_BY_FRICTION);
+    assert!(kept && worst < 0.006, "held: {worst} {warning:?}");
+    let (worst, kept, warning) = verdict("three_link_1Nm.urdf", &three);
+    assert!(!kept && (worst - 0.022).abs() < 5e-4, "three_link 1 N m: {worst}");
+    let w = warning.expect("a miss is a warning");
+    assert!(w.contains("dry friction on 'joint1' (1 N m or N), 'joint2' (1 N m or N), 'joint3' (1 N m or N)") && w.contains("armlab parity"), "{w}");
 }

@@ -415,3 +415,29 @@ pub fn serial_arm(n: usize, extra: &str) -> String {
     }
     s + extra + "</robot>\n"
 }
+
+/// A two-joint arm in a horizontal plane (gravity loads neither joint) whose light second
+/// joint has 1 N m of dry friction, more than SMC ever commands it: friction holds it where it
+/// starts (`coulomb_twin.rs`, `first_run_parity.rs`).
+pub const HELD_BY_FRICTION: &str = r#"<robot name="held">
+  <link name="base_link"/>
+  <joint name="j1" type="revolute">
+    <parent link="base_link"/><child link="link1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="50" velocity="10"/>
+    <dynamics damping="0.1" friction="0"/>
+  </joint>
+  <link name="link1">
+    <inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.0208" iyz="0" izz="0.0208"/></inertial>
+  </link>
+  <joint name="j2" type="revolute">
+    <parent link="link1"/><child link="link2"/>
+    <origin xyz="0.5 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="50" velocity="10"/>
+    <dynamics damping="0" friction="1"/>
+  </joint>
+  <link name="link2">
+    <inertial><origin xyz="0.05 0 0"/><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+  </link>
+</robot>
+"#;
