@@ -141,7 +141,7 @@ impl Study {
             } else {
                 let names: Vec<String> = self.causes.friction.iter().map(|(n, f)| format!("'{n}' ({f} N m or N)")).collect();
                 format!(
-                    "; the arm has dry friction on {}: both plants stick and slip, each at its own time step, and a stick-slip cycle magnifies the difference, which more substeps shrink",
+                    "; the arm has dry friction on {}: both plants stick and slip, each at its own time step, and a stick-slip cycle magnifies the difference (over 20 s more substeps shrank it on every friction arm measured: BENCHMARKS.md)",
                     names.join(", ")
                 )
             };

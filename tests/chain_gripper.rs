@@ -374,6 +374,11 @@ fn a_bad_inertia_on_another_arm_of_a_moving_torso_is_refused_with_the_root_that_
     let c = armlab::chain::Chain::from_urdf_str_rooted(&humanoid(BAD), "humanoid.urdf", Some("torso"), Some("l_gripper"), &[]).unwrap();
     assert_eq!(c.joint_names(), ["l_arm_j1", "l_arm_j2", "l_arm_j3"]);
     assert!(c.warnings.len() == 1 && c.warnings[0].contains("link 'r_arm1'") && c.warnings[0].contains("welded to the fixed base"), "{:?}", c.warnings);
+    // A camera of no rigid body's inertia fixed on the left arm's first link (a chain body):
+    // refused, with no --root (one would cut joints off the chain), naming the joint it moves with.
+    let camera = format!("  <link name=\"camera\">{BAD}</link>\n  <joint name=\"camera_mount\" type=\"fixed\"><parent link=\"l_arm1\"/><child link=\"camera\"/></joint>\n</robot>");
+    let e = Chain::from_urdf_str(&humanoid(GOOD).replace("</robot>", &camera), "humanoid.urdf", Some("l_gripper"), &[]).unwrap_err().to_string();
+    assert!(e.contains("link 'camera' is welded to the moving body of joint 'l_arm_j1'") && !e.contains("--root"), "{e}");
     // On the arm's own chain (--tip r_gripper) the link is a chain body: refused, with no root to suggest.
     let e = Chain::from_urdf_str(&humanoid(BAD), "humanoid.urdf", Some("r_gripper"), &[]).unwrap_err().to_string();
     assert!(e.contains("triangle inequality") && !e.contains("--root"), "{e}");

@@ -29,7 +29,10 @@ pub(super) fn mimic_notice(robot: &urdf_rs::Robot, chain: &[&str], locked: &[Loc
                 match rule {
                     Some(r) if (r - v).abs() <= 1e-12 => format!("'{}' (follows '{f}') is welded at {v}, the value its <mimic> gives too", j.name),
                     Some(r) => format!("'{}' (follows '{f}') is welded at {v}; its <mimic> would put it at {r} (--lock {}={r} for that)", j.name, j.name),
-                    None => format!("'{}' (follows '{f}', a chain joint) is welded at {v}; its <mimic> would move it with '{f}', which armlab does not do", j.name),
+                    None if chain.contains(&f.as_str()) => {
+                        format!("'{}' (follows '{f}', a chain joint) is welded at {v}; its <mimic> would move it with '{f}', which armlab does not do", j.name)
+                    }
+                    None => format!("'{}' (follows '{f}', not a movable joint of the file) is welded at {v}", j.name),
                 }
             })
         })

@@ -35,8 +35,8 @@ pub fn read_urdf(text: &str) -> Result<(urdf_rs::Robot, Vec<String>), String> {
         Err(e) => e.to_string(),
     };
     let visuals = elements(&scan, "visual");
+    let mut bare = work.clone();
     if !visuals.is_empty() {
-        let mut bare = work.clone();
         for &(a, b) in &visuals {
             blank(&mut bare, a, b);
         }
@@ -49,9 +49,10 @@ pub fn read_urdf(text: &str) -> Result<(urdf_rs::Robot, Vec<String>), String> {
             return Ok((robot, notices));
         }
     }
+    // The error is elsewhere than in a visual (those are forgiven): looked for without them.
     let mut blocks: Vec<(usize, usize)> = ["link", "joint", "material"].iter().flat_map(|t| top_level(&scan, t)).collect();
     blocks.sort_unstable();
-    Err(match located(&work, &scan, &blocks) {
+    Err(match located(&bare, &scan, &blocks) {
         Some((k, reason)) => {
             let (a, b) = blocks[k];
             let tag = opening(&scan[a..b]).trim_end_matches('>').trim_end_matches('/').trim_end();
@@ -98,10 +99,12 @@ fn elements(scan: &str, tag: &str) -> Vec<(usize, usize)> {
     out
 }
 
-/// The `tag` elements that are children of `<robot>` (not a link's `<material>`).
+/// The `tag` elements that are children of `<robot>`: not a link's `<material>`, nor the
+/// `<joint>` of a `<transmission>` or the `<material>` of a `<gazebo>` block (which urdf-rs
+/// does not read).
 fn top_level(scan: &str, tag: &str) -> Vec<(usize, usize)> {
-    let links = elements(scan, "link");
-    elements(scan, tag).into_iter().filter(|&(a, _)| tag == "link" || !links.iter().any(|&(la, lb)| la < a && a < lb)).collect()
+    let containers: Vec<(usize, usize)> = ["link", "transmission", "gazebo"].iter().filter(|c| **c != tag).flat_map(|c| elements(scan, c)).collect();
+    elements(scan, tag).into_iter().filter(|&(a, _)| !containers.iter().any(|&(ca, cb)| ca < a && a < cb)).collect()
 }
 
 /// `s` with `<!-- ... -->` blanked (the same length, newlines kept).
@@ -153,6 +156,18 @@ mod tests {
         let (robot, notices) = read_urdf(&text).unwrap();
         assert!(robot.links[0].visual.is_empty());
         assert!(notices.len() == 1 && notices[0].contains("the 1 <visual> element(s) are left out") && notices[0].contains("the first at line 4"), "{notices:?}");
+    }
+
+    #[test]
+    fn the_error_is_looked_for_in_the_robots_own_children_and_outside_the_visuals() {
+        // The real error: a mass without its value in link "b" on line 5. Before it, a gazebo
+        // block's material and a transmission's joint (urdf-rs reads neither), and a visual
+        // urdf-rs cannot read (forgiven), none of which is the error.
+        let text = format!(
+            "<robot name=\"r\">\n<gazebo reference=\"a\"><material>Gazebo/Orange</material></gazebo>\n<transmission name=\"t\"><joint name=\"j\"><hardwareInterface>x</hardwareInterface></joint></transmission>\n{LINK}<visual><geometry><box/></geometry></visual></link>\n<link name=\"b\"><inertial><mass/></inertial></link>\n</robot>\n"
+        );
+        let e = read_urdf(&text).unwrap_err();
+        assert!(e.starts_with("line 5, <link name=\"b\">: "), "{e}");
     }
 
     #[test]

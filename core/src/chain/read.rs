@@ -215,8 +215,9 @@ fn add_to_base(link: &urdf_rs::Link, at: &Pose, base: &mut Composite, warnings: 
 
 /// An inertial no body could have, on link `c` welded to the moving body of chain joint
 /// `joint`: the error says that the link moves with the chain, where its inertial changes the
-/// dynamics, and, when it hangs off the chain at a link with movable joints still between it
-/// and the tip (another arm on a humanoid's torso), that starting the chain there (`--root`)
+/// dynamics, and, when it is on a branch with movable joints of its own that leaves the chain
+/// with movable joints still between it and the tip (another arm on a humanoid's torso), that
+/// starting the chain there (`--root`)
 /// makes it part of the fixed base, where it is accepted with a warning (issue 32, item 3).
 fn on_moving_body(e: ChainError, tree: &Tree, c: usize, joint: &str, tip: usize) -> ChainError {
     let ChainError::Invalid { file, element, reason } = e else { return e };
@@ -227,7 +228,11 @@ fn on_moving_body(e: ChainError, tree: &Tree, c: usize, joint: &str, tip: usize)
     let at = tree.parent(off);
     let left = tree.movable_between(at, tip).len();
     let link = tree.name(c);
-    let how = if left > 0 {
+    // A branch with joints of its own (another arm) is one a user may leave off the chain's
+    // root; a fixed attachment (a camera on a link) is not: no --root for it, which would cut
+    // the chain's own joints off.
+    let limb = (0..tree.robot.joints.len()).any(|j| tree.movable(j) && tree.is_below(tree.child(j), tree.child(off)));
+    let how = if left > 0 && limb {
         format!(
             "; link '{link}' is off the chain, welded to the moving body of joint '{joint}', where its inertial changes the dynamics, so it is refused; --root {} starts the chain where its branch leaves (keeping the {left} movable joint(s) from there to tip '{}'), which makes the link part of the fixed base, where it is accepted with a warning",
             tree.name(at),

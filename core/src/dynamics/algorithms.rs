@@ -160,7 +160,14 @@ pub fn forward_dynamics_held<'d>(model: &Model, data: &'d mut Data, q: &[f64], q
     check_len(model, "tau", tau);
     assert_eq!(held.len(), model.nv(), "held has {} entries, the model has {} joints", held.len(), model.nv());
     mass_and_bias(model, data, q, qd);
-    let n = model.nv();
+    solve_held(data, tau, held)?;
+    Ok(&data.qdd)
+}
+
+/// [`forward_dynamics_held`] at the `M` and bias already in `data` (from [`mass_and_bias`]):
+/// `data.qdd` from the reduced system, `data.chol` its factor.
+pub(crate) fn solve_held(data: &mut Data, tau: &[f64], held: &[bool]) -> Result<(), NotPositiveDefinite> {
+    let n = held.len();
     data.chol.copy_from(&data.mass);
     for i in 0..n {
         data.qdd[i] = if held[i] { 0.0 } else { tau[i] - data.bias[i] };
@@ -174,7 +181,7 @@ pub fn forward_dynamics_held<'d>(model: &Model, data: &'d mut Data, q: &[f64], q
     }
     factor_in_place(&mut data.chol)?;
     cholesky_solve(&data.chol, &mut data.qdd);
-    Ok(&data.qdd)
+    Ok(())
 }
 
 /// `L L^T = a`, L written into the lower triangle of `l`.
@@ -185,7 +192,7 @@ fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<(), NotPo
 
 /// `L L^T = a` in place: `a`'s lower triangle is read and overwritten by L, each entry read
 /// once before it is written (the same arithmetic as reading from a copy).
-fn factor_in_place(l: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
+pub(crate) fn factor_in_place(l: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
     let n = l.nrows();
     for j in 0..n {
         let mut d = l[(j, j)];
@@ -209,7 +216,7 @@ fn factor_in_place(l: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
 }
 
 /// Solves `L L^T x = b` in place (`b` becomes `x`).
-fn cholesky_solve(l: &DMatrix<f64>, b: &mut DVector<f64>) {
+pub(crate) fn cholesky_solve(l: &DMatrix<f64>, b: &mut DVector<f64>) {
     let n = b.len();
     for i in 0..n {
         let mut s = b[i];

@@ -4,14 +4,19 @@
 //! - a joint at rest (`q' = 0`) with dry friction `fc` sticks while the torque that holds it,
 //!   `(M q'' + Vm q' + G - tau + F q')_i` with the stuck joints' `q''` = 0, is at most `fc_i`:
 //!   it then stays at rest over the step (the others move by the reduced dynamics,
-//!   [`forward_dynamics_held`]). Where several are stuck and some cannot be held, the one whose
-//!   holding torque exceeds its friction most breaks free first, and the rest are tried again
-//!   (an active-set solve of the joints' stick/slip complementarity);
+//!   [`forward_dynamics_held`]). The joints at rest take the friction torques that solve their
+//!   box-constrained complementarity problem (held inside the box, sliding at its edge the way
+//!   their acceleration points), by projected Gauss-Seidel: the solution is unique, so
+//!   several joints at rest are decided together, not one after another;
 //! - a moving joint, or one breaking free, slides against the full friction `-fc sign(q')`,
 //!   constant over the step (the sign of its motion at the step's start), so RK4 integrates a
 //!   smooth right-hand side;
-//! - a sliding joint whose velocity changes sign within a step has stopped in it: its
-//!   velocity is set to 0, and the next step's stick test decides whether it stays.
+//! - a sliding joint whose velocity reverses within a step stops in it: the step is split at
+//!   the reversal's time (the linear interpolation of its velocity), the joint set at rest
+//!   there, and the rest of the step starts with a new stick test;
+//! - a step with a stick/slip event (a joint at rest released, a reversal, or a held joint
+//!   that friction can no longer hold at the step's end) is taken again in [`REFINE`] parts,
+//!   each with its own events: every event's time is resolved to `dt / REFINE`.
 //!
 //! The regularised `fc tanh(q'/v0)` ([`DRY_FRICTION_V0`]) of the earlier twin let a joint
 //! that friction holds creep, and made the twin stiff (a joint at 190 rad/s after one step on
@@ -22,9 +27,14 @@
 // RK4 stages index several per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
 
-use super::algorithms::{forward_dynamics_held, kinetic_energy, potential_energy, NotPositiveDefinite};
+use super::algorithms::{cholesky_solve, factor_in_place, forward_dynamics_held, kinetic_energy, mass_and_bias, potential_energy, solve_held, NotPositiveDefinite};
+use nalgebra::DMatrix;
 use super::model::{Data, Model};
 use nalgebra::DVector;
+
+/// The most sweeps of the friction torques' projected Gauss-Seidel (`ChainPlant::stick_or_slip`);
+/// a few reach 1e-13 on the shipped arms' couplings.
+pub const PGS_SWEEPS: usize = 200;
 
 /// The parts a step with a stick/slip event is taken again in ([`ChainPlant::step`]).
 pub const REFINE: usize = 10;
@@ -58,6 +68,12 @@ pub struct ChainPlant {
     // The step's start, restored on an error.
     q_start: DVector<f64>,
     qd_start: DVector<f64>,
+    // The stick test: M^-1's candidate columns (and one being solved), the accelerations
+    // without the candidates' friction, their friction torques.
+    minv: DMatrix<f64>,
+    column: DVector<f64>,
+    a0: DVector<f64>,
+    f: Vec<f64>,
 }
 
 impl ChainPlant {
@@ -80,6 +96,10 @@ impl ChainPlant {
             dir: vec![0.0; n],
             q_start: z(),
             qd_start: z(),
+            minv: DMatrix::zeros(n, n),
+            column: z(),
+            a0: z(),
+            f: vec![0.0; n],
         }
     }
 
@@ -127,6 +147,13 @@ impl ChainPlant {
         self.q_start.copy_from(&self.q);
         self.qd_start.copy_from(&self.qd);
         let mut result = self.advance(tau, self.dt);
+        // A joint held over the step that friction can no longer hold at its end broke away
+        // within it: an event too.
+        if let Ok(false) = result
+            && self.held.iter().any(|&h| h)
+        {
+            result = self.stick_or_slip(tau);
+        }
         // A step with a stick/slip event is taken again in REFINE parts, each with its own
         // events: an event's time is then resolved to dt / REFINE.
         if let Ok(true) = result {
@@ -234,12 +261,14 @@ impl ChainPlant {
         }
     }
 
-    /// The stick/slip state of every joint for this step, and the accelerations at its start
-    /// (in `data.qdd`): the joints at rest with dry friction are held, then, while a held
-    /// joint's holding torque exceeds its friction, the one that exceeds it most (relative to
-    /// its friction) is released to slide against the full friction, the way the holding
-    /// torque would push it.
-    /// Returns whether a joint at rest was released.
+    /// The stick/slip state of every joint for this span, and the accelerations at its start
+    /// (in `data.qdd`). The joints at rest with dry friction (the candidates) take friction
+    /// torques `f` within `[-fc, fc]` that solve the box-constrained complementarity problem
+    /// of their accelerations `a = A f + a0` (`A` the candidates' block of `M^-1`, `a0` their
+    /// accelerations without the candidates' friction): `f` inside the box and `a = 0` (held),
+    /// or `f = -fc` and `a >= 0`, or `f = fc` and `a <= 0` (sliding against the full friction).
+    /// `A` is positive definite, so the solution is unique; projected Gauss-Seidel reaches it
+    /// (exactly, in one sweep, for one candidate). Returns whether a candidate slides.
     fn stick_or_slip(&mut self, tau: &[f64]) -> Result<bool, NotPositiveDefinite> {
         let n = self.q.len();
         for i in 0..n {
@@ -247,27 +276,67 @@ impl ChainPlant {
             self.held[i] = fc > 0.0 && self.qd[i] == 0.0;
             self.dir[i] = if fc > 0.0 && self.qd[i] != 0.0 { self.qd[i].signum() } else { 0.0 };
         }
-        let mut released = false;
-        loop {
-            self.net_torque(tau, 0);
-            forward_dynamics_held(&self.model, &mut self.data, self.q.as_slice(), self.qd.as_slice(), self.tau_net.as_slice(), &self.held)?;
-            // The torque that holds held joint i: (M q'' + b - tau_net)_i.
-            let mut worst: Option<(usize, f64, f64)> = None;
-            for i in (0..n).filter(|&i| self.held[i]) {
-                let mut hold = self.data.bias[i] - self.tau_net[i];
-                for k in 0..n {
-                    hold += self.data.mass[(i, k)] * self.data.qdd[k];
-                }
-                let ratio = hold.abs() / self.model.friction[i];
-                if ratio > 1.0 && worst.is_none_or(|(_, r, _)| ratio > r) {
-                    worst = Some((i, ratio, hold));
+        mass_and_bias(&self.model, &mut self.data, self.q.as_slice(), self.qd.as_slice());
+        self.net_torque(tau, 0);
+        if self.held.iter().any(|&h| h) {
+            // a0 = M^-1 (tau_net - b), and the candidates' columns of M^-1.
+            self.data.chol.copy_from(&self.data.mass);
+            factor_in_place(&mut self.data.chol)?;
+            for i in 0..n {
+                self.a0[i] = self.tau_net[i] - self.data.bias[i];
+            }
+            cholesky_solve(&self.data.chol, &mut self.a0);
+            for j in (0..n).filter(|&j| self.held[j]) {
+                self.column.fill(0.0);
+                self.column[j] = 1.0;
+                cholesky_solve(&self.data.chol, &mut self.column);
+                self.minv.set_column(j, &self.column);
+            }
+            friction_pgs(&self.minv, &self.a0, &self.held, &self.model.friction, &mut self.f);
+            // The candidates' accelerations at the solution (into `column`), then each decided.
+            for i in 0..n {
+                self.column[i] = if self.held[i] { accel_of(&self.minv, &self.a0, &self.held, &self.f, i) } else { 0.0 };
+            }
+            for i in 0..n {
+                let (fc, a) = (self.model.friction[i], self.column[i]);
+                if self.held[i] && ((self.f[i] == fc && a < 0.0) || (self.f[i] == -fc && a > 0.0)) {
+                    self.held[i] = false;
+                    self.dir[i] = a.signum();
                 }
             }
-            let Some((i, _, hold)) = worst else { return Ok(released) };
-            released = true;
-            // Friction cannot give `hold`: the joint moves against it, friction opposing.
-            self.held[i] = false;
-            self.dir[i] = -hold.signum();
+            self.net_torque(tau, 0);
+        }
+        let released = (0..n).any(|i| self.model.friction[i] > 0.0 && self.qd[i] == 0.0 && !self.held[i]);
+        solve_held(&mut self.data, self.tau_net.as_slice(), &self.held)?;
+        Ok(released)
+    }
+}
+
+/// Candidate `i`'s acceleration `a0_i + sum_k A_ik f_k` at the candidates' (`cand`) friction
+/// torques `f`, `A` the candidates' block of `minv`.
+fn accel_of(minv: &DMatrix<f64>, a0: &DVector<f64>, cand: &[bool], f: &[f64], i: usize) -> f64 {
+    let mut a = a0[i];
+    for k in (0..cand.len()).filter(|&k| cand[k]) {
+        a += minv[(i, k)] * f[k];
+    }
+    a
+}
+
+/// Projected Gauss-Seidel on the candidates' friction torques `f` (each in `[-fc, fc]`), from
+/// zero, until no torque moves by more than 1e-13 of the largest friction, or [`PGS_SWEEPS`]
+/// sweeps: the box-constrained complementarity problem of [`ChainPlant`]'s stick test.
+fn friction_pgs(minv: &DMatrix<f64>, a0: &DVector<f64>, cand: &[bool], fc: &[f64], f: &mut [f64]) {
+    f.fill(0.0);
+    let scale = fc.iter().fold(0.0f64, |m, &x| m.max(x));
+    for _ in 0..PGS_SWEEPS {
+        let mut moved = 0.0f64;
+        for i in (0..cand.len()).filter(|&i| cand[i]) {
+            let next = (f[i] - accel_of(minv, a0, cand, f, i) / minv[(i, i)]).clamp(-fc[i], fc[i]);
+            moved = moved.max((next - f[i]).abs());
+            f[i] = next;
+        }
+        if moved <= 1e-13 * scale {
+            break;
         }
     }
 }
@@ -318,6 +387,52 @@ mod tests {
             p.step(&[-1.5]).unwrap();
         }
         assert!((p.qd()[0] + 0.25).abs() < 1e-12 && (p.q()[0] - (x - 0.125)).abs() < 1e-12, "x {}, v {}", p.q()[0], p.qd()[0]);
+    }
+
+    #[test]
+    fn a_slider_that_stops_within_a_step_and_slides_back_is_exact() {
+        // From 0.30025 m/s against -2 N: friction adds -1 N, so it decelerates at 3 / 2 m/s^2
+        // and stops at t1 = 0.30025 / 1.5 = 0.200167 s, inside the step [0.200, 0.201]; then
+        // -2 N beats the 1 N of friction: it slides back at (2 - 1) / 2 = 0.5 m/s^2. Both
+        // parts are constant accelerations, which RK4 and the split at the reversal's time
+        // (its velocity is linear) integrate exactly.
+        let mut p = plant(SLIDER, 1e-3);
+        let v0 = 0.30025;
+        p.set_state(&[0.0], &[v0]);
+        for _ in 0..500 {
+            p.step(&[-2.0]).unwrap();
+        }
+        let t1 = v0 / 1.5;
+        let x1 = v0 * t1 - 0.5 * 1.5 * t1 * t1;
+        let (x, v) = (x1 - 0.5 * 0.5 * (0.5 - t1) * (0.5 - t1), -0.5 * (0.5 - t1));
+        assert!((p.q()[0] - x).abs() < 1e-12 && (p.qd()[0] - v).abs() < 1e-12, "x {} vs {x}, v {} vs {v}", p.q()[0], p.qd()[0]);
+    }
+
+    #[test]
+    fn joints_at_rest_take_the_friction_that_solves_their_complementarity_together() {
+        // Three joints at rest, coupled (a review's case, where releasing one joint at a time,
+        // never holding it again, left joint 0 accelerating against its friction): M q'' =
+        // F + f with |f_i| <= fc_i, f_i inside its box with q''_i = 0, or at its edge opposing
+        // q''_i. Checked on the solution: each condition, and that no friction does positive work.
+        let m = DMatrix::from_row_slice(3, 3, &[8.98, 2.59, -0.71, 2.59, 1.51, -1.60, -0.71, -1.60, 2.85]);
+        let minv = m.clone().try_inverse().unwrap();
+        let force = DVector::from_column_slice(&[3.16, 4.27, -3.28]);
+        let fc = [0.85, 1.46, 0.86];
+        let a0 = &minv * &force;
+        let cand = [true; 3];
+        let mut f = [0.0; 3];
+        friction_pgs(&minv, &a0, &cand, &fc, &mut f);
+        let a = &minv * (&force + DVector::from_column_slice(&f));
+        for i in 0..3 {
+            assert!(f[i].abs() <= fc[i], "joint {i}: f {} outside +-{}", f[i], fc[i]);
+            if f[i].abs() < fc[i] {
+                assert!(a[i].abs() < 1e-10, "joint {i} held (f {}) but q'' = {}", f[i], a[i]);
+            } else {
+                assert!(f[i] * a[i] < 0.0, "joint {i}: friction {} and q'' {} the same way", f[i], a[i]);
+            }
+            assert!(f[i] * a[i] <= 1e-12, "joint {i}: friction does work");
+        }
+        assert!(f.iter().zip(&fc).any(|(x, c)| x.abs() == *c) && f.iter().zip(&fc).any(|(x, c)| x.abs() < *c), "a mixed case: {f:?}");
     }
 
     #[test]
@@ -374,7 +489,8 @@ mod tests {
         // j1 driven by 0.5 N m: j2, held, is one rigid body with l1. Its holding torque is the
         // coupling M21 q1'' = (I2 + m2 (0.25^2 + 0.5 * 0.25)) q1'' at q2 = 0, q1'' = 0.5 / M_rigid:
         // I1 + m1 0.25^2 + I2 + m2 (0.5^2 + 0.25^2 + 2 * 0.5 * 0.25) = 0.0825 + 0.5825 = 0.665,
-        // so 0.5 * 0.2075 / 0.665 = 0.156 N m < 1 N m (centripetal terms grow it slowly).
+        // so 0.5 * 0.2075 / 0.665 = 0.156 N m < 1 N m (no centripetal torque on j2: at q2 = 0 link 2's
+        // centre lies on the line through both joints).
         for _ in 0..500 {
             p.step(&[0.5, 0.0]).unwrap();
         }
