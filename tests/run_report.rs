@@ -22,27 +22,8 @@ use foxglove::Decode;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-const HELD: &str = r#"<robot name="held">
-  <link name="base_link"/>
-  <joint name="j1" type="revolute">
-    <parent link="base_link"/><child link="link1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="50" velocity="10"/>
-    <dynamics damping="0.1" friction="0"/>
-  </joint>
-  <link name="link1">
-    <inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.0208" iyz="0" izz="0.0208"/></inertial>
-  </link>
-  <joint name="j2" type="revolute">
-    <parent link="link1"/><child link="link2"/>
-    <origin xyz="0.5 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="50" velocity="10"/>
-    <dynamics damping="0" friction="1"/>
-  </joint>
-  <link name="link2">
-    <inertial><origin xyz="0.05 0 0"/><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-  </link>
-  <joint name="j3" type="revolute">
+/// `common::HELD_BY_FRICTION` with a light jaw beyond link2 (its joint j3 locked by `--tip link2`).
+const JAW: &str = r#"  <joint name="j3" type="revolute">
     <parent link="link2"/><child link="jaw"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-0.5" upper="0.5" effort="1" velocity="1"/>
@@ -50,8 +31,7 @@ const HELD: &str = r#"<robot name="held">
   <link name="jaw">
     <inertial><origin xyz="0.01 0 0"/><mass value="0.002"/><inertia ixx="1e-7" ixy="0" ixz="0" iyy="1e-7" iyz="0" izz="1e-7"/></inertial>
   </link>
-</robot>
-"#;
+</robot>"#;
 
 fn tmp(name: &str) -> Scratch {
     Scratch::new(&format!("run-report-{name}"))
@@ -59,7 +39,7 @@ fn tmp(name: &str) -> Scratch {
 
 fn held_urdf(dir: &Path) -> PathBuf {
     let p = dir.join("held.urdf");
-    std::fs::write(&p, HELD).unwrap();
+    std::fs::write(&p, common::HELD_BY_FRICTION.replace("</robot>", JAW)).unwrap();
     p
 }
 
