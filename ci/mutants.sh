@@ -29,6 +29,7 @@ declare -A FILES=(
   [chain-rules]="core/src/chain/weld.rs core/src/chain/limits.rs"
   [claims]="src/compare.rs src/compare/types.rs"
   [resolver]="src/resolve.rs src/resolved.rs src/preset.rs"
+  [static-torque]="src/static_torque.rs"
 )
 # Functions of those files outside the module's concern, left out (cargo-mutants' -E regex on a
 # mutant's name: `... in FN` for a mutant inside a function, `replace FN -> ...` for one of its
@@ -46,6 +47,7 @@ declare -A GUARDS=(
   [chain-rules]="lib chain chain_root chain_gripper chain_tip urdf_limits"
   [claims]="lib claims train_seeds reports"
   [resolver]="lib resolved presets executor baselines singular_reference engine_fields nominal_file chain_root run_report"
+  [static-torque]="static_torque singular_reference"
 )
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked

@@ -121,6 +121,8 @@ pub mod scenario;
 #[doc(hidden)]
 pub mod singular;
 #[doc(hidden)]
+pub mod static_torque;
+#[doc(hidden)]
 pub mod sweep;
 #[doc(hidden)]
 pub mod train;

@@ -52,12 +52,14 @@ pub struct Setup {
     /// every real run.
     #[doc(hidden)]
     pub engine_perturbation: Option<(usize, f64)>,
-    /// What the singular-reference rule did (`crate::singular`: default centres moved off
-    /// aligned axes), for the report's notices.
-    pub reference_notice: Option<String>,
-    /// What it found and could not part (given centres on aligned axes, or a pair no joint
-    /// between can part), for the report's warnings.
-    pub reference_warning: Option<String>,
+    /// What the default-centre rules did (`crate::singular`: default centres moved off
+    /// aligned axes; `crate::static_torque`: moved to where gravity needs at most half of each
+    /// joint's effort), for the report's notices.
+    pub reference_notices: Vec<String>,
+    /// What they found and could not mend (centres on aligned axes that no joint between can
+    /// part, a reference along which gravity alone needs more than a joint's effort; given
+    /// centres are only warned about), for the report's warnings.
+    pub reference_warnings: Vec<String>,
     /// What a nominal file longer than the true arm lost at the true tip
     /// ([`Chain::nominal_cut_notice`]), for the header and the report.
     pub nominal_notice: Option<String>,
@@ -74,7 +76,7 @@ impl Setup {
         let choice = crate::preset::choose(s.preset, &arm.family, &arm.source)?;
         let (nominal, resolved_nominal, nominal_notice) = resolve_nominal(s, &arm, choice.preset)?;
         let limits = arm.limits();
-        let (trajectory, reference, singular) = resolve_reference(s, &arm, &choice, &limits)?;
+        let (trajectory, reference, centre_rules) = resolve_reference(s, &arm, &choice, &limits)?;
         let initial = resolve_initial(s, &arm, &choice, &trajectory, &limits)?;
         let (gains, g) = resolve_gains(s, arm.dof(), &nominal, &trajectory)?;
         let (disturbance, disturbance_spec) = resolve_disturbance(s, &arm, &choice, &trajectory)?;
@@ -126,8 +128,8 @@ impl Setup {
             initial,
             effort,
             engine_perturbation: None,
-            reference_notice: singular.notice,
-            reference_warning: singular.warning,
+            reference_notices: centre_rules.iter().filter_map(|f| f.notice.clone()).collect(),
+            reference_warnings: centre_rules.iter().filter_map(|f| f.warning.clone()).collect(),
             nominal_notice,
         })
     }
@@ -211,9 +213,10 @@ fn resolve_nominal(s: &Scenario, arm: &Arm, preset: Applied) -> Result<(Nominal,
 
 /// The reference, with the arm's defaults: on the paper's family its own (scalar amplitude and
 /// frequency alone keep the paper's form), on any other arm per-joint sines inside the limits,
-/// their default centres off aligned joint axes (`crate::singular`; given ones are kept).
+/// their default centres off aligned joint axes (`crate::singular`) and then where gravity
+/// needs at most half of each joint's effort (`crate::static_torque`); given centres are kept.
 /// Checked against the limits over the run; every per-joint value recorded explicitly.
-fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<(Trajectory, Reference, crate::singular::Findings)> {
+fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<(f64, f64)>]) -> Result<(Trajectory, Reference, [crate::singular::Findings; 2])> {
     let n = arm.dof();
     let paper = choice.preset == Applied::Paper;
     let mut reference = match &s.reference {
@@ -230,8 +233,11 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
     };
     let centre_given = matches!(&s.reference, Some(Reference::Sines(x)) if x.center.is_some());
     let findings = match &mut reference {
-        Reference::Sines(sines) if !paper => crate::singular::apply(sines, !centre_given, &arm.chain),
-        _ => crate::singular::Findings::default(),
+        Reference::Sines(sines) if !paper => {
+            let singular = crate::singular::apply(sines, !centre_given, &arm.chain);
+            [singular, crate::static_torque::apply(sines, !centre_given, &arm.chain)]
+        }
+        _ => Default::default(),
     };
     let trajectory = reference.trajectory(n)?;
     let names = arm.joint_names();

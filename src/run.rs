@@ -173,20 +173,21 @@ impl Setup {
     }
 
     /// The run's notices (issue 32, item 4): the chain's ([`crate::arm::Arm::run_notices`]),
-    /// the singular-reference rule's and the nominal file's cut; the same for every run of the
-    /// setup, so a comparison reports them once.
+    /// the default-centre rules' (singular axes, gravity's share of the effort) and the nominal
+    /// file's cut; the same for every run of the setup, so a comparison reports them once.
     pub fn notices(&self) -> Vec<String> {
         let mut out = self.arm.run_notices();
-        out.extend(self.reference_notice.clone());
+        out.extend(self.reference_notices.iter().cloned());
         out.extend(self.nominal_notice.clone());
         out
     }
 
     /// The setup's own warnings, before any run: the chain's ([`crate::arm::Arm::run_warnings`])
-    /// and a singular reference the rule could not part; each of its runs carries them.
+    /// and a reference the centre rules could not mend (aligned axes no joint can part, gravity
+    /// beyond a joint's effort); each of its runs carries them.
     pub fn warnings(&self) -> Vec<String> {
         let mut out = self.arm.run_warnings();
-        out.extend(self.reference_warning.clone());
+        out.extend(self.reference_warnings.iter().cloned());
         out
     }
 

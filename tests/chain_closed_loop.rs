@@ -18,8 +18,9 @@
 //! Measured on this revision (seed 1, max |e| last 5 s, worst joint; the Panda's bounds at its
 //! range centres, see [`centred`]): SMC three_link 0.48 rad (joint 3, see below), ur5 0.005,
 //! panda 0.032, the Panda with its hand 0.104 (joint 3, see below); ANNSMC three_link 0.006,
-//! ur5 0.005, panda 0.037; with unknown payloads SMC 1.44 / 1.86 / 2.03 rad, ANNSMC 0.0065 /
-//! 0.0048 / 0.0049. Parity, worst joint: three_link 1.86%, ur5 0.62%, panda 1.47%, the hand
+//! ur5 0.005, panda 0.037; with unknown payloads SMC 1.16 / 1.86 / 2.03 rad, ANNSMC 0.0051 /
+//! 0.0048 / 0.0049 (three_link_payload at the centres of issue 32, joint 1 at -0.7302: 1.44 and
+//! 0.0065 at its range centres). Parity, worst joint: three_link 1.86%, ur5 0.62%, panda 1.47%, the hand
 //! 1.42%, payloads 1.06% / 0.61% / 1.45% (at the former default of 2 substeps the Pandas
 //! missed, 2.12-2.20% at their default reference, seeds 1-3: BENCHMARKS.md).
 
@@ -141,7 +142,8 @@ const MEASURED: &[(&str, &[f64], &[f64])] = &[
     ("panda annsmc", &[0.0241, 0.0010, 0.0367, 0.0015, 0.0051, 0.0040, 0.0051], &[1.7755e-3, 3.9407e-5, 1.5115e-3, 4.8200e-5, 6.0849e-5, 5.0252e-5, 5.4744e-5]),
     ("panda_hand smc", &[0.0286, 0.0020, 0.1043, 0.0034, 0.0142, 0.0074, 0.0056], &[1.9382e-2, 4.8926e-5, 3.5295e-2, 8.0260e-5, 2.9069e-4, 1.2586e-4, 8.7117e-5]),
     ("panda_hand annsmc", &[0.0303, 0.0010, 0.0441, 0.0018, 0.0111, 0.0043, 0.0047], &[3.6768e-3, 4.0232e-5, 2.9290e-3, 5.0825e-5, 1.1183e-4, 5.6438e-5, 5.4227e-5]),
-    ("three_link_payload annsmc", &[0.0013, 0.0031, 0.0065], &[5.6012e-6, 5.3638e-5, 1.7012e-3]),
+    // At the centres of issue 32 item 2 (joint 1 at -0.7302, where gravity needs half its effort).
+    ("three_link_payload annsmc", &[0.0012, 0.0026, 0.0051], &[6.2723e-6, 8.4283e-5, 1.5334e-3]),
     ("ur5_payload annsmc", &[0.0006, 0.0014, 0.0027, 0.0048, 0.0009, 0.0025], &[5.1226e-6, 6.6372e-6, 1.7176e-4, 4.7190e-4, 1.8841e-3, 6.2569e-3]),
     ("panda_payload annsmc", &[0.0022, 0.0010, 0.0017, 0.0012, 0.0041, 0.0049, 0.0026], &[6.4534e-5, 2.8211e-6, 7.0336e-5, 8.6509e-6, 4.4553e-4, 6.3938e-4, 5.2398e-5]),
 ];
@@ -242,7 +244,7 @@ fn an_unknown_payload_defeats_smc_and_annsmc_learns_it() {
     // the missing load; ANNSMC's network learns it, meets the tracking bounds on every joint, and
     // its worst joint's tail error is under a tenth of SMC's. SMC's worst joint is a known
     // limitation held to 1.5x its measured value (seed 1).
-    for (name, n, smc_measured) in [("three_link", 3, 1.44), ("ur5", 6, 1.87), ("panda", 7, 2.03)] {
+    for (name, n, smc_measured) in [("three_link", 3, 1.16), ("ur5", 6, 1.87), ("panda", 7, 2.03)] {
         let smc = run(n, &payload(name, ControllerKind::Smc));
         let annsmc = run(n, &payload(name, ControllerKind::Annsmc));
         bounds(&annsmc, &format!("{name}_payload annsmc"), &[]);

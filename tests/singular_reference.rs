@@ -49,10 +49,16 @@ fn sigma_min(j: &DMatrix<f64>) -> f64 {
 fn the_pandas_joint_2_centre_moves_off_the_alignment_of_joints_1_and_3() {
     let s = setup("arms/panda.urdf", None);
     let c = s.trajectory.center();
-    // Range centres (lower + upper) / 2 from the URDF, joint 2 moved by the rule to 1.0.
+    // Range centres (lower + upper) / 2 from the URDF, joint 2 moved by the rule to 1.0; then
+    // gravity's share of its effort (53% there) moves it on, further from the alignment, to
+    // where it is 50% (src/static_torque.rs; tests/static_torque.rs checks that rule).
     let expected = [0.0, 1.0, 0.0, 0.5 * (-3.0718 - 0.0698), 0.0, 0.5 * (-0.0175 + 3.7525), 0.0];
     for (i, (a, b)) in c.iter().zip(expected).enumerate() {
-        assert!((a - b).abs() < 1e-12, "joint {}: centre {a}, expected {b}", i + 1);
+        if i == 1 {
+            assert!(*a > 1.1 && *a < 1.2, "joint 2: centre {a}, expected 1.0 then moved on by gravity's share to 1.15");
+        } else {
+            assert!((a - b).abs() < 1e-12, "joint {}: centre {a}, expected {b}", i + 1);
+        }
     }
     // The old centre is singular: joints 1 and 3 give the same twist (equal Jacobian columns),
     // and the smallest singular value is 0; at the new one the columns differ and it is not.
@@ -67,13 +73,15 @@ fn the_pandas_joint_2_centre_moves_off_the_alignment_of_joints_1_and_3() {
     assert!(before < 1e-6 && after > 0.1, "sigma_min {before} -> {after}");
     eprintln!("the pair's Jacobian columns by central differences: smallest singular value {before:.3e} -> {after:.4}");
     // The run says what moved, with the centres and the conditioning before and after.
-    let n = s.reference_notice.as_deref().expect("a notice");
+    let n = s.reference_notices.first().map(String::as_str).expect("a notice");
     for word in ["'panda_joint1' and 'panda_joint3' are collinear", "'panda_joint2' moved 0.0000 -> 1.0000", "smallest singular value 0.0000 -> ", "condition number"] {
         assert!(n.contains(word), "the notice lacks {word}: {n}");
     }
     // The resolved scenario records the moved centre, so a rerun starts there too.
     let Some(Reference::Sines(r)) = &s.scenario().reference else { panic!("sines") };
-    assert_eq!(r.center.as_ref().unwrap().values()[1], 1.0);
+    assert_eq!(r.center.as_ref().unwrap().values()[1], c[1]);
+    let gravity = s.reference_notices.get(1).expect("the gravity rule's notice");
+    assert!(gravity.contains("the centre of 'panda_joint2' moved 1.0000 -> 1.15"), "{gravity}");
     // The initial state is the (moved) centre.
     assert_eq!(s.initial.q, c);
 }
@@ -86,7 +94,7 @@ fn arms_without_aligned_axes_keep_their_range_centres() {
         let ranges: Vec<f64> = s.arm.limits().iter().map(|l| l.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi))).collect();
         assert_eq!(s.trajectory.center(), DVector::from_vec(ranges), "{name}");
         assert_eq!(s.trajectory.center().len(), n);
-        assert!(s.reference_notice.is_none() && s.reference_warning.is_none(), "{name}: {:?} {:?}", s.reference_notice, s.reference_warning);
+        assert!(s.reference_notices.is_empty() && s.reference_warnings.is_empty(), "{name}: {:?} {:?}", s.reference_notices, s.reference_warnings);
     }
 }
 
@@ -96,8 +104,8 @@ fn given_centres_on_an_alignment_are_kept_with_a_warning() {
     let r = Reference::Sines(Sines { center: Some(PerJoint::each(given.clone())), ..Sines::default() });
     let s = setup("arms/panda.urdf", Some(r));
     assert_eq!(s.trajectory.center().as_slice(), given.as_slice());
-    let n = s.reference_warning.as_deref().expect("a warning");
-    assert!(s.reference_notice.is_none(), "{:?}", s.reference_notice);
+    let n = s.reference_warnings.first().map(String::as_str).expect("a warning");
+    assert!(s.reference_notices.is_empty(), "{:?}", s.reference_notices);
     assert!(n.contains("'panda_joint1' and 'panda_joint3' are collinear at the reference's given centres"), "{n}");
 }
 
@@ -110,6 +118,6 @@ fn a_partial_reference_without_centres_still_moves_them_off_the_alignment() {
     let s = setup("arms/panda.urdf", Some(r));
     let c = s.trajectory.center();
     assert!((c[1] - 0.4).abs() < 1e-12, "joint 2's centre {} (the singular 0 kept?)", c[1]);
-    let n = s.reference_notice.as_deref().expect("a notice");
+    let n = s.reference_notices.first().map(String::as_str).expect("a notice");
     assert!(n.contains("'panda_joint2' moved 0.0000 -> "), "{n}");
 }

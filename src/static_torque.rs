@@ -1,0 +1,374 @@
+//! The default reference kept within the joints' effort (issue 32, item 2).
+//!
+//! The default centres are the joints' range centres (`reference::Sines::defaults_for`). On an
+//! arm whose range centre holds a long or heavy limb out sideways, gravity alone can need more
+//! torque there than the joint's effort limit: the command is then clipped on most steps and no
+//! controller can follow. The rule measures each joint's *gravity share*, the static torque
+//! `|G_j(q)|` (eq. 1's `G`, from the arm's own chain by RNEA) over its effort limit, at the
+//! centre and along the reference (`q(t) = c + a sin(w t + phi)` at [`SAMPLES`] times over the
+//! slowest joint's period, so that every joint's whole swing is seen whatever the run's
+//! duration), and keeps the worst share over the joints at most [`SHARE`], half the effort:
+//! - applied to default centres only (centres the user gives are kept, with a warning when
+//!   gravity alone needs more than a joint's effort along them), after the singular-centre
+//!   rule (`crate::singular`), and a move never puts two joints' axes on one line;
+//! - while the worst share is above [`SHARE`], each joint's centre is tried at [`GRID`] points
+//!   of its centre range (`[lo + a, hi - a]`, so that its swing stays inside its limits; a
+//!   continuous joint's a full turn about its centre). Among the tries that bring the worst
+//!   share to at most [`SHARE`], the smallest move (as a fraction of the joint's range) is
+//!   taken, and brought back towards the old centre by bisection to the nearest point that
+//!   still does; when no single move does, the try with the lowest worst share is taken
+//!   (refined on [`REFINE`] finer grids about it) and the search repeats, at most three times
+//!   per joint; when no single centre lowers it (at hanging, a joint's swing is as bad on
+//!   either side), the worst joint and a neighbour are tried together on grids about their
+//!   centres (a limb folded back: [`pair_move`]), and the search goes on from the best; the
+//!   search stops after a budget of [`BUDGET`] (about half a second), so a long chain's ends
+//!   in a bounded time (deterministically: the budget counts evaluations, not seconds);
+//! - when no move lowers it to [`SHARE`], the best centres found are kept; if gravity then still
+//!   needs more than the effort limit somewhere along the reference, that is a warning.
+//!
+//! Each move is reported with the centres before and after and the worst share before and
+//! after, as a notice. The paper's arm (its own reference), an arm without effort limits and an
+//! arm whose range centres need at most half the effort keep their centres.
+
+use crate::chain::Chain;
+use crate::dynamics::{gravity, Data, JointType, Model};
+use nalgebra::DVector;
+
+/// The largest share of a joint's effort limit gravity may need along a default reference.
+pub const SHARE: f64 = 0.5;
+/// Reference times sampled over the run (and the centre itself).
+pub const SAMPLES: usize = 64;
+/// Candidate centres tried per joint and round.
+pub const GRID: usize = 41;
+/// A round that lowers the worst share by less than this fraction has stalled.
+pub const STALL: f64 = 1e-3;
+/// The search's budget, in units of `n^2` per pass of the gravity over `n` joints (the pass
+/// and the alignment check of a try together grow about so): 163 000 passes (2 500 tries)
+/// at 7 joints, 5 000 at 40; a 7-joint arm's round of single moves takes about 19 000.
+pub const BUDGET: usize = 8_000_000;
+/// Candidate centres per joint of a pair moved together.
+pub const PAIR_GRID: usize = 21;
+/// The spans of a pair's grids, as fractions of each joint's centre range either side.
+pub const PAIR_SPANS: [f64; 2] = [0.5, 0.05];
+/// Finer grids (each a fifth of the last, 11 points) about a round's best when it does not
+/// bring the share to [`SHARE`].
+pub const REFINE: usize = 4;
+
+/// The worst gravity share along a reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Share {
+    /// `max_j max_t |G_j(q(t))| / effort_j` (0 without effort limits).
+    pub value: f64,
+    /// The joint where it is reached (0-based).
+    pub joint: usize,
+}
+
+/// The offsets `a sin(w t + phi)` of a reference from its centres, at [`SAMPLES`] times
+/// spread over the slowest joint's period `2 pi / min |w|` (over none when no joint moves),
+/// with the centre itself first.
+pub fn offsets(amplitude: &[f64], omega: &[f64], phase: &[f64]) -> Vec<Vec<f64>> {
+    let slowest = omega.iter().zip(amplitude).filter(|(w, a)| **w != 0.0 && **a != 0.0).map(|(w, _)| w.abs()).fold(f64::INFINITY, f64::min);
+    let period = if slowest.is_finite() { 2.0 * std::f64::consts::PI / slowest } else { 0.0 };
+    let mut out = vec![vec![0.0; amplitude.len()]];
+    for k in 0..SAMPLES {
+        let t = period * k as f64 / SAMPLES as f64;
+        out.push((0..amplitude.len()).map(|i| amplitude[i] * (omega[i] * t + phase[i]).sin()).collect());
+    }
+    out
+}
+
+/// The worst gravity share of `model`'s joints along the reference `centres + offsets`.
+pub fn worst_share(model: &Model, centres: &[f64], offsets: &[Vec<f64>]) -> Share {
+    Search::new(model, offsets).exact(centres)
+}
+
+/// The rule's evaluations of the share, within a budget of [`BUDGET`], so that a long chain's
+/// search ends in a bounded time.
+struct Search<'a> {
+    model: &'a Model,
+    offsets: &'a [Vec<f64>],
+    data: Data,
+    q: Vec<f64>,
+    left: usize,
+}
+
+impl<'a> Search<'a> {
+    fn new(model: &'a Model, offsets: &'a [Vec<f64>]) -> Self {
+        Search { model, offsets, data: Data::new(model), q: vec![0.0; model.nv()], left: BUDGET }
+    }
+
+    /// Whether the budget is spent.
+    fn spent(&self) -> bool {
+        self.left == 0
+    }
+
+    /// The worst share at `centres`, or, once it reaches `stop`, a share at least `stop` (the
+    /// rest of the swing is not evaluated: the caller only needs to know it is not below);
+    /// infinite once the budget is spent (no try is then taken).
+    fn bounded(&mut self, centres: &[f64], stop: f64) -> Share {
+        if self.spent() {
+            return Share { value: f64::INFINITY, joint: 0 };
+        }
+        self.measure(centres, stop)
+    }
+
+    /// The worst share at `centres`, whatever the budget.
+    fn exact(&mut self, centres: &[f64]) -> Share {
+        self.measure(centres, f64::INFINITY)
+    }
+
+    fn measure(&mut self, centres: &[f64], stop: f64) -> Share {
+        let mut worst = Share { value: 0.0, joint: 0 };
+        for d in self.offsets {
+            for i in 0..self.q.len() {
+                self.q[i] = centres[i] + d[i];
+            }
+            self.left = self.left.saturating_sub(self.q.len().pow(2));
+            let g = gravity(self.model, &mut self.data, &self.q);
+            for (j, (&gj, &e)) in g.iter().zip(&self.model.effort).enumerate() {
+                let share = if e.is_finite() && e > 0.0 { gj.abs() / e } else { 0.0 };
+                if share > worst.value {
+                    worst = Share { value: share, joint: j };
+                }
+            }
+            if worst.value >= stop {
+                break;
+            }
+        }
+        worst
+    }
+
+}
+
+/// One centre moved to lower the gravity share.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Move {
+    pub joint: usize,
+    pub from: f64,
+    pub to: f64,
+    /// The worst share before and after the move.
+    pub before: Share,
+    pub after: Share,
+}
+
+/// What the rule did to the centres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    pub centres: Vec<f64>,
+    pub moves: Vec<Move>,
+    /// The worst share at the centres first given and at the ones kept.
+    pub before: Share,
+    pub after: Share,
+}
+
+/// The interval a joint's centre may take: its swing `c +- a` inside its limits; a continuous
+/// joint's a full turn about `c`. `None` when the swing fills the range.
+fn centre_range(model: &Model, j: usize, c: f64, a: f64) -> Option<(f64, f64)> {
+    match model.limits[j] {
+        None => Some((c - std::f64::consts::PI, c + std::f64::consts::PI)),
+        Some((lo, hi)) => (hi - a > lo + a).then_some((lo + a, hi - a)),
+    }
+}
+
+/// Moves the default `centres` (after the singular rule) by the module's rule; `offsets` from
+/// [`offsets`], `amplitudes` the reference's.
+pub fn lower_gravity_share(model: &Model, centres: &[f64], amplitudes: &[f64], offsets: &[Vec<f64>]) -> Outcome {
+    let n = centres.len();
+    let mut search = Search::new(model, offsets);
+    let mut c = centres.to_vec();
+    let before = search.exact(&c);
+    let mut now = before;
+    let mut moves = Vec::new();
+    let aligned = |c: &[f64]| crate::singular::aligned_pair(model, c).is_some();
+    let range = |j: usize, c: &[f64]| centre_range(model, j, c[j], amplitudes[j].abs());
+    for _round in 0..3 * n {
+        if now.value <= SHARE || search.spent() {
+            break;
+        }
+        // The best try: (feasible, move as a fraction of the range, share, joint, centre).
+        let mut best: Option<(bool, f64, Share, usize, f64)> = None;
+        for j in 0..n {
+            let Some((lo, hi)) = range(j, &c) else { continue };
+            for k in 0..GRID {
+                let v = lo + (hi - lo) * k as f64 / (GRID - 1) as f64;
+                let mut tried = c.clone();
+                tried[j] = v;
+                let share = search.bounded(&tried, now.value);
+                if share.value >= now.value || aligned(&tried) {
+                    continue;
+                }
+                let feasible = share.value <= SHARE;
+                let step = (v - c[j]).abs() / (hi - lo);
+                let better = match best {
+                    None => true,
+                    Some((bf, bs, bsh, ..)) => match (feasible, bf) {
+                        (true, false) => true,
+                        (false, true) => false,
+                        (true, true) => step < bs,
+                        (false, false) => share.value < bsh.value,
+                    },
+                };
+                if better {
+                    best = Some((feasible, step, share, j, v));
+                }
+            }
+        }
+        // When no single centre brings it to SHARE and none lowers it by a thousandth (at
+        // hanging, a joint's swing is as bad on either side), the worst joint and a neighbour
+        // moved together, as folding a limb does.
+        let stalled = best.is_none_or(|(feasible, _, share, ..)| !feasible && share.value > now.value * (1.0 - STALL));
+        if stalled && let Some((j, cj, ck, share)) = pair_move(&mut search, &c, &range, now.joint, best.map_or(now, |b| b.2)) {
+            moves.push(Move { joint: j, from: c[j], to: cj, before: now, after: share });
+            moves.push(Move { joint: j + 1, from: c[j + 1], to: ck, before: now, after: share });
+            (c[j], c[j + 1], now) = (cj, ck, share);
+            continue;
+        }
+        let Some((feasible, _, mut share, j, mut v)) = best else { break };
+        if !feasible {
+            // The grid's best, refined: the lowest share on finer grids about it.
+            let Some((lo, hi)) = range(j, &c) else { break };
+            let mut h = (hi - lo) / (GRID - 1) as f64;
+            for _ in 0..REFINE {
+                for k in 0..=10 {
+                    let x = (v - h + 0.2 * h * k as f64).clamp(lo, hi);
+                    let mut tried = c.clone();
+                    tried[j] = x;
+                    let s = search.bounded(&tried, share.value);
+                    if s.value < share.value && !aligned(&tried) {
+                        (share, v) = (s, x);
+                    }
+                }
+                h *= 0.2;
+            }
+        }
+        let mut after = share;
+        if share.value <= SHARE {
+            // The nearest centre on the way back that still keeps the share at SHARE.
+            let (mut near, mut far) = (c[j], v);
+            for _ in 0..40 {
+                let mid = 0.5 * (near + far);
+                let mut tried = c.clone();
+                tried[j] = mid;
+                if search.bounded(&tried, f64::MIN_POSITIVE + SHARE).value <= SHARE && !aligned(&tried) {
+                    far = mid;
+                } else {
+                    near = mid;
+                }
+            }
+            v = far;
+            let mut kept = c.clone();
+            kept[j] = v;
+            after = search.exact(&kept);
+        }
+        moves.push(Move { joint: j, from: c[j], to: v, before: now, after });
+        c[j] = v;
+        now = after;
+    }
+    Outcome { centres: c, moves, before, after: now }
+}
+
+/// A joint's centre range at the centres `c` (see [`centre_range`]).
+type CentreRange<'a> = dyn Fn(usize, &[f64]) -> Option<(f64, f64)> + 'a;
+
+/// The best move of the worst joint `w` and a neighbour (`(w - 1, w)` or `(w, w + 1)`)
+/// together, on [`PAIR_GRID`]-point grids about their centres spanning each of [`PAIR_SPANS`]
+/// of its centre range either side (a valley can be narrow in one joint and wide in the
+/// other), if one lowers the worst share below `now`: (the pair's first joint, their new
+/// centres, the share).
+fn pair_move(search: &mut Search, c: &[f64], range: &CentreRange, w: usize, now: Share) -> Option<(usize, f64, f64, Share)> {
+    let mut best: Option<(usize, f64, f64, Share)> = None;
+    let at = |k: usize| 2.0 * k as f64 / (PAIR_GRID - 1) as f64 - 1.0;
+    for j in [w.checked_sub(1), Some(w)].into_iter().flatten().filter(|&j| j + 1 < c.len()) {
+        let (Some((lo1, hi1)), Some((lo2, hi2))) = (range(j, c), range(j + 1, c)) else { continue };
+        for (&sa, &sb) in PAIR_SPANS.iter().flat_map(|a| PAIR_SPANS.iter().map(move |b| (a, b))) {
+            for (a, b) in (0..PAIR_GRID).flat_map(|a| (0..PAIR_GRID).map(move |b| (a, b))) {
+                let mut tried = c.to_vec();
+                tried[j] = (c[j] + sa * (hi1 - lo1) * at(a)).clamp(lo1, hi1);
+                tried[j + 1] = (c[j + 1] + sb * (hi2 - lo2) * at(b)).clamp(lo2, hi2);
+                let bar = best.map_or(now.value, |b| b.3.value);
+                let share = search.bounded(&tried, bar);
+                if share.value < bar && crate::singular::aligned_pair(search.model, &tried).is_none() {
+                    best = Some((j, tried[j], tried[j + 1], share));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// What the rule did, a notice, and a reference gravity cannot be held along, a warning.
+pub use crate::singular::Findings;
+
+fn fmt(v: &[f64]) -> String {
+    format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "))
+}
+
+fn effort_unit(model: &Model, j: usize) -> &'static str {
+    if model.joint_type[j] == JointType::Prismatic { "N" } else { "N m" }
+}
+
+/// The report lines of the rule's outcome on `chain`.
+pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> Findings {
+    let name = |i: usize| chain.joints[i].name.as_str();
+    let share = |s: Share| format!("{:.0}% of '{}''s {} {}", 100.0 * s.value, name(s.joint), model.effort[s.joint], effort_unit(model, s.joint));
+    let mut findings = Findings::default();
+    if !out.moves.is_empty() {
+        let what: Vec<String> =
+            out.moves.iter().map(|m| format!("the centre of '{}' moved {:.4} -> {:.4} (gravity needs {} -> {})", name(m.joint), m.from, m.to, share(m.before), share(m.after))).collect();
+        findings.notice = Some(format!(
+            "reference centres moved so that gravity needs at most {:.0}% of each joint's effort limit along the reference (the rule of src/static_torque.rs): {}; centres {} -> {}",
+            100.0 * SHARE,
+            what.join("; "),
+            fmt(before),
+            fmt(&out.centres)
+        ));
+    }
+    if out.after.value > 1.0 {
+        findings.warning = Some(format!(
+            "gravity alone needs {} along the reference, more than its effort limit, at the centres {} (no move of one centre at a time lowers it to {:.0}%): the command will be clipped; choose other centres with --ref-center",
+            share(out.after),
+            fmt(&out.centres),
+            100.0 * SHARE
+        ));
+    }
+    findings
+}
+
+/// A warning when gravity alone needs more than a joint's effort along the user's reference
+/// (the rule moves only default centres).
+pub fn warn_given(chain: &Chain, model: &Model, centres: &DVector<f64>, offsets: &[Vec<f64>]) -> Option<String> {
+    let s = worst_share(model, centres.as_slice(), offsets);
+    (s.value > 1.0).then(|| {
+        format!(
+            "gravity alone needs {:.0}% of '{}''s {} {} effort limit along the reference's given centres {}: the command will be clipped; the default centres are chosen within {:.0}% of each joint's effort, given ones are kept",
+            100.0 * s.value,
+            chain.joints[s.joint].name,
+            model.effort[s.joint],
+            effort_unit(model, s.joint),
+            fmt(centres.as_slice()),
+            100.0 * SHARE
+        )
+    })
+}
+
+/// The rule applied to a reference resolved for `chain`: default centres (`defaulted`) are
+/// moved, given ones only warned about. The lines for the report.
+pub fn apply(sines: &mut crate::reference::Sines, defaulted: bool, chain: &Chain) -> Findings {
+    let n = chain.dof();
+    let model = Model::from_chain(chain);
+    let vector = |v: &Option<crate::joints::PerJoint>, f: &str| v.as_ref().and_then(|x| x.vector(n, f).ok());
+    let (Some(centres), Some(amplitude)) = (vector(&sines.center, "reference.center"), vector(&sines.amplitude, "reference.amplitude")) else {
+        return Findings::default();
+    };
+    let omega = vector(&sines.omega, "reference.omega").unwrap_or_else(|| DVector::from_element(n, crate::reference::DEFAULT_OMEGA));
+    let phase = vector(&sines.phase, "reference.phase").unwrap_or_else(|| DVector::zeros(n));
+    let offsets = offsets(amplitude.as_slice(), omega.as_slice(), phase.as_slice());
+    if !defaulted {
+        return Findings { notice: None, warning: warn_given(chain, &model, &centres, &offsets) };
+    }
+    let out = lower_gravity_share(&model, centres.as_slice(), amplitude.as_slice(), &offsets);
+    if !out.moves.is_empty() {
+        sines.center = Some(crate::joints::PerJoint::each(out.centres.clone()));
+    }
+    describe(chain, &model, centres.as_slice(), &out)
+}
