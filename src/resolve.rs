@@ -234,8 +234,8 @@ fn resolve_reference(s: &Scenario, arm: &Arm, choice: &Choice, limits: &[Option<
     let centre_given = matches!(&s.reference, Some(Reference::Sines(x)) if x.center.is_some());
     let findings = match &mut reference {
         Reference::Sines(sines) if !paper => {
-            let singular = crate::singular::apply(sines, !centre_given, &arm.chain);
-            [singular, crate::static_torque::apply(sines, !centre_given, &arm.chain)]
+            let (singular, moved) = crate::singular::apply(sines, !centre_given, &arm.chain);
+            [singular, crate::static_torque::apply(sines, !centre_given, &arm.chain, &moved)]
         }
         _ => Default::default(),
     };

@@ -216,18 +216,18 @@ pub fn warn_given(chain: &Chain, model: &Model, centres: &DVector<f64>) -> Optio
 }
 
 /// The rule applied to a reference resolved for `chain`: default centres (`defaulted`) are
-/// moved, given ones only warned about. The lines for the run's report.
-pub fn apply(sines: &mut crate::reference::Sines, defaulted: bool, chain: &Chain) -> Findings {
+/// moved, given ones only warned about. The lines for the run's report, and the moves made.
+pub fn apply(sines: &mut crate::reference::Sines, defaulted: bool, chain: &Chain) -> (Findings, Vec<Move>) {
     let n = chain.dof();
     let model = Model::from_chain(chain);
-    let Some(centres) = sines.center.as_ref().and_then(|c| c.vector(n, "reference.center").ok()) else { return Findings::default() };
+    let Some(centres) = sines.center.as_ref().and_then(|c| c.vector(n, "reference.center").ok()) else { return Default::default() };
     if !defaulted {
-        return Findings { notice: None, warning: warn_given(chain, &model, &centres) };
+        return (Findings { notice: None, warning: warn_given(chain, &model, &centres) }, Vec::new());
     }
-    let Some(amplitudes) = sines.amplitude.as_ref().and_then(|a| a.vector(n, "reference.amplitude").ok()) else { return Findings::default() };
+    let Some(amplitudes) = sines.amplitude.as_ref().and_then(|a| a.vector(n, "reference.amplitude").ok()) else { return Default::default() };
     let out = move_off_alignment(&model, centres.as_slice(), amplitudes.as_slice());
     if !out.moves.is_empty() {
         sines.center = Some(crate::joints::PerJoint::each(out.centres.clone()));
     }
-    describe(chain, &model, centres.as_slice(), &out)
+    (describe(chain, &model, centres.as_slice(), &out), out.moves)
 }

@@ -20,9 +20,10 @@
 //! panda 0.032, the Panda with its hand 0.104 (joint 3, see below); ANNSMC three_link 0.006,
 //! ur5 0.005, panda 0.037; with unknown payloads SMC 1.16 / 1.86 / 2.03 rad, ANNSMC 0.0051 /
 //! 0.0048 / 0.0049 (three_link_payload at the centres of issue 32, joint 1 at -0.7302: 1.44 and
-//! 0.0065 at its range centres). Parity, worst joint: three_link 1.86%, ur5 0.62%, panda 1.47%, the hand
-//! 1.42%, payloads 1.06% / 0.61% / 1.45% (at the former default of 2 substeps the Pandas
-//! missed, 2.12-2.20% at their default reference, seeds 1-3: BENCHMARKS.md).
+//! 0.0065 at its range centres). Parity, worst joint (the exact-Coulomb twin, issue 32's
+//! default centres): three_link 0.13%, ur5 0.62%, panda 1.54%, the hand 1.52%, payloads
+//! 0.37% / 0.61% / 1.64% (at the former default of 2 substeps the Pandas missed, 2.12-2.20% at
+//! their default reference then, seeds 1-3: BENCHMARKS.md).
 
 mod common;
 
@@ -50,7 +51,8 @@ fn run(n: usize, s: &Scenario) -> armlab::metrics::Metrics {
 }
 
 /// The arm's default scenario (its default reference: on the Panda, joint 2's centre moved
-/// to 1.0 rad off the alignment of joints 1 and 3, src/singular.rs).
+/// to 1.0 rad off the alignment of joints 1 and 3, src/singular.rs, then to 1.1539, where
+/// gravity needs half its effort, src/static_torque.rs).
 fn scenario(name: &str, c: ControllerKind) -> Scenario {
     Scenario { urdf: arm(name), controller: c, ..Scenario::default() }
 }

@@ -92,15 +92,20 @@ fn a_range_centre_gravity_cannot_hold_moves_to_where_it_needs_half_the_effort() 
     let s = Setup::from_scenario(&scenario(&path, None, 1.0)).unwrap();
     let c = s.trajectory.center();
     eprintln!("centres (1, 0) -> ({:.6}, {:.6}); expected shoulder {hi:.6}; share {before:.4} -> {:.4}", c[0], c[1], worst_share([c[0], c[1]], 2.0));
-    // The rule samples 64 points a period (the peak can fall between two: 1 - cos(pi/64) =
-    // 1.2e-3 of it), so its boundary is within about 2e-3 rad of the closed form's.
-    assert!((c[0] - hi).abs() < 2e-3, "shoulder centre {} against {hi}", c[0]);
+    // The rule samples 64 points a period, among them the swing's ends (sin = -1 at the 48th),
+    // so its boundary is the closed form's to the bisection's precision.
+    assert!((c[0] - hi).abs() < 1e-6, "shoulder centre {} against {hi}", c[0]);
     assert_eq!(c[1], 0.0, "the elbow keeps its centre");
     let after = worst_share([c[0], c[1]], 2.0);
-    assert!(after <= 0.5 * 1.002 && after > 0.49, "worst share after {after}");
+    assert!(after <= 0.5 + 1e-9 && after > 0.5 - 1e-6, "worst share after {after}");
     // A notice says what moved and by how much, and nothing is a warning.
     let n = s.reference_notices.join("; ");
-    for word in ["src/static_torque.rs", "the centre of 'shoulder' moved 1.0000 -> ", "gravity needs 128% of 'shoulder''s 2 N m -> 50% of 'shoulder''s 2 N m", "centres [1.0000, 0.0000] -> ["] {
+    for word in [
+        "src/static_torque.rs",
+        "the centre of 'shoulder' moved 1.0000 -> 1.5021",
+        "gravity needs 127.7% of the 2 N m effort of 'shoulder' -> 50.0% of the 2 N m effort of 'shoulder'",
+        "centres [1.0000, 0.0000] -> [1.5021, 0.0000]; gravity now needs at most 50% of each joint's effort limit along the reference",
+    ] {
         assert!(n.contains(word), "the notice lacks {word}: {n}");
     }
     assert!(s.reference_warnings.is_empty(), "{:?}", s.reference_warnings);
@@ -126,8 +131,8 @@ fn the_moved_centre_ends_the_clipping_and_given_centres_are_kept_with_a_warning(
     assert_eq!(given.trajectory.center().as_slice(), [1.0, 0.0]);
     assert!(given.reference_notices.is_empty(), "{:?}", given.reference_notices);
     let w = given.reference_warnings.join("; ");
-    assert!(w.contains("gravity alone needs 128% of 'shoulder''s 2 N m effort limit along the reference's given centres [1.0000, 0.0000]"), "{w}");
-    assert!(before.warnings.iter().any(|x| x.contains("gravity alone needs 128%")), "{:?}", before.warnings);
+    assert!(w.contains("gravity alone needs 127.7% of the 2 N m effort of 'shoulder' somewhere along the swing of the reference's given centres [1.0000, 0.0000]"), "{w}");
+    assert!(before.warnings.iter().any(|x| x.contains("gravity alone needs 127.7%")), "{:?}", before.warnings);
     // The default: the command is not clipped at all.
     let (_, after) = run(None);
     let (sb, sa) = (before.metrics.saturated_fraction[0], after.metrics.saturated_fraction[0]);
@@ -150,21 +155,24 @@ fn where_no_move_brings_gravity_within_the_effort_it_is_a_warning() {
     let s = Setup::from_scenario(&scenario(&path, None, 1.0)).unwrap();
     let c = s.trajectory.center();
     let best = worst_share([c[0], c[1]], 0.5);
-    // The least worst share over every pair of centres (the closed form on a 0.02 rad grid of
-    // the centre ranges [-0.8, 2.8] x [-2.3, 2.3], 201 points of each swing).
+    // The least worst share over every pair of centres (the closed form on a 0.01 rad grid of
+    // the centre ranges, [-1 + 0.2 + 0.08, 3 - 0.28] x [-2.5 + 0.2 + 0.1, 2.2]: the swing
+    // keeps 2% of each range from the limits; 101 points of each swing).
     let mut least = f64::INFINITY;
-    for i in 0..=180 {
-        for k in 0..=230 {
-            least = least.min(worst_share_at([-0.8 + 0.02 * i as f64, -2.3 + 0.02 * k as f64], 0.5, 100));
+    for i in 0..=344 {
+        for k in 0..=440 {
+            least = least.min(worst_share_at([-0.72 + 0.01 * i as f64, -2.2 + 0.01 * k as f64], 0.5, 50));
         }
     }
     eprintln!("centres {:?}: share {best:.4}; the least over all centres {least:.4}", c.as_slice());
-    // Measured: 1.3014 at (1.6068, -2.3), the forearm folded back up; the least 1.3013. One
-    // centre at a time stops at hanging, 1.5171 (tests: without the pair search, this fails).
-    assert!(best > 1.0 && best < 1.002 * least, "{best} against the least {least}");
+    // Measured: 1.3007 at (1.6199, -2.0379), the forearm folded back up; the grid's least
+    // 1.3013. One centre at a time stops at hanging, 1.5171 (without the pair search this fails).
+    assert!(best > 1.0 && best < 1.001 * least && best > 0.998 * least, "{best} against the least {least}");
     let w = s.reference_warnings.join("; ");
-    assert!(w.contains(&format!("gravity alone needs {:.0}% of 'shoulder''s 0.5 N m along the reference, more than its effort limit", 100.0 * best)) && w.contains("choose other centres with --ref-center"), "{w}");
-    assert!(s.reference_notices.iter().any(|n| n.contains("src/static_torque.rs")), "{:?}", s.reference_notices);
+    assert!(w.contains(&format!("gravity alone needs {:.1}% of the 0.5 N m effort of 'shoulder' somewhere along the reference's swing, more than the limit", 100.0 * best)) && w.contains("choose other centres with --ref-center"), "{w}");
+    assert!(!w.contains("budget"), "{w}");
+    let n = s.reference_notices.iter().find(|n| n.contains("src/static_torque.rs")).expect("a notice");
+    assert!(n.contains(&format!("the 50% target was not reached: gravity still needs {:.1}% of the 0.5 N m effort of 'shoulder'", 100.0 * best)), "{n}");
 }
 
 /// `G = dV/dq` by central differences of the potential energy `V = -sum m g . c` (the bodies'
@@ -183,6 +191,8 @@ fn gravity_by_energy(model: &armlab::dynamics::Model, q: &[f64]) -> Vec<f64> {
 }
 
 #[test]
+// -1.5708 is the Panda's joint 4 range centre, (-3.0718 - 0.0698) / 2, not pi / 2.
+#[allow(clippy::approx_constant)]
 fn shipped_arms_beyond_half_their_effort_move_and_the_others_keep_their_centres() {
     // The worst share along the default swing (amplitudes 0.5 rad, or a quarter of a smaller
     // range; all joints in phase), by energy differences at 2001 points of the swing.
@@ -204,14 +214,25 @@ fn shipped_arms_beyond_half_their_effort_move_and_the_others_keep_their_centres(
         let s = Scenario { urdf: common::urdf_path(name), controller: ControllerKind::Smc, duration: 1.0, ..Scenario::default() };
         Setup::from_scenario(&s).unwrap_or_else(|e| panic!("{name}: {e}"))
     };
-    // (arm, the joint that moves, the worst share at the centres before the rule).
-    for (name, moved, before) in [("arms/panda.urdf", "panda_joint2", 0.53), ("arms/panda_hand.urdf", "panda_joint4", 0.58), ("arms/panda_payload.urdf", "panda_joint4", 0.60), ("arms/three_link_payload.urdf", "joint1", 0.52)] {
+    // (arm, the joint that moves, its centre before and after, the worst share before the rule
+    // as the notice prints it: measured on this revision, a regression guard).
+    for (name, moved, from, to, before) in [
+        ("arms/panda.urdf", 1, 1.0, 1.1539, "52.5% of the 87 N m effort of 'panda_joint2'"),
+        ("arms/panda_hand.urdf", 3, -1.5708, -1.9452, "58.0% of the 87 N m effort of 'panda_joint2'"),
+        ("arms/panda_payload.urdf", 3, -1.5708, -1.9932, "59.8% of the 87 N m effort of 'panda_joint2'"),
+        ("arms/three_link_payload.urdf", 0, 0.0, -0.7302, "52.3% of the 60 N m effort of 'joint1'"),
+    ] {
         let s = default(name);
         let after = share(&s);
         let n = s.reference_notices.iter().find(|n| n.contains("src/static_torque.rs")).unwrap_or_else(|| panic!("{name}: {:?}", s.reference_notices));
         eprintln!("{name}: worst share {after:.4}; {n}");
-        assert!(after <= 0.5 * 1.002 && after > 0.49, "{name}: {after}");
-        assert!(n.contains(&format!("the centre of '{moved}' moved")) && n.contains(&format!("gravity needs {:.0}% of", 100.0 * before)), "{name}: {n}");
+        // By energy differences at 2001 points of the swing; the rule's 65 can miss a peak
+        // between two (the Panda: 0.500023).
+        assert!(after <= 0.5 * (1.0 + 1e-4) && after > 0.5 - 1e-4, "{name}: {after}");
+        let c = s.trajectory.center();
+        assert!((c[moved] - to).abs() < 1e-4, "{name}: joint {} centre {} (measured {to})", moved + 1, c[moved]);
+        let joint = &s.arm.chain.joints[moved].name;
+        assert!(n.contains(&format!("the centre of '{joint}' moved {from:.4} -> {to:.4} (gravity needs {before} -> 50.0%")), "{name}: {n}");
     }
     for name in ["arms/three_link.urdf", "arms/ur5.urdf", "arms/ur5_payload.urdf"] {
         let s = default(name);
@@ -221,4 +242,22 @@ fn shipped_arms_beyond_half_their_effort_move_and_the_others_keep_their_centres(
         let ranges: Vec<f64> = s.arm.limits().iter().map(|l| l.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi))).collect();
         assert_eq!(s.trajectory.center().as_slice(), ranges.as_slice(), "{name}");
     }
+}
+
+#[test]
+fn a_long_chains_search_ends_within_its_budget_and_says_so() {
+    // 40 joints of 1 kg on 0.2 m links with 50 N m each: gravity needs many times the proximal
+    // joints' effort wherever the centres are. The search stops on its budget (counted in
+    // evaluations, so the same centres every time), and the notice and warning say it did.
+    let (_arm, path, _dir) = common::arm_from_text(&common::serial_arm(40, ""), "forty.urdf");
+    let setup = || {
+        let s = Scenario { urdf: path.clone(), controller: ControllerKind::Smc, duration: 0.01, ..Scenario::default() };
+        Setup::from_scenario(&s).unwrap()
+    };
+    let (a, b) = (setup(), setup());
+    assert_eq!(a.trajectory.center(), b.trajectory.center(), "the same centres");
+    let n = a.reference_notices.iter().find(|n| n.contains("src/static_torque.rs")).expect("a notice");
+    assert!(n.contains("the 50% target was not reached (the search's budget ran out)"), "{n}");
+    let w = a.reference_warnings.join("; ");
+    assert!(w.contains("could not lower it to 50%: its search's budget ran out"), "{w}");
 }
