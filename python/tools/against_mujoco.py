@@ -1,8 +1,8 @@
 """armlab's plant against MuJoCo's on the same URDF, under the same controller (docs/plant.md,
 "Checking your arm against MuJoCo").
 
-For each URDF this runs armlab's SMC (``controller="smc"``, the URDF's nominal model, no
-disturbance) and then the same law, written here in Python from the arm's own dynamics
+For each URDF this runs armlab's SMC (``controller="smc"``, ``preset="urdf"``: the URDF's
+nominal model and per-joint sines, on the paper's arm too; no disturbance) and then the same law, written here in Python from the arm's own dynamics
 (``tau = M(q) (q''_d - beta e' - k sat(S / delta)) + C(q, q') q' + g(q)``, eq. 13 with
 ``zeta_hat = 0``), first in armlab's loop (it must give the built-in SMC's tape, which checks
 the transcription) and then on MuJoCo: the same URDF (visuals and collisions removed), the
@@ -109,6 +109,28 @@ def run_mujoco(urdf: Path, arm: "armlab.Arm", scenario: Dict, law: Smc, friction
     return q, q_ref
 
 
+def compare(urdf: Path, duration: float = 20.0, dt: float = 1e-3, frictions=("default",), seed: int = 1) -> Dict:
+    """The comparison of one URDF: ``{"joints", "armlab", "mujoco": {friction: ise}, "steps",
+    "deviation"}``, each ISE an array per joint (rad^2 s)."""
+    arm = armlab.Arm(str(urdf))
+    # The URDF's own preset on every arm (the paper's arm too: its nominal model is then the
+    # URDF's rigid bodies, which the Python law uses, and its reference per-joint sines).
+    opts = dict(urdf=str(urdf), preset="urdf", seed=seed, duration=duration, dt=dt, noise=0.0)
+    builtin = armlab.run(controller="smc", **opts)
+    scenario = builtin.scenario
+    law = Smc(arm, scenario["gains"])
+    mine = armlab.run(controller=law, **opts)
+    steps = builtin.q.shape[0]
+    dev = float(np.abs(mine.q - builtin.q).max())
+    if not dev < 1e-6:
+        raise SystemExit(f"{urdf}: the Python SMC's tape is {dev:.3e} rad from armlab's SMC: the transcription is wrong")
+    out = {"joints": list(arm.joint_names), "armlab": ise(builtin.q, builtin.q_ref, dt), "mujoco": {}, "steps": steps, "deviation": dev}
+    for f in frictions:
+        q, q_ref = run_mujoco(urdf, arm, scenario, law, f, steps, dt, after=builtin.t[0] > 0.5 * dt)
+        out["mujoco"][f] = ise(q, q_ref, dt)
+    return out
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("urdf", nargs="+", type=Path)
@@ -119,27 +141,12 @@ def main() -> int:
     a = p.parse_args()
     frictions = ["default", "stiff"] if a.friction == "both" else [a.friction]
     for urdf in a.urdf:
-        arm = armlab.Arm(str(urdf))
-        opts = dict(urdf=str(urdf), seed=a.seed, duration=a.duration, dt=a.dt, noise=0.0)
-        builtin = armlab.run(controller="smc", **opts)
-        scenario = builtin.scenario
-        law = Smc(arm, scenario["gains"])
-        mine = armlab.run(controller=law, **opts)
-        steps = builtin.q.shape[0]
-        dev = np.abs(mine.q - builtin.q).max()
-        if not dev < 1e-6:
-            raise SystemExit(f"{urdf}: the Python SMC's tape is {dev:.3e} rad from armlab's SMC: the transcription is wrong")
-        a_ise = ise(builtin.q, builtin.q_ref, a.dt)
-        print(f"{urdf}: {arm.dof} joints, {steps} steps at dt = {a.dt:g} s (the Python SMC's tape {dev:.1e} rad from armlab's)")
-        print("  joint            armlab ISE" + "".join(f"   MuJoCo ({f}) ISE  ratio" for f in frictions))
-        rows = [[] for _ in range(arm.dof)]
-        for f in frictions:
-            q, q_ref = run_mujoco(urdf, arm, scenario, law, f, steps, a.dt, after=builtin.t[0] > 0.5 * a.dt)
-            m_ise = ise(q, q_ref, a.dt)
-            for j in range(arm.dof):
-                rows[j].append(f"   {m_ise[j]:>16.6g}  {a_ise[j] / m_ise[j]:.4f}")
-        for j, name in enumerate(arm.joint_names):
-            print(f"  {name:<16} {a_ise[j]:>10.6g}" + "".join(rows[j]))
+        r = compare(urdf, a.duration, a.dt, frictions, a.seed)
+        print(f"{urdf}: {len(r['joints'])} joints, {r['steps']} steps at dt = {a.dt:g} s (the Python SMC's tape {r['deviation']:.1e} rad from armlab's)")
+        print(f"  {'joint':<20} {'armlab ISE':>12}" + "".join(f" {'MuJoCo (' + f + ') ISE':>22} {'ratio':>7}" for f in frictions))
+        for j, name in enumerate(r["joints"]):
+            cells = "".join(f" {r['mujoco'][f][j]:>22.6g} {r['armlab'][j] / r['mujoco'][f][j]:>7.4f}" for f in frictions)
+            print(f"  {name:<20} {r['armlab'][j]:>12.6g}" + cells)
     return 0
 
 
