@@ -6,15 +6,15 @@
 //! controller can follow. The rule measures each joint's *gravity share*, the static torque
 //! `|G_j(q)|` (eq. 1's `G`, from the arm's own chain by RNEA) over its effort limit, at the
 //! centre and along the reference (`q(t) = c + a sin(w t + phi)` sampled over the slowest
-//! joint's period, at least [`PER_PERIOD`] points per period of the fastest: so the centres do
-//! not depend on the run's duration, but do on the reference's amplitudes, frequencies and
-//! phases), and keeps the worst share over the joints at most [`SHARE`], half the effort:
+//! joint's period, [`WINDOW_PERIODS`] of them when the frequencies differ, at least
+//! [`PER_PERIOD`] points per period of the fastest: so the centres do not depend on the run's
+//! duration, but do on the reference's amplitudes, frequencies and phases), and keeps the worst share over the joints at most [`SHARE`], half the effort:
 //! - applied to default centres only (centres the user gives are kept, with a warning when
 //!   gravity alone needs more than a joint's effort somewhere along their swing), after the
 //!   singular-centre rule (`crate::singular`): a joint that rule moved off an alignment may
 //!   only move further from it, and no move puts two joints' axes on one line at the centres;
 //! - a joint's centre may take its *centre range* `[lo + a + m, hi - a - m]`, `m` =
-//!   [`LIMIT_MARGIN`] of its range, so that its swing keeps that much of its range from each
+//!   [`LIMIT_MARGIN`] of its range or 0.05 rad (m) if more, so that its swing keeps that much of its range from each
 //!   limit (a continuous joint: a full turn about its centre; a prismatic joint without limits
 //!   is not moved);
 //! - while the worst share is above [`SHARE`], each joint's centre is tried at [`GRID`] points
@@ -52,9 +52,16 @@ pub const SAMPLES: usize = 64;
 /// seen), up to [`MAX_SAMPLES`].
 pub const PER_PERIOD: usize = 16;
 /// The most samples of a reference.
-pub const MAX_SAMPLES: usize = 1024;
+pub const MAX_SAMPLES: usize = 2048;
+/// The slowest joint's periods sampled when the frequencies differ (their combinations change
+/// from one period to the next: 0.5 and 0.7 rad/s meet again after 5).
+pub const WINDOW_PERIODS: f64 = 8.0;
 /// The share of a joint's range its moved swing keeps from each limit.
 pub const LIMIT_MARGIN: f64 = 0.02;
+/// And at least this (rad or m): the parity check's near-limit distance (`parity::NEAR_LIMIT`,
+/// equal by a test; not imported, as the parity check sits above the resolver), so that a
+/// moved swing is never diagnosed as near a limit.
+pub const MIN_LIMIT_MARGIN: f64 = 0.05;
 /// Candidate centres tried per joint and round.
 pub const GRID: usize = 41;
 /// A round that lowers the worst share by less than this fraction has stalled.
@@ -82,14 +89,16 @@ pub struct Share {
 }
 
 /// The offsets `a sin(w t + phi)` of a reference from its centres over the slowest joint's
-/// period `2 pi / min |w|` (over none when no joint moves), at [`SAMPLES`] times or
-/// [`PER_PERIOD`] per period of the fastest joint if more (at most [`MAX_SAMPLES`]), with the
-/// centre itself first.
+/// period `2 pi / min |w|` ([`WINDOW_PERIODS`] of them when the frequencies differ; none when
+/// no joint moves), at [`SAMPLES`] times or [`PER_PERIOD`] per period of the fastest joint if
+/// more (at most [`MAX_SAMPLES`]), with the centre itself first.
 pub fn offsets(amplitude: &[f64], omega: &[f64], phase: &[f64]) -> Vec<Vec<f64>> {
     let moving = || omega.iter().zip(amplitude).filter(|(w, a)| **w != 0.0 && **a != 0.0).map(|(w, _)| w.abs());
     let (slowest, fastest) = (moving().fold(f64::INFINITY, f64::min), moving().fold(0.0, f64::max));
-    let period = if slowest.is_finite() { 2.0 * std::f64::consts::PI / slowest } else { 0.0 };
-    let samples = if slowest.is_finite() { ((PER_PERIOD as f64 * fastest / slowest).ceil() as usize).clamp(SAMPLES, MAX_SAMPLES) } else { SAMPLES };
+    // Equal frequencies repeat each period; unequal ones meet in other combinations later on.
+    let periods = if fastest > slowest { WINDOW_PERIODS } else { 1.0 };
+    let period = if slowest.is_finite() { periods * 2.0 * std::f64::consts::PI / slowest } else { 0.0 };
+    let samples = if slowest.is_finite() { ((periods * PER_PERIOD as f64 * fastest / slowest).ceil() as usize).clamp(SAMPLES, MAX_SAMPLES) } else { SAMPLES };
     let mut out = vec![vec![0.0; amplitude.len()]];
     for k in 0..samples {
         let t = period * k as f64 / samples as f64;
@@ -180,12 +189,12 @@ pub struct Outcome {
     /// The worst share at the centres first given and at the ones kept.
     pub before: Share,
     pub after: Share,
-    /// Whether the budget ran out before the share reached [`SHARE`].
+    /// Whether the search's budget ran out (a smaller move, or a lower share, may exist).
     pub cut_short: bool,
 }
 
 /// The interval a joint's centre may take: its swing `c +- a` inside its limits by
-/// [`LIMIT_MARGIN`] of its range, and inside `fence` (a joint the singular rule moved may
+/// [`LIMIT_MARGIN`] of its range (at least [`MIN_LIMIT_MARGIN`]), and inside `fence` (a joint the singular rule moved may
 /// only go further from the alignment); a continuous joint's a full turn about `c`. `None`
 /// when that leaves no room, or for a prismatic joint without limits.
 fn centre_range(model: &Model, j: usize, c: f64, a: f64, fence: (f64, f64)) -> Option<(f64, f64)> {
@@ -193,7 +202,7 @@ fn centre_range(model: &Model, j: usize, c: f64, a: f64, fence: (f64, f64)) -> O
         None if model.joint_type[j] == JointType::Prismatic => return None,
         None => (c - std::f64::consts::PI, c + std::f64::consts::PI),
         Some((lo, hi)) => {
-            let m = LIMIT_MARGIN * (hi - lo);
+            let m = (LIMIT_MARGIN * (hi - lo)).max(MIN_LIMIT_MARGIN);
             (lo + a + m, hi - a - m)
         }
     };
@@ -317,7 +326,7 @@ pub fn lower_gravity_share(model: &Model, centres: &[f64], amplitudes: &[f64], o
         c[j] = v;
         now = after;
     }
-    let cut_short = now.value > SHARE && search.spent();
+    let cut_short = search.spent();
     Outcome { centres: c, moves, before, after: now, cut_short }
 }
 
@@ -375,7 +384,11 @@ pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> 
         let what: Vec<String> =
             out.moves.iter().map(|m| format!("the centre of '{}' moved {:.4} -> {:.4} (gravity needs {} -> {})", name(m.joint), m.from, m.to, share(m.before), share(m.after))).collect();
         let outcome = if out.after.value <= SHARE {
-            format!("gravity now needs at most {:.0}% of each joint's effort limit along the reference", 100.0 * SHARE)
+            format!(
+                "gravity now needs at most {:.0}% of each joint's effort limit along the reference{}",
+                100.0 * SHARE,
+                if out.cut_short { " (the search's budget ran out: a smaller move may exist)" } else { "" }
+            )
         } else {
             format!(
                 "the {:.0}% target was not reached{}: gravity still needs {}",
@@ -389,6 +402,14 @@ pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> 
             what.join("; "),
             fmt(before),
             fmt(&out.centres)
+        ));
+    }
+    if out.moves.is_empty() && out.after.value > SHARE {
+        findings.notice = Some(format!(
+            "reference centres kept: gravity needs {} along the reference, more than the {:.0}% the rule of src/static_torque.rs aims at, and no move of the centres lowers it{}",
+            share(out.after),
+            100.0 * SHARE,
+            if out.cut_short { " within the search's budget" } else { "" }
         ));
     }
     if out.after.value > 1.0 {
@@ -448,11 +469,21 @@ mod tests {
     fn a_fast_joints_swing_is_sampled_whatever_the_slowest() {
         // w = (0.5, 16): over the slow joint's period 4 pi s the fast one turns 32 times; at 64
         // samples its phase would be a multiple of pi at each (sin = 0: its swing unseen). At
-        // 16 per fast period (512) its peaks are sampled: sin(16 t) = 1 at t = pi/32.
+        // 16 per fast period (over 8 slow periods: 4096, capped at 2048, every pi/64 s) its
+        // peaks are sampled: sin(16 t) = 1 at t = pi/32.
         let off = offsets(&[0.3, 0.2], &[0.5, 16.0], &[0.0, 0.0]);
-        assert_eq!(off.len(), 1 + 512);
+        assert_eq!(off.len(), 1 + 2048);
         let peak = |j: usize| off.iter().map(|d| d[j].abs()).fold(0.0, f64::max);
         assert!((peak(0) - 0.3).abs() < 1e-12 && (peak(1) - 0.2).abs() < 1e-12, "{} {}", peak(0), peak(1));
+        // w = (0.5, 0.7): the combination sin(0.5 t) = -1, sin(0.7 t) = 1 (t = 15 pi: 0.5 t =
+        // 7.5 pi, 0.7 t = 10.5 pi) comes in the 4th slow period, not the first (where
+        // sin(0.7 t) - sin(0.5 t) peaks near 1.72); the 8 periods sampled (179 points) come
+        // within 1% of it (1.984).
+        let off = offsets(&[1.0, 1.0], &[0.5, 0.7], &[0.0, 0.0]);
+        let spread = off.iter().map(|d| d[1] - d[0]).fold(f64::MIN, f64::max);
+        assert!(spread > 1.98, "{spread}");
+        let first: f64 = (0..=64).map(|k| { let t = 4.0 * std::f64::consts::PI * k as f64 / 64.0; (0.7 * t).sin() - (0.5 * t).sin() }).fold(f64::MIN, f64::max);
+        assert!(first < 1.8, "the first period alone: {first}");
         // Equal frequencies: 64 samples; a phase shifts the swing (sin(pi/2) = 1 at t = 0).
         let off = offsets(&[0.3], &[0.5], &[std::f64::consts::FRAC_PI_2]);
         assert_eq!(off.len(), 65);

@@ -86,6 +86,26 @@ const SKIPPED: &[(&str, &str, Skip)] = &[
         Skip::Other("compiles the crate again for the wheel (minutes): .ci/run's Python step runs `pip install ./python[test]` and the package's tests"),
     ),
     (
+        "docs/plant.md",
+        "python python/tools/against_mujoco.py urdf/arms/ur5.urdf urdf/arms/panda.urdf",
+        Skip::Other(MUJOCO_SKIP),
+    ),
+    (
+        "docs/plant.md",
+        "python python/tools/against_mujoco.py --duration 5 --dt 1e-4 urdf/arms/ur5.urdf urdf/arms/panda.urdf",
+        Skip::Other(MUJOCO_SKIP),
+    ),
+    (
+        "docs/plant.md",
+        "python python/tools/against_mujoco.py --duration 5 --integrator rk4 urdf/arms/ur5.urdf urdf/arms/panda.urdf",
+        Skip::Other(MUJOCO_SKIP),
+    ),
+    (
+        "docs/plant.md",
+        "python python/tools/against_mujoco.py --friction both urdf/arms/three_link.urdf urdf/two_link_high_friction.urdf",
+        Skip::Other(MUJOCO_SKIP),
+    ),
+    (
         "README.md",
         "cargo test --release",
         Skip::Other("the test suite itself: this test is one of its tests (it would run itself)"),
@@ -114,6 +134,9 @@ enum Skip {
     /// Not run, for this reason.
     Other(&'static str),
 }
+
+/// Why a MuJoCo comparison is not run here.
+const MUJOCO_SKIP: &str = "needs the Python package and MuJoCo: .ci/run's Python step installs them (`pip install ./python[test]`) and python/tests/test_against_mujoco.py runs the same comparison";
 
 /// Why a Slurm command is skipped.
 const SLURM_SKIP: &str = "needs the Slurm scheduler, run as written by ci/slurm-test.sh (step 6)";

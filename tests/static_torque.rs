@@ -261,3 +261,10 @@ fn a_long_chains_search_ends_within_its_budget_and_says_so() {
     let w = a.reference_warnings.join("; ");
     assert!(w.contains("could not lower it to 50%: its search's budget ran out"), "{w}");
 }
+
+#[test]
+fn the_moved_swings_margin_is_the_parity_checks_near_limit_distance() {
+    // A moved swing keeps at least this from a limit, so the parity diagnosis never calls it
+    // near one.
+    assert_eq!(armlab::static_torque::MIN_LIMIT_MARGIN, armlab::parity::NEAR_LIMIT);
+}

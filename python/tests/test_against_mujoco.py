@@ -2,14 +2,16 @@
 your arm against MuJoCo"): the same URDF under the same SMC law.
 
 - The tool's Python SMC reproduces armlab's built-in SMC on armlab's plant (the tool refuses
-  to compare otherwise): the law both plants are driven by is armlab's.
-- A joint that dry friction holds (two_link_high_friction's joint 2: 5 N m, more than SMC
-  commands it) never leaves its start, so its ISE has a closed form, a^2 (T/2 - sin(2 w T) /
-  (4 w)) with a = 0.5 rad, w = 0.5 rad/s, T = 4 s: 0.594600. armlab's (hard Coulomb) meets
-  it; MuJoCo with its friction constraint made stiff meets armlab's to 0.3%; default MuJoCo's
-  soft friction lets the joint creep (measured 11% less ISE).
-- On a frictionless arm the plants' gap is time-step error: UR5 over 2 s, the worst joint's
-  |ratio - 1| is 4.1% at dt = 1e-3 and 0.41% at 1e-4 (measured).
+  to compare otherwise), and rebuilds armlab's reference to 1e-12: both plants are driven by
+  armlab's law along armlab's reference.
+- A joint that dry friction holds (two_link_high_friction's joint 2: 1.5 N m, more than SMC
+  commands it) stays at its start (measured: 2.1e-9 rad in 4 s), so its ISE is the sum
+  dt sum_k (a sin(w k dt))^2 over the tape's steps (a = 0.5 rad, w = 0.5 rad/s; the integral's
+  closed form, a^2 (T/2 - sin(2 w T) / (4 w)) = 0.594600 for T = 4 s, differs from the sum by
+  1.7e-4 of it). MuJoCo with its friction constraint made stiff holds it too (3.3e-6 rad; ISE
+  ratio 1.000014); default MuJoCo's soft friction lets it creep (0.032 rad; ratio 1.1257).
+- On a frictionless arm the plants' gap is time-step error: on the UR5 over 2 s the largest
+  position gap is 2.54e-4 rad at dt = 1e-3 and 2.57e-5 at 1e-4 (measured).
 """
 
 from __future__ import annotations
@@ -26,21 +28,24 @@ tool = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(tool)
 
 
-def test_a_friction_held_joint_meets_its_closed_form_and_stiff_mujoco() -> None:
+def test_a_friction_held_joint_stays_put_on_armlab_and_on_stiff_mujoco() -> None:
     r = tool.compare(REPO / "urdf" / "two_link_high_friction.urdf", duration=4.0, frictions=("default", "stiff"))
     assert r["deviation"] < 1e-6
-    exact = 0.25 * (4.0 / 2 - math.sin(4.0) / 2)
+    travel = float(np.abs(r["q"][:, 1] - r["q"][0, 1]).max())
+    assert travel < 1e-8, travel
+    dt, a, w = 1e-3, 0.5, 0.5
+    exact = dt * sum((a * math.sin(w * k * dt)) ** 2 for k in range(r["steps"]))
     held = r["armlab"][1]
-    assert abs(held / exact - 1) < 5e-4, (held, exact)
+    assert abs(held / exact - 1) < 1e-7, (held, exact)
     stiff, soft = r["mujoco"]["stiff"][1], r["mujoco"]["default"][1]
-    assert abs(held / stiff - 1) < 3e-3, (held, stiff)
-    assert held / soft > 1.08, (held, soft)
+    assert abs(held / stiff - 1) < 1e-4 and r["gap"]["stiff"][1] < 1e-5, (held, stiff, r["gap"]["stiff"])
+    assert held / soft > 1.1 and r["gap"]["default"][1] > 0.02, (held, soft, r["gap"]["default"])
 
 
 def test_the_frictionless_gap_is_time_step_error() -> None:
-    worst = {}
+    gap = {}
     for dt in (1e-3, 1e-4):
         r = tool.compare(REPO / "urdf" / "arms" / "ur5.urdf", duration=2.0, dt=dt)
-        worst[dt] = float(np.abs(r["armlab"] / r["mujoco"]["default"] - 1).max())
-    assert 0.03 < worst[1e-3] < 0.05, worst
-    assert worst[1e-4] < 0.15 * worst[1e-3], worst
+        gap[dt] = float(r["gap"]["default"].max())
+    assert gap[1e-3] < 3e-4, gap
+    assert gap[1e-4] < 0.15 * gap[1e-3], gap

@@ -9,12 +9,15 @@ the transcription) and then on MuJoCo: the same URDF (visuals and collisions rem
 same time step, the same reference, start, gains and effort limits, the command applied as
 generalized forces. MuJoCo's URDF import reads ``<dynamics damping friction>`` as the joint's
 damping and ``frictionloss``; ``--friction stiff`` makes that friction's constraint stiff
-(``solreffriction`` at two time steps, ``solimpfriction`` near 1), as hard as MuJoCo's
-soft-constraint model allows. The ISE of each joint, ``sum (q - q_d)^2 dt`` over the same
-samples of both tapes, is printed with the ratio armlab / MuJoCo.
+(``solreffriction`` at two time steps, ``solimpfriction`` 0.9999: MuJoCo's friction rows sit
+at zero violation, so that is the impedance that acts); ``--integrator rk4`` sets MuJoCo's
+RK4. The ISE of each joint, ``sum (q - q_d)^2 dt`` over the same samples of both tapes (the
+state before each step), is printed with the ratio armlab / MuJoCo and the largest gap
+between the two tapes' positions.
 
     python python/tools/against_mujoco.py urdf/arms/ur5.urdf urdf/arms/panda.urdf
     python python/tools/against_mujoco.py --dt 1e-4 --duration 5 urdf/arms/ur5.urdf
+    python python/tools/against_mujoco.py --integrator rk4 --duration 5 urdf/arms/ur5.urdf
     python python/tools/against_mujoco.py --friction both urdf/arms/three_link.urdf
 
 Needs the ``armlab`` package (``pip install ./python``) and ``mujoco`` (``pip install mujoco``).
@@ -64,7 +67,7 @@ class Ref:
         self.q, self.qd, self.qdd = q, qd, qdd
 
 
-def mujoco_model(urdf: Path, friction: str, dt: float) -> mujoco.MjModel:
+def mujoco_model(urdf: Path, friction: str, dt: float, integrator: str = "euler") -> mujoco.MjModel:
     robot = ET.parse(urdf).getroot()
     for link in robot.findall("link"):
         for tag in ("visual", "collision"):
@@ -73,9 +76,13 @@ def mujoco_model(urdf: Path, friction: str, dt: float) -> mujoco.MjModel:
     model = mujoco.MjModel.from_xml_string(ET.tostring(robot, encoding="unicode"))
     model.opt.timestep = dt
     if friction == "stiff":
+        # MuJoCo's friction rows sit at zero violation, so only solimp's first value acts:
+        # both at 0.9999 (its largest), the time constant at two steps (its smallest).
         model.dof_solref[:, 0] = 2.0 * dt
         model.dof_solref[:, 1] = 1.0
-        model.dof_solimp[:, 0:3] = [0.99, 0.9999, 0.001]
+        model.dof_solimp[:, 0:3] = [0.9999, 0.9999, 0.001]
+    if integrator == "rk4":
+        model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
     return model
 
 
@@ -83,10 +90,10 @@ def ise(q: np.ndarray, q_ref: np.ndarray, dt: float) -> np.ndarray:
     return ((q - q_ref) ** 2).sum(axis=0) * dt
 
 
-def run_mujoco(urdf: Path, arm: "armlab.Arm", scenario: Dict, law: Smc, friction: str, steps: int, dt: float, after: bool):
-    """MuJoCo's run: the state each step, before it (at t = k dt) or, with ``after``, at its end
-    (t = (k + 1) dt), as armlab's tape records it; with the reference at the same time."""
-    model = mujoco_model(urdf, friction, dt)
+def run_mujoco(urdf: Path, arm: "armlab.Arm", scenario: Dict, law: Smc, friction: str, steps: int, dt: float, integrator: str):
+    """MuJoCo's run: the state before each step (t = k dt), as armlab's tape records it, and the
+    reference at the same time."""
+    model = mujoco_model(urdf, friction, dt, integrator)
     names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(model.njnt)]
     if names != list(arm.joint_names):
         raise SystemExit(f"{urdf}: MuJoCo's joints {names} are not armlab's chain {list(arm.joint_names)} (an arm with joints off the chain needs its own comparison)")
@@ -99,18 +106,16 @@ def run_mujoco(urdf: Path, arm: "armlab.Arm", scenario: Dict, law: Smc, friction
     for k in range(steps):
         t = k * dt
         r = Ref(*sines(scenario["reference"], t))
-        if not after:
-            q[k], q_ref[k] = data.qpos, r.q
+        q[k], q_ref[k] = data.qpos, r.q
         tau = np.clip(law(t, data.qpos.copy(), data.qvel.copy(), r), -effort, effort)
         data.qfrc_applied[:] = tau
         mujoco.mj_step(model, data)
-        if after:
-            q[k], q_ref[k] = data.qpos, sines(scenario["reference"], (k + 1) * dt)[0]
     return q, q_ref
 
 
-def compare(urdf: Path, duration: float = 20.0, dt: float = 1e-3, frictions=("default",), seed: int = 1) -> Dict:
-    """The comparison of one URDF: ``{"joints", "armlab", "mujoco": {friction: ise}, "steps",
+def compare(urdf: Path, duration: float = 20.0, dt: float = 1e-3, frictions=("default",), seed: int = 1, integrator: str = "euler") -> Dict:
+    """The comparison of one URDF: ``{"joints", "armlab": ise, "q": armlab's positions,
+    "mujoco": {friction: ise}, "gap": {friction: max |q_armlab - q_mujoco| per joint}, "steps",
     "deviation"}``, each ISE an array per joint (rad^2 s)."""
     arm = armlab.Arm(str(urdf))
     # The URDF's own preset on every arm (the paper's arm too: its nominal model is then the
@@ -124,10 +129,16 @@ def compare(urdf: Path, duration: float = 20.0, dt: float = 1e-3, frictions=("de
     dev = float(np.abs(mine.q - builtin.q).max())
     if not dev < 1e-6:
         raise SystemExit(f"{urdf}: the Python SMC's tape is {dev:.3e} rad from armlab's SMC: the transcription is wrong")
-    out = {"joints": list(arm.joint_names), "armlab": ise(builtin.q, builtin.q_ref, dt), "mujoco": {}, "steps": steps, "deviation": dev}
+    if not (builtin.t[0] == 0.0 and np.allclose(builtin.t, np.arange(steps) * dt, rtol=0, atol=1e-9)):
+        raise SystemExit(f"{urdf}: armlab's tape is not one row per step from t = 0: the comparison's timing would be wrong")
+    out = {"joints": list(arm.joint_names), "armlab": ise(builtin.q, builtin.q_ref, dt), "q": builtin.q, "mujoco": {}, "gap": {}, "steps": steps, "deviation": dev}
     for f in frictions:
-        q, q_ref = run_mujoco(urdf, arm, scenario, law, f, steps, dt, after=builtin.t[0] > 0.5 * dt)
+        q, q_ref = run_mujoco(urdf, arm, scenario, law, f, steps, dt, integrator)
+        ref_gap = float(np.abs(q_ref - builtin.q_ref).max())
+        if not ref_gap < 1e-12:
+            raise SystemExit(f"{urdf}: the reference rebuilt here is {ref_gap:.3e} from armlab's: the two runs would track different references")
         out["mujoco"][f] = ise(q, q_ref, dt)
+        out["gap"][f] = np.abs(q - builtin.q).max(axis=0)
     return out
 
 
@@ -137,15 +148,16 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=20.0, help="seconds (default 20, armlab's)")
     p.add_argument("--dt", type=float, default=1e-3, help="time step of both plants (default 1e-3, armlab's)")
     p.add_argument("--friction", choices=["default", "stiff", "both"], default="default", help="MuJoCo's friction constraint")
+    p.add_argument("--integrator", choices=["euler", "rk4"], default="euler", help="MuJoCo's integrator (default its own, semi-implicit Euler)")
     p.add_argument("--seed", type=int, default=1)
     a = p.parse_args()
     frictions = ["default", "stiff"] if a.friction == "both" else [a.friction]
     for urdf in a.urdf:
-        r = compare(urdf, a.duration, a.dt, frictions, a.seed)
-        print(f"{urdf}: {len(r['joints'])} joints, {r['steps']} steps at dt = {a.dt:g} s (the Python SMC's tape {r['deviation']:.1e} rad from armlab's)")
-        print(f"  {'joint':<20} {'armlab ISE':>12}" + "".join(f" {'MuJoCo (' + f + ') ISE':>22} {'ratio':>7}" for f in frictions))
+        r = compare(urdf, a.duration, a.dt, frictions, a.seed, a.integrator)
+        print(f"{urdf}: {len(r['joints'])} joints, {r['steps']} steps at dt = {a.dt:g} s, MuJoCo {mujoco.__version__} ({a.integrator}); the Python SMC's tape {r['deviation']:.1e} rad from armlab's")
+        print(f"  {'joint':<20} {'armlab ISE':>12}" + "".join(f" {'MuJoCo (' + f + ') ISE':>22} {'ratio':>7} {'max |dq| (rad)':>14}" for f in frictions))
         for j, name in enumerate(r["joints"]):
-            cells = "".join(f" {r['mujoco'][f][j]:>22.6g} {r['armlab'][j] / r['mujoco'][f][j]:>7.4f}" for f in frictions)
+            cells = "".join(f" {r['mujoco'][f][j]:>22.6g} {r['armlab'][j] / r['mujoco'][f][j]:>7.4f} {r['gap'][f][j]:>14.3e}" for f in frictions)
             print(f"  {name:<20} {r['armlab'][j]:>12.6g}" + cells)
     return 0
 
