@@ -47,7 +47,7 @@ declare -A GUARDS=(
   [chain-rules]="lib chain chain_root chain_gripper chain_tip urdf_limits"
   [claims]="lib claims train_seeds reports"
   [resolver]="lib resolved presets executor baselines singular_reference engine_fields nominal_file chain_root run_report"
-  [static-torque]="static_torque singular_reference"
+  [static-torque]="lib static_torque singular_reference"
 )
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked

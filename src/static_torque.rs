@@ -489,6 +489,9 @@ mod tests {
         assert_eq!(off.len(), 65);
         assert_eq!(off[0], [0.0]);
         assert!((off[1][0] - 0.3).abs() < 1e-15, "{:?}", off[1]);
+        // A joint with no amplitude does not set the window, whatever its frequency: the
+        // other's one period, 64 samples (a 0.05 rad/s joint would make it 8 of 40 pi s).
+        assert_eq!(offsets(&[0.3, 0.0], &[0.5, 0.05], &[0.0, 0.0]).len(), 65);
         // No joint moves: the centre alone (and the samples, all zero).
         assert!(offsets(&[0.0, 0.0], &[0.5, 0.5], &[0.0, 0.0]).iter().all(|d| d.iter().all(|x| *x == 0.0)));
     }

@@ -268,3 +268,28 @@ fn the_moved_swings_margin_is_the_parity_checks_near_limit_distance() {
     // near one.
     assert_eq!(armlab::static_torque::MIN_LIMIT_MARGIN, armlab::parity::NEAR_LIMIT);
 }
+
+#[test]
+fn where_no_centre_can_move_the_centres_are_kept_with_a_notice() {
+    // Amplitudes (1.95, 2.4) rad leave no centre room: the shoulder's range [-1, 3] less the
+    // swing and the 0.08 margin on each side is [1.03, 0.97], the elbow's [0, 0]. The swing
+    // (q1, q2) = (1 + 1.95 s, 2.4 s) passes the shoulder through horizontal: by the closed form
+    // gravity needs 70.4% of 5 N m at worst. Between half and the whole effort: a notice, no
+    // warning.
+    let (_arm, path, _dir) = common::arm_from_text(&shoulder(5.0), "wide_swing.urdf");
+    let reference = Reference::Sines(Sines { amplitude: Some(PerJoint::each([1.95, 2.4])), ..Sines::default() });
+    let s = Scenario { urdf: path.clone(), controller: ControllerKind::Smc, duration: 1.0, reference: Some(reference), ..Scenario::default() };
+    let s = Setup::from_scenario(&s).unwrap();
+    assert_eq!(s.trajectory.center().as_slice(), [1.0, 0.0]);
+    let expected = (0..=20000)
+        .map(|k| {
+            let sn = k as f64 / 10000.0 - 1.0;
+            let (q1, q2) = (1.0 + 1.95 * sn, 2.4 * sn);
+            (G * (A * q1.cos() + B * (q1 + q2).cos())).abs() / 5.0
+        })
+        .fold(0.0, f64::max);
+    let n = s.reference_notices.iter().find(|n| n.contains("src/static_torque.rs")).unwrap_or_else(|| panic!("no notice: {:?}", s.reference_notices));
+    let printed = format!("reference centres kept: gravity needs {:.1}% of the 5 N m effort of 'shoulder' along the reference, more than the 50%", 100.0 * expected);
+    assert!(n.contains(&printed) && n.contains("no move of the centres lowers it"), "{n} (expected {printed})");
+    assert!(s.reference_warnings.is_empty(), "{:?}", s.reference_warnings);
+}
