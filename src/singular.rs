@@ -149,6 +149,12 @@ pub fn jacobian(chain: &Chain, model: &Model, q: &[f64]) -> DMatrix<f64> {
     jac
 }
 
+/// Centres as the report prints them: `[0.0000, 1.0000, ...]` (the gravity rule's too,
+/// `crate::static_torque`).
+pub(crate) fn centres_text(v: &[f64]) -> String {
+    format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "))
+}
+
 /// What the rule did, a notice (the default it took), and what it found and could not part,
 /// a warning (a singular reference: the run's numbers are of a degenerate configuration).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -162,7 +168,7 @@ pub struct Findings {
 /// warning the pairs left on one line.
 pub fn describe(chain: &Chain, model: &Model, before: &[f64], out: &Outcome) -> Findings {
     let name = |i: usize| chain.joints[i].name.as_str();
-    let fmt = |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "));
+    let fmt = centres_text;
     let mut findings = Findings::default();
     if !out.moves.is_empty() {
         let what: Vec<String> = out

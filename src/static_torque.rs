@@ -41,6 +41,7 @@
 //! not know can get other centres than the same arm without it.
 
 use crate::chain::Chain;
+use crate::singular::centres_text as fmt;
 use crate::dynamics::{gravity, Data, JointType, Model};
 use nalgebra::DVector;
 
@@ -362,9 +363,6 @@ fn pair_move(search: &mut Search, c: &[f64], range: &CentreRange, w: usize, now:
 /// What the rule did, a notice, and a reference gravity cannot be held along, a warning.
 pub use crate::singular::Findings;
 
-fn fmt(v: &[f64]) -> String {
-    format!("[{}]", v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "))
-}
 
 fn effort_unit(model: &Model, j: usize) -> &'static str {
     if model.joint_type[j] == JointType::Prismatic { "N" } else { "N m" }
